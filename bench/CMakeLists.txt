@@ -1,0 +1,1 @@
+# benchmarks (Google Benchmark); each prints figures and ratios

@@ -1,0 +1,20 @@
+# incise_embed_shaders(TARGET OUT_CPP FILES...) turns .glsl files into a C++ table
+# (name -> source) so shaders live in .glsl files with real line numbers.
+function(incise_embed_shaders out_cpp)
+  set(script "${CMAKE_CURRENT_BINARY_DIR}/embed_shaders.cmake")
+  file(WRITE "${script}" [=[
+set(content "// Generated from .glsl files; do not edit.\n#include \"render/gl/shader_sources.h\"\nnamespace incise::gl {\nconst std::vector<ShaderSource>& embeddedShaders() {\n  static const std::vector<ShaderSource> table = {\n")
+foreach(f IN LISTS FILES)
+  get_filename_component(name "${f}" NAME)
+  file(READ "${f}" src)
+  string(APPEND content "    {\"${name}\", R\"__glsl__(${src})__glsl__\"},\n")
+endforeach()
+string(APPEND content "  };\n  return table;\n}\n}  // namespace incise::gl\n")
+file(WRITE "${OUT}.tmp" "${content}")
+execute_process(COMMAND ${CMAKE_COMMAND} -E copy_if_different "${OUT}.tmp" "${OUT}")
+]=])
+  add_custom_command(OUTPUT "${out_cpp}"
+    COMMAND ${CMAKE_COMMAND} "-DFILES=${ARGN}" "-DOUT=${out_cpp}" -P "${script}"
+    DEPENDS ${ARGN} "${script}"
+    COMMENT "Embedding shaders")
+endfunction()

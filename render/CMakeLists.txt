@@ -1,0 +1,14 @@
+# render: the scene model, camera, transfer function, the CPU reference (reference/,
+# no GL) and the GL renderers (gl/ and the renderer files). Nothing below render/
+# includes GL; only render/gl and the GL renderer files do.
+add_library(incise_render_core
+  camera.cpp
+  transfer_function.cpp
+  scene.cpp
+  render_report.cpp
+  volume_data.cpp
+  reference/reference_renderer.cpp
+)
+target_link_libraries(incise_render_core PUBLIC incise_segmentation incise_io PRIVATE incise_warnings Threads::Threads nlohmann_json::nlohmann_json)
+
+add_subdirectory(gl)

@@ -1,0 +1,1 @@
+# GL plumbing (context backends, loader, handles, programs) lives here.

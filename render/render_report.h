@@ -1,0 +1,22 @@
+#pragma once
+// What every render reports besides its image: timings, peel layers used, warnings.
+#include <string>
+#include <vector>
+
+namespace incise {
+
+struct RenderReport {
+  std::string backend;            // "cpu-reference", "gl-ray", "gl-slice"
+  std::string device;             // GL renderer string or "cpu"
+  std::string technique;          // clip technique name
+  std::string variant;            // shader variant key (GL)
+  double setupMs = 0.0;           // uploads, program builds (first frame)
+  double frameMs = 0.0;           // the render itself (GL: glFinish + CPU clock)
+  int peelLayers = 0;             // depth layers found (depth clipping)
+  long capHitPixels = 0;          // pixels with more layers than the cap
+  long nonFinitePixels = 0;
+  std::vector<std::string> warnings;
+  std::string toJson() const;
+};
+
+}  // namespace incise

@@ -1,0 +1,61 @@
+#include "render/scene.h"
+
+#include <stdexcept>
+
+namespace incise {
+
+namespace {
+struct TechniqueName {
+  ClipTechnique t;
+  const char* name;
+};
+constexpr TechniqueName kTechniques[] = {
+    {ClipTechnique::None, "none"},
+    {ClipTechnique::Analytic, "analytic"},
+    {ClipTechnique::RayDepth, "ray-depth"},
+    {ClipTechnique::SingleBoundary, "single-boundary"},
+    {ClipTechnique::TwoPass, "two-pass"},
+    {ClipTechnique::DepthShift, "depth-shift"},
+    {ClipTechnique::InverseZ, "inverse-z"},
+    {ClipTechnique::ShadowTest, "shadow-test"},
+    {ClipTechnique::Multipass, "multipass"},
+    {ClipTechnique::VoxelBinary, "voxel-binary"},
+    {ClipTechnique::VoxelDistance, "voxel-distance"},
+};
+}  // namespace
+
+const char* clipTechniqueName(ClipTechnique t) {
+  for (const auto& n : kTechniques)
+    if (n.t == t) return n.name;
+  return "?";
+}
+
+ClipTechnique clipTechniqueFromName(const std::string& name) {
+  std::string known;
+  for (const auto& n : kTechniques) {
+    if (name == n.name) return n.t;
+    known += (known.empty() ? "" : ", ") + std::string(n.name);
+  }
+  throw std::invalid_argument("unknown clip technique '" + name + "'; expected one of: " + known);
+}
+
+Scene defaultScene() {
+  Scene s;
+  s.volume.phantom = "fig9";
+  s.tf = TransferFunction::preset("fig9");
+  s.render.width = 512;
+  s.render.height = 512;
+  s.render.stepMm = 0.5;
+  s.render.background = glm::dvec3(0.08, 0.08, 0.1);
+  // Camera: a three-quarter view from above, framing the 128 mm cube.
+  s.camera = Camera::framing(glm::dvec3(0.0), 128.0 * 1.7320508, 35.0, 25.0);
+  s.cameraSet = true;
+  s.clip.technique = ClipTechnique::Analytic;
+  s.clip.mode = ClipMode::Cut;
+  ClipObject sphere;
+  sphere.shape = ClipShape::sphere(glm::dvec3(20.0, -20.0, 20.0), 45.0);
+  s.clip.objects.push_back(sphere);
+  return s;
+}
+
+}  // namespace incise

@@ -1,0 +1,50 @@
+#include "render/volume_data.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace incise {
+
+VolumeData VolumeData::fromVolume(const Volume& v, std::optional<LabelMap> labels) {
+  VolumeData d;
+  d.grid = v.grid();
+  d.values = v.physicalFloats();
+  d.range = v.range();
+  d.labels = std::move(labels);
+  return d;
+}
+
+double VolumeData::sample(const glm::dvec3& p) const {
+  const glm::ivec3 n = grid.dims;
+  double c[3];
+  int i0[3], i1[3];
+  double f[3];
+  for (int a = 0; a < 3; ++a) {
+    c[a] = std::clamp(p[a], 0.0, double(n[a] - 1));
+    const double fl = std::floor(c[a]);
+    i0[a] = int(fl);
+    i1[a] = std::min(i0[a] + 1, n[a] - 1);
+    f[a] = c[a] - fl;
+  }
+  auto v = [&](int i, int j, int k) { return double(values[grid.linearIndex(i, j, k)]); };
+  const double c00 = v(i0[0], i0[1], i0[2]) * (1 - f[0]) + v(i1[0], i0[1], i0[2]) * f[0];
+  const double c10 = v(i0[0], i1[1], i0[2]) * (1 - f[0]) + v(i1[0], i1[1], i0[2]) * f[0];
+  const double c01 = v(i0[0], i0[1], i1[2]) * (1 - f[0]) + v(i1[0], i0[1], i1[2]) * f[0];
+  const double c11 = v(i0[0], i1[1], i1[2]) * (1 - f[0]) + v(i1[0], i1[1], i1[2]) * f[0];
+  const double c0 = c00 * (1 - f[1]) + c10 * f[1];
+  const double c1 = c01 * (1 - f[1]) + c11 * f[1];
+  return c0 * (1 - f[2]) + c1 * f[2];
+}
+
+glm::dvec3 VolumeData::gradient(const glm::dvec3& p) const {
+  glm::dvec3 gi;
+  for (int a = 0; a < 3; ++a) {
+    glm::dvec3 e(0.0);
+    e[a] = 1.0;
+    gi[a] = 0.5 * (sample(p + e) - sample(p - e));
+  }
+  // Index-space derivative -> world: d/dworld = direction * (d/dindex / spacing).
+  return grid.direction * (gi / grid.spacing);
+}
+
+}  // namespace incise

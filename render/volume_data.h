@@ -1,0 +1,26 @@
+#pragma once
+// The data a render reads, loaded once from a Scene's VolumeSource: the volume as
+// physical floats (what both renderers sample), its grid and an optional label map.
+#include <optional>
+#include <vector>
+
+#include "io/label_map.h"
+#include "io/volume.h"
+
+namespace incise {
+
+struct VolumeData {
+  Grid grid;
+  std::vector<float> values;          // physical values, x fastest
+  ValueRange range;
+  std::optional<LabelMap> labels;     // on `grid`
+
+  static VolumeData fromVolume(const Volume& v, std::optional<LabelMap> labels = std::nullopt);
+  // Trilinear sample at a continuous index position; clamped to the edge voxels
+  // (the same as a GL_CLAMP_TO_EDGE texture at (index + 0.5) / dims).
+  double sample(const glm::dvec3& index) const;
+  // Central-difference gradient in world units (value per mm) at an index position.
+  glm::dvec3 gradient(const glm::dvec3& index) const;
+};
+
+}  // namespace incise

@@ -1,0 +1,8 @@
+# segmentation: clip geometry from segments (meshes, signed distance volumes), the
+# procedural clip shapes and the phantom catalogue. cgal_bridge.cpp is the only file
+# that sees CGAL types.
+add_library(incise_segmentation
+  clip_shapes.cpp
+  phantoms.cpp
+)
+target_link_libraries(incise_segmentation PUBLIC incise_io PRIVATE incise_warnings)

@@ -1,0 +1,68 @@
+#include "tests/support/image_compare.h"
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+namespace incise::test {
+
+ImageError compareImages(const ImageRGBA& a, const ImageRGBA& e, double threshold) {
+  ImageError err;
+  if (a.width != e.width || a.height != e.height) {
+    err.rmse = err.maxError = 1e9;
+    return err;
+  }
+  double sum = 0.0;
+  size_t over = 0;
+  const size_t n = size_t(a.width) * a.height;
+  for (size_t p = 0; p < n; ++p) {
+    double worst = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      const double va = a.rgba[p * 4 + c], ve = e.rgba[p * 4 + c];
+      if (!std::isfinite(va) || !std::isfinite(ve)) err.hasNonFinite = true;
+      const double d = std::abs(va - ve);
+      sum += d * d;
+      worst = std::max(worst, d);
+    }
+    err.maxError = std::max(err.maxError, worst);
+    if (worst > threshold) ++over;
+  }
+  err.rmse = std::sqrt(sum / double(n * 3));
+  err.fractionOver = double(over) / double(n);
+  return err;
+}
+
+static std::filesystem::path outDir() {
+  std::filesystem::path d(INCISE_TEST_OUTPUT);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+std::string reportImages(const std::string& name, const ImageRGBA& a, const ImageRGBA& e,
+                         const ImageError& err, bool failed) {
+  std::ostringstream s;
+  s << name << ": RMSE " << err.rmse << ", max " << err.maxError << ", over-threshold fraction "
+    << err.fractionOver << (err.hasNonFinite ? ", NON-FINITE PIXELS" : "");
+  if (failed && a.width == e.width && a.height == e.height) {
+    const auto d = outDir();
+    ImageRGBA diff = a;
+    for (size_t i = 0; i < diff.rgba.size(); ++i)
+      diff.rgba[i] = (i % 4 == 3) ? 1.0f : std::min(1.0f, 4.0f * std::abs(a.rgba[i] - e.rgba[i]));
+    writePng(d / (name + "-actual.png"), a);
+    writePng(d / (name + "-expected.png"), e);
+    writePng(d / (name + "-diff.png"), diff);
+    s << " (images in " << d.string() << ")";
+  }
+  return s.str();
+}
+
+std::string keepArtifact(const std::string& name, const ImageRGBA& image) {
+  const auto p = outDir() / (name + ".png");
+  writePng(p, image);
+  return p.string();
+}
+
+std::string sharedData(const std::string& rel) { return std::string(INCISE_SHARED_DATA) + "/" + rel; }
+bool hasSharedData(const std::string& rel) { return std::filesystem::exists(sharedData(rel)); }
+
+}  // namespace incise::test

@@ -1,0 +1,27 @@
+#pragma once
+// Image comparison for tests: per-pixel RMSE and max error over RGB; a failing
+// comparison writes actual, expected and difference images under the build folder
+// (build/test-output/<name>-{actual,expected,diff}.png).
+#include <string>
+
+#include "io/image_write.h"
+
+namespace incise::test {
+
+struct ImageError {
+  double rmse = 0.0;
+  double maxError = 0.0;
+  double fractionOver = 0.0;  // fraction of pixels whose max channel error exceeds `threshold`
+  bool hasNonFinite = false;
+};
+
+ImageError compareImages(const ImageRGBA& actual, const ImageRGBA& expected, double threshold = 0.05);
+// Writes the three images when `failed`; returns a description for the assertion message.
+std::string reportImages(const std::string& name, const ImageRGBA& actual, const ImageRGBA& expected,
+                         const ImageError& err, bool failed);
+// Always writes `image` as an artifact (build/test-output/<name>.png); returns the path.
+std::string keepArtifact(const std::string& name, const ImageRGBA& image);
+std::string sharedData(const std::string& relative);  // ../shared/data/<relative>
+bool hasSharedData(const std::string& relative);
+
+}  // namespace incise::test
