@@ -64,7 +64,7 @@ const std::vector<std::string>& TransferFunction::presetNames() {
 
 TransferFunction TransferFunction::preset(const std::string& name) {
   TransferFunction tf;
-  tf.preset = name;
+  tf.presetName = name;
   if (name == "ct-bone") {
     tf.level = 500; tf.window = 1400;  // -200 .. 1200 HU
     tf.points = {{0.0, {0, 0, 0}, 0.0}, {0.28, {0.75, 0.45, 0.35}, 0.0}, {0.40, {0.9, 0.7, 0.55}, 0.08},

@@ -21,7 +21,7 @@ struct TfPoint {
 };
 
 struct TransferFunction {
-  std::string preset;   // name it came from, "" for custom
+  std::string presetName;  // name it came from, "" for custom
   double window = 1.0, level = 0.5;
   std::vector<TfPoint> points;
 
