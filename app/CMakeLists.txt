@@ -1,1 +1,15 @@
-# app
+# app: the `incise` command line. incise_cli holds everything but main() so tests can
+# drive the scene file and the commands.
+add_library(incise_cli
+  arg_parser.cpp
+  scene_file.cpp
+  scene_data.cpp
+  render_backend.cpp
+  cmd_render.cpp
+  cmd_phantom.cpp
+)
+target_link_libraries(incise_cli PUBLIC incise_render_core incise_segmentation incise_io
+  PRIVATE incise_warnings nlohmann_json::nlohmann_json)
+
+add_executable(incise main.cpp)
+target_link_libraries(incise PRIVATE incise_cli incise_warnings)

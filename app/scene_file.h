@@ -1,0 +1,17 @@
+#pragma once
+// The scene file: JSON image of render/scene.h. `render --scene` and the viewer read
+// and write it; writing then reading gives the same Scene. Every problem is an
+// InputError naming the file and the field path (e.g. "camera.azimuth").
+#include <filesystem>
+#include <string>
+
+#include "render/scene.h"
+
+namespace incise {
+
+Scene readSceneFile(const std::filesystem::path& path);
+Scene parseScene(const std::string& json, const std::string& fileName);
+std::string sceneToJson(const Scene& scene);
+void writeSceneFile(const std::filesystem::path& path, const Scene& scene);
+
+}  // namespace incise

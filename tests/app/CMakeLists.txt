@@ -1,0 +1,3 @@
+add_executable(incise_app_tests scene_file_test.cpp)
+target_link_libraries(incise_app_tests PRIVATE incise_cli incise_test_support GTest::gtest_main incise_warnings)
+gtest_discover_tests(incise_app_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,160 @@
+// The CPU reference on scenes solved by hand: trilinear sampling, slab transmittance,
+// opacity-correction invariance, exact clip intervals.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "render/ray_integration.h"
+#include "render/reference/reference_renderer.h"
+#include "segmentation/phantoms.h"
+
+namespace incise {
+namespace {
+
+Grid unitGrid(int n, double spacing = 1.0) {
+  Grid g;
+  g.dims = glm::ivec3(n);
+  g.spacing = glm::dvec3(spacing);
+  return g;
+}
+
+TEST(Trilinear, ThreeByThreeByThreeByHand) {
+  // v(i,j,k) = i + 10 j + 100 k is reproduced exactly by trilinear interpolation.
+  Grid g = unitGrid(3);
+  std::vector<float> v(27);
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i) v[g.linearIndex(i, j, k)] = float(i + 10 * j + 100 * k);
+  VolumeData d = VolumeData::fromVolume(Volume::fromFloats(g, v));
+  EXPECT_DOUBLE_EQ(d.sample({0.5, 0.5, 0.5}), 55.5);
+  EXPECT_DOUBLE_EQ(d.sample({1.25, 1.75, 0.1}), 1.25 + 17.5 + 10.0);
+  EXPECT_DOUBLE_EQ(d.sample({2.0, 2.0, 2.0}), 222.0);
+  // Outside the voxel centres the edge value holds (clamp to edge).
+  EXPECT_DOUBLE_EQ(d.sample({-0.5, 0.0, 0.0}), 0.0);
+  EXPECT_DOUBLE_EQ(d.sample({2.5, 0.0, 0.0}), 2.0);
+  // A product term is bilinear, not linear: v = i*j at the cell centre (0.5,0.5) is 0.25.
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i) v[g.linearIndex(i, j, k)] = float(i * j);
+  d = VolumeData::fromVolume(Volume::fromFloats(g, v));
+  EXPECT_DOUBLE_EQ(d.sample({0.5, 0.5, 1.0}), 0.25);
+  EXPECT_DOUBLE_EQ(d.sample({1.5, 1.5, 1.0}), 2.25);
+}
+
+TEST(Integration, StepsCoverTheIntervalExactly) {
+  double total = 0.0, lastMid = 0.0, lastDs = 0.0;
+  int n = 0;
+  forEachStep(1.0, 3.3, 0.5, [&](double mid, double ds) {
+    total += ds;
+    lastMid = mid;
+    lastDs = ds;
+    ++n;
+    return true;
+  });
+  EXPECT_EQ(n, 5);
+  EXPECT_NEAR(total, 2.3, 1e-12);
+  EXPECT_NEAR(lastDs, 0.3, 1e-12);
+  EXPECT_NEAR(lastMid, 3.15, 1e-12);
+}
+
+// A homogeneous slab: the transmittance through L mm must be exp(-tau L), any dx.
+class Slab : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    Grid g = unitGrid(32, 2.0);
+    g.origin = -g.toWorld(glm::dvec3(15.5));
+    data = VolumeData::fromVolume(Volume::fromFloats(g, std::vector<float>(g.voxelCount(), 0.5f)));
+    scene.tf = TransferFunction::preset("grayscale");  // opacity 0.05 at 0.5
+    scene.render.width = scene.render.height = 8;
+  }
+  VolumeData data;
+  Scene scene;
+};
+
+TEST_F(Slab, TransmittanceMatchesClosedForm) {
+  const double tau = scene.tf.at(0.5).tau;
+  EXPECT_NEAR(tau, -std::log(1.0 - 0.05), 1e-12);
+  for (double dx : {2.0, 0.7, 0.1}) {
+    ReferenceRenderer ref({dx, 0.0, 1});
+    // Along +y through the centre: the extent is 64 mm.
+    auto r = ref.traceRay(scene, data, glm::dvec3(0, -100, 0), glm::dvec3(0, 1, 0), 0.0, nullptr);
+    EXPECT_NEAR(r.transmittance, std::exp(-tau * 64.0), 1e-12) << "dx " << dx;
+    // Constant colour c: C = c (1 - T).
+    EXPECT_NEAR(r.colour.r, 0.5 * (1.0 - std::exp(-tau * 64.0)), 1e-12);
+  }
+}
+
+TEST_F(Slab, ClipSphereRemovesExactlyItsChord) {
+  const double tau = scene.tf.at(0.5).tau;
+  scene.clip.technique = ClipTechnique::Analytic;
+  scene.clip.mode = ClipMode::Cut;
+  ClipObject o;
+  o.shape = ClipShape::sphere(glm::dvec3(0.0), 10.0);
+  scene.clip.objects = {o};
+  ReferenceRenderer ref({0.37, 0.0, 1});
+  auto fn = analyticClipIntervals(scene.clip);
+  // A ray at offset 6 mm from the centre crosses a chord of 2*sqrt(100-36) = 16 mm.
+  auto r = ref.traceRay(scene, data, glm::dvec3(6, -100, 0), glm::dvec3(0, 1, 0), 0.0, fn);
+  EXPECT_NEAR(r.transmittance, std::exp(-tau * (64.0 - 16.0)), 1e-12);
+  scene.clip.mode = ClipMode::Probe;
+  r = ref.traceRay(scene, data, glm::dvec3(6, -100, 0), glm::dvec3(0, 1, 0), 0.0, fn);
+  EXPECT_NEAR(r.transmittance, std::exp(-tau * 16.0), 1e-12);
+}
+
+TEST(Reference, OpacityCorrectionInvarianceOnHomogeneousBlock) {
+  Grid g = unitGrid(24, 1.5);
+  g.origin = -g.toWorld(glm::dvec3(11.5));
+  VolumeData data = VolumeData::fromVolume(Volume::fromFloats(g, std::vector<float>(g.voxelCount(), 0.7f)));
+  Scene s;
+  s.tf = TransferFunction::preset("grayscale");
+  s.render.width = s.render.height = 24;
+  s.camera = Camera::framing(g.centre(), g.diagonal(), 30, 20);
+  ReferenceRenderer a({0.8, 0.0, 2}), b({0.4, 0.0, 2});
+  const ImageRGBA ia = a.render(s, data), ib = b.render(s, data);
+  double maxDiff = 0.0;
+  for (size_t i = 0; i < ia.rgba.size(); ++i) maxDiff = std::max(maxDiff, double(std::abs(ia.rgba[i] - ib.rgba[i])));
+  EXPECT_LT(maxDiff, 1e-5);  // exact up to float storage: homogeneous means no quadrature error
+}
+
+TEST(Reference, Fig9PhantomRendersNonUniformWithoutNaN) {
+  const Phantom p = makePhantom("fig9", 32);
+  VolumeData data = VolumeData::fromVolume(p.volume);
+  Scene s = defaultScene();
+  s.render.width = s.render.height = 32;
+  s.camera = Camera::framing(data.grid.centre(), data.grid.diagonal(), 35, 25);
+  s.clip.objects[0].shape = ClipShape::sphere(glm::dvec3(5, -5, 5), 11.0);
+  RenderReport report;
+  const ImageRGBA img = ReferenceRenderer().render(s, data, &report);
+  EXPECT_EQ(report.nonFinitePixels, 0);
+  double lo = 1e9, hi = -1e9;
+  for (size_t i = 0; i < img.rgba.size(); i += 4) {
+    lo = std::min(lo, double(img.rgba[i]));
+    hi = std::max(hi, double(img.rgba[i]));
+  }
+  EXPECT_GT(hi - lo, 0.2);
+}
+
+TEST(Camera, ConventionsAnteriorViewSuperiorUp) {
+  Camera c;
+  c.target = glm::dvec3(0.0);
+  c.distance = 100;
+  const auto f = c.frame();
+  EXPECT_NEAR(f.eye.y, -100.0, 1e-12);  // anterior
+  EXPECT_NEAR(f.up.z, 1.0, 1e-12);      // superior up
+  // Facing the patient from anterior, the patient's left (+x) is on the image's right,
+  // as on a radiological coronal display.
+  EXPECT_NEAR(f.right.x, 1.0, 1e-12);
+  glm::dvec3 o, d;
+  c.ray(0, 0, 4, 4, o, d);  // the top-left pixel looks superior and toward the patient's right
+  EXPECT_GT(d.z, 0.0);
+  EXPECT_LT(d.x, 0.0);
+  // Window depth round trip.
+  c.nearMm = 2;
+  c.farMm = 500;
+  for (double z : {2.0, 10.0, 123.0, 499.0}) EXPECT_NEAR(c.eyeDepth(c.windowDepth(z)), z, 1e-9 * z);
+  const glm::dvec4 clip = c.projectionMatrix(1.0) * c.view() * glm::dvec4(0, 23, 0, 1);  // 123 mm ahead
+  EXPECT_NEAR(0.5 * clip.z / clip.w + 0.5, c.windowDepth(123.0), 1e-12);
+}
+
+}  // namespace
+}  // namespace incise
