@@ -8,6 +8,7 @@ add_library(incise_render_core
   render_report.cpp
   volume_data.cpp
   reference/reference_renderer.cpp
+  reference/mesh_intervals.cpp
 )
 target_link_libraries(incise_render_core PUBLIC incise_segmentation incise_io PRIVATE incise_warnings Threads::Threads nlohmann_json::nlohmann_json)
 

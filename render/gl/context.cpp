@@ -29,6 +29,10 @@ Backend backendFromName(const std::string& name) {
   throw std::invalid_argument("unknown GL backend '" + name + "'; expected osmesa, glfw or egl");
 }
 
+GlContext::~GlContext() {
+  if (isCurrent()) setCurrentFunctions(nullptr);
+}
+
 void GlContext::makeCurrent() {
   makeCurrentImpl();
   setCurrentFunctions(&functions_);

@@ -19,7 +19,7 @@ Backend backendFromName(const std::string& name);  // throws std::invalid_argume
 
 class GlContext {
  public:
-  virtual ~GlContext() = default;
+  virtual ~GlContext();
   GlContext(const GlContext&) = delete;
   GlContext& operator=(const GlContext&) = delete;
 
