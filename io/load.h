@@ -17,6 +17,9 @@ struct LoadOptions {
   std::string series;          // DICOM folder with several series: index ("0") or SeriesInstanceUID
   bool allowResample = false;  // DICOM with uneven spacing: resample (reported) instead of refusing
   bool progress = true;        // progress bar on stderr when it is a terminal
+  // Receives one line per thing the loader did or noticed that the user should know:
+  // resampling, narrowed data types, labels missing from the table. May be null.
+  std::vector<std::string>* notes = nullptr;
 };
 
 // A summary of one DICOM series in a folder (for listing and choosing).

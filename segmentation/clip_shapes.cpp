@@ -314,6 +314,10 @@ std::vector<ClipInterval> ClipShape::intersect(const glm::dvec3& ow, const glm::
   for (auto& iv : out) {
     iv.t0 *= scale;
     iv.t1 *= scale;
+    // Ends clamped to the range asked for are not on the surface.
+    const double tol = 1e-9 * (1.0 + std::abs(tMin) + std::abs(tMax));
+    if (iv.t0 > tMin + tol) iv.n0 = gradient(ow + iv.t0 * dw);
+    if (iv.t1 < tMax - tol) iv.n1 = gradient(ow + iv.t1 * dw);
   }
   return out;
 }
@@ -370,8 +374,14 @@ std::vector<ClipInterval> intervalUnion(const std::vector<ClipInterval>& a,
   std::sort(all.begin(), all.end(), [](auto& x, auto& y) { return x.t0 < y.t0; });
   std::vector<ClipInterval> out;
   for (const auto& iv : all) {
-    if (!out.empty() && iv.t0 <= out.back().t1) out.back().t1 = std::max(out.back().t1, iv.t1);
-    else out.push_back(iv);
+    if (!out.empty() && iv.t0 <= out.back().t1) {
+      if (iv.t1 > out.back().t1) {
+        out.back().t1 = iv.t1;
+        out.back().n1 = iv.n1;
+      }
+    } else {
+      out.push_back(iv);
+    }
   }
   return out;
 }
@@ -381,8 +391,9 @@ std::vector<ClipInterval> intervalIntersection(const std::vector<ClipInterval>& 
   std::vector<ClipInterval> out;
   size_t i = 0, j = 0;
   while (i < a.size() && j < b.size()) {
-    const double t0 = std::max(a[i].t0, b[j].t0), t1 = std::min(a[i].t1, b[j].t1);
-    if (t1 > t0) out.push_back({t0, t1});
+    const ClipInterval& first = a[i].t0 >= b[j].t0 ? a[i] : b[j];
+    const ClipInterval& last = a[i].t1 <= b[j].t1 ? a[i] : b[j];
+    if (last.t1 > first.t0) out.push_back({first.t0, last.t1, first.n0, last.n1});
     (a[i].t1 < b[j].t1) ? ++i : ++j;
   }
   return out;
@@ -390,14 +401,22 @@ std::vector<ClipInterval> intervalIntersection(const std::vector<ClipInterval>& 
 
 std::vector<ClipInterval> intervalComplement(const std::vector<ClipInterval>& a, double tMin,
                                              double tMax) {
+  // The complement's ends are the same surfaces seen from the other side.
   std::vector<ClipInterval> out;
   double t = tMin;
+  glm::dvec3 n(0.0);
   for (const auto& iv : a) {
-    if (iv.t0 > t) out.push_back({t, std::min(iv.t0, tMax)});
-    t = std::max(t, iv.t1);
+    if (iv.t0 > t) {
+      const bool clamped = iv.t0 >= tMax;
+      out.push_back({t, std::min(iv.t0, tMax), n, clamped ? glm::dvec3(0.0) : iv.n0});
+    }
+    if (iv.t1 > t) {
+      t = iv.t1;
+      n = iv.n1;
+    }
     if (t >= tMax) break;
   }
-  if (t < tMax) out.push_back({t, tMax});
+  if (t < tMax) out.push_back({t, tMax, n, glm::dvec3(0.0)});
   std::erase_if(out, [](const ClipInterval& iv) { return !(iv.t1 > iv.t0); });
   return out;
 }

@@ -14,9 +14,13 @@
 
 namespace incise {
 
-// A parametric interval [t0, t1] along a ray that lies inside a clip object.
+// A parametric interval [t0, t1] along a ray that lies inside a clip object. n0 / n1
+// are the unit outward normals of the clip surface at the ends, or zero where an end is
+// not on a clip surface (clamped to the range asked for).
 struct ClipInterval {
   double t0, t1;
+  glm::dvec3 n0{0.0}, n1{0.0};
+  bool startsOnSurface() const { return n0 != glm::dvec3(0.0); }
 };
 
 enum class ShapeKind { Sphere, Box, Cylinder, HalfSpace, Torus };

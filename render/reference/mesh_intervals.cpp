@@ -54,7 +54,7 @@ namespace {
 // Watertight ray/triangle intersection (Woop, Benthin, Wald 2013) in double precision.
 // Returns false on a miss; `sign` is +1 for a front face (ray against the normal).
 bool intersectTriangle(const glm::dvec3& o, const glm::dvec3& d, int kx, int ky, int kz, const glm::dvec3& S,
-                       const std::array<glm::dvec3, 3>& tri, double& t, int& sign) {
+                       const std::array<glm::dvec3, 3>& tri, double& t, int& sign, glm::dvec3& normal) {
   const glm::dvec3 A = tri[0] - o, B = tri[1] - o, C = tri[2] - o;
   const double Ax = A[kx] - S.x * A[kz], Ay = A[ky] - S.y * A[kz];
   const double Bx = B[kx] - S.x * B[kz], By = B[ky] - S.y * B[kz];
@@ -69,6 +69,7 @@ bool intersectTriangle(const glm::dvec3& o, const glm::dvec3& d, int kx, int ky,
   // permuted axes above).
   const glm::dvec3 n = glm::cross(tri[1] - tri[0], tri[2] - tri[0]);
   sign = glm::dot(n, d) < 0.0 ? +1 : -1;
+  normal = glm::normalize(n);
   return std::isfinite(t);
 }
 }  // namespace
@@ -95,7 +96,8 @@ std::vector<MeshIntervals::Hit> MeshIntervals::hits(const glm::dvec3& o, const g
       for (int i = n.first; i < n.first + n.count; ++i) {
         double t;
         int sign;
-        if (intersectTriangle(o, d, kx, ky, kz, S, tris_[order_[i]], t, sign)) out.push_back({t, sign});
+        glm::dvec3 normal;
+        if (intersectTriangle(o, d, kx, ky, kz, S, tris_[order_[i]], t, sign, normal)) out.push_back({t, sign, normal});
       }
     } else {
       stack[sp++] = n.left;
@@ -129,21 +131,26 @@ std::vector<ClipInterval> MeshIntervals::intervals(const glm::dvec3& o, const gl
   const int before = w;  // winding at t = -inf (0 for a closed mesh)
   std::vector<ClipInterval> out;
   double start = 0.0;
+  glm::dvec3 startNormal(0.0);
   bool in = before != 0;
   if (in) start = -std::numeric_limits<double>::infinity();
+  // An end clamped to [t0, t1] is not on the surface: its normal stays zero.
+  auto push = [&](double a, const glm::dvec3& na, double b, const glm::dvec3& nb) {
+    const glm::dvec3 n0 = a >= t0 ? na : glm::dvec3(0.0), n1 = b <= t1 ? nb : glm::dvec3(0.0);
+    a = std::max(a, t0);
+    b = std::min(b, t1);
+    if (b > a) out.push_back({a, b, n0, n1});
+  };
   for (size_t i = 0; i < h.size(); ++i) {
     const bool nowIn = after[i] != 0;
-    if (nowIn && !in) start = h[i].t;
-    if (!nowIn && in) {
-      const double a = std::max(start, t0), b = std::min(h[i].t, t1);
-      if (b > a) out.push_back({a, b});
+    if (nowIn && !in) {
+      start = h[i].t;
+      startNormal = h[i].normal;
     }
+    if (!nowIn && in) push(start, startNormal, h[i].t, h[i].normal);
     in = nowIn;
   }
-  if (in) {
-    const double a = std::max(start, t0);
-    if (t1 > a) out.push_back({a, t1});
-  }
+  if (in) push(start, startNormal, std::numeric_limits<double>::infinity(), glm::dvec3(0.0));
   return out;
 }
 

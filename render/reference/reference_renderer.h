@@ -1,21 +1,33 @@
 #pragma once
 // The CPU reference renderer: the ground truth every GL technique is compared against.
-// Same camera, transfer function, optical model and integration scheme as the GL ray
-// caster (render/ray_integration.h), in double precision, with a finer step and exact
-// clip intervals (analytic shapes in closed form, meshes by ray-mesh intersection).
+// Same camera, transfer function, optical model (render/optical_model.h) and step
+// scheme (render/ray_integration.h) as the GL ray caster, in double precision, with a
+// finer step and exact clip geometry (analytic shapes in closed form, meshes by
+// ray-mesh intersection).
 #include <functional>
 #include <vector>
 
 #include "io/image_write.h"
+#include "io/triangle_mesh.h"
 #include "render/render_report.h"
 #include "render/scene.h"
 #include "render/volume_data.h"
 
 namespace incise {
 
-// Inside intervals of the clip object(s) along a ray, sorted and disjoint.
-using ClipIntervalFn =
-    std::function<std::vector<ClipInterval>(const glm::dvec3& o, const glm::dvec3& d, double t0, double t1)>;
+// The exact clip geometry of a scene, as the reference needs it.
+struct ClipGeometry {
+  // Inside intervals along a ray (sorted, disjoint, with surface normals at the ends).
+  std::function<std::vector<ClipInterval>(const glm::dvec3& o, const glm::dvec3& d, double t0, double t1)> inside;
+  // Signed distance of the combined clip object (mm, < 0 inside); null when unknown
+  // (then the impregnation model has no layer to work with).
+  std::function<double(const glm::dvec3&)> distance;
+  explicit operator bool() const { return bool(inside); }
+};
+
+// Clip geometry of the scene's procedural shapes and the given meshes (in world mm),
+// combined as the scene says (union / intersection of insides).
+ClipGeometry exactClipGeometry(const ClipSettings& clip, const std::vector<TriangleMesh>& meshes = {});
 
 struct ReferenceOptions {
   double stepMm = 0.0;         // 0: a quarter of the scene's step
@@ -23,17 +35,12 @@ struct ReferenceOptions {
   int threads = 0;             // 0: hardware concurrency
 };
 
-// Exact clip intervals of a scene's procedural clip objects, combined as the scene says.
-// Objects without a procedural shape must be given by `extra` (mesh intervals).
-ClipIntervalFn analyticClipIntervals(const ClipSettings& clip);
-
 class ReferenceRenderer {
  public:
   explicit ReferenceRenderer(ReferenceOptions options = {}) : options_(options) {}
-  // Renders `scene` over `data`. `clipFn` gives the inside intervals of the clip geometry
-  // (null: analytic shapes of the scene, or no clipping).
+  // Renders `scene` over `data`; `clip` null: the scene's procedural shapes (or none).
   ImageRGBA render(const Scene& scene, const VolumeData& data, RenderReport* report = nullptr,
-                   ClipIntervalFn clipFn = nullptr) const;
+                   ClipGeometry clip = {}) const;
 
   // One ray, for tests: premultiplied colour and final transmittance.
   struct RayResult {
@@ -41,7 +48,7 @@ class ReferenceRenderer {
     double transmittance = 1.0;
   };
   RayResult traceRay(const Scene& scene, const VolumeData& data, const glm::dvec3& o, const glm::dvec3& d,
-                     double tStart, const ClipIntervalFn& clipFn) const;
+                     double tStart, const ClipGeometry& clip) const;
 
  private:
   ReferenceOptions options_;

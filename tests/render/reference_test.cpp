@@ -77,7 +77,7 @@ TEST_F(Slab, TransmittanceMatchesClosedForm) {
   for (double dx : {2.0, 0.7, 0.1}) {
     ReferenceRenderer ref({dx, 0.0, 1});
     // Along +y through the centre: the extent is 64 mm.
-    auto r = ref.traceRay(scene, data, glm::dvec3(0, -100, 0), glm::dvec3(0, 1, 0), 0.0, nullptr);
+    auto r = ref.traceRay(scene, data, glm::dvec3(0, -100, 0), glm::dvec3(0, 1, 0), 0.0, ClipGeometry{});
     EXPECT_NEAR(r.transmittance, std::exp(-tau * 64.0), 1e-12) << "dx " << dx;
     // Constant colour c: C = c (1 - T).
     EXPECT_NEAR(r.colour.r, 0.5 * (1.0 - std::exp(-tau * 64.0)), 1e-12);
@@ -92,7 +92,7 @@ TEST_F(Slab, ClipSphereRemovesExactlyItsChord) {
   o.shape = ClipShape::sphere(glm::dvec3(0.0), 10.0);
   scene.clip.objects = {o};
   ReferenceRenderer ref({0.37, 0.0, 1});
-  auto fn = analyticClipIntervals(scene.clip);
+  auto fn = exactClipGeometry(scene.clip);
   // A ray at offset 6 mm from the centre crosses a chord of 2*sqrt(100-36) = 16 mm.
   auto r = ref.traceRay(scene, data, glm::dvec3(6, -100, 0), glm::dvec3(0, 1, 0), 0.0, fn);
   EXPECT_NEAR(r.transmittance, std::exp(-tau * (64.0 - 16.0)), 1e-12);

@@ -1,1 +1,7 @@
 # tests for segmentation
+add_executable(incise_segmentation_tests
+  test_distance_transform.cpp
+)
+target_link_libraries(incise_segmentation_tests PRIVATE incise_segmentation incise_test_support
+  GTest::gtest_main incise_warnings)
+gtest_discover_tests(incise_segmentation_tests DISCOVERY_TIMEOUT 60)

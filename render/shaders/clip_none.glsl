@@ -1,0 +1,5 @@
+// Fills hook `clip_intervals` for scenes without clipping: all of [a, b] is visible.
+int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS]) {
+  iv[0] = vec2(a, b);
+  return 1;
+}

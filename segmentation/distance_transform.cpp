@@ -1,0 +1,216 @@
+#include "segmentation/distance_transform.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <stdexcept>
+
+#include "io/error.h"
+#include "segmentation/parallel.h"
+
+namespace incise {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// Scratch space for one thread's 1D transforms.
+struct LineBuffers {
+  std::vector<float> f, d;
+  std::vector<int32_t> arg, v, nearIn;
+  std::vector<double> z;
+  explicit LineBuffers(int n) : f(n), d(n), arg(n), v(n), nearIn(n), z(size_t(n) + 1) {}
+};
+
+// Lower envelope of the parabolas w (p - q)^2 + f(q) over the finite samples q; w is the
+// squared spacing. d[p] = min_q (...) and arg[p] = the minimizing q, or -1 with d = inf
+// when the line has no finite sample.
+void edt1d(LineBuffers& b, int n, double w) {
+  const float* f = b.f.data();
+  int32_t* v = b.v.data();
+  double* z = b.z.data();
+  int k = -1;
+  for (int q = 0; q < n; ++q) {
+    if (!(f[q] < kInf)) continue;
+    const double fq = double(f[q]) + w * double(q) * double(q);
+    if (k < 0) {
+      k = 0;
+      v[0] = q;
+      z[0] = -std::numeric_limits<double>::infinity();
+      z[1] = std::numeric_limits<double>::infinity();
+      continue;
+    }
+    double s;
+    for (;;) {
+      const int r = v[k];
+      s = (fq - (double(f[r]) + w * double(r) * double(r))) / (2.0 * w * double(q - r));
+      if (s <= z[k] && k > 0) {
+        --k;
+        continue;
+      }
+      break;
+    }
+    if (s <= z[k]) {  // k == 0 and q dominates everywhere
+      v[0] = q;
+      z[1] = std::numeric_limits<double>::infinity();
+      continue;
+    }
+    ++k;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = std::numeric_limits<double>::infinity();
+  }
+  if (k < 0) {
+    std::fill(b.d.begin(), b.d.begin() + n, kInf);
+    std::fill(b.arg.begin(), b.arg.begin() + n, -1);
+    return;
+  }
+  k = 0;
+  for (int p = 0; p < n; ++p) {
+    while (z[k + 1] < double(p)) ++k;
+    const double dp = double(p - v[k]);
+    b.d[p] = float(w * dp * dp + double(f[v[k]]));
+    b.arg[p] = v[k];
+  }
+}
+
+}  // namespace
+
+void squaredDistanceTransform(std::vector<float>& f, glm::ivec3 dims, glm::dvec3 spacing,
+                              std::vector<int32_t>* nearest, int threads) {
+  const size_t n = size_t(dims.x) * size_t(dims.y) * size_t(dims.z);
+  INCISE_CHECK(f.size() == n, "distance transform input size does not match the grid");
+  if (n == 0) return;
+  if (nearest) {
+    nearest->resize(n);
+    for (size_t i = 0; i < n; ++i) (*nearest)[i] = f[i] < kInf ? int32_t(i) : -1;
+  }
+  const size_t sliceStride = size_t(dims.x) * size_t(dims.y);
+  for (int axis = 0; axis < 3; ++axis) {
+    const int len = dims[axis];
+    const size_t lines = n / size_t(len);
+    const size_t stride = axis == 0 ? 1 : axis == 1 ? size_t(dims.x) : sliceStride;
+    const double w = spacing[axis] * spacing[axis];
+    // Line L starts at: x-lines L*dx; y-lines (x = L % dx, z = L / dx); z-lines L.
+    auto lineStart = [&](size_t L) -> size_t {
+      if (axis == 0) return L * size_t(dims.x);
+      if (axis == 1) return (L / size_t(dims.x)) * sliceStride + L % size_t(dims.x);
+      return L;
+    };
+    parallelFor(lines, threads, [&](size_t begin, size_t end) {
+      LineBuffers b(len);
+      for (size_t L = begin; L < end; ++L) {
+        const size_t s0 = lineStart(L);
+        bool any = false;
+        for (int p = 0; p < len; ++p) {
+          b.f[p] = f[s0 + size_t(p) * stride];
+          any = any || b.f[p] < kInf;
+        }
+        if (!any) continue;  // stays infinite, nearest stays -1
+        edt1d(b, len, w);
+        for (int p = 0; p < len; ++p) f[s0 + size_t(p) * stride] = b.d[p];
+        if (nearest) {
+          for (int p = 0; p < len; ++p) b.nearIn[p] = (*nearest)[s0 + size_t(p) * stride];
+          for (int p = 0; p < len; ++p)
+            (*nearest)[s0 + size_t(p) * stride] = b.arg[p] < 0 ? -1 : b.nearIn[b.arg[p]];
+        }
+      }
+    });
+  }
+}
+
+SignedDistanceVolume signedDistanceFromMask(const std::vector<uint8_t>& inside, const Grid& grid,
+                                            int threads) {
+  const size_t n = grid.voxelCount();
+  INCISE_CHECK(inside.size() == n, "mask size does not match the grid");
+  SignedDistanceVolume out;
+  out.grid = grid;
+  out.distance.assign(n, 0.0f);
+  const size_t insideCount = size_t(std::count_if(inside.begin(), inside.end(), [](uint8_t m) { return m != 0; }));
+  if (insideCount == 0 || insideCount == n) {
+    std::fill(out.distance.begin(), out.distance.end(), float(insideCount == 0 ? grid.diagonal() : -grid.diagonal()));
+    return out;
+  }
+  const glm::ivec3 dims = grid.dims;
+  const glm::dvec3 h = grid.spacing;
+  std::vector<float> f(n);
+  std::vector<int32_t> nearest;
+  // Pass 0: distances of outside voxels to the inside set; pass 1: inside to outside.
+  for (int pass = 0; pass < 2; ++pass) {
+    const bool featureIsInside = pass == 0;
+    for (size_t i = 0; i < n; ++i) f[i] = ((inside[i] != 0) == featureIsInside) ? 0.0f : kInf;
+    squaredDistanceTransform(f, dims, h, &nearest, threads);
+    const float sign = featureIsInside ? 1.0f : -1.0f;
+    parallelFor(size_t(dims.z), threads, [&](size_t k0, size_t k1) {
+      for (size_t k = k0; k < k1; ++k)
+        for (int j = 0; j < dims.y; ++j)
+          for (int i = 0; i < dims.x; ++i) {
+            const size_t li = grid.linearIndex(i, j, int(k));
+            if ((inside[li] != 0) == featureIsInside) continue;  // a feature: the other pass
+            const int32_t q = nearest[li];
+            const int qi = int(q % dims.x), qj = int((q / dims.x) % dims.y), qk = int(q / (size_t(dims.x) * dims.y));
+            const glm::dvec3 v = glm::dvec3(i - qi, j - qj, int(k) - qk) * h;
+            const double len = glm::length(v);
+            // Half the voxel's extent along v: the surface midway between the two centres.
+            const double half = 0.5 * glm::length(h * (v / len));
+            out.distance[li] = sign * float(len - half);
+          }
+    });
+  }
+  return out;
+}
+
+Grid resampledGrid(const Grid& g, double spacingMm) {
+  if (!(spacingMm > 0.0) || !std::isfinite(spacingMm))
+    throw std::invalid_argument("distance grid spacing must be a positive number of mm");
+  Grid r = g;
+  r.spacing = glm::dvec3(spacingMm);
+  const glm::dvec3 extent = glm::dvec3(g.dims) * g.spacing;
+  r.dims = glm::max(glm::ivec3(glm::ceil(extent / spacingMm - 1e-9)), glm::ivec3(1));
+  r.origin = g.centre() - r.direction * (r.spacing * (glm::dvec3(r.dims) - 1.0) * 0.5);
+  return r;
+}
+
+std::vector<uint8_t> labelMaskOnGrid(const LabelMap& labelMap, const std::vector<int32_t>& labels,
+                                     const Grid& target, int threads) {
+  const std::set<int32_t> wanted(labels.begin(), labels.end());
+  const Grid& lg = labelMap.grid;
+  std::vector<uint8_t> src(lg.voxelCount());
+  for (size_t i = 0; i < src.size(); ++i) src[i] = wanted.count(labelMap.labels[i]) ? 1 : 0;
+  if (target.sameAs(lg)) return src;
+  std::vector<uint8_t> out(target.voxelCount(), 0);
+  auto at = [&](int i, int j, int k) -> double {
+    if (i < 0 || j < 0 || k < 0 || i >= lg.dims.x || j >= lg.dims.y || k >= lg.dims.z) return 0.0;
+    return src[lg.linearIndex(i, j, k)];
+  };
+  parallelFor(size_t(target.dims.z), threads, [&](size_t k0, size_t k1) {
+    for (size_t k = k0; k < k1; ++k)
+      for (int j = 0; j < target.dims.y; ++j)
+        for (int i = 0; i < target.dims.x; ++i) {
+          const glm::dvec3 p = lg.toIndex(target.toWorld(glm::dvec3(i, j, double(k))));
+          const glm::dvec3 fl = glm::floor(p);
+          const glm::ivec3 c(fl);
+          const glm::dvec3 t = p - fl;
+          double s = 0.0;
+          for (int dz = 0; dz < 2; ++dz)
+            for (int dy = 0; dy < 2; ++dy)
+              for (int dx = 0; dx < 2; ++dx) {
+                const double wgt = (dx ? t.x : 1 - t.x) * (dy ? t.y : 1 - t.y) * (dz ? t.z : 1 - t.z);
+                if (wgt > 0.0) s += wgt * at(c.x + dx, c.y + dy, c.z + dz);
+              }
+          out[target.linearIndex(i, j, int(k))] = s > 0.5 ? 1 : 0;
+        }
+  });
+  return out;
+}
+
+SignedDistanceVolume signedDistanceFromLabels(const LabelMap& labelMap, const std::vector<int32_t>& labels,
+                                              const LabelDistanceOptions& options) {
+  Grid target = labelMap.grid;
+  if (options.target) target = *options.target;
+  else if (options.spacing > 0.0) target = resampledGrid(labelMap.grid, options.spacing);
+  return signedDistanceFromMask(labelMaskOnGrid(labelMap, labels, target, options.threads), target,
+                                options.threads);
+}
+
+}  // namespace incise
