@@ -333,6 +333,35 @@ Scene parseScene(const std::string& text, const std::string& file) {
     if (sh.enabled && sh.lights.empty()) sh.lights.push_back(Light{});
     h.finish();
   }
+  if (top.has("segments")) {
+    const json& segs = top.raw("segments");
+    if (!segs.is_array()) top.fail("segments", "expected an array of segment styles");
+    for (size_t i = 0; i < segs.size(); ++i) {
+      Reader g(segs[i], file, "segments[" + std::to_string(i) + "]");
+      SegmentStyle st;
+      st.label = g.integer("label", 0, 1, 1 << 30);
+      if (!g.has("label")) g.fail("label", "missing; expected the segment's label number");
+      st.visibility = g.choice("visibility", SegmentVisibility::Shown,
+                               {{"shown", SegmentVisibility::Shown}, {"clipped", SegmentVisibility::Clipped},
+                                {"ghosted", SegmentVisibility::Ghosted}});
+      st.ghostOpacity = g.number("ghost_opacity", st.ghostOpacity, 0.0, 1.0);
+      if (g.has("colour")) {
+        st.colour = g.vec3("colour", glm::dvec3(1.0));
+        for (int c = 0; c < 3; ++c)
+          if (!((*st.colour)[c] >= 0.0 && (*st.colour)[c] <= 1.0)) g.fail("colour", "expected components in [0,1]");
+      }
+      if (g.has("tf_preset")) {
+        try {
+          st.tf = TransferFunction::preset(g.string("tf_preset", ""));
+        } catch (const std::invalid_argument& e) {
+          g.fail("tf_preset", e.what());
+        }
+      }
+      g.finish();
+      if (s.styleOf(st.label)) g.fail("label", "segment " + std::to_string(st.label) + " is styled twice");
+      s.segments.push_back(st);
+    }
+  }
   top.finish();
   return s;
 }
@@ -416,6 +445,15 @@ std::string sceneToJson(const Scene& s) {
                   {"clip_surface", surf[int(sh.clipSurface)]}, {"weight", wf[int(sh.weight)]},
                   {"layer_thickness_mm", sh.layerThicknessMm}, {"mark_clip_surface", sh.markClipSurface},
                   {"lights", lights}};
+  json segs = json::array();
+  static const char* vis[] = {"shown", "clipped", "ghosted"};
+  for (const auto& st : s.segments) {
+    json g = {{"label", st.label}, {"visibility", vis[int(st.visibility)]}, {"ghost_opacity", st.ghostOpacity}};
+    if (st.colour) g["colour"] = vec(*st.colour);
+    if (st.tf) g["tf_preset"] = st.tf->presetName;
+    segs.push_back(g);
+  }
+  j["segments"] = segs;
   return j.dump(2) + "\n";
 }
 

@@ -3,6 +3,7 @@
 function(incise_embed_shaders out_cpp)
   set(script "${CMAKE_CURRENT_BINARY_DIR}/embed_shaders.cmake")
   file(WRITE "${script}" [=[
+string(REPLACE "|" ";" FILES "${FILES}")
 set(content "// Generated from .glsl files; do not edit.\n#include \"render/gl/shader_sources.h\"\nnamespace incise::gl {\nconst std::vector<ShaderSource>& embeddedShaders() {\n  static const std::vector<ShaderSource> table = {\n")
 foreach(f IN LISTS FILES)
   get_filename_component(name "${f}" NAME)
@@ -13,8 +14,11 @@ string(APPEND content "  };\n  return table;\n}\n}  // namespace incise::gl\n")
 file(WRITE "${OUT}.tmp" "${content}")
 execute_process(COMMAND ${CMAKE_COMMAND} -E copy_if_different "${OUT}.tmp" "${OUT}")
 ]=])
+  # The file list travels as one argument joined by '|' (a ';' would split the shell command).
+  string(REPLACE ";" "|" files_arg "${ARGN}")
   add_custom_command(OUTPUT "${out_cpp}"
-    COMMAND ${CMAKE_COMMAND} "-DFILES=${ARGN}" "-DOUT=${out_cpp}" -P "${script}"
+    COMMAND ${CMAKE_COMMAND} "-DFILES=${files_arg}" "-DOUT=${out_cpp}" -P "${script}"
     DEPENDS ${ARGN} "${script}"
-    COMMENT "Embedding shaders")
+    COMMENT "Embedding shaders"
+    VERBATIM)
 endfunction()

@@ -28,11 +28,16 @@ struct SeriesSummary {
   std::string description;
   int slices = 0;
   int rows = 0, columns = 0;
+  std::string modality;        // "CT", "MR", ...
 };
 
 Volume loadVolume(const std::filesystem::path& path, const LoadOptions& options = {});
 LabelMap loadLabelMap(const std::filesystem::path& path, const LoadOptions& options = {});
 std::vector<SeriesSummary> listDicomSeries(const std::filesystem::path& folder);
+// True when the file declares itself a label map (.seg.nrrd, NIfTI label intent, an
+// embedded or sidecar label table): what `incise info` uses to choose.
+bool looksLikeLabelMap(const std::filesystem::path& path);
+bool looksLikeMesh(const std::filesystem::path& path);
 
 // A label map on another grid: resampled (nearest) onto `target` when both cover the
 // same patient space (`report` says so), InputError when they do not overlap.
@@ -41,6 +46,8 @@ LabelMap resampleLabelsOnto(const LabelMap& labels, const Grid& target, const st
 
 // Meshes: STL (ASCII/binary), OBJ, PLY, OFF, VTK, VTP; mm in the patient frame.
 TriangleMesh loadMesh(const std::filesystem::path& path);
+// The same, then `transform` (e.g. a registration, mm to mm) applied to the vertices.
+TriangleMesh loadMesh(const std::filesystem::path& path, const glm::dmat4& transform);
 void saveMesh(const std::filesystem::path& path, const TriangleMesh& mesh);  // .stl .obj .ply .off .vtp
 
 // NIfTI output (written atomically): volumes keep their scalar type, label maps are int32

@@ -13,3 +13,10 @@ add_library(incise_render_core
 target_link_libraries(incise_render_core PUBLIC incise_segmentation incise_io PRIVATE incise_warnings Threads::Threads nlohmann_json::nlohmann_json)
 
 add_subdirectory(gl)
+
+# The GL ray caster (production renderer) and the shader variant key (features.h).
+add_library(incise_render_gl
+  features.cpp
+  ray_renderer.cpp
+)
+target_link_libraries(incise_render_gl PUBLIC incise_render_core incise_gl PRIVATE incise_warnings)

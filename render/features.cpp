@@ -34,7 +34,10 @@ const std::vector<Feature>& allFeatures() {
 std::string VariantKey::name() const {
   std::string n;
   for (const auto& i : kFeatures)
-    if (has(i.feature)) n += (n.empty() ? "" : "+") + std::string(i.name);
+    if (has(i.feature)) {
+      if (!n.empty()) n += '+';
+      n += i.name;
+    }
   return n.empty() ? "base" : n;
 }
 

@@ -82,6 +82,17 @@ struct Shading {
   bool markClipSurface = false;    // extra ambient term on the clip surface (Fig. 13b)
 };
 
+// Volume tagging (paper section 2 / 4): per segment of the label map a visibility and
+// a material, in one pass, without baking a new volume.
+enum class SegmentVisibility { Shown, Clipped, Ghosted };
+struct SegmentStyle {
+  int label = 0;
+  SegmentVisibility visibility = SegmentVisibility::Shown;
+  double ghostOpacity = 0.15;          // extinction multiplier when ghosted
+  std::optional<glm::dvec3> colour;    // replaces the transfer function's colour
+  std::optional<TransferFunction> tf;  // replaces the transfer function for this segment
+};
+
 struct RenderSettings {
   int width = 512, height = 512;
   double stepMm = 0.5;                  // dx along the ray / between slices
@@ -98,6 +109,12 @@ struct Scene {
   RenderSettings render;
   ClipSettings clip;
   Shading shading;
+  std::vector<SegmentStyle> segments;  // empty: the label map does not change the render
+  const SegmentStyle* styleOf(int label) const {
+    for (const auto& st : segments)
+      if (st.label == label) return &st;
+    return nullptr;
+  }
 };
 
 // The built-in default scene: the Fig. 9 phantom cut by a sphere, as in the paper.

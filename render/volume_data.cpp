@@ -36,6 +36,16 @@ double VolumeData::sample(const glm::dvec3& p) const {
   return c0 * (1 - f[2]) + c1 * f[2];
 }
 
+int VolumeData::labelAt(const glm::dvec3& p) const {
+  if (!labels) return 0;
+  const glm::ivec3 n = grid.dims;
+  // Round half up, as texelFetch(ivec3(floor(index + 0.5))) does on the GPU.
+  const int i = std::clamp(int(std::floor(p.x + 0.5)), 0, n.x - 1);
+  const int j = std::clamp(int(std::floor(p.y + 0.5)), 0, n.y - 1);
+  const int k = std::clamp(int(std::floor(p.z + 0.5)), 0, n.z - 1);
+  return labels->labels[grid.linearIndex(i, j, k)];
+}
+
 glm::dvec3 VolumeData::gradient(const glm::dvec3& p) const {
   glm::dvec3 gi;
   for (int a = 0; a < 3; ++a) {

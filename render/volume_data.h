@@ -19,6 +19,8 @@ struct VolumeData {
   // Trilinear sample at a continuous index position; clamped to the edge voxels
   // (the same as a GL_CLAMP_TO_EDGE texture at (index + 0.5) / dims).
   double sample(const glm::dvec3& index) const;
+  // Nearest label at a continuous index position (0 without a label map).
+  int labelAt(const glm::dvec3& index) const;
   // Central-difference gradient in world units (value per mm) at an index position.
   glm::dvec3 gradient(const glm::dvec3& index) const;
 };

@@ -14,7 +14,8 @@ void GlFunctions::load(const ProcLoader& getProcAddress) {
 #define INCISE_GL_LOAD(name, type)                                   \
   name = reinterpret_cast<type>(getProcAddress(#name));              \
   if (!name) {                                                       \
-    missing += (missing.empty() ? "" : ", ") + std::string(#name);   \
+    if (!missing.empty()) missing += ", ";                           \
+    missing += #name;                                                \
     ++nMissing;                                                      \
   }
   INCISE_GL_FUNCTIONS(INCISE_GL_LOAD)

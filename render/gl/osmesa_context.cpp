@@ -1,12 +1,14 @@
 // The default backend: an offscreen OSMesa (llvmpipe) context, OpenGL 4.5 core.
 // OSMesa needs a client colour buffer for its default framebuffer; the renderers draw
 // into FBOs, so the buffer only satisfies OSMesaMakeCurrent.
+// context.h (GL/glcorearb.h) must come before GL/osmesa.h (GL/gl.h): gl.h claims the
+// GL 1.x version macros, which would hide glcorearb.h's 1.x function-pointer types.
+#include "render/gl/context.h"
+
 #include <GL/osmesa.h>
 
 #include <stdexcept>
 #include <vector>
-
-#include "render/gl/context.h"
 
 namespace incise::gl {
 

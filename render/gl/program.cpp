@@ -14,7 +14,7 @@ ShaderLookup embeddedShaderLookup() {
 
 namespace {
 
-const std::regex kIncludeLine(R"(^\s*#\s*include\s+"([^"]+)"\s*$)");
+const std::regex kIncludeLine(R"re(^\s*#\s*include\s+"([^"]+)"\s*$)re");
 const std::regex kHookLine(R"(^\s*//\s*HOOK:\s*([A-Za-z_][A-Za-z0-9_]*)\b.*$)");
 const std::regex kVersionLine(R"(^\s*#\s*version\b.*$)");
 

@@ -66,6 +66,17 @@ glm::dvec3 distanceGradient(const std::function<double(const glm::dvec3&)>& f, c
   return len > 0.0 ? g / len : glm::dvec3(0.0, 0.0, 1.0);
 }
 
+// Volume tagging: the nearest label's style changes the material or hides the sample.
+void applySegmentStyle(const Scene& scene, const VolumeData& data, const glm::dvec3& idx,
+                       TransferFunction::Sample& s) {
+  const SegmentStyle* st = scene.styleOf(data.labelAt(idx));
+  if (!st) return;
+  if (st->tf) s = st->tf->at(data.sample(idx));
+  if (st->colour) s.colour = *st->colour;
+  if (st->visibility == SegmentVisibility::Clipped) s.tau = 0.0;
+  else if (st->visibility == SegmentVisibility::Ghosted) s.tau *= st->ghostOpacity;
+}
+
 }  // namespace
 
 ReferenceRenderer::RayResult ReferenceRenderer::traceRay(const Scene& scene, const VolumeData& data,
@@ -112,6 +123,7 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceRay(const Scene& scene, con
     return vol;
   };
 
+  const bool tagged = !scene.segments.empty() && data.labels.has_value();
   for (const auto& iv : visible) {
     const bool onSurface = clip && iv.startsOnSurface();
     if (lit && onSurface && sh.clipSurface == ClipSurfaceModel::Surface) {
@@ -131,7 +143,8 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceRay(const Scene& scene, con
       forEachStep(iv.t0, iv.t1, dx, [&](double t, double ds) {
         const glm::dvec3 p = o + t * d;
         const glm::dvec3 idx = data.grid.toIndex(p);
-        const auto s = scene.tf.at(data.sample(idx));
+        auto s = scene.tf.at(data.sample(idx));
+        if (tagged) applySegmentStyle(scene, data, idx, s);
         const bool skin = lit && firstStep && onSurface && sh.clipSurface == ClipSurfaceModel::Skin;
         glm::dvec3 c = volumeColour(p, idx, s.colour, skin ? &iv.n0 : nullptr);
         if (skin && sh.markClipSurface) c += glm::dvec3(0.25) * sh.ambient;

@@ -158,3 +158,37 @@ TEST(Camera, ConventionsAnteriorViewSuperiorUp) {
 
 }  // namespace
 }  // namespace incise
+
+namespace incise {
+namespace {
+
+TEST(Reference, SegmentStylesRecolourHideAndGhost) {
+  const Phantom p = makePhantom("segmentation", 48);
+  VolumeData data = VolumeData::fromVolume(p.volume, p.labels);
+  Scene s;
+  s.tf = TransferFunction::preset("ct-soft-tissue");
+  SegmentStyle body{1, SegmentVisibility::Clipped}, liver{2, SegmentVisibility::Shown}, kidney{3, SegmentVisibility::Clipped};
+  liver.colour = glm::dvec3(1, 0, 0);
+  s.segments = {body, liver, kidney};
+  ReferenceRenderer ref({0.25, 0.0, 1});
+  // Through the liver centre (-28, 5, 10) along +y: only red liver material is left.
+  auto r = ref.traceRay(s, data, glm::dvec3(-28, -200, 10), glm::dvec3(0, 1, 0), 0.0, ClipGeometry{});
+  EXPECT_LT(r.transmittance, 0.9);
+  EXPECT_GT(r.colour.r, 0.05);
+  EXPECT_DOUBLE_EQ(r.colour.g, 0.0);
+  EXPECT_DOUBLE_EQ(r.colour.b, 0.0);
+  // Through the kidney (30, 20, -10) along +z, clear of the other organs: body and kidney
+  // clipped, nothing left.
+  r = ref.traceRay(s, data, glm::dvec3(30, 20, -200), glm::dvec3(0, 0, 1), 0.0, ClipGeometry{});
+  EXPECT_DOUBLE_EQ(r.transmittance, 1.0);
+  // Ghosting scales the extinction: T_ghost = T_shown ^ ghostOpacity on a ray through the body only.
+  s.segments = {SegmentStyle{1, SegmentVisibility::Ghosted, 0.25}};
+  const auto ghost = ref.traceRay(s, data, glm::dvec3(60, -200, 55), glm::dvec3(0, 1, 0), 0.0, ClipGeometry{});
+  s.segments = {SegmentStyle{1, SegmentVisibility::Shown}};
+  const auto shown = ref.traceRay(s, data, glm::dvec3(60, -200, 55), glm::dvec3(0, 1, 0), 0.0, ClipGeometry{});
+  ASSERT_LT(shown.transmittance, 0.99);
+  EXPECT_NEAR(ghost.transmittance, std::pow(shown.transmittance, 0.25), 1e-9);
+}
+
+}  // namespace
+}  // namespace incise
