@@ -9,6 +9,7 @@ add_library(incise_render_core
   volume_data.cpp
   reference/reference_renderer.cpp
   reference/mesh_intervals.cpp
+  clip/clip_volume.cpp
 )
 target_link_libraries(incise_render_core PUBLIC incise_segmentation incise_io PRIVATE incise_warnings Threads::Threads nlohmann_json::nlohmann_json)
 
@@ -18,5 +19,10 @@ add_subdirectory(gl)
 add_library(incise_render_gl
   features.cpp
   ray_renderer.cpp
+  volume_textures.cpp
+  gpu_mesh.cpp
+  depth_layers.cpp
+  slice_renderer.cpp
+  clip/slice_techniques.cpp
 )
 target_link_libraries(incise_render_gl PUBLIC incise_render_core incise_gl PRIVATE incise_warnings)

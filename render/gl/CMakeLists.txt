@@ -11,6 +11,23 @@ set(INCISE_SHADER_FILES
   ${INCISE_SHADER_DIR}/classify_tf.glsl
   ${INCISE_SHADER_DIR}/clip_none.glsl
   ${INCISE_SHADER_DIR}/clip_analytic.glsl
+  # depth peeling and the slice renderer's techniques
+  ${INCISE_SHADER_DIR}/peel.vert
+  ${INCISE_SHADER_DIR}/peel.frag
+  ${INCISE_SHADER_DIR}/depth_only.frag
+  ${INCISE_SHADER_DIR}/shift_faces.frag
+  ${INCISE_SHADER_DIR}/zmid_scale.frag
+  ${INCISE_SHADER_DIR}/close_near.frag
+  ${INCISE_SHADER_DIR}/intervals.frag
+  ${INCISE_SHADER_DIR}/slice.vert
+  ${INCISE_SHADER_DIR}/slice.frag
+  ${INCISE_SHADER_DIR}/clip_slice_none.glsl
+  ${INCISE_SHADER_DIR}/clip_depth_test.glsl
+  ${INCISE_SHADER_DIR}/clip_depth_shift.glsl
+  ${INCISE_SHADER_DIR}/clip_inverse_z.glsl
+  ${INCISE_SHADER_DIR}/clip_shadow.glsl
+  ${INCISE_SHADER_DIR}/clip_interval.glsl
+  ${INCISE_SHADER_DIR}/clip_voxel.glsl
 )
 set(INCISE_SHADER_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
 incise_embed_shaders(${INCISE_SHADER_CPP} ${INCISE_SHADER_FILES})

@@ -2,3 +2,22 @@
 add_executable(incise_render_core_tests reference_test.cpp mesh_intervals_test.cpp optical_model_test.cpp)
 target_link_libraries(incise_render_core_tests PRIVATE incise_render_core incise_test_support GTest::gtest_main incise_warnings)
 gtest_discover_tests(incise_render_core_tests DISCOVERY_TIMEOUT 60)
+
+# ---- GL renderer tests (incise_render_gl_tests): OSMesa llvmpipe, headless ----------------
+add_executable(incise_render_gl_tests
+  gl_context_test.cpp
+  gl_program_test.cpp
+  gl_ray_renderer_test.cpp
+)
+target_link_libraries(incise_render_gl_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
+  incise_warnings)
+if(GLSLANG_VALIDATOR)
+  target_compile_definitions(incise_render_gl_tests PRIVATE INCISE_GLSLANG_VALIDATOR="${GLSLANG_VALIDATOR}")
+endif()
+gtest_discover_tests(incise_render_gl_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
+# ---- end of GL renderer tests ---------------------------------------------------------------
+
+# --- slice renderer and the paper's clipping techniques (lead) ---
+add_executable(incise_slice_tests slice_clipping_test.cpp)
+target_link_libraries(incise_slice_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main incise_warnings)
+gtest_discover_tests(incise_slice_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)

@@ -1,0 +1,25 @@
+#pragma once
+// A voxelized clip object for volumetric clipping (paper section 4): signed distance (mm,
+// < 0 inside) on its own grid, chosen independently of the data's. The binary form is the
+// same grid thresholded at the voxel centres (inside = 1), sampled nearest.
+#include <vector>
+
+#include "io/grid.h"
+#include "render/scene.h"
+
+namespace incise {
+
+struct ClipVolume {
+  Grid grid;
+  std::vector<float> distance;  // signed mm, x fastest
+  glm::dmat4 pose{1.0};         // object -> world, applied through texture coordinates
+  std::vector<float> binary() const;
+  // World -> clip texture coordinates ((index + 0.5) / dims), including the pose.
+  glm::dmat4 worldToTexture() const;
+};
+
+// Voxelizes the procedural shapes of `clip` (combined by union = min / intersection =
+// max of their exact distances) on a grid covering `bounds` with `spacingMm`.
+ClipVolume voxelizeShapes(const ClipSettings& clip, const Grid& bounds, double spacingMm);
+
+}  // namespace incise

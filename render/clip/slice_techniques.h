@@ -1,0 +1,47 @@
+#pragma once
+// The clipping techniques of paper sections 3 and 4 as the slice renderer runs them:
+// each is one class here plus one GLSL snippet filling the slice shader's clip_test hook.
+// A technique builds its per-frame depth textures in prepare() (from the clip meshes,
+// every frame: moving a clip object costs no preprocessing), then the renderer sweeps all
+// slices front to back once per sweep, after beginSweep() has set the technique's
+// fixed-function state and uniforms.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "render/camera.h"
+#include "render/clip/clip_volume.h"
+#include "render/depth_layers.h"
+#include "render/gl/program.h"
+#include "render/scene.h"
+
+namespace incise {
+
+struct SliceClipFrame {
+  const ClipSettings* clip = nullptr;
+  const std::vector<ClipMeshInstance>* meshes = nullptr;  // depth-based techniques
+  const ClipVolume* volume = nullptr;                     // voxel techniques
+  const Camera* camera = nullptr;
+  int width = 0, height = 0;
+  GLuint compositeFbo = 0;  // the slices' target; its depth attachment is the depth buffer
+};
+
+class SliceClipTechnique {
+ public:
+  virtual ~SliceClipTechnique() = default;
+  // The GLSL file that fills hook clip_test.
+  virtual const char* snippet() const = 0;
+  // Builds this frame's clip data; returns the number of slice sweeps.
+  virtual int prepare(const SliceClipFrame& frame) = 0;
+  // Sets state and uniforms for sweep `sweep` (the slice program is bound; texture units
+  // from 4 up are the technique's).
+  virtual void beginSweep(int sweep, const gl::Program& program, const SliceClipFrame& frame) = 0;
+  virtual int peelLayers() const { return 0; }
+  virtual long capHitPixels() const { return 0; }
+};
+
+// Throws std::invalid_argument when the technique cannot do the scene's mode (e.g.
+// two-pass rendering is convex cutting only) or is not a slice technique.
+std::unique_ptr<SliceClipTechnique> makeSliceClipTechnique(ClipTechnique technique, ClipMode mode);
+
+}  // namespace incise

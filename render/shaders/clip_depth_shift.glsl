@@ -1,0 +1,13 @@
+// Single-pass convex probing by depth shift (3.3). uZFront holds the front faces' window
+// depth. Every depth is shifted by -z_front; the back faces were rendered with the same
+// shift, so the depth buffer holds z_back - z_front and the depth test (LEQUAL) keeps
+// z <= z_back. The view-frustum depth clipping of the shifted depth, 0 <= z - z_front <= 1,
+// is done here explicitly: gl_FragDepth is clamped, not clipped, in a modern pipeline.
+uniform sampler2D uZFront;
+bool clipKeep(vec3 world) {
+  const float zFront = texelFetch(uZFront, ivec2(gl_FragCoord.xy), 0).r;
+  const float shifted = gl_FragCoord.z - zFront;
+  if (shifted < 0.0 || shifted > 1.0) return false;
+  gl_FragDepth = shifted;
+  return true;
+}

@@ -1,0 +1,9 @@
+// Multipass concave clipping (3.6): sweep k keeps the k-th visible depth pair of this
+// pixel (window depths, from the peeled depth structure), a local probe against two
+// boundaries. Pairs are processed in compositing order, front to back.
+uniform sampler2DArray uIntervals;  // RG32F: (z_start, z_end) per pair, (1, 1) when empty
+uniform int uInterval;
+bool clipKeep(vec3 world) {
+  const vec2 iv = texelFetch(uIntervals, ivec3(ivec2(gl_FragCoord.xy), uInterval), 0).rg;
+  return gl_FragCoord.z >= iv.x && gl_FragCoord.z <= iv.y;
+}

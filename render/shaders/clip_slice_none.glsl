@@ -1,0 +1,2 @@
+// No clipping.
+bool clipKeep(vec3 world) { return true; }

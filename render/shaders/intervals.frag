@@ -1,0 +1,49 @@
+// Builds the k-th visible depth pair of each pixel from the peeled depth structure
+// (render/depth_layers.h): per clip object a winding count, w(near) = #back - #front over
+// all its layers, +1 at a front face, -1 at a back face; inside = union or intersection of
+// (w != 0) over objects; visible = inside (probe) or not inside (cut). The near plane
+// (window depth 0) closes the first interval. Output: (z_start, z_end), (1, 1) if none.
+uniform sampler2DArray uLayers;  // RG32F: window depth, signed object code
+uniform int uLayerCount;
+uniform int uObjects;            // 1 .. 4
+uniform int uIntersection;
+uniform int uCut;
+uniform int uInterval;           // k
+layout(location = 0) out vec2 outInterval;
+
+bool insideOf(ivec4 w, int objects, bool intersection) {
+  bool acc = intersection;
+  for (int o = 0; o < objects; ++o) acc = intersection ? (acc && w[o] != 0) : (acc || w[o] != 0);
+  return acc;
+}
+
+void main() {
+  const ivec2 px = ivec2(gl_FragCoord.xy);
+  ivec4 w = ivec4(0);
+  for (int i = 0; i < uLayerCount; ++i) {
+    const float code = texelFetch(uLayers, ivec3(px, i), 0).g;
+    const int o = int(abs(code) + 0.5) - 1;
+    if (o >= 0) w[o] += code < 0.0 ? 1 : -1;
+  }
+  bool visible = insideOf(w, uObjects, uIntersection != 0) != (uCut != 0);
+  float start = 0.0;
+  int found = 0;
+  outInterval = vec2(1.0, 1.0);
+  for (int i = 0; i < uLayerCount; ++i) {
+    const vec2 layer = texelFetch(uLayers, ivec3(px, i), 0).rg;
+    const int o = int(abs(layer.y) + 0.5) - 1;
+    if (o < 0) break;
+    w[o] += layer.y > 0.0 ? 1 : -1;
+    const bool now = insideOf(w, uObjects, uIntersection != 0) != (uCut != 0);
+    if (now && !visible) start = layer.x;
+    if (!now && visible) {
+      if (found == uInterval) {
+        outInterval = vec2(start, layer.x);
+        return;
+      }
+      ++found;
+    }
+    visible = now;
+  }
+  if (visible && found == uInterval) outInterval = vec2(start, 1.0);
+}

@@ -1,0 +1,215 @@
+#include "render/slice_renderer.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include <glm/gtc/type_ptr.hpp>
+
+namespace incise {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+bool isDepthTechnique(ClipTechnique t) {
+  return t == ClipTechnique::SingleBoundary || t == ClipTechnique::TwoPass || t == ClipTechnique::DepthShift ||
+         t == ClipTechnique::InverseZ || t == ClipTechnique::ShadowTest || t == ClipTechnique::Multipass;
+}
+bool isVoxelTechnique(ClipTechnique t) {
+  return t == ClipTechnique::VoxelBinary || t == ClipTechnique::VoxelDistance;
+}
+}  // namespace
+
+GlClipGeometry proceduralClipGeometry(const Scene& scene, const VolumeData& data, int detail) {
+  GlClipGeometry g;
+  if (!scene.clip.enabled()) return g;
+  const double extent = 4.0 * data.grid.diagonal();
+  for (const auto& o : scene.clip.objects) {
+    if (!o.shape) throw std::invalid_argument("clip: this path takes procedural clip shapes only");
+    g.meshes.push_back(o.shape->mesh(detail, extent));
+    g.poses.push_back(o.transform);
+  }
+  if (isVoxelTechnique(scene.clip.technique)) {
+    double spacing = scene.clip.objects.front().sdfSpacingMm;
+    if (!(spacing > 0.0)) spacing = std::min({data.grid.spacing.x, data.grid.spacing.y, data.grid.spacing.z});
+    g.volume = voxelizeShapes(scene.clip, data.grid, spacing);
+    g.volume->pose = scene.clip.objects.front().transform;
+  }
+  return g;
+}
+
+SliceRenderer::SliceRenderer() {
+  fbo_ = gl::Framebuffer::create();
+  vao_ = gl::VertexArray::create();
+}
+
+SliceRenderer::~SliceRenderer() = default;
+
+const gl::Program& SliceRenderer::program(const char* snippet) {
+  auto it = programs_.find(snippet);
+  if (it != programs_.end()) return it->second;
+  gl::ProgramDesc d;
+  d.vertex = "slice.vert";
+  d.fragment = "slice.frag";
+  d.hooks["clip_test"] = snippet;
+  d.label = std::string("slice+") + snippet;
+  return programs_.emplace(snippet, gl::Program::build(d)).first->second;
+}
+
+ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, const GlClipGeometry& clip,
+                                RenderReport* report) {
+  const auto setupStart = Clock::now();
+  const auto& g = gl::fn();
+  const int w = scene.render.width, h = scene.render.height;
+  textures_.update(data, scene.tf, false);
+
+  if (w != width_ || h != height_) {
+    colour_ = gl::Texture::create();
+    g.glBindTexture(GL_TEXTURE_2D, colour_.id());
+    g.glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, w, h);
+    depth_ = gl::Texture::create();
+    g.glBindTexture(GL_TEXTURE_2D, depth_.id());
+    g.glTexStorage2D(GL_TEXTURE_2D, 1, GL_DEPTH_COMPONENT32F, w, h);
+    g.glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
+    g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, colour_.id(), 0);
+    g.glFramebufferTexture(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, depth_.id(), 0);
+    gl::checkFramebuffer("slice compositing target");
+    width_ = w;
+    height_ = h;
+  }
+
+  const ClipTechnique tech = scene.clip.enabled() ? scene.clip.technique : ClipTechnique::None;
+  SliceClipTechnique* technique = nullptr;
+  if (tech != ClipTechnique::None) {
+    auto& slot = techniques_[tech];
+    if (!slot) slot = makeSliceClipTechnique(tech, scene.clip.mode);
+    technique = slot.get();
+  }
+  // Clip meshes are uploaded once per geometry; their poses are per frame.
+  if (isDepthTechnique(tech) && uploadedFrom_ != &clip) {
+    meshes_.clear();
+    for (const auto& m : clip.meshes) meshes_.push_back(std::make_unique<GpuMesh>(m));
+    uploadedFrom_ = &clip;
+  }
+  std::vector<ClipMeshInstance> instances;
+  for (size_t i = 0; i < meshes_.size() && isDepthTechnique(tech); ++i)
+    instances.push_back({meshes_[i].get(), clip.poses.at(i)});
+  if (isDepthTechnique(tech) && instances.empty()) throw std::invalid_argument("clip: no clip mesh given");
+  const gl::Program& prog = program(technique ? technique->snippet() : "clip_slice_none.glsl");
+  const double setupMs = msSince(setupStart);
+
+  const auto frameStart = Clock::now();
+  const Camera& cam = scene.camera;
+  const Camera::Frame fr = cam.frame();
+  const double aspect = double(w) / h;
+  // The slices span the volume's extent in eye depth, from the near plane on.
+  double zMin = 1e300, zMax = -1e300;
+  for (int c = 0; c < 8; ++c) {
+    const glm::dvec3 idx((c & 1) ? data.grid.dims.x - 0.5 : -0.5, (c & 2) ? data.grid.dims.y - 0.5 : -0.5,
+                         (c & 4) ? data.grid.dims.z - 0.5 : -0.5);
+    const double z = glm::dot(data.grid.toWorld(idx) - fr.eye, fr.forward);
+    zMin = std::min(zMin, z);
+    zMax = std::max(zMax, z);
+  }
+  zMin = std::max(zMin, cam.nearMm);
+  zMax = std::min(zMax, cam.farMm);
+  const double dx = scene.render.stepMm;
+  const int slices = zMax > zMin ? int(std::ceil((zMax - zMin) / dx)) : 0;
+  if (slices > 100000) throw std::invalid_argument("render.step_mm: " + std::to_string(slices) + " slices; expected a coarser step");
+
+  g.glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
+  g.glDrawBuffer(GL_COLOR_ATTACHMENT0);
+  gl::ScopedViewport viewport(0, 0, w, h);
+  const float clearColour[4] = {0, 0, 0, 0};
+  g.glClearBufferfv(GL_COLOR, 0, clearColour);
+  const float one = 1.0f;
+  g.glClearBufferfv(GL_DEPTH, 0, &one);
+  SliceClipFrame frame{&scene.clip, &instances, clip.volume ? &*clip.volume : nullptr, &cam, w, h, fbo_.id()};
+  const int sweeps = technique ? technique->prepare(frame) : 1;
+
+  prog.use();
+  const glm::mat4 proj(cam.projectionMatrix(aspect));
+  const glm::mat4 viewToWorld(glm::inverse(cam.view()));
+  glm::dmat4 indexToTex(1.0);
+  for (int a = 0; a < 3; ++a) {
+    indexToTex[a][a] = 1.0 / data.grid.dims[a];
+    indexToTex[3][a] = 0.5 / data.grid.dims[a];
+  }
+  const glm::mat4 worldToTex(indexToTex * data.grid.worldToIndex());
+  const double tanHalf = std::tan(glm::radians(cam.fovYDeg) * 0.5);
+  auto setCommon = [&] {
+    g.glUniformMatrix4fv(prog.uniform("projection"), 1, GL_FALSE, glm::value_ptr(proj));
+    g.glUniformMatrix4fv(prog.uniform("viewToWorld"), 1, GL_FALSE, glm::value_ptr(viewToWorld));
+    g.glUniformMatrix4fv(prog.uniform("worldToTex"), 1, GL_FALSE, glm::value_ptr(worldToTex));
+    g.glUniform2f(prog.uniform("halfSizePerDepth"), float(tanHalf * aspect), float(tanHalf));
+    g.glUniform2f(prog.uniform("orthoHalfSize"), float(0.5 * cam.orthoHeight * aspect), float(0.5 * cam.orthoHeight));
+    g.glUniform1i(prog.uniform("orthographic"), cam.projection == Projection::Orthographic ? 1 : 0);
+    g.glUniform3f(prog.uniform("eye"), float(fr.eye.x), float(fr.eye.y), float(fr.eye.z));
+    g.glUniform3f(prog.uniform("forward"), float(fr.forward.x), float(fr.forward.y), float(fr.forward.z));
+    g.glUniform1f(prog.uniform("dx"), float(dx));
+    const double lo = scene.tf.level - 0.5 * scene.tf.window;
+    g.glUniform3f(prog.uniform("transferMap"), float(lo), float(1.0 / scene.tf.window), float(kTransferTableSize));
+    g.glActiveTexture(GL_TEXTURE0);
+    g.glBindTexture(GL_TEXTURE_3D, textures_.volume());
+    g.glUniform1i(prog.uniform("uVolume"), 0);
+    g.glActiveTexture(GL_TEXTURE1);
+    g.glBindTexture(GL_TEXTURE_1D, textures_.transfer());
+    g.glUniform1i(prog.uniform("uTransfer"), 1);
+  };
+  g.glEnable(GL_BLEND);
+  g.glBlendFuncSeparate(GL_ONE_MINUS_DST_ALPHA, GL_ONE, GL_ONE_MINUS_DST_ALPHA, GL_ONE);  // front-to-back "under"
+  const GLint zLoc = prog.uniform("zEye");
+  for (int s = 0; s < sweeps; ++s) {
+    // A technique may draw its clip faces here, so the slices' state is set after it.
+    if (technique) technique->beginSweep(s, prog, frame);
+    else g.glDisable(GL_DEPTH_TEST);
+    g.glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
+    g.glDrawBuffer(GL_COLOR_ATTACHMENT0);
+    g.glEnable(GL_BLEND);
+    g.glBlendFuncSeparate(GL_ONE_MINUS_DST_ALPHA, GL_ONE, GL_ONE_MINUS_DST_ALPHA, GL_ONE);
+    g.glBindVertexArray(vao_.id());
+    prog.use();
+    setCommon();
+    for (int k = 0; k < slices; ++k) {
+      g.glUniform1f(zLoc, float(zMin + (k + 0.5) * dx));
+      g.glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    }
+  }
+  g.glBindVertexArray(0);
+  for (GLuint unit = 4; unit < 8; ++unit) g.glBindSampler(unit, 0);  // techniques' shadow samplers
+  g.glDisable(GL_BLEND);
+  g.glDisable(GL_DEPTH_TEST);
+  g.glDepthMask(GL_TRUE);
+  gl::checkGlError("slice rendering");
+  ImageRGBA img = gl::readColor(fbo_.id(), w, h);  // glReadPixels waits for the GPU
+  const double frameMs = msSince(frameStart);
+  long nonFinite = 0;
+  for (size_t p = 0; p < size_t(w) * h; ++p) {
+    float* px = &img.rgba[p * 4];
+    const float T = 1.0f - px[3];
+    for (int c = 0; c < 3; ++c) {
+      px[c] += T * float(scene.render.background[c]);
+      if (!std::isfinite(px[c])) ++nonFinite;
+    }
+    px[3] = 1.0f;
+  }
+  if (report) {
+    report->backend = "gl-slice";
+    report->technique = clipTechniqueName(tech);
+    report->variant = std::string("slice+") + (technique ? technique->snippet() : "clip_slice_none.glsl");
+    report->setupMs = setupMs + textures_.uploadMs();
+    report->frameMs = frameMs;
+    report->peelLayers = technique ? technique->peelLayers() : 0;
+    report->capHitPixels = technique ? technique->capHitPixels() : 0;
+    report->nonFinitePixels = nonFinite;
+    if (report->capHitPixels > 0)
+      report->warnings.push_back("depth peeling hit its cap of " + std::to_string(scene.clip.maxPeelLayers) +
+                                 " layers at " + std::to_string(report->capHitPixels) + " pixels; clipping there is incomplete");
+    const char* renderer = reinterpret_cast<const char*>(g.glGetString(GL_RENDERER));
+    report->device = renderer ? renderer : "?";
+  }
+  return img;
+}
+
+}  // namespace incise
