@@ -6,6 +6,7 @@
 #include <gdcmScanner.h>
 #include <gdcmSplitMosaicFilter.h>
 #include <gdcmTag.h>
+#include <gdcmTrace.h>
 
 #include <algorithm>
 #include <cmath>
@@ -165,6 +166,10 @@ struct Decoded {
 };
 
 Decoded decode(const std::string& file, bool splitMosaic) {
+  // GDCM prints codec warnings ("correcting ...") to the console; errors reach us as
+  // return values, so its chatter is switched off.
+  gdcm::Trace::WarningOff();
+  gdcm::Trace::DebugOff();
   gdcm::ImageReader reader;
   reader.SetFileName(file.c_str());
   if (!reader.Read()) throw InputError(file, "DICOM", "cannot read the image (corrupt or unsupported encoding)");
@@ -219,14 +224,17 @@ Decoded decode(const std::string& file, bool splitMosaic) {
   return d;
 }
 
-size_t voxelCountOf(const VoxelBuffer& b) { return std::visit([](const auto& v) { return v.size(); }, b); }
-
 Volume loadMosaic(const Slice& slice, const std::string& modality) {
   Decoded d = decode(slice.file, true);
   Grid g;
   g.dims = {int(d.dims[0]), int(d.dims[1]), int(d.dims[2])};
   g.spacing = d.spacing;
-  g.origin = d.origin;
+  // ImagePositionPatient of a mosaic is the corner of the whole tiled frame; the first
+  // slice's corner lies half the unused width and height further (the dcm2niix
+  // correction). GDCM's own origin for the split image is not that corner, so it is not used.
+  const glm::dvec3 row = glm::normalize(d.row), column = glm::normalize(d.column);
+  g.origin = slice.position + row * (g.spacing.x * double(slice.columns - g.dims.x) / 2.0) +
+             column * (g.spacing.y * double(slice.rows - g.dims.y) / 2.0);
   g.direction = glm::dmat3(glm::normalize(d.row), glm::normalize(d.column),
                            glm::normalize(glm::cross(d.row, d.column)));
   g.validate(slice.file);
@@ -267,15 +275,17 @@ Volume readDicomSeries(const std::filesystem::path& path, const LoadOptions& opt
   const bool single = !std::filesystem::is_directory(path);
   const std::filesystem::path folder = single ? path.parent_path() : path;
   if (!std::filesystem::exists(path)) throw InputError(path.string(), "file", "does not exist");
-  const std::vector<Series> all = scan(folder);
+  const std::vector<Series> allSeries = scan(folder);
   const Series* chosen = nullptr;
   if (single) {
-    for (const auto& s : all)
+    for (const auto& s : allSeries)
       for (const auto& sl : s.slices)
         if (std::filesystem::equivalent(sl.file, path)) chosen = &s;
     if (!chosen) throw InputError(path.string(), "DICOM", "not a DICOM image file");
+    for (const auto& sl : chosen->slices)  // a mosaic file is a volume on its own
+      if (sl.mosaic && std::filesystem::equivalent(sl.file, path)) return loadMosaic(sl, chosen->summary.modality);
   } else {
-    chosen = &chooseSeries(all, folder.string(), options);
+    chosen = &chooseSeries(allSeries, folder.string(), options);
   }
   const std::string where = single ? path.string() : folder.string();
   std::vector<Slice> slices = chosen->slices;

@@ -139,7 +139,7 @@ TriangleMesh readOff(const std::filesystem::path& path) {
   for (long f = 0; f < nf; ++f) {
     long k;
     if (!(in >> k) || k < 3) throw InputError(file, "faces", "truncated or malformed face " + std::to_string(f));
-    std::vector<long> idx(size_t(k));
+    std::vector<long> idx(static_cast<size_t>(k));
     for (auto& i : idx)
       if (!(in >> i)) throw InputError(file, "faces", "truncated face " + std::to_string(f));
     for (long i : idx)
@@ -230,8 +230,10 @@ void writeMeshFile(const std::filesystem::path& path, const TriangleMesh& mesh) 
   }
   if (endsWith(n, ".ply") || endsWith(n, ".vtp")) {
     // VTK writes in place: write a sibling, then rename it over the target.
-    const auto tmp = path.parent_path() / ("." + path.filename().string() + ".tmp" +
-                                           std::to_string(std::random_device{}()) + (endsWith(n, ".ply") ? ".ply" : ".vtp"));
+    std::string name = path.filename().string();
+    name.insert(0, 1, '.');
+    name += ".tmp" + std::to_string(std::random_device{}()) + (endsWith(n, ".ply") ? ".ply" : ".vtp");
+    const auto tmp = path.parent_path() / name;
     try {
       vtkbridge::writePolyMesh(tmp.string(), mesh);
       std::filesystem::rename(tmp, path);

@@ -95,7 +95,9 @@ vtkbridge::NiftiImage decode(const std::string& file, const LoadOptions& options
 
 std::string tempSibling(const std::filesystem::path& path, bool gz) {
   std::filesystem::path dir = path.parent_path();
-  const std::string name = "." + path.filename().string() + ".tmp" + std::to_string(std::random_device{}());
+  std::string name = path.filename().string();
+  name.insert(0, 1, '.');
+  name += ".tmp" + std::to_string(std::random_device{}());
   return (dir / (name + (gz ? ".nii.gz" : ".nii"))).string();
 }
 

@@ -108,6 +108,14 @@ VoxelBuffer convertScalars(vtkImageData* image, size_t n, std::string& type, boo
   return {};
 }
 
+template <typename T>
+void reverseSlices(std::vector<T>& v, const glm::ivec3& dims) {
+  const size_t plane = size_t(dims.x) * size_t(dims.y);
+  for (int k = 0; k < dims.z / 2; ++k)
+    std::swap_ranges(v.begin() + std::ptrdiff_t(size_t(k) * plane), v.begin() + std::ptrdiff_t(size_t(k + 1) * plane),
+                     v.begin() + std::ptrdiff_t(size_t(dims.z - 1 - k) * plane));
+}
+
 }  // namespace
 
 NiftiImage readNifti(const std::string& path) {
@@ -144,6 +152,17 @@ NiftiImage readNifti(const std::string& path) {
     out.qformIndexToRas = toGlm(reader->GetQFormMatrix()) * dataFromIndex;
   if (header->GetSFormCode() > 0 && reader->GetSFormMatrix())
     out.sformIndexToRas = toGlm(reader->GetSFormMatrix()) * dataFromIndex;
+  // VTK reverses the slices of a file with qfac = -1 (to keep its index frame right-
+  // handed). Undo that so voxel (i, j, k) here is voxel (i, j, k) of the file, as every
+  // other NIfTI tool numbers it.
+  if (reader->GetQFac() < 0.0) {
+    std::visit([&](auto& v) { reverseSlices(v, out.dims); }, out.voxels);
+    glm::dmat4 fileToVtk(1.0);
+    fileToVtk[2][2] = -1.0;
+    fileToVtk[3][2] = double(out.dims.z - 1);
+    if (out.qformIndexToRas) *out.qformIndexToRas = *out.qformIndexToRas * fileToVtk;
+    if (out.sformIndexToRas) *out.sformIndexToRas = *out.sformIndexToRas * fileToVtk;
+  }
   out.pixdim = {s[0], s[1], s[2]};
   out.slope = reader->GetRescaleSlope();
   out.intercept = reader->GetRescaleIntercept();
@@ -162,9 +181,20 @@ void writeNifti(const std::string& path, const glm::ivec3& dims, const VoxelBuff
   }
   image->SetSpacing(spacing);
   image->SetOrigin(0.0, 0.0, 0.0);
+  // A mirrored grid (negative determinant) is written as VTK expects it: slices reversed
+  // in memory with a right-handed matrix and qfac = -1, so the file keeps our slice order.
+  const bool mirrored = glm::determinant(axes) < 0.0;
+  glm::dmat4 vtkIndexToRas = indexToRas;
+  if (mirrored) {
+    vtkIndexToRas[3] += indexToRas[2] * double(dims.z - 1);
+    vtkIndexToRas[2] = -indexToRas[2];
+    axes[2] = -axes[2];
+  }
   std::visit(
-      [&](const auto& v) {
-        using T = typename std::decay_t<decltype(v)>::value_type;
+      [&](const auto& buffer) {
+        using T = typename std::decay_t<decltype(buffer)>::value_type;
+        std::vector<T> v = buffer;
+        if (mirrored) reverseSlices(v, dims);
         int type = VTK_UNSIGNED_CHAR;
         if constexpr (std::is_same_v<T, int16_t>) type = VTK_SHORT;
         if constexpr (std::is_same_v<T, uint16_t>) type = VTK_UNSIGNED_SHORT;
@@ -177,15 +207,15 @@ void writeNifti(const std::string& path, const glm::ivec3& dims, const VoxelBuff
   vtkNew<vtkMatrix4x4> m;
   for (int row = 0; row < 3; ++row) {
     for (int col = 0; col < 3; ++col) m->SetElement(row, col, axes[col][row]);
-    m->SetElement(row, 3, indexToRas[3][row]);
+    m->SetElement(row, 3, vtkIndexToRas[3][row]);
   }
   vtkNew<vtkNIFTIImageWriter> writer;
   ErrorCatcher errors(writer);
   writer->SetInputData(image);
   writer->SetFileName(path.c_str());
   writer->SetSFormMatrix(m);
-  // A qform must be a rotation; a mirrored grid is described by the sform alone.
-  if (glm::determinant(axes) > 0.0) writer->SetQFormMatrix(m);
+  writer->SetQFormMatrix(m);
+  if (mirrored) writer->SetQFac(-1.0);
   writer->SetRescaleSlope(slope);
   writer->SetRescaleIntercept(intercept);
   writer->SetDescription("incise");
