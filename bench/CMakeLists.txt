@@ -1,1 +1,9 @@
-# benchmarks (Google Benchmark); each prints figures and ratios
+# benchmarks (Google Benchmark); each prints figures and ratios. One executable per
+# library: incise_bench_<library>, from bench_<library>.cpp.
+function(incise_add_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark incise_warnings)
+endfunction()
+
+incise_add_benchmark(incise_bench_segmentation bench_segmentation.cpp)
+target_link_libraries(incise_bench_segmentation PRIVATE incise_segmentation)

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <set>
 #include <stdexcept>
 
 #include "io/error.h"
@@ -74,10 +73,39 @@ void edt1d(LineBuffers& b, int n, double w) {
   }
 }
 
+// The first pass over a binary input (0 at features, inf elsewhere) is a plain 1D
+// distance to the nearest feature: two scans instead of the parabola envelope.
+void binaryLine(LineBuffers& b, int n, double w) {
+  int last = -1;
+  for (int p = 0; p < n; ++p) {
+    if (b.f[p] == 0.0f) last = p;
+    b.arg[p] = last;
+  }
+  int next = -1;
+  for (int p = n - 1; p >= 0; --p) {
+    if (b.f[p] == 0.0f) next = p;
+    const int prev = b.arg[p];
+    const int q = prev < 0 ? next : next < 0 ? prev : (p - prev <= next - p ? prev : next);
+    b.arg[p] = q;
+    const double dp = double(p - q);
+    b.d[p] = q < 0 ? kInf : float(w * dp * dp);
+  }
+}
+
+void squaredEdt(std::vector<float>& f, glm::ivec3 dims, glm::dvec3 spacing, std::vector<int32_t>* nearest,
+                int threads, bool binaryInput);
+
 }  // namespace
 
 void squaredDistanceTransform(std::vector<float>& f, glm::ivec3 dims, glm::dvec3 spacing,
                               std::vector<int32_t>* nearest, int threads) {
+  squaredEdt(f, dims, spacing, nearest, threads, false);
+}
+
+namespace {
+
+void squaredEdt(std::vector<float>& f, glm::ivec3 dims, glm::dvec3 spacing, std::vector<int32_t>* nearest,
+                int threads, bool binaryInput) {
   const size_t n = size_t(dims.x) * size_t(dims.y) * size_t(dims.z);
   INCISE_CHECK(f.size() == n, "distance transform input size does not match the grid");
   if (n == 0) return;
@@ -107,7 +135,8 @@ void squaredDistanceTransform(std::vector<float>& f, glm::ivec3 dims, glm::dvec3
           any = any || b.f[p] < kInf;
         }
         if (!any) continue;  // stays infinite, nearest stays -1
-        edt1d(b, len, w);
+        if (axis == 0 && binaryInput) binaryLine(b, len, w);
+        else edt1d(b, len, w);
         for (int p = 0; p < len; ++p) f[s0 + size_t(p) * stride] = b.d[p];
         if (nearest) {
           for (int p = 0; p < len; ++p) b.nearIn[p] = (*nearest)[s0 + size_t(p) * stride];
@@ -118,6 +147,8 @@ void squaredDistanceTransform(std::vector<float>& f, glm::ivec3 dims, glm::dvec3
     });
   }
 }
+
+}  // namespace
 
 SignedDistanceVolume signedDistanceFromMask(const std::vector<uint8_t>& inside, const Grid& grid,
                                             int threads) {
@@ -133,22 +164,54 @@ SignedDistanceVolume signedDistanceFromMask(const std::vector<uint8_t>& inside, 
   }
   const glm::ivec3 dims = grid.dims;
   const glm::dvec3 h = grid.spacing;
-  std::vector<float> f(n);
+  // The nearest outside voxel of an inside voxel lies within the inside set's bounding
+  // box grown by one voxel (projecting any farther one onto that box comes closer and
+  // stays outside), so the inside pass runs on that box only.
+  glm::ivec3 blo(dims), bhi(-1);
+  for (int k = 0; k < dims.z; ++k)
+    for (int j = 0; j < dims.y; ++j)
+      for (int i = 0; i < dims.x; ++i)
+        if (inside[grid.linearIndex(i, j, k)]) {
+          blo = glm::min(blo, glm::ivec3(i, j, k));
+          bhi = glm::max(bhi, glm::ivec3(i, j, k));
+        }
+  blo = glm::max(blo - 1, glm::ivec3(0));
+  bhi = glm::min(bhi + 1, dims - 1);
+  // On an isotropic grid the half-voxel offset is the same in every direction and the
+  // nearest feature need not be tracked.
+  const bool isotropic = std::max({h.x, h.y, h.z}) - std::min({h.x, h.y, h.z}) <= 1e-9 * h.x;
+  std::vector<float> f;
   std::vector<int32_t> nearest;
   // Pass 0: distances of outside voxels to the inside set; pass 1: inside to outside.
   for (int pass = 0; pass < 2; ++pass) {
     const bool featureIsInside = pass == 0;
-    for (size_t i = 0; i < n; ++i) f[i] = ((inside[i] != 0) == featureIsInside) ? 0.0f : kInf;
-    squaredDistanceTransform(f, dims, h, &nearest, threads);
-    const float sign = featureIsInside ? 1.0f : -1.0f;
-    parallelFor(size_t(dims.z), threads, [&](size_t k0, size_t k1) {
+    const glm::ivec3 lo = pass == 0 ? glm::ivec3(0) : blo;
+    const glm::ivec3 bd = pass == 0 ? dims : bhi - blo + 1;
+    const size_t bn = size_t(bd.x) * size_t(bd.y) * size_t(bd.z);
+    auto local = [&](int i, int j, int k) { return (size_t(k) * size_t(bd.y) + size_t(j)) * size_t(bd.x) + size_t(i); };
+    f.resize(bn);
+    parallelFor(size_t(bd.z), threads, [&](size_t k0, size_t k1) {
       for (size_t k = k0; k < k1; ++k)
-        for (int j = 0; j < dims.y; ++j)
-          for (int i = 0; i < dims.x; ++i) {
-            const size_t li = grid.linearIndex(i, j, int(k));
+        for (int j = 0; j < bd.y; ++j)
+          for (int i = 0; i < bd.x; ++i) {
+            const bool in = inside[grid.linearIndex(i + lo.x, j + lo.y, int(k) + lo.z)] != 0;
+            f[local(i, j, int(k))] = in == featureIsInside ? 0.0f : kInf;
+          }
+    });
+    squaredEdt(f, bd, h, isotropic ? nullptr : &nearest, threads, true);
+    const float sign = featureIsInside ? 1.0f : -1.0f;
+    parallelFor(size_t(bd.z), threads, [&](size_t k0, size_t k1) {
+      for (size_t k = k0; k < k1; ++k)
+        for (int j = 0; j < bd.y; ++j)
+          for (int i = 0; i < bd.x; ++i) {
+            const size_t li = grid.linearIndex(i + lo.x, j + lo.y, int(k) + lo.z), bi = local(i, j, int(k));
             if ((inside[li] != 0) == featureIsInside) continue;  // a feature: the other pass
-            const int32_t q = nearest[li];
-            const int qi = int(q % dims.x), qj = int((q / dims.x) % dims.y), qk = int(q / (size_t(dims.x) * dims.y));
+            if (isotropic) {
+              out.distance[li] = sign * float(std::sqrt(double(f[bi])) - 0.5 * h.x);
+              continue;
+            }
+            const int32_t q = nearest[bi];
+            const int qi = int(q % bd.x), qj = int((q / bd.x) % bd.y), qk = int(q / (size_t(bd.x) * bd.y));
             const glm::dvec3 v = glm::dvec3(i - qi, j - qj, int(k) - qk) * h;
             const double len = glm::length(v);
             // Half the voxel's extent along v: the surface midway between the two centres.
@@ -173,10 +236,19 @@ Grid resampledGrid(const Grid& g, double spacingMm) {
 
 std::vector<uint8_t> labelMaskOnGrid(const LabelMap& labelMap, const std::vector<int32_t>& labels,
                                      const Grid& target, int threads) {
-  const std::set<int32_t> wanted(labels.begin(), labels.end());
   const Grid& lg = labelMap.grid;
   std::vector<uint8_t> src(lg.voxelCount());
-  for (size_t i = 0; i < src.size(); ++i) src[i] = wanted.count(labelMap.labels[i]) ? 1 : 0;
+  // A lookup table over the wanted labels' range (labels are small integers).
+  const auto [mn, mx] = std::minmax_element(labels.begin(), labels.end());
+  const int64_t lo = labels.empty() ? 0 : *mn, hi = labels.empty() ? -1 : *mx;
+  std::vector<uint8_t> lut(size_t(std::max<int64_t>(hi - lo + 1, 0)), 0);
+  for (int32_t l : labels) lut[size_t(l - lo)] = 1;
+  parallelFor(src.size(), threads, [&](size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) {
+      const int64_t v = labelMap.labels[i];
+      src[i] = v >= lo && v <= hi && lut[size_t(v - lo)];
+    }
+  });
   if (target.sameAs(lg)) return src;
   std::vector<uint8_t> out(target.voxelCount(), 0);
   auto at = [&](int i, int j, int k) -> double {

@@ -1,6 +1,8 @@
 #include "segmentation/label_to_mesh.h"
 
 #include <algorithm>
+#include <climits>
+#include <cstdint>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -21,7 +23,43 @@ std::string SegmentMeshReport::describe() const {
   s << ": " << voxels << " voxels in " << voxelComponents << " component" << (voxelComponents == 1 ? "" : "s")
     << ", " << trianglesExtracted << " triangles extracted, " << trianglesFinal << " kept; volume "
     << meshVolume << " mm^3 (voxels " << voxelVolume << " mm^3)";
+  if (smoothingSkipped) s << "; too small to smooth, kept unsmoothed";
   return s.str();
+}
+
+std::vector<int32_t> parseLabelSet(const std::string& text) {
+  std::vector<int32_t> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    size_t used = 0;
+    long v = 0;
+    try {
+      v = std::stol(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || v <= 0 || v > INT32_MAX)
+      throw std::invalid_argument("label '" + item + "' is not a positive integer (expected N or N,M,...)");
+    if (std::find(out.begin(), out.end(), int32_t(v)) != out.end())
+      throw std::invalid_argument("label " + item + " given twice");
+    out.push_back(int32_t(v));
+  }
+  if (out.empty()) throw std::invalid_argument("no label given (expected N or N,M,...)");
+  return out;
+}
+
+void requireLabelsPresent(const LabelMap& labels, const std::vector<int32_t>& labelSet) {
+  const auto counts = labels.voxelCounts();
+  for (int32_t l : labelSet)
+    if (counts.count(l)) return;
+  std::string present;
+  for (const auto& entry : counts) {
+    if (!present.empty()) present += ' ';
+    present += std::to_string(entry.first);
+  }
+  throw std::invalid_argument("none of the labels asked for has a voxel; labels present: " +
+                              (present.empty() ? std::string("none") : present));
 }
 
 size_t countComponents(const std::vector<uint8_t>& mask, glm::ivec3 dims) {
@@ -94,6 +132,7 @@ TriangleMesh labelToMesh(const LabelMap& labels, const std::vector<int32_t>& lab
   detail::VtkSurfaceStats stats;
   TriangleMesh mesh = detail::extractSmoothDecimate(mask, dims, g.spacing, options, stats);
   r.trianglesExtracted = stats.extracted;
+  r.smoothingSkipped = stats.smoothingSkipped;
 
   // Padded voxel (0,0,0) is label voxel lo - 1; the mesh is in mm along the grid axes.
   const glm::dvec3 offset = g.spacing * glm::dvec3(lo - 1);

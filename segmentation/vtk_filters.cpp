@@ -81,7 +81,13 @@ TriangleMesh extractSmoothDecimate(const std::vector<uint8_t>& mask, glm::ivec3 
     smoother->NonManifoldSmoothingOn();
     smoother->NormalizeCoordinatesOn();  // keeps the pass band independent of the size
     smoother->Update();
-    pd = smoother->GetOutput();
+    // A segment of a few voxels has no staircase to remove: smoothing shrinks it toward
+    // its centroid (a one-voxel octahedron collapses to a point). Keep the unsmoothed
+    // surface when smoothing would lose more than a third of the enclosed volume.
+    const double before = std::abs(toMesh(pd).signedVolume());
+    const double after = std::abs(toMesh(smoother->GetOutput()).signedVolume());
+    if (after >= (2.0 / 3.0) * before) pd = smoother->GetOutput();
+    else stats.smoothingSkipped = true;
   }
 
   if (options.maxTriangles > 0 && size_t(pd->GetNumberOfPolys()) > options.maxTriangles) {

@@ -14,6 +14,7 @@ namespace incise::detail {
 
 struct VtkSurfaceStats {
   size_t extracted = 0;
+  bool smoothingSkipped = false;  // smoothing would have collapsed a tiny segment
 };
 
 TriangleMesh extractSmoothDecimate(const std::vector<uint8_t>& mask, glm::ivec3 dims, glm::dvec3 spacing,
