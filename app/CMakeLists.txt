@@ -7,6 +7,9 @@ add_library(incise_cli
   render_backend.cpp
   cmd_render.cpp
   cmd_phantom.cpp
+  cmd_info.cpp
+  cmd_mesh.cpp
+  cmd_sdf.cpp
 )
 target_link_libraries(incise_cli PUBLIC incise_render_core incise_segmentation incise_io
   PRIVATE incise_warnings nlohmann_json::nlohmann_json)

@@ -10,6 +10,7 @@ add_library(incise_render_core
   reference/reference_renderer.cpp
   reference/mesh_intervals.cpp
   clip/clip_volume.cpp
+  clip/clip_resources.cpp
 )
 target_link_libraries(incise_render_core PUBLIC incise_segmentation incise_io PRIVATE incise_warnings Threads::Threads nlohmann_json::nlohmann_json)
 

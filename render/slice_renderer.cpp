@@ -12,31 +12,12 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
-bool isDepthTechnique(ClipTechnique t) {
-  return t == ClipTechnique::SingleBoundary || t == ClipTechnique::TwoPass || t == ClipTechnique::DepthShift ||
-         t == ClipTechnique::InverseZ || t == ClipTechnique::ShadowTest || t == ClipTechnique::Multipass;
-}
-bool isVoxelTechnique(ClipTechnique t) {
-  return t == ClipTechnique::VoxelBinary || t == ClipTechnique::VoxelDistance;
-}
 }  // namespace
 
 GlClipGeometry proceduralClipGeometry(const Scene& scene, const VolumeData& data, int detail) {
-  GlClipGeometry g;
-  if (!scene.clip.enabled()) return g;
-  const double extent = 4.0 * data.grid.diagonal();
-  for (const auto& o : scene.clip.objects) {
+  for (const auto& o : scene.clip.objects)
     if (!o.shape) throw std::invalid_argument("clip: this path takes procedural clip shapes only");
-    g.meshes.push_back(o.shape->mesh(detail, extent));
-    g.poses.push_back(o.transform);
-  }
-  if (isVoxelTechnique(scene.clip.technique)) {
-    double spacing = scene.clip.objects.front().sdfSpacingMm;
-    if (!(spacing > 0.0)) spacing = std::min({data.grid.spacing.x, data.grid.spacing.y, data.grid.spacing.z});
-    g.volume = voxelizeShapes(scene.clip, data.grid, spacing);
-    g.volume->pose = scene.clip.objects.front().transform;
-  }
-  return g;
+  return resolveClipResources(scene, data, detail).gl;
 }
 
 SliceRenderer::SliceRenderer() {
@@ -87,15 +68,19 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
     technique = slot.get();
   }
   // Clip meshes are uploaded once per geometry; their poses are per frame.
-  if (isDepthTechnique(tech) && uploadedFrom_ != &clip) {
+  const bool depthBased = isDepthTechnique(tech) && tech != ClipTechnique::RayDepth;
+  if (tech == ClipTechnique::RayDepth || tech == ClipTechnique::Analytic)
+    throw std::invalid_argument(std::string("clip: technique '") + clipTechniqueName(tech) +
+                                "' belongs to the ray caster, not the slice renderer");
+  if (depthBased && uploadedId_ != clip.id) {
     meshes_.clear();
     for (const auto& m : clip.meshes) meshes_.push_back(std::make_unique<GpuMesh>(m));
-    uploadedFrom_ = &clip;
+    uploadedId_ = clip.id;
   }
   std::vector<ClipMeshInstance> instances;
-  for (size_t i = 0; i < meshes_.size() && isDepthTechnique(tech); ++i)
+  for (size_t i = 0; i < meshes_.size() && depthBased; ++i)
     instances.push_back({meshes_[i].get(), clip.poses.at(i)});
-  if (isDepthTechnique(tech) && instances.empty()) throw std::invalid_argument("clip: no clip mesh given");
+  if (depthBased && instances.empty()) throw std::invalid_argument("clip: no clip mesh given");
   const gl::Program& prog = program(technique ? technique->snippet() : "clip_slice_none.glsl");
   const double setupMs = msSince(setupStart);
 

@@ -14,7 +14,7 @@
 
 #include "io/image_write.h"
 #include "io/triangle_mesh.h"
-#include "render/clip/clip_volume.h"
+#include "render/clip/clip_resources.h"
 #include "render/clip/slice_techniques.h"
 #include "render/gl/gl_util.h"
 #include "render/render_report.h"
@@ -24,13 +24,6 @@
 
 namespace incise {
 
-// Clip geometry in the form the GL renderers draw it: meshes (object space + pose) for
-// the depth-based techniques, a clip volume for the voxel techniques.
-struct GlClipGeometry {
-  std::vector<TriangleMesh> meshes;      // object space
-  std::vector<glm::dmat4> poses;         // object -> world, one per mesh
-  std::optional<ClipVolume> volume;
-};
 // Meshes of the scene's procedural clip shapes (tessellated with `detail`) with the
 // objects' transforms as poses, and, for voxel techniques, their voxelization on a grid
 // over the data with the object's sdf spacing (or the data's finest spacing).
@@ -52,7 +45,7 @@ class SliceRenderer {
   std::map<std::string, gl::Program> programs_;
   std::map<ClipTechnique, std::unique_ptr<SliceClipTechnique>> techniques_;
   std::vector<std::unique_ptr<GpuMesh>> meshes_;
-  const GlClipGeometry* uploadedFrom_ = nullptr;
+  uint64_t uploadedId_ = 0;
   gl::Framebuffer fbo_;
   gl::Texture colour_, depth_;
   int width_ = 0, height_ = 0;

@@ -223,7 +223,7 @@ TEST_F(SliceClipping, PosedClipVolumeMatchesRevoxelizing) {
   // Moving, rotating and scaling through texture coordinates equals voxelizing the moved
   // object (paper section 4), within the resampling error of the clip texture.
   const ClipShape box = ClipShape::box(glm::dvec3(0), glm::dvec3(10, 6, 8));
-  const glm::dmat4 pose = glm::translate(glm::dmat4(1.0), glm::dvec3(4, -3, 2)) *
+  const glm::dmat4 pose = glm::translate(glm::dmat4(1.0), glm::dvec3(14, -14, 14)) *
                           glm::rotate(glm::dmat4(1.0), 0.5, glm::dvec3(0.3, 0.2, 0.9)) *
                           glm::scale(glm::dmat4(1.0), glm::dvec3(1.2));
   clipWith(ClipTechnique::VoxelDistance, ClipMode::Cut, box);
@@ -240,10 +240,15 @@ TEST_F(SliceClipping, PosedClipVolumeMatchesRevoxelizing) {
   clipWith(ClipTechnique::VoxelDistance, ClipMode::Cut, posed);
   scene_.clip.objects[0].sdfSpacingMm = 1.0;
   renderer_.reset();
+  ensureRenderer();
   const ImageRGBA b = renderer_->render(scene_, data_, proceduralClipGeometry(scene_, data_));
   const auto e = test::compareImages(a, b, 0.1);
   std::printf("posed clip texture vs re-voxelized: RMSE %.4f max %.3f\n", e.rmse, e.maxError);
   EXPECT_LT(e.rmse, 0.01) << test::reportImages("posed-vs-revoxelized", a, b, e, true);
+  // ... and the cut is really there (it opens the cube's opaque shell).
+  scene_.clip = ClipSettings{};
+  const ImageRGBA unclipped = renderer_->render(scene_, data_, GlClipGeometry{});
+  EXPECT_GT(test::compareImages(a, unclipped, 0.1).fractionOver, 0.03);
 }
 
 }  // namespace

@@ -1,0 +1,138 @@
+#include "render/clip/clip_resources.h"
+
+#include <cmath>
+
+#include "io/error.h"
+#include "io/load.h"
+#include "segmentation/distance_transform.h"
+#include "segmentation/label_to_mesh.h"
+#include "segmentation/mesh_distance.h"
+#include "segmentation/mesh_repair.h"
+
+#include <atomic>
+
+namespace incise {
+
+uint64_t nextClipGeometryId() {
+  static std::atomic<uint64_t> next{1};
+  return next.fetch_add(1);
+}
+
+bool isDepthTechnique(ClipTechnique t) {
+  return t == ClipTechnique::SingleBoundary || t == ClipTechnique::TwoPass || t == ClipTechnique::DepthShift ||
+         t == ClipTechnique::InverseZ || t == ClipTechnique::ShadowTest || t == ClipTechnique::Multipass ||
+         t == ClipTechnique::RayDepth;
+}
+bool isVoxelTechnique(ClipTechnique t) {
+  return t == ClipTechnique::VoxelBinary || t == ClipTechnique::VoxelDistance;
+}
+
+namespace {
+
+// A similarity transform (rotation, uniform scale, translation) folds into a shape's own
+// placement, which keeps its distance exact; anything else is refused for shapes.
+bool foldSimilarity(const glm::dmat4& m, ClipShape& s) {
+  const glm::dmat3 a(m);
+  const double scale = std::cbrt(std::abs(glm::determinant(a)));
+  if (!(scale > 0.0) || glm::determinant(a) < 0.0) return false;
+  const glm::dmat3 r = a / scale;
+  const glm::dmat3 g = glm::transpose(r) * r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (std::abs(g[i][j] - (i == j ? 1.0 : 0.0)) > 1e-6) return false;
+  s.centre = glm::dvec3(m * glm::dvec4(s.centre, 1.0));
+  s.rotation = r * s.rotation;
+  s.scale *= scale;
+  return true;
+}
+
+TriangleMesh worldMesh(const TriangleMesh& m, const glm::dmat4& pose) {
+  TriangleMesh w = m;
+  w.transform(pose);
+  return w;
+}
+
+}  // namespace
+
+ClipResources resolveClipResources(const Scene& scene, const VolumeData& data, int detail) {
+  ClipResources res;
+  if (!scene.clip.enabled()) return res;
+  const ClipTechnique tech = scene.clip.technique;
+  const double extent = 4.0 * data.grid.diagonal();
+  std::vector<TriangleMesh> exactMeshes;  // world space, for the reference
+  ClipSettings exactShapes = scene.clip;
+  exactShapes.objects.clear();
+  std::vector<SignedDistanceVolume> sdfs;
+  for (size_t i = 0; i < scene.clip.objects.size(); ++i) {
+    const ClipObject& o = scene.clip.objects[i];
+    const std::string field = "clip.objects[" + std::to_string(i) + "]";
+    if (o.shape) {
+      ClipShape posed = *o.shape;
+      if (!foldSimilarity(o.transform, posed))
+        throw InputError("", field + ".transform", "a procedural shape takes only rotation, uniform scale and translation");
+      ClipObject e;
+      e.shape = posed;
+      exactShapes.objects.push_back(e);
+      res.gl.meshes.push_back(o.shape->mesh(detail, extent));
+      res.gl.poses.push_back(o.transform);
+      continue;
+    }
+    TriangleMesh mesh;
+    if (!o.meshPath.empty()) {
+      mesh = loadMesh(o.meshPath);
+    } else {
+      if (!data.labels) throw InputError("", field + ".labels", "the scene has no label map to take segments from");
+      SegmentMeshReport rep;
+      try {
+        requireLabelsPresent(*data.labels, o.labels);
+      } catch (const std::invalid_argument& e) {
+        throw InputError(scene.volume.labelsPath, field + ".labels", e.what());
+      }
+      mesh = labelToMesh(*data.labels, o.labels, {}, &rep);
+      res.notes.push_back(field + ": " + rep.describe());
+    }
+    if (isDepthTechnique(tech)) {
+      RepairedMesh rm = repairMesh(mesh, RepairOptions{false});
+      if (!rm.report.usableForDepthClipping)
+        throw InputError(o.meshPath, field, rm.report.message);
+      mesh = std::move(rm.mesh);
+    }
+    exactMeshes.push_back(worldMesh(mesh, o.transform));
+    if (isVoxelTechnique(tech)) {
+      double spacing = o.sdfSpacingMm > 0.0 ? o.sdfSpacingMm
+                                            : std::min({data.grid.spacing.x, data.grid.spacing.y, data.grid.spacing.z});
+      if (!o.labels.empty() && data.labels) {
+        LabelDistanceOptions opt;
+        opt.spacing = spacing;
+        sdfs.push_back(signedDistanceFromLabels(*data.labels, o.labels, opt));
+      } else {
+        sdfs.push_back(meshSignedDistance(mesh, gridAroundMesh(mesh, spacing, 4.0 * spacing)));
+      }
+    }
+    res.gl.meshes.push_back(std::move(mesh));
+    res.gl.poses.push_back(o.transform);
+  }
+  res.exact = exactClipGeometry(exactShapes, exactMeshes);
+  if (isVoxelTechnique(tech)) {
+    const ClipObject& first = scene.clip.objects.front();
+    if (first.shape) {
+      double spacing = first.sdfSpacingMm;
+      if (!(spacing > 0.0)) spacing = std::min({data.grid.spacing.x, data.grid.spacing.y, data.grid.spacing.z});
+      for (const auto& o : scene.clip.objects)
+        if (!o.shape) throw InputError("", "clip.objects", "voxel clipping combines either shapes or segments/meshes, not both");
+      res.gl.volume = voxelizeShapes(scene.clip, data.grid, spacing);
+      res.gl.volume->pose = first.transform;
+    } else {
+      if (sdfs.size() != 1)
+        throw InputError("", "clip.objects", "voxel clipping takes one segment set or mesh per scene (list several labels in one object)");
+      ClipVolume v;
+      v.grid = sdfs[0].grid;
+      v.distance = std::move(sdfs[0].distance);
+      v.pose = first.transform;
+      res.gl.volume = std::move(v);
+    }
+  }
+  return res;
+}
+
+}  // namespace incise
