@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <set>
 #include <stdexcept>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -160,6 +161,7 @@ ClipParamsGpu clipParams(const ClipSettings& clip) {
 
 struct RayRenderer::Impl {
   std::map<VariantKey, gl::Program> programs;
+  std::set<VariantKey> warmed;  // programs drawn once (driver compile done)
   gl::VertexArray emptyVao = gl::VertexArray::create();
   gl::Buffer rayUbo = gl::Buffer::create();
   gl::Buffer clipUbo = gl::Buffer::create();
@@ -252,12 +254,11 @@ ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, Render
   im.uploadBlock(im.rayUbo, 0, rayParams(scene, data));
   if (key.has(Feature::ClipAnalytic)) im.uploadBlock(im.clipUbo, 1, clipParams(scene.clip));
   gl::checkGlError("ray caster setup (variant " + key.name() + ")");
-  const double setupMs = msSince(setupStart);
 
-  double frameMs = 0.0;
-  {
+  // One draw with everything bound; `vw` x `vh` is the viewport.
+  auto draw = [&](int vw, int vh) {
     gl::ScopedFramebuffer bindTarget(im.target.fbo.id());
-    gl::ScopedViewport viewport(0, 0, w, h);
+    gl::ScopedViewport viewport(0, 0, vw, vh);
     gl::ScopedEnable noDepth(GL_DEPTH_TEST, false);
     gl::ScopedEnable noBlend(GL_BLEND, false);
     gl::ScopedEnable noCull(GL_CULL_FACE, false);
@@ -267,18 +268,27 @@ ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, Render
     g.glActiveTexture(GL_TEXTURE1);
     g.glBindTexture(GL_TEXTURE_1D, im.transfer.id());
     g.glBindVertexArray(im.emptyVao.id());
-    g.glFinish();  // GL_TIME_ELAPSED reads far too low on llvmpipe: time with the CPU clock
-    const auto frameStart = Clock::now();
     g.glDrawArrays(GL_TRIANGLES, 0, 3);
-    g.glFinish();
-    frameMs = msSince(frameStart);
     g.glBindVertexArray(0);
     g.glBindTexture(GL_TEXTURE_1D, 0);
     g.glActiveTexture(GL_TEXTURE0);
     g.glBindTexture(GL_TEXTURE_3D, 0);
     g.glUseProgram(0);
-    gl::checkGlError("ray casting " + std::to_string(w) + "x" + std::to_string(h) + " (variant " + key.name() + ")");
+  };
+  if (im.warmed.insert(key).second) {
+    // Drivers (llvmpipe) compile a program's machine code at its first draw, which can
+    // take seconds: a one-pixel draw moves that into the setup time.
+    draw(1, 1);
+    g.glFinish();
   }
+  const double setupMs = msSince(setupStart);
+
+  g.glFinish();  // GL_TIME_ELAPSED reads far too low on llvmpipe: time with the CPU clock
+  const auto frameStart = Clock::now();
+  draw(w, h);
+  g.glFinish();
+  const double frameMs = msSince(frameStart);
+  gl::checkGlError("ray casting " + std::to_string(w) + "x" + std::to_string(h) + " (variant " + key.name() + ")");
   ImageRGBA img = gl::readColor(im.target);
 
   if (report) {
@@ -294,6 +304,8 @@ ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, Render
     report->nonFinitePixels = nonFinite;
     if (scene.shading.enabled)
       report->warnings.push_back("shading is not implemented in the GL ray caster yet: the image is unshaded");
+    if (!scene.segments.empty() && data.labels)
+      report->warnings.push_back("volume tagging (scene.segments) is not implemented in the GL ray caster yet");
     for (const auto& o : scene.clip.objects)
       if (scene.clip.enabled() && o.transform != glm::dmat4(1.0)) {
         report->warnings.push_back("clip object transform ignored for procedural shapes (as the CPU reference)");

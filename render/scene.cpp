@@ -53,7 +53,7 @@ Scene defaultScene() {
   s.clip.technique = ClipTechnique::Analytic;
   s.clip.mode = ClipMode::Cut;
   ClipObject sphere;
-  sphere.shape = ClipShape::sphere(glm::dvec3(20.0, -20.0, 20.0), 45.0);
+  sphere.shape = ClipShape::sphere(glm::dvec3(40.0, -40.0, 40.0), 55.0);
   s.clip.objects.push_back(sphere);
   return s;
 }

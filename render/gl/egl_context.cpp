@@ -5,6 +5,7 @@
 #include <EGL/eglext.h>
 
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -55,11 +56,17 @@ class EglContext final : public GlContext {
     dpy_ = openDisplay(why);
     if (dpy_ == EGL_NO_DISPLAY) throw std::runtime_error("EGL: no headless display (" + why + ")");
     if (!eglBindAPI(EGL_OPENGL_API)) fail("eglBindAPI(EGL_OPENGL_API)");
-    const EGLint configAttribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+    // No surface is ever made: any OpenGL-renderable config will do (the default
+    // EGL_SURFACE_TYPE, window, has none on the surfaceless platform), or none at all
+    // where EGL_KHR_no_config_context exists.
+    const EGLint configAttribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
     EGLConfig config = nullptr;
     EGLint nConfigs = 0;
-    if (!eglChooseConfig(dpy_, configAttribs, &config, 1, &nConfigs) || nConfigs == 0)
-      fail("eglChooseConfig (OpenGL renderable)");
+    if (!eglChooseConfig(dpy_, configAttribs, &config, 1, &nConfigs) || nConfigs == 0) {
+      const char* ext = eglQueryString(dpy_, EGL_EXTENSIONS);
+      if (!ext || !std::strstr(ext, "EGL_KHR_no_config_context")) fail("eglChooseConfig (OpenGL renderable)");
+      config = EGL_NO_CONFIG_KHR;
+    }
     const EGLint contextAttribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
                                      EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
                                      EGL_NONE};
@@ -77,6 +84,9 @@ class EglContext final : public GlContext {
 
  protected:
   void makeCurrentImpl() override {
+    // As for GLX: libglvnd may skip a bind it believes is in place, though another
+    // platform's context (OSMesa) has rebound Mesa's dispatch since; release first.
+    if (!isCurrent()) eglMakeCurrent(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (!eglMakeCurrent(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx_)) fail("eglMakeCurrent (surfaceless)");
   }
 

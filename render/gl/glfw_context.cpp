@@ -54,7 +54,13 @@ class GlfwContext final : public GlContext {
   GLFWwindow* window() const { return window_; }
 
  protected:
-  void makeCurrentImpl() override { glfwMakeContextCurrent(window_); }
+  void makeCurrentImpl() override {
+    // libglvnd skips a glXMakeCurrent to the context it believes is current, but an
+    // OSMesa (or EGL) context made current since then has rebound Mesa's dispatch behind
+    // its back: release first so the bind really happens.
+    if (!isCurrent()) glfwMakeContextCurrent(nullptr);
+    glfwMakeContextCurrent(window_);
+  }
 
  private:
   static void release() {

@@ -18,6 +18,14 @@ const std::regex kIncludeLine(R"re(^\s*#\s*include\s+"([^"]+)"\s*$)re");
 const std::regex kHookLine(R"(^\s*//\s*HOOK:\s*([A-Za-z_][A-Za-z0-9_]*)\b.*$)");
 const std::regex kVersionLine(R"(^\s*#\s*version\b.*$)");
 
+// Mesa 22 keeps #line's line number but reports every error in source string 0, so the
+// file is encoded in the line number as well: line L of file k is k * kLineBase + L.
+// mapShaderLog decodes either (drivers that honour the source number report it too).
+constexpr long kLineBase = 100000;
+std::string lineMarker(long line, int file) {
+  return "#line " + std::to_string(long(file) * kLineBase + line) + " " + std::to_string(file);
+}
+
 // Expands one stage: includes (each file once per stage) and hooks, with #line markers.
 class Expander {
  public:
@@ -42,7 +50,7 @@ class Expander {
     out_.files.push_back(name);
     included_.insert(name);
     stack_.push_back(name);
-    out_.text += "#line 1 " + std::to_string(id) + "\n";
+    out_.text += lineMarker(1, id) + "  // " + name + "\n";
     std::istringstream in(src);
     std::string line;
     int lineNo = 0;
@@ -58,7 +66,7 @@ class Expander {
         out_.text += "// " + line + "\n";
         if (!included_.count(inc)) {
           expandFile(inc, where);
-          out_.text += "#line " + std::to_string(lineNo + 1) + " " + std::to_string(id) + "\n";
+          out_.text += lineMarker(lineNo + 1, id) + "\n";
         }
         continue;
       }
@@ -74,7 +82,7 @@ class Expander {
         if (included_.count(it->second))
           throw ShaderError(where + ": hook '" + hook + "': snippet '" + it->second + "' was already included");
         expandFile(it->second, where);
-        out_.text += "#line " + std::to_string(lineNo + 1) + " " + std::to_string(id) + "\n";
+        out_.text += lineMarker(lineNo + 1, id) + "\n";
       }
     }
     stack_.pop_back();
@@ -129,16 +137,22 @@ std::string mapShaderLog(const std::string& log, const std::vector<std::string>&
   std::istringstream in(log);
   std::ostringstream out;
   std::string line;
-  auto name = [&](const std::string& idx) {
-    const size_t i = std::stoul(idx);
-    return i < files.size() ? files[i] : "<source " + idx + ">";
+  // "file:line" from the reported source number and (file-encoding) line number.
+  auto name = [&](const std::string& src, const std::string& lineText) {
+    size_t i = std::stoul(src);
+    long n = std::stol(lineText);
+    if (n >= kLineBase) {
+      i = size_t(n / kLineBase);
+      n %= kLineBase;
+    }
+    return (i < files.size() ? files[i] : "<source " + std::to_string(i) + ">") + ":" + std::to_string(n);
   };
   while (std::getline(in, line)) {
     std::smatch m;
     if (std::regex_search(line, m, colon))
-      line = m[1].str() + name(m[2]) + ":" + m[3].str() + m.suffix().str();
+      line = m[1].str() + name(m[2], m[3]) + m.suffix().str();
     else if (std::regex_search(line, m, paren))
-      line = m[1].str() + name(m[2]) + ":" + m[3].str() + m.suffix().str();
+      line = m[1].str() + name(m[2], m[3]) + m.suffix().str();
     out << line << "\n";
   }
   return out.str();

@@ -3,11 +3,12 @@
 //
 //   #version 450 core            <- source string 0, "<defines>"
 //   #define INCISE_CLIP 1 ...    <- the variant's block (render/features.cpp makes it)
-//   #line 1 1                    <- the stage file, source string 1
-//   ...  #include "x.glsl"       -> #line 1 k, x.glsl's text, #line <next> <parent>
+//   #line 100001 1               <- the stage file, source string 1 (line 1 + 1 * 100000)
+//   ...  #include "x.glsl"       -> #line <k*100000+1> k, x.glsl's text, #line <next> <parent>
 //   ...  // HOOK: name - contract -> the snippet file that fills the hook, same markers
 //
-// so the driver's log ("2:17(5): error ...") maps back to "clip_analytic.glsl:17(5): error ...".
+// Line numbers carry the file (k * 100000 + line) because Mesa reports source string 0
+// for everything; the driver's log ("0:200017(5): error ...") maps back to "clip_analytic.glsl:17(5): error ...".
 // Hooks: every `// HOOK: name` line in a stage must be filled by exactly one snippet, every
 // snippet given must fill a hook and a hook may appear once: anything else is an error.
 #include <functional>

@@ -176,7 +176,7 @@ ImageRGBA ReferenceRenderer::render(const Scene& scene, const VolumeData& data, 
       for (int x = 0; x < w; ++x) {
         glm::dvec3 o, d;
         scene.camera.ray(x, y, w, h, o, d);
-        const double tNear = scene.camera.projection == Projection::Perspective ? scene.camera.nearT(d) : 0.0;
+        const double tNear = scene.camera.nearT(d);  // the near plane, either projection
         const RayResult r = traceRay(scene, data, o, d, tNear, clip);
         const glm::dvec3 c = r.colour + r.transmittance * scene.render.background;
         float* px = img.at(x, y);

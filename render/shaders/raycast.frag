@@ -17,14 +17,14 @@ layout(location = 0) out vec4 outColour;
 // HOOK: clip_intervals - defines `int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS])`: the sorted, disjoint, non-empty parts of [a, b] to integrate along the world ray o + t d (|d| = 1, t in mm), in iv[0 .. count-1]; returns count (0 .. MAX_INTERVALS). Probe/cut and union/intersection are the snippet's business.
 
 // The ray through this pixel's centre and the t where integration may start: the near
-// plane for perspective, the eye plane (t = 0) for orthographic, as the CPU reference does.
+// plane for both projections, as the CPU reference does.
 void primaryRay(out vec3 o, out vec3 d, out float tStart) {
   const vec2 ndc = 2.0 * gl_FragCoord.xy / ray.viewport.xy - 1.0;  // GL rows run bottom-up
 #ifdef INCISE_ORTHOGRAPHIC
   const float h = 0.5 * ray.projection.z;
   o = ray.eye.xyz + ndc.x * h * ray.projection.y * ray.right.xyz + ndc.y * h * ray.up.xyz;
   d = ray.forward.xyz;
-  tStart = 0.0;
+  tStart = ray.projection.w;  // the near plane, as rasterized clip geometry sees it
 #else
   const float t = ray.projection.x;
   o = ray.eye.xyz;
@@ -67,14 +67,16 @@ void main() {
       const int count = visibleIntervals(o, d, a, b, iv);
       bool go = true;
       for (int i = 0; i < count && go; ++i) {
-        const float len = iv[i].y - iv[i].x;
+        // Copied out of the array: indexing it per step is slow on SIMD rasterizers (llvmpipe).
+        const float ta = iv[i].x, tb = iv[i].y;
+        const float len = tb - ta;
         if (!(len > 0.0)) continue;
         // ceil(len / dx) steps, the last one shortened; the epsilon keeps an exact multiple
         // from adding an empty step (float: 1e-5 where the double reference uses 1e-9).
         const int n = max(1, int(ceil(len / dx - 1.0e-5)));
         for (int s = 0; s < n; ++s) {
-          const float t0 = iv[i].x + float(s) * dx;
-          const float ds = (s == n - 1) ? (iv[i].y - t0) : dx;
+          const float t0 = ta + float(s) * dx;
+          const float ds = (s == n - 1) ? (tb - t0) : dx;
           const vec4 cs = classify(oTex + (t0 + 0.5 * ds) * dTex);
           const float alpha = 1.0 - exp(-cs.a * ds);
           colour += T * alpha * cs.rgb;

@@ -1,0 +1,173 @@
+// Program building: errors mapped to .glsl file and line, includes, hooks, variant
+// sources, and every generated variant checked by glslangValidator.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "render/gl/program.h"
+#include "render/gl/shader_sources.h"
+#include "render/ray_renderer.h"
+#include "tests/render/gl_test_env.h"
+
+namespace incise {
+namespace {
+
+gl::ShaderLookup mapLookup(const std::map<std::string, std::string>& files) {
+  return [files](const std::string& name) -> const char* {
+    const auto it = files.find(name);
+    return it == files.end() ? nullptr : it->second.c_str();
+  };
+}
+
+const std::map<std::string, std::string> kTestFiles = {
+    {"plain.vert", "void main() {\n  gl_Position = vec4(0.0, 0.0, 0.0, 1.0);\n}\n"},
+    {"helper.glsl", "// a helper\nfloat twice(float x) {\n  return 2.0 * x +;\n}\n"},  // error: line 3
+    {"good_helper.glsl", "// a helper\nfloat twice(float x) {\n  return 2.0 * x;\n}\n"},
+    {"broken.frag",  // error on line 6, after an include of 4 lines
+     "#include \"good_helper.glsl\"\nout vec4 c;\nvoid main() {\n  float a = twice(1.0);\n"
+     "  c = vec4(a);\n  c = undeclared_thing;\n}\n"},
+    {"includes_bad.frag", "out vec4 c;\n#include \"helper.glsl\"\nvoid main() { c = vec4(twice(1.0)); }\n"},
+    {"hooked.frag", "out vec4 c;\n// HOOK: colour - defines vec4 colour()\nvoid main() { c = colour(); }\n"},
+    {"twice_hooked.frag", "// HOOK: colour - a\n// HOOK: colour - b\nvoid main() {}\n"},
+    {"colour.glsl", "vec4 colour() { return vec4(1.0); }\n"},
+};
+
+std::string buildError(const std::string& frag, const gl::HookMap& hooks = {}) {
+  gl::ProgramDesc d;
+  d.vertex = "plain.vert";
+  d.fragment = frag;
+  d.hooks = hooks;
+  d.label = "test";
+  try {
+    gl::Program::build(d, mapLookup(kTestFiles));
+  } catch (const gl::ShaderError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(GlProgram, CompileErrorNamesTheGlslFileAndLine) {
+  auto ctx = test::makeTestContext();
+  const std::string err = buildError("broken.frag");
+  ASSERT_FALSE(err.empty()) << "broken.frag compiled";
+  EXPECT_NE(err.find("broken.frag:6"), std::string::npos) << err;
+  EXPECT_EQ(err.find("0:"), std::string::npos) << "unmapped source-string numbers left:\n" << err;
+}
+
+TEST(GlProgram, ErrorInAnIncludedFileNamesThatFile) {
+  auto ctx = test::makeTestContext();
+  const std::string err = buildError("includes_bad.frag");
+  EXPECT_NE(err.find("helper.glsl:3"), std::string::npos) << err;
+}
+
+TEST(GlProgram, HooksAreFilledExactlyOnce) {
+  auto ctx = test::makeTestContext();
+  EXPECT_EQ(buildError("hooked.frag", {{"colour", "colour.glsl"}}), "");
+  EXPECT_NE(buildError("hooked.frag").find("hooked.frag:2: hook 'colour' is not filled"), std::string::npos);
+  EXPECT_NE(buildError("hooked.frag", {{"colour", "colour.glsl"}, {"extra", "good_helper.glsl"}}).find("'extra'"),
+            std::string::npos);
+  EXPECT_NE(buildError("twice_hooked.frag", {{"colour", "colour.glsl"}}).find("appears twice"), std::string::npos);
+  EXPECT_NE(buildError("missing.frag").find("no shader file 'missing.frag'"), std::string::npos);
+}
+
+TEST(GlProgram, LogMappingHandlesMesaAndGlslangFormats) {
+  const std::vector<std::string> files = {"<defines>", "raycast.frag", "clip_analytic.glsl"};
+  EXPECT_EQ(gl::mapShaderLog("2:17(5): error: x\n", files), "clip_analytic.glsl:17(5): error: x\n");
+  EXPECT_EQ(gl::mapShaderLog("0:200017(5): error: x\n", files), "clip_analytic.glsl:17(5): error: x\n");
+  EXPECT_EQ(gl::mapShaderLog("0:3(1): error: y\n", files), "<defines>:3(1): error: y\n");
+  EXPECT_EQ(gl::mapShaderLog("ERROR: 1:123: 'y' : undeclared\n", files), "ERROR: raycast.frag:123: 'y' : undeclared\n");
+}
+
+Scene sceneWith(bool clip, Projection p) {
+  Scene s;
+  s.camera.projection = p;
+  if (clip) {
+    s.clip.technique = ClipTechnique::Analytic;
+    ClipObject o;
+    o.shape = ClipShape::sphere(glm::dvec3(0.0), 10.0);
+    s.clip.objects.push_back(o);
+  }
+  return s;
+}
+
+TEST(GlVariants, KeyFollowsTheScene) {
+  EXPECT_EQ(variantKeyFor(sceneWith(false, Projection::Perspective)).name(), "base");
+  EXPECT_EQ(variantKeyFor(sceneWith(true, Projection::Orthographic)).name(), "ortho+clip+clip-analytic");
+  Scene shaded = sceneWith(false, Projection::Perspective);
+  shaded.shading.enabled = true;
+  EXPECT_TRUE(variantKeyFor(shaded).has(Feature::Shading));
+  EXPECT_FALSE(RayRenderer::variantFor(shaded).has(Feature::Shading));
+  const std::string defs = variantDefines(variantKeyFor(sceneWith(true, Projection::Perspective)));
+  EXPECT_NE(defs.find("#define INCISE_CLIP_ANALYTIC 1"), std::string::npos) << defs;
+}
+
+TEST(GlVariants, SceneWithoutClippingCompilesNoClipCode) {
+  const auto plain = RayRenderer::sources(RayRenderer::variantFor(sceneWith(false, Projection::Perspective)));
+  const auto clipped = RayRenderer::sources(RayRenderer::variantFor(sceneWith(true, Projection::Perspective)));
+  for (const char* clipCode : {"clipShapeInterval", "ClipParams", "#define INCISE_CLIP", "clip_analytic.glsl"}) {
+    EXPECT_EQ(plain.fragment.find(clipCode), std::string::npos) << clipCode;
+    EXPECT_NE(clipped.fragment.find(clipCode), std::string::npos) << clipCode;
+  }
+  EXPECT_NE(plain.fragment.find("clip_none.glsl"), std::string::npos);
+  EXPECT_EQ(plain.fragment.find("#define INCISE_ORTHOGRAPHIC"), std::string::npos);
+}
+
+#ifdef INCISE_GLSLANG_VALIDATOR
+TEST(GlVariants, EveryVariantPassesGlslangValidator) {
+  const std::filesystem::path dir = std::filesystem::path(INCISE_TEST_OUTPUT) / "glslang";
+  std::filesystem::create_directories(dir);
+  std::set<std::string> used;
+  for (const VariantKey key : RayRenderer::supportedVariants()) {
+    const auto src = RayRenderer::sources(key);
+    for (const auto& [ext, text] : {std::pair{"vert", src.vertex}, std::pair{"frag", src.fragment}}) {
+      const auto file = dir / (key.name() + "." + ext);
+      std::ofstream(file) << text;
+      const auto log = dir / (key.name() + "." + ext + ".log");
+      const std::string cmd = std::string(INCISE_GLSLANG_VALIDATOR) + " \"" + file.string() + "\" > \"" +
+                              log.string() + "\" 2>&1";
+      const int rc = std::system(cmd.c_str());
+      std::ifstream in(log);
+      std::stringstream out;
+      out << in.rdbuf();
+      EXPECT_EQ(rc, 0) << key.name() << "." << ext << ":\n" << out.str();
+      for (const auto& s : gl::embeddedShaders())
+        if (text.find(std::string("  // ") + s.name + "\n") != std::string::npos) used.insert(s.name);
+    }
+  }
+  // The ray caster's files (other renderers validate their own variants).
+  for (const char* f : {"fullscreen.vert", "raycast.frag", "ray_params.glsl", "classify_tf.glsl", "clip_none.glsl",
+                        "clip_analytic.glsl"})
+    EXPECT_TRUE(used.count(f)) << f << " is in no ray-caster variant (so nothing validates it)";
+}
+#else
+TEST(GlVariants, EveryVariantPassesGlslangValidator) { GTEST_SKIP() << "glslangValidator not found at configure time"; }
+#endif
+
+TEST(GlVariants, EveryVariantCompilesOnTheDriver) {
+  auto ctx = test::makeTestContext();
+  for (const VariantKey key : RayRenderer::supportedVariants()) {
+    const auto src = RayRenderer::sources(key);
+    EXPECT_FALSE(src.fragment.empty());
+  }
+  // Compiled through the renderer: one program per variant key, reused.
+  const VolumeData data = test::phantomData("fig9", 8);
+  RayRenderer r;
+  for (bool clip : {false, true})
+    for (Projection p : {Projection::Perspective, Projection::Orthographic}) {
+      Scene s = sceneWith(clip, p);
+      s.render.width = s.render.height = 8;
+      s.camera = Camera::framing(data.grid.centre(), data.grid.diagonal());
+      s.camera.projection = p;
+      EXPECT_NO_THROW(r.render(s, data)) << variantKeyFor(s).name();
+      EXPECT_NO_THROW(r.render(s, data));
+    }
+  EXPECT_EQ(r.cachedPrograms(), 4);
+}
+
+}  // namespace
+}  // namespace incise

@@ -1,0 +1,38 @@
+#pragma once
+// Shared by the GL tests: an OSMesa context per test process (gtest_discover_tests runs
+// each test in its own process) and the phantom scenes the GL and CPU renderers compare on.
+#include <memory>
+#include <string>
+
+#include "render/gl/context.h"
+#include "render/scene.h"
+#include "render/volume_data.h"
+#include "segmentation/phantoms.h"
+
+namespace incise::test {
+
+inline std::unique_ptr<gl::GlContext> makeTestContext(int w = 16, int h = 16) {
+  return gl::createContext(gl::Backend::OSMesa, w, h);
+}
+
+inline VolumeData phantomData(const std::string& name, int size) {
+  Phantom p = makePhantom(name, size);
+  return VolumeData::fromVolume(p.volume, std::move(p.labels));
+}
+
+// A 3/4 view from above framing the whole volume (as defaultScene does), small image.
+inline Scene phantomScene(const VolumeData& data, const std::string& tf, Projection projection, double stepMm,
+                          int size = 96) {
+  Scene s;
+  s.tf = TransferFunction::preset(tf);
+  s.render.width = size;
+  s.render.height = size;
+  s.render.stepMm = stepMm;
+  s.render.background = glm::dvec3(0.08, 0.08, 0.1);
+  s.camera = Camera::framing(data.grid.centre(), data.grid.diagonal(), 35.0, 25.0);
+  s.camera.projection = projection;
+  s.cameraSet = true;
+  return s;
+}
+
+}  // namespace incise::test
