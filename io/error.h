@@ -16,9 +16,9 @@ class InputError : public std::runtime_error {
  private:
   static std::string compose(const std::string& file, const std::string& field,
                              const std::string& problem) {
-    std::string s = file.empty() ? std::string("<input>") : file;
-    if (!field.empty()) s += ": " + field;
-    return s + ": " + problem;
+    std::string s = file;
+    if (!field.empty()) s += (s.empty() ? "" : ": ") + field;
+    return s.empty() ? problem : s + ": " + problem;
   }
   std::string file_, field_;
 };
