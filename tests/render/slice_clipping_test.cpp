@@ -190,6 +190,38 @@ TEST_F(SliceClipping, InverseZHasNoNaNOnGrazingRays) {
   expectAccurate(e, lastReport_);
 }
 
+TEST_F(SliceClipping, BunnyMeshAsConcaveClipObject) {
+  // Paper Fig. 11d: depth-based clipping with a real mesh. The bunny (about 10 mm) is
+  // scaled to 40 mm and pushed through the cube's corner; the reference intersects the
+  // same triangles exactly (winding numbers).
+  const std::string bunny = test::sharedData("meshes/stanford-bunny-npm/bunny_from_npm.obj");
+  if (!test::hasSharedData("meshes/stanford-bunny-npm/bunny_from_npm.obj")) GTEST_SKIP() << "no " << bunny;
+  const glm::dmat4 pose = glm::translate(glm::dmat4(1.0), glm::dvec3(8, -8, 8)) *
+                          glm::rotate(glm::dmat4(1.0), -1.2, glm::dvec3(0, 0, 1)) *
+                          glm::scale(glm::dmat4(1.0), glm::dvec3(4.0)) *
+                          glm::translate(glm::dmat4(1.0), glm::dvec3(0, -4.8, 0));
+  for (ClipMode mode : {ClipMode::Cut, ClipMode::Probe}) {
+    scene_.clip.technique = ClipTechnique::Multipass;
+    scene_.clip.mode = mode;
+    ClipObject o;
+    o.meshPath = bunny;
+    o.transform = pose;
+    scene_.clip.objects = {o};
+    const ClipResources res = resolveClipResources(scene_, data_);
+    ensureRenderer();
+    RenderReport r;
+    const ImageRGBA gl = renderer_->render(scene_, data_, res.gl, &r);
+    const ImageRGBA ref = ReferenceRenderer({0.1, 0.0, 0}).render(scene_, data_, nullptr, res.exact);
+    const test::ImageError e = test::compareImages(gl, ref, 0.1);
+    const std::string name = mode == ClipMode::Cut ? "bunny cut, multipass" : "bunny probe, multipass";
+    std::printf("%-34s RMSE %.4f  max %.3f  pixels > 0.1: %.2f%%  layers %d  (%.1f ms)\n", name.c_str(), e.rmse,
+                e.maxError, 100.0 * e.fractionOver, r.peelLayers, r.frameMs);
+    EXPECT_GE(r.peelLayers, 4);  // the ears and the body overlap along many rays
+    expectAccurate(e, test::reportImages(name, gl, ref, e, e.rmse > 0.02));
+    if (mode == ClipMode::Cut) test::keepArtifact("bunny-cut-multipass", gl);
+  }
+}
+
 TEST_F(SliceClipping, TechniquesRefuseModesTheyCannotDo) {
   EXPECT_THROW(makeSliceClipTechnique(ClipTechnique::TwoPass, ClipMode::Probe), std::invalid_argument);
   EXPECT_THROW(makeSliceClipTechnique(ClipTechnique::DepthShift, ClipMode::Cut), std::invalid_argument);
