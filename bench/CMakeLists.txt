@@ -7,3 +7,7 @@ endfunction()
 
 incise_add_benchmark(incise_bench_segmentation bench_segmentation.cpp)
 target_link_libraries(incise_bench_segmentation PRIVATE incise_segmentation)
+
+# Error versus frame time of every clipping technique (lead).
+incise_add_benchmark(incise_bench_clipping bench_clipping.cpp)
+target_link_libraries(incise_bench_clipping PRIVATE incise_render_gl)
