@@ -104,6 +104,57 @@ void squaredDistanceTransform(std::vector<float>& f, glm::ivec3 dims, glm::dvec3
 
 namespace {
 
+constexpr int kGroup = 16;
+
+// The 1D transform along `axis` (1: y, 2: z) of every line, kGroup lines with consecutive
+// x at a time: reads and writes then touch whole cache lines.
+void transformStridedLines(std::vector<float>& f, std::vector<int32_t>* nearest, glm::ivec3 dims, int axis,
+                           double w, int threads) {
+  const int len = dims[axis];
+  const size_t slice = size_t(dims.x) * size_t(dims.y);
+  const size_t stride = axis == 1 ? size_t(dims.x) : slice;
+  const int outer = axis == 1 ? dims.z : dims.y;          // the other axis
+  const size_t outerStride = axis == 1 ? slice : size_t(dims.x);
+  const int chunks = (dims.x + kGroup - 1) / kGroup;
+  parallelFor(size_t(outer) * size_t(chunks), threads, [&](size_t begin, size_t end) {
+    std::vector<LineBuffers> bufs;
+    bufs.reserve(kGroup);
+    for (int g = 0; g < kGroup; ++g) bufs.emplace_back(len);
+    for (size_t job = begin; job < end; ++job) {
+      const int o = int(job / size_t(chunks));
+      const int x0 = int(job % size_t(chunks)) * kGroup;
+      const int G = std::min(kGroup, dims.x - x0);
+      const size_t base = size_t(o) * outerStride + size_t(x0);
+      bool any[kGroup] = {};
+      for (int p = 0; p < len; ++p) {
+        const float* src = &f[base + size_t(p) * stride];
+        for (int g = 0; g < G; ++g) {
+          bufs[g].f[p] = src[g];
+          any[g] = any[g] || src[g] < kInf;
+        }
+      }
+      for (int g = 0; g < G; ++g)
+        if (any[g]) edt1d(bufs[g], len, w);
+      for (int p = 0; p < len; ++p) {
+        float* dst = &f[base + size_t(p) * stride];
+        for (int g = 0; g < G; ++g)
+          if (any[g]) dst[g] = bufs[g].d[p];
+      }
+      if (nearest) {
+        for (int p = 0; p < len; ++p) {
+          const int32_t* src = &(*nearest)[base + size_t(p) * stride];
+          for (int g = 0; g < G; ++g) bufs[g].nearIn[p] = src[g];
+        }
+        for (int p = 0; p < len; ++p) {
+          int32_t* dst = &(*nearest)[base + size_t(p) * stride];
+          for (int g = 0; g < G; ++g)
+            if (any[g]) dst[g] = bufs[g].arg[p] < 0 ? -1 : bufs[g].nearIn[bufs[g].arg[p]];
+        }
+      }
+    }
+  });
+}
+
 void squaredEdt(std::vector<float>& f, glm::ivec3 dims, glm::dvec3 spacing, std::vector<int32_t>* nearest,
                 int threads, bool binaryInput) {
   const size_t n = size_t(dims.x) * size_t(dims.y) * size_t(dims.z);
@@ -125,6 +176,12 @@ void squaredEdt(std::vector<float>& f, glm::ivec3 dims, glm::dvec3 spacing, std:
       if (axis == 1) return (L / size_t(dims.x)) * sliceStride + L % size_t(dims.x);
       return L;
     };
+    if (axis > 0) {
+      // y and z lines are strided: gather kGroup neighbouring lines (consecutive x) at a
+      // time so every cache line read serves kGroup lines instead of one.
+      transformStridedLines(f, nearest, dims, axis, w, threads);
+      continue;
+    }
     parallelFor(lines, threads, [&](size_t begin, size_t end) {
       LineBuffers b(len);
       for (size_t L = begin; L < end; ++L) {
@@ -168,13 +225,21 @@ SignedDistanceVolume signedDistanceFromMask(const std::vector<uint8_t>& inside, 
   // box grown by one voxel (projecting any farther one onto that box comes closer and
   // stays outside), so the inside pass runs on that box only.
   glm::ivec3 blo(dims), bhi(-1);
-  for (int k = 0; k < dims.z; ++k)
-    for (int j = 0; j < dims.y; ++j)
-      for (int i = 0; i < dims.x; ++i)
-        if (inside[grid.linearIndex(i, j, k)]) {
-          blo = glm::min(blo, glm::ivec3(i, j, k));
-          bhi = glm::max(bhi, glm::ivec3(i, j, k));
-        }
+  {
+    size_t li = 0;
+    for (int k = 0; k < dims.z; ++k)
+      for (int j = 0; j < dims.y; ++j) {
+        const uint8_t* row = &inside[li];
+        li += size_t(dims.x);
+        // Only rows with an inside voxel matter; find their first and last one.
+        const uint8_t* first = std::find_if(row, row + dims.x, [](uint8_t m) { return m != 0; });
+        if (first == row + dims.x) continue;
+        const uint8_t* last = row + dims.x - 1;
+        while (*last == 0) --last;
+        blo = glm::min(blo, glm::ivec3(int(first - row), j, k));
+        bhi = glm::max(bhi, glm::ivec3(int(last - row), j, k));
+      }
+  }
   blo = glm::max(blo - 1, glm::ivec3(0));
   bhi = glm::min(bhi + 1, dims - 1);
   // On an isotropic grid the half-voxel offset is the same in every direction and the
