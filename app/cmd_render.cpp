@@ -27,6 +27,7 @@ constexpr const char* kUsage = R"(usage: incise render [VOLUME | --phantom NAME]
   --tf PRESET          ct-bone | ct-soft-tissue | ct-angio | mr-default | fig9 | grayscale
   --window W --level L transfer-function window/level (physical units, e.g. HU)
   --step MM            sampling distance dx along the ray (default 0.5 mm)
+  --reference-step MM  the CPU reference's step (default dx / 4)
   --backend gl|cpu     GL ray caster (default) or the CPU reference
   --context osmesa|egl offscreen GL context (default osmesa)
   --report FILE.json   write the render report (timings, layers, warnings)
@@ -41,7 +42,7 @@ int runRender(const Args& args) {
   try {
     ArgParser p(args,
                 {"phantom", "labels", "series", "scene", "out", "size", "camera", "projection", "tf", "window",
-                 "level", "step", "backend", "context", "report", "save-scene", "phantom-size"},
+                 "level", "step", "reference-step", "backend", "context", "report", "save-scene", "phantom-size"},
                 {"float"});
     if (p.help()) {
       std::cout << kUsage;
@@ -68,6 +69,7 @@ int runRender(const Args& args) {
     scene.volume.phantomSize = p.integer("phantom-size", scene.volume.phantomSize, 0, 1024);
     p.size("size", scene.render.width, scene.render.height);
     scene.render.stepMm = p.number("step", scene.render.stepMm, 1e-3, 100.0);
+    scene.render.referenceStepMm = p.number("reference-step", scene.render.referenceStepMm, 1e-3, 100.0);
     scene.render.floatOutput = scene.render.floatOutput || p.has("float");
     if (auto v = p.get("tf")) {
       try {
@@ -110,6 +112,7 @@ int runRender(const Args& args) {
       writeFileAtomically(*r, std::vector<uint8_t>(j.begin(), j.end()));
     }
     if (auto s = p.get("save-scene")) writeSceneFile(*s, scene);
+    for (const auto& n : report.notes) std::cerr << "incise render: " << n << "\n";
     for (const auto& w : report.warnings) std::cerr << "incise render: warning: " << w << "\n";
     std::cout << "wrote " << std::filesystem::absolute(out).lexically_normal().string() << " (" << image.width << "x"
               << image.height << ", " << report.backend << ", " << report.frameMs << " ms)\n";

@@ -1,18 +1,40 @@
 #include "app/render_backend.h"
 
+#include <memory>
+
 #include "app/arg_parser.h"
+#include "render/clip/clip_resources.h"
+#include "render/gl/context.h"
+#include "render/ray_renderer.h"
 #include "render/reference/reference_renderer.h"
+#include "render/slice_renderer.h"
 
 namespace incise::app {
 
 ImageRGBA renderScene(const Scene& scene, const VolumeData& data, const std::string& backend,
                       const std::string& context, RenderReport& report) {
-  (void)context;
-  if (backend == "cpu") {
-    ReferenceRenderer ref;
-    return ref.render(scene, data, &report);
+  if (backend != "cpu" && backend != "gl") throw UsageError("--backend: expected gl or cpu, got '" + backend + "'");
+  const ClipResources clip = resolveClipResources(scene, data);
+  for (const auto& n : clip.notes) report.notes.push_back(n);
+  if (backend == "cpu") return ReferenceRenderer().render(scene, data, &report, clip.exact);
+
+  gl::Backend b;
+  try {
+    b = gl::backendFromName(context);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--context: ") + e.what());
   }
-  throw UsageError("--backend: expected gl or cpu, got '" + backend + "'");
+  if (b == gl::Backend::Glfw) throw UsageError("--context: offscreen rendering takes osmesa or egl");
+  auto ctx = gl::createContext(b, 16, 16);
+  const ClipTechnique t = scene.clip.enabled() ? scene.clip.technique : ClipTechnique::None;
+  // The ray caster (production) renders none, analytic, ray-depth and the voxel techniques;
+  // only the paper's slice techniques run in the slice renderer.
+  if (RayRenderer::rendersTechnique(t)) {
+    RayRenderer renderer;
+    return renderer.render(scene, data, clip, &report);
+  }
+  SliceRenderer renderer;
+  return renderer.render(scene, data, clip.gl, &report);
 }
 
 }  // namespace incise::app

@@ -274,6 +274,7 @@ Scene parseScene(const std::string& text, const std::string& file) {
     rs.background = r.vec3("background", rs.background);
     rs.earlyTermination = r.number("early_termination", rs.earlyTermination, 0.0, 1.0);
     rs.floatOutput = r.boolean("float_output", rs.floatOutput);
+    rs.referenceStepMm = r.number("reference_step_mm", rs.referenceStepMm, 0.0, 100.0);
     r.finish();
   }
   if (top.has("clip")) {
@@ -402,7 +403,8 @@ std::string sceneToJson(const Scene& s) {
   j["transfer_function"] = {{"window", s.tf.window}, {"level", s.tf.level}, {"points", pts}};
   const RenderSettings& r = s.render;
   j["render"] = {{"width", r.width}, {"height", r.height}, {"step_mm", r.stepMm}, {"background", vec(r.background)},
-                 {"early_termination", r.earlyTermination}, {"float_output", r.floatOutput}};
+                 {"early_termination", r.earlyTermination}, {"float_output", r.floatOutput},
+                 {"reference_step_mm", r.referenceStepMm}};
   json objs = json::array();
   for (const auto& o : s.clip.objects) {
     json jo;

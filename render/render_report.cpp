@@ -15,6 +15,7 @@ std::string RenderReport::toJson() const {
   j["peel_layers"] = peelLayers;
   j["cap_hit_pixels"] = capHitPixels;
   j["non_finite_pixels"] = nonFinitePixels;
+  j["notes"] = notes;
   j["warnings"] = warnings;
   return j.dump(2);
 }

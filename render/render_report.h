@@ -15,7 +15,8 @@ struct RenderReport {
   int peelLayers = 0;             // depth layers found (depth clipping)
   long capHitPixels = 0;          // pixels with more layers than the cap
   long nonFinitePixels = 0;
-  std::vector<std::string> warnings;
+  std::vector<std::string> notes;      // what the render did that the user should know
+  std::vector<std::string> warnings;   // what may make the image wrong
   std::string toJson() const;
 };
 

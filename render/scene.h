@@ -98,6 +98,7 @@ struct RenderSettings {
   double stepMm = 0.5;                  // dx along the ray / between slices
   glm::dvec3 background{0.0};
   double earlyTermination = 1.0 / 512;  // stop a ray when transmittance falls below this
+  double referenceStepMm = 0.0;         // CPU reference step; 0: a quarter of stepMm
   bool floatOutput = false;
 };
 

@@ -93,7 +93,9 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceRay(const Scene& scene, con
     visible = scene.clip.mode == ClipMode::Probe ? intervalIntersection(visible, inside)
                                                  : intervalComplement(inside, a, b);
   }
-  const double dx = options_.stepMm > 0.0 ? options_.stepMm : scene.render.stepMm * 0.25;
+  const double dx = options_.stepMm > 0.0            ? options_.stepMm
+                    : scene.render.referenceStepMm > 0.0 ? scene.render.referenceStepMm
+                                                         : scene.render.stepMm * 0.25;
   const double stopT = options_.earlyTermination;
   const Shading& sh = scene.shading;
   const bool lit = sh.enabled;

@@ -30,7 +30,7 @@ struct ClipGeometry {
 ClipGeometry exactClipGeometry(const ClipSettings& clip, const std::vector<TriangleMesh>& meshes = {});
 
 struct ReferenceOptions {
-  double stepMm = 0.0;         // 0: a quarter of the scene's step
+  double stepMm = 0.0;         // 0: the scene's reference step (or a quarter of its step)
   double earlyTermination = 0.0;
   int threads = 0;             // 0: hardware concurrency
 };
