@@ -288,6 +288,8 @@ Scene parseScene(const std::string& text, const std::string& file) {
     s.clip.combine = c.choice("combine", ClipCombine::Union,
                               {{"union", ClipCombine::Union}, {"intersection", ClipCombine::Intersection}});
     s.clip.maxPeelLayers = c.integer("max_peel_layers", s.clip.maxPeelLayers, 2, 64);
+    s.clip.fadeWidthMm = c.number("fade_width_mm", 0.0, 0.0, 1000.0);
+    s.clip.explodeOffsetMm = c.vec3("explode_offset_mm", glm::dvec3(0.0));
     if (c.has("objects")) {
       const json& objs = c.raw("objects");
       if (!objs.is_array()) c.fail("objects", "expected an array");
@@ -433,6 +435,8 @@ std::string sceneToJson(const Scene& s) {
                {"mode", s.clip.mode == ClipMode::Probe ? "probe" : "cut"},
                {"combine", s.clip.combine == ClipCombine::Union ? "union" : "intersection"},
                {"max_peel_layers", s.clip.maxPeelLayers},
+               {"fade_width_mm", s.clip.fadeWidthMm},
+               {"explode_offset_mm", vec(s.clip.explodeOffsetMm)},
                {"objects", objs}};
   const Shading& sh = s.shading;
   static const char* surf[] = {"none", "skin", "impregnation", "surface"};

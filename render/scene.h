@@ -58,6 +58,14 @@ struct ClipSettings {
   ClipCombine combine = ClipCombine::Union;
   std::vector<ClipObject> objects;
   int maxPeelLayers = 16;
+  // The paper's outlook (section 7): a continuous "clip" volume for smooth fading. The
+  // extinction is scaled by smoothstep(-w/2, w/2, d) of the visible-side distance d to the
+  // clip surface; 0 keeps the hard clip. Needs a clip distance (shapes, clip volumes).
+  double fadeWidthMm = 0.0;
+  // Exploded view (Fig. 11a/b): the clipped-away part is drawn too, displaced by this
+  // offset (mm); zero draws the clipped volume alone.
+  glm::dvec3 explodeOffsetMm{0.0};
+  bool exploded() const { return explodeOffsetMm != glm::dvec3(0.0); }
   bool enabled() const { return technique != ClipTechnique::None && !objects.empty(); }
 };
 

@@ -72,6 +72,12 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
   if (tech == ClipTechnique::RayDepth || tech == ClipTechnique::Analytic)
     throw std::invalid_argument(std::string("clip: technique '") + clipTechniqueName(tech) +
                                 "' belongs to the ray caster, not the slice renderer");
+  if ((scene.clip.exploded() || scene.clip.fadeWidthMm > 0.0) && !isVoxelTechnique(tech))
+    throw std::invalid_argument("clip: fading and exploded views need a voxel clip technique (voxel-distance or voxel-binary) in the slice renderer");
+  if (!scene.segments.empty())
+    throw std::invalid_argument("segments: volume tagging runs in the ray caster, not the slice renderer");
+  if (scene.shading.enabled)
+    throw std::invalid_argument("shading: lit volumes run in the ray caster, not the slice renderer");
   if (depthBased && uploadedId_ != clip.id) {
     meshes_.clear();
     for (const auto& m : clip.meshes) meshes_.push_back(std::make_unique<GpuMesh>(m));
@@ -97,6 +103,14 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
     zMin = std::min(zMin, z);
     zMax = std::max(zMax, z);
   }
+  if (scene.clip.exploded())
+    for (int c = 0; c < 8; ++c) {
+      const glm::dvec3 idx((c & 1) ? data.grid.dims.x - 0.5 : -0.5, (c & 2) ? data.grid.dims.y - 0.5 : -0.5,
+                           (c & 4) ? data.grid.dims.z - 0.5 : -0.5);
+      const double z = glm::dot(data.grid.toWorld(idx) + scene.clip.explodeOffsetMm - fr.eye, fr.forward);
+      zMin = std::min(zMin, z);
+      zMax = std::max(zMax, z);
+    }
   zMin = std::max(zMin, cam.nearMm);
   zMax = std::min(zMax, cam.farMm);
   const double dx = scene.render.stepMm;
@@ -133,6 +147,9 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
     g.glUniform3f(prog.uniform("eye"), float(fr.eye.x), float(fr.eye.y), float(fr.eye.z));
     g.glUniform3f(prog.uniform("forward"), float(fr.forward.x), float(fr.forward.y), float(fr.forward.z));
     g.glUniform1f(prog.uniform("dx"), float(dx));
+    g.glUniform1i(prog.uniform("uExplode"), scene.clip.exploded() ? 1 : 0);
+    const glm::vec3 off(scene.clip.explodeOffsetMm);
+    g.glUniform3f(prog.uniform("uExplodeOffset"), off.x, off.y, off.z);
     const double lo = scene.tf.level - 0.5 * scene.tf.window;
     g.glUniform3f(prog.uniform("transferMap"), float(lo), float(1.0 / scene.tf.window), float(kTransferTableSize));
     g.glActiveTexture(GL_TEXTURE0);

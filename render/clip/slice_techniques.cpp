@@ -409,6 +409,7 @@ class Voxel final : public SliceClipTechnique {
     g.glUniformMatrix4fv(p.uniform("uWorldToClipTex"), 1, GL_FALSE, glm::value_ptr(m));
     g.glUniform1i(p.uniform("uCut"), mode_ == ClipMode::Cut ? 1 : 0);
     g.glUniform1i(p.uniform("uBinary"), binary_ ? 1 : 0);
+    g.glUniform1f(p.uniform("uFadeWidth"), float(f.clip->fadeWidthMm));
     g.glDisable(GL_DEPTH_TEST);
   }
 

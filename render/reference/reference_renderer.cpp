@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 #include <thread>
 
 #include "render/optical_model.h"
@@ -82,6 +83,8 @@ void applySegmentStyle(const Scene& scene, const VolumeData& data, const glm::dv
 ReferenceRenderer::RayResult ReferenceRenderer::traceRay(const Scene& scene, const VolumeData& data,
                                                          const glm::dvec3& o, const glm::dvec3& d,
                                                          double tStart, const ClipGeometry& clip) const {
+  if (clip && (scene.clip.fadeWidthMm > 0.0 || scene.clip.exploded()))
+    return traceFadedOrExploded(scene, data, o, d, tStart, clip);
   RayResult r;
   double a, b;
   if (!intersectVolume(data.grid, o, d, a, b)) return r;
@@ -158,6 +161,108 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceRay(const Scene& scene, con
         return go;
       });
     if (!go) break;
+  }
+  return r;
+}
+
+namespace {
+double smoothstep(double e0, double e1, double x) {
+  const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
+  return t * t * (3.0 - 2.0 * t);
+}
+}  // namespace
+
+ReferenceRenderer::RayResult ReferenceRenderer::traceFadedOrExploded(const Scene& scene, const VolumeData& data,
+                                                                     const glm::dvec3& o, const glm::dvec3& d,
+                                                                     double tStart, const ClipGeometry& clip) const {
+  // Two parts along the ray: A, the volume as clipped (weight 1 inside its visible
+  // intervals, or the fade weight v), and B, the clipped-away part displaced by the
+  // explode offset (weight 1 - v, sampled at p - offset). Where both overlap their media
+  // add: tau = tau_A + tau_B, colour weighted by extinction. Elementary intervals between
+  // all interval ends keep the partial steps exact.
+  const ClipSettings& cs = scene.clip;
+  const double fade = cs.fadeWidthMm;
+  if (fade > 0.0 && !clip.distance)
+    throw std::invalid_argument("clip.fade_width_mm: fading needs a clip distance (procedural shapes or a clip volume)");
+  const double side = cs.mode == ClipMode::Cut ? 1.0 : -1.0;
+  auto visibleWeight = [&](const glm::dvec3& p) { return smoothstep(-0.5 * fade, 0.5 * fade, side * clip.distance(p)); };
+  struct Part {
+    glm::dvec3 shift{0.0};
+    bool removed = false;  // the clipped-away part
+    std::vector<ClipInterval> intervals;
+  };
+  auto partIntervals = [&](const glm::dvec3& shift, bool removed) {
+    Part part{shift, removed, {}};
+    const glm::dvec3 os = o - shift;
+    double a, b;
+    if (!intersectVolume(data.grid, os, d, a, b)) return part;
+    a = std::max(a, tStart);
+    if (!(b > a)) return part;
+    if (fade > 0.0) {
+      part.intervals = {{a, b}};
+      return part;
+    }
+    const auto inside = clip.inside(os, d, a, b);
+    const bool keepInside = (cs.mode == ClipMode::Probe) != removed;
+    part.intervals = keepInside ? intervalIntersection({{a, b}}, inside) : intervalComplement(inside, a, b);
+    return part;
+  };
+  std::vector<Part> parts{partIntervals(glm::dvec3(0.0), false)};
+  if (cs.exploded()) parts.push_back(partIntervals(cs.explodeOffsetMm, true));
+  std::vector<double> ends;
+  for (const auto& part : parts)
+    for (const auto& iv : part.intervals) {
+      ends.push_back(iv.t0);
+      ends.push_back(iv.t1);
+    }
+  std::sort(ends.begin(), ends.end());
+  auto covers = [](const Part& part, double t) {
+    for (const auto& iv : part.intervals)
+      if (t > iv.t0 && t < iv.t1) return true;
+    return false;
+  };
+  const double dx = options_.stepMm > 0.0            ? options_.stepMm
+                    : scene.render.referenceStepMm > 0.0 ? scene.render.referenceStepMm
+                                                         : scene.render.stepMm * 0.25;
+  const Shading& sh = scene.shading;
+  const glm::dvec3 forward = scene.camera.frame().forward;
+  const bool tagged = !scene.segments.empty() && data.labels.has_value();
+  RayResult r;
+  bool go = true;
+  for (size_t e = 0; e + 1 < ends.size() && go; ++e) {
+    const double t0 = ends[e], t1 = ends[e + 1];
+    if (!(t1 > t0)) continue;
+    bool in[2] = {false, false};
+    for (size_t k = 0; k < parts.size(); ++k) in[k] = covers(parts[k], 0.5 * (t0 + t1));
+    if (!in[0] && !in[1]) continue;
+    forEachStep(t0, t1, dx, [&](double t, double ds) {
+      double tau = 0.0;
+      glm::dvec3 weighted(0.0);
+      for (size_t k = 0; k < parts.size(); ++k) {
+        if (!in[k]) continue;
+        const glm::dvec3 p = o + t * d - parts[k].shift;
+        const glm::dvec3 idx = data.grid.toIndex(p);
+        auto smp = scene.tf.at(data.sample(idx));
+        if (tagged) applySegmentStyle(scene, data, idx, smp);
+        if (fade > 0.0) smp.tau *= parts[k].removed ? 1.0 - visibleWeight(p) : visibleWeight(p);
+        glm::dvec3 c = smp.colour;
+        if (sh.enabled) {
+          const glm::dvec3 g = data.gradient(idx);
+          const double gl = glm::length(g);
+          c = optics::blinnPhong(sh, c, gl > 0.0 ? g / gl : glm::dvec3(0, 0, 1), -d, forward,
+                                 optics::gradientConfidence(gl, 1e-3 * scene.tf.window));
+        }
+        tau += smp.tau;
+        weighted += smp.tau * c;
+      }
+      if (tau > 0.0) {
+        const double alpha = 1.0 - std::exp(-tau * ds);
+        r.colour += r.transmittance * alpha * (weighted / tau);
+        r.transmittance *= 1.0 - alpha;
+      }
+      go = r.transmittance > options_.earlyTermination;
+      return go;
+    });
   }
   return r;
 }

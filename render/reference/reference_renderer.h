@@ -51,6 +51,10 @@ class ReferenceRenderer {
                      double tStart, const ClipGeometry& clip) const;
 
  private:
+  // Fading (ClipSettings::fadeWidthMm) and the exploded view (explodeOffsetMm): volume
+  // shading only, no clip-surface models.
+  RayResult traceFadedOrExploded(const Scene& scene, const VolumeData& data, const glm::dvec3& o,
+                                 const glm::dvec3& d, double tStart, const ClipGeometry& clip) const;
   ReferenceOptions options_;
 };
 

@@ -1,38 +1,126 @@
 // Fills hook `clip_intervals` with analytic clipping (ClipTechnique::Analytic): the exact
-// inside intervals of up to MAX_CLIP_SHAPES procedural shapes in closed form, the same
-// formulas as segmentation/clip_shapes.cpp, combined by union or intersection, then kept
-// (probe) or removed (cut) from [a, b] as render/reference/reference_renderer.cpp does.
+// inside intervals of up to MAX_CLIP_SHAPES procedural shapes, posed by their clip
+// object's similarity transform as resolveClipResources folds it, the same formulas as
+// segmentation/clip_shapes.cpp (closed form; the torus by sphere tracing and bisection,
+// INCISE_CLIP_TORUS), combined by union or intersection, then kept (probe) or removed (cut)
+// from [a, b] as render/reference/reference_renderer.cpp does, with the surface normals.
+#include "clip_spans.glsl"
 
-// Mirror of ClipShapeGpu / ClipParamsGpu in render/ray_renderer.cpp (std140, asserted there).
+// Mirror of ClipShapeGpu / ClipParamsGpu in render/ray_clip_parts.cpp (std140, asserted there).
 struct ClipShapeGpu {
   mat4 worldToLocal;  // local = R^T (world - centre) / scale
-  vec4 params;        // x: radius, y: cylinder half height, z: scale, w: kind (ShapeKind order)
-  vec4 halfExtents;   // xyz: box half extents (local)
+  vec4 params;        // x: radius (torus: major), y: cylinder half height, z: scale, w: kind (ShapeKind order)
+  vec4 halfExtents;   // xyz: box half extents (local), w: torus minor radius
 };
 layout(std140, binding = 1) uniform ClipParams {
   ClipShapeGpu shapes[MAX_CLIP_SHAPES];
   ivec4 info;  // x: shape count, y: 0 union / 1 intersection, z: 0 probe / 1 cut
 } clip;
 
-const int kShapeSphere = 0, kShapeBox = 1, kShapeCylinder = 2, kShapeHalfSpace = 3;
+const int kShapeSphere = 0, kShapeBox = 1, kShapeCylinder = 2, kShapeHalfSpace = 3, kShapeTorus = 4;
 
-// Intersection of local [t0, t1] with [lo, hi]; false when empty (pushClipped).
-bool clipToRange(inout vec2 iv, float lo, float hi) {
-  iv = vec2(max(iv.x, lo), min(iv.y, hi));
-  return iv.y > iv.x;
+// Signed distance of shape k in local units (clip_shapes.cpp's sdf*Local).
+float shapeSdfLocal(int kind, ClipShapeGpu s, vec3 p) {
+  if (kind == kShapeSphere) return length(p) - s.params.x;
+  if (kind == kShapeBox) {
+    const vec3 q = abs(p) - s.halfExtents.xyz;
+    return length(max(q, 0.0)) + min(max(q.x, max(q.y, q.z)), 0.0);
+  }
+  if (kind == kShapeCylinder) {
+    const vec2 q = vec2(length(p.xy) - s.params.x, abs(p.z) - s.params.y);
+    return length(max(q, 0.0)) + min(max(q.x, q.y), 0.0);
+  }
+  if (kind == kShapeHalfSpace) return p.z;
+  return length(vec2(length(p.xy) - s.params.x, p.z)) - s.halfExtents.w;
 }
 
-// The inside interval of shape k along o + t d within [tMin, tMax] (world t); every
-// supported shape is convex, so there is at most one.
-bool clipShapeInterval(int k, vec3 ow, vec3 dw, float tMin, float tMax, out vec2 iv) {
+// Unit gradient (local) of the shape's distance field at p: the outward normal on the
+// surface, the parallel-transported normal off it (the reference differentiates the
+// exact SDF numerically; this is its closed form away from the medial axis).
+vec3 shapeNormalLocal(int kind, ClipShapeGpu s, vec3 p) {
+  const vec3 sg = vec3(p.x < 0.0 ? -1.0 : 1.0, p.y < 0.0 ? -1.0 : 1.0, p.z < 0.0 ? -1.0 : 1.0);
+  if (kind == kShapeSphere) return normalize(p);
+  if (kind == kShapeBox) {
+    const vec3 q = abs(p) - s.halfExtents.xyz;
+    if (max(q.x, max(q.y, q.z)) > 0.0) return normalize(max(q, 0.0) * sg);
+    const int axis = q.x >= q.y && q.x >= q.z ? 0 : (q.y >= q.z ? 1 : 2);
+    vec3 n = vec3(0.0);
+    n[axis] = sg[axis];
+    return n;
+  }
+  if (kind == kShapeCylinder) {
+    const float r = length(p.xy);
+    const vec2 radial = p.xy / max(r, 1.0e-30);
+    const vec2 q = vec2(r - s.params.x, abs(p.z) - s.params.y);
+    if (max(q.x, q.y) > 0.0) {
+      const vec2 g = normalize(max(q, 0.0));
+      return vec3(radial * g.x, sg.z * g.y);
+    }
+    return q.x > q.y ? vec3(radial, 0.0) : vec3(0.0, 0.0, sg.z);
+  }
+  if (kind == kShapeHalfSpace) return vec3(0.0, 0.0, 1.0);
+  const float r = length(p.xy);
+  const vec2 q = vec2(r - s.params.x, p.z);
+  return normalize(vec3(p.xy / max(r, 1.0e-30) * q.x, q.y));
+}
+
+// Appends the local interval [t0, t1] clipped to [lo, hi] with its end normals (world).
+void pushShapeSpan(int kind, ClipShapeGpu s, vec3 o, vec3 d, float t0, float t1, float lo, float hi,
+                   inout ClipSpan out_[MAX_INTERVALS], inout int n) {
+  const float c0 = max(t0, lo), c1 = min(t1, hi);
+  if (!(c1 > c0) || n >= MAX_INTERVALS) return;
+  const mat3 toWorld = transpose(mat3(s.worldToLocal));  // R / scale: normalized below
+  out_[n].t = vec2(c0, c1) * s.params.z;
+  out_[n].n0 = t0 > lo ? vec4(normalize(toWorld * shapeNormalLocal(kind, s, o + c0 * d)), 1.0) : vec4(0.0);
+  out_[n].n1 = t1 < hi ? vec4(normalize(toWorld * shapeNormalLocal(kind, s, o + c1 * d)), 1.0) : vec4(0.0);
+  ++n;
+}
+
+#ifdef INCISE_CLIP_TORUS
+// Restricted to the bounding sphere, sphere tracing of the exact (1-Lipschitz) SDF, then
+// bisection of each sign change, as ClipShape::intersect; a minimum step keeps grazing
+// rays bounded.
+void torusSpans(ClipShapeGpu s, vec3 o, vec3 d, float lo, float hi, inout ClipSpan out_[MAX_INTERVALS], inout int n) {
+  const float bound = s.params.x + s.halfExtents.w;
+  const float bq = dot(o, d), c = dot(o, o) - bound * bound * 1.0001;
+  const float disc = bq * bq - c;
+  if (disc <= 0.0) return;
+  float t = max(lo, -bq - sqrt(disc));
+  const float tEnd = min(hi, -bq + sqrt(disc));
+  if (t >= tEnd) return;
+  float ft = shapeSdfLocal(kShapeTorus, s, o + t * d);
+  bool in_ = ft < 0.0;
+  float start = t;
+  for (int it = 0; it < 512 && t < tEnd; ++it) {
+    const float tn = min(t + max(abs(ft), 2.0e-4 * bound), tEnd);
+    const float fn = shapeSdfLocal(kShapeTorus, s, o + tn * d);
+    if ((fn < 0.0) != in_) {
+      float a0 = t, a1 = tn;
+      for (int k = 0; k < 24; ++k) {
+        const float m = 0.5 * (a0 + a1);
+        if ((shapeSdfLocal(kShapeTorus, s, o + m * d) < 0.0) == in_) a0 = m; else a1 = m;
+      }
+      const float tc = 0.5 * (a0 + a1);
+      if (in_) pushShapeSpan(kShapeTorus, s, o, d, start, tc, lo, hi, out_, n);
+      else start = tc;
+      in_ = !in_;
+    }
+    t = tn;
+    ft = fn;
+  }
+  if (in_) pushShapeSpan(kShapeTorus, s, o, d, start, tEnd, lo, hi, out_, n);
+}
+#endif
+
+// The inside spans of shape k along o + t d within [tMin, tMax] (world t).
+int clipShapeSpans(int k, vec3 ow, vec3 dw, float tMin, float tMax, out ClipSpan sp[MAX_INTERVALS]) {
   const ClipShapeGpu s = clip.shapes[k];
   const float scale = s.params.z;
   const vec3 o = (s.worldToLocal * vec4(ow, 1.0)).xyz;
   const vec3 d = mat3(s.worldToLocal) * dw * scale;  // R^T dw: unit length
   const float lo = tMin / scale, hi = tMax / scale;
   const int kind = int(s.params.w + 0.5);
-  iv = vec2(0.0);
-  bool hit = false;
+  int n = 0;
   if (kind == kShapeSphere) {
     const float r = s.params.x;
     const float b = dot(o, d);
@@ -41,8 +129,8 @@ bool clipShapeInterval(int k, vec3 ow, vec3 dw, float tMin, float tMax, out vec2
     if (disc > 0.0) {
       const float c = dot(o, o) - r * r;
       const float q = -b - sign(b) * sqrt(disc);
-      iv = q == 0.0 ? vec2(-sqrt(disc), sqrt(disc)) : vec2(min(q, c / q), max(q, c / q));
-      hit = clipToRange(iv, lo, hi);
+      const vec2 iv = q == 0.0 ? vec2(-sqrt(disc), sqrt(disc)) : vec2(min(q, c / q), max(q, c / q));
+      pushShapeSpan(kind, s, o, d, iv.x, iv.y, lo, hi, sp, n);
     }
   } else if (kind == kShapeBox) {
     const vec3 h = s.halfExtents.xyz;
@@ -57,10 +145,7 @@ bool clipShapeInterval(int k, vec3 ow, vec3 dw, float tMin, float tMax, out vec2
       t0 = max(t0, min(ta, tb));
       t1 = min(t1, max(ta, tb));
     }
-    if (!miss && t1 > t0) {
-      iv = vec2(t0, t1);
-      hit = clipToRange(iv, lo, hi);
-    }
+    if (!miss && t1 > t0) pushShapeSpan(kind, s, o, d, t0, t1, lo, hi, sp, n);
   } else if (kind == kShapeCylinder) {
     const float r = s.params.x, hh = s.params.y;
     vec2 c = vec2(-3.0e38, 3.0e38);
@@ -82,86 +167,70 @@ bool clipShapeInterval(int k, vec3 ow, vec3 dw, float tMin, float tMax, out vec2
       const float za = (-hh - o.z) / d.z, zb = (hh - o.z) / d.z;
       z = vec2(min(za, zb), max(za, zb));
     }
-    if (!miss) {
-      iv = vec2(max(c.x, z.x), min(c.y, z.y));
-      hit = clipToRange(iv, lo, hi);
-    }
+    if (!miss) pushShapeSpan(kind, s, o, d, max(c.x, z.x), min(c.y, z.y), lo, hi, sp, n);
   } else if (kind == kShapeHalfSpace) {  // inside: local z < 0
     if (d.z == 0.0) {
-      iv = vec2(lo, hi);
-      hit = o.z < 0.0 && hi > lo;
+      if (o.z < 0.0) pushShapeSpan(kind, s, o, d, lo - 1.0, hi + 1.0, lo, hi, sp, n);
     } else {
       const float t = -o.z / d.z;
-      iv = d.z > 0.0 ? vec2(lo, min(t, hi)) : vec2(max(t, lo), hi);
-      hit = iv.y > iv.x;
+      if (d.z > 0.0) pushShapeSpan(kind, s, o, d, lo - 1.0, t, lo, hi, sp, n);
+      else pushShapeSpan(kind, s, o, d, t, hi + 1.0, lo, hi, sp, n);
     }
   }
-  iv *= scale;
-  return hit;
+#ifdef INCISE_CLIP_TORUS
+  else if (kind == kShapeTorus) {
+    torusSpans(s, o, d, lo, hi, sp, n);
+  }
+#endif
+  return n;
 }
 
-// Interval-list algebra on sorted, disjoint lists (segmentation/clip_shapes.cpp).
-int clipIntervalUnion(vec2 a[MAX_INTERVALS], int na, vec2 b, out vec2 o[MAX_INTERVALS]) {
-  // b is one interval: insert it in order, then merge touching neighbours.
-  vec2 all[MAX_INTERVALS + 1];
-  int n = 0;
-  bool placed = false;
-  for (int i = 0; i < na; ++i) {
-    if (!placed && b.x < a[i].x) {
-      all[n++] = b;
-      placed = true;
-    }
-    all[n++] = a[i];
-  }
-  if (!placed) all[n++] = b;
-  int m = 0;
-  for (int i = 0; i < n; ++i) {
-    if (m > 0 && all[i].x <= o[m - 1].y) o[m - 1].y = max(o[m - 1].y, all[i].y);
-    else if (m < MAX_INTERVALS) o[m++] = all[i];
-  }
-  return m;
-}
-
-int clipIntervalIntersection(vec2 a[MAX_INTERVALS], int na, vec2 b, out vec2 o[MAX_INTERVALS]) {
-  int m = 0;
-  for (int i = 0; i < na; ++i) {
-    const vec2 x = vec2(max(a[i].x, b.x), min(a[i].y, b.y));
-    if (x.y > x.x) o[m++] = x;
-  }
-  return m;
-}
-
-int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS]) {
-  vec2 inside[MAX_INTERVALS];
+int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS], out vec4 n0[MAX_INTERVALS]) {
+  ClipSpan inside[MAX_INTERVALS];
   int n = 0;
   for (int k = 0; k < clip.info.x; ++k) {
-    vec2 s;
-    const bool hit = clipShapeInterval(k, o, d, a, b, s);
-    vec2 next[MAX_INTERVALS];
+    ClipSpan s[MAX_INTERVALS];
+    const int ns = clipShapeSpans(k, o, d, a, b, s);
     if (k == 0) {
-      if (hit) inside[n++] = s;
+      inside = s;
+      n = ns;
       continue;
     }
-    if (clip.info.y == 0) {
-      if (hit) {
-        n = clipIntervalUnion(inside, n, s, next);
-        inside = next;
-      }
-    } else {
-      n = hit ? clipIntervalIntersection(inside, n, s, next) : 0;
-      inside = next;
+    ClipSpan next[MAX_INTERVALS];
+    n = clip.info.y == 0 ? clipSpanUnion(inside, n, s, ns, next) : clipSpanIntersection(inside, n, s, ns, next);
+    inside = next;
+  }
+  return clipSpansToVisible(inside, n, clip.info.z != 0, a, b, iv, n0);
+}
+
+#ifdef INCISE_CLIP_IMPREGNATION
+// The combined signed distance (world mm): union min, intersection max of the shapes'
+// exact distances, as exactClipGeometry's `distance`.
+float clipDistance(vec3 p) {
+  float dist = 0.0;
+  for (int k = 0; k < clip.info.x; ++k) {
+    const ClipShapeGpu s = clip.shapes[k];
+    const float dk = s.params.z * shapeSdfLocal(int(s.params.w + 0.5), s, (s.worldToLocal * vec4(p, 1.0)).xyz);
+    dist = k == 0 ? dk : (clip.info.y == 0 ? min(dist, dk) : max(dist, dk));
+  }
+  return dist;
+}
+// Its unit gradient: that of the shape selected by the min / max (closed form per shape).
+vec3 clipDistanceNormal(vec3 p) {
+  float dist = 0.0;
+  int chosen = 0;
+  vec3 local = vec3(0.0);
+  for (int k = 0; k < clip.info.x; ++k) {
+    const ClipShapeGpu s = clip.shapes[k];
+    const vec3 lp = (s.worldToLocal * vec4(p, 1.0)).xyz;
+    const float dk = s.params.z * shapeSdfLocal(int(s.params.w + 0.5), s, lp);
+    if (k == 0 || (clip.info.y == 0 ? dk < dist : dk > dist)) {
+      dist = dk;
+      chosen = k;
+      local = lp;
     }
   }
-  if (clip.info.z == 0) {  // probe: keep the inside (already within [a, b])
-    iv = inside;
-    return n;
-  }
-  int m = 0;  // cut: the complement of the inside within [a, b]
-  float t = a;
-  for (int i = 0; i < n; ++i) {
-    if (inside[i].x > t) iv[m++] = vec2(t, min(inside[i].x, b));
-    t = max(t, inside[i].y);
-  }
-  if (t < b) iv[m++] = vec2(t, b);
-  return m;
+  const ClipShapeGpu s = clip.shapes[chosen];
+  return normalize(transpose(mat3(s.worldToLocal)) * shapeNormalLocal(int(s.params.w + 0.5), s, local));
 }
+#endif

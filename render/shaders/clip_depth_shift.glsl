@@ -4,10 +4,12 @@
 // z <= z_back. The view-frustum depth clipping of the shifted depth, 0 <= z - z_front <= 1,
 // is done here explicitly: gl_FragDepth is clamped, not clipped, in a modern pipeline.
 uniform sampler2D uZFront;
-bool clipKeep(vec3 world) {
+float clipWeight(vec3 world) {
   const float zFront = texelFetch(uZFront, ivec2(gl_FragCoord.xy), 0).r;
   const float shifted = gl_FragCoord.z - zFront;
-  if (shifted < 0.0 || shifted > 1.0) return false;
+  if (shifted < 0.0 || shifted > 1.0) return 0.0;
   gl_FragDepth = shifted;
-  return true;
+  return 1.0;
 }
+// Depth-based tests see only this fragment's own pixel and depth: no exploded view.
+float removedWeight(vec3 world) { return 0.0; }

@@ -3,7 +3,9 @@
 // boundaries. Pairs are processed in compositing order, front to back.
 uniform sampler2DArray uIntervals;  // RG32F: (z_start, z_end) per pair, (1, 1) when empty
 uniform int uInterval;
-bool clipKeep(vec3 world) {
+float clipWeight(vec3 world) {
   const vec2 iv = texelFetch(uIntervals, ivec3(ivec2(gl_FragCoord.xy), uInterval), 0).rg;
-  return gl_FragCoord.z >= iv.x && gl_FragCoord.z <= iv.y;
+  return gl_FragCoord.z >= iv.x && gl_FragCoord.z <= iv.y ? 1.0 : 0.0;
 }
+// Depth-based tests see only this fragment's own pixel and depth: no exploded view.
+float removedWeight(vec3 world) { return 0.0; }

@@ -4,11 +4,13 @@
 uniform sampler2DShadow uShadowFront;  // compare LEQUAL: 1 where fragment z <= z_front
 uniform sampler2DShadow uShadowBack;   // compare LEQUAL: 1 where fragment z <= z_back
 uniform int uCut;
-bool clipKeep(vec3 world) {
+float clipWeight(vec3 world) {
   const vec2 uv = gl_FragCoord.xy / vec2(textureSize(uShadowFront, 0));
   const float inFront = texture(uShadowFront, vec3(uv, gl_FragCoord.z));
   const float beforeBack = texture(uShadowBack, vec3(uv, gl_FragCoord.z));
   const float probeAlpha = (1.0 - inFront) * beforeBack;
   const float alpha = uCut != 0 ? 1.0 - probeAlpha : probeAlpha;
-  return alpha >= 0.5;
+  return alpha >= 0.5 ? 1.0 : 0.0;
 }
+// Depth-based tests see only this fragment's own pixel and depth: no exploded view.
+float removedWeight(vec3 world) { return 0.0; }

@@ -10,20 +10,40 @@ uniform vec3 eye;
 uniform vec3 forward;
 uniform float dx;              // slice distance along the view direction (mm)
 uniform int orthographic;
+uniform int uExplode;          // exploded view: also draw the clipped-away part ...
+uniform vec3 uExplodeOffset;   // ... displaced by this offset (mm)
 in vec3 worldPos;
 layout(location = 0) out vec4 outColour;
 
-// HOOK: clip_test - defines `bool clipKeep(vec3 world)`: false clips this fragment away; a technique that shifts or maps the fragment depth writes gl_FragDepth there (on every path that returns true).
+// HOOK: clip_test - defines `float clipWeight(vec3 world)`: 0 clips this fragment away, 1 keeps it, values between fade its extinction (continuous clip volumes); and `float removedWeight(vec3 world)`: the weight of the clipped-away part at world, for exploded views (0 where a technique cannot tell). A technique that shifts or maps the fragment depth writes gl_FragDepth in clipWeight, on every path that returns a non-zero weight.
+
+bool insideVolume(vec3 tex) { return all(greaterThanEqual(tex, vec3(0.0))) && all(lessThanEqual(tex, vec3(1.0))); }
+
+vec4 classify(vec3 tex) {
+  const float value = texture(uVolume, tex).r;
+  const float u = clamp((value - transferMap.x) * transferMap.y, 0.0, 1.0);
+  return texture(uTransfer, (u * (transferMap.z - 1.0) + 0.5) / transferMap.z);
+}
 
 void main() {
   const vec3 tex = (worldToTex * vec4(worldPos, 1.0)).xyz;
-  if (any(lessThan(tex, vec3(0.0))) || any(greaterThan(tex, vec3(1.0)))) discard;
-  if (!clipKeep(worldPos)) discard;
-  const float value = texture(uVolume, tex).r;
-  const float u = clamp((value - transferMap.x) * transferMap.y, 0.0, 1.0);
-  const vec4 ct = texture(uTransfer, (u * (transferMap.z - 1.0) + 0.5) / transferMap.z);
+  float w = insideVolume(tex) ? clipWeight(worldPos) : 0.0;
+  // The clipped-away part, displaced: sampled where it came from.
+  float wRemoved = 0.0;
+  vec3 texRemoved = tex;
+  if (uExplode != 0) {
+    const vec3 source = worldPos - uExplodeOffset;
+    texRemoved = (worldToTex * vec4(source, 1.0)).xyz;
+    if (insideVolume(texRemoved)) wRemoved = removedWeight(source);
+  }
+  if (!(w > 0.0) && !(wRemoved > 0.0)) discard;
+  const vec4 a = w > 0.0 ? classify(tex) : vec4(0.0);
+  const vec4 b = wRemoved > 0.0 ? classify(texRemoved) : vec4(0.0);
+  // Overlapping media add their extinctions; the colour is weighted by extinction.
+  const float tau = a.a * w + b.a * wRemoved;
+  const vec3 colour = tau > 0.0 ? (a.rgb * a.a * w + b.rgb * b.a * wRemoved) / tau : vec3(0.0);
   // The slice distance along this ray: dx / cos(angle to the view axis).
   const float ds = orthographic != 0 ? dx : dx / dot(normalize(worldPos - eye), forward);
-  const float alpha = 1.0 - exp(-ct.a * ds);
-  outColour = vec4(ct.rgb * alpha, alpha);
+  const float alpha = 1.0 - exp(-tau * ds);
+  outColour = vec4(colour * alpha, alpha);
 }

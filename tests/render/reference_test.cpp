@@ -192,3 +192,61 @@ TEST(Reference, SegmentStylesRecolourHideAndGhost) {
 
 }  // namespace
 }  // namespace incise
+
+namespace incise {
+namespace {
+
+class FadeAndExplode : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    Grid g;
+    g.dims = glm::ivec3(32);
+    g.spacing = glm::dvec3(2.0);
+    g.origin = -g.toWorld(glm::dvec3(15.5));
+    data = VolumeData::fromVolume(Volume::fromFloats(g, std::vector<float>(g.voxelCount(), 0.5f)));
+    scene.tf = TransferFunction::preset("grayscale");
+    scene.clip.technique = ClipTechnique::Analytic;
+    scene.clip.mode = ClipMode::Cut;
+    ClipObject o;
+    o.shape = ClipShape::sphere(glm::dvec3(0.0), 10.0);
+    scene.clip.objects = {o};
+    clip = exactClipGeometry(scene.clip);
+    tau = scene.tf.at(0.5).tau;
+  }
+  double transmittance(const glm::dvec3& origin) const {
+    return ReferenceRenderer({0.05, 0.0, 1}).traceRay(scene, data, origin, glm::dvec3(0, 1, 0), 0.0, clip).transmittance;
+  }
+  VolumeData data;
+  Scene scene;
+  ClipGeometry clip;
+  double tau = 0;
+};
+
+TEST_F(FadeAndExplode, FadeIsSymmetricAroundTheSurfaceAndTendsToTheHardClip) {
+  // Along a ray through the centre, the smoothstep fade removes exactly as much optical
+  // depth inside the surface as it keeps outside: the total equals the hard cut
+  // (chord 20 mm of 64 mm), up to the sphere's curvature (tiny for a 2 mm fade).
+  scene.clip.fadeWidthMm = 2.0;
+  EXPECT_NEAR(-std::log(transmittance({0, -100, 0})) / tau, 64.0 - 20.0, 0.02);
+  scene.clip.fadeWidthMm = 0.0;
+  const double hard = transmittance({6, -100, 0});
+  scene.clip.fadeWidthMm = 0.01;
+  EXPECT_NEAR(transmittance({6, -100, 0}), hard, 1e-4);
+  scene.clip.fadeWidthMm = 8.0;  // a wide fade is visibly different
+  EXPECT_GT(std::abs(transmittance({6, -100, 0}) - hard), 1e-3);
+}
+
+TEST_F(FadeAndExplode, ExplodedPartIsTheProbeDisplaced) {
+  // The removed sphere, moved 100 mm along +x, is where a ray through x = 100 sees it:
+  // 20 mm of medium through its centre, and the rest of the block is gone there.
+  scene.clip.explodeOffsetMm = glm::dvec3(100, 0, 0);
+  EXPECT_NEAR(transmittance({100, -100, 0}), std::exp(-tau * 20.0), 1e-9);
+  // The block itself is still cut: 64 - 20 mm through its centre.
+  EXPECT_NEAR(transmittance({0, -100, 0}), std::exp(-tau * 44.0), 1e-9);
+  // A small displacement overlaps the parts: their media add where they overlap.
+  scene.clip.explodeOffsetMm = glm::dvec3(0, 5, 0);
+  EXPECT_NEAR(transmittance({0, -100, 0}), std::exp(-tau * 64.0), 1e-9);
+}
+
+}  // namespace
+}  // namespace incise

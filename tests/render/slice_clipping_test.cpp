@@ -285,3 +285,35 @@ TEST_F(SliceClipping, PosedClipVolumeMatchesRevoxelizing) {
 
 }  // namespace
 }  // namespace incise
+
+namespace incise {
+namespace {
+
+TEST_F(SliceClipping, FadedClipVolumeMatchesReference) {
+  // The paper's outlook: a continuous clip volume fades the cut over 6 mm.
+  clipWith(ClipTechnique::VoxelDistance, ClipMode::Cut, kSphere);
+  scene_.clip.objects[0].sdfSpacingMm = 1.0;
+  scene_.clip.fadeWidthMm = 6.0;
+  expectAccurate(compare("sphere cut faded 6 mm, voxel-distance"), lastReport_);
+}
+
+TEST_F(SliceClipping, ExplodedViewMatchesReference) {
+  // Fig. 11a: the clipped-away sphere is drawn beside the rest, displaced 30 mm.
+  scene_.camera = Camera::framing(data_.grid.centre() + glm::dvec3(15, 0, 0), 2.0 * data_.grid.diagonal(), 35.0, 25.0);
+  clipWith(ClipTechnique::VoxelDistance, ClipMode::Cut, kSphere);
+  scene_.clip.objects[0].sdfSpacingMm = 1.0;
+  scene_.clip.explodeOffsetMm = glm::dvec3(30, -10, 10);
+  const auto e = compare("exploded sphere, voxel-distance");
+  expectAccurate(e, lastReport_);
+  EXPECT_THROW(
+      {
+        clipWith(ClipTechnique::Multipass, ClipMode::Cut, kSphere);
+        scene_.clip.explodeOffsetMm = glm::dvec3(30, 0, 0);
+        renderer_.reset();
+        compare("exploded multipass (refused)");
+      },
+      std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace incise
