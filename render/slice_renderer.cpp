@@ -87,6 +87,9 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
   for (size_t i = 0; i < meshes_.size() && depthBased; ++i)
     instances.push_back({meshes_[i].get(), clip.poses.at(i)});
   if (depthBased && instances.empty()) throw std::invalid_argument("clip: no clip mesh given");
+  if (depthBased && tech != ClipTechnique::Multipass && instances.size() > 1)
+    throw std::invalid_argument(std::string("clip: ") + clipTechniqueName(tech) +
+                                " takes one convex clip object; use multipass to combine several");
   const gl::Program& prog = program(technique ? technique->snippet() : "clip_slice_none.glsl");
   const double setupMs = msSince(setupStart);
 

@@ -317,3 +317,30 @@ TEST_F(SliceClipping, ExplodedViewMatchesReference) {
 
 }  // namespace
 }  // namespace incise
+
+namespace incise {
+namespace {
+
+TEST_F(SliceClipping, MultipassCombinesSeveralObjects) {
+  // Two overlapping spheres: union and intersection by per-object winding counts.
+  ClipObject a, b;
+  a.shape = ClipShape::sphere(glm::dvec3(12, -12, 12), 14.0);
+  b.shape = ClipShape::sphere(glm::dvec3(12, -2, 16), 12.0);
+  for (ClipCombine combine : {ClipCombine::Union, ClipCombine::Intersection})
+    for (ClipMode mode : {ClipMode::Cut, ClipMode::Probe}) {
+      scene_.clip.technique = ClipTechnique::Multipass;
+      scene_.clip.mode = mode;
+      scene_.clip.combine = combine;
+      scene_.clip.objects = {a, b};
+      renderer_.reset();
+      expectAccurate(compare(std::string("two spheres, ") + (combine == ClipCombine::Union ? "union, " : "intersection, ") +
+                             (mode == ClipMode::Cut ? "cut" : "probe")),
+                     lastReport_);
+    }
+  scene_.clip.technique = ClipTechnique::ShadowTest;
+  renderer_.reset();
+  EXPECT_THROW(compare("two spheres, shadow-test (refused)"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace incise
