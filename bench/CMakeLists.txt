@@ -11,3 +11,7 @@ target_link_libraries(incise_bench_segmentation PRIVATE incise_segmentation)
 # Error versus frame time of every clipping technique (lead).
 incise_add_benchmark(incise_bench_clipping bench_clipping.cpp)
 target_link_libraries(incise_bench_clipping PRIVATE incise_render_gl)
+
+# The GL ray caster's frame time per feature (llvmpipe, OSMesa).
+incise_add_benchmark(incise_bench_render bench_render.cpp)
+target_link_libraries(incise_bench_render PRIVATE incise_render_gl)

@@ -20,6 +20,8 @@ add_subdirectory(gl)
 add_library(incise_render_gl
   features.cpp
   ray_renderer.cpp
+  ray_clip_parts.cpp
+  ray_shading_parts.cpp
   volume_textures.cpp
   gpu_mesh.cpp
   depth_layers.cpp

@@ -39,6 +39,11 @@ void DepthLayers::allocate(int w, int h, int maxLayers) {
   g.glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_RG32F, w, h, maxLayers);
   g.glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   g.glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  normals_ = gl::Texture::create();
+  g.glBindTexture(GL_TEXTURE_2D_ARRAY, normals_.id());
+  g.glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_RGBA32F, w, h, maxLayers);
+  g.glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  g.glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   depth_ = gl::Texture::create();
   g.glBindTexture(GL_TEXTURE_2D, depth_.id());
   g.glTexStorage2D(GL_TEXTURE_2D, 1, GL_DEPTH_COMPONENT32F, w, h);
@@ -58,8 +63,11 @@ bool DepthLayers::peel(const std::vector<ClipMeshInstance>& meshes, const glm::d
   else g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, scratch_.id(), 0);
   g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, prev_[pass % 2].id(), 0);
   g.glFramebufferTexture(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, depth_.id(), 0);
-  const GLenum bufs[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-  g.glDrawBuffers(2, bufs);
+  const bool normals = withNormals_ && pass < capacity_;
+  if (normals) g.glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, normals_.id(), 0, pass);
+  else g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, 0, 0);
+  const GLenum bufs[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+  g.glDrawBuffers(normals ? 3 : 2, bufs);
   gl::checkFramebuffer("depth peel pass " + std::to_string(pass));
   const float emptyLayer[4] = {1.0f, 0.0f, 0.0f, 0.0f};
   const float farDepth[4] = {1.0f, 0.0f, 0.0f, 0.0f};
@@ -77,6 +85,8 @@ bool DepthLayers::peel(const std::vector<ClipMeshInstance>& meshes, const glm::d
   for (size_t i = 0; i < meshes.size(); ++i) {
     const glm::mat4 mvp(viewProj * meshes[i].model);
     g.glUniformMatrix4fv(program_.uniform("modelViewProjection"), 1, GL_FALSE, glm::value_ptr(mvp));
+    const glm::mat4 model(meshes[i].model);
+    g.glUniformMatrix4fv(program_.uniform("model"), 1, GL_FALSE, glm::value_ptr(model));
     g.glUniform1f(program_.uniform("objectCode"), float(i + 1));
     // A mirroring pose flips the winding: keep "front" meaning "outside".
     g.glFrontFace(glm::determinant(glm::dmat3(meshes[i].model)) < 0.0 ? GL_CW : GL_CCW);
@@ -90,9 +100,10 @@ bool DepthLayers::peel(const std::vector<ClipMeshInstance>& meshes, const glm::d
 }
 
 void DepthLayers::build(const std::vector<ClipMeshInstance>& meshes, const Camera& camera, int w, int h,
-                        int maxLayers) {
+                        int maxLayers, bool withNormals) {
   const auto& g = gl::fn();
   allocate(w, h, maxLayers);
+  withNormals_ = withNormals;
   const glm::dmat4 viewProj = camera.projectionMatrix(double(w) / h) * camera.view();
   g.glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
   gl::ScopedViewport viewport(0, 0, w, h);
@@ -121,6 +132,7 @@ void DepthLayers::build(const std::vector<ClipMeshInstance>& meshes, const Camer
     for (size_t p = 0; p < size_t(w) * h; ++p)
       if (rg[p * 2] < 1.0f) ++capHit_;
   }
+  g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, 0, 0);
   g.glBindFramebuffer(GL_FRAMEBUFFER, 0);
   gl::checkGlError("build depth layers");
 }

@@ -33,10 +33,12 @@ struct ClipMeshInstance {
 class DepthLayers {
  public:
   DepthLayers();  // needs a current context
-  // Peels `meshes` as seen by `camera` at width x height.
+  // Peels `meshes` as seen by `camera` at width x height. `withNormals`: also fill
+  // normals() with each fragment's unit face normal (world), for lighting clip surfaces.
   void build(const std::vector<ClipMeshInstance>& meshes, const Camera& camera, int width, int height,
-             int maxLayers);
+             int maxLayers, bool withNormals = false);
   GLuint texture() const { return layers_.id(); }  // GL_TEXTURE_2D_ARRAY, RG32F
+  GLuint normals() const { return normals_.id(); }  // GL_TEXTURE_2D_ARRAY, RGBA32F (withNormals)
   int layerCount() const { return count_; }        // layers holding at least one fragment
   long capHitPixels() const { return capHit_; }
   int width() const { return width_; }
@@ -52,10 +54,11 @@ class DepthLayers {
 
   gl::Program program_;
   gl::Framebuffer fbo_;
-  gl::Texture layers_, depth_, prev_[2], scratch_;
+  gl::Texture layers_, normals_, depth_, prev_[2], scratch_;
   gl::Query query_;
   int width_ = 0, height_ = 0, capacity_ = 0, count_ = 0;
   long capHit_ = 0;
+  bool withNormals_ = false;
 };
 
 }  // namespace incise

@@ -16,11 +16,24 @@ enum class Feature : uint32_t {
   Clip = 1u << 1,          // some clip geometry restricts the integrated intervals
   ClipAnalytic = 1u << 2,  // ...given by procedural shapes in closed form (clip_analytic.glsl)
   Shading = 1u << 3,       // gradient (Phong) shading of the volume
+  ClipTorus = 1u << 4,     // ClipAnalytic with a torus (sphere tracing + bisection)
+  ClipDepth = 1u << 5,     // ClipTechnique::RayDepth: peeled depth layers of clip meshes
+  ClipVoxelBinary = 1u << 6,    // ClipTechnique::VoxelBinary: nearest inside mask
+  ClipVoxelDistance = 1u << 7,  // ClipTechnique::VoxelDistance: trilinear signed distance
+  GradientTexture = 1u << 8,    // Shading from a precomputed gradient texture
+  ClipSkin = 1u << 9,           // Shading: clip surface model "skin" (5.2)
+  ClipImpregnation = 1u << 10,  // Shading: impregnation layer (5.2-5.4)
+  ClipSurface = 1u << 11,       // Shading: the clip surface as a lit layer (5.5)
+  Tagging = 1u << 12,           // volume tagging: per-label style (scene.segments)
 };
 
 // Compile-time limits shared by the GLSL (#define block) and the C++ parameter blocks.
 inline constexpr int kMaxClipShapes = 4;
 inline constexpr int kMaxClipIntervals = 8;
+inline constexpr int kMaxDepthIntervals = 16;  // depth / voxel variants: many layers per ray
+inline constexpr int kMaxLights = 4;
+inline constexpr int kMaxSegmentStyles = 32;
+inline constexpr int kMaxDepthObjects = 4;     // winding counts per pixel (ivec4)
 
 struct VariantKey {
   uint32_t bits = 0;

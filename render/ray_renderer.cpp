@@ -1,10 +1,9 @@
 #include "render/ray_renderer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <algorithm>
 #include <cstddef>
-#include <cstdint>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -14,6 +13,8 @@
 
 #include "render/gl/gl_util.h"
 #include "render/gl/program.h"
+#include "render/ray_parts.h"
+#include "render/volume_textures.h"
 
 namespace incise {
 
@@ -22,9 +23,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
-constexpr int kTransferTableSize = 4096;
-
-// std140 mirrors of render/shaders/ray_params.glsl and clip_analytic.glsl.
+// std140 mirror of render/shaders/ray_params.glsl.
 struct RayParamsGpu {
   float worldToTex[16];
   float eye[4], forward[4], right[4], up[4];
@@ -37,35 +36,29 @@ static_assert(sizeof(RayParamsGpu) == 64 + 8 * 16, "RayParams: std140 size");
 static_assert(offsetof(RayParamsGpu, eye) == 64 && offsetof(RayParamsGpu, transfer) == 64 + 7 * 16,
               "RayParams: std140 offsets");
 
-struct ClipShapeGpu {
-  float worldToLocal[16];
-  float params[4];       // radius, half height, scale, kind
-  float halfExtents[4];
-};
-struct ClipParamsGpu {
-  ClipShapeGpu shapes[kMaxClipShapes];
-  int32_t info[4];  // count, combine (0 union, 1 intersection), mode (0 probe, 1 cut)
-};
-static_assert(sizeof(ClipShapeGpu) == 96, "ClipShapeGpu: std140 array stride");
-static_assert(sizeof(ClipParamsGpu) == 96 * kMaxClipShapes + 16, "ClipParams: std140 size");
-
 void put3(float* dst, const glm::dvec3& v, double w = 0.0) {
   dst[0] = float(v.x);
   dst[1] = float(v.y);
   dst[2] = float(v.z);
   dst[3] = float(w);
 }
-void putMat(float* dst, const glm::dmat4& m) {
-  const glm::mat4 f(m);
-  std::copy(glm::value_ptr(f), glm::value_ptr(f) + 16, dst);
-}
 
-// The snippets that fill raycast.frag's hooks for a variant.
+// The snippets that fill raycast.frag's hooks for a variant: one per feature.
 gl::HookMap hooksFor(VariantKey key) {
-  gl::HookMap hooks;
-  hooks["classify"] = "classify_tf.glsl";
-  hooks["clip_intervals"] = key.has(Feature::ClipAnalytic) ? "clip_analytic.glsl" : "clip_none.glsl";
-  return hooks;
+  gl::HookMap h;
+  h["classify"] = key.has(Feature::Tagging) ? "classify_tagged.glsl" : "classify_tf.glsl";
+  if (key.has(Feature::ClipAnalytic)) h["clip_intervals"] = "clip_analytic.glsl";
+  else if (key.has(Feature::ClipDepth)) h["clip_intervals"] = "clip_depth.glsl";
+  else if (key.has(Feature::ClipVoxelBinary) || key.has(Feature::ClipVoxelDistance)) h["clip_intervals"] = "clip_voxel_ray.glsl";
+  else h["clip_intervals"] = "clip_none.glsl";
+  const bool lit = key.has(Feature::Shading);
+  h["gradient"] = !lit ? "gradient_none.glsl" : key.has(Feature::GradientTexture) ? "gradient_texture.glsl" : "gradient_central.glsl";
+  h["shade"] = lit ? "shade_phong.glsl" : "shade_none.glsl";
+  if (lit && key.has(Feature::ClipSkin)) h["clip_surface"] = "clip_surface_skin.glsl";
+  else if (lit && key.has(Feature::ClipImpregnation)) h["clip_surface"] = "clip_surface_impregnation.glsl";
+  else if (lit && key.has(Feature::ClipSurface)) h["clip_surface"] = "clip_surface_layer.glsl";
+  else h["clip_surface"] = "clip_surface_none.glsl";
+  return h;
 }
 
 gl::ProgramDesc programDesc(VariantKey key) {
@@ -79,7 +72,7 @@ gl::ProgramDesc programDesc(VariantKey key) {
 }
 
 // Throws std::invalid_argument for what the GL ray caster cannot render faithfully.
-void checkSupported(const Scene& scene, const VolumeData& data) {
+void checkSupported(const Scene& scene, const VolumeData& data, const ClipResources& clip) {
   const auto& r = scene.render;
   if (r.width <= 0 || r.height <= 0)
     throw std::invalid_argument("render.width/height: expected > 0, got " + std::to_string(r.width) + "x" +
@@ -89,21 +82,19 @@ void checkSupported(const Scene& scene, const VolumeData& data) {
   if (data.grid.voxelCount() == 0 || data.values.size() != data.grid.voxelCount())
     throw std::invalid_argument("volume: expected " + std::to_string(data.grid.voxelCount()) + " values, got " +
                                 std::to_string(data.values.size()));
+  ray::TaggingPart::check(scene);
   if (!scene.clip.enabled()) return;
-  if (scene.clip.technique != ClipTechnique::Analytic)
-    throw std::invalid_argument(std::string("clip.technique: the GL ray caster renders 'none' and 'analytic', got '") +
-                                clipTechniqueName(scene.clip.technique) + "'");
-  if (int(scene.clip.objects.size()) > kMaxClipShapes)
-    throw std::invalid_argument("clip.objects: analytic clipping takes at most " + std::to_string(kMaxClipShapes) +
-                                " shapes, got " + std::to_string(scene.clip.objects.size()));
-  for (size_t i = 0; i < scene.clip.objects.size(); ++i) {
-    const auto& o = scene.clip.objects[i];
-    const std::string where = "clip.objects[" + std::to_string(i) + "]";
-    if (!o.shape) throw std::invalid_argument(where + ": analytic clipping needs a procedural shape");
-    if (o.shape->kind == ShapeKind::Torus)
-      throw std::invalid_argument(where + ": the GL ray caster has no closed form for a torus");
-    if (!(o.shape->scale > 0.0)) throw std::invalid_argument(where + ": expected scale > 0");
-  }
+  const ClipTechnique t = scene.clip.technique;
+  if (scene.clip.fadeWidthMm > 0.0 || scene.clip.exploded())
+    throw std::invalid_argument("clip.fade_width_mm / clip.explode_offset_mm: not in the GL ray caster yet "
+                                "(the CPU reference and the slice renderer's voxel techniques have them)");
+  if (!RayRenderer::rendersTechnique(t))
+    throw std::invalid_argument(std::string("clip.technique: '") + clipTechniqueName(t) +
+                                "' is a slice technique (SliceRenderer); the GL ray caster renders none, analytic, "
+                                "ray-depth, voxel-binary and voxel-distance");
+  if (t == ClipTechnique::Analytic) ray::AnalyticClip::check(scene.clip);
+  if (t == ClipTechnique::RayDepth) ray::DepthClip::check(scene.clip, clip);
+  if (t == ClipTechnique::VoxelBinary || t == ClipTechnique::VoxelDistance) ray::VoxelClip::check(clip);
 }
 
 RayParamsGpu rayParams(const Scene& scene, const VolumeData& data) {
@@ -111,7 +102,8 @@ RayParamsGpu rayParams(const Scene& scene, const VolumeData& data) {
   const Grid& g = data.grid;
   const glm::dmat4 indexToTex = glm::scale(glm::dmat4(1.0), 1.0 / glm::dvec3(g.dims)) *
                                 glm::translate(glm::dmat4(1.0), glm::dvec3(0.5));
-  putMat(p.worldToTex, indexToTex * g.worldToIndex());
+  const glm::mat4 w2t(indexToTex * g.worldToIndex());
+  std::copy(glm::value_ptr(w2t), glm::value_ptr(w2t) + 16, p.worldToTex);
   const Camera& cam = scene.camera;
   const Camera::Frame f = cam.frame();
   put3(p.eye, f.eye);
@@ -134,29 +126,6 @@ RayParamsGpu rayParams(const Scene& scene, const VolumeData& data) {
   return p;
 }
 
-ClipParamsGpu clipParams(const ClipSettings& clip) {
-  ClipParamsGpu c{};
-  int n = 0;
-  for (const auto& obj : clip.objects) {
-    const ClipShape& s = *obj.shape;
-    ClipShapeGpu& g = c.shapes[n++];
-    // local = R^T (world - centre) / scale (ClipShape::toLocal).
-    const glm::dmat3 rt = glm::transpose(s.rotation) / s.scale;
-    glm::dmat4 m(rt);
-    m[3] = glm::dvec4(-(rt * s.centre), 1.0);
-    putMat(g.worldToLocal, m);
-    g.params[0] = float(s.radius);
-    g.params[1] = float(s.halfHeight);
-    g.params[2] = float(s.scale);
-    g.params[3] = float(int(s.kind));
-    put3(g.halfExtents, s.halfExtents);
-  }
-  c.info[0] = n;
-  c.info[1] = clip.combine == ClipCombine::Union ? 0 : 1;
-  c.info[2] = clip.mode == ClipMode::Probe ? 0 : 1;
-  return c;
-}
-
 }  // namespace
 
 struct RayRenderer::Impl {
@@ -164,68 +133,33 @@ struct RayRenderer::Impl {
   std::set<VariantKey> warmed;  // programs drawn once (driver compile done)
   gl::VertexArray emptyVao = gl::VertexArray::create();
   gl::Buffer rayUbo = gl::Buffer::create();
-  gl::Buffer clipUbo = gl::Buffer::create();
-  gl::Texture volume, transfer;
-  const float* volumeData = nullptr;  // what `volume` holds (data pointer and dims)
-  glm::ivec3 volumeDims{0};
-  std::vector<float> transferTable;
+  VolumeTextures textures;
   gl::ColorTarget target;
+  ray::AnalyticClip analytic;
+  ray::DepthClip depth;
+  ray::VoxelClip voxel;
+  ray::ShadingPart shading;
+  ray::TaggingPart tagging;
 
   const gl::Program& program(VariantKey key) {
     auto it = programs.find(key);
     if (it == programs.end()) it = programs.emplace(key, gl::Program::build(programDesc(key))).first;
     return it->second;
   }
-
-  void uploadVolume(const VolumeData& data) {
-    if (volume && volumeData == data.values.data() && volumeDims == data.grid.dims) return;
-    const auto& g = gl::fn();
-    volume = gl::Texture::create();
-    g.glBindTexture(GL_TEXTURE_3D, volume.id());
-    g.glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    const glm::ivec3 d = data.grid.dims;
-    g.glTexImage3D(GL_TEXTURE_3D, 0, GL_R32F, d.x, d.y, d.z, 0, GL_RED, GL_FLOAT, data.values.data());
-    g.glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    g.glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
-      g.glTexParameteri(GL_TEXTURE_3D, w, GL_CLAMP_TO_EDGE);
-    g.glBindTexture(GL_TEXTURE_3D, 0);
-    gl::checkGlError("uploading the " + std::to_string(d.x) + "x" + std::to_string(d.y) + "x" +
-                     std::to_string(d.z) + " R32F volume");
-    volumeData = data.values.data();
-    volumeDims = d;
-  }
-
-  void uploadTransfer(const TransferFunction& tf) {
-    std::vector<float> table = tf.table(kTransferTableSize);
-    if (transfer && table == transferTable) return;
-    const auto& g = gl::fn();
-    if (!transfer) transfer = gl::Texture::create();
-    g.glBindTexture(GL_TEXTURE_1D, transfer.id());
-    g.glTexImage1D(GL_TEXTURE_1D, 0, GL_RGBA32F, kTransferTableSize, 0, GL_RGBA, GL_FLOAT, table.data());
-    g.glTexParameteri(GL_TEXTURE_1D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    g.glTexParameteri(GL_TEXTURE_1D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    g.glTexParameteri(GL_TEXTURE_1D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    g.glBindTexture(GL_TEXTURE_1D, 0);
-    gl::checkGlError("uploading the transfer-function table");
-    transferTable = std::move(table);
-  }
-
-  template <class T>
-  void uploadBlock(const gl::Buffer& ubo, GLuint binding, const T& block) {
-    const auto& g = gl::fn();
-    g.glBindBuffer(GL_UNIFORM_BUFFER, ubo.id());
-    g.glBufferData(GL_UNIFORM_BUFFER, sizeof(T), &block, GL_DYNAMIC_DRAW);
-    g.glBindBufferBase(GL_UNIFORM_BUFFER, binding, ubo.id());
-    g.glBindBuffer(GL_UNIFORM_BUFFER, 0);
-  }
 };
 
 RayRenderer::RayRenderer() : impl_(std::make_unique<Impl>()) {}
 RayRenderer::~RayRenderer() = default;
 
-VariantKey RayRenderer::variantFor(const Scene& scene) {
-  return variantKeyFor(scene).without(Feature::Shading);
+bool RayRenderer::rendersTechnique(ClipTechnique t) {
+  return t == ClipTechnique::None || t == ClipTechnique::Analytic || t == ClipTechnique::RayDepth ||
+         t == ClipTechnique::VoxelBinary || t == ClipTechnique::VoxelDistance;
+}
+
+VariantKey RayRenderer::variantFor(const Scene& scene, const VolumeData* data) {
+  VariantKey k = variantKeyFor(scene);
+  if (data && !data->labels) k = k.without(Feature::Tagging);
+  return k;
 }
 
 RayRenderer::Sources RayRenderer::sources(VariantKey key) {
@@ -234,50 +168,75 @@ RayRenderer::Sources RayRenderer::sources(VariantKey key) {
 }
 
 std::vector<VariantKey> RayRenderer::supportedVariants() {
-  const VariantKey clip = VariantKey{}.with(Feature::Clip).with(Feature::ClipAnalytic);
-  return {VariantKey{}, VariantKey{}.with(Feature::Orthographic), clip, clip.with(Feature::Orthographic)};
+  const VariantKey none{}, clip = none.with(Feature::Clip);
+  const VariantKey analytic = clip.with(Feature::ClipAnalytic), lit = none.with(Feature::Shading);
+  const VariantKey depth = clip.with(Feature::ClipDepth), voxel = clip.with(Feature::ClipVoxelDistance);
+  return {none,
+          none.with(Feature::Orthographic),
+          analytic,
+          analytic.with(Feature::Orthographic),
+          analytic.with(Feature::ClipTorus),
+          depth,
+          depth.with(Feature::Orthographic),
+          clip.with(Feature::ClipVoxelBinary),
+          voxel,
+          lit,
+          lit.with(Feature::GradientTexture),
+          VariantKey{analytic.bits | lit.bits}.with(Feature::ClipSkin),
+          VariantKey{analytic.bits | lit.bits}.with(Feature::ClipImpregnation),
+          VariantKey{analytic.bits | lit.bits}.with(Feature::ClipSurface),
+          VariantKey{voxel.bits | lit.bits}.with(Feature::ClipImpregnation),
+          VariantKey{depth.bits | lit.bits}.with(Feature::ClipSurface),
+          none.with(Feature::Tagging)};
 }
 
 int RayRenderer::cachedPrograms() const { return int(impl_->programs.size()); }
 
 ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, RenderReport* report) {
+  const ClipResources clip = scene.clip.enabled() ? resolveClipResources(scene, data) : ClipResources{};
+  return render(scene, data, clip, report);
+}
+
+ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, const ClipResources& clip,
+                              RenderReport* report) {
   const auto setupStart = Clock::now();
-  checkSupported(scene, data);
-  const VariantKey key = variantFor(scene);
+  checkSupported(scene, data, clip);
+  const VariantKey key = variantFor(scene, &data);
   Impl& im = *impl_;
   const auto& g = gl::fn();
   const gl::Program& prog = im.program(key);
-  im.uploadVolume(data);
-  im.uploadTransfer(scene.tf);
+  im.textures.update(data, scene.tf, key.has(Feature::Tagging));
   const int w = scene.render.width, h = scene.render.height;
   if (!im.target.fbo || im.target.width != w || im.target.height != h) im.target = gl::makeColorTarget(w, h);
-  im.uploadBlock(im.rayUbo, 0, rayParams(scene, data));
-  if (key.has(Feature::ClipAnalytic)) im.uploadBlock(im.clipUbo, 1, clipParams(scene.clip));
+  ray::uploadBlock(im.rayUbo, 0, rayParams(scene, data));
+  const ray::Frame frame{scene, data, clip, key, prog, w, h};
   gl::checkGlError("ray caster setup (variant " + key.name() + ")");
 
-  // One draw with everything bound; `vw` x `vh` is the viewport.
+  // Everything bound, then one draw; `vw` x `vh` is the viewport. Depth layers are built
+  // by the caller first (they need the full viewport).
   auto draw = [&](int vw, int vh) {
+    prog.use();
+    if (key.has(Feature::ClipAnalytic)) im.analytic.bind(frame);
+    if (key.has(Feature::ClipDepth)) im.depth.bind(frame);
+    if (key.has(Feature::ClipVoxelBinary) || key.has(Feature::ClipVoxelDistance)) im.voxel.bind(frame);
+    if (key.has(Feature::Shading)) im.shading.bind(frame, im.textures);
+    if (key.has(Feature::Tagging)) im.tagging.bind(frame, im.textures);
+    ray::bindTexture(0, GL_TEXTURE_3D, im.textures.volume());
+    ray::bindTexture(1, GL_TEXTURE_1D, im.textures.transfer());
     gl::ScopedFramebuffer bindTarget(im.target.fbo.id());
     gl::ScopedViewport viewport(0, 0, vw, vh);
     gl::ScopedEnable noDepth(GL_DEPTH_TEST, false);
     gl::ScopedEnable noBlend(GL_BLEND, false);
     gl::ScopedEnable noCull(GL_CULL_FACE, false);
-    prog.use();
-    g.glActiveTexture(GL_TEXTURE0);
-    g.glBindTexture(GL_TEXTURE_3D, im.volume.id());
-    g.glActiveTexture(GL_TEXTURE1);
-    g.glBindTexture(GL_TEXTURE_1D, im.transfer.id());
     g.glBindVertexArray(im.emptyVao.id());
     g.glDrawArrays(GL_TRIANGLES, 0, 3);
     g.glBindVertexArray(0);
-    g.glBindTexture(GL_TEXTURE_1D, 0);
-    g.glActiveTexture(GL_TEXTURE0);
-    g.glBindTexture(GL_TEXTURE_3D, 0);
     g.glUseProgram(0);
   };
   if (im.warmed.insert(key).second) {
     // Drivers (llvmpipe) compile a program's machine code at its first draw, which can
     // take seconds: a one-pixel draw moves that into the setup time.
+    if (key.has(Feature::ClipDepth)) im.depth.prepare(frame);
     draw(1, 1);
     g.glFinish();
   }
@@ -285,6 +244,7 @@ ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, Render
 
   g.glFinish();  // GL_TIME_ELAPSED reads far too low on llvmpipe: time with the CPU clock
   const auto frameStart = Clock::now();
+  if (key.has(Feature::ClipDepth)) im.depth.prepare(frame);  // peeled every frame: part of it
   draw(w, h);
   g.glFinish();
   const double frameMs = msSince(frameStart);
@@ -302,15 +262,16 @@ ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, Render
     report->setupMs = setupMs;
     report->frameMs = frameMs;
     report->nonFinitePixels = nonFinite;
-    if (scene.shading.enabled)
-      report->warnings.push_back("shading is not implemented in the GL ray caster yet: the image is unshaded");
-    if (!scene.segments.empty() && data.labels)
-      report->warnings.push_back("volume tagging (scene.segments) is not implemented in the GL ray caster yet");
-    for (const auto& o : scene.clip.objects)
-      if (scene.clip.enabled() && o.transform != glm::dmat4(1.0)) {
-        report->warnings.push_back("clip object transform ignored for procedural shapes (as the CPU reference)");
-        break;
-      }
+    if (key.has(Feature::ClipDepth)) im.depth.report(frame, *report);
+    if (!scene.segments.empty() && !data.labels)
+      report->warnings.push_back("scene.segments: the volume has no label map, so volume tagging changes nothing");
+    if (scene.shading.enabled && scene.shading.clipSurface == ClipSurfaceModel::Impregnation && scene.clip.enabled() &&
+        !key.has(Feature::ClipImpregnation))
+      report->warnings.push_back("shading: the impregnation layer needs a clip distance (analytic shapes or a distance "
+                                 "volume); this technique has none, so the layer is empty (as in the reference)");
+    if (scene.shading.enabled && scene.clip.technique == ClipTechnique::VoxelBinary &&
+        scene.shading.clipSurface != ClipSurfaceModel::None)
+      report->warnings.push_back("shading: a binary clip mask has no surface normal; clip surface models are off");
   }
   return img;
 }

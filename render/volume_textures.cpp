@@ -1,6 +1,7 @@
 #include "render/volume_textures.h"
 
 #include <chrono>
+#include <thread>
 
 #include "render/gl/gl_util.h"
 
@@ -25,6 +26,8 @@ void VolumeTextures::update(const VolumeData& data, const TransferFunction& tf, 
     dims_ = d;
     labels_.reset();
     labelData_ = nullptr;
+    gradients_.reset();
+    gradientData_ = nullptr;
     uploaded = true;
   }
   std::vector<float> table = tf.table(kTransferTableSize);
@@ -52,6 +55,43 @@ void VolumeTextures::update(const VolumeData& data, const TransferFunction& tf, 
     uploaded = true;
   }
   if (uploaded) uploadMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace incise
+
+namespace incise {
+
+void VolumeTextures::updateGradients(const VolumeData& data) {
+  if (gradients_ && gradientData_ == data.values.data()) return;
+  const auto start = std::chrono::steady_clock::now();
+  const glm::ivec3 d = data.grid.dims;
+  std::vector<float> rgba(data.grid.voxelCount() * 4);
+  auto work = [&](int k0, int k1) {
+    for (int k = k0; k < k1; ++k)
+      for (int j = 0; j < d.y; ++j)
+        for (int i = 0; i < d.x; ++i) {
+          const glm::dvec3 gw = data.gradient(glm::dvec3(i, j, k));
+          float* px = &rgba[data.grid.linearIndex(i, j, k) * 4];
+          px[0] = float(gw.x);
+          px[1] = float(gw.y);
+          px[2] = float(gw.z);
+          px[3] = 0.0f;
+        }
+  };
+  std::thread half(work, 0, d.z / 2);
+  work(d.z / 2, d.z);
+  half.join();
+  const auto& g = gl::fn();
+  gradients_ = gl::Texture::create();
+  g.glBindTexture(GL_TEXTURE_3D, gradients_.id());
+  g.glTexImage3D(GL_TEXTURE_3D, 0, GL_RGBA32F, d.x, d.y, d.z, 0, GL_RGBA, GL_FLOAT, rgba.data());
+  g.glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  g.glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
+    g.glTexParameteri(GL_TEXTURE_3D, w, GL_CLAMP_TO_EDGE);
+  gl::checkGlError("uploading the gradient texture (RGBA32F 3D)");
+  gradientData_ = data.values.data();
+  uploadMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
 }  // namespace incise

@@ -16,13 +16,18 @@ inline constexpr int kTransferTableSize = 4096;
 class VolumeTextures {
  public:
   void update(const VolumeData& data, const TransferFunction& tf, bool needLabels);
+  // The data gradient (world, value per mm, VolumeData::gradient) at every voxel centre as
+  // an RGBA32F 3D texture (GL_LINEAR, clamp to edge), computed once per volume.
+  void updateGradients(const VolumeData& data);
+  GLuint gradients() const { return gradients_.id(); }
   GLuint volume() const { return volume_.id(); }
   GLuint transfer() const { return transfer_.id(); }
   GLuint labels() const { return labels_.id(); }
   double uploadMs() const { return uploadMs_; }  // time of the last update that uploaded
 
  private:
-  gl::Texture volume_, transfer_, labels_;
+  gl::Texture volume_, transfer_, labels_, gradients_;
+  const float* gradientData_ = nullptr;
   const float* volumeData_ = nullptr;
   const void* labelData_ = nullptr;
   glm::ivec3 dims_{0};

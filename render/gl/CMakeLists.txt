@@ -11,6 +11,20 @@ set(INCISE_SHADER_FILES
   ${INCISE_SHADER_DIR}/classify_tf.glsl
   ${INCISE_SHADER_DIR}/clip_none.glsl
   ${INCISE_SHADER_DIR}/clip_analytic.glsl
+  ${INCISE_SHADER_DIR}/clip_spans.glsl
+  ${INCISE_SHADER_DIR}/clip_depth.glsl
+  ${INCISE_SHADER_DIR}/clip_voxel_ray.glsl
+  ${INCISE_SHADER_DIR}/classify_tagged.glsl
+  ${INCISE_SHADER_DIR}/optical_model.glsl
+  ${INCISE_SHADER_DIR}/gradient_none.glsl
+  ${INCISE_SHADER_DIR}/gradient_central.glsl
+  ${INCISE_SHADER_DIR}/gradient_texture.glsl
+  ${INCISE_SHADER_DIR}/shade_none.glsl
+  ${INCISE_SHADER_DIR}/shade_phong.glsl
+  ${INCISE_SHADER_DIR}/clip_surface_none.glsl
+  ${INCISE_SHADER_DIR}/clip_surface_skin.glsl
+  ${INCISE_SHADER_DIR}/clip_surface_impregnation.glsl
+  ${INCISE_SHADER_DIR}/clip_surface_layer.glsl
   # depth peeling and the slice renderer's techniques
   ${INCISE_SHADER_DIR}/peel.vert
   ${INCISE_SHADER_DIR}/peel.frag

@@ -10,14 +10,14 @@ uniform mat4 uClipWorldToTex;  // ClipVolume::worldToTexture (pose included)
 uniform vec4 uClipVoxel;       // xyz: one clip voxel in texture space (1 / dims), w: pose scale (object mm -> world mm)
 uniform int uClipCut;
 
-float clipField(vec3 p) {  // < 0 inside
-  const vec3 tc = (uClipWorldToTex * vec4(p, 1.0)).xyz;
+float clipFieldAt(vec3 tc) {  // < 0 inside; tc: clip texture coordinates
 #ifdef INCISE_CLIP_VOXEL_BINARY
   return 0.5 - texture(uClipVolume, tc).r;
 #else
   return uClipVoxel.w * texture(uClipVolume, tc).r;
 #endif
 }
+float clipField(vec3 p) { return clipFieldAt((uClipWorldToTex * vec4(p, 1.0)).xyz); }
 
 // Unit outward normal: central differences of one clip voxel in texture space, then the
 // chain rule to world (grad_world = W^T grad_tex for tex = W world).
@@ -35,20 +35,22 @@ vec3 clipFieldNormal(vec3 p) {
 int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS], out vec4 n0[MAX_INTERVALS]) {
   const bool cut = uClipCut != 0;
   const float dx = ray.viewport.z;
+  // The map is affine: march in clip texture space (one multiply-add per probe).
+  const vec3 tcO = (uClipWorldToTex * vec4(o, 1.0)).xyz, tcD = mat3(uClipWorldToTex) * d;
   float tPrev = a;
-  bool visible = (clipField(o + a * d) < 0.0) != cut;
+  bool visible = (clipFieldAt(tcO + a * tcD) < 0.0) != cut;
   float start = a;
   vec4 startNormal = vec4(0.0);
   int m = 0;
   const int n = max(1, int(ceil((b - a) / dx - 1.0e-5)));
   for (int s = 1; s <= n; ++s) {
     const float t = s == n ? b : a + float(s) * dx;
-    const bool now = (clipField(o + t * d) < 0.0) != cut;
+    const bool now = (clipFieldAt(tcO + t * tcD) < 0.0) != cut;
     if (now != visible) {
       float t0 = tPrev, t1 = t;  // bisection: t0 keeps the old state, t1 the new one
       for (int k = 0; k < 16; ++k) {
         const float tm = 0.5 * (t0 + t1);
-        if (((clipField(o + tm * d) < 0.0) != cut) == visible) t0 = tm; else t1 = tm;
+        if (((clipFieldAt(tcO + tm * tcD) < 0.0) != cut) == visible) t0 = tm; else t1 = tm;
       }
       const float tc = 0.5 * (t0 + t1);
       if (now) {

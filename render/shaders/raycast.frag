@@ -1,7 +1,7 @@
 // The GL ray caster: one ray per pixel, emission-absorption front to back, premultiplied,
-// exactly the scheme of render/ray_integration.h (and the CPU reference). Variants differ
-// only in the #define block (render/features.cpp) and in the snippets filling the hooks
-// below; program.cpp refuses to build with a hook left unfilled.
+// exactly the scheme of render/ray_integration.h and the CPU reference's traceRay. Variants
+// differ only in the #define block (render/features.cpp) and in the snippets filling the
+// hooks below; program.cpp refuses to build with a hook left unfilled.
 #include "ray_params.glsl"
 
 layout(binding = 0) uniform sampler3D uVolume;    // physical values, R32F
@@ -12,9 +12,15 @@ layout(location = 0) out vec4 outColour;
 #error "MAX_INTERVALS comes from the variant's #define block (render/features.cpp)"
 #endif
 
-// HOOK: classify - defines `vec4 classify(vec3 tex)`: emission colour (rgb) and extinction tau per mm (a) of the volume at texture coordinate tex.
+// HOOK: classify - defines `vec4 classify(vec3 tex)`: emission colour (rgb) and extinction tau per mm (a) of the volume at texture coordinate tex, after volume tagging if the variant has it.
 
-// HOOK: clip_intervals - defines `int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS])`: the sorted, disjoint, non-empty parts of [a, b] to integrate along the world ray o + t d (|d| = 1, t in mm), in iv[0 .. count-1]; returns count (0 .. MAX_INTERVALS). Probe/cut and union/intersection are the snippet's business.
+// HOOK: clip_intervals - defines `int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS], out vec4 n0[MAX_INTERVALS])`: the sorted, disjoint, non-empty parts of [a, b] to integrate along the world ray o + t d (|d| = 1, t in mm), in iv[0 .. count-1]; returns count (0 .. MAX_INTERVALS). n0[i].xyz is the unit clip-surface normal at iv[i].x and n0[i].w 1 when that start lies on a clip surface (0 where it is the volume's entry or the near plane). Probe/cut and union/intersection are the snippet's business. With INCISE_CLIP_IMPREGNATION it also defines `float clipDistance(vec3 p)` (signed mm, < 0 inside the combined clip object) and `vec3 clipDistanceNormal(vec3 p)` (its unit gradient).
+
+// HOOK: gradient - defines `vec3 volumeGradient(vec3 tex)`: the data gradient in world units (value per mm) at texture coordinate tex, as VolumeData::gradient (central differences of one voxel in index space, or the precomputed texture). Only shading variants call it.
+
+// HOOK: clip_surface - defines `vec3 clipSurfaceShade(vec3 p, vec3 colour, vec3 toEye, bool skin, vec3 clipNormal, vec3 volumeLit)`: the lit colour of a volume sample given its unlit emission `colour` and its volume-lit colour (paper 5.2-5.4: skin on the first step of an interval that starts on a clip surface, `skin`, with normal clipNormal; the impregnation layer's weighted mix; otherwise volumeLit), and `vec4 clipSurfaceLayer(vec3 tex, vec3 d, vec3 n)`: premultiplied colour and alpha of the clip surface with normal n drawn at the start of an interval on it, before the volume steps (the surface model, 5.5; vec4(0) for the others).
+
+// HOOK: shade - defines `vec3 shadeSample(vec3 p, vec3 tex, vec3 colour, vec3 d, bool skin, vec3 clipNormal)`: the colour of the volume sample at world p / texture tex with unlit emission `colour` seen along d: Blinn-Phong with the data gradient, then clipSurfaceShade; unshaded variants return `colour` and fetch no gradient.
 
 // The ray through this pixel's centre and the t where integration may start: the near
 // plane for both projections, as the CPU reference does.
@@ -64,12 +70,21 @@ void main() {
     a = max(a, tStart);
     if (b > a) {
       vec2 iv[MAX_INTERVALS];
-      const int count = visibleIntervals(o, d, a, b, iv);
+      vec4 n0[MAX_INTERVALS];
+      const int count = visibleIntervals(o, d, a, b, iv, n0);
       bool go = true;
       for (int i = 0; i < count && go; ++i) {
         // Copied out of the array: indexing it per step is slow on SIMD rasterizers (llvmpipe).
         const float ta = iv[i].x, tb = iv[i].y;
+        const vec4 startNormal = n0[i];
+        const bool onSurface = startNormal.w > 0.5;
+        if (onSurface) {  // the surface model's lit 2D layer, before the volume steps
+          const vec4 srf = clipSurfaceLayer(oTex + ta * dTex, d, startNormal.xyz);
+          colour += T * srf.rgb;
+          T *= 1.0 - srf.a;
+        }
         const float len = tb - ta;
+        if (!(T > ray.viewport.w)) break;
         if (!(len > 0.0)) continue;
         // ceil(len / dx) steps, the last one shortened; the epsilon keeps an exact multiple
         // from adding an empty step (float: 1e-5 where the double reference uses 1e-9).
@@ -77,9 +92,12 @@ void main() {
         for (int s = 0; s < n; ++s) {
           const float t0 = ta + float(s) * dx;
           const float ds = (s == n - 1) ? (tb - t0) : dx;
-          const vec4 cs = classify(oTex + (t0 + 0.5 * ds) * dTex);
+          const float t = t0 + 0.5 * ds;
+          const vec3 tex = oTex + t * dTex;
+          const vec4 cs = classify(tex);
+          const vec3 c = shadeSample(o + t * d, tex, cs.rgb, d, onSurface && s == 0, startNormal.xyz);
           const float alpha = 1.0 - exp(-cs.a * ds);
-          colour += T * alpha * cs.rgb;
+          colour += T * alpha * c;
           T *= 1.0 - alpha;
           if (!(T > ray.viewport.w)) {  // early ray termination, as the reference tests it
             go = false;

@@ -8,6 +8,9 @@ add_executable(incise_render_gl_tests
   gl_context_test.cpp
   gl_program_test.cpp
   gl_ray_renderer_test.cpp
+  gl_ray_clip_test.cpp
+  gl_ray_shading_test.cpp
+  gl_ray_voxel_test.cpp
 )
 target_link_libraries(incise_render_gl_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
   incise_warnings)

@@ -101,7 +101,7 @@ TEST(GlVariants, KeyFollowsTheScene) {
   Scene shaded = sceneWith(false, Projection::Perspective);
   shaded.shading.enabled = true;
   EXPECT_TRUE(variantKeyFor(shaded).has(Feature::Shading));
-  EXPECT_FALSE(RayRenderer::variantFor(shaded).has(Feature::Shading));
+  EXPECT_TRUE(RayRenderer::variantFor(shaded).has(Feature::Shading));
   const std::string defs = variantDefines(variantKeyFor(sceneWith(true, Projection::Perspective)));
   EXPECT_NE(defs.find("#define INCISE_CLIP_ANALYTIC 1"), std::string::npos) << defs;
 }
@@ -109,7 +109,7 @@ TEST(GlVariants, KeyFollowsTheScene) {
 TEST(GlVariants, SceneWithoutClippingCompilesNoClipCode) {
   const auto plain = RayRenderer::sources(RayRenderer::variantFor(sceneWith(false, Projection::Perspective)));
   const auto clipped = RayRenderer::sources(RayRenderer::variantFor(sceneWith(true, Projection::Perspective)));
-  for (const char* clipCode : {"clipShapeInterval", "ClipParams", "#define INCISE_CLIP", "clip_analytic.glsl"}) {
+  for (const char* clipCode : {"clipShapeSpans", "ClipParams", "#define INCISE_CLIP", "clip_analytic.glsl"}) {
     EXPECT_EQ(plain.fragment.find(clipCode), std::string::npos) << clipCode;
     EXPECT_NE(clipped.fragment.find(clipCode), std::string::npos) << clipCode;
   }

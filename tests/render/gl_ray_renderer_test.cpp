@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "render/ray_renderer.h"
 #include "render/reference/reference_renderer.h"
 #include "tests/render/gl_test_env.h"
@@ -197,19 +199,29 @@ TEST(GlRayRenderer, RejectsWhatItCannotRender) {
   mesh.meshPath = "organ.stl";
   scene.clip.technique = ClipTechnique::Analytic;
   scene.clip.objects = {mesh};
-  EXPECT_THROW(gl.render(scene, data), std::invalid_argument);
-  scene.clip.technique = ClipTechnique::Multipass;
-  EXPECT_THROW(gl.render(scene, data), std::invalid_argument);
+  EXPECT_THROW(gl.render(scene, data, ClipResources{}), std::invalid_argument);  // analytic needs shapes
   ClipObject sphere;
   sphere.shape = ClipShape::sphere(glm::dvec3(0.0), 5.0);
+  scene.clip.objects = {sphere};
+  scene.clip.technique = ClipTechnique::Multipass;  // a slice technique
+  EXPECT_THROW(gl.render(scene, data), std::invalid_argument);
+  scene.clip.technique = ClipTechnique::RayDepth;
+  EXPECT_THROW(gl.render(scene, data, ClipResources{}), std::invalid_argument);  // no meshes resolved
+  scene.clip.technique = ClipTechnique::VoxelDistance;
+  EXPECT_THROW(gl.render(scene, data, ClipResources{}), std::invalid_argument);  // no clip volume
   scene.clip.technique = ClipTechnique::Analytic;
   scene.clip.objects.assign(kMaxClipShapes + 1, sphere);
   EXPECT_THROW(gl.render(scene, data), std::invalid_argument);
   scene.clip.objects.assign(1, sphere);
+  scene.clip.objects[0].transform = glm::scale(glm::dmat4(1.0), glm::dvec3(1.0, 2.0, 1.0));  // not a similarity
+  EXPECT_THROW(gl.render(scene, data, ClipResources{}), std::invalid_argument);
+  scene.clip.objects[0].transform = glm::dmat4(1.0);
   scene.shading.enabled = true;
+  scene.segments = {SegmentStyle{}};  // no label map: tagging is dropped, with a warning
   RenderReport report;
   EXPECT_NO_THROW(gl.render(scene, data, &report));
   EXPECT_FALSE(report.warnings.empty());
+  EXPECT_FALSE(RayRenderer::variantFor(scene, &data).has(Feature::Tagging));
 }
 
 }  // namespace

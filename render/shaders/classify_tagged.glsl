@@ -1,0 +1,40 @@
+// Fills hook `classify` with volume tagging (scene.segments, SegmentStyle): the transfer
+// function sample, then the style of the nearest label (R32I, texel floor(index + 0.5)
+// clamped, as VolumeData::labelAt): a per-segment transfer function (a layer of the
+// RGBA32F table array), a colour override, and its visibility (clipped: tau 0, ghosted:
+// tau times ghostOpacity), exactly as the reference's applySegmentStyle.
+layout(binding = 6) uniform isampler3D uLabels;
+layout(binding = 7) uniform sampler1DArray uTransferArray;  // layer k: the table of style k-1's tf
+
+// Mirror of SegmentStyleGpu / SegmentStylesGpu in render/ray_shading_parts.cpp (std140).
+struct SegmentStyleGpu {
+  ivec4 info;    // x: label, y: 0 shown / 1 clipped / 2 ghosted, z: tf layer (0: the scene's), w: colour override
+  vec4 colour;   // rgb: override colour, a: ghost opacity (extinction multiplier)
+  vec4 window;   // x: the style tf's window low end, y: 1 / its window width
+};
+layout(std140, binding = 3) uniform SegmentStyles {
+  SegmentStyleGpu styles[MAX_SEGMENT_STYLES];
+  ivec4 count;  // x: styles in use
+} tagging;
+
+vec4 classify(vec3 tex) {
+  const float value = texture(uVolume, tex).r;
+  const float n = ray.transfer.z;
+  const float u = clamp((value - ray.transfer.x) * ray.transfer.y, 0.0, 1.0);
+  vec4 s = texture(uTransfer, (u * (n - 1.0) + 0.5) / n);
+  const ivec3 dims = textureSize(uLabels, 0);
+  const int label = texelFetch(uLabels, clamp(ivec3(floor(tex * vec3(dims))), ivec3(0), dims - 1), 0).r;
+  for (int i = 0; i < tagging.count.x; ++i) {
+    if (tagging.styles[i].info.x != label) continue;
+    const SegmentStyleGpu st = tagging.styles[i];
+    if (st.info.z > 0) {
+      const float us = clamp((value - st.window.x) * st.window.y, 0.0, 1.0);
+      s = texture(uTransferArray, vec2((us * (n - 1.0) + 0.5) / n, float(st.info.z - 1)));
+    }
+    if (st.info.w != 0) s.rgb = st.colour.rgb;
+    if (st.info.y == 1) s.a = 0.0;
+    else if (st.info.y == 2) s.a *= st.colour.a;
+    break;
+  }
+  return s;
+}
