@@ -28,7 +28,9 @@ constexpr const char* kUsage = R"(usage: incise render [VOLUME | --phantom NAME]
   --window W --level L transfer-function window/level (physical units, e.g. HU)
   --step MM            sampling distance dx along the ray (default 0.5 mm)
   --reference-step MM  the CPU reference's step (default dx / 4)
-  --backend gl|cpu     GL ray caster (default) or the CPU reference
+  --backend gl|cpu     GL (default) or the CPU reference
+  --renderer auto|ray|slice  which GL renderer (auto: the ray caster unless the clip
+                       technique is one of the paper's slice techniques)
   --context osmesa|egl offscreen GL context (default osmesa)
   --report FILE.json   write the render report (timings, layers, warnings)
   --save-scene FILE    write the complete scene used, to reproduce the image exactly
@@ -42,7 +44,7 @@ int runRender(const Args& args) {
   try {
     ArgParser p(args,
                 {"phantom", "labels", "series", "scene", "out", "size", "camera", "projection", "tf", "window",
-                 "level", "step", "reference-step", "backend", "context", "report", "save-scene", "phantom-size"},
+                 "level", "step", "reference-step", "backend", "renderer", "context", "report", "save-scene", "phantom-size"},
                 {"float"});
     if (p.help()) {
       std::cout << kUsage;
@@ -71,6 +73,12 @@ int runRender(const Args& args) {
     scene.render.stepMm = p.number("step", scene.render.stepMm, 1e-3, 100.0);
     scene.render.referenceStepMm = p.number("reference-step", scene.render.referenceStepMm, 1e-3, 100.0);
     scene.render.floatOutput = scene.render.floatOutput || p.has("float");
+    if (auto v = p.get("renderer")) {
+      if (*v == "auto") scene.render.renderer = RendererChoice::Auto;
+      else if (*v == "ray") scene.render.renderer = RendererChoice::Ray;
+      else if (*v == "slice") scene.render.renderer = RendererChoice::Slice;
+      else throw UsageError("--renderer: expected auto, ray or slice, got '" + *v + "'");
+    }
     if (auto v = p.get("tf")) {
       try {
         scene.tf = TransferFunction::preset(*v);

@@ -28,8 +28,12 @@ ImageRGBA renderScene(const Scene& scene, const VolumeData& data, const std::str
   auto ctx = gl::createContext(b, 16, 16);
   const ClipTechnique t = scene.clip.enabled() ? scene.clip.technique : ClipTechnique::None;
   // The ray caster (production) renders none, analytic, ray-depth and the voxel techniques;
-  // only the paper's slice techniques run in the slice renderer.
-  if (RayRenderer::rendersTechnique(t)) {
+  // the paper's slice techniques, fading and exploded views run in the slice renderer.
+  const bool sliceOnly = scene.clip.enabled() && (scene.clip.fadeWidthMm > 0.0 || scene.clip.exploded());
+  bool ray = RayRenderer::rendersTechnique(t) && !sliceOnly;
+  if (scene.render.renderer == RendererChoice::Ray) ray = true;
+  if (scene.render.renderer == RendererChoice::Slice) ray = false;
+  if (ray) {
     RayRenderer renderer;
     return renderer.render(scene, data, clip, &report);
   }

@@ -268,6 +268,8 @@ Scene parseScene(const std::string& text, const std::string& file) {
   if (top.has("render")) {
     Reader r = top.child("render");
     RenderSettings& rs = s.render;
+    rs.renderer = r.choice("renderer", RendererChoice::Auto,
+                           {{"auto", RendererChoice::Auto}, {"ray", RendererChoice::Ray}, {"slice", RendererChoice::Slice}});
     rs.width = r.integer("width", rs.width, 1, 16384);
     rs.height = r.integer("height", rs.height, 1, 16384);
     rs.stepMm = r.number("step_mm", rs.stepMm, 1e-3, 100.0);
@@ -404,7 +406,8 @@ std::string sceneToJson(const Scene& s) {
   for (const auto& p : s.tf.points) pts.push_back({p.u, p.colour.r, p.colour.g, p.colour.b, p.opacity});
   j["transfer_function"] = {{"window", s.tf.window}, {"level", s.tf.level}, {"points", pts}};
   const RenderSettings& r = s.render;
-  j["render"] = {{"width", r.width}, {"height", r.height}, {"step_mm", r.stepMm}, {"background", vec(r.background)},
+  static const char* renderers[] = {"auto", "ray", "slice"};
+  j["render"] = {{"renderer", renderers[int(r.renderer)]}, {"width", r.width}, {"height", r.height}, {"step_mm", r.stepMm}, {"background", vec(r.background)},
                  {"early_termination", r.earlyTermination}, {"float_output", r.floatOutput},
                  {"reference_step_mm", r.referenceStepMm}};
   json objs = json::array();

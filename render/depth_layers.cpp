@@ -110,7 +110,11 @@ void DepthLayers::build(const std::vector<ClipMeshInstance>& meshes, const Camer
   gl::ScopedEnable depthTest(GL_DEPTH_TEST, true);
   gl::ScopedEnable cull(GL_CULL_FACE, false);
   gl::ScopedEnable blend(GL_BLEND, false);
-  g.glDepthFunc(GL_LESS);
+  // Clip geometry beyond the far plane (a half-space's box) or before the near plane must
+  // still count in the winding: depth clamping keeps it, at depth 1 or 0, instead of
+  // clipping it away. A front face before the near plane then opens an interval there.
+  gl::ScopedEnable depthClamp(GL_DEPTH_CLAMP, true);
+  g.glDepthFunc(GL_LEQUAL);  // a face clamped to the far plane (depth 1) must still beat the clear value
   g.glDepthMask(GL_TRUE);
   count_ = 0;
   capHit_ = 0;

@@ -11,6 +11,9 @@
 // each back face (docs/conventions.md). Nested and overlapping components, a camera
 // inside the object and a mesh crossing the near plane are all handled by that count.
 //
+// Geometry beyond the far plane or before the near plane is kept by depth clamping (at
+// depth 1 or 0), so the counts stay right for large clip objects such as half-spaces.
+//
 // The number of layers is found, not guessed: peel until an occlusion query reports no
 // fragment, up to `maxLayers`; when the cap is hit one more peel counts the pixels that
 // had more layers (capHitPixels).

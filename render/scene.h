@@ -101,7 +101,13 @@ struct SegmentStyle {
   std::optional<TransferFunction> tf;  // replaces the transfer function for this segment
 };
 
+// Which GL renderer draws the scene. Auto: the ray caster (production) for none,
+// analytic, ray-depth and voxel clipping; the slice renderer for the paper's slice
+// techniques and for fading / exploded voxel views (which only it draws).
+enum class RendererChoice { Auto, Ray, Slice };
+
 struct RenderSettings {
+  RendererChoice renderer = RendererChoice::Auto;
   int width = 512, height = 512;
   double stepMm = 0.5;                  // dx along the ray / between slices
   glm::dvec3 background{0.0};

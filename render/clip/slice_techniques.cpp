@@ -61,6 +61,7 @@ class FacePass {
     gl::ScopedEnable depth(GL_DEPTH_TEST, true);
     gl::ScopedEnable cull(GL_CULL_FACE, true);
     gl::ScopedEnable blend(GL_BLEND, false);
+    gl::ScopedEnable depthClamp(GL_DEPTH_CLAMP, true);  // faces beyond far / before near still count
     g.glDepthFunc(GL_LESS);
     g.glCullFace(backFaces ? GL_FRONT : GL_BACK);
     const gl::Program& p = shiftBy ? shifted_ : plain_;

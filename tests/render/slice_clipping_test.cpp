@@ -344,3 +344,20 @@ TEST_F(SliceClipping, MultipassCombinesSeveralObjects) {
 
 }  // namespace
 }  // namespace incise
+
+namespace incise {
+namespace {
+
+TEST_F(SliceClipping, HalfSpaceMeshReachingBeyondTheFarPlane) {
+  // A half-space becomes a box far larger than the view frustum: its back faces lie
+  // beyond the far plane and must still close the inside (depth clamping in the peel).
+  for (ClipMode mode : {ClipMode::Cut, ClipMode::Probe}) {
+    clipWith(ClipTechnique::Multipass, mode, ClipShape::halfSpace(glm::dvec3(3, -2, 1), glm::dvec3(0.3, -1, 0.2)));
+    renderer_.reset();
+    expectAccurate(compare(mode == ClipMode::Cut ? "half-space cut, multipass" : "half-space probe, multipass"),
+                   lastReport_);
+  }
+}
+
+}  // namespace
+}  // namespace incise
