@@ -82,14 +82,15 @@ int runRender(const Args& args) {
     if (auto v = p.get("tf")) {
       try {
         scene.tf = TransferFunction::preset(*v);
+        scene.tfSet = true;
       } catch (const std::invalid_argument& e) {
         throw UsageError(std::string("--tf: ") + e.what());
       }
     }
+    LoadedScene loaded = loadSceneData(scene);
+    // Window/level adjust whatever transfer function the scene ended up with.
     scene.tf.window = p.number("window", scene.tf.window, 1e-9, 1e9);
     scene.tf.level = p.number("level", scene.tf.level, -1e9, 1e9);
-
-    LoadedScene loaded = loadSceneData(scene);
     if (p.has("camera")) {
       const auto c = p.numbers("camera");
       if (c.size() < 2 || c.size() > 3) throw UsageError("--camera: expected AZ,EL or AZ,EL,DIST");

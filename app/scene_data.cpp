@@ -1,10 +1,38 @@
 #include "app/scene_data.h"
 
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
 #include "io/error.h"
 #include "io/load.h"
 #include "segmentation/phantoms.h"
 
 namespace incise {
+
+TransferFunction defaultTransferFunction(const Volume& volume, const VolumeData& data) {
+  // CT (Hounsfield units): the soft-tissue preset. Anything else: the MR preset over the
+  // 1st to 99.5th percentile of the non-background values.
+  const ValueRange r = data.range;
+  if (volume.unit == "HU" || (r.min <= -900.0 && r.max >= 300.0)) return TransferFunction::preset("ct-soft-tissue");
+  std::vector<float> sample;
+  const size_t stride = std::max<size_t>(1, data.values.size() / 200000);
+  for (size_t i = 0; i < data.values.size(); i += stride)
+    if (data.values[i] > r.min) sample.push_back(data.values[i]);
+  TransferFunction tf = TransferFunction::preset("mr-default");
+  if (sample.size() < 2) return tf;
+  auto pct = [&](double q) {
+    auto it = sample.begin() + std::ptrdiff_t(q * double(sample.size() - 1));
+    std::nth_element(sample.begin(), it, sample.end());
+    return double(*it);
+  };
+  const double lo = pct(0.01), hi = pct(0.995);
+  if (hi > lo) {
+    tf.window = hi - lo;
+    tf.level = 0.5 * (hi + lo);
+  }
+  return tf;
+}
 
 LoadedScene loadSceneData(Scene& scene) {
   LoadedScene out;
@@ -34,6 +62,14 @@ LoadedScene loadSceneData(Scene& scene) {
     labels = std::move(lm);
   }
   out.data = VolumeData::fromVolume(volume, std::move(labels));
+  if (!scene.tfSet) {
+    scene.tf = scene.volume.phantom == "fig9" ? TransferFunction::preset("fig9") : defaultTransferFunction(volume, out.data);
+    scene.tfSet = true;
+    std::ostringstream note;
+    note << "transfer function: " << scene.tf.presetName << ", window " << scene.tf.window << " level "
+         << scene.tf.level << " (from the data; --tf, --window, --level override)";
+    out.notes.push_back(note.str());
+  }
   if (!scene.cameraSet) {
     scene.camera = Camera::framing(out.data.grid.centre(), out.data.grid.diagonal(), 30.0, 20.0);
     scene.cameraSet = true;

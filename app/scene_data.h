@@ -14,6 +14,9 @@ struct LoadedScene {
   std::vector<std::string> notes;  // what loading did that the user should know (resampling, ...)
 };
 
+// Loads the scene's data; a scene without a camera gets one framing the volume, and one
+// without a transfer function gets defaultTransferFunction (both reported in notes).
 LoadedScene loadSceneData(Scene& scene);
+TransferFunction defaultTransferFunction(const Volume& volume, const VolumeData& data);
 
 }  // namespace incise

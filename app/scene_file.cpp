@@ -230,6 +230,7 @@ Scene parseScene(const std::string& text, const std::string& file) {
     s.cameraSet = true;
   }
   if (top.has("transfer_function")) {
+    s.tfSet = true;
     Reader t = top.child("transfer_function");
     const std::string preset = t.string("preset", "");
     if (!preset.empty()) {

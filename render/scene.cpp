@@ -43,6 +43,7 @@ Scene defaultScene() {
   Scene s;
   s.volume.phantom = "fig9";
   s.tf = TransferFunction::preset("fig9");
+  s.tfSet = true;
   s.render.width = 512;
   s.render.height = 512;
   s.render.stepMm = 0.5;

@@ -121,6 +121,7 @@ struct Scene {
   Camera camera;
   bool cameraSet = false;               // false: frame the volume on load
   TransferFunction tf = TransferFunction::preset("fig9");
+  bool tfSet = false;                   // false: chosen from the data on load (CT or not)
   RenderSettings render;
   ClipSettings clip;
   Shading shading;
