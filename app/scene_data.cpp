@@ -62,6 +62,12 @@ LoadedScene loadSceneData(Scene& scene) {
     labels = std::move(lm);
   }
   out.data = VolumeData::fromVolume(volume, std::move(labels));
+  if (scene.smoothSegmentBoundaries && !scene.segments.empty()) {
+    if (!out.data.labels) throw InputError("", "smooth_segment_boundaries", "the scene has no label map");
+    std::vector<int> styled;
+    for (const auto& st : scene.segments) styled.push_back(st.label);
+    out.data.computeSegmentDistances(styled);
+  }
   if (!scene.tfSet) {
     scene.tf = scene.volume.phantom == "fig9" ? TransferFunction::preset("fig9") : defaultTransferFunction(volume, out.data);
     scene.tfSet = true;

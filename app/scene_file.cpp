@@ -339,6 +339,7 @@ Scene parseScene(const std::string& text, const std::string& file) {
     if (sh.enabled && sh.lights.empty()) sh.lights.push_back(Light{});
     h.finish();
   }
+  s.smoothSegmentBoundaries = top.boolean("smooth_segment_boundaries", false);
   if (top.has("segments")) {
     const json& segs = top.raw("segments");
     if (!segs.is_array()) top.fail("segments", "expected an array of segment styles");
@@ -464,6 +465,7 @@ std::string sceneToJson(const Scene& s) {
     segs.push_back(g);
   }
   j["segments"] = segs;
+  j["smooth_segment_boundaries"] = s.smoothSegmentBoundaries;
   return j.dump(2) + "\n";
 }
 

@@ -22,6 +22,7 @@ constexpr FeatureInfo kFeatures[] = {
     {Feature::ClipImpregnation, "impregnation", "INCISE_CLIP_IMPREGNATION"},
     {Feature::ClipSurface, "clip-surface", "INCISE_CLIP_SURFACE"},
     {Feature::Tagging, "tagging", "INCISE_TAGGING"},
+    {Feature::SmoothSegments, "smooth-segments", "INCISE_SMOOTH_SEGMENTS"},
 };
 }  // namespace
 
@@ -78,7 +79,10 @@ VariantKey variantKeyFor(const Scene& scene) {
       if (sh.clipSurface == ClipSurfaceModel::Impregnation && hasDistance) k = k.with(Feature::ClipImpregnation);
     }
   }
-  if (!scene.segments.empty()) k = k.with(Feature::Tagging);
+  if (!scene.segments.empty()) {
+    k = k.with(Feature::Tagging);
+    if (scene.smoothSegmentBoundaries) k = k.with(Feature::SmoothSegments);
+  }
   return k;
 }
 

@@ -25,9 +25,11 @@ enum class Feature : uint32_t {
   ClipImpregnation = 1u << 10,  // Shading: impregnation layer (5.2-5.4)
   ClipSurface = 1u << 11,       // Shading: the clip surface as a lit layer (5.5)
   Tagging = 1u << 12,           // volume tagging: per-label style (scene.segments)
+  SmoothSegments = 1u << 13,    // ... with boundaries from the segments' distance fields
 };
 
 // Compile-time limits shared by the GLSL (#define block) and the C++ parameter blocks.
+inline constexpr int kMaxSmoothSegments = 8;  // two RGBA32F distance textures
 inline constexpr int kMaxClipShapes = 4;
 inline constexpr int kMaxClipIntervals = 8;
 inline constexpr int kMaxDepthIntervals = 16;  // depth / voxel variants: many layers per ray

@@ -98,9 +98,12 @@ class TaggingPart {
   void bind(const Frame& f, VolumeTextures& textures);
 
  private:
+  void bindDistances(const Frame& f);
   gl::Buffer ubo_ = gl::Buffer::create();
   gl::Texture tfArray_;
   std::vector<float> tables_;
+  gl::Texture distances_[2];
+  const float* distanceSource_ = nullptr;  // what distances_ hold
 };
 
 }  // namespace incise::ray

@@ -158,7 +158,8 @@ bool RayRenderer::rendersTechnique(ClipTechnique t) {
 
 VariantKey RayRenderer::variantFor(const Scene& scene, const VolumeData* data) {
   VariantKey k = variantKeyFor(scene);
-  if (data && !data->labels) k = k.without(Feature::Tagging);
+  if (data && !data->labels) k = k.without(Feature::Tagging).without(Feature::SmoothSegments);
+  if (data && data->distanceLabels.empty()) k = k.without(Feature::SmoothSegments);
   return k;
 }
 
@@ -187,7 +188,7 @@ std::vector<VariantKey> RayRenderer::supportedVariants() {
           VariantKey{analytic.bits | lit.bits}.with(Feature::ClipSurface),
           VariantKey{voxel.bits | lit.bits}.with(Feature::ClipImpregnation),
           VariantKey{depth.bits | lit.bits}.with(Feature::ClipSurface),
-          none.with(Feature::Tagging)};
+          none.with(Feature::Tagging), none.with(Feature::Tagging).with(Feature::SmoothSegments)};
 }
 
 int RayRenderer::cachedPrograms() const { return int(impl_->programs.size()); }

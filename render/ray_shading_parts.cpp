@@ -90,6 +90,10 @@ void ShadingPart::bind(const Frame& f, VolumeTextures& textures) {
 }
 
 void TaggingPart::check(const Scene& scene) {
+  if (scene.smoothSegmentBoundaries && int(scene.segments.size()) > kMaxSmoothSegments)
+    throw std::invalid_argument("smooth_segment_boundaries: the GL ray caster places the boundaries of at most " +
+                                std::to_string(kMaxSmoothSegments) + " styled segments, got " +
+                                std::to_string(scene.segments.size()));
   if (int(scene.segments.size()) > kMaxSegmentStyles)
     throw std::invalid_argument("segments: the GL ray caster takes at most " + std::to_string(kMaxSegmentStyles) +
                                 " styled labels, got " + std::to_string(scene.segments.size()));
@@ -131,6 +135,41 @@ void TaggingPart::bind(const Frame& f, VolumeTextures& textures) {
   }
   bindTexture(6, GL_TEXTURE_3D, textures.labels());
   bindTexture(7, GL_TEXTURE_1D_ARRAY, tfArray_.id());
+  if (f.key.has(Feature::SmoothSegments)) bindDistances(f);
+}
+
+void TaggingPart::bindDistances(const Frame& f) {
+  const VolumeData& d = f.data;
+  const auto& g = gl::fn();
+  if (int(d.distanceLabels.size()) > kMaxSmoothSegments)
+    throw std::invalid_argument("smooth_segment_boundaries: at most " + std::to_string(kMaxSmoothSegments) + " segments");
+  if (!distances_[0] || distanceSource_ != d.segmentDistance.front().data()) {
+    const glm::ivec3 n = d.grid.dims;
+    const size_t voxels = d.grid.voxelCount();
+    for (int t = 0; t < 2; ++t) {
+      std::vector<float> rgba(voxels * 4, 1e6f);  // unused channels: far outside
+      for (int c = 0; c < 4; ++c) {
+        const size_t k = size_t(t * 4 + c);
+        if (k >= d.segmentDistance.size()) continue;
+        for (size_t v = 0; v < voxels; ++v) rgba[v * 4 + size_t(c)] = d.segmentDistance[k][v];
+      }
+      distances_[t] = gl::Texture::create();
+      g.glBindTexture(GL_TEXTURE_3D, distances_[t].id());
+      g.glTexImage3D(GL_TEXTURE_3D, 0, GL_RGBA32F, n.x, n.y, n.z, 0, GL_RGBA, GL_FLOAT, rgba.data());
+      g.glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+      g.glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
+        g.glTexParameteri(GL_TEXTURE_3D, w, GL_CLAMP_TO_EDGE);
+    }
+    gl::checkGlError("uploading the segment distance fields (2 x RGBA32F 3D)");
+    distanceSource_ = d.segmentDistance.front().data();
+  }
+  bindTexture(8, GL_TEXTURE_3D, distances_[0].id());
+  bindTexture(9, GL_TEXTURE_3D, distances_[1].id());
+  int labels[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  for (size_t i = 0; i < d.distanceLabels.size(); ++i) labels[i] = d.distanceLabels[i];
+  g.glUniform4i(f.program.uniform("uDistanceLabels0"), labels[0], labels[1], labels[2], labels[3]);
+  g.glUniform4i(f.program.uniform("uDistanceLabels1"), labels[4], labels[5], labels[6], labels[7]);
 }
 
 }  // namespace incise::ray

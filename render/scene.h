@@ -126,6 +126,9 @@ struct Scene {
   ClipSettings clip;
   Shading shading;
   std::vector<SegmentStyle> segments;  // empty: the label map does not change the render
+  // Place the boundaries of styled segments by their signed distance fields (trilinear)
+  // instead of the nearest label, so segments do not render as voxel staircases.
+  bool smoothSegmentBoundaries = false;
   const SegmentStyle* styleOf(int label) const {
     for (const auto& st : segments)
       if (st.label == label) return &st;

@@ -1,5 +1,9 @@
 #include "render/volume_data.h"
 
+#include <stdexcept>
+
+#include "segmentation/distance_transform.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -14,7 +18,38 @@ VolumeData VolumeData::fromVolume(const Volume& v, std::optional<LabelMap> label
   return d;
 }
 
-double VolumeData::sample(const glm::dvec3& p) const {
+double VolumeData::sample(const glm::dvec3& p) const { return sampleArray(values, p); }
+
+void VolumeData::computeSegmentDistances(const std::vector<int>& labelList) {
+  if (!labels) throw std::invalid_argument("smooth segment boundaries need a label map");
+  distanceLabels.clear();
+  segmentDistance.clear();
+  LabelDistanceOptions opt;
+  opt.target = grid;
+  for (int l : labelList) {
+    distanceLabels.push_back(l);
+    segmentDistance.push_back(signedDistanceFromLabels(*labels, {l}, opt).distance);
+  }
+}
+
+int VolumeData::smoothLabelAt(const glm::dvec3& p) const {
+  int best = -1;
+  double bestD = 0.0;
+  for (size_t i = 0; i < distanceLabels.size(); ++i) {
+    const double d = sampleArray(segmentDistance[i], p);
+    if (d < bestD) {
+      bestD = d;
+      best = int(i);
+    }
+  }
+  if (best >= 0) return distanceLabels[size_t(best)];
+  const int nearest = labelAt(p);
+  for (int l : distanceLabels)
+    if (l == nearest) return 0;
+  return nearest;
+}
+
+double VolumeData::sampleArray(const std::vector<float>& values, const glm::dvec3& p) const {
   const glm::ivec3 n = grid.dims;
   double c[3];
   int i0[3], i1[3];

@@ -21,6 +21,17 @@ struct VolumeData {
   double sample(const glm::dvec3& index) const;
   // Nearest label at a continuous index position (0 without a label map).
   int labelAt(const glm::dvec3& index) const;
+  // Smooth segment boundaries: signed distances (mm, < 0 inside) of chosen segments on
+  // `grid`, from the label map's EDT (computeSegmentDistances). A sample belongs to the
+  // segment whose trilinear distance is most negative; where none is negative, to its
+  // nearest label unless that is one of these segments (then to the background).
+  std::vector<int> distanceLabels;
+  std::vector<std::vector<float>> segmentDistance;
+  int smoothLabelAt(const glm::dvec3& index) const;
+  // Fills distanceLabels / segmentDistance for `labels` (needs the label map).
+  void computeSegmentDistances(const std::vector<int>& labels);
+  // Trilinear sample of one of `values`-shaped arrays (clamped to the edge voxels).
+  double sampleArray(const std::vector<float>& a, const glm::dvec3& index) const;
   // Central-difference gradient in world units (value per mm) at an index position.
   glm::dvec3 gradient(const glm::dvec3& index) const;
 };

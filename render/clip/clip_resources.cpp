@@ -1,6 +1,7 @@
 #include "render/clip/clip_resources.h"
 
 #include <cmath>
+#include <functional>
 
 #include "io/error.h"
 #include "io/load.h"
@@ -115,21 +116,39 @@ ClipResources resolveClipResources(const Scene& scene, const VolumeData& data, i
   res.exact = exactClipGeometry(exactShapes, exactMeshes);
   if (isVoxelTechnique(tech)) {
     const ClipObject& first = scene.clip.objects.front();
-    if (first.shape) {
-      double spacing = first.sdfSpacingMm;
-      if (!(spacing > 0.0)) spacing = std::min({data.grid.spacing.x, data.grid.spacing.y, data.grid.spacing.z});
-      for (const auto& o : scene.clip.objects)
-        if (!o.shape) throw InputError("", "clip.objects", "voxel clipping combines either shapes or segments/meshes, not both");
+    double spacing = first.sdfSpacingMm;
+    if (!(spacing > 0.0)) spacing = std::min({data.grid.spacing.x, data.grid.spacing.y, data.grid.spacing.z});
+    if (scene.clip.objects.size() == 1 && first.shape) {
+      // One object: voxelized once in its own frame, posed through texture coordinates.
       res.gl.volume = voxelizeShapes(scene.clip, data.grid, spacing);
       res.gl.volume->pose = first.transform;
-    } else {
-      if (sdfs.size() != 1)
-        throw InputError("", "clip.objects", "voxel clipping takes one segment set or mesh per scene (list several labels in one object)");
+    } else if (scene.clip.objects.size() == 1) {
       ClipVolume v;
       v.grid = sdfs[0].grid;
       v.distance = std::move(sdfs[0].distance);
       v.pose = first.transform;
       res.gl.volume = std::move(v);
+    } else {
+      // Several objects (e.g. one per segment plus a sphere): their distances combined
+      // (union: min, intersection: max) on one grid over the data, in world space.
+      std::vector<std::function<double(const glm::dvec3&)>> parts;
+      size_t shapeIndex = 0, sdfIndex = 0;
+      for (const auto& o : scene.clip.objects) {
+        if (o.shape) {
+          const ClipShape posed = *exactShapes.objects[shapeIndex++].shape;
+          parts.push_back([posed](const glm::dvec3& p) { return posed.sdf(p); });
+        } else {
+          const SignedDistanceVolume* v = &sdfs[sdfIndex++];
+          const glm::dmat4 toObject = glm::inverse(o.transform);
+          parts.push_back([v, toObject](const glm::dvec3& p) { return v->sample(glm::dvec3(toObject * glm::dvec4(p, 1.0))); });
+        }
+      }
+      const bool uni = scene.clip.combine == ClipCombine::Union;
+      res.gl.volume = voxelizeFunction(data.grid, spacing, [&](const glm::dvec3& p) {
+        double d = parts[0](p);
+        for (size_t i = 1; i < parts.size(); ++i) d = uni ? std::min(d, parts[i](p)) : std::max(d, parts[i](p));
+        return d;
+      });
     }
   }
   return res;

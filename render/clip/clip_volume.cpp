@@ -22,11 +22,7 @@ glm::dmat4 ClipVolume::worldToTexture() const {
   return indexToTex * grid.worldToIndex() * glm::inverse(pose);
 }
 
-ClipVolume voxelizeShapes(const ClipSettings& clip, const Grid& bounds, double spacingMm) {
-  std::vector<ClipShape> shapes;
-  for (const auto& o : clip.objects)
-    if (o.shape) shapes.push_back(*o.shape);
-  if (shapes.empty()) throw std::invalid_argument("clip: voxel clipping here needs procedural clip shapes");
+ClipVolume voxelizeFunction(const Grid& bounds, double spacingMm, const std::function<double(const glm::dvec3&)>& sdf) {
   if (!(spacingMm > 0.0)) throw std::invalid_argument("clip: voxel spacing must be > 0 mm");
   // An axis-aligned grid over the bounds' world box, one voxel of margin.
   glm::dvec3 lo(1e300), hi(-1e300);
@@ -46,22 +42,30 @@ ClipVolume voxelizeShapes(const ClipSettings& clip, const Grid& bounds, double s
                                 " voxels is too large; choose a coarser sdf_spacing_mm");
   v.grid.origin = lo - 0.5 * spacingMm;
   v.distance.resize(v.grid.voxelCount());
-  const bool uni = clip.combine == ClipCombine::Union;
   auto work = [&](int k0, int k1) {
     for (int k = k0; k < k1; ++k)
       for (int j = 0; j < v.grid.dims.y; ++j)
-        for (int i = 0; i < v.grid.dims.x; ++i) {
-          const glm::dvec3 p = v.grid.toWorld(glm::dvec3(i, j, k));
-          double d = shapes[0].sdf(p);
-          for (size_t s = 1; s < shapes.size(); ++s) d = uni ? std::min(d, shapes[s].sdf(p)) : std::max(d, shapes[s].sdf(p));
-          v.distance[v.grid.linearIndex(i, j, k)] = float(d);
-        }
+        for (int i = 0; i < v.grid.dims.x; ++i)
+          v.distance[v.grid.linearIndex(i, j, k)] = float(sdf(v.grid.toWorld(glm::dvec3(i, j, k))));
   };
   const int nz = v.grid.dims.z, half = nz / 2;
   std::thread t(work, 0, half);
   work(half, nz);
   t.join();
   return v;
+}
+
+ClipVolume voxelizeShapes(const ClipSettings& clip, const Grid& bounds, double spacingMm) {
+  std::vector<ClipShape> shapes;
+  for (const auto& o : clip.objects)
+    if (o.shape) shapes.push_back(*o.shape);
+  if (shapes.empty()) throw std::invalid_argument("clip: voxel clipping here needs procedural clip shapes");
+  const bool uni = clip.combine == ClipCombine::Union;
+  return voxelizeFunction(bounds, spacingMm, [&](const glm::dvec3& p) {
+    double d = shapes[0].sdf(p);
+    for (size_t s = 1; s < shapes.size(); ++s) d = uni ? std::min(d, shapes[s].sdf(p)) : std::max(d, shapes[s].sdf(p));
+    return d;
+  });
 }
 
 }  // namespace incise

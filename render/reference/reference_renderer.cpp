@@ -70,7 +70,8 @@ glm::dvec3 distanceGradient(const std::function<double(const glm::dvec3&)>& f, c
 // Volume tagging: the nearest label's style changes the material or hides the sample.
 void applySegmentStyle(const Scene& scene, const VolumeData& data, const glm::dvec3& idx,
                        TransferFunction::Sample& s) {
-  const SegmentStyle* st = scene.styleOf(data.labelAt(idx));
+  const bool smooth = scene.smoothSegmentBoundaries && !data.distanceLabels.empty();
+  const SegmentStyle* st = scene.styleOf(smooth ? data.smoothLabelAt(idx) : data.labelAt(idx));
   if (!st) return;
   if (st->tf) s = st->tf->at(data.sample(idx));
   if (st->colour) s.colour = *st->colour;

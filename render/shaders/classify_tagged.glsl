@@ -17,13 +17,44 @@ layout(std140, binding = 3) uniform SegmentStyles {
   ivec4 count;  // x: styles in use
 } tagging;
 
+#ifdef INCISE_SMOOTH_SEGMENTS
+// Smooth boundaries (VolumeData::smoothLabelAt): the signed distances (mm) of up to 8
+// segments, channels of two RGBA32F textures on the volume grid, sampled trilinearly; the
+// most negative wins, else the nearest label unless it is one of them (then background).
+layout(binding = 8) uniform sampler3D uSegmentDistance0;
+layout(binding = 9) uniform sampler3D uSegmentDistance1;
+uniform ivec4 uDistanceLabels0, uDistanceLabels1;  // the label of each channel, 0: unused
+
+int smoothLabel(vec3 tex, int nearest) {
+  const vec4 d0 = texture(uSegmentDistance0, tex), d1 = texture(uSegmentDistance1, tex);
+  int best = -1;
+  float bestD = 0.0;
+  for (int c = 0; c < 8; ++c) {
+    const int label = c < 4 ? uDistanceLabels0[c] : uDistanceLabels1[c - 4];
+    const float d = c < 4 ? d0[c] : d1[c - 4];
+    if (label != 0 && d < bestD) {
+      bestD = d;
+      best = label;
+    }
+  }
+  if (best >= 0) return best;
+  for (int c = 0; c < 8; ++c)
+    if ((c < 4 ? uDistanceLabels0[c] : uDistanceLabels1[c - 4]) == nearest && nearest != 0) return 0;
+  return nearest;
+}
+#endif
+
 vec4 classify(vec3 tex) {
   const float value = texture(uVolume, tex).r;
   const float n = ray.transfer.z;
   const float u = clamp((value - ray.transfer.x) * ray.transfer.y, 0.0, 1.0);
   vec4 s = texture(uTransfer, (u * (n - 1.0) + 0.5) / n);
   const ivec3 dims = textureSize(uLabels, 0);
+#ifdef INCISE_SMOOTH_SEGMENTS
+  const int label = smoothLabel(tex, texelFetch(uLabels, clamp(ivec3(floor(tex * vec3(dims))), ivec3(0), dims - 1), 0).r);
+#else
   const int label = texelFetch(uLabels, clamp(ivec3(floor(tex * vec3(dims))), ivec3(0), dims - 1), 0).r;
+#endif
   for (int i = 0; i < tagging.count.x; ++i) {
     if (tagging.styles[i].info.x != label) continue;
     const SegmentStyleGpu st = tagging.styles[i];

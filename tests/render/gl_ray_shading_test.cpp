@@ -257,3 +257,25 @@ TEST(GlRayTagging, StylesMatchTheReference) {
 
 }  // namespace
 }  // namespace incise
+
+namespace incise {
+namespace {
+
+TEST(GlRayTagging, SmoothSegmentBoundariesMatchTheReference) {
+  VolumeData data = test::phantomData("segmentation", 48);
+  Scene s = test::phantomScene(data, "ct-soft-tissue", Projection::Perspective, 1.0, 64);
+  SegmentStyle liver, body;
+  liver.label = 2;
+  liver.colour = glm::dvec3(0.9, 0.3, 0.2);
+  body.label = 1;
+  body.visibility = SegmentVisibility::Ghosted;
+  body.ghostOpacity = 0.1;
+  s.segments = {liver, body};
+  s.smoothSegmentBoundaries = true;
+  data.computeSegmentDistances({2, 1});
+  EXPECT_TRUE(RayRenderer::variantFor(s, &data).has(Feature::SmoothSegments));
+  compareWithReference("gl-ray-tagging-smooth", s, data, 2e-5, 2e-3);
+}
+
+}  // namespace
+}  // namespace incise

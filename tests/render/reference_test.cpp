@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <random>
 
 #include "render/ray_integration.h"
 #include "render/reference/reference_renderer.h"
@@ -246,6 +248,43 @@ TEST_F(FadeAndExplode, ExplodedPartIsTheProbeDisplaced) {
   // A small displacement overlaps the parts: their media add where they overlap.
   scene.clip.explodeOffsetMm = glm::dvec3(0, 5, 0);
   EXPECT_NEAR(transmittance({0, -100, 0}), std::exp(-tau * 64.0), 1e-9);
+}
+
+}  // namespace
+}  // namespace incise
+
+namespace incise {
+namespace {
+
+TEST(SegmentBoundaries, DistanceFieldsPlaceTheBoundaryWithinHalfAVoxel) {
+  // The liver is an analytic sphere (segmentation phantom). Near its surface the nearest
+  // label is a staircase; the segment's distance field places the surface between voxels.
+  const Phantom p = makePhantom("segmentation", 48);
+  VolumeData data = VolumeData::fromVolume(p.volume, p.labels);
+  data.computeSegmentDistances({2});
+  const auto& liverSdf = p.segments[1].sdf;  // label 2
+  const double voxel = data.grid.spacing.x;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int nearestWrong = 0, smoothWrong = 0, samples = 0;
+  double worstSmooth = 0.0;
+  const glm::dvec3 c(-28, 5, 10);
+  while (samples < 4000) {
+    const glm::dvec3 dir = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
+    const glm::dvec3 w = c + dir * (26.0 + 1.5 * voxel * u(rng));  // within 1.5 voxels of the surface
+    const glm::dvec3 idx = data.grid.toIndex(w);
+    const bool truth = liverSdf(w) < 0.0;
+    ++samples;
+    nearestWrong += (data.labelAt(idx) == 2) != truth;
+    if ((data.smoothLabelAt(idx) == 2) != truth) {
+      ++smoothWrong;
+      worstSmooth = std::max(worstSmooth, std::abs(liverSdf(w)));
+    }
+  }
+  std::printf("near the liver surface: nearest label wrong at %d of %d points, distance field at %d (worst %.2f mm = %.2f voxel)\n",
+              nearestWrong, samples, smoothWrong, worstSmooth, worstSmooth / voxel);
+  EXPECT_LT(smoothWrong * 3 / 2, nearestWrong);  // measured 176 vs 314 of 4000
+  EXPECT_LT(worstSmooth, 0.5 * voxel);
 }
 
 }  // namespace
