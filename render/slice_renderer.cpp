@@ -6,13 +6,89 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include "render/ray_parts.h"
+
 namespace incise {
 
 namespace {
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
+gl::ProgramDesc sliceProgramDesc(const SliceVariant& v) {
+  const VariantKey k = v.key;
+  const bool lit = k.has(Feature::Shading);
+  gl::ProgramDesc d;
+  d.vertex = "slice.vert";
+  d.fragment = "slice.frag";
+  d.defines = variantDefines(k);
+  d.hooks["clip_test"] = v.snippet;
+  d.hooks["gradient"] = !lit ? "gradient_none.glsl"
+                        : k.has(Feature::GradientTexture) ? "gradient_texture.glsl"
+                                                          : "gradient_central.glsl";
+  d.hooks["clip_surface"] = k.has(Feature::ClipImpregnation) ? "clip_surface_impregnation.glsl" : "clip_surface_none.glsl";
+  d.hooks["shade"] = lit ? "shade_phong.glsl" : "shade_none.glsl";
+  d.label = v.name();
+  return d;
+}
+
+// What the lit slice renderer can draw: every clip surface model reduces to the lit
+// volume without a clip; with one, the surface model needs the multipass technique's
+// separated depth pairs and the impregnation layer the voxel-distance technique's distance.
+void checkShading(const Scene& scene, ClipTechnique tech) {
+  const Shading& sh = scene.shading;
+  if (!sh.enabled || tech == ClipTechnique::None || sh.clipSurface == ClipSurfaceModel::None) return;
+  if (scene.clip.exploded() || scene.clip.fadeWidthMm > 0.0)
+    throw std::invalid_argument("shading.clip_surface: fading and exploded views light the volume only; set the clip surface model to none");
+  const std::string name = clipTechniqueName(tech);
+  switch (sh.clipSurface) {
+    case ClipSurfaceModel::Surface:
+      if (tech != ClipTechnique::Multipass)
+        throw std::invalid_argument("shading.clip_surface: the surface model (paper 5.5) needs the multipass technique in the slice renderer; '" +
+                                    name + "' clips in one pass and cannot separate the clip surface from the volume (use multipass or the ray caster)");
+      break;
+    case ClipSurfaceModel::Impregnation:
+      if (tech != ClipTechnique::VoxelDistance)
+        throw std::invalid_argument("shading.clip_surface: the impregnation layer needs a clip distance; in the slice renderer only voxel-distance has one, not '" +
+                                    name + "' (use voxel-distance or the ray caster)");
+      break;
+    case ClipSurfaceModel::Skin:
+      throw std::invalid_argument("shading.clip_surface: the skin model is not implemented in the slice renderer; use surface (multipass), impregnation (voxel-distance) or the ray caster");
+    case ClipSurfaceModel::None: break;
+  }
+}
+
 }  // namespace
+
+std::string SliceVariant::name() const {
+  std::string n = "slice+" + snippet;
+  if (key.bits) n.append("+").append(key.name());
+  return n;
+}
+
+SliceVariant SliceRenderer::variantFor(const Scene& scene) {
+  const ClipTechnique tech = scene.clip.enabled() ? scene.clip.technique : ClipTechnique::None;
+  if (tech == ClipTechnique::RayDepth || tech == ClipTechnique::Analytic)
+    throw std::invalid_argument(std::string("clip: technique '") + clipTechniqueName(tech) +
+                                "' belongs to the ray caster, not the slice renderer");
+  if ((scene.clip.exploded() || scene.clip.fadeWidthMm > 0.0) && !isVoxelTechnique(tech))
+    throw std::invalid_argument("clip: fading and exploded views need a voxel clip technique (voxel-distance or voxel-binary) in the slice renderer");
+  if (!scene.segments.empty())
+    throw std::invalid_argument("segments: volume tagging runs in the ray caster, not the slice renderer");
+  checkShading(scene, tech);
+  SliceVariant v;
+  if (tech != ClipTechnique::None) {
+    const char* snippet = sliceClipSnippet(tech);
+    if (!snippet) throw std::invalid_argument(std::string("clip: technique '") + clipTechniqueName(tech) + "' is not a slice-renderer technique");
+    v.snippet = snippet;
+  }
+  // The shading bits of the scene's key; the clip bits are the snippet's business.
+  const VariantKey all = variantKeyFor(scene);
+  for (Feature f : {Feature::Shading, Feature::GradientTexture, Feature::ClipImpregnation, Feature::ClipSurface})
+    if (all.has(f)) v.key = v.key.with(f);
+  return v;
+}
+
+gl::ProgramSources SliceRenderer::sources(const SliceVariant& variant) { return gl::composeProgram(sliceProgramDesc(variant)); }
 
 GlClipGeometry proceduralClipGeometry(const Scene& scene, const VolumeData& data, int detail) {
   for (const auto& o : scene.clip.objects)
@@ -27,15 +103,11 @@ SliceRenderer::SliceRenderer() {
 
 SliceRenderer::~SliceRenderer() = default;
 
-const gl::Program& SliceRenderer::program(const char* snippet) {
-  auto it = programs_.find(snippet);
+const gl::Program& SliceRenderer::program(const SliceVariant& variant) {
+  const std::string name = variant.name();
+  auto it = programs_.find(name);
   if (it != programs_.end()) return it->second;
-  gl::ProgramDesc d;
-  d.vertex = "slice.vert";
-  d.fragment = "slice.frag";
-  d.hooks["clip_test"] = snippet;
-  d.label = std::string("slice+") + snippet;
-  return programs_.emplace(snippet, gl::Program::build(d)).first->second;
+  return programs_.emplace(name, gl::Program::build(sliceProgramDesc(variant))).first->second;
 }
 
 ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, const GlClipGeometry& clip,
@@ -61,6 +133,9 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
   }
 
   const ClipTechnique tech = scene.clip.enabled() ? scene.clip.technique : ClipTechnique::None;
+  const SliceVariant variant = variantFor(scene);  // throws for what this renderer cannot draw
+  const bool lit = variant.key.has(Feature::Shading);
+  const bool surfaceModel = variant.key.has(Feature::ClipSurface);
   SliceClipTechnique* technique = nullptr;
   if (tech != ClipTechnique::None) {
     auto& slot = techniques_[tech];
@@ -69,15 +144,6 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
   }
   // Clip meshes are uploaded once per geometry; their poses are per frame.
   const bool depthBased = isDepthTechnique(tech) && tech != ClipTechnique::RayDepth;
-  if (tech == ClipTechnique::RayDepth || tech == ClipTechnique::Analytic)
-    throw std::invalid_argument(std::string("clip: technique '") + clipTechniqueName(tech) +
-                                "' belongs to the ray caster, not the slice renderer");
-  if ((scene.clip.exploded() || scene.clip.fadeWidthMm > 0.0) && !isVoxelTechnique(tech))
-    throw std::invalid_argument("clip: fading and exploded views need a voxel clip technique (voxel-distance or voxel-binary) in the slice renderer");
-  if (!scene.segments.empty())
-    throw std::invalid_argument("segments: volume tagging runs in the ray caster, not the slice renderer");
-  if (scene.shading.enabled)
-    throw std::invalid_argument("shading: lit volumes run in the ray caster, not the slice renderer");
   if (depthBased && uploadedId_ != clip.id) {
     meshes_.clear();
     for (const auto& m : clip.meshes) meshes_.push_back(std::make_unique<GpuMesh>(m));
@@ -90,7 +156,7 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
   if (depthBased && tech != ClipTechnique::Multipass && instances.size() > 1)
     throw std::invalid_argument(std::string("clip: ") + clipTechniqueName(tech) +
                                 " takes one convex clip object; use multipass to combine several");
-  const gl::Program& prog = program(technique ? technique->snippet() : "clip_slice_none.glsl");
+  const gl::Program& prog = program(variant);
   const double setupMs = msSince(setupStart);
 
   const auto frameStart = Clock::now();
@@ -127,7 +193,7 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
   g.glClearBufferfv(GL_COLOR, 0, clearColour);
   const float one = 1.0f;
   g.glClearBufferfv(GL_DEPTH, 0, &one);
-  SliceClipFrame frame{&scene.clip, &instances, clip.volume ? &*clip.volume : nullptr, &cam, w, h, fbo_.id()};
+  SliceClipFrame frame{&scene.clip, &instances, clip.volume ? &*clip.volume : nullptr, &cam, w, h, fbo_.id(), surfaceModel};
   const int sweeps = technique ? technique->prepare(frame) : 1;
 
   prog.use();
@@ -162,6 +228,47 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
     g.glBindTexture(GL_TEXTURE_1D, textures_.transfer());
     g.glUniform1i(prog.uniform("uTransfer"), 1);
   };
+  if (lit) {
+    // The ray caster's Shading block (binding 2) and, if asked for, its gradient texture.
+    if (!shading_) shading_ = std::make_unique<ray::ShadingPart>();
+    static const ClipResources kNoClipResources;
+    shading_->bind(ray::Frame{scene, data, kNoClipResources, variant.key, prog, w, h}, textures_);
+  }
+  // The surface model (5.5): the clip surface at the start of pair `sweep`, a lit layer
+  // composited "under" what is in front of it and before that pair's slices.
+  auto drawClipSurface = [&](int sweep) {
+    if (!surface_) {
+      gl::ProgramDesc d;
+      d.fragment = "slice_surface.frag";
+      d.defines = variantDefines(variant.key);
+      d.label = "slice-clip-surface";
+      surface_ = gl::Program::build(d);
+    }
+    if (!technique->bindClipSurface(sweep, surface_))
+      throw std::logic_error(std::string("clip: '") + technique->snippet() + "' cannot separate the clip surface");
+    const glm::mat4 windowToWorld(glm::inverse(cam.projectionMatrix(aspect) * cam.view()));
+    g.glUniformMatrix4fv(surface_.uniform("windowToWorld"), 1, GL_FALSE, glm::value_ptr(windowToWorld));
+    g.glUniformMatrix4fv(surface_.uniform("worldToTex"), 1, GL_FALSE, glm::value_ptr(worldToTex));
+    g.glUniform2f(surface_.uniform("viewport"), float(w), float(h));
+    g.glUniform3f(surface_.uniform("eye"), float(fr.eye.x), float(fr.eye.y), float(fr.eye.z));
+    g.glUniform3f(surface_.uniform("forward"), float(fr.forward.x), float(fr.forward.y), float(fr.forward.z));
+    g.glUniform1i(surface_.uniform("orthographic"), cam.projection == Projection::Orthographic ? 1 : 0);
+    const double lo = scene.tf.level - 0.5 * scene.tf.window;
+    g.glUniform3f(surface_.uniform("transferMap"), float(lo), float(1.0 / scene.tf.window), float(kTransferTableSize));
+    g.glActiveTexture(GL_TEXTURE0);
+    g.glBindTexture(GL_TEXTURE_3D, textures_.volume());
+    g.glUniform1i(surface_.uniform("uVolume"), 0);
+    g.glActiveTexture(GL_TEXTURE1);
+    g.glBindTexture(GL_TEXTURE_1D, textures_.transfer());
+    g.glUniform1i(surface_.uniform("uTransfer"), 1);
+    g.glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
+    g.glDrawBuffer(GL_COLOR_ATTACHMENT0);
+    g.glDisable(GL_DEPTH_TEST);
+    g.glEnable(GL_BLEND);
+    g.glBlendFuncSeparate(GL_ONE_MINUS_DST_ALPHA, GL_ONE, GL_ONE_MINUS_DST_ALPHA, GL_ONE);
+    g.glBindVertexArray(vao_.id());
+    g.glDrawArrays(GL_TRIANGLES, 0, 3);
+  };
   g.glEnable(GL_BLEND);
   g.glBlendFuncSeparate(GL_ONE_MINUS_DST_ALPHA, GL_ONE, GL_ONE_MINUS_DST_ALPHA, GL_ONE);  // front-to-back "under"
   const GLint zLoc = prog.uniform("zEye");
@@ -169,6 +276,7 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
     // A technique may draw its clip faces here, so the slices' state is set after it.
     if (technique) technique->beginSweep(s, prog, frame);
     else g.glDisable(GL_DEPTH_TEST);
+    if (surfaceModel) drawClipSurface(s);
     g.glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
     g.glDrawBuffer(GL_COLOR_ATTACHMENT0);
     g.glEnable(GL_BLEND);
@@ -202,7 +310,7 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
   if (report) {
     report->backend = "gl-slice";
     report->technique = clipTechniqueName(tech);
-    report->variant = std::string("slice+") + (technique ? technique->snippet() : "clip_slice_none.glsl");
+    report->variant = variant.name();
     report->setupMs = setupMs + textures_.uploadMs();
     report->frameMs = frameMs;
     report->peelLayers = technique ? technique->peelLayers() : 0;

@@ -6,6 +6,13 @@
 // slice distance along its ray, and the clipping technique's per-fragment test (GLSL
 // snippet + fixed-function state, render/clip/slice_techniques.h) decides visibility.
 //
+// Lit scenes (paper section 5) use the ray caster's optical model (optical_model.glsl and
+// its gradient / shade / clip_surface snippets, the same Shading block): Blinn-Phong with
+// the central-difference data gradient on every slice fragment; the surface model (5.5)
+// with multipass clipping, the clip surface drawn as a lit layer before each depth pair's
+// slices (slice_surface.frag, volume and surface parts interleaved in depth order); the
+// impregnation layer with the voxel-distance technique. Other combinations throw.
+//
 // The ray caster (render/ray_renderer.h) is the production path; this renderer is the
 // reproduction and the comparison. Both are judged by the CPU reference.
 #include <map>
@@ -16,6 +23,7 @@
 #include "io/triangle_mesh.h"
 #include "render/clip/clip_resources.h"
 #include "render/clip/slice_techniques.h"
+#include "render/features.h"
 #include "render/gl/gl_util.h"
 #include "render/render_report.h"
 #include "render/scene.h"
@@ -29,8 +37,27 @@ namespace incise {
 // over the data with the object's sdf spacing (or the data's finest spacing).
 GlClipGeometry proceduralClipGeometry(const Scene& scene, const VolumeData& data, int detail = 96);
 
+namespace ray {
+class ShadingPart;
+}
+
+// The slice program of a scene: the technique's clip_test snippet and the shading bits of
+// its variant key (Shading, GradientTexture, ClipImpregnation, ClipSurface); programs are
+// cached per name().
+struct SliceVariant {
+  std::string snippet = "clip_slice_none.glsl";
+  VariantKey key;
+  std::string name() const;  // "slice+clip_interval.glsl+shading+clip-surface"
+};
+
 class SliceRenderer {
  public:
+  // The variant `scene` calls for; throws std::invalid_argument for what the slice
+  // renderer cannot draw (a lit clip surface model its technique cannot separate, ...).
+  static SliceVariant variantFor(const Scene& scene);
+  // The program's generated sources, without GL (tests inspect them).
+  static gl::ProgramSources sources(const SliceVariant& variant);
+
   SliceRenderer();  // needs a current GL 4.5 context
   ~SliceRenderer();
   SliceRenderer(const SliceRenderer&) = delete;
@@ -40,9 +67,11 @@ class SliceRenderer {
                    RenderReport* report = nullptr);
 
  private:
-  const gl::Program& program(const char* snippet);
+  const gl::Program& program(const SliceVariant& variant);
   VolumeTextures textures_;
   std::map<std::string, gl::Program> programs_;
+  gl::Program surface_;  // slice_surface.frag, built on first use
+  std::unique_ptr<ray::ShadingPart> shading_;
   std::map<ClipTechnique, std::unique_ptr<SliceClipTechnique>> techniques_;
   std::vector<std::unique_ptr<GpuMesh>> meshes_;
   uint64_t uploadedId_ = 0;

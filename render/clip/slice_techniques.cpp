@@ -1,5 +1,6 @@
 #include "render/clip/slice_techniques.h"
 
+#include <cmath>
 #include <stdexcept>
 
 #include <glm/gtc/type_ptr.hpp>
@@ -186,7 +187,7 @@ class FullscreenPass {
 class SingleBoundary final : public SliceClipTechnique {
  public:
   explicit SingleBoundary(ClipMode mode) : mode_(mode) {}
-  const char* snippet() const override { return "clip_depth_test.glsl"; }
+  const char* snippet() const override { return sliceClipSnippet(ClipTechnique::SingleBoundary); }
   int prepare(const SliceClipFrame& f) override {
     faces_.draw(f, f.compositeFbo, false);
     return 1;
@@ -207,7 +208,7 @@ class SingleBoundary final : public SliceClipTechnique {
 // "less"), then the part behind the back faces ("greater"), composited in that order.
 class TwoPass final : public SliceClipTechnique {
  public:
-  const char* snippet() const override { return "clip_depth_test.glsl"; }
+  const char* snippet() const override { return sliceClipSnippet(ClipTechnique::TwoPass); }
   int prepare(const SliceClipFrame&) override { return 2; }
   void beginSweep(int sweep, const gl::Program& p, const SliceClipFrame& f) override {
     if (sweep == 0) faces_.frontAndBack(f, f.compositeFbo);  // z_front, closed by the near plane
@@ -226,7 +227,7 @@ class TwoPass final : public SliceClipTechnique {
 // 3.3: convex probing in one pass by shifting every depth by -z_front.
 class DepthShift final : public SliceClipTechnique {
  public:
-  const char* snippet() const override { return "clip_depth_shift.glsl"; }
+  const char* snippet() const override { return sliceClipSnippet(ClipTechnique::DepthShift); }
   int prepare(const SliceClipFrame& f) override {
     faces_.frontAndBack(f);
     faces_.draw(f, f.compositeFbo, true, faces_.closedFront());  // z_back - z_front into the depth buffer
@@ -249,7 +250,7 @@ class DepthShift final : public SliceClipTechnique {
 class InverseZ final : public SliceClipTechnique {
  public:
   InverseZ() : midScale_("zmid_scale.frag") {}
-  const char* snippet() const override { return "clip_inverse_z.glsl"; }
+  const char* snippet() const override { return sliceClipSnippet(ClipTechnique::InverseZ); }
   int prepare(const SliceClipFrame& f) override {
     const auto& g = gl::fn();
     faces_.frontAndBack(f);
@@ -300,7 +301,7 @@ class ShadowTest final : public SliceClipTechnique {
     gl::fn().glBindSampler(4, 0);
     gl::fn().glBindSampler(5, 0);
   }
-  const char* snippet() const override { return "clip_shadow.glsl"; }
+  const char* snippet() const override { return sliceClipSnippet(ClipTechnique::ShadowTest); }
   int prepare(const SliceClipFrame& f) override {
     faces_.frontAndBack(f);
     return 1;
@@ -327,11 +328,12 @@ class ShadowTest final : public SliceClipTechnique {
 class Multipass final : public SliceClipTechnique {
  public:
   Multipass() : intervals_("intervals.frag") {}
-  const char* snippet() const override { return "clip_interval.glsl"; }
+  const char* snippet() const override { return sliceClipSnippet(ClipTechnique::Multipass); }
   int prepare(const SliceClipFrame& f) override {
     const auto& g = gl::fn();
     if (f.meshes->size() > 4) throw std::invalid_argument("clip: multipass clipping combines at most 4 meshes");
-    layers_.build(*f.meshes, *f.camera, f.width, f.height, f.clip->maxPeelLayers);
+    normals_ = f.clipSurfaceNormals;
+    layers_.build(*f.meshes, *f.camera, f.width, f.height, f.clip->maxPeelLayers, normals_);
     const bool cut = f.clip->mode == ClipMode::Cut;
     // L layers give at most L/2 probe pairs, L/2 + 1 cut pairs (the unpaired ends).
     pairs_ = layers_.layerCount() / 2 + (cut ? 1 : 0);
@@ -340,7 +342,7 @@ class Multipass final : public SliceClipTechnique {
       pairTex_ = gl::Texture::create();
       pairCap_ = std::max(pairs_, 4);
       g.glBindTexture(GL_TEXTURE_2D_ARRAY, pairTex_.id());
-      g.glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_RG32F, f.width, f.height, pairCap_);
+      g.glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_RGBA32F, f.width, f.height, pairCap_);
       g.glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
       g.glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
       pw_ = f.width;
@@ -366,14 +368,23 @@ class Multipass final : public SliceClipTechnique {
     gl::fn().glUniform1i(p.uniform("uInterval"), sweep);
     gl::fn().glDisable(GL_DEPTH_TEST);
   }
+  bool bindClipSurface(int sweep, const gl::Program& p) override {
+    if (!normals_) return false;
+    p.use();
+    bindTexture(GL_TEXTURE_2D_ARRAY, 4, pairTex_.id(), p, "uIntervals");
+    bindTexture(GL_TEXTURE_2D_ARRAY, 5, layers_.normals(), p, "uLayerNormals");
+    gl::fn().glUniform1i(p.uniform("uInterval"), sweep);
+    return true;
+  }
   int peelLayers() const override { return layers_.layerCount(); }
   long capHitPixels() const override { return layers_.capHitPixels(); }
 
  private:
   DepthLayers layers_;
   FullscreenPass intervals_;
-  gl::Texture pairTex_;
+  gl::Texture pairTex_;  // RGBA32F per pair: z_start, z_end, start layer (-1: near plane)
   int pairs_ = 0, pairCap_ = 0, pw_ = 0, ph_ = 0;
+  bool normals_ = false;
 };
 
 // Section 4: a voxelized clip object, binary (nearest) or signed distance (trilinear),
@@ -381,7 +392,9 @@ class Multipass final : public SliceClipTechnique {
 class Voxel final : public SliceClipTechnique {
  public:
   Voxel(bool binary, ClipMode mode) : binary_(binary), mode_(mode) {}
-  const char* snippet() const override { return "clip_voxel.glsl"; }
+  const char* snippet() const override {
+    return sliceClipSnippet(binary_ ? ClipTechnique::VoxelBinary : ClipTechnique::VoxelDistance);
+  }
   int prepare(const SliceClipFrame& f) override {
     if (!f.volume) throw std::invalid_argument("clip: voxel clipping needs a clip volume");
     const auto& g = gl::fn();
@@ -411,6 +424,9 @@ class Voxel final : public SliceClipTechnique {
     g.glUniform1i(p.uniform("uCut"), mode_ == ClipMode::Cut ? 1 : 0);
     g.glUniform1i(p.uniform("uBinary"), binary_ ? 1 : 0);
     g.glUniform1f(p.uniform("uFadeWidth"), float(f.clip->fadeWidthMm));
+    const glm::vec3 texel(1.0 / glm::dvec3(f.volume->grid.dims));
+    const double scale = std::cbrt(std::abs(glm::determinant(glm::dmat3(f.volume->pose))));
+    g.glUniform4f(p.uniform("uClipTexel"), texel.x, texel.y, texel.z, float(scale));  // impregnation variants
     g.glDisable(GL_DEPTH_TEST);
   }
 
@@ -423,6 +439,20 @@ class Voxel final : public SliceClipTechnique {
 };
 
 }  // namespace
+
+const char* sliceClipSnippet(ClipTechnique t) {
+  switch (t) {
+    case ClipTechnique::SingleBoundary:
+    case ClipTechnique::TwoPass: return "clip_depth_test.glsl";
+    case ClipTechnique::DepthShift: return "clip_depth_shift.glsl";
+    case ClipTechnique::InverseZ: return "clip_inverse_z.glsl";
+    case ClipTechnique::ShadowTest: return "clip_shadow.glsl";
+    case ClipTechnique::Multipass: return "clip_interval.glsl";
+    case ClipTechnique::VoxelBinary:
+    case ClipTechnique::VoxelDistance: return "clip_voxel.glsl";
+    default: return nullptr;
+  }
+}
 
 std::unique_ptr<SliceClipTechnique> makeSliceClipTechnique(ClipTechnique t, ClipMode mode) {
   const std::string name = clipTechniqueName(t);

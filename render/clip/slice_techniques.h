@@ -24,6 +24,7 @@ struct SliceClipFrame {
   const Camera* camera = nullptr;
   int width = 0, height = 0;
   GLuint compositeFbo = 0;  // the slices' target; its depth attachment is the depth buffer
+  bool clipSurfaceNormals = false;  // the surface model (5.5) lights each pair's start: peel normals too
 };
 
 class SliceClipTechnique {
@@ -36,9 +37,18 @@ class SliceClipTechnique {
   // Sets state and uniforms for sweep `sweep` (the slice program is bound; texture units
   // from 4 up are the technique's).
   virtual void beginSweep(int sweep, const gl::Program& program, const SliceClipFrame& frame) = 0;
+  // The surface model (paper 5.5): binds, for sweep `sweep`, the sweep's pair starts as
+  // `uIntervals` (RGBA32F array: z_start, z_end, start layer or -1) and the peeled layers'
+  // normals as `uLayerNormals` on units 4 and 5 of `program` (slice_surface.frag), sets
+  // `uInterval`; returns false where the technique cannot separate the clip surface
+  // (every single-pass technique; multipass without clipSurfaceNormals).
+  virtual bool bindClipSurface(int /*sweep*/, const gl::Program& /*program*/) { return false; }
   virtual int peelLayers() const { return 0; }
   virtual long capHitPixels() const { return 0; }
 };
+
+// The clip_test snippet of a slice technique (no GL); nullptr for other techniques.
+const char* sliceClipSnippet(ClipTechnique technique);
 
 // Throws std::invalid_argument when the technique cannot do the scene's mode (e.g.
 // two-pass rendering is convex cutting only) or is not a slice technique.

@@ -35,6 +35,8 @@ set(INCISE_SHADER_FILES
   ${INCISE_SHADER_DIR}/intervals.frag
   ${INCISE_SHADER_DIR}/slice.vert
   ${INCISE_SHADER_DIR}/slice.frag
+  ${INCISE_SHADER_DIR}/slice_classify.glsl
+  ${INCISE_SHADER_DIR}/slice_surface.frag
   ${INCISE_SHADER_DIR}/clip_slice_none.glsl
   ${INCISE_SHADER_DIR}/clip_depth_test.glsl
   ${INCISE_SHADER_DIR}/clip_depth_shift.glsl

@@ -1,7 +1,7 @@
 // Multipass concave clipping (3.6): sweep k keeps the k-th visible depth pair of this
 // pixel (window depths, from the peeled depth structure), a local probe against two
 // boundaries. Pairs are processed in compositing order, front to back.
-uniform sampler2DArray uIntervals;  // RG32F: (z_start, z_end) per pair, (1, 1) when empty
+uniform sampler2DArray uIntervals;  // RGBA32F: (z_start, z_end, start layer, 0) per pair, (1, 1, -1, 0) when empty
 uniform int uInterval;
 float clipWeight(vec3 world) {
   const vec2 iv = texelFetch(uIntervals, ivec3(ivec2(gl_FragCoord.xy), uInterval), 0).rg;

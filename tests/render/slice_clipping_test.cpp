@@ -3,6 +3,7 @@
 // errors, so the run doubles as an accuracy table.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 
@@ -357,6 +358,235 @@ TEST_F(SliceClipping, HalfSpaceMeshReachingBeyondTheFarPlane) {
     expectAccurate(compare(mode == ClipMode::Cut ? "half-space cut, multipass" : "half-space probe, multipass"),
                    lastReport_);
   }
+}
+
+}  // namespace
+}  // namespace incise
+
+namespace incise {
+namespace {
+
+TEST_F(SliceClipping, VoxelClipOfASegmentPlusASphere) {
+  // Issue 6: one distance volume per chosen segment plus a sphere, combined by union on
+  // one clip grid. The reference clips with the segment's mesh and the exact sphere, so
+  // the difference is the label surface vs its smoothed mesh (about a voxel).
+  data_ = test::phantomData("segmentation", 48);
+  scene_ = test::phantomScene(data_, "ct-soft-tissue", Projection::Perspective, 1.0, 64);
+  scene_.clip.technique = ClipTechnique::VoxelDistance;
+  scene_.clip.mode = ClipMode::Cut;
+  ClipObject liver, sphere;
+  liver.labels = {2};
+  liver.sdfSpacingMm = 2.0;
+  // The sphere opens the body wall in front of the liver (the camera looks from anterior-right).
+  sphere.shape = ClipShape::sphere(glm::dvec3(-28, -50, 10), 32.0);
+  scene_.camera = Camera::framing(data_.grid.centre(), data_.grid.diagonal(), -30.0, 15.0);
+  scene_.clip.objects = {liver, sphere};
+  const ClipResources res = resolveClipResources(scene_, data_);
+  ASSERT_TRUE(res.gl.volume.has_value());
+  ensureRenderer();
+  const ImageRGBA gl = renderer_->render(scene_, data_, res.gl);
+  const ImageRGBA ref = ReferenceRenderer({0.25, 0.0, 0}).render(scene_, data_, nullptr, res.exact);
+  const auto e = test::compareImages(gl, ref, 0.1);
+  std::printf("segment + sphere, voxel-distance union: RMSE %.4f max %.3f over %.2f%%\n", e.rmse, e.maxError,
+              100 * e.fractionOver);
+  EXPECT_LT(e.rmse, 0.03) << test::reportImages("segment-plus-sphere", gl, ref, e, true);
+  // Both objects cut: the image differs from the sphere alone.
+  scene_.clip.objects = {sphere};
+  renderer_.reset();
+  ensureRenderer();
+  const ImageRGBA sphereOnly = renderer_->render(scene_, data_, resolveClipResources(scene_, data_).gl);
+  EXPECT_GT(test::compareImages(gl, sphereOnly, 0.05).fractionOver, 0.005);
+}
+
+}  // namespace
+}  // namespace incise
+
+namespace incise {
+namespace {
+
+// Lit volumes (paper section 5) in the slice renderer: the ray caster's optical model on
+// every slice fragment, the surface model (5.5) interleaved with multipass depth pairs,
+// the impregnation layer with voxel-distance clipping.
+void light(Scene& s, ClipSurfaceModel model) {
+  s.shading.enabled = true;
+  Light head;
+  Light side;
+  side.headlight = false;
+  side.direction = glm::normalize(glm::dvec3(-0.3, 0.8, -0.5));
+  side.colour = glm::dvec3(0.6, 0.5, 0.4);
+  s.shading.lights = {head, side};
+  s.shading.precomputedGradients = false;  // central differences, as the reference
+  s.shading.clipSurface = model;
+  s.shading.weight = WeightFunction::Linear;
+  s.shading.layerThicknessMm = 3.0;  // dx_srf of the surface model, the impregnation layer
+  s.shading.markClipSurface = model == ClipSurfaceModel::Surface;
+}
+
+bool compiles(const gl::ProgramSources& src, const std::string& file) {
+  const auto& f = src.fragment.files;
+  return std::find(f.begin(), f.end(), file) != f.end();
+}
+
+TEST_F(SliceClipping, LitVariantsCompileOnlyWhatTheSceneCallsFor) {
+  scene_.clip = ClipSettings{};
+  const SliceVariant plain = SliceRenderer::variantFor(scene_);
+  EXPECT_EQ(plain.name(), "slice+clip_slice_none.glsl");
+  const auto plainSrc = SliceRenderer::sources(plain);
+  for (const char* f : {"optical_model.glsl", "gradient_central.glsl", "shade_phong.glsl"})
+    EXPECT_FALSE(compiles(plainSrc, f)) << f;
+  EXPECT_EQ(plainSrc.fragment.text.find("blinnPhong"), std::string::npos);
+  light(scene_, ClipSurfaceModel::None);
+  const SliceVariant lit = SliceRenderer::variantFor(scene_);
+  EXPECT_TRUE(lit.key.has(Feature::Shading));
+  EXPECT_NE(lit.name(), plain.name());  // its own program in the cache
+  const auto litSrc = SliceRenderer::sources(lit);
+  for (const char* f : {"optical_model.glsl", "gradient_central.glsl", "shade_phong.glsl", "clip_surface_none.glsl"})
+    EXPECT_TRUE(compiles(litSrc, f)) << f;
+  clipWith(ClipTechnique::VoxelDistance, ClipMode::Cut, kSphere);
+  light(scene_, ClipSurfaceModel::Impregnation);
+  EXPECT_TRUE(compiles(SliceRenderer::sources(SliceRenderer::variantFor(scene_)), "clip_surface_impregnation.glsl"));
+  clipWith(ClipTechnique::Multipass, ClipMode::Cut, kSphere);
+  light(scene_, ClipSurfaceModel::Surface);
+  EXPECT_TRUE(SliceRenderer::variantFor(scene_).key.has(Feature::ClipSurface));
+  // What the slice renderer cannot separate it refuses, never rendering it unlit.
+  for (ClipTechnique t : {ClipTechnique::TwoPass, ClipTechnique::InverseZ, ClipTechnique::ShadowTest,
+                          ClipTechnique::SingleBoundary, ClipTechnique::VoxelDistance}) {
+    clipWith(t, ClipMode::Cut, kSphere);
+    EXPECT_THROW(SliceRenderer::variantFor(scene_), std::invalid_argument) << clipTechniqueName(t);
+  }
+  light(scene_, ClipSurfaceModel::Impregnation);
+  for (ClipTechnique t : {ClipTechnique::Multipass, ClipTechnique::VoxelBinary, ClipTechnique::ShadowTest}) {
+    clipWith(t, ClipMode::Cut, kSphere);
+    EXPECT_THROW(SliceRenderer::variantFor(scene_), std::invalid_argument) << clipTechniqueName(t);
+  }
+  clipWith(ClipTechnique::Multipass, ClipMode::Cut, kSphere);
+  light(scene_, ClipSurfaceModel::Skin);
+  EXPECT_THROW(SliceRenderer::variantFor(scene_), std::invalid_argument);
+  ensureRenderer();
+  EXPECT_THROW(renderer_->render(scene_, data_, proceduralClipGeometry(scene_, data_)), std::invalid_argument);
+}
+
+// Lit fig9 at dx 0.5 mm against the reference at 0.1 mm (measured on llvmpipe): RMSE 0.0147
+// (unclipped), 0.0143 (sphere cut, surface model), 0.0067 (probe), 0.0146 (impregnation);
+// max 0.370 everywhere, the same pixel on the silhouette of the opaque one-voxel shell that
+// is 0.262 unlit (lighting brightens the shell); 0.63% of pixels over 0.1. Stated: RMSE
+// < 0.02, max < 0.45, fewer than 1.5% of pixels over 0.1.
+constexpr double kLitRmse = 0.02, kLitMax = 0.45, kLitOver = 0.015;
+
+// What a clip surface model adds: (with model) - (without), offset by 0.5.
+ImageRGBA difference(const ImageRGBA& a, const ImageRGBA& b) {
+  ImageRGBA d = a;
+  for (size_t i = 0; i < d.rgba.size(); ++i) d.rgba[i] = i % 4 == 3 ? 1.0f : 0.5f + a.rgba[i] - b.rgba[i];
+  return d;
+}
+
+void expectLitAccurate(const test::ImageError& e, const std::string& report, double rmse, double maxError,
+                       double fractionOver) {
+  EXPECT_FALSE(e.hasNonFinite) << report;
+  EXPECT_LT(e.rmse, rmse) << report;
+  EXPECT_LT(e.maxError, maxError) << report;
+  EXPECT_LT(e.fractionOver, fractionOver) << report;
+}
+
+TEST_F(SliceClipping, LitUnclippedPhantomsMatchReference) {
+  scene_.clip = ClipSettings{};
+  light(scene_, ClipSurfaceModel::None);
+  RenderReport r;
+  const auto fig9 = compare("lit unclipped fig9", &r);
+  EXPECT_EQ(r.nonFinitePixels, 0);
+  expectLitAccurate(fig9, lastReport_, kLitRmse, kLitMax, kLitOver);
+  data_ = test::phantomData("segmentation", 48);
+  scene_ = test::phantomScene(data_, "ct-soft-tissue", Projection::Perspective, 0.5, 64);
+  light(scene_, ClipSurfaceModel::None);
+  renderer_.reset();
+  // No one-voxel opaque shell here: measured RMSE 0.0010 / 0.0012, max 0.022 (both projections).
+  expectLitAccurate(compare("lit unclipped segmentation"), lastReport_, 0.003, 0.05, 0.001);
+  scene_.camera.projection = Projection::Orthographic;
+  expectLitAccurate(compare("lit unclipped segmentation, ortho"), lastReport_, 0.003, 0.05, 0.001);
+}
+
+TEST_F(SliceClipping, LitMultipassSurfaceModelMatchesReference) {
+  for (ClipMode mode : {ClipMode::Cut, ClipMode::Probe}) {
+    clipWith(ClipTechnique::Multipass, mode, kSphere);
+    light(scene_, ClipSurfaceModel::Surface);
+    renderer_.reset();
+    const auto e = compare(mode == ClipMode::Cut ? "lit sphere cut, surface model" : "lit sphere probe, surface model");
+    expectLitAccurate(e, lastReport_, kLitRmse, kLitMax, kLitOver);
+  }
+  // The concave torus edge-on: several pairs per pixel, each start a lit clip surface.
+  scene_.camera = Camera::framing(data_.grid.centre(), data_.grid.diagonal(), 0.0, 0.0);
+  clipWith(ClipTechnique::Multipass, ClipMode::Probe, ClipShape::torus(glm::dvec3(0), 14.0, 5.0));
+  light(scene_, ClipSurfaceModel::Surface);
+  expectLitAccurate(compare("lit torus probe, surface model"), lastReport_, kLitRmse, kLitMax, kLitOver);
+}
+
+TEST_F(SliceClipping, LitVoxelDistanceImpregnationMatchesReference) {
+  clipWith(ClipTechnique::VoxelDistance, ClipMode::Cut, kSphere);
+  scene_.clip.objects[0].sdfSpacingMm = 1.0;
+  light(scene_, ClipSurfaceModel::Impregnation);
+  expectLitAccurate(compare("lit sphere cut, impregnation 3 mm"), lastReport_, kLitRmse, kLitMax, kLitOver);
+  // The layer's own term (with - without it), GL against the reference: the reference's
+  // distance is the exact sphere's, GL's the 1 mm clip texture's.
+  ensureRenderer();
+  const GlClipGeometry geo = proceduralClipGeometry(scene_, data_, 128);
+  Scene none = scene_;
+  none.shading.clipSurface = ClipSurfaceModel::None;
+  const ReferenceRenderer ref({0.1, 0.0, 0});
+  const ImageRGBA glTerm = difference(renderer_->render(scene_, data_, geo), renderer_->render(none, data_, geo));
+  const ImageRGBA refTerm = difference(ref.render(scene_, data_), ref.render(none, data_));
+  const auto size = test::compareImages(refTerm, difference(glTerm, glTerm), 0.05);  // against a zero term
+  const auto e = test::compareImages(glTerm, refTerm, 0.05);
+  std::printf("impregnation term: reference's RMSE %.4f max %.3f; GL's error RMSE %.4f max %.3f\n", size.rmse,
+              size.maxError, e.rmse, e.maxError);
+  // Measured: the reference's term RMSE 0.025 (max 0.35); GL's error RMSE 0.0051, max 0.13
+  // (the texture's normal and one slice at the cut face). Stated: RMSE < 0.01.
+  EXPECT_GT(size.rmse, 0.01);  // the layer is visible
+  EXPECT_LT(e.rmse, 0.01);
+}
+
+TEST_F(SliceClipping, SurfaceModelConvergesAsTheSliceDistanceShrinks) {
+  // Paper 5.5: the surface's contribution depends on dx_srf, not on dx, so the images at
+  // dx, dx/2, dx/4 converge to the reference and the cut face does not fade away.
+  clipWith(ClipTechnique::Multipass, ClipMode::Cut, kSphere);
+  light(scene_, ClipSurfaceModel::Surface);
+  ensureRenderer();
+  const GlClipGeometry geo = proceduralClipGeometry(scene_, data_, 128);
+  const ImageRGBA ref = ReferenceRenderer({0.05, 0.0, 0}).render(scene_, data_);
+  // The surface term alone, GL against the reference.
+  Scene refNone = scene_;
+  refNone.shading.clipSurface = ClipSurfaceModel::None;
+  const ImageRGBA refTerm = difference(ref, ReferenceRenderer({0.05, 0.0, 0}).render(refNone, data_));
+  Scene unlitSurface = scene_;
+  unlitSurface.shading.clipSurface = ClipSurfaceModel::None;
+  std::vector<ImageRGBA> images;
+  std::vector<double> toRef, surface, termError;
+  for (double dx : {0.5, 0.25, 0.125}) {
+    scene_.render.stepMm = dx;
+    unlitSurface.render.stepMm = dx;
+    images.push_back(renderer_->render(scene_, data_, geo));
+    const ImageRGBA none = renderer_->render(unlitSurface, data_, geo);
+    toRef.push_back(test::compareImages(images.back(), ref, 0.1).rmse);
+    const auto c = test::compareImages(images.back(), none, 0.05);
+    surface.push_back(c.rmse);
+    const auto t = test::compareImages(difference(images.back(), none), refTerm, 0.05);
+    std::printf("surface model, dx %.3f: RMSE to reference %.4f; surface term (vs no model) RMSE %.4f max %.3f, "
+                "%.1f%% of pixels > 0.05; its error vs the reference's term RMSE %.4f max %.3f\n", dx, toRef.back(),
+                c.rmse, c.maxError, 100.0 * c.fractionOver, t.rmse, t.maxError);
+    termError.push_back(t.rmse);
+  }
+  const double d1 = test::compareImages(images[0], images[1], 0.1).rmse;
+  const double d2 = test::compareImages(images[1], images[2], 0.1).rmse;
+  std::printf("surface model: |I(dx) - I(dx/2)| %.4f, |I(dx/2) - I(dx/4)| %.4f\n", d1, d2);
+  // Measured on llvmpipe: RMSE to the reference 0.0144, 0.0068, 0.0035 (halving with dx);
+  // successive differences 0.0174, 0.0084; the surface term RMSE 0.0123, 0.0122, 0.0122
+  // (max 0.13, 3.8% of pixels over 0.05), within RMSE 0.0010 (max 0.031) of the reference's.
+  EXPECT_LT(d2, 0.7 * d1);
+  EXPECT_LT(toRef[1], toRef[0]);
+  EXPECT_LT(toRef[2], toRef[1]);
+  EXPECT_LT(toRef[2], 0.006);
+  for (double s : surface) EXPECT_GT(s, 0.9 * surface[0]);  // the surface term does not vanish
+  EXPECT_GT(surface[2], 0.008);
+  for (double t : termError) EXPECT_LT(t, 0.003);
 }
 
 }  // namespace
