@@ -313,6 +313,7 @@ Scene parseScene(const std::string& text, const std::string& file) {
     sh.shininess = h.number("shininess", sh.shininess, 1, 1024);
     sh.precomputedGradients = h.boolean("precomputed_gradients", sh.precomputedGradients);
     sh.gradientOpacityModulation = h.boolean("gradient_opacity_modulation", sh.gradientOpacityModulation);
+    sh.gradientOpacityScaleMm = h.number("gradient_opacity_scale_mm", sh.gradientOpacityScaleMm, 1e-3, 1e4);
     sh.clipSurface = h.choice("clip_surface", ClipSurfaceModel::None,
                               {{"none", ClipSurfaceModel::None}, {"skin", ClipSurfaceModel::Skin},
                                {"impregnation", ClipSurfaceModel::Impregnation}, {"surface", ClipSurfaceModel::Surface}});
@@ -453,6 +454,7 @@ std::string sceneToJson(const Scene& s) {
                   {"specular", sh.specular}, {"shininess", sh.shininess},
                   {"precomputed_gradients", sh.precomputedGradients},
                   {"gradient_opacity_modulation", sh.gradientOpacityModulation},
+                  {"gradient_opacity_scale_mm", sh.gradientOpacityScaleMm},
                   {"clip_surface", surf[int(sh.clipSurface)]}, {"weight", wf[int(sh.weight)]},
                   {"layer_thickness_mm", sh.layerThicknessMm}, {"mark_clip_surface", sh.markClipSurface},
                   {"lights", lights}};

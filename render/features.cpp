@@ -23,6 +23,7 @@ constexpr FeatureInfo kFeatures[] = {
     {Feature::ClipSurface, "clip-surface", "INCISE_CLIP_SURFACE"},
     {Feature::Tagging, "tagging", "INCISE_TAGGING"},
     {Feature::SmoothSegments, "smooth-segments", "INCISE_SMOOTH_SEGMENTS"},
+    {Feature::GradientOpacity, "gradient-opacity", "INCISE_GRADIENT_OPACITY"},
 };
 }  // namespace
 
@@ -70,6 +71,7 @@ VariantKey variantKeyFor(const Scene& scene) {
   if (sh.enabled) {
     k = k.with(Feature::Shading);
     if (sh.precomputedGradients) k = k.with(Feature::GradientTexture);
+    if (sh.gradientOpacityModulation) k = k.with(Feature::GradientOpacity);
     if (t != ClipTechnique::None) {
       if (sh.clipSurface == ClipSurfaceModel::Skin) k = k.with(Feature::ClipSkin);
       if (sh.clipSurface == ClipSurfaceModel::Surface) k = k.with(Feature::ClipSurface);

@@ -25,7 +25,8 @@ enum class Feature : uint32_t {
   ClipImpregnation = 1u << 10,  // Shading: impregnation layer (5.2-5.4)
   ClipSurface = 1u << 11,       // Shading: the clip surface as a lit layer (5.5)
   Tagging = 1u << 12,           // volume tagging: per-label style (scene.segments)
-  SmoothSegments = 1u << 13,    // ... with boundaries from the segments' distance fields
+  SmoothSegments = 1u << 13,
+  GradientOpacity = 1u << 14,   // extinction scaled by the gradient magnitude (shading)    // ... with boundaries from the segments' distance fields
 };
 
 // Compile-time limits shared by the GLSL (#define block) and the C++ parameter blocks.

@@ -52,6 +52,12 @@ inline glm::dvec3 blinnPhong(const Shading& sh, const glm::dvec3& colour, const 
   return result;
 }
 
+// Gradient-magnitude modulation of opacity (Levoy): the extinction is scaled by
+// clamp(|grad| * scale / window, 0, 1), so homogeneous regions fade and boundaries stay.
+inline double gradientOpacityWeight(double gradientMagnitude, double window, double scaleMm) {
+  return std::clamp(gradientMagnitude * scaleMm / window, 0.0, 1.0);
+}
+
 // Weight of the impregnation layer at distance d >= 0 from the clip surface.
 inline double layerWeight(WeightFunction f, double d, double thickness) {
   const double x = d / thickness;

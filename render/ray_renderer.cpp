@@ -188,7 +188,8 @@ std::vector<VariantKey> RayRenderer::supportedVariants() {
           VariantKey{analytic.bits | lit.bits}.with(Feature::ClipSurface),
           VariantKey{voxel.bits | lit.bits}.with(Feature::ClipImpregnation),
           VariantKey{depth.bits | lit.bits}.with(Feature::ClipSurface),
-          none.with(Feature::Tagging), none.with(Feature::Tagging).with(Feature::SmoothSegments)};
+          none.with(Feature::Tagging), none.with(Feature::Tagging).with(Feature::SmoothSegments),
+          lit.with(Feature::GradientOpacity)};
 }
 
 int RayRenderer::cachedPrograms() const { return int(impl_->programs.size()); }

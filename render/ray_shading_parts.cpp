@@ -87,6 +87,8 @@ void ShadingPart::bind(const Frame& f, VolumeTextures& textures) {
     textures.updateGradients(f.data);
     bindTexture(2, GL_TEXTURE_3D, textures.gradients());
   }
+  if (f.key.has(Feature::GradientOpacity))
+    gl::fn().glUniform1f(f.program.uniform("uOpacityPerGradient"), float(sh.gradientOpacityScaleMm / f.scene.tf.window));
 }
 
 void TaggingPart::check(const Scene& scene) {

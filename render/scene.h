@@ -83,7 +83,8 @@ struct Shading {
   std::vector<Light> lights;
   double ambient = 0.25, diffuse = 0.7, specular = 0.3, shininess = 32.0;
   bool precomputedGradients = true;
-  bool gradientOpacityModulation = false;
+  bool gradientOpacityModulation = false;  // extinction scaled by the gradient magnitude
+  double gradientOpacityScaleMm = 10.0;    // full extinction where the value changes by a window over this
   ClipSurfaceModel clipSurface = ClipSurfaceModel::None;
   WeightFunction weight = WeightFunction::Step;
   double layerThicknessMm = 2.0;   // impregnation thickness; also dx_srf for the surface model

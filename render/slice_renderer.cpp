@@ -83,7 +83,8 @@ SliceVariant SliceRenderer::variantFor(const Scene& scene) {
   }
   // The shading bits of the scene's key; the clip bits are the snippet's business.
   const VariantKey all = variantKeyFor(scene);
-  for (Feature f : {Feature::Shading, Feature::GradientTexture, Feature::ClipImpregnation, Feature::ClipSurface})
+  for (Feature f : {Feature::Shading, Feature::GradientTexture, Feature::GradientOpacity, Feature::ClipImpregnation,
+                    Feature::ClipSurface})
     if (all.has(f)) v.key = v.key.with(f);
   return v;
 }

@@ -151,6 +151,8 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceRay(const Scene& scene, con
         const glm::dvec3 idx = data.grid.toIndex(p);
         auto s = scene.tf.at(data.sample(idx));
         if (tagged) applySegmentStyle(scene, data, idx, s);
+        if (lit && sh.gradientOpacityModulation)
+          s.tau *= optics::gradientOpacityWeight(glm::length(data.gradient(idx)), scene.tf.window, sh.gradientOpacityScaleMm);
         const bool skin = lit && firstStep && onSurface && sh.clipSurface == ClipSurfaceModel::Skin;
         glm::dvec3 c = volumeColour(p, idx, s.colour, skin ? &iv.n0 : nullptr);
         if (skin && sh.markClipSurface) c += glm::dvec3(0.25) * sh.ambient;
@@ -246,6 +248,8 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceFadedOrExploded(const Scene
         auto smp = scene.tf.at(data.sample(idx));
         if (tagged) applySegmentStyle(scene, data, idx, smp);
         if (fade > 0.0) smp.tau *= parts[k].removed ? 1.0 - visibleWeight(p) : visibleWeight(p);
+        if (sh.enabled && sh.gradientOpacityModulation)
+          smp.tau *= optics::gradientOpacityWeight(glm::length(data.gradient(idx)), scene.tf.window, sh.gradientOpacityScaleMm);
         glm::dvec3 c = smp.colour;
         if (sh.enabled) {
           const glm::dvec3 g = data.gradient(idx);

@@ -12,6 +12,10 @@ layout(location = 0) out vec4 outColour;
 #error "MAX_INTERVALS comes from the variant's #define block (render/features.cpp)"
 #endif
 
+#ifdef INCISE_GRADIENT_OPACITY
+uniform float uOpacityPerGradient;  // scale / window: extinction x clamp(|grad| x this, 0, 1)
+#endif
+
 // HOOK: classify - defines `vec4 classify(vec3 tex)`: emission colour (rgb) and extinction tau per mm (a) of the volume at texture coordinate tex, after volume tagging if the variant has it.
 
 // HOOK: clip_intervals - defines `int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS], out vec4 n0[MAX_INTERVALS])`: the sorted, disjoint, non-empty parts of [a, b] to integrate along the world ray o + t d (|d| = 1, t in mm), in iv[0 .. count-1]; returns count (0 .. MAX_INTERVALS). n0[i].xyz is the unit clip-surface normal at iv[i].x and n0[i].w 1 when that start lies on a clip surface (0 where it is the volume's entry or the near plane). Probe/cut and union/intersection are the snippet's business. With INCISE_CLIP_IMPREGNATION it also defines `float clipDistance(vec3 p)` (signed mm, < 0 inside the combined clip object) and `vec3 clipDistanceNormal(vec3 p)` (its unit gradient).
@@ -94,7 +98,10 @@ void main() {
           const float ds = (s == n - 1) ? (tb - t0) : dx;
           const float t = t0 + 0.5 * ds;
           const vec3 tex = oTex + t * dTex;
-          const vec4 cs = classify(tex);
+          vec4 cs = classify(tex);
+#ifdef INCISE_GRADIENT_OPACITY
+          cs.a *= clamp(length(volumeGradient(tex)) * uOpacityPerGradient, 0.0, 1.0);
+#endif
           const vec3 c = shadeSample(o + t * d, tex, cs.rgb, d, onSurface && s == 0, startNormal.xyz);
           const float alpha = 1.0 - exp(-cs.a * ds);
           colour += T * alpha * c;

@@ -16,6 +16,10 @@ uniform vec3 uExplodeOffset;   // ... displaced by this offset (mm)
 in vec3 worldPos;
 layout(location = 0) out vec4 outColour;
 
+#ifdef INCISE_GRADIENT_OPACITY
+uniform float uOpacityPerGradient;  // scale / window: extinction x clamp(|grad| x this, 0, 1)
+#endif
+
 // HOOK: clip_test - defines `float clipWeight(vec3 world)`: 0 clips this fragment away, 1 keeps it, values between fade its extinction (continuous clip volumes); and `float removedWeight(vec3 world)`: the weight of the clipped-away part at world, for exploded views (0 where a technique cannot tell). A technique that shifts or maps the fragment depth writes gl_FragDepth in clipWeight, on every path that returns a non-zero weight. With INCISE_CLIP_IMPREGNATION it also defines `float clipDistance(vec3 p)` (signed mm, < 0 inside) and `vec3 clipDistanceNormal(vec3 p)` (its unit gradient).
 
 // HOOK: gradient - defines `vec3 volumeGradient(vec3 tex)`: the data gradient in world units (value per mm) at texture coordinate tex, as VolumeData::gradient. Only lit variants call it.
@@ -38,8 +42,12 @@ void main() {
   if (!(w > 0.0) && !(wRemoved > 0.0)) discard;
   // This pixel's ray direction: toward the slice point (perspective) or the view axis.
   const vec3 d = orthographic != 0 ? forward : normalize(worldPos - eye);
-  const vec4 a = w > 0.0 ? classify(tex) : vec4(0.0);
-  const vec4 b = wRemoved > 0.0 ? classify(texRemoved) : vec4(0.0);
+  vec4 a = w > 0.0 ? classify(tex) : vec4(0.0);
+  vec4 b = wRemoved > 0.0 ? classify(texRemoved) : vec4(0.0);
+#ifdef INCISE_GRADIENT_OPACITY
+  if (w > 0.0) a.a *= clamp(length(volumeGradient(tex)) * uOpacityPerGradient, 0.0, 1.0);
+  if (wRemoved > 0.0) b.a *= clamp(length(volumeGradient(texRemoved)) * uOpacityPerGradient, 0.0, 1.0);
+#endif
   const vec3 ca = w > 0.0 ? shadeSample(worldPos, tex, a.rgb, d, false, vec3(0.0)) : vec3(0.0);
   const vec3 cb = wRemoved > 0.0 ? shadeSample(source, texRemoved, b.rgb, d, false, vec3(0.0)) : vec3(0.0);
   // Overlapping media add their extinctions; the colour is weighted by extinction.

@@ -279,3 +279,28 @@ TEST(GlRayTagging, SmoothSegmentBoundariesMatchTheReference) {
 
 }  // namespace
 }  // namespace incise
+
+namespace incise {
+namespace {
+
+TEST(GlRayShading, GradientOpacityModulationMatchesTheReference) {
+  // Levoy's modulation: homogeneous organs fade, their boundaries stay.
+  const VolumeData data = test::phantomData("segmentation", 48);
+  Scene s = test::phantomScene(data, "ct-soft-tissue", Projection::Perspective, 1.0, 64);
+  s.shading.enabled = true;
+  s.shading.lights = {Light{}};
+  s.shading.gradientOpacityModulation = true;
+  s.shading.gradientOpacityScaleMm = 20.0;
+  EXPECT_TRUE(RayRenderer::variantFor(s, &data).has(Feature::GradientOpacity));
+  s.shading.precomputedGradients = false;
+  compareWithReference("gl-ray-gradient-opacity", s, data, 2e-5, 2e-3);
+  // It changes the image (against the unmodulated render).
+  ReferenceRenderer ref;
+  const ImageRGBA modulated = ref.render(s, data);
+  s.shading.gradientOpacityModulation = false;
+  const ImageRGBA plain = ref.render(s, data);
+  EXPECT_GT(test::compareImages(modulated, plain, 0.05).fractionOver, 0.05);
+}
+
+}  // namespace
+}  // namespace incise
