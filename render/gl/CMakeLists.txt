@@ -32,6 +32,7 @@ set(INCISE_SHADER_FILES
   ${INCISE_SHADER_DIR}/shift_faces.frag
   ${INCISE_SHADER_DIR}/zmid_scale.frag
   ${INCISE_SHADER_DIR}/close_near.frag
+  ${INCISE_SHADER_DIR}/clip_volume_normal.glsl
   ${INCISE_SHADER_DIR}/intervals.frag
   ${INCISE_SHADER_DIR}/slice.vert
   ${INCISE_SHADER_DIR}/slice.frag

@@ -27,14 +27,8 @@ float removedWeight(vec3 world) { return voxelWeight(world, true); }
 // space, then to world (grad_world = W^T grad_tex for tex = W world), as clip_voxel_ray.glsl.
 uniform vec4 uClipTexel;  // xyz: 1 / dims of the clip texture, w: the pose's uniform scale (texture mm -> world mm)
 float clipDistance(vec3 p) { return uClipTexel.w * texture(uClipVolume, (uWorldToClipTex * vec4(p, 1.0)).xyz).r; }
+#include "clip_volume_normal.glsl"
 vec3 clipDistanceNormal(vec3 p) {
-  const vec3 tc = (uWorldToClipTex * vec4(p, 1.0)).xyz;
-  const vec3 h = uClipTexel.xyz;
-  const vec3 gt = vec3(texture(uClipVolume, tc + vec3(h.x, 0, 0)).r - texture(uClipVolume, tc - vec3(h.x, 0, 0)).r,
-                       texture(uClipVolume, tc + vec3(0, h.y, 0)).r - texture(uClipVolume, tc - vec3(0, h.y, 0)).r,
-                       texture(uClipVolume, tc + vec3(0, 0, h.z)).r - texture(uClipVolume, tc - vec3(0, 0, h.z)).r) / (2.0 * h);
-  const vec3 g = transpose(mat3(uWorldToClipTex)) * gt;
-  const float len = length(g);
-  return len > 0.0 ? g / len : vec3(0.0, 0.0, 1.0);
+  return clipVolumeNormal(uClipVolume, (uWorldToClipTex * vec4(p, 1.0)).xyz, uClipTexel.xyz, mat3(uWorldToClipTex));
 }
 #endif

@@ -19,17 +19,10 @@ float clipFieldAt(vec3 tc) {  // < 0 inside; tc: clip texture coordinates
 }
 float clipField(vec3 p) { return clipFieldAt((uClipWorldToTex * vec4(p, 1.0)).xyz); }
 
-// Unit outward normal: central differences of one clip voxel in texture space, then the
-// chain rule to world (grad_world = W^T grad_tex for tex = W world).
+#include "clip_volume_normal.glsl"
+// Unit outward normal of the clip surface near p.
 vec3 clipFieldNormal(vec3 p) {
-  const vec3 tc = (uClipWorldToTex * vec4(p, 1.0)).xyz;
-  const vec3 h = uClipVoxel.xyz;
-  const vec3 gt = vec3(texture(uClipVolume, tc + vec3(h.x, 0, 0)).r - texture(uClipVolume, tc - vec3(h.x, 0, 0)).r,
-                       texture(uClipVolume, tc + vec3(0, h.y, 0)).r - texture(uClipVolume, tc - vec3(0, h.y, 0)).r,
-                       texture(uClipVolume, tc + vec3(0, 0, h.z)).r - texture(uClipVolume, tc - vec3(0, 0, h.z)).r) / (2.0 * h);
-  const vec3 g = transpose(mat3(uClipWorldToTex)) * gt;
-  const float len = length(g);
-  return len > 0.0 ? g / len : vec3(0.0, 0.0, 1.0);
+  return clipVolumeNormal(uClipVolume, (uClipWorldToTex * vec4(p, 1.0)).xyz, uClipVoxel.xyz, mat3(uClipWorldToTex));
 }
 
 int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS], out vec4 n0[MAX_INTERVALS]) {
