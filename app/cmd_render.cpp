@@ -24,7 +24,8 @@ constexpr const char* kUsage = R"(usage: incise render [VOLUME | --phantom NAME]
   --size WxH           image size (default 512x512)
   --camera AZ,EL[,DIST]  orbit camera angles in degrees (and distance in mm)
   --projection perspective|orthographic
-  --tf PRESET          ct-bone | ct-soft-tissue | ct-angio | mr-default | fig9 | grayscale
+  --tf PRESET|FILE     ct-bone | ct-soft-tissue | ct-angio | mr-default | fig9 | grayscale,
+                       or a .json file: {"window", "level", "points": [[u, r, g, b, opacity], ...]}
   --window W --level L transfer-function window/level (physical units, e.g. HU)
   --step MM            sampling distance dx along the ray (default 0.5 mm)
   --reference-step MM  the CPU reference's step (default dx / 4)
@@ -80,12 +81,16 @@ int runRender(const Args& args) {
       else throw UsageError("--renderer: expected auto, ray or slice, got '" + *v + "'");
     }
     if (auto v = p.get("tf")) {
-      try {
-        scene.tf = TransferFunction::preset(*v);
-        scene.tfSet = true;
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(std::string("--tf: ") + e.what());
+      if (v->size() > 5 && v->substr(v->size() - 5) == ".json") {
+        scene.tf = readTransferFunctionFile(*v);  // InputError names the file and field
+      } else {
+        try {
+          scene.tf = TransferFunction::preset(*v);
+        } catch (const std::invalid_argument& e) {
+          throw UsageError(std::string("--tf: ") + e.what() + " (or a .json transfer-function file)");
+        }
       }
+      scene.tfSet = true;
     }
     LoadedScene loaded = loadSceneData(scene);
     // Window/level adjust whatever transfer function the scene ended up with.

@@ -28,7 +28,7 @@ class Reader {
     throw InputError(file_, join(key), what);
   }
   std::string join(const std::string& key) const {
-    if (key.empty()) return path_.empty() ? "(top level)" : path_;
+    if (key.empty()) return path_;  // InputError leaves an empty field out
     return path_.empty() ? key : path_ + "." + key;
   }
   bool has(const std::string& key) {
@@ -183,6 +183,41 @@ ClipObject readClipObject(Reader r) {
 
 json vec(const glm::dvec3& v) { return json::array({v.x, v.y, v.z}); }
 
+TransferFunction readTransferFunction(Reader t) {
+  TransferFunction tf;
+  const std::string preset = t.string("preset", "");
+  if (!preset.empty()) {
+    try {
+      tf = TransferFunction::preset(preset);
+    } catch (const std::invalid_argument& e) {
+      t.fail("preset", e.what());
+    }
+  }
+  tf.window = t.number("window", tf.window, 1e-9, 1e9);
+  tf.level = t.number("level", tf.level);
+  if (t.has("points")) {
+    const json& pts = t.raw("points");
+    if (!pts.is_array()) t.fail("points", "expected an array of [u, r, g, b, opacity]");
+    tf.points.clear();
+    tf.presetName.clear();
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const json& p = pts[i];
+      if (!p.is_array() || p.size() != 5) t.fail("points[" + std::to_string(i) + "]", "expected [u, r, g, b, opacity]");
+      for (const auto& x : p)
+        if (!x.is_number()) t.fail("points[" + std::to_string(i) + "]", "expected numbers");
+      tf.points.push_back({p[0].get<double>(), {p[1].get<double>(), p[2].get<double>(), p[3].get<double>()},
+                           p[4].get<double>()});
+    }
+  }
+  try {
+    tf.validate();
+  } catch (const std::invalid_argument& e) {
+    t.fail("", e.what());
+  }
+  t.finish();
+  return tf;
+}
+
 }  // namespace
 
 Scene parseScene(const std::string& text, const std::string& file) {
@@ -231,40 +266,7 @@ Scene parseScene(const std::string& text, const std::string& file) {
   }
   if (top.has("transfer_function")) {
     s.tfSet = true;
-    Reader t = top.child("transfer_function");
-    const std::string preset = t.string("preset", "");
-    if (!preset.empty()) {
-      try {
-        s.tf = TransferFunction::preset(preset);
-      } catch (const std::invalid_argument& e) {
-        t.fail("preset", e.what());
-      }
-    } else {
-      s.tf = TransferFunction{};
-    }
-    s.tf.window = t.number("window", s.tf.window, 1e-9, 1e9);
-    s.tf.level = t.number("level", s.tf.level);
-    if (t.has("points")) {
-      const json& pts = t.raw("points");
-      if (!pts.is_array()) t.fail("points", "expected an array of [u, r, g, b, opacity]");
-      s.tf.points.clear();
-      s.tf.presetName.clear();
-      for (size_t i = 0; i < pts.size(); ++i) {
-        const json& p = pts[i];
-        if (!p.is_array() || p.size() != 5)
-          t.fail("points[" + std::to_string(i) + "]", "expected [u, r, g, b, opacity]");
-        for (const auto& x : p)
-          if (!x.is_number()) t.fail("points[" + std::to_string(i) + "]", "expected numbers");
-        s.tf.points.push_back({p[0].get<double>(), {p[1].get<double>(), p[2].get<double>(), p[3].get<double>()},
-                               p[4].get<double>()});
-      }
-    }
-    try {
-      s.tf.validate();
-    } catch (const std::invalid_argument& e) {
-      throw InputError(file, "transfer_function", e.what());
-    }
-    t.finish();
+    s.tf = readTransferFunction(top.child("transfer_function"));
   }
   if (top.has("render")) {
     Reader r = top.child("render");
@@ -469,6 +471,20 @@ std::string sceneToJson(const Scene& s) {
   j["segments"] = segs;
   j["smooth_segment_boundaries"] = s.smoothSegmentBoundaries;
   return j.dump(2) + "\n";
+}
+
+TransferFunction readTransferFunctionFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), "", "cannot open the transfer-function file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  json j;
+  try {
+    j = json::parse(ss.str());
+  } catch (const json::parse_error& e) {
+    throw InputError(path.string(), "json", std::string("not valid JSON: ") + e.what());
+  }
+  return readTransferFunction(Reader(j, path.string(), ""));
 }
 
 void writeSceneFile(const std::filesystem::path& path, const Scene& scene) {

@@ -12,6 +12,9 @@ namespace incise {
 Scene readSceneFile(const std::filesystem::path& path);
 Scene parseScene(const std::string& json, const std::string& fileName);
 std::string sceneToJson(const Scene& scene);
+// A transfer-function file: the scene file's "transfer_function" object on its own
+// ({"preset": ..., "window": ..., "level": ..., "points": [[u, r, g, b, opacity], ...]}).
+TransferFunction readTransferFunctionFile(const std::filesystem::path& path);
 void writeSceneFile(const std::filesystem::path& path, const Scene& scene);
 
 }  // namespace incise

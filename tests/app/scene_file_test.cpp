@@ -60,3 +60,29 @@ TEST(SceneFile, ErrorsNameTheFieldAndWhatWasExpected) {
 
 }  // namespace
 }  // namespace incise
+
+#include <filesystem>
+#include <fstream>
+
+namespace incise {
+namespace {
+
+TEST(SceneFile, TransferFunctionFiles) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto good = dir / "incise-tf-good.json", bad = dir / "incise-tf-bad.json";
+  std::ofstream(good) << R"({"window": 400, "level": 40, "points": [[0, 0, 0, 0, 0], [1, 1, 0.5, 0.2, 0.3]]})";
+  std::ofstream(bad) << R"({"window": 400, "points": [[0, 0, 0, 0, 0], [0.5, 2, 0, 0, 0.3]]})";
+  const TransferFunction tf = readTransferFunctionFile(good);
+  EXPECT_DOUBLE_EQ(tf.window, 400.0);
+  EXPECT_EQ(tf.points.size(), 2u);
+  EXPECT_NEAR(tf.at(240.0).colour.g, 0.5, 1e-12);  // level + window/2: the last point
+  try {
+    readTransferFunctionFile(bad);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), bad.string() + ": points[1]: expected colour components in [0,1]");
+  }
+}
+
+}  // namespace
+}  // namespace incise
