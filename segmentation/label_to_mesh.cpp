@@ -58,7 +58,12 @@ void requireLabelsPresent(const LabelMap& labels, const std::vector<int32_t>& la
     if (!present.empty()) present += ' ';
     present += std::to_string(entry.first);
   }
-  throw std::invalid_argument("none of the labels asked for has a voxel; labels present: " +
+  std::string asked;
+  for (int32_t l : labelSet) {
+    if (!asked.empty()) asked += ',';
+    asked += std::to_string(l);
+  }
+  throw std::invalid_argument("none of the labels asked for (" + asked + ") has a voxel; labels present: " +
                               (present.empty() ? std::string("none") : present));
 }
 

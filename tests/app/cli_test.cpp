@@ -119,3 +119,36 @@ TEST(Cli, PhantomCommandWritesVolumeAndLabels) {
 
 }  // namespace
 }  // namespace incise
+
+namespace incise {
+namespace {
+
+TEST(Cli, MeshAndSdfCommandsOnAPhantomLabelMap) {
+  const fs::path d = tempDir() / "geometry";
+  ASSERT_EQ(incise("phantom segmentation --size 32 --out " + d.string()).code, 0);
+  const std::string labels = (d / "segmentation_labels.nii.gz").string();
+  CommandResult r = incise("mesh " + labels + " --label 2 --no-cache --out " + (d / "liver.stl").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = incise("info " + (d / "liver.stl").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("closed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("oriented outward"), std::string::npos) << r.output;
+  r = incise("sdf " + labels + " --label 2 --no-cache --spacing 4 --out " + (d / "liver_sdf.nii.gz").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = incise("sdf --mesh " + (d / "liver.stl").string() + " --no-cache --spacing 4 --out " + (d / "mesh_sdf.nii.gz").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = incise("info " + (d / "liver_sdf.nii.gz").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("float32"), std::string::npos) << r.output;
+  // A label that is not there: named, no file written.
+  r = incise("mesh " + labels + " --label 77 --no-cache --out " + (d / "none.stl").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("77"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "none.stl"));
+  r = incise("sdf " + labels + " --label 2 --out " + (d / "x.png").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("must end in .nii or .nii.gz"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace incise
