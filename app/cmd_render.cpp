@@ -9,6 +9,7 @@
 #include "app/scene_data.h"
 #include "app/scene_file.h"
 #include "io/error.h"
+#include "segmentation/geometry_cache.h"
 
 namespace incise::app {
 
@@ -34,6 +35,7 @@ constexpr const char* kUsage = R"(usage: incise render [VOLUME | --phantom NAME]
                        technique is one of the paper's slice techniques)
   --context osmesa|egl offscreen GL context (default osmesa)
   --report FILE.json   write the render report (timings, layers, warnings)
+  --cache DIR          cache for segment meshes (default $XDG_CACHE_HOME/incise); --no-cache to bypass
   --save-scene FILE    write the complete scene used, to reproduce the image exactly
   --float              also write a float image (IMAGE.pfm)
 
@@ -45,8 +47,8 @@ int runRender(const Args& args) {
   try {
     ArgParser p(args,
                 {"phantom", "labels", "series", "scene", "out", "size", "camera", "projection", "tf", "window",
-                 "level", "step", "reference-step", "backend", "renderer", "context", "report", "save-scene", "phantom-size"},
-                {"float"});
+                 "level", "step", "reference-step", "backend", "renderer", "context", "cache", "report", "save-scene", "phantom-size"},
+                {"float", "no-cache"});
     if (p.help()) {
       std::cout << kUsage;
       return 0;
@@ -117,8 +119,10 @@ int runRender(const Args& args) {
     for (const auto& n : loaded.notes) std::cerr << "incise render: " << n << "\n";
 
     RenderReport report;
+    const std::filesystem::path cacheDir =
+        p.has("no-cache") ? std::filesystem::path() : std::filesystem::path(p.get("cache").value_or(GeometryCache::defaultDirectory().string()));
     const ImageRGBA image = renderScene(scene, loaded.data, p.get("backend").value_or("gl"),
-                                        p.get("context").value_or("osmesa"), report);
+                                        p.get("context").value_or("osmesa"), report, cacheDir);
     writePng(out, image);
     if (scene.render.floatOutput) writePfm(std::filesystem::path(out).replace_extension(".pfm"), image);
     if (auto r = p.get("report")) {

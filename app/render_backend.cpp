@@ -12,9 +12,9 @@
 namespace incise::app {
 
 ImageRGBA renderScene(const Scene& scene, const VolumeData& data, const std::string& backend,
-                      const std::string& context, RenderReport& report) {
+                      const std::string& context, RenderReport& report, const std::filesystem::path& cacheDir) {
   if (backend != "cpu" && backend != "gl") throw UsageError("--backend: expected gl or cpu, got '" + backend + "'");
-  const ClipResources clip = resolveClipResources(scene, data);
+  const ClipResources clip = resolveClipResources(scene, data, 96, cacheDir);
   for (const auto& n : clip.notes) report.notes.push_back(n);
   if (backend == "cpu") return ReferenceRenderer().render(scene, data, &report, clip.exact);
 

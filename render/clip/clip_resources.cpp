@@ -6,6 +6,7 @@
 #include "io/error.h"
 #include "io/load.h"
 #include "segmentation/distance_transform.h"
+#include "segmentation/geometry_cache.h"
 #include "segmentation/label_to_mesh.h"
 #include "segmentation/mesh_distance.h"
 #include "segmentation/mesh_repair.h"
@@ -55,7 +56,8 @@ TriangleMesh worldMesh(const TriangleMesh& m, const glm::dmat4& pose) {
 
 }  // namespace
 
-ClipResources resolveClipResources(const Scene& scene, const VolumeData& data, int detail) {
+ClipResources resolveClipResources(const Scene& scene, const VolumeData& data, int detail,
+                                   const std::filesystem::path& cacheDir) {
   ClipResources res;
   if (!scene.clip.enabled()) return res;
   const ClipTechnique tech = scene.clip.technique;
@@ -83,14 +85,37 @@ ClipResources resolveClipResources(const Scene& scene, const VolumeData& data, i
       mesh = loadMesh(o.meshPath);
     } else {
       if (!data.labels) throw InputError("", field + ".labels", "the scene has no label map to take segments from");
-      SegmentMeshReport rep;
       try {
         requireLabelsPresent(*data.labels, o.labels);
       } catch (const std::invalid_argument& e) {
         throw InputError(scene.volume.labelsPath, field + ".labels", e.what());
       }
-      mesh = labelToMesh(*data.labels, o.labels, {}, &rep);
-      res.notes.push_back(field + ": " + rep.describe());
+      // The key `incise mesh` uses for its defaults (smoothing 0.5, no decimation).
+      std::optional<GeometryCache> cache;
+      std::optional<CacheKey> key;
+      if (!cacheDir.empty() && !scene.volume.labelsPath.empty() && isDepthTechnique(tech)) {
+        cache.emplace(cacheDir);
+        key.emplace("segment-mesh-v1");
+        key->addFile("labels", scene.volume.labelsPath).add("label", o.labels).add("smooth", 0.5).add("triangles", 0.0);
+      }
+      if (auto cached = cache ? cache->loadMesh(*key) : std::nullopt) {
+        mesh = std::move(*cached);
+        res.notes.push_back(field + ": segment mesh from the cache " + cache->entryPath(*key).string());
+      } else {
+        SegmentMeshReport rep;
+        mesh = labelToMesh(*data.labels, o.labels, {}, &rep);
+        res.notes.push_back(field + ": " + rep.describe());
+        if (cache) {
+          RepairedMesh rm = repairMesh(mesh, RepairOptions{false});
+          if (rm.report.usableForDepthClipping) {
+            try {
+              cache->storeMesh(*key, rm.mesh);
+            } catch (const std::exception& e) {
+              res.notes.push_back(field + ": not cached: " + e.what());
+            }
+          }
+        }
+      }
     }
     if (isDepthTechnique(tech)) {
       RepairedMesh rm = repairMesh(mesh, RepairOptions{false});

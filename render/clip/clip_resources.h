@@ -4,6 +4,7 @@
 // the exact geometry the CPU reference judges with. Procedural shapes, mesh files and
 // segments of the label map (as one object per entry) are all resolved here, once;
 // moving a clip object afterwards changes only its pose.
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +39,10 @@ bool isVoxelTechnique(ClipTechnique t);
 // Throws InputError naming the clip object (e.g. "clip.objects[1].mesh") when a mesh
 // cannot be used: open or non-manifold after repair (with the counts, suggesting voxel
 // clipping), or a segment with no voxel. `detail`: tessellation of procedural shapes.
-ClipResources resolveClipResources(const Scene& scene, const VolumeData& data, int detail = 96);
+// `cacheDir` (non-empty): segment meshes of a label-map file are read from / stored in the
+// geometry cache there (segmentation/geometry_cache.h), under the same key `incise mesh`
+// uses, so reopening a case does not re-extract them.
+ClipResources resolveClipResources(const Scene& scene, const VolumeData& data, int detail = 96,
+                                   const std::filesystem::path& cacheDir = {});
 
 }  // namespace incise

@@ -152,3 +152,25 @@ TEST(Cli, MeshAndSdfCommandsOnAPhantomLabelMap) {
 
 }  // namespace
 }  // namespace incise
+
+namespace incise {
+namespace {
+
+TEST(Cli, ReopeningACaseTakesTheSegmentMeshFromTheCache) {
+  const fs::path d = tempDir() / "cache-case";
+  fs::remove_all(d);
+  ASSERT_EQ(incise("phantom segmentation --size 32 --out " + d.string()).code, 0);
+  std::ofstream(d / "scene.json") << R"({"volume": {"path": "segmentation.nii.gz", "labels": "segmentation_labels.nii.gz"},
+    "render": {"width": 32, "height": 32, "step_mm": 2},
+    "clip": {"technique": "ray-depth", "objects": [{"labels": [2]}]}})";
+  const std::string args = "render --scene " + (d / "scene.json").string() + " --cache " + (d / "cache").string() +
+                           " --out " + (d / "a.png").string();
+  const CommandResult first = incise(args), second = incise(args);
+  ASSERT_EQ(first.code, 0) << first.output;
+  ASSERT_EQ(second.code, 0) << second.output;
+  EXPECT_EQ(first.output.find("from the cache"), std::string::npos) << first.output;
+  EXPECT_NE(second.output.find("segment mesh from the cache"), std::string::npos) << second.output;
+}
+
+}  // namespace
+}  // namespace incise
