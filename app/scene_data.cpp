@@ -73,7 +73,8 @@ LoadedScene loadSceneData(Scene& scene) {
     scene.tfSet = true;
     std::ostringstream note;
     note << "transfer function: " << scene.tf.presetName << ", window " << scene.tf.window << " level "
-         << scene.tf.level << " (from the data; --tf, --window, --level override)";
+         << scene.tf.level << (scene.volume.phantom.empty() ? " (from the data" : " (the phantom's")
+         << "; --tf, --window, --level override)";
     out.notes.push_back(note.str());
   }
   if (!scene.cameraSet) {
