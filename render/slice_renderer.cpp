@@ -12,6 +12,20 @@ namespace incise {
 
 namespace {
 using Clock = std::chrono::steady_clock;
+
+// The volume (unit 0), its transfer function (unit 1) and the window mapping, as the
+// slice and clip-surface programs both read them.
+void bindVolumeAndTransfer(const gl::Program& p, const VolumeTextures& textures, const TransferFunction& tf) {
+  const auto& g = gl::fn();
+  const double lo = tf.level - 0.5 * tf.window;
+  g.glUniform3f(p.uniform("transferMap"), float(lo), float(1.0 / tf.window), float(kTransferTableSize));
+  g.glActiveTexture(GL_TEXTURE0);
+  g.glBindTexture(GL_TEXTURE_3D, textures.volume());
+  g.glUniform1i(p.uniform("uVolume"), 0);
+  g.glActiveTexture(GL_TEXTURE1);
+  g.glBindTexture(GL_TEXTURE_1D, textures.transfer());
+  g.glUniform1i(p.uniform("uTransfer"), 1);
+}
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 gl::ProgramDesc sliceProgramDesc(const SliceVariant& v) {
@@ -220,14 +234,7 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
     g.glUniform1i(prog.uniform("uExplode"), scene.clip.exploded() ? 1 : 0);
     const glm::vec3 off(scene.clip.explodeOffsetMm);
     g.glUniform3f(prog.uniform("uExplodeOffset"), off.x, off.y, off.z);
-    const double lo = scene.tf.level - 0.5 * scene.tf.window;
-    g.glUniform3f(prog.uniform("transferMap"), float(lo), float(1.0 / scene.tf.window), float(kTransferTableSize));
-    g.glActiveTexture(GL_TEXTURE0);
-    g.glBindTexture(GL_TEXTURE_3D, textures_.volume());
-    g.glUniform1i(prog.uniform("uVolume"), 0);
-    g.glActiveTexture(GL_TEXTURE1);
-    g.glBindTexture(GL_TEXTURE_1D, textures_.transfer());
-    g.glUniform1i(prog.uniform("uTransfer"), 1);
+    bindVolumeAndTransfer(prog, textures_, scene.tf);
   };
   if (lit) {
     // The ray caster's Shading block (binding 2) and, if asked for, its gradient texture.
@@ -254,14 +261,7 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
     g.glUniform3f(surface_.uniform("eye"), float(fr.eye.x), float(fr.eye.y), float(fr.eye.z));
     g.glUniform3f(surface_.uniform("forward"), float(fr.forward.x), float(fr.forward.y), float(fr.forward.z));
     g.glUniform1i(surface_.uniform("orthographic"), cam.projection == Projection::Orthographic ? 1 : 0);
-    const double lo = scene.tf.level - 0.5 * scene.tf.window;
-    g.glUniform3f(surface_.uniform("transferMap"), float(lo), float(1.0 / scene.tf.window), float(kTransferTableSize));
-    g.glActiveTexture(GL_TEXTURE0);
-    g.glBindTexture(GL_TEXTURE_3D, textures_.volume());
-    g.glUniform1i(surface_.uniform("uVolume"), 0);
-    g.glActiveTexture(GL_TEXTURE1);
-    g.glBindTexture(GL_TEXTURE_1D, textures_.transfer());
-    g.glUniform1i(surface_.uniform("uTransfer"), 1);
+    bindVolumeAndTransfer(surface_, textures_, scene.tf);
     g.glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
     g.glDrawBuffer(GL_COLOR_ATTACHMENT0);
     g.glDisable(GL_DEPTH_TEST);

@@ -11,6 +11,13 @@ namespace incise {
 
 namespace {
 
+void bindTexture(GLenum target, int unit, GLuint tex, const gl::Program& p, const char* name) {
+  const auto& g = gl::fn();
+  g.glActiveTexture(GLenum(GL_TEXTURE0 + unit));
+  g.glBindTexture(target, tex);
+  g.glUniform1i(p.uniform(name), unit);
+}
+
 // Renders the front or back faces of the clip meshes into a depth buffer.
 class FacePass {
  public:
@@ -121,12 +128,8 @@ class FacePass {
     g.glDepthMask(GL_TRUE);
     g.glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     close_.use();
-    g.glActiveTexture(GL_TEXTURE6);
-    g.glBindTexture(GL_TEXTURE_2D, front_.id());
-    g.glUniform1i(close_.uniform("uZFront"), 6);
-    g.glActiveTexture(GL_TEXTURE7);
-    g.glBindTexture(GL_TEXTURE_2D, back_.id());
-    g.glUniform1i(close_.uniform("uZBack"), 7);
+    bindTexture(GL_TEXTURE_2D, 6, front_.id(), close_, "uZFront");
+    bindTexture(GL_TEXTURE_2D, 7, back_.id(), close_, "uZBack");
     g.glBindVertexArray(vao_.id());
     g.glDrawArrays(GL_TRIANGLES, 0, 3);
     g.glBindVertexArray(0);
@@ -141,12 +144,6 @@ class FacePass {
   int fw_ = 0, fh_ = 0, bw_ = 0, bh_ = 0;
 };
 
-void bindTexture(GLenum target, int unit, GLuint tex, const gl::Program& p, const char* name) {
-  const auto& g = gl::fn();
-  g.glActiveTexture(GLenum(GL_TEXTURE0 + unit));
-  g.glBindTexture(target, tex);
-  g.glUniform1i(p.uniform(name), unit);
-}
 
 // A fullscreen pass into a float colour texture (zmid_scale.frag, intervals.frag).
 class FullscreenPass {
