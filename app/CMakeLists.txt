@@ -14,5 +14,13 @@ add_library(incise_cli
 target_link_libraries(incise_cli PUBLIC incise_render_gl incise_render_core incise_segmentation incise_io
   PRIVATE incise_warnings nlohmann_json::nlohmann_json)
 
+if(INCISE_WITH_GLFW)
+  add_subdirectory(viewer)
+endif()
+
 add_executable(incise main.cpp)
 target_link_libraries(incise PRIVATE incise_cli incise_warnings)
+if(INCISE_WITH_GLFW)
+  target_link_libraries(incise PRIVATE incise_viewer)
+  target_compile_definitions(incise PRIVATE INCISE_WITH_VIEWER)
+endif()

@@ -3,12 +3,16 @@
 #include <iostream>
 
 #include "app/commands.h"
+#ifdef INCISE_WITH_VIEWER
+#include "app/viewer/viewer.h"
+#endif
 
 namespace {
 constexpr const char* kUsage = R"(usage: incise <command> [options]
 
 commands:
   render    render a volume or phantom to an image (offscreen)
+  view      open a case in the workstation window (cuts, picking, slices)
   phantom   write a phantom (NIfTI volume + label map) to a folder
   info      describe a volume, label map, DICOM folder or mesh
   mesh      extract a closed mesh from segments of a label map
@@ -32,6 +36,9 @@ int main(int argc, char** argv) {
     if (cmd == "info") return incise::app::runInfo(args);
     if (cmd == "mesh") return incise::app::runMesh(args);
     if (cmd == "sdf") return incise::app::runSdf(args);
+#ifdef INCISE_WITH_VIEWER
+    if (cmd == "view") return incise::viewer::runView(args);
+#endif
   } catch (const std::exception& e) {
     std::cerr << "incise " << cmd << ": " << e.what() << "\n";
     return 1;
