@@ -82,7 +82,7 @@ const char* kHelp[] = {
     "   M the --mesh file   Delete remove   Space next object   T / shift+T technique",
     "   K keyhole (follows the mouse)   - / = keyhole radius",
     "   E exploded offset   D fade width",
-    "Shading   L light   I clip surface (none, skin, impregnation, surface)",
+    "Shading   L light   clip surface: J skin, I impregnation, U surface (again: none)",
     "   [ / ] layer thickness   A surface mark",
     "Transfer function   F2 soft tissue  F3 bone  F4 angio  F5 MR  F6 grey  F7 from the data",
     "Slices   Tab axial / coronal / sagittal   wheel or PageUp / PageDown: move",
@@ -310,6 +310,12 @@ void ViewerApp::pollLoading() {
     s.cameraSet = true;
   }
   framed_ = true;
+  // For scripts and tests driving the window: where the panes are.
+  std::cout << "layout pane3d " << pane3d_.x << " " << pane3d_.y << " " << pane3d_.w << " " << pane3d_.h << " slice "
+            << paneSlice_.x << " " << paneSlice_.y << " " << paneSlice_.w << " " << paneSlice_.h << " list " << paneList_.x
+            << " " << paneList_.y << " " << paneList_.w << " " << paneList_.h << " row " << canvas_->lineHeight() + 4
+            << " first-row " << paneList_.y + 4 + canvas_->lineHeight() + 4 << " state-x " << paneList_.x + paneList_.w - 70
+            << std::endl;
   sliceIndex_ = sliceCount(*data_, sliceAxis_) / 2;
   std::ostringstream os;
   os << "loaded in " << seconds(load_.started, Clock::now()) << " s: " << data_->grid.dims.x << "x"
@@ -843,7 +849,8 @@ void ViewerApp::drawOverlay() {
   const double y1 = status_.y + c.ascender() + 3, y2 = y1 + c.lineHeight() + 2;
   c.text(8, y1, st.str(), white);
   std::ostringstream st2;
-  st2 << "W " << std::lround(s.tf.window) << " L " << std::lround(s.tf.level) << " (" << s.tf.presetName << ")";
+  st2 << "W " << std::lround(s.tf.window) << " L " << std::lround(s.tf.level);
+  if (!s.tf.presetName.empty()) st2 << " (" << s.tf.presetName << ")";
   if (hovered_ && data_ && data_->labels) st2 << "  |  under the cursor: " << data_->labels->nameOf(hovered_);
   if (!selection_.empty()) {
     st2 << "  |  selected:";
@@ -1195,12 +1202,19 @@ void ViewerApp::onKey(int key, int action, int mods) {
         break;
       case GLFW_KEY_L: doc_.edit([&] { doc_.cut().shading.enabled = !doc_.scene().shading.enabled; }); break;
       case GLFW_KEY_I:
+      case GLFW_KEY_J:
+      case GLFW_KEY_U: {
+        // One key per clip-surface model; pressing the active one returns to none.
+        const ClipSurfaceModel m = key == GLFW_KEY_I   ? ClipSurfaceModel::Impregnation
+                                   : key == GLFW_KEY_J ? ClipSurfaceModel::Skin
+                                                       : ClipSurfaceModel::Surface;
         doc_.edit([&] {
           auto& sh = doc_.cut().shading;
-          sh.clipSurface = ClipSurfaceModel((int(sh.clipSurface) + 1) % 4);
+          sh.clipSurface = sh.clipSurface == m ? ClipSurfaceModel::None : m;
           if (sh.clipSurface != ClipSurfaceModel::None) sh.enabled = true;
         });
         break;
+      }
       case GLFW_KEY_LEFT_BRACKET: doc_.edit([&] { doc_.cut().shading.layerThicknessMm /= 1.25; }); break;
       case GLFW_KEY_RIGHT_BRACKET: doc_.edit([&] { doc_.cut().shading.layerThicknessMm *= 1.25; }); break;
       case GLFW_KEY_A: doc_.edit([&] { doc_.cut().shading.markClipSurface = !doc_.scene().shading.markClipSurface; }); break;

@@ -1,0 +1,365 @@
+// The real window under Xvfb (this executable runs inside `xvfb-run -a`): replays of
+// recorded-style event files drive `incise view`, and the tests check what it writes.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "app/scene_file.h"
+#include "app/viewer/view_math.h"
+#include "io/image_write.h"
+#include "segmentation/phantoms.h"
+#include "tests/support/image_compare.h"
+
+extern char** environ;
+
+namespace incise::viewer {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path testDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("incise-viewer-" + name + "-" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string readText(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int run(const std::string& args, const fs::path& out) {
+  const std::string cmd = std::string(INCISE_EXE) + " " + args + " > " + (out.string() + ".stdout") + " 2> " +
+                          (out.string() + ".stderr");
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+constexpr const char* kWindow = "--size 640x420";
+
+struct Layout {
+  int x = 0, y = 0, w = 0, h = 0;  // 3D pane
+  int row = 0, firstRow = 0, stateX = 0;
+};
+
+Layout parseLayout(const std::string& stdoutText) {
+  std::smatch m;
+  const std::regex re(R"(layout pane3d (\d+) (\d+) (\d+) (\d+) .* row (\d+) first-row (\d+) state-x (\d+))");
+  Layout l;
+  if (!std::regex_search(stdoutText, m, re)) return l;
+  l.x = std::stoi(m[1]);
+  l.y = std::stoi(m[2]);
+  l.w = std::stoi(m[3]);
+  l.h = std::stoi(m[4]);
+  l.row = std::stoi(m[5]);
+  l.firstRow = std::stoi(m[6]);
+  l.stateX = std::stoi(m[7]);
+  return l;
+}
+
+// Events written as the replay format expects, 50 ms apart.
+class Events {
+ public:
+  Events& key(const std::string& k, const std::string& mods = "") {
+    add("\"type\":\"key\",\"key\":\"" + k + "\",\"action\":\"press\"" + modsOf(mods));
+    return add("\"type\":\"key\",\"key\":\"" + k + "\",\"action\":\"release\"" + modsOf(mods));
+  }
+  Events& cursor(double x, double y) { return add("\"type\":\"cursor\"," + at(x, y)); }
+  Events& click(double x, double y, const std::string& mods = "") {
+    cursor(x, y);
+    add("\"type\":\"button\",\"button\":\"left\",\"action\":\"press\"," + at(x, y) + modsOf(mods));
+    return add("\"type\":\"button\",\"button\":\"left\",\"action\":\"release\"," + at(x, y) + modsOf(mods));
+  }
+  Events& press(double x, double y, const std::string& mods = "") {
+    cursor(x, y);
+    return add("\"type\":\"button\",\"button\":\"left\",\"action\":\"press\"," + at(x, y) + modsOf(mods));
+  }
+  Events& release(double x, double y) {
+    return add("\"type\":\"button\",\"button\":\"left\",\"action\":\"release\"," + at(x, y));
+  }
+  Events& waitIdle() { return add("\"type\":\"wait_idle\""); }
+  Events& at(double t) {
+    t_ = t;
+    return *this;
+  }
+  void write(const fs::path& p) const {
+    std::ofstream(p) << "{\"format\":\"incise-events\",\"version\":1,\"events\":[\n" << body_ << "\n]}\n";
+  }
+
+ private:
+  static std::string at(double x, double y) {
+    return "\"x\":" + std::to_string(x) + ",\"y\":" + std::to_string(y);
+  }
+  static std::string modsOf(const std::string& m) { return m.empty() ? "" : ",\"mods\":[\"" + m + "\"]"; }
+  Events& add(const std::string& e) {
+    t_ += 0.05;
+    body_ += std::string(body_.empty() ? "" : ",\n") + "{\"t\":" + std::to_string(t_) + "," + e + "}";
+    return *this;
+  }
+  std::string body_;
+  double t_ = 0.0;
+};
+
+// The window as it opens (no events): its layout and its camera.
+struct Probe {
+  Layout layout;
+  Scene scene;
+};
+Probe probe(const fs::path& dir) {
+  Events().waitIdle().write(dir / "probe.json");
+  const int rc = run(std::string("view --phantom segmentation --no-cache --no-restore --no-autosave ") + kWindow +
+                         " --replay " + (dir / "probe.json").string() + " --screenshot-dir " + (dir / "probe").string(),
+                     dir / "probe");
+  EXPECT_EQ(rc, 0) << readText(dir / "probe.stderr");
+  Probe p;
+  p.layout = parseLayout(readText(dir / "probe.stdout"));
+  p.scene = readSceneFile(dir / "probe" / "final.scene.json");
+  return p;
+}
+
+glm::dvec2 windowPixel(const Probe& p, const glm::dvec3& world) {
+  glm::dvec2 px;
+  EXPECT_TRUE(projectToPixel(p.scene.camera, world, p.layout.w, p.layout.h, px));
+  return px + glm::dvec2(p.layout.x + 0.5, p.layout.y + 0.5);
+}
+
+// The list row of a label (rows: the labels present, in order; the phantom's are 1..6).
+double rowY(const Layout& l, int label) { return l.firstRow + (label - 1) * l.row + 0.5 * l.row; }
+
+const glm::dvec3 kLiver(-28, 5, 10), kKidney(30, 20, -10), kCapsule(-20, -30, -30);
+
+TEST(ViewerWindow, ScenarioCutRotateImpregnationUndoSave) {
+  const fs::path dir = testDir("scenario");
+  const Probe p = probe(dir);
+  ASSERT_GT(p.layout.w, 0) << "no layout line in " << readText(dir / "probe.stdout");
+  const glm::dvec2 liver = windowPixel(p, kLiver);
+  Events ev;
+  ev.waitIdle()
+      .click(p.layout.stateX + 20, rowY(p.layout, 1))  // ghost the body (shown -> ghosted)
+      .waitIdle()
+      .click(liver.x, liver.y)  // pick the liver
+      .key("C")                 // the selection cuts
+      .waitIdle()
+      .press(p.layout.x + 12, p.layout.y + 12)  // orbit by 30 degrees (0.4 degrees per pixel)
+      .cursor(p.layout.x + 37, p.layout.y + 12)
+      .cursor(p.layout.x + 62, p.layout.y + 12)
+      .cursor(p.layout.x + 87, p.layout.y + 12)
+      .release(p.layout.x + 87, p.layout.y + 12)
+      .waitIdle()
+      .key("I")  // impregnation
+      .waitIdle()
+      .key("Z", "ctrl")                        // undo it
+      .cursor(10, p.layout.y + p.layout.h + 10)  // off the volume: no hover highlight
+      .waitIdle()
+      .key("S", "ctrl");
+  ev.write(dir / "scenario.json");
+  const fs::path saved = dir / "saved.scene.json";
+  ASSERT_EQ(run(std::string("view --phantom segmentation --no-cache --no-restore --state-dir ") + (dir / "state").string() +
+                    " " + kWindow + " --replay " + (dir / "scenario.json").string() + " --screenshot-dir " +
+                    (dir / "out").string() + " --save-scene " + saved.string(),
+                dir / "scenario"),
+            0)
+      << readText(dir / "scenario.stderr");
+  const std::string out = readText(dir / "scenario.stdout");
+  EXPECT_NE(out.find("label 2 'liver'"), std::string::npos) << out;
+
+  const Scene s = readSceneFile(saved);
+  ASSERT_EQ(s.clip.objects.size(), 1u);
+  EXPECT_EQ(s.clip.objects[0].labels, std::vector<int>{2});
+  EXPECT_EQ(s.clip.mode, ClipMode::Cut);
+  EXPECT_EQ(s.clip.technique, ClipTechnique::VoxelDistance);
+  ASSERT_EQ(s.segments.size(), 1u);
+  EXPECT_EQ(s.segments[0].label, 1);
+  EXPECT_EQ(s.segments[0].visibility, SegmentVisibility::Ghosted);
+  EXPECT_EQ(s.shading.clipSurface, ClipSurfaceModel::None);  // impregnation undone
+  EXPECT_FALSE(s.shading.enabled);
+  EXPECT_NEAR(s.camera.azimuthDeg, p.scene.camera.azimuthDeg - 30.0, 1e-9);
+  EXPECT_NEAR(s.camera.elevationDeg, p.scene.camera.elevationDeg, 1e-9);
+  EXPECT_EQ(s.render.width, p.layout.w);
+  EXPECT_EQ(s.render.height, p.layout.h);
+
+  // The window's last frame (3D pane, read back from the window) against the offscreen
+  // renderer on the saved scene. Both are 8-bit: the window quantizes the float image
+  // when it draws it, the PNG writer when it writes it, so a pixel may differ by 1/255
+  // (2/255 where the two roundings fall on different sides).
+  ASSERT_EQ(run("render --no-cache --scene " + saved.string() + " --out " + (dir / "offscreen.png").string(),
+                dir / "render"),
+            0)
+      << readText(dir / "render.stderr");
+  const ImageRGBA window = readPng(dir / "out" / "final.png");
+  const ImageRGBA offscreen = readPng(dir / "offscreen.png");
+  ASSERT_EQ(window.width, offscreen.width);
+  ASSERT_EQ(window.height, offscreen.height);
+  const test::ImageError err = test::compareImages(window, offscreen, 2.5 / 255.0);
+  const bool failed = err.maxError > 2.5 / 255.0 || err.rmse > 1.0 / 255.0;
+  std::cout << "window vs offscreen: max " << err.maxError * 255.0 << "/255, rmse " << err.rmse * 255.0 << "/255\n";
+  EXPECT_FALSE(failed) << test::reportImages("viewer-scenario", window, offscreen, err, failed);
+  test::keepArtifact("viewer-scenario-window", readPng(dir / "out" / "final-window.png"));
+}
+
+TEST(ViewerWindow, KilledMidCutRestoresTheCut) {
+  const fs::path dir = testDir("kill");
+  const Probe p = probe(dir);
+  ASSERT_GT(p.layout.w, 0);
+  const glm::dvec2 liver = windowPixel(p, kLiver);
+  Events ev;
+  ev.waitIdle()
+      .click(p.layout.stateX + 20, rowY(p.layout, 1))
+      .click(liver.x, liver.y)
+      .key("C")
+      .waitIdle()
+      .press(p.layout.x + 20, p.layout.y + 20, "ctrl")  // drag the cut: ctrl+left moves the clip object
+      .cursor(p.layout.x + 30, p.layout.y + 20)
+      .cursor(p.layout.x + 40, p.layout.y + 20)
+      .cursor(p.layout.x + 50, p.layout.y + 20)
+      .at(600.0)
+      .cursor(p.layout.x + 60, p.layout.y + 20);  // never reached: the button stays down
+  ev.write(dir / "kill.json");
+  const fs::path state = dir / "state";
+  const std::string exe = INCISE_EXE;
+  std::vector<std::string> args = {exe, "view", "--phantom", "segmentation", "--no-cache", "--size", "640x420",
+                                   "--state-dir", state.string(), "--no-restore", "--replay", (dir / "kill.json").string(),
+                                   "--screenshot-dir", (dir / "out").string()};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, (dir / "kill.stdout").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, (dir / "kill.stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  // Wait for the autosave of the moved cut (the drag is still open), then kill -9.
+  std::optional<Scene> autosaved;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (!autosaved && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    int status = 0;
+    ASSERT_EQ(waitpid(pid, &status, WNOHANG), 0) << "the viewer exited early: " << readText(dir / "kill.stderr");
+    if (!fs::exists(state)) continue;
+    for (const auto& f : fs::directory_iterator(state)) {
+      if (f.path().extension() != ".json") continue;
+      try {
+        Scene s = readSceneFile(f.path());
+        if (s.clip.objects.size() == 1 && s.clip.objects[0].labels == std::vector<int>{2} &&
+            glm::length(glm::dvec3(s.clip.objects[0].transform[3])) > 0.0) {
+          // Wait for the drag's last step to be saved too (the transform stops changing).
+          std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+          autosaved = readSceneFile(f.path());
+        }
+      } catch (const std::exception&) {
+        // a half-written file would be a failure of the atomic write: readSceneFile reports it
+        ADD_FAILURE() << "autosave not readable: " << f.path();
+      }
+    }
+  }
+  ASSERT_TRUE(autosaved) << "no autosave of the cut within 300 s: " << readText(dir / "kill.stderr");
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, WNOHANG), 0) << "the viewer must still be mid-drag when killed";
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+
+  // Reopen the same case: the cut comes back.
+  Events().waitIdle().write(dir / "reopen.json");
+  ASSERT_EQ(run(std::string("view --phantom segmentation --no-cache ") + kWindow + " --state-dir " + state.string() +
+                    " --replay " + (dir / "reopen.json").string() + " --screenshot-dir " + (dir / "out2").string() +
+                    " --save-scene " + (dir / "restored.json").string(),
+                dir / "reopen"),
+            0)
+      << readText(dir / "reopen.stderr");
+  EXPECT_NE(readText(dir / "reopen.stderr").find("restored the last session's cut"), std::string::npos);
+  const Scene r = readSceneFile(dir / "restored.json");
+  ASSERT_EQ(r.clip.objects.size(), 1u);
+  EXPECT_EQ(r.clip.objects[0].labels, std::vector<int>{2});
+  EXPECT_EQ(r.clip.mode, ClipMode::Cut);
+  for (int c = 0; c < 4; ++c)
+    for (int k = 0; k < 4; ++k) EXPECT_NEAR(r.clip.objects[0].transform[c][k], autosaved->clip.objects[0].transform[c][k], 1e-9);
+  // The drag moved the object along the view's right axis by 30 pixels' worth of mm.
+  EXPECT_GT(glm::length(glm::dvec3(r.clip.objects[0].transform[3])), 5.0);
+  ASSERT_EQ(r.segments.size(), 1u);
+  EXPECT_EQ(r.segments[0].visibility, SegmentVisibility::Ghosted);
+}
+
+// The first segment along the pixel's ray that the soft-tissue window shows, from the
+// phantom's analytic anatomy (independent of the label volume the viewer marches).
+int expectedLabel(const Probe& p, glm::dvec2 windowPx, bool bodyCutAway) {
+  const Phantom ph = makePhantom("segmentation");
+  glm::dvec3 o, d;
+  p.scene.camera.ray(windowPx.x - 0.5 - p.layout.x, windowPx.y - 0.5 - p.layout.y, p.layout.w, p.layout.h, o, d);
+  for (double t = 0.0; t < 2000.0; t += 0.1) {
+    const glm::dvec3 x = o + t * d;
+    if (glm::any(glm::greaterThan(glm::abs(x), glm::dvec3(80.0)))) continue;  // outside the 160 mm volume
+    int label = 0;
+    for (const auto& s : ph.segments)
+      if (s.sdf(x) < 0.0) label = s.label;
+    if (label == 1 && bodyCutAway) continue;
+    if (label == 4) continue;  // bowel (-100 HU) is transparent in the soft-tissue window
+    if (label != 0) return label;
+  }
+  return 0;
+}
+
+TEST(ViewerWindow, PickReportsTheSegmentAtKnownPixels) {
+  const fs::path dir = testDir("pick");
+  const Probe p = probe(dir);
+  ASSERT_GT(p.layout.w, 0);
+  writeSceneFile(dir / "start.json", p.scene);
+  struct Case {
+    glm::dvec2 px;
+    bool bodyCutAway;
+  };
+  std::vector<Case> cases = {{windowPixel(p, glm::dvec3(0.0)), false},
+                             {glm::dvec2(p.layout.x + 3.5, p.layout.y + 3.5), false},
+                             {windowPixel(p, kLiver), true},
+                             {windowPixel(p, kKidney), true},
+                             {windowPixel(p, kCapsule), true},
+                             {windowPixel(p, kLiver + glm::dvec3(0, 0, 20)), true}};
+  Events ev;
+  ev.waitIdle();
+  for (size_t i = 0; i < cases.size(); ++i) {
+    if (i == 2) {  // cut the body away: shown -> ghosted -> cut away
+      ev.click(p.layout.stateX + 20, rowY(p.layout, 1)).click(p.layout.stateX + 20, rowY(p.layout, 1)).waitIdle();
+    }
+    ev.click(cases[i].px.x, cases[i].px.y);
+  }
+  ev.write(dir / "pick.json");
+  ASSERT_EQ(run("view --scene " + (dir / "start.json").string() + " --no-cache --no-restore --no-autosave " + kWindow +
+                    " --replay " + (dir / "pick.json").string() + " --screenshot-dir " + (dir / "out").string(),
+                dir / "pick"),
+            0)
+      << readText(dir / "pick.stderr");
+  const std::string out = readText(dir / "pick.stdout");
+  std::vector<int> picked;
+  const std::regex re(R"(pick -?\d+ -?\d+: (nothing|label (\d+)))");
+  for (auto it = std::sregex_iterator(out.begin(), out.end(), re); it != std::sregex_iterator(); ++it)
+    picked.push_back((*it)[2].matched ? std::stoi((*it)[2]) : 0);
+  ASSERT_EQ(picked.size(), cases.size()) << out;
+  const char* names[] = {"background", "body", "liver", "kidney", "bowel", "capsule", "nodule"};
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const int want = expectedLabel(p, cases[i].px, cases[i].bodyCutAway);
+    EXPECT_EQ(picked[i], want) << "pixel " << cases[i].px.x << "," << cases[i].px.y << ": expected " << names[want];
+  }
+  // The set covers the body, the background and three organs.
+  EXPECT_EQ(picked[0], 1);
+  EXPECT_EQ(picked[1], 0);
+  EXPECT_EQ(picked[2], 2);
+}
+
+}  // namespace
+}  // namespace incise::viewer
