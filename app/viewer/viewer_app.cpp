@@ -140,6 +140,7 @@ class ViewerApp final : public InputSink {
   void frameVolume();
   void newShape();
   void cycleTechnique(int dir);
+  void needVoxelTechnique(const char* what);
   void saveScene(const std::filesystem::path& path);
   std::filesystem::path defaultScenePath() const;
   int handleAt(double x, double y) const;  // 0 none, 1 translate, 2 rotate, 3 scale
@@ -182,6 +183,8 @@ class ViewerApp final : public InputSink {
 
   Rect pane3d_, paneSlice_, paneList_, status_;
   int fbW_ = 0, fbH_ = 0;
+  double previewScale_ = 0.5;
+  int listScroll_ = 0;
   SliceAxis sliceAxis_ = SliceAxis::Axial;
   int sliceIndex_ = -1;
   SliceImage sliceImage_;
@@ -486,8 +489,8 @@ void ViewerApp::render3d(Quality q) {
     if (clip_->gl.volume && s.clip.objects.size() == 1) clip_->gl.volume->pose = s.clip.objects[0].transform;
   }
   if (q == Quality::Preview) {
-    s.render.width = std::max(8, int(std::lround(s.render.width * opt_.previewScale)));
-    s.render.height = std::max(8, int(std::lround(s.render.height * opt_.previewScale)));
+    s.render.width = std::max(8, int(std::lround(s.render.width * previewScale_)));
+    s.render.height = std::max(8, int(std::lround(s.render.height * previewScale_)));
     s.render.stepMm *= opt_.previewStepFactor;
   }
   const auto t0 = Clock::now();
@@ -520,6 +523,12 @@ void ViewerApp::render3d(Quality q) {
     renderError_ = e.what();
   }
   renderMs_ = seconds(t0, Clock::now()) * 1000.0;
+  if (q == Quality::Preview && renderError_.empty()) {
+    // The preview's resolution follows its cost: aim at 50 ms per frame (down to 1/8 of
+    // the pane), never finer than --preview-scale.
+    if (renderMs_ > 60.0) previewScale_ = std::max(0.125, previewScale_ * std::sqrt(50.0 / renderMs_));
+    else if (renderMs_ < 30.0) previewScale_ = std::min(opt_.previewScale, previewScale_ * 1.15);
+  }
   shownQuality_ = ready ? q : Quality::Preview;  // a stale clip is never "full quality"
   shownRevision_ = doc_.revision();
 }
@@ -715,7 +724,8 @@ void ViewerApp::drawSegmentList() {
   c.text(paneList_.x + 8, y, segmentRows_.empty() ? "no label map" : "Segments", {0.9f, 0.9f, 0.9f, 1});
   y += lh;
   const auto& clipObjects = doc_.scene().clip.objects;
-  for (const auto& [label, name] : segmentRows_) {
+  for (size_t ri = size_t(listScroll_); ri < segmentRows_.size(); ++ri) {
+    const auto& [label, name] = segmentRows_[ri];
     if (y > paneList_.y + paneList_.h - 4) {
       c.text(paneList_.x + 8, y, "\u2026", {0.7f, 0.7f, 0.7f, 1});
       break;
@@ -835,7 +845,7 @@ void ViewerApp::drawOverlay() {
      << viewW_ << "x" << viewH_;
   st.setf(std::ios::fixed);
   st.precision(1);
-  st << "  |  render " << renderMs_ << " ms (GPU " << report_.frameMs << " ms), frame " << frameMs_ << " ms";
+  st << "  |  " << renderMs_ << " ms (GL " << report_.frameMs << ")";
   if (report_.peelLayers > 0) st << "  |  peel layers " << report_.peelLayers;
   st << "  |  " << (s.shading.enabled ? "light" : "no light");
   if (s.shading.enabled && s.shading.clipSurface != ClipSurfaceModel::None) {
@@ -999,12 +1009,15 @@ void ViewerApp::hover(double x, double y) {
     const auto r = pickAt(x, y);
     if (r) h = r->label;
     if (doc_.keyhole() && r) {
-      doc_.setKeyholeRay(doc_.scene().camera.frame().eye, r->point);
+      // The keyhole reaches past the first visible point by a fifth of the volume's
+      // diagonal, so it opens a window into what lies beneath the surface under the cursor.
+      const glm::dvec3 eye = doc_.scene().camera.frame().eye;
+      doc_.setKeyholeRay(eye, r->point + 0.2 * data_->grid.diagonal() * glm::normalize(r->point - eye));
     }
   } else if (paneList_.contains(x, y) && data_) {
     const int lh = canvas_->lineHeight() + 4;
-    const int row = int((y - paneList_.y - 4) / lh) - 1;
-    if (row >= 0 && row < int(segmentRows_.size())) h = segmentRows_[row].first;
+    const int row = int((y - paneList_.y - 4) / lh) - 1 + listScroll_;
+    if (row >= listScroll_ && row < int(segmentRows_.size())) h = segmentRows_[row].first;
   }
   if (h != hovered_) {
     hovered_ = h;
@@ -1053,6 +1066,14 @@ void ViewerApp::newShape() {
   });
   active_ = 0;
   message(std::string("clip object: ") + shapeKindName(k) + " at the " + (lastPick_ ? "picked point" : "volume centre"));
+}
+
+void ViewerApp::needVoxelTechnique(const char* what) {
+  // Fading and exploded views are drawn by the slice renderer from the clip volume.
+  auto& t = doc_.cut().clip.technique;
+  if (doc_.scene().clip.objects.empty() || isVoxelTechnique(t)) return;
+  t = ClipTechnique::VoxelDistance;
+  message(std::string(what) + " need the clip volume: technique voxel-distance");
 }
 
 void ViewerApp::cycleTechnique(int dir) {
@@ -1188,6 +1209,7 @@ void ViewerApp::onKey(int key, int action, int mods) {
       case GLFW_KEY_KP_SUBTRACT: doc_.edit([&] { doc_.keyholeRadiusMm() /= 1.25; }); break;
       case GLFW_KEY_E:
         doc_.edit([&] {
+          needVoxelTechnique("exploded views");
           auto& e = doc_.cut().clip.explodeOffsetMm;
           const double len = glm::length(e);
           const double next = len < 1.0 ? 20.0 : len < 30.0 ? 40.0 : 0.0;
@@ -1196,6 +1218,7 @@ void ViewerApp::onKey(int key, int action, int mods) {
         break;
       case GLFW_KEY_D:
         doc_.edit([&] {
+          needVoxelTechnique("fading");
           auto& w = doc_.cut().clip.fadeWidthMm;
           w = w < 1.0 ? 4.0 : w < 8.0 ? 10.0 : 0.0;
         });
@@ -1285,8 +1308,8 @@ void ViewerApp::onButton(int button, int action, int mods) {
       }
     } else if (paneList_.contains(mx_, my_) && button == GLFW_MOUSE_BUTTON_LEFT) {
       const int lh = canvas_->lineHeight() + 4;
-      const int row = int((my_ - paneList_.y - 4) / lh) - 1;
-      if (row >= 0 && row < int(segmentRows_.size())) {
+      const int row = int((my_ - paneList_.y - 4) / lh) - 1 + listScroll_;
+      if (row >= listScroll_ && row < int(segmentRows_.size())) {
         const int label = segmentRows_[row].first;
         if (mx_ > paneList_.x + paneList_.w - 76) {
           doc_.edit([&] { doc_.cycleVisibility(label); });
@@ -1314,6 +1337,7 @@ void ViewerApp::onButton(int button, int action, int mods) {
 
 void ViewerApp::onCursor(double x, double y) {
   record({0, EventType::Cursor, 0, 0, 0, 0, x, y});
+  lastInput_ = Clock::now();  // hovering moves the keyhole and the highlight: preview first
   const double dx = x - mx_, dy = y - my_;
   mx_ = x;
   my_ = y;
@@ -1390,6 +1414,10 @@ void ViewerApp::onScroll(double dx, double dy) {
     sliceIndex_ = std::clamp(sliceIndex_ + (dy > 0 ? 1 : -1), 0, sliceCount(*data_, sliceAxis_) - 1);
     return;
   }
+  if (paneList_.contains(mx_, my_)) {
+    listScroll_ = std::clamp(listScroll_ - (dy > 0 ? 1 : -1) * 3, 0, std::max(0, int(segmentRows_.size()) - 1));
+    return;
+  }
   if (!pane3d_.contains(mx_, my_)) return;
   Camera& cam = doc_.view().camera;
   const double k = std::pow(0.9, dy);
@@ -1416,6 +1444,7 @@ int ViewerApp::run() {
     std::cerr << "incise view: no overlay text: " << fontError_ << "\n";
   }
   canvas_ = std::make_unique<Canvas>(atlas);
+  previewScale_ = opt_.previewScale;
   if (!opt_.replay.empty()) {
     try {
       replay_ = readEventLog(opt_.replay);

@@ -5,7 +5,7 @@ target_link_libraries(incise_viewer_tests PRIVATE incise_viewer incise_test_supp
 target_compile_definitions(incise_viewer_tests PRIVATE INCISE_EXE="$<TARGET_FILE:incise>")
 add_dependencies(incise_viewer_tests incise)
 
-gtest_discover_tests(incise_viewer_tests TEST_FILTER "ViewerUnit*" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(incise_viewer_tests TEST_FILTER "ViewerUnit*" TEST_PREFIX "viewer.unit." DISCOVERY_TIMEOUT 60)
 
 find_program(XVFB_RUN xvfb-run)
 set(_window_tests ScenarioCutRotateImpregnationUndoSave KilledMidCutRestoresTheCut PickReportsTheSegmentAtKnownPixels)

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "app/scene_file.h"
+#include "app/viewer/events.h"
 #include "app/viewer/view_math.h"
 #include "io/image_write.h"
 #include "segmentation/phantoms.h"
@@ -340,7 +341,8 @@ TEST(ViewerWindow, PickReportsTheSegmentAtKnownPixels) {
   }
   ev.write(dir / "pick.json");
   ASSERT_EQ(run("view --scene " + (dir / "start.json").string() + " --no-cache --no-restore --no-autosave " + kWindow +
-                    " --replay " + (dir / "pick.json").string() + " --screenshot-dir " + (dir / "out").string(),
+                    " --replay " + (dir / "pick.json").string() + " --screenshot-dir " + (dir / "out").string() +
+                    " --record " + (dir / "recorded.json").string(),
                 dir / "pick"),
             0)
       << readText(dir / "pick.stderr");
@@ -355,6 +357,15 @@ TEST(ViewerWindow, PickReportsTheSegmentAtKnownPixels) {
     const int want = expectedLabel(p, cases[i].px, cases[i].bodyCutAway);
     EXPECT_EQ(picked[i], want) << "pixel " << cases[i].px.x << "," << cases[i].px.y << ": expected " << names[want];
   }
+  // Recording while replaying writes the same input back: every button event, in order.
+  const EventLog replayed = readEventLog(dir / "pick.json"), recorded = readEventLog(dir / "recorded.json");
+  auto buttons = [](const EventLog& l) {
+    std::vector<std::tuple<int, double, double>> b;
+    for (const auto& e : l.events)
+      if (e.type == EventType::Button) b.emplace_back(e.action, e.x, e.y);
+    return b;
+  };
+  EXPECT_EQ(buttons(recorded), buttons(replayed));
   // The set covers the body, the background and three organs.
   EXPECT_EQ(picked[0], 1);
   EXPECT_EQ(picked[1], 0);
