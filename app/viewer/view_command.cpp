@@ -1,7 +1,12 @@
 // incise view: open a case in the workstation window.
+#include <cstdio>
 #include <iostream>
 
-#include "app/arg_parser.h"
+#include <map>
+#include <optional>
+#include <set>
+#include <stdexcept>
+
 #include "app/scene_file.h"
 #include "app/viewer/viewer.h"
 #include "app/viewer/viewer_app.h"
@@ -11,6 +16,93 @@
 namespace incise::viewer {
 
 namespace {
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// `--flag value`, `--flag=value` and switches; everything else is positional. Kept here
+// so `runView` does not depend on which parser the CLI uses.
+class Args {
+ public:
+  Args(const std::vector<std::string>& args, std::set<std::string> valued, std::set<std::string> switches) {
+    for (size_t i = 0; i < args.size(); ++i) {
+      const std::string& a = args[i];
+      if (a == "--help" || a == "-h") {
+        help_ = true;
+        continue;
+      }
+      if (a.rfind("--", 0) != 0 || a.size() == 2) {
+        positional_.push_back(a);
+        continue;
+      }
+      std::string name = a.substr(2), value;
+      const auto eq = name.find('=');
+      const bool inlineValue = eq != std::string::npos;
+      if (inlineValue) {
+        value = name.substr(eq + 1);
+        name = name.substr(0, eq);
+      }
+      if (switches.count(name)) {
+        if (inlineValue) throw UsageError("--" + name + " takes no value");
+        switches_.insert(name);
+      } else if (valued.count(name)) {
+        if (!inlineValue) {
+          if (i + 1 >= args.size()) throw UsageError("--" + name + " needs a value");
+          value = args[++i];
+        }
+        values_[name] = value;
+      } else {
+        throw UsageError("unknown option --" + name);
+      }
+    }
+  }
+  bool help() const { return help_; }
+  bool has(const std::string& f) const { return values_.count(f) || switches_.count(f); }
+  std::optional<std::string> get(const std::string& f) const {
+    auto it = values_.find(f);
+    if (it == values_.end()) return std::nullopt;
+    return it->second;
+  }
+  const std::vector<std::string>& positional() const { return positional_; }
+  double number(const std::string& f, double def, double lo, double hi) const {
+    auto v = get(f);
+    if (!v) return def;
+    size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(*v, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != v->size() || !(x >= lo && x <= hi))
+      throw UsageError("--" + f + ": expected a number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                       "], got '" + *v + "'");
+    return x;
+  }
+  int integer(const std::string& f, int def, int lo, int hi) const {
+    const double x = number(f, def, lo, hi);
+    if (x != double(int(x))) throw UsageError("--" + f + ": expected an integer, got '" + *get(f) + "'");
+    return int(x);
+  }
+  void size(const std::string& f, int& w, int& h) const {
+    auto v = get(f);
+    if (!v) return;
+    int a = 0, b = 0;
+    char x = 0, extra = 0;
+    if (std::sscanf(v->c_str(), "%d%c%d%c", &a, &x, &b, &extra) != 3 || x != 'x' || a <= 0 || b <= 0)
+      throw UsageError("--" + f + ": expected WxH (e.g. 1200x760), got '" + *v + "'");
+    w = a;
+    h = b;
+  }
+
+ private:
+  std::map<std::string, std::string> values_;
+  std::set<std::string> switches_;
+  std::vector<std::string> positional_;
+  bool help_ = false;
+};
+
 constexpr const char* kUsage = R"(usage: incise view [VOLUME | --phantom NAME] [options]
 
 Opens the case in a window: a 3D view (the GL ray caster), a slice pane, the segment list
@@ -38,10 +130,8 @@ and an overlay; F1 in the window lists the bindings (docs/viewer.md).
 }  // namespace
 
 int runView(const std::vector<std::string>& args) {
-  using app::ArgParser;
-  using app::UsageError;
   try {
-    ArgParser p(args,
+    Args p(args,
                 {"phantom", "labels", "series", "scene", "mesh", "size", "record", "replay", "screenshot-dir",
                  "save-scene", "state-dir", "cache", "preview-scale", "phantom-size"},
                 {"no-restore", "no-autosave", "no-cache", "stay"});

@@ -8,7 +8,8 @@ add_dependencies(incise_viewer_tests incise)
 gtest_discover_tests(incise_viewer_tests TEST_FILTER "ViewerUnit*" TEST_PREFIX "viewer.unit." DISCOVERY_TIMEOUT 60)
 
 find_program(XVFB_RUN xvfb-run)
-set(_window_tests ScenarioCutRotateImpregnationUndoSave KilledMidCutRestoresTheCut PickReportsTheSegmentAtKnownPixels)
+set(_window_tests ScenarioCutRotateImpregnationUndoSave KilledMidCutRestoresTheCut PickReportsTheSegmentAtKnownPixels
+  BadInputIsReportedWithoutCrashing)
 foreach(t ${_window_tests})
   if(XVFB_RUN)
     add_test(NAME viewer.window.${t}

@@ -374,3 +374,35 @@ TEST(ViewerWindow, PickReportsTheSegmentAtKnownPixels) {
 
 }  // namespace
 }  // namespace incise::viewer
+
+namespace incise::viewer {
+namespace {
+
+TEST(ViewerWindow, BadInputIsReportedWithoutCrashing) {
+  const fs::path dir = testDir("bad");
+  Events().waitIdle().write(dir / "wait.json");
+  // A case that does not load: the window reports it and a replay ends with exit code 1.
+  EXPECT_EQ(run("view " + (dir / "missing.nii.gz").string() + " --no-autosave " + kWindow + " --replay " +
+                    (dir / "wait.json").string() + " --screenshot-dir " + (dir / "out").string(),
+                dir / "missing"),
+            1);
+  EXPECT_NE(readText(dir / "missing.stderr").find("cannot open the case: " + (dir / "missing.nii.gz").string()),
+            std::string::npos)
+      << readText(dir / "missing.stderr");
+  EXPECT_FALSE(fs::exists(dir / "out" / "final.scene.json"));
+  // A malformed event file names the file and the field.
+  std::ofstream(dir / "bad.json") << R"({"format":"incise-events","version":1,"events":[{"type":"button","button":"thumb"}]})";
+  EXPECT_EQ(run("view --phantom segmentation --no-autosave " + std::string(kWindow) + " --replay " + (dir / "bad.json").string(),
+                dir / "badevents"),
+            1);
+  EXPECT_NE(readText(dir / "badevents.stderr")
+                .find((dir / "bad.json").string() + ": events[0].button: expected left, right or middle, got 'thumb'"),
+            std::string::npos)
+      << readText(dir / "badevents.stderr");
+  // Usage errors: exit code 2 and the reason.
+  EXPECT_EQ(run("view --phantom segmentation --size 12", dir / "usage"), 2);
+  EXPECT_NE(readText(dir / "usage.stderr").find("--size: expected WxH"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace incise::viewer
