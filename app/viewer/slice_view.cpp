@@ -35,10 +35,16 @@ int sliceCount(const VolumeData& data, SliceAxis axis) {
 
 glm::dvec3 sliceToIndex(const VolumeData& data, SliceAxis axis, int index, double col, double row) {
   const Grid& g = data.grid;
+  // Index axes whose direction points against the patient axis they mostly follow
+  // (RAS-stored NIfTI: i toward the right, j toward anterior) are read backwards, so the
+  // image shows the patient's left on the right and anterior / superior up.
+  const bool flipI = g.direction[0].x < 0.0, flipJ = g.direction[1].y < 0.0, flipK = g.direction[2].z < 0.0;
+  auto along = [](double v, int n, bool flip) { return flip ? double(n - 1) - v : v; };
+  const double up = double(g.dims.z - 1) - row;  // superior at the top
   switch (axis) {
-    case SliceAxis::Axial: return {col, row, double(index)};
-    case SliceAxis::Coronal: return {col, double(index), double(g.dims.z - 1) - row};
-    case SliceAxis::Sagittal: return {double(index), col, double(g.dims.z - 1) - row};
+    case SliceAxis::Axial: return {along(col, g.dims.x, flipI), along(row, g.dims.y, flipJ), double(index)};
+    case SliceAxis::Coronal: return {along(col, g.dims.x, flipI), double(index), along(up, g.dims.z, flipK)};
+    case SliceAxis::Sagittal: return {double(index), along(col, g.dims.y, flipJ), along(up, g.dims.z, flipK)};
   }
   return {0, 0, 0};
 }

@@ -33,7 +33,9 @@ int sliceCount(const VolumeData& data, SliceAxis axis);
 SliceImage renderSlice(const Scene& scene, const VolumeData& data, SliceAxis axis, int index,
                        const SliceOptions& options = {});
 // Continuous voxel index of pixel (col, row) of slice `index`: radiological axial
-// (patient's left on the image right, anterior up), coronal and sagittal with superior up.
+// (patient's left on the image right, anterior up), coronal (left on the right) and
+// sagittal (anterior on the left) with superior up; index axes stored against those
+// directions (RAS NIfTI) are read backwards.
 glm::dvec3 sliceToIndex(const VolumeData& data, SliceAxis axis, int index, double col, double row);
 // Whether world point p is inside clip object `o` (shapes exactly, segments by label at
 // the unposed point; mesh files are not evaluated and count as outside).

@@ -742,8 +742,14 @@ void ViewerApp::drawSegmentList() {
     std::string state = doc_.visibilityOf(label) == SegmentVisibility::Shown     ? "shown"
                         : doc_.visibilityOf(label) == SegmentVisibility::Ghosted ? "ghosted"
                                                                                  : "cut away";
-    c.text(paneList_.x + 26, y, std::to_string(label) + " " + name + (inClip ? (doc_.scene().clip.mode == ClipMode::Cut ? "  [cut]" : "  [probe]") : ""),
-           {0.92f, 0.92f, 0.92f, 1});
+    std::string text = std::to_string(label) + " " + name;
+    const std::string tag = inClip ? (doc_.scene().clip.mode == ClipMode::Cut ? " [cut]" : " [probe]") : "";
+    const double room = paneList_.w - 26 - 78;
+    if (c.textWidth(text + tag) > room) {  // elide long names (label names are ASCII)
+      while (text.size() > 1 && c.textWidth(text + "\u2026" + tag) > room) text.pop_back();
+      text += "\u2026";
+    }
+    c.text(paneList_.x + 26, y, text + tag, {0.92f, 0.92f, 0.92f, 1});
     c.text(paneList_.x + paneList_.w - 70, y, state, {0.7f, 0.8f, 1.0f, 1});
     y += lh;
   }

@@ -206,3 +206,25 @@ TEST(ViewerUnitSlice, OutlineOfASphereCrossesTheSliceAtItsRadius) {
 
 }  // namespace
 }  // namespace incise::viewer
+
+namespace incise::viewer {
+namespace {
+
+TEST(ViewerUnitSlice, RasStoredVolumesShowThePatientsLeftOnTheRightAndAnteriorUp) {
+  VolumeData data;
+  data.grid.dims = {4, 5, 6};
+  data.grid.direction = glm::dmat3(glm::dvec3(-1, 0, 0), glm::dvec3(0, -1, 0), glm::dvec3(0, 0, 1));  // RAS
+  // Axial, column 0 (image left = patient right, -x in LPS): the index with the smallest x.
+  const glm::dvec3 a = sliceToIndex(data, SliceAxis::Axial, 2, 0, 0);
+  EXPECT_EQ(a, glm::dvec3(3, 4, 2));
+  const glm::dvec3 w0 = data.grid.toWorld(sliceToIndex(data, SliceAxis::Axial, 2, 0, 0));
+  const glm::dvec3 w1 = data.grid.toWorld(sliceToIndex(data, SliceAxis::Axial, 2, 3, 4));
+  EXPECT_LT(w0.x, w1.x);  // left of the image: patient's right
+  EXPECT_LT(w0.y, w1.y);  // top of the image: anterior (-y)
+  const glm::dvec3 c0 = data.grid.toWorld(sliceToIndex(data, SliceAxis::Coronal, 1, 0, 0));
+  const glm::dvec3 c1 = data.grid.toWorld(sliceToIndex(data, SliceAxis::Coronal, 1, 0, 5));
+  EXPECT_GT(c0.z, c1.z);  // superior up
+}
+
+}  // namespace
+}  // namespace incise::viewer
