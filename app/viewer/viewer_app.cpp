@@ -101,6 +101,7 @@ class ViewerApp final : public InputSink {
   void onButton(int button, int action, int mods) override;
   void onCursor(double x, double y) override;
   void onScroll(double dx, double dy) override;
+  void onError(const std::string& what) override { message(what, true); }
 
  private:
   // setup
@@ -1478,25 +1479,32 @@ int ViewerApp::run() {
     const bool busy = !data_ || clipJob_.running() || warmQueue_.size() > 0 ||
                       shownRevision_ != doc_.revision() || shownQuality_ != Quality::Full;
     Window::waitEvents(busy || !replay_.events.empty() || screenshotsPending_ ? 0.0 : 0.05);
-    pollLoading();
-    pollClip();
-    layout();
-    if (data_) {
-      const double sinceInput = seconds(lastInput_, Clock::now());
-      const bool interacting = drag_ != Drag::None || sinceInput < 0.15;
-      if (shownRevision_ != doc_.revision() || (shownQuality_ != Quality::Full && !interacting)) {
-        render3d(interacting ? Quality::Preview : Quality::Full);
-      } else if (!interacting && sinceInput > 0.3 && !clipJob_.running()) {
-        renderWarmup();
+    try {
+      pollLoading();
+      pollClip();
+      layout();
+      if (data_) {
+        const double sinceInput = seconds(lastInput_, Clock::now());
+        const bool interacting = drag_ != Drag::None || sinceInput < 0.15;
+        if (shownRevision_ != doc_.revision() || (shownQuality_ != Quality::Full && !interacting)) {
+          render3d(interacting ? Quality::Preview : Quality::Full);
+        } else if (!interacting && sinceInput > 0.3 && !clipJob_.running()) {
+          renderWarmup();
+        }
+        if (!ready_ && shownQuality_ == Quality::Full && !clipJob_.running()) {
+          ready_ = true;
+          readyAt_ = Clock::now();
+        }
+        updateSlice();
       }
-      if (!ready_ && shownQuality_ == Quality::Full && !clipJob_.running()) {
-        ready_ = true;
-        readyAt_ = Clock::now();
-      }
-      updateSlice();
+      if (active_ >= doc_.scene().clip.objects.size()) active_ = 0;
+      drawFrame();
+      feedReplay(dt);
+    } catch (const std::exception& e) {
+      // Never crash: report and go on with the next frame.
+      message(e.what(), true);
+      window_->makeCurrent();
     }
-    drawFrame();
-    feedReplay(dt);
     autosaveIfDue();
     frameMs_ = seconds(frameStart, Clock::now()) * 1000.0;
   }

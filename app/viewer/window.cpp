@@ -13,6 +13,16 @@ void onError(int code, const char* description) {
   gLastError = "GLFW error " + std::to_string(code) + ": " + (description ? description : "");
 }
 InputSink* sinkOf(GLFWwindow* w) { return static_cast<InputSink*>(glfwGetWindowUserPointer(w)); }
+template <class F>
+void guarded(GLFWwindow* w, F&& f) {
+  InputSink* s = sinkOf(w);
+  if (!s) return;
+  try {
+    f(*s);
+  } catch (const std::exception& e) {
+    s->onError(e.what());
+  }
+}
 }  // namespace
 
 Window::Window(int width, int height, const std::string& title) : GlContext(width, height) {
@@ -50,16 +60,16 @@ void Window::makeCurrentImpl() {
 void Window::setSink(InputSink* sink) {
   glfwSetWindowUserPointer(window_, sink);
   glfwSetKeyCallback(window_, [](GLFWwindow* w, int key, int, int action, int mods) {
-    if (auto* s = sinkOf(w)) s->onKey(key, action, mods);
+    guarded(w, [&](InputSink& s) { s.onKey(key, action, mods); });
   });
   glfwSetMouseButtonCallback(window_, [](GLFWwindow* w, int button, int action, int mods) {
-    if (auto* s = sinkOf(w)) s->onButton(button, action, mods);
+    guarded(w, [&](InputSink& s) { s.onButton(button, action, mods); });
   });
   glfwSetCursorPosCallback(window_, [](GLFWwindow* w, double x, double y) {
-    if (auto* s = sinkOf(w)) s->onCursor(x, y);
+    guarded(w, [&](InputSink& s) { s.onCursor(x, y); });
   });
   glfwSetScrollCallback(window_, [](GLFWwindow* w, double dx, double dy) {
-    if (auto* s = sinkOf(w)) s->onScroll(dx, dy);
+    guarded(w, [&](InputSink& s) { s.onScroll(dx, dy); });
   });
 }
 

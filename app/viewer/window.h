@@ -17,6 +17,8 @@ class InputSink {
   virtual void onButton(int button, int action, int mods) = 0;
   virtual void onCursor(double x, double y) = 0;
   virtual void onScroll(double dx, double dy) = 0;
+  // An exception escaped a handler (it must not unwind through GLFW's C code).
+  virtual void onError(const std::string& what) = 0;
 };
 
 class Window final : public gl::GlContext {
