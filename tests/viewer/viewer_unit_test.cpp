@@ -228,3 +228,40 @@ TEST(ViewerUnitSlice, RasStoredVolumesShowThePatientsLeftOnTheRightAndAnteriorUp
 
 }  // namespace
 }  // namespace incise::viewer
+
+namespace incise::viewer {
+namespace {
+
+TEST(ViewerUnitKeyhole, CylinderAlongTheViewRayEndingAtTheHitPoint) {
+  Document doc;
+  doc.keyhole() = true;
+  doc.keyholeRadiusMm() = 12.0;
+  const glm::dvec3 eye(0, -400, 0), hit(10, 0, 5);
+  doc.setKeyholeRay(eye, hit);
+  Scene s = doc.effectiveScene();
+  ASSERT_EQ(s.clip.objects.size(), 1u);
+  EXPECT_EQ(s.clip.technique, ClipTechnique::Analytic);
+  EXPECT_EQ(s.clip.mode, ClipMode::Cut);
+  const ClipShape c = posedShape(s.clip.objects[0]);
+  const glm::dvec3 dir = glm::normalize(hit - eye);
+  // Inside between the eye and the hit point, on the axis; outside just beyond it and
+  // beyond the radius.
+  EXPECT_LT(c.sdf(0.5 * (eye + hit)), 0.0);
+  EXPECT_LT(c.sdf(hit - 1.0 * dir), 0.0);
+  EXPECT_GT(c.sdf(hit + 1.0 * dir), 0.0);
+  const glm::dvec3 side = glm::normalize(glm::cross(dir, glm::dvec3(0, 0, 1)));
+  EXPECT_NEAR(c.sdf(hit - 50.0 * dir + 12.0 * side), 0.0, 1e-9);
+  // Added to a ray-depth cut as a second object; refused (with the reason) by voxel clipping.
+  doc.edit([&] { doc.clipWithSegments({2}, ClipMode::Cut, ClipTechnique::RayDepth); });
+  EXPECT_EQ(doc.effectiveScene().clip.objects.size(), 2u);
+  EXPECT_EQ(doc.keyholeProblem(), "");
+  doc.edit([&] { doc.cut().clip.technique = ClipTechnique::VoxelDistance; });
+  EXPECT_EQ(doc.effectiveScene().clip.objects.size(), 1u);
+  EXPECT_EQ(doc.keyholeProblem(), "the keyhole needs analytic or ray-depth clipping, not voxel-distance (T switches)");
+  // The saved scene of the document without the keyhole has no cylinder.
+  doc.keyhole() = false;
+  EXPECT_EQ(doc.effectiveScene().clip.objects.size(), 1u);
+}
+
+}  // namespace
+}  // namespace incise::viewer
