@@ -587,6 +587,8 @@ void ViewerApp::renderWarmup() {
   }
 }
 
+Rect sliceRect(const Rect& pane, const SliceImage& img);
+
 void ViewerApp::updateSlice() {
   if (!data_) return;
   const Scene s = doc_.effectiveScene();
@@ -601,7 +603,13 @@ void ViewerApp::updateSlice() {
   SliceOptions so;
   so.highlightLabel = hovered_;
   so.activeObject = int(active_);
+  const bool first = sliceImage_.width == 0;
   sliceImage_ = renderSlice(s, *data_, sliceAxis_, sliceIndex_, so);
+  if (first) {
+    const Rect r = sliceRect(paneSlice_, sliceImage_);
+    std::cout << "slice-image " << r.x << " " << r.y << " " << r.w << " " << r.h << " of " << sliceImage_.width << "x"
+              << sliceImage_.height << " slice " << sliceIndex_ << std::endl;
+  }
   const auto& g = gl::fn();
   if (!sliceTex_) sliceTex_ = gl::Texture::create();
   g.glBindTexture(GL_TEXTURE_2D, sliceTex_.id());

@@ -9,7 +9,7 @@ gtest_discover_tests(incise_viewer_tests TEST_FILTER "ViewerUnit*" TEST_PREFIX "
 
 find_program(XVFB_RUN xvfb-run)
 set(_window_tests ScenarioCutRotateImpregnationUndoSave KilledMidCutRestoresTheCut PickReportsTheSegmentAtKnownPixels
-  BadInputIsReportedWithoutCrashing)
+  BadInputIsReportedWithoutCrashing ShapeIsPlacedByASliceClickAndTechniqueSwitchesUndo)
 foreach(t ${_window_tests})
   if(XVFB_RUN)
     add_test(NAME viewer.window.${t}

@@ -406,3 +406,48 @@ TEST(ViewerWindow, BadInputIsReportedWithoutCrashing) {
 
 }  // namespace
 }  // namespace incise::viewer
+
+namespace incise::viewer {
+namespace {
+
+TEST(ViewerWindow, ShapeIsPlacedByASliceClickAndTechniqueSwitchesUndo) {
+  const fs::path dir = testDir("shape");
+  const Probe p = probe(dir);
+  std::smatch m;
+  const std::string text = readText(dir / "probe.stdout");
+  ASSERT_TRUE(std::regex_search(text, m, std::regex(R"(slice-image (\d+) (\d+) (\d+) (\d+) of (\d+)x(\d+) slice (\d+))")))
+      << text;
+  const double rx = std::stod(m[1]), ry = std::stod(m[2]), rw = std::stod(m[3]), rh = std::stod(m[4]);
+  const int cols = std::stoi(m[5]), rows = std::stoi(m[6]), slice = std::stoi(m[7]);
+  const int col = 60, row = 20;  // a slice pixel away from the centre
+  Events ev;
+  ev.waitIdle()
+      .key("N")  // a sphere at the volume centre (nothing picked yet)
+      .waitIdle()
+      .click(rx + (col + 0.5) * rw / cols, ry + (row + 0.5) * rh / rows)  // centre it there
+      .waitIdle()
+      .key("T")  // analytic -> ray-depth
+      .waitIdle()
+      .key("Z", "ctrl")  // back to analytic, the placement stays
+      .cursor(10, p.layout.y + p.layout.h + 10)
+      .waitIdle();
+  ev.write(dir / "shape.json");
+  ASSERT_EQ(run(std::string("view --phantom segmentation --no-cache --no-restore --no-autosave ") + kWindow +
+                    " --replay " + (dir / "shape.json").string() + " --screenshot-dir " + (dir / "out").string(),
+                dir / "shape"),
+            0)
+      << readText(dir / "shape.stderr");
+  EXPECT_NE(readText(dir / "shape.stderr").find("technique: ray-depth"), std::string::npos);
+  const Scene s = readSceneFile(dir / "out" / "final.scene.json");
+  ASSERT_EQ(s.clip.objects.size(), 1u);
+  ASSERT_TRUE(s.clip.objects[0].shape);
+  EXPECT_EQ(s.clip.objects[0].shape->kind, ShapeKind::Sphere);
+  EXPECT_EQ(s.clip.technique, ClipTechnique::Analytic);
+  const Phantom ph = makePhantom("segmentation");
+  const glm::dvec3 want = ph.volume.grid().toWorld(glm::dvec3(col, row, slice));  // axial: i = col, j = row
+  const glm::dvec3 got(s.clip.objects[0].transform * glm::dvec4(s.clip.objects[0].shape->centre, 1.0));
+  EXPECT_NEAR(glm::length(got - want), 0.0, 1e-6) << got.x << "," << got.y << "," << got.z;
+}
+
+}  // namespace
+}  // namespace incise::viewer
