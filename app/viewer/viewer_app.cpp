@@ -207,6 +207,8 @@ class ViewerApp final : public InputSink {
 
   // record / replay / outputs
   EventLog recorded_;
+  size_t recordedWritten_ = 0;
+  Clock::time_point recordWrittenAt_ = Clock::now();
   EventLog replay_;
   size_t replayNext_ = 0;
   double replayClock_ = 0.0;
@@ -1514,6 +1516,18 @@ int ViewerApp::run() {
       window_->makeCurrent();
     }
     autosaveIfDue();
+    if (!opt_.record.empty() && recorded_.events.size() != recordedWritten_ &&
+        seconds(recordWrittenAt_, Clock::now()) > 2.0) {
+      // The recording is kept on disk as it grows (a killed session keeps its events).
+      try {
+        writeEventLog(opt_.record, recorded_);
+      } catch (const std::exception& e) {
+        message(e.what(), true);
+        opt_.record.clear();
+      }
+      recordedWritten_ = recorded_.events.size();
+      recordWrittenAt_ = Clock::now();
+    }
     frameMs_ = seconds(frameStart, Clock::now()) * 1000.0;
   }
   if (!opt_.record.empty()) {
