@@ -24,8 +24,9 @@ const std::map<std::string, int>& keyTable() {
     std::map<std::string, int> t;
     for (char c = 'A'; c <= 'Z'; ++c) t[std::string(1, c)] = GLFW_KEY_A + (c - 'A');
     for (char c = '0'; c <= '9'; ++c) t[std::string(1, c)] = GLFW_KEY_0 + (c - '0');
-    for (int i = 1; i <= 12; ++i) t["F" + std::to_string(i)] = GLFW_KEY_F1 + i - 1;
-    for (int i = 0; i <= 9; ++i) t["KP_" + std::to_string(i)] = GLFW_KEY_KP_0 + i;
+    // (std::string("F").append(...): GCC 12 warns falsely (-Wrestrict) on "F" + to_string)
+    for (int i = 1; i <= 12; ++i) t[std::string("F").append(std::to_string(i))] = GLFW_KEY_F1 + i - 1;
+    for (int i = 0; i <= 9; ++i) t[std::string("KP_").append(std::to_string(i))] = GLFW_KEY_KP_0 + i;
     const std::pair<const char*, int> named[] = {
         {"SPACE", GLFW_KEY_SPACE},         {"ESCAPE", GLFW_KEY_ESCAPE},
         {"ENTER", GLFW_KEY_ENTER},         {"TAB", GLFW_KEY_TAB},
