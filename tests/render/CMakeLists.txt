@@ -24,3 +24,9 @@ gtest_discover_tests(incise_render_gl_tests DISCOVERY_TIMEOUT 120 PROPERTIES LAB
 add_executable(incise_slice_tests slice_clipping_test.cpp)
 target_link_libraries(incise_slice_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main incise_warnings)
 gtest_discover_tests(incise_slice_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
+
+# --- bit-identical renders (issue 10): the sample scenes and one scene per technique, byte for byte
+# against tests/data/identical-render/manifest.sha256 (re-record with --record only for an intended change).
+add_test(NAME identical_render
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-identical-render.sh $<TARGET_FILE:incise> ${CMAKE_BINARY_DIR}/identical-render)
+set_tests_properties(identical_render PROPERTIES LABELS "gl;identical" TIMEOUT 900)
