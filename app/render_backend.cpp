@@ -5,9 +5,9 @@
 #include "app/arg_parser.h"
 #include "render/clip/clip_resources.h"
 #include "render/gl/context.h"
-#include "render/ray_renderer.h"
+#include "render/ray/ray_renderer.h"
 #include "render/reference/reference_renderer.h"
-#include "render/slice_renderer.h"
+#include "render/slice/slice_renderer.h"
 
 namespace incise::app {
 

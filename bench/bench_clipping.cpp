@@ -9,9 +9,9 @@
 
 #include "render/clip/clip_resources.h"
 #include "render/gl/context.h"
-#include "render/ray_renderer.h"
+#include "render/ray/ray_renderer.h"
 #include "render/reference/reference_renderer.h"
-#include "render/slice_renderer.h"
+#include "render/slice/slice_renderer.h"
 #include "segmentation/phantoms.h"
 
 namespace incise {

@@ -12,7 +12,7 @@
 
 #include "render/clip/clip_resources.h"
 #include "render/gl/context.h"
-#include "render/ray_renderer.h"
+#include "render/ray/ray_renderer.h"
 #include "segmentation/phantoms.h"
 
 namespace incise {

@@ -16,16 +16,25 @@ target_link_libraries(incise_render_core PUBLIC incise_segmentation incise_io PR
 
 add_subdirectory(gl)
 
-# The GL ray caster (production renderer) and the shader variant key (features.h).
+# The GL renderers: common/ (what both share: the feature key, volume and transfer-function
+# textures, the shading block, clip meshes and depth layers), ray/ (the ray caster, the
+# production renderer, one file per technique) and slice/ (the paper's slice renderer and
+# its techniques 3.1-3.6 and 4).
 add_library(incise_render_gl
-  features.cpp
-  ray_renderer.cpp
-  ray_clip_parts.cpp
-  ray_shading_parts.cpp
-  volume_textures.cpp
-  gpu_mesh.cpp
-  depth_layers.cpp
-  slice_renderer.cpp
-  clip/slice_techniques.cpp
+  common/feature_key.cpp
+  common/gl_binding.cpp
+  common/volume_textures.cpp
+  common/shading_block.cpp
+  common/gpu_mesh.cpp
+  common/depth_layers.cpp
+  ray/ray_renderer.cpp
+  ray/techniques.cpp
+  ray/analytic_clip.cpp
+  ray/depth_clip.cpp
+  ray/voxel_clip.cpp
+  ray/tagging.cpp
+  ray/shading.cpp
+  slice/slice_renderer.cpp
+  slice/techniques.cpp
 )
 target_link_libraries(incise_render_gl PUBLIC incise_render_core incise_gl PRIVATE incise_warnings)

@@ -210,6 +210,112 @@ bool intersectAabb(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& l
   return t1 > t0;
 }
 
+namespace {
+
+// One interval function per shape kind, in local units (ClipShape::intersect scales back).
+// The sphere |p| <= radius: the two roots of the quadratic, in a stable form.
+void sphereIntervals(const ClipShape& sh, const glm::dvec3& o, const glm::dvec3& d, double lo, double hi,
+                     std::vector<ClipInterval>& out) {
+  const double b = glm::dot(o, d), c = glm::dot(o, o) - sh.radius * sh.radius;
+  const double disc = b * b - c;
+  if (disc > 0.0) {
+    const double s = std::sqrt(disc);
+    // Numerically stable roots.
+    const double q = -b - std::copysign(s, b);
+    double t0 = q, t1 = c / q;
+    if (q == 0.0) { t0 = -s; t1 = s; }
+    if (t0 > t1) std::swap(t0, t1);
+    pushClipped(out, t0, t1, lo, hi);
+  }
+}
+
+// The box |p_i| <= halfExtents_i: the slab test.
+void boxIntervals(const ClipShape& sh, const glm::dvec3& o, const glm::dvec3& d, double lo, double hi,
+                  std::vector<ClipInterval>& out) {
+  double t0, t1;
+  if (intersectAabb(o, d, -sh.halfExtents, sh.halfExtents, t0, t1)) pushClipped(out, t0, t1, lo, hi);
+}
+
+// The capped cylinder: the infinite cylinder's interval intersected with the slab |z| <= halfHeight.
+void cylinderIntervals(const ClipShape& sh, const glm::dvec3& o, const glm::dvec3& d, double lo, double hi,
+                       std::vector<ClipInterval>& out) {
+  double c0 = -kInf, c1 = kInf;
+  const double a = d.x * d.x + d.y * d.y;
+  const double b = o.x * d.x + o.y * d.y;
+  const double c = o.x * o.x + o.y * o.y - sh.radius * sh.radius;
+  if (a < 1e-300) {
+    if (c >= 0.0) return;
+  } else {
+    const double disc = b * b - a * c;
+    if (disc <= 0.0) return;
+    const double s = std::sqrt(disc);
+    c0 = (-b - s) / a;
+    c1 = (-b + s) / a;
+  }
+  double z0 = -kInf, z1 = kInf;
+  if (d.z == 0.0) {
+    if (std::abs(o.z) >= sh.halfHeight) return;
+  } else {
+    z0 = (-sh.halfHeight - o.z) / d.z;
+    z1 = (sh.halfHeight - o.z) / d.z;
+    if (z0 > z1) std::swap(z0, z1);
+  }
+  pushClipped(out, std::max(c0, z0), std::min(c1, z1), lo, hi);
+}
+
+// The half-space z <= 0 (local).
+void halfSpaceIntervals(const ClipShape& sh, const glm::dvec3& o, const glm::dvec3& d, double lo, double hi,
+                        std::vector<ClipInterval>& out) {
+  if (d.z == 0.0) {
+    if (o.z < 0.0) pushClipped(out, -kInf, kInf, lo, hi);
+  } else {
+    const double t = -o.z / d.z;
+    if (d.z > 0.0) pushClipped(out, -kInf, t, lo, hi);
+    else pushClipped(out, t, kInf, lo, hi);
+  }
+}
+
+// The torus: exact SDF sphere-traced inside the bounding sphere, each sign change bisected.
+void torusIntervals(const ClipShape& sh, const glm::dvec3& o, const glm::dvec3& d, double lo, double hi,
+                    std::vector<ClipInterval>& out) {
+  // Restrict to the bounding sphere, then sphere-trace the exact SDF and bisect each
+  // sign change. The SDF is 1-Lipschitz, so a step of |f| never crosses the surface.
+  const double bound = sh.radius + sh.minorRadius;
+  const double b = glm::dot(o, d), c = glm::dot(o, o) - bound * bound * 1.0001;
+  const double disc = b * b - c;
+  if (disc <= 0.0) return;
+  const double s = std::sqrt(disc);
+  double t = std::max(lo, -b - s);
+  const double tEnd = std::min(hi, -b + s);
+  if (t >= tEnd) return;
+  auto f = [&](double tt) { return sdfTorusLocal(o + tt * d, sh.radius, sh.minorRadius); };
+  const double eps = 1e-9 * bound;
+  double ft = f(t);
+  bool in = ft < 0.0;
+  double start = t;
+  while (t < tEnd) {
+    const double step = std::max(std::abs(ft), 1e-6 * bound);
+    double tn = std::min(t + step, tEnd);
+    double fn = f(tn);
+    if ((fn < 0.0) != in) {
+      double a0 = t, a1 = tn;  // bisection to machine-level precision
+      for (int it = 0; it < 200 && a1 - a0 > eps; ++it) {
+        const double m = 0.5 * (a0 + a1);
+        if ((f(m) < 0.0) == in) a0 = m; else a1 = m;
+      }
+      const double tc = 0.5 * (a0 + a1);
+      if (in) pushClipped(out, start, tc, lo, hi);
+      else start = tc;
+      in = !in;
+    }
+    t = tn;
+    ft = fn;
+  }
+  if (in) pushClipped(out, start, tEnd, lo, hi);
+}
+
+}  // namespace
+
 std::vector<ClipInterval> ClipShape::intersect(const glm::dvec3& ow, const glm::dvec3& dw,
                                                double tMin, double tMax) const {
   // In local units t_local = t_world / scale.
@@ -218,98 +324,11 @@ std::vector<ClipInterval> ClipShape::intersect(const glm::dvec3& ow, const glm::
   const double lo = tMin / scale, hi = tMax / scale;
   std::vector<ClipInterval> out;
   switch (kind) {
-    case ShapeKind::Sphere: {
-      const double b = glm::dot(o, d), c = glm::dot(o, o) - radius * radius;
-      const double disc = b * b - c;
-      if (disc > 0.0) {
-        const double s = std::sqrt(disc);
-        // Numerically stable roots.
-        const double q = -b - std::copysign(s, b);
-        double t0 = q, t1 = c / q;
-        if (q == 0.0) { t0 = -s; t1 = s; }
-        if (t0 > t1) std::swap(t0, t1);
-        pushClipped(out, t0, t1, lo, hi);
-      }
-      break;
-    }
-    case ShapeKind::Box: {
-      double t0, t1;
-      if (intersectAabb(o, d, -halfExtents, halfExtents, t0, t1)) pushClipped(out, t0, t1, lo, hi);
-      break;
-    }
-    case ShapeKind::Cylinder: {
-      // Infinite cylinder interval intersected with the slab |z| <= halfHeight.
-      double c0 = -kInf, c1 = kInf;
-      const double a = d.x * d.x + d.y * d.y;
-      const double b = o.x * d.x + o.y * d.y;
-      const double c = o.x * o.x + o.y * o.y - radius * radius;
-      if (a < 1e-300) {
-        if (c >= 0.0) break;
-      } else {
-        const double disc = b * b - a * c;
-        if (disc <= 0.0) break;
-        const double s = std::sqrt(disc);
-        c0 = (-b - s) / a;
-        c1 = (-b + s) / a;
-      }
-      double z0 = -kInf, z1 = kInf;
-      if (d.z == 0.0) {
-        if (std::abs(o.z) >= halfHeight) break;
-      } else {
-        z0 = (-halfHeight - o.z) / d.z;
-        z1 = (halfHeight - o.z) / d.z;
-        if (z0 > z1) std::swap(z0, z1);
-      }
-      pushClipped(out, std::max(c0, z0), std::min(c1, z1), lo, hi);
-      break;
-    }
-    case ShapeKind::HalfSpace: {
-      if (d.z == 0.0) {
-        if (o.z < 0.0) pushClipped(out, -kInf, kInf, lo, hi);
-      } else {
-        const double t = -o.z / d.z;
-        if (d.z > 0.0) pushClipped(out, -kInf, t, lo, hi);
-        else pushClipped(out, t, kInf, lo, hi);
-      }
-      break;
-    }
-    case ShapeKind::Torus: {
-      // Restrict to the bounding sphere, then sphere-trace the exact SDF and bisect each
-      // sign change. The SDF is 1-Lipschitz, so a step of |f| never crosses the surface.
-      const double bound = radius + minorRadius;
-      const double b = glm::dot(o, d), c = glm::dot(o, o) - bound * bound * 1.0001;
-      const double disc = b * b - c;
-      if (disc <= 0.0) break;
-      const double s = std::sqrt(disc);
-      double t = std::max(lo, -b - s);
-      const double tEnd = std::min(hi, -b + s);
-      if (t >= tEnd) break;
-      auto f = [&](double tt) { return sdfTorusLocal(o + tt * d, radius, minorRadius); };
-      const double eps = 1e-9 * bound;
-      double ft = f(t);
-      bool in = ft < 0.0;
-      double start = t;
-      while (t < tEnd) {
-        const double step = std::max(std::abs(ft), 1e-6 * bound);
-        double tn = std::min(t + step, tEnd);
-        double fn = f(tn);
-        if ((fn < 0.0) != in) {
-          double a0 = t, a1 = tn;  // bisection to machine-level precision
-          for (int it = 0; it < 200 && a1 - a0 > eps; ++it) {
-            const double m = 0.5 * (a0 + a1);
-            if ((f(m) < 0.0) == in) a0 = m; else a1 = m;
-          }
-          const double tc = 0.5 * (a0 + a1);
-          if (in) pushClipped(out, start, tc, lo, hi);
-          else start = tc;
-          in = !in;
-        }
-        t = tn;
-        ft = fn;
-      }
-      if (in) pushClipped(out, start, tEnd, lo, hi);
-      break;
-    }
+    case ShapeKind::Sphere: sphereIntervals(*this, o, d, lo, hi, out); break;
+    case ShapeKind::Box: boxIntervals(*this, o, d, lo, hi, out); break;
+    case ShapeKind::Cylinder: cylinderIntervals(*this, o, d, lo, hi, out); break;
+    case ShapeKind::HalfSpace: halfSpaceIntervals(*this, o, d, lo, hi, out); break;
+    case ShapeKind::Torus: torusIntervals(*this, o, d, lo, hi, out); break;
   }
   for (auto& iv : out) {
     iv.t0 *= scale;

@@ -2,52 +2,55 @@
 # No target links libGL/libOpenGL: every entry point comes from the context's
 # GetProcAddress (gl_functions.h). Each backend links only its platform library.
 
-# The shaders of render/shaders/, embedded as a name -> source table (shader_sources.h).
+# The shaders of render/shaders/{common,ray,slice}/, embedded as a name -> source table (shader_sources.h).
 set(INCISE_SHADER_DIR ${PROJECT_SOURCE_DIR}/render/shaders)
 set(INCISE_SHADER_FILES
-  ${INCISE_SHADER_DIR}/fullscreen.vert
-  ${INCISE_SHADER_DIR}/raycast.frag
-  ${INCISE_SHADER_DIR}/ray_params.glsl
-  ${INCISE_SHADER_DIR}/classify_tf.glsl
-  ${INCISE_SHADER_DIR}/clip_none.glsl
-  ${INCISE_SHADER_DIR}/clip_analytic.glsl
-  ${INCISE_SHADER_DIR}/clip_spans.glsl
-  ${INCISE_SHADER_DIR}/clip_depth.glsl
-  ${INCISE_SHADER_DIR}/clip_voxel_ray.glsl
-  ${INCISE_SHADER_DIR}/classify_tagged.glsl
-  ${INCISE_SHADER_DIR}/optical_model.glsl
-  ${INCISE_SHADER_DIR}/gradient_none.glsl
-  ${INCISE_SHADER_DIR}/gradient_central.glsl
-  ${INCISE_SHADER_DIR}/gradient_texture.glsl
-  ${INCISE_SHADER_DIR}/shade_none.glsl
-  ${INCISE_SHADER_DIR}/shade_phong.glsl
-  ${INCISE_SHADER_DIR}/clip_surface_none.glsl
-  ${INCISE_SHADER_DIR}/clip_surface_skin.glsl
-  ${INCISE_SHADER_DIR}/clip_surface_impregnation.glsl
-  ${INCISE_SHADER_DIR}/clip_surface_layer.glsl
-  # depth peeling and the slice renderer's techniques
-  ${INCISE_SHADER_DIR}/peel.vert
-  ${INCISE_SHADER_DIR}/peel.frag
-  ${INCISE_SHADER_DIR}/depth_only.frag
-  ${INCISE_SHADER_DIR}/shift_faces.frag
-  ${INCISE_SHADER_DIR}/zmid_scale.frag
-  ${INCISE_SHADER_DIR}/close_near.frag
-  ${INCISE_SHADER_DIR}/clip_volume_normal.glsl
-  ${INCISE_SHADER_DIR}/intervals.frag
-  ${INCISE_SHADER_DIR}/slice.vert
-  ${INCISE_SHADER_DIR}/slice.frag
-  ${INCISE_SHADER_DIR}/slice_classify.glsl
-  ${INCISE_SHADER_DIR}/slice_surface.frag
-  ${INCISE_SHADER_DIR}/clip_slice_none.glsl
-  ${INCISE_SHADER_DIR}/clip_depth_test.glsl
-  ${INCISE_SHADER_DIR}/clip_depth_shift.glsl
-  ${INCISE_SHADER_DIR}/clip_inverse_z.glsl
-  ${INCISE_SHADER_DIR}/clip_shadow.glsl
-  ${INCISE_SHADER_DIR}/clip_interval.glsl
-  ${INCISE_SHADER_DIR}/clip_voxel.glsl
+  # common/: shared by both GL renderers: fullscreen pass, optical model (5.1) and its hooks, depth peeling
+  ${INCISE_SHADER_DIR}/common/units.glsl
+  ${INCISE_SHADER_DIR}/common/fullscreen.vert
+  ${INCISE_SHADER_DIR}/common/optical_model.glsl
+  ${INCISE_SHADER_DIR}/common/gradient_none.glsl
+  ${INCISE_SHADER_DIR}/common/gradient_central.glsl
+  ${INCISE_SHADER_DIR}/common/gradient_texture.glsl
+  ${INCISE_SHADER_DIR}/common/shade_none.glsl
+  ${INCISE_SHADER_DIR}/common/shade_phong.glsl
+  ${INCISE_SHADER_DIR}/common/clip_surface_none.glsl
+  ${INCISE_SHADER_DIR}/common/clip_surface_skin.glsl
+  ${INCISE_SHADER_DIR}/common/clip_surface_impregnation.glsl
+  ${INCISE_SHADER_DIR}/common/clip_surface_layer.glsl
+  ${INCISE_SHADER_DIR}/common/clip_volume_normal.glsl
+  ${INCISE_SHADER_DIR}/common/depth_peel.vert
+  ${INCISE_SHADER_DIR}/common/depth_peel.frag
+  # ray/: the ray caster: raycast.frag and its techniques' snippets
+  ${INCISE_SHADER_DIR}/ray/raycast.frag
+  ${INCISE_SHADER_DIR}/ray/ray_params.glsl
+  ${INCISE_SHADER_DIR}/ray/classify_tf.glsl
+  ${INCISE_SHADER_DIR}/ray/classify_tagged.glsl
+  ${INCISE_SHADER_DIR}/ray/clip_none.glsl
+  ${INCISE_SHADER_DIR}/ray/clip_analytic.glsl
+  ${INCISE_SHADER_DIR}/ray/clip_analytic_spans.glsl
+  ${INCISE_SHADER_DIR}/ray/clip_depth_layers.glsl
+  ${INCISE_SHADER_DIR}/ray/clip_voxel.glsl
+  # slice/: the slice renderer: slice.frag, the paper's slice techniques (3.1-3.6, 4) and their passes
+  ${INCISE_SHADER_DIR}/slice/slice.vert
+  ${INCISE_SHADER_DIR}/slice/slice.frag
+  ${INCISE_SHADER_DIR}/slice/classify_tf.glsl
+  ${INCISE_SHADER_DIR}/slice/clip_surface_layer.frag
+  ${INCISE_SHADER_DIR}/slice/clip_none.glsl
+  ${INCISE_SHADER_DIR}/slice/clip_depth_test.glsl
+  ${INCISE_SHADER_DIR}/slice/clip_depth_shift.glsl
+  ${INCISE_SHADER_DIR}/slice/clip_inverse_z.glsl
+  ${INCISE_SHADER_DIR}/slice/clip_shadow_test.glsl
+  ${INCISE_SHADER_DIR}/slice/clip_multipass.glsl
+  ${INCISE_SHADER_DIR}/slice/multipass_pairs.frag
+  ${INCISE_SHADER_DIR}/slice/clip_voxel.glsl
+  ${INCISE_SHADER_DIR}/slice/clip_faces.frag
+  ${INCISE_SHADER_DIR}/slice/clip_faces_shifted.frag
+  ${INCISE_SHADER_DIR}/slice/close_near_plane.frag
+  ${INCISE_SHADER_DIR}/slice/inverse_z_mid_scale.frag
 )
 set(INCISE_SHADER_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
-incise_embed_shaders(${INCISE_SHADER_CPP} ${INCISE_SHADER_FILES})
+incise_embed_shaders(${INCISE_SHADER_CPP} ${INCISE_SHADER_DIR} ${INCISE_SHADER_FILES})
 
 add_library(incise_gl
   context.cpp

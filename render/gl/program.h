@@ -2,13 +2,13 @@
 // GLSL programs from embedded .glsl files. The driver sees one generated text per stage:
 //
 //   #version 450 core            <- source string 0, "<defines>"
-//   #define INCISE_CLIP 1 ...    <- the variant's block (render/features.cpp makes it)
+//   #define INCISE_CLIP 1 ...    <- the variant's block (render/common/feature_key.cpp makes it)
 //   #line 100001 1               <- the stage file, source string 1 (line 1 + 1 * 100000)
 //   ...  #include "x.glsl"       -> #line <k*100000+1> k, x.glsl's text, #line <next> <parent>
 //   ...  // HOOK: name - contract -> the snippet file that fills the hook, same markers
 //
 // Line numbers carry the file (k * 100000 + line) because Mesa reports source string 0
-// for everything; the driver's log ("0:200017(5): error ...") maps back to "clip_analytic.glsl:17(5): error ...".
+// for everything; the driver's log ("0:200017(5): error ...") maps back to "ray/clip_analytic.glsl:17(5): error ...".
 // Hooks: every `// HOOK: name` line in a stage must be filled by exactly one snippet, every
 // snippet given must fill a hook and a hook may appear once: anything else is an error.
 #include <functional>
@@ -39,7 +39,7 @@ struct ExpandedSource {
 };
 
 struct ProgramDesc {
-  std::string vertex = "fullscreen.vert";
+  std::string vertex = "common/fullscreen.vert";
   std::string fragment;
   std::string defines;  // "#define ..." lines, without #version
   HookMap hooks;

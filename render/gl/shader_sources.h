@@ -1,7 +1,7 @@
 #pragma once
 // The .glsl files of render/shaders/, embedded by the build (cmake/EmbedShaders.cmake
 // generates embeddedShaders(); shader_sources.cpp looks names up). Names are file names
-// without folders, e.g. "raycast.frag", "clip_analytic.glsl".
+// without folders, e.g. "ray/raycast.frag", "ray/clip_analytic.glsl".
 #include <string>
 #include <vector>
 

@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "render/optical_model.h"
-#include "render/ray_integration.h"
+#include "render/step_scheme.h"
 #include "render/reference/mesh_intervals.h"
 
 namespace incise {

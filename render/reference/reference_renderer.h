@@ -1,7 +1,7 @@
 #pragma once
 // The CPU reference renderer: the ground truth every GL technique is compared against.
 // Same camera, transfer function, optical model (render/optical_model.h) and step
-// scheme (render/ray_integration.h) as the GL ray caster, in double precision, with a
+// scheme (render/step_scheme.h) as the GL ray caster, in double precision, with a
 // finer step and exact clip geometry (analytic shapes in closed form, meshes by
 // ray-mesh intersection).
 #include <functional>

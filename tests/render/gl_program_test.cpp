@@ -11,7 +11,8 @@
 
 #include "render/gl/program.h"
 #include "render/gl/shader_sources.h"
-#include "render/ray_renderer.h"
+#include "render/ray/ray_renderer.h"
+#include "render/slice/slice_renderer.h"
 #include "tests/render/gl_test_env.h"
 
 namespace incise {
@@ -76,11 +77,11 @@ TEST(GlProgram, HooksAreFilledExactlyOnce) {
 }
 
 TEST(GlProgram, LogMappingHandlesMesaAndGlslangFormats) {
-  const std::vector<std::string> files = {"<defines>", "raycast.frag", "clip_analytic.glsl"};
-  EXPECT_EQ(gl::mapShaderLog("2:17(5): error: x\n", files), "clip_analytic.glsl:17(5): error: x\n");
-  EXPECT_EQ(gl::mapShaderLog("0:200017(5): error: x\n", files), "clip_analytic.glsl:17(5): error: x\n");
+  const std::vector<std::string> files = {"<defines>", "ray/raycast.frag", "ray/clip_analytic.glsl"};
+  EXPECT_EQ(gl::mapShaderLog("2:17(5): error: x\n", files), "ray/clip_analytic.glsl:17(5): error: x\n");
+  EXPECT_EQ(gl::mapShaderLog("0:200017(5): error: x\n", files), "ray/clip_analytic.glsl:17(5): error: x\n");
   EXPECT_EQ(gl::mapShaderLog("0:3(1): error: y\n", files), "<defines>:3(1): error: y\n");
-  EXPECT_EQ(gl::mapShaderLog("ERROR: 1:123: 'y' : undeclared\n", files), "ERROR: raycast.frag:123: 'y' : undeclared\n");
+  EXPECT_EQ(gl::mapShaderLog("ERROR: 1:123: 'y' : undeclared\n", files), "ERROR: ray/raycast.frag:123: 'y' : undeclared\n");
 }
 
 Scene sceneWith(bool clip, Projection p) {
@@ -109,40 +110,55 @@ TEST(GlVariants, KeyFollowsTheScene) {
 TEST(GlVariants, SceneWithoutClippingCompilesNoClipCode) {
   const auto plain = RayRenderer::sources(RayRenderer::variantFor(sceneWith(false, Projection::Perspective)));
   const auto clipped = RayRenderer::sources(RayRenderer::variantFor(sceneWith(true, Projection::Perspective)));
-  for (const char* clipCode : {"clipShapeSpans", "ClipParams", "#define INCISE_CLIP", "clip_analytic.glsl"}) {
+  for (const char* clipCode : {"clipShapeSpans", "ClipParams", "#define INCISE_CLIP", "ray/clip_analytic.glsl"}) {
     EXPECT_EQ(plain.fragment.find(clipCode), std::string::npos) << clipCode;
     EXPECT_NE(clipped.fragment.find(clipCode), std::string::npos) << clipCode;
   }
-  EXPECT_NE(plain.fragment.find("clip_none.glsl"), std::string::npos);
+  EXPECT_NE(plain.fragment.find("ray/clip_none.glsl"), std::string::npos);
   EXPECT_EQ(plain.fragment.find("#define INCISE_ORTHOGRAPHIC"), std::string::npos);
 }
 
 #ifdef INCISE_GLSLANG_VALIDATOR
+// Every program either renderer can build, generated from the technique lists: the ray
+// caster's variants (RayRenderer::supportedVariants, from the technique registry), the
+// slice renderer's variants (from the slice technique list), its clip-surface program and
+// the techniques' pass programs. Every embedded shader file must be in one of them.
 TEST(GlVariants, EveryVariantPassesGlslangValidator) {
   const std::filesystem::path dir = std::filesystem::path(INCISE_TEST_OUTPUT) / "glslang";
   std::filesystem::create_directories(dir);
-  std::set<std::string> used;
+  std::vector<std::pair<std::string, gl::ProgramSources>> programs;
   for (const VariantKey key : RayRenderer::supportedVariants()) {
     const auto src = RayRenderer::sources(key);
-    for (const auto& [ext, text] : {std::pair{"vert", src.vertex}, std::pair{"frag", src.fragment}}) {
-      const auto file = dir / (key.name() + "." + ext);
+    gl::ProgramSources p;
+    p.vertex.text = src.vertex;
+    p.fragment.text = src.fragment;
+    programs.emplace_back("ray+" + key.name(), p);
+  }
+  for (const SliceVariant& v : SliceRenderer::supportedVariants()) programs.emplace_back(v.name(), SliceRenderer::sources(v));
+  const VariantKey surfaceKey = VariantKey{}.with(Feature::Shading).with(Feature::ClipSurface);
+  programs.emplace_back("slice-clip-surface", gl::composeProgram(SliceRenderer::surfaceProgramDesc(surfaceKey)));
+  for (const gl::ProgramDesc& d : slicePassPrograms()) programs.emplace_back("pass+" + d.label, gl::composeProgram(d));
+  EXPECT_GT(programs.size(), 40u);
+  std::set<std::string> used;
+  int n = 0;
+  for (const auto& [name, src] : programs) {
+    ++n;
+    for (const auto& [ext, text] : {std::pair{"vert", src.vertex.text}, std::pair{"frag", src.fragment.text}}) {
+      const auto file = dir / (std::to_string(n) + "." + ext);
       std::ofstream(file) << text;
-      const auto log = dir / (key.name() + "." + ext + ".log");
+      const auto log = dir / (std::to_string(n) + "." + ext + ".log");
       const std::string cmd = std::string(INCISE_GLSLANG_VALIDATOR) + " \"" + file.string() + "\" > \"" +
                               log.string() + "\" 2>&1";
       const int rc = std::system(cmd.c_str());
       std::ifstream in(log);
       std::stringstream out;
       out << in.rdbuf();
-      EXPECT_EQ(rc, 0) << key.name() << "." << ext << ":\n" << out.str();
+      EXPECT_EQ(rc, 0) << name << "." << ext << " (" << file << "):\n" << out.str();
       for (const auto& s : gl::embeddedShaders())
         if (text.find(std::string("  // ") + s.name + "\n") != std::string::npos) used.insert(s.name);
     }
   }
-  // The ray caster's files (other renderers validate their own variants).
-  for (const char* f : {"fullscreen.vert", "raycast.frag", "ray_params.glsl", "classify_tf.glsl", "clip_none.glsl",
-                        "clip_analytic.glsl"})
-    EXPECT_TRUE(used.count(f)) << f << " is in no ray-caster variant (so nothing validates it)";
+  for (const auto& s : gl::embeddedShaders()) EXPECT_TRUE(used.count(s.name)) << s.name << " is in no validated program";
 }
 #else
 TEST(GlVariants, EveryVariantPassesGlslangValidator) { GTEST_SKIP() << "glslangValidator not found at configure time"; }

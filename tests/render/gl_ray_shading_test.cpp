@@ -1,5 +1,5 @@
 // Shading (paper 5.1-5.5) and volume tagging in the ray caster against the CPU reference:
-// the optical model of render/optical_model.h mirrored in optical_model.glsl, each clip
+// the optical model of render/optical_model.h mirrored in common/optical_model.glsl, each clip
 // surface model on a lit clipped phantom, the dx convergence sequence in GL, the engine
 // data set with the surface model (Fig. 6), and the segmentation phantom with styles.
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 
 #include "io/load.h"
 #include "render/clip/clip_resources.h"
-#include "render/ray_renderer.h"
+#include "render/ray/ray_renderer.h"
 #include "render/reference/reference_renderer.h"
 #include "tests/render/gl_test_env.h"
 #include "tests/support/image_compare.h"
@@ -107,12 +107,12 @@ TEST(GlRayShading, UnshadedVariantsFetchNoGradient) {
   Scene s = litScene(data, "sphere-cut", ClipSurfaceModel::Surface, false);
   s.shading.enabled = false;
   const auto plain = RayRenderer::sources(RayRenderer::variantFor(s));
-  for (const char* code : {"gradient_central.glsl", "gradient_texture.glsl", "uGradient", "optical_model.glsl",
-                           "blinnPhong", "ShadingParams", "clip_surface_layer.glsl"})
+  for (const char* code : {"common/gradient_central.glsl", "common/gradient_texture.glsl", "uGradient", "common/optical_model.glsl",
+                           "blinnPhong", "ShadingParams", "common/clip_surface_layer.glsl"})
     EXPECT_EQ(plain.fragment.find(code), std::string::npos) << code;
   s.shading.enabled = true;
   const auto lit = RayRenderer::sources(RayRenderer::variantFor(s));
-  for (const char* code : {"gradient_central.glsl", "blinnPhong", "clip_surface_layer.glsl"})
+  for (const char* code : {"common/gradient_central.glsl", "blinnPhong", "common/clip_surface_layer.glsl"})
     EXPECT_NE(lit.fragment.find(code), std::string::npos) << code;
 }
 

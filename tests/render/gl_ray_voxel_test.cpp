@@ -9,7 +9,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "render/clip/clip_resources.h"
-#include "render/ray_renderer.h"
+#include "render/ray/ray_renderer.h"
 #include "render/reference/reference_renderer.h"
 #include "tests/render/gl_test_env.h"
 #include "tests/support/image_compare.h"

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <random>
 
-#include "render/ray_integration.h"
+#include "render/step_scheme.h"
 #include "render/reference/reference_renderer.h"
 #include "segmentation/phantoms.h"
 

@@ -9,9 +9,9 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "render/depth_layers.h"
+#include "render/common/depth_layers.h"
 #include "render/reference/reference_renderer.h"
-#include "render/slice_renderer.h"
+#include "render/slice/slice_renderer.h"
 #include "tests/render/gl_test_env.h"
 #include "tests/support/image_compare.h"
 
@@ -430,9 +430,9 @@ bool compiles(const gl::ProgramSources& src, const std::string& file) {
 TEST_F(SliceClipping, LitVariantsCompileOnlyWhatTheSceneCallsFor) {
   scene_.clip = ClipSettings{};
   const SliceVariant plain = SliceRenderer::variantFor(scene_);
-  EXPECT_EQ(plain.name(), "slice+clip_slice_none.glsl");
+  EXPECT_EQ(plain.name(), "slice+slice/clip_none.glsl");
   const auto plainSrc = SliceRenderer::sources(plain);
-  for (const char* f : {"optical_model.glsl", "gradient_central.glsl", "shade_phong.glsl"})
+  for (const char* f : {"common/optical_model.glsl", "common/gradient_central.glsl", "common/shade_phong.glsl"})
     EXPECT_FALSE(compiles(plainSrc, f)) << f;
   EXPECT_EQ(plainSrc.fragment.text.find("blinnPhong"), std::string::npos);
   light(scene_, ClipSurfaceModel::None);
@@ -440,11 +440,11 @@ TEST_F(SliceClipping, LitVariantsCompileOnlyWhatTheSceneCallsFor) {
   EXPECT_TRUE(lit.key.has(Feature::Shading));
   EXPECT_NE(lit.name(), plain.name());  // its own program in the cache
   const auto litSrc = SliceRenderer::sources(lit);
-  for (const char* f : {"optical_model.glsl", "gradient_central.glsl", "shade_phong.glsl", "clip_surface_none.glsl"})
+  for (const char* f : {"common/optical_model.glsl", "common/gradient_central.glsl", "common/shade_phong.glsl", "common/clip_surface_none.glsl"})
     EXPECT_TRUE(compiles(litSrc, f)) << f;
   clipWith(ClipTechnique::VoxelDistance, ClipMode::Cut, kSphere);
   light(scene_, ClipSurfaceModel::Impregnation);
-  EXPECT_TRUE(compiles(SliceRenderer::sources(SliceRenderer::variantFor(scene_)), "clip_surface_impregnation.glsl"));
+  EXPECT_TRUE(compiles(SliceRenderer::sources(SliceRenderer::variantFor(scene_)), "common/clip_surface_impregnation.glsl"));
   clipWith(ClipTechnique::Multipass, ClipMode::Cut, kSphere);
   light(scene_, ClipSurfaceModel::Surface);
   EXPECT_TRUE(SliceRenderer::variantFor(scene_).key.has(Feature::ClipSurface));

@@ -1,0 +1,158 @@
+#include "render/common/depth_layers.h"
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "render/common/units.h"
+#include "render/gl/gl_util.h"
+
+namespace incise {
+
+gl::ProgramDesc DepthLayers::programDesc() {
+  gl::ProgramDesc desc;
+  desc.vertex = "common/depth_peel.vert";
+  desc.fragment = "common/depth_peel.frag";
+  desc.label = "depth-peel";
+  return desc;
+}
+
+DepthLayers::DepthLayers() {
+  program_ = gl::Program::build(programDesc());
+  fbo_ = gl::Framebuffer::create();
+  query_ = gl::Query::create();
+}
+
+namespace {
+void setupFloatTexture2D(const gl::Texture& t, GLenum format, int w, int h) {
+  const auto& g = gl::fn();
+  g.glBindTexture(GL_TEXTURE_2D, t.id());
+  g.glTexStorage2D(GL_TEXTURE_2D, 1, format, w, h);
+  g.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  g.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  g.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  g.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+}
+}  // namespace
+
+void DepthLayers::allocate(int w, int h, int maxLayers) {
+  if (w == width_ && h == height_ && maxLayers <= capacity_) return;
+  const auto& g = gl::fn();
+  width_ = w;
+  height_ = h;
+  capacity_ = maxLayers;
+  layers_ = gl::Texture::create();
+  g.glBindTexture(GL_TEXTURE_2D_ARRAY, layers_.id());
+  g.glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_RG32F, w, h, maxLayers);
+  g.glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  g.glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  normals_ = gl::Texture::create();
+  g.glBindTexture(GL_TEXTURE_2D_ARRAY, normals_.id());
+  g.glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_RGBA32F, w, h, maxLayers);
+  g.glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  g.glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  depth_ = gl::Texture::create();
+  g.glBindTexture(GL_TEXTURE_2D, depth_.id());
+  g.glTexStorage2D(GL_TEXTURE_2D, 1, GL_DEPTH_COMPONENT32F, w, h);
+  for (auto& p : prev_) {
+    p = gl::Texture::create();
+    setupFloatTexture2D(p, GL_R32F, w, h);
+  }
+  scratch_ = gl::Texture::create();
+  setupFloatTexture2D(scratch_, GL_RG32F, w, h);
+  gl::checkGlError("allocate depth layers");
+}
+
+bool DepthLayers::peel(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj, int pass) {
+  const auto& g = gl::fn();
+  // Layer `pass` (or the scratch texture past the cap) and the ping-pong depth.
+  if (pass < capacity_) g.glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, layers_.id(), 0, pass);
+  else g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, scratch_.id(), 0);
+  g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, prev_[pass % 2].id(), 0);
+  g.glFramebufferTexture(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, depth_.id(), 0);
+  const bool normals = withNormals_ && pass < capacity_;
+  if (normals) g.glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, normals_.id(), 0, pass);
+  else g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, 0, 0);
+  const GLenum bufs[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+  g.glDrawBuffers(normals ? 3 : 2, bufs);
+  gl::checkFramebuffer("depth peel pass " + std::to_string(pass));
+  const float emptyLayer[4] = {1.0f, 0.0f, 0.0f, 0.0f};
+  const float farDepth[4] = {1.0f, 0.0f, 0.0f, 0.0f};
+  g.glClearBufferfv(GL_COLOR, 0, emptyLayer);
+  g.glClearBufferfv(GL_COLOR, 1, farDepth);
+  const float one = 1.0f;
+  g.glClearBufferfv(GL_DEPTH, 0, &one);
+
+  program_.use();
+  g.glUniform1i(program_.uniform("firstPass"), pass == 0 ? 1 : 0);
+  g.glActiveTexture(GL_TEXTURE0 + unit::PeelPrevious);
+  g.glBindTexture(GL_TEXTURE_2D, prev_[(pass + 1) % 2].id());
+  g.glUniform1i(program_.uniform("previousDepth"), unit::PeelPrevious);
+  g.glBeginQuery(GL_ANY_SAMPLES_PASSED, query_.id());
+  for (size_t i = 0; i < meshes.size(); ++i) {
+    const glm::mat4 mvp(viewProj * meshes[i].model);
+    g.glUniformMatrix4fv(program_.uniform("modelViewProjection"), 1, GL_FALSE, glm::value_ptr(mvp));
+    const glm::mat4 model(meshes[i].model);
+    g.glUniformMatrix4fv(program_.uniform("model"), 1, GL_FALSE, glm::value_ptr(model));
+    g.glUniform1f(program_.uniform("objectCode"), float(i + 1));
+    // A mirroring pose flips the winding: keep "front" meaning "outside".
+    g.glFrontFace(glm::determinant(glm::dmat3(meshes[i].model)) < 0.0 ? GL_CW : GL_CCW);
+    meshes[i].mesh->draw();
+  }
+  g.glEndQuery(GL_ANY_SAMPLES_PASSED);
+  g.glFrontFace(GL_CCW);
+  GLuint any = 0;
+  g.glGetQueryObjectuiv(query_.id(), GL_QUERY_RESULT, &any);
+  return any != 0;
+}
+
+void DepthLayers::build(const std::vector<ClipMeshInstance>& meshes, const Camera& camera, int w, int h,
+                        int maxLayers, bool withNormals) {
+  const auto& g = gl::fn();
+  allocate(w, h, maxLayers);
+  withNormals_ = withNormals;
+  const glm::dmat4 viewProj = camera.projectionMatrix(double(w) / h) * camera.view();
+  g.glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
+  gl::ScopedViewport viewport(0, 0, w, h);
+  gl::ScopedEnable depthTest(GL_DEPTH_TEST, true);
+  gl::ScopedEnable cull(GL_CULL_FACE, false);
+  gl::ScopedEnable blend(GL_BLEND, false);
+  // Clip geometry beyond the far plane (a half-space's box) or before the near plane must
+  // still count in the winding: depth clamping keeps it, at depth 1 or 0, instead of
+  // clipping it away. A front face before the near plane then opens an interval there.
+  gl::ScopedEnable depthClamp(GL_DEPTH_CLAMP, true);
+  g.glDepthFunc(GL_LEQUAL);  // a face clamped to the far plane (depth 1) must still beat the clear value
+  g.glDepthMask(GL_TRUE);
+  count_ = 0;
+  capHit_ = 0;
+  for (int pass = 0; pass < maxLayers; ++pass) {
+    if (!peel(meshes, viewProj, pass)) break;
+    count_ = pass + 1;
+  }
+  // Layers past the last one found stay cleared (depth 1, code 0) for the readers.
+  const float emptyLayer[4] = {1.0f, 0.0f, 0.0f, 0.0f};
+  for (int i = count_ + 1; i < capacity_; ++i) {
+    g.glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, layers_.id(), 0, i);
+    g.glClearBufferfv(GL_COLOR, 0, emptyLayer);
+  }
+  if (count_ == maxLayers && peel(meshes, viewProj, maxLayers)) {
+    // The cap was hit: count the pixels that still had a surface.
+    std::vector<float> rg(size_t(w) * h * 2);
+    g.glBindTexture(GL_TEXTURE_2D, scratch_.id());
+    g.glGetTexImage(GL_TEXTURE_2D, 0, GL_RG, GL_FLOAT, rg.data());
+    for (size_t p = 0; p < size_t(w) * h; ++p)
+      if (rg[p * 2] < 1.0f) ++capHit_;
+  }
+  g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, 0, 0);
+  g.glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  gl::checkGlError("build depth layers");
+}
+
+std::vector<glm::vec2> DepthLayers::readLayer(int i) const {
+  const auto& g = gl::fn();
+  std::vector<glm::vec2> all(size_t(width_) * height_ * capacity_);
+  g.glBindTexture(GL_TEXTURE_2D_ARRAY, layers_.id());
+  g.glGetTexImage(GL_TEXTURE_2D_ARRAY, 0, GL_RG, GL_FLOAT, all.data());
+  const size_t n = size_t(width_) * height_;
+  return std::vector<glm::vec2>(all.begin() + ptrdiff_t(n * i), all.begin() + ptrdiff_t(n * (i + 1)));
+}
+
+}  // namespace incise

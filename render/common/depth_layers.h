@@ -1,0 +1,68 @@
+#pragma once
+// The per-pixel depth structure of clip meshes (paper section 3, Fig. 2), built by depth
+// peeling (Everitt) into float textures, rebuilt every frame from the meshes.
+//
+// Layer i of `layers()` (an RG32F 2D array texture, one layer per peel) holds, per pixel,
+// the window depth of the i-th nearest surface and a code: +(object + 1) for a front
+// face (the ray enters object `object`), -(object + 1) for a back face; depth 1 and
+// code 0 where there is none. Faces are classified by orientation (gl_FrontFacing with
+// counter-clockwise outward meshes), so insideness is a winding count per object:
+// w(near) = #back - #front over all layers of that object, +1 at each front face, -1 at
+// each back face (docs/conventions.md). Nested and overlapping components, a camera
+// inside the object and a mesh crossing the near plane are all handled by that count.
+//
+// Geometry beyond the far plane or before the near plane is kept by depth clamping (at
+// depth 1 or 0), so the counts stay right for large clip objects such as half-spaces.
+//
+// The number of layers is found, not guessed: peel until an occlusion query reports no
+// fragment, up to `maxLayers`; when the cap is hit one more peel counts the pixels that
+// had more layers (capHitPixels).
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "render/camera.h"
+#include "render/gl/handles.h"
+#include "render/gl/program.h"
+#include "render/common/gpu_mesh.h"
+
+namespace incise {
+
+struct ClipMeshInstance {
+  const GpuMesh* mesh = nullptr;
+  glm::dmat4 model{1.0};  // object -> world (the clip object's pose)
+};
+
+class DepthLayers {
+ public:
+  DepthLayers();  // needs a current context
+  static gl::ProgramDesc programDesc();  // the peel program (tests validate it)
+  // Peels `meshes` as seen by `camera` at width x height. `withNormals`: also fill
+  // normals() with each fragment's unit face normal (world), for lighting clip surfaces.
+  void build(const std::vector<ClipMeshInstance>& meshes, const Camera& camera, int width, int height,
+             int maxLayers, bool withNormals = false);
+  GLuint texture() const { return layers_.id(); }  // GL_TEXTURE_2D_ARRAY, RG32F
+  GLuint normals() const { return normals_.id(); }  // GL_TEXTURE_2D_ARRAY, RGBA32F (withNormals)
+  int layerCount() const { return count_; }        // layers holding at least one fragment
+  long capHitPixels() const { return capHit_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // Reads layer i back (depth, code per pixel, row 0 at the bottom as in GL): for tests.
+  std::vector<glm::vec2> readLayer(int i) const;
+
+ private:
+  void allocate(int width, int height, int maxLayers);
+  // One peel pass into `target` (an attached layer or the scratch texture); returns
+  // whether any fragment was written.
+  bool peel(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj, int pass);
+
+  gl::Program program_;
+  gl::Framebuffer fbo_;
+  gl::Texture layers_, normals_, depth_, prev_[2], scratch_;
+  gl::Query query_;
+  int width_ = 0, height_ = 0, capacity_ = 0, count_ = 0;
+  long capHit_ = 0;
+  bool withNormals_ = false;
+};
+
+}  // namespace incise

@@ -1,0 +1,281 @@
+#include "render/ray/ray_renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "render/gl/gl_util.h"
+#include "render/gl/program.h"
+#include "render/ray/techniques.h"
+
+namespace incise {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+// std140 mirror of render/shaders/ray_params.glsl.
+struct RayParamsGpu {
+  float worldToTex[16];
+  float eye[4], forward[4], right[4], up[4];
+  float projection[4];  // tan(fovY/2), aspect, ortho height, near
+  float viewport[4];    // width, height, dx, early-termination transmittance
+  float background[4];
+  float transfer[4];    // window low, 1 / window, table size
+};
+static_assert(sizeof(RayParamsGpu) == 64 + 8 * 16, "RayParams: std140 size");
+static_assert(offsetof(RayParamsGpu, eye) == 64 && offsetof(RayParamsGpu, transfer) == 64 + 7 * 16,
+              "RayParams: std140 offsets");
+
+void put3(float* dst, const glm::dvec3& v, double w = 0.0) {
+  dst[0] = float(v.x);
+  dst[1] = float(v.y);
+  dst[2] = float(v.z);
+  dst[3] = float(w);
+}
+
+gl::ProgramDesc programDesc(VariantKey key) {
+  gl::ProgramDesc d;
+  d.vertex = "common/fullscreen.vert";
+  d.fragment = "ray/raycast.frag";
+  d.defines = variantDefines(key);
+  d.hooks = ray::hooksFor(key);
+  d.label = key.name();
+  return d;
+}
+
+// Throws std::invalid_argument for what the GL ray caster cannot render faithfully.
+void checkSupported(const Scene& scene, const VolumeData& data, const ClipResources& clip) {
+  const auto& r = scene.render;
+  if (r.width <= 0 || r.height <= 0)
+    throw std::invalid_argument("render.width/height: expected > 0, got " + std::to_string(r.width) + "x" +
+                                std::to_string(r.height));
+  if (!(r.stepMm > 0.0) || !std::isfinite(r.stepMm))
+    throw std::invalid_argument("render.stepMm: expected a finite step > 0 mm, got " + std::to_string(r.stepMm));
+  if (data.grid.voxelCount() == 0 || data.values.size() != data.grid.voxelCount())
+    throw std::invalid_argument("volume: expected " + std::to_string(data.grid.voxelCount()) + " values, got " +
+                                std::to_string(data.values.size()));
+  const VariantKey key = variantKeyFor(scene);
+  const std::vector<const ray::RayTechnique*> active = ray::activeTechniques(key);  // throws on conflicting bits
+  for (const ray::RayTechnique* t : active)
+    if (!t->clips && t->check) t->check(scene, clip);
+  if (!scene.clip.enabled()) return;
+  const ClipTechnique t = scene.clip.technique;
+  if (scene.clip.fadeWidthMm > 0.0 || scene.clip.exploded())
+    throw std::invalid_argument("clip.fade_width_mm / clip.explode_offset_mm: not in the GL ray caster yet "
+                                "(the CPU reference and the slice renderer's voxel techniques have them)");
+  if (!RayRenderer::rendersTechnique(t)) {
+    std::string names = "none";
+    std::vector<std::string> clipNames;
+    for (const auto& r : ray::rayTechniques())
+      if (r.clips) clipNames.push_back(r.name);
+    for (size_t i = 0; i < clipNames.size(); ++i) names += (i + 1 == clipNames.size() ? " and " : ", ") + clipNames[i];
+    throw std::invalid_argument(std::string("clip.technique: '") + clipTechniqueName(t) +
+                                "' is a slice technique (SliceRenderer); the GL ray caster renders " + names);
+  }
+  for (const ray::RayTechnique* r : active)
+    if (r->clips && r->check) r->check(scene, clip);
+}
+
+RayParamsGpu rayParams(const Scene& scene, const VolumeData& data) {
+  RayParamsGpu p{};
+  const Grid& g = data.grid;
+  const glm::dmat4 indexToTex = glm::scale(glm::dmat4(1.0), 1.0 / glm::dvec3(g.dims)) *
+                                glm::translate(glm::dmat4(1.0), glm::dvec3(0.5));
+  const glm::mat4 w2t(indexToTex * g.worldToIndex());
+  std::copy(glm::value_ptr(w2t), glm::value_ptr(w2t) + 16, p.worldToTex);
+  const Camera& cam = scene.camera;
+  const Camera::Frame f = cam.frame();
+  put3(p.eye, f.eye);
+  put3(p.forward, f.forward);
+  put3(p.right, f.right);
+  put3(p.up, f.up);
+  const double aspect = double(scene.render.width) / double(scene.render.height);
+  p.projection[0] = float(std::tan(cam.fovYDeg * 3.14159265358979323846 / 360.0));
+  p.projection[1] = float(aspect);
+  p.projection[2] = float(cam.orthoHeight);
+  p.projection[3] = float(cam.nearMm);
+  p.viewport[0] = float(scene.render.width);
+  p.viewport[1] = float(scene.render.height);
+  p.viewport[2] = float(scene.render.stepMm);
+  p.viewport[3] = float(scene.render.earlyTermination);
+  put3(p.background, scene.render.background, 1.0);
+  p.transfer[0] = float(scene.tf.level - 0.5 * scene.tf.window);
+  p.transfer[1] = float(1.0 / scene.tf.window);
+  p.transfer[2] = float(kTransferTableSize);
+  return p;
+}
+
+}  // namespace
+
+struct RayRenderer::Impl {
+  std::map<VariantKey, gl::Program> programs;
+  std::set<VariantKey> warmed;  // programs drawn once (driver compile done)
+  gl::VertexArray emptyVao = gl::VertexArray::create();
+  gl::Buffer rayUbo = gl::Buffer::create();
+  VolumeTextures textures;
+  gl::ColorTarget target;
+  std::map<const ray::RayTechnique*, std::unique_ptr<ray::RayPart>> parts;  // made on first use
+
+  ray::RayPart* part(const ray::RayTechnique* t) {
+    if (!t->make) return nullptr;
+    auto& slot = parts[t];
+    if (!slot) slot = t->make();
+    return slot.get();
+  }
+
+  const gl::Program& program(VariantKey key) {
+    auto it = programs.find(key);
+    if (it == programs.end()) it = programs.emplace(key, gl::Program::build(programDesc(key))).first;
+    return it->second;
+  }
+};
+
+RayRenderer::RayRenderer() : impl_(std::make_unique<Impl>()) {}
+RayRenderer::~RayRenderer() = default;
+
+bool RayRenderer::rendersTechnique(ClipTechnique t) {
+  if (t == ClipTechnique::None) return true;
+  for (const auto& r : ray::rayTechniques())
+    if (r.clips && r.technique == t) return true;
+  return false;
+}
+
+VariantKey RayRenderer::variantFor(const Scene& scene, const VolumeData* data) {
+  VariantKey k = variantKeyFor(scene);
+  if (data && !data->labels) k = k.without(Feature::Tagging).without(Feature::SmoothSegments);
+  if (data && data->distanceLabels.empty()) k = k.without(Feature::SmoothSegments);
+  return k;
+}
+
+RayRenderer::Sources RayRenderer::sources(VariantKey key) {
+  const gl::ProgramSources p = gl::composeProgram(programDesc(key));
+  return {p.vertex.text, p.fragment.text};
+}
+
+std::vector<VariantKey> RayRenderer::supportedVariants() {
+  // Generated from the registry: the base, every technique with what it needs, and every
+  // clip technique paired with every other technique that can meet it in one scene
+  // (conflicting pairs, e.g. two clip techniques, are skipped).
+  const auto& all = ray::rayTechniques();
+  auto complete = [&all](uint32_t bits) {
+    for (int round = 0; round < 4; ++round)
+      for (const auto& t : all)
+        if (bits & uint32_t(t.bit)) {
+          bits |= t.needs;
+          if (t.needsAny && !(bits & t.needsAny)) bits |= t.needsAny & (~t.needsAny + 1);  // its lowest bit
+        }
+    return VariantKey{bits};
+  };
+  std::set<VariantKey> keys{VariantKey{}};
+  for (size_t a = 0; a < all.size(); ++a)
+    for (size_t b = a; b < all.size(); ++b) {
+      if (a != b && !all[a].clips && !all[b].clips) continue;
+      const VariantKey k = complete(uint32_t(all[a].bit) | uint32_t(all[b].bit));
+      try {
+        ray::activeTechniques(k);
+      } catch (const std::invalid_argument&) {
+        continue;  // two clip techniques, two clip surface models: no scene asks for both
+      }
+      bool allActive = true;
+      for (const auto& t : all)
+        if (k.has(t.bit) && !t.activeIn(k)) allActive = false;
+      if (allActive) keys.insert(k);
+    }
+  return {keys.begin(), keys.end()};
+}
+
+int RayRenderer::cachedPrograms() const { return int(impl_->programs.size()); }
+
+ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, RenderReport* report) {
+  const ClipResources clip = scene.clip.enabled() ? resolveClipResources(scene, data) : ClipResources{};
+  return render(scene, data, clip, report);
+}
+
+ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, const ClipResources& clip,
+                              RenderReport* report) {
+  const auto setupStart = Clock::now();
+  checkSupported(scene, data, clip);
+  const VariantKey key = variantFor(scene, &data);
+  Impl& im = *impl_;
+  const auto& g = gl::fn();
+  const gl::Program& prog = im.program(key);
+  im.textures.update(data, scene.tf, key.has(Feature::Tagging));
+  const int w = scene.render.width, h = scene.render.height;
+  if (!im.target.fbo || im.target.width != w || im.target.height != h) im.target = gl::makeColorTarget(w, h);
+  uploadBlock(im.rayUbo, block::RayParams, rayParams(scene, data));
+  const ray::Frame frame{scene, data, clip, key, prog, w, h, im.textures};
+  std::vector<ray::RayPart*> parts;
+  for (const ray::RayTechnique* t : ray::activeTechniques(key))
+    if (ray::RayPart* p = im.part(t)) parts.push_back(p);
+  gl::checkGlError("ray caster setup (variant " + key.name() + ")");
+
+  // Everything bound, then one draw; `vw` x `vh` is the viewport. Depth layers are built
+  // by the caller first (they need the full viewport).
+  auto draw = [&](int vw, int vh) {
+    prog.use();
+    for (ray::RayPart* p : parts) p->bind(frame);
+    bindTexture(unit::Volume, GL_TEXTURE_3D, im.textures.volume());
+    bindTexture(unit::Transfer, GL_TEXTURE_1D, im.textures.transfer());
+    gl::ScopedFramebuffer bindTarget(im.target.fbo.id());
+    gl::ScopedViewport viewport(0, 0, vw, vh);
+    gl::ScopedEnable noDepth(GL_DEPTH_TEST, false);
+    gl::ScopedEnable noBlend(GL_BLEND, false);
+    gl::ScopedEnable noCull(GL_CULL_FACE, false);
+    g.glBindVertexArray(im.emptyVao.id());
+    g.glDrawArrays(GL_TRIANGLES, 0, 3);
+    g.glBindVertexArray(0);
+    g.glUseProgram(0);
+  };
+  if (im.warmed.insert(key).second) {
+    // Drivers (llvmpipe) compile a program's machine code at its first draw, which can
+    // take seconds: a one-pixel draw moves that into the setup time.
+    for (ray::RayPart* p : parts) p->prepare(frame);
+    draw(1, 1);
+    g.glFinish();
+  }
+  const double setupMs = msSince(setupStart);
+
+  g.glFinish();  // GL_TIME_ELAPSED reads far too low on llvmpipe: time with the CPU clock
+  const auto frameStart = Clock::now();
+  for (ray::RayPart* p : parts) p->prepare(frame);  // depth layers are peeled every frame: part of it
+  draw(w, h);
+  g.glFinish();
+  const double frameMs = msSince(frameStart);
+  gl::checkGlError("ray casting " + std::to_string(w) + "x" + std::to_string(h) + " (variant " + key.name() + ")");
+  ImageRGBA img = gl::readColor(im.target);
+
+  if (report) {
+    long nonFinite = 0;
+    for (size_t i = 0; i < img.rgba.size(); ++i)
+      if (i % 4 != 3 && !std::isfinite(img.rgba[i])) ++nonFinite;
+    report->backend = "gl-ray";
+    report->device = reinterpret_cast<const char*>(g.glGetString(GL_RENDERER));
+    report->technique = scene.clip.enabled() ? clipTechniqueName(scene.clip.technique) : "none";
+    report->variant = key.name();
+    report->setupMs = setupMs;
+    report->frameMs = frameMs;
+    report->nonFinitePixels = nonFinite;
+    for (ray::RayPart* p : parts) p->report(frame, *report);
+    if (!scene.segments.empty() && !data.labels)
+      report->warnings.push_back("scene.segments: the volume has no label map, so volume tagging changes nothing");
+    if (scene.shading.enabled && scene.shading.clipSurface == ClipSurfaceModel::Impregnation && scene.clip.enabled() &&
+        !key.has(Feature::ClipImpregnation))
+      report->warnings.push_back("shading: the impregnation layer needs a clip distance (analytic shapes or a distance "
+                                 "volume); this technique has none, so the layer is empty (as in the reference)");
+    if (scene.shading.enabled && scene.clip.technique == ClipTechnique::VoxelBinary &&
+        scene.shading.clipSurface != ClipSurfaceModel::None)
+      report->warnings.push_back("shading: a binary clip mask has no surface normal; clip surface models are off");
+  }
+  return img;
+}
+
+}  // namespace incise

@@ -1,0 +1,73 @@
+#pragma once
+// The GL ray caster (production renderer): one fragment per pixel marches the volume
+// through the transfer function with the integration scheme of render/step_scheme.h,
+// so it matches the CPU reference (render/reference/) up to float precision.
+//
+//   auto ctx = gl::createContext();              // OSMesa, current
+//   RayRenderer renderer;                         // needs the current context
+//   ClipResources clip = resolveClipResources(scene, data);   // once per clip geometry
+//   ImageRGBA img = renderer.render(scene, data, clip, &report);
+//
+// Everything the CPU reference renders, in one ray-casting pass per pixel:
+// - clipping: ClipTechnique::None, Analytic (up to kMaxClipShapes posed shapes, torus
+//   included), RayDepth (clip meshes peeled into depth layers each frame, winding counts
+//   per object, up to kMaxDepthObjects), VoxelBinary / VoxelDistance (the clip volume,
+//   boundary bisected along the ray); probe or cut, union or intersection. The paper's
+//   slice techniques belong to SliceRenderer and throw std::invalid_argument here.
+// - shading (paper 5.1-5.5): Blinn-Phong with on-the-fly or precomputed gradients, the
+//   skin, impregnation and surface clip-surface models, the clip-surface mark.
+// - volume tagging (scene.segments, up to kMaxSegmentStyles styled labels).
+// Each feature is a bit of the variant key (render/common/feature_key.h) and one snippet; a
+// program is compiled per key. GL objects (textures, programs, the render target) are
+// kept between frames and re-made only when their input changes.
+#include <memory>
+#include <string>
+
+#include "io/image_write.h"
+#include "render/clip/clip_resources.h"
+#include "render/common/feature_key.h"
+#include "render/render_report.h"
+#include "render/scene.h"
+#include "render/volume_data.h"
+
+namespace incise {
+
+class RayRenderer {
+ public:
+  // Requires a current GL 4.5 context (gl::GlContext::makeCurrent); the renderer's GL
+  // objects belong to it, so destroy the renderer while that context is current.
+  RayRenderer();
+  ~RayRenderer();
+  RayRenderer(const RayRenderer&) = delete;
+  RayRenderer& operator=(const RayRenderer&) = delete;
+
+  // `clip`: the scene's clip objects resolved (resolveClipResources); its meshes are
+  // uploaded once per GlClipGeometry::id, poses are per frame.
+  ImageRGBA render(const Scene& scene, const VolumeData& data, const ClipResources& clip,
+                   RenderReport* report = nullptr);
+  // Resolves the clip objects itself (every frame: meant for procedural shapes and tests).
+  ImageRGBA render(const Scene& scene, const VolumeData& data, RenderReport* report = nullptr);
+
+  // The features of `scene` this renderer builds a program for: variantKeyFor(scene),
+  // less Tagging when `data` has no label map (the report says so).
+  static VariantKey variantFor(const Scene& scene, const VolumeData* data = nullptr);
+  // Whether the ray caster renders this clip technique (the slice techniques it does not).
+  static bool rendersTechnique(ClipTechnique t);
+  // The generated GLSL of a variant, without GL: what the driver compiles (for tests and
+  // glslangValidator). Throws gl::ShaderError on a missing file or hook.
+  struct Sources {
+    std::string vertex, fragment;
+  };
+  static Sources sources(VariantKey key);
+  // Variants that together use every snippet and #ifdef branch (tests validate them all).
+  static std::vector<VariantKey> supportedVariants();
+
+  // Programs compiled so far (tests: one per variant key).
+  int cachedPrograms() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace incise

@@ -1,0 +1,12 @@
+// Fills hook `clip_surface` with the surface model (5.5): the clip surface is a lit 2D
+// layer of virtual thickness dx_srf, alpha = 1 - exp(-tau(s_srf) dx_srf), lit with the clip
+// normal (analytic shapes, the mesh's face normal for depth layers, the distance gradient
+// for voxel clipping), composited in depth order before the interval's volume steps.
+#include "common/optical_model.glsl"
+vec3 clipSurfaceShade(vec3 p, vec3 colour, vec3 toEye, bool skin, vec3 clipNormal, vec3 volumeLit) { return volumeLit; }
+vec4 clipSurfaceLayer(vec3 tex, vec3 d, vec3 n) {
+  const vec4 s = classify(tex);
+  const vec3 c = blinnPhong(s.rgb, n, -d, 1.0) + clipSurfaceMark();
+  const float alpha = surfaceAlpha(s.a, shading.layer.x);
+  return vec4(alpha * c, alpha);
+}

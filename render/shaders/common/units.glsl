@@ -1,0 +1,35 @@
+// Texture units and uniform-block bindings of the GL renderers, named once. GLSL
+// includes this file (`layout(binding = UNIT_VOLUME)`), C++ includes it through
+// render/common/units.h (`bindTexture(unit::Volume, ...)`): plain #defines and line
+// comments, valid in both languages. A number appears here and nowhere else.
+#ifndef INCISE_UNITS_GLSL
+#define INCISE_UNITS_GLSL
+
+// Both renderers: the data (render/common/volume_textures.h).
+#define UNIT_VOLUME 0            // R32F 3D: physical values
+#define UNIT_TRANSFER 1          // RGBA32F 1D: transfer table (colour, tau)
+#define UNIT_GRADIENT 2          // RGBA32F 3D: precomputed gradient (shading)
+
+// Ray caster techniques (render/ray/).
+#define UNIT_RAY_CLIP_LAYERS 3   // RG32F 2D array: peeled depth layers (ray-depth)
+#define UNIT_RAY_CLIP_NORMALS 4  // RGBA32F 2D array: their face normals
+#define UNIT_RAY_CLIP_VOLUME 5   // R32F 3D: clip mask / signed distance (voxel)
+#define UNIT_LABELS 6            // R32I 3D: label map (tagging)
+#define UNIT_TAG_TRANSFER 7      // RGBA32F 1D array: per-segment transfer tables (tagging)
+#define UNIT_SEGMENT_DISTANCE0 8 // RGBA32F 3D: segment distances 0-3 (smooth boundaries)
+#define UNIT_SEGMENT_DISTANCE1 9 // RGBA32F 3D: segment distances 4-7
+
+// Slice techniques (render/slice/): a technique's own textures, and the clip-face passes.
+#define UNIT_SLICE_CLIP0 4       // first technique texture (z_front, z_mid/scale, pairs, clip volume)
+#define UNIT_SLICE_CLIP1 5       // second (z_back, layer normals)
+#define UNIT_SLICE_PASS0 6       // near-plane closing pass: z_front
+#define UNIT_SLICE_PASS1 7       // near-plane closing pass: z_back
+#define UNIT_PEEL_PREVIOUS 0     // depth peeling: the previous layer's depth (render/common/depth_layers.h)
+
+// Uniform blocks (std140).
+#define BLOCK_RAY_PARAMS 0       // the ray caster's camera and step block
+#define BLOCK_CLIP_SHAPES 1      // the analytic technique's posed shapes
+#define BLOCK_SHADING 2          // the optical model's parameters (both renderers)
+#define BLOCK_SEGMENT_STYLES 3   // volume tagging's style table
+
+#endif

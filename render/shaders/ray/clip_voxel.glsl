@@ -1,0 +1,75 @@
+// Fills hook `clip_intervals` with voxel clipping (paper section 4) in the ray caster: the
+// clip volume (render/clip/clip_volume.h) on its own grid, placed by its pose through
+// texture coordinates. VoxelBinary (INCISE_CLIP_VOXEL_BINARY): the inside mask sampled
+// nearest; VoxelDistance: the signed distance sampled trilinearly. The ray is probed at the
+// step boundaries a + s dx; each change of visibility is bisected, so the clip surface sits
+// sub-step (binary: on the voxel faces, distance: on the trilinear zero crossing). Probe
+// keeps the inside, cut the outside (inversion). Distance normals: the field's gradient.
+#include "common/units.glsl"
+layout(binding = UNIT_RAY_CLIP_VOLUME) uniform sampler3D uClipVolume;  // R32F: binary 1 inside / 0 outside (nearest), or signed mm (linear)
+uniform mat4 uClipWorldToTex;  // ClipVolume::worldToTexture (pose included)
+uniform vec4 uClipVoxel;       // xyz: one clip voxel in texture space (1 / dims), w: pose scale (object mm -> world mm)
+uniform int uClipCut;
+
+float clipFieldAt(vec3 tc) {  // < 0 inside; tc: clip texture coordinates
+#ifdef INCISE_CLIP_VOXEL_BINARY
+  return 0.5 - texture(uClipVolume, tc).r;
+#else
+  return uClipVoxel.w * texture(uClipVolume, tc).r;
+#endif
+}
+float clipField(vec3 p) { return clipFieldAt((uClipWorldToTex * vec4(p, 1.0)).xyz); }
+
+#include "common/clip_volume_normal.glsl"
+// Unit outward normal of the clip surface near p.
+vec3 clipFieldNormal(vec3 p) {
+  return clipVolumeNormal(uClipVolume, (uClipWorldToTex * vec4(p, 1.0)).xyz, uClipVoxel.xyz, mat3(uClipWorldToTex));
+}
+
+int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS], out vec4 n0[MAX_INTERVALS]) {
+  const bool cut = uClipCut != 0;
+  const float dx = ray.viewport.z;
+  // The map is affine: march in clip texture space (one multiply-add per probe).
+  const vec3 tcO = (uClipWorldToTex * vec4(o, 1.0)).xyz, tcD = mat3(uClipWorldToTex) * d;
+  float tPrev = a;
+  bool visible = (clipFieldAt(tcO + a * tcD) < 0.0) != cut;
+  float start = a;
+  vec4 startNormal = vec4(0.0);
+  int m = 0;
+  const int n = max(1, int(ceil((b - a) / dx - 1.0e-5)));
+  for (int s = 1; s <= n; ++s) {
+    const float t = s == n ? b : a + float(s) * dx;
+    const bool now = (clipFieldAt(tcO + t * tcD) < 0.0) != cut;
+    if (now != visible) {
+      float t0 = tPrev, t1 = t;  // bisection: t0 keeps the old state, t1 the new one
+      for (int k = 0; k < 16; ++k) {
+        const float tm = 0.5 * (t0 + t1);
+        if (((clipFieldAt(tcO + tm * tcD) < 0.0) != cut) == visible) t0 = tm; else t1 = tm;
+      }
+      const float tc = 0.5 * (t0 + t1);
+      if (now) {
+        start = tc;
+#ifdef INCISE_CLIP_VOXEL_BINARY
+        startNormal = vec4(0.0);  // a mask has no usable normal: no clip-surface shading
+#else
+        startNormal = vec4(clipFieldNormal(o + tc * d), 1.0);
+#endif
+      } else if (tc > start && m < MAX_INTERVALS) {
+        iv[m] = vec2(start, tc);
+        n0[m++] = startNormal;
+      }
+      visible = now;
+    }
+    tPrev = t;
+  }
+  if (visible && b > start && m < MAX_INTERVALS) {
+    iv[m] = vec2(start, b);
+    n0[m++] = startNormal;
+  }
+  return m;
+}
+
+#ifdef INCISE_CLIP_IMPREGNATION
+float clipDistance(vec3 p) { return clipField(p); }
+vec3 clipDistanceNormal(vec3 p) { return clipFieldNormal(p); }
+#endif

@@ -1,0 +1,119 @@
+// The GL ray caster: one ray per pixel, emission-absorption front to back, premultiplied,
+// exactly the scheme of render/step_scheme.h and the CPU reference's traceRay. Variants
+// differ only in the #define block (render/common/feature_key.cpp) and in the snippets filling the
+// hooks below; program.cpp refuses to build with a hook left unfilled.
+#include "common/units.glsl"
+#include "ray/ray_params.glsl"
+
+layout(binding = UNIT_VOLUME) uniform sampler3D uVolume;    // physical values, R32F
+layout(binding = UNIT_TRANSFER) uniform sampler1D uTransfer;  // rgb: emission colour, a: extinction tau (1/mm)
+layout(location = 0) out vec4 outColour;
+
+#ifndef MAX_INTERVALS
+#error "MAX_INTERVALS comes from the variant's #define block (render/common/feature_key.cpp)"
+#endif
+
+#ifdef INCISE_GRADIENT_OPACITY
+uniform float uOpacityPerGradient;  // scale / window: extinction x clamp(|grad| x this, 0, 1)
+#endif
+
+// HOOK: classify - defines `vec4 classify(vec3 tex)`: emission colour (rgb) and extinction tau per mm (a) of the volume at texture coordinate tex, after volume tagging if the variant has it.
+
+// HOOK: clip_intervals - defines `int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS], out vec4 n0[MAX_INTERVALS])`: the sorted, disjoint, non-empty parts of [a, b] to integrate along the world ray o + t d (|d| = 1, t in mm), in iv[0 .. count-1]; returns count (0 .. MAX_INTERVALS). n0[i].xyz is the unit clip-surface normal at iv[i].x and n0[i].w 1 when that start lies on a clip surface (0 where it is the volume's entry or the near plane). Probe/cut and union/intersection are the snippet's business. With INCISE_CLIP_IMPREGNATION it also defines `float clipDistance(vec3 p)` (signed mm, < 0 inside the combined clip object) and `vec3 clipDistanceNormal(vec3 p)` (its unit gradient).
+
+// HOOK: gradient - defines `vec3 volumeGradient(vec3 tex)`: the data gradient in world units (value per mm) at texture coordinate tex, as VolumeData::gradient (central differences of one voxel in index space, or the precomputed texture). Only shading variants call it.
+
+// HOOK: clip_surface - defines `vec3 clipSurfaceShade(vec3 p, vec3 colour, vec3 toEye, bool skin, vec3 clipNormal, vec3 volumeLit)`: the lit colour of a volume sample given its unlit emission `colour` and its volume-lit colour (paper 5.2-5.4: skin on the first step of an interval that starts on a clip surface, `skin`, with normal clipNormal; the impregnation layer's weighted mix; otherwise volumeLit), and `vec4 clipSurfaceLayer(vec3 tex, vec3 d, vec3 n)`: premultiplied colour and alpha of the clip surface with normal n drawn at the start of an interval on it, before the volume steps (the surface model, 5.5; vec4(0) for the others).
+
+// HOOK: shade - defines `vec3 shadeSample(vec3 p, vec3 tex, vec3 colour, vec3 d, bool skin, vec3 clipNormal)`: the colour of the volume sample at world p / texture tex with unlit emission `colour` seen along d: Blinn-Phong with the data gradient, then clipSurfaceShade; unshaded variants return `colour` and fetch no gradient.
+
+// The ray through this pixel's centre and the t where integration may start: the near
+// plane for both projections, as the CPU reference does.
+void primaryRay(out vec3 o, out vec3 d, out float tStart) {
+  const vec2 ndc = 2.0 * gl_FragCoord.xy / ray.viewport.xy - 1.0;  // GL rows run bottom-up
+#ifdef INCISE_ORTHOGRAPHIC
+  const float h = 0.5 * ray.projection.z;
+  o = ray.eye.xyz + ndc.x * h * ray.projection.y * ray.right.xyz + ndc.y * h * ray.up.xyz;
+  d = ray.forward.xyz;
+  tStart = ray.projection.w;  // the near plane, as rasterized clip geometry sees it
+#else
+  const float t = ray.projection.x;
+  o = ray.eye.xyz;
+  d = normalize(ray.forward.xyz + ndc.x * t * ray.projection.y * ray.right.xyz + ndc.y * t * ray.up.xyz);
+  tStart = ray.projection.w / dot(d, ray.forward.xyz);
+#endif
+}
+
+// The ray's interval in the volume's extent, the unit cube of texture space (voxel cells,
+// index in [-0.5, dim - 0.5]). The map is affine, so t is the same in both spaces.
+bool volumeInterval(vec3 oTex, vec3 dTex, out float t0, out float t1) {
+  t0 = -3.0e38;
+  t1 = 3.0e38;
+  for (int k = 0; k < 3; ++k) {
+    if (dTex[k] == 0.0) {
+      if (oTex[k] < 0.0 || oTex[k] > 1.0) return false;
+      continue;
+    }
+    float ta = (0.0 - oTex[k]) / dTex[k], tb = (1.0 - oTex[k]) / dTex[k];
+    t0 = max(t0, min(ta, tb));
+    t1 = min(t1, max(ta, tb));
+  }
+  return t1 > t0;
+}
+
+void main() {
+  vec3 o, d;
+  float tStart;
+  primaryRay(o, d, tStart);
+  const vec3 oTex = (ray.worldToTex * vec4(o, 1.0)).xyz;
+  const vec3 dTex = mat3(ray.worldToTex) * d;
+  const float dx = ray.viewport.z;
+  vec3 colour = vec3(0.0);
+  float T = 1.0;
+  float a, b;
+  if (volumeInterval(oTex, dTex, a, b)) {
+    a = max(a, tStart);
+    if (b > a) {
+      vec2 iv[MAX_INTERVALS];
+      vec4 n0[MAX_INTERVALS];
+      const int count = visibleIntervals(o, d, a, b, iv, n0);
+      bool go = true;
+      for (int i = 0; i < count && go; ++i) {
+        // Copied out of the array: indexing it per step is slow on SIMD rasterizers (llvmpipe).
+        const float ta = iv[i].x, tb = iv[i].y;
+        const vec4 startNormal = n0[i];
+        const bool onSurface = startNormal.w > 0.5;
+        if (onSurface) {  // the surface model's lit 2D layer, before the volume steps
+          const vec4 srf = clipSurfaceLayer(oTex + ta * dTex, d, startNormal.xyz);
+          colour += T * srf.rgb;
+          T *= 1.0 - srf.a;
+        }
+        const float len = tb - ta;
+        if (!(T > ray.viewport.w)) break;
+        if (!(len > 0.0)) continue;
+        // ceil(len / dx) steps, the last one shortened; the epsilon keeps an exact multiple
+        // from adding an empty step (float: 1e-5 where the double reference uses 1e-9).
+        const int n = max(1, int(ceil(len / dx - 1.0e-5)));
+        for (int s = 0; s < n; ++s) {
+          const float t0 = ta + float(s) * dx;
+          const float ds = (s == n - 1) ? (tb - t0) : dx;
+          const float t = t0 + 0.5 * ds;
+          const vec3 tex = oTex + t * dTex;
+          vec4 cs = classify(tex);
+#ifdef INCISE_GRADIENT_OPACITY
+          cs.a *= clamp(length(volumeGradient(tex)) * uOpacityPerGradient, 0.0, 1.0);
+#endif
+          const vec3 c = shadeSample(o + t * d, tex, cs.rgb, d, onSurface && s == 0, startNormal.xyz);
+          const float alpha = 1.0 - exp(-cs.a * ds);
+          colour += T * alpha * c;
+          T *= 1.0 - alpha;
+          if (!(T > ray.viewport.w)) {  // early ray termination, as the reference tests it
+            go = false;
+            break;
+          }
+        }
+      }
+    }
+  }
+  outColour = vec4(colour + T * ray.background.rgb, 1.0);
+}

@@ -1,0 +1,60 @@
+// One fragment of one view-aligned slice: classify the volume, shade it (lit variants),
+// opacity-correct for the slice distance along this pixel's ray, output premultiplied
+// colour for front-to-back "under" blending (dst += (1 - dst.a) src). The clipping test
+// of the technique fills hook clip_test; fixed-function depth tests of the technique run
+// after it. Shading is the ray caster's optical model (common/optical_model.glsl through the
+// gradient / clip_surface / shade snippets); unlit variants fill those hooks with the
+// *_none snippets and fetch no gradient.
+#include "slice/classify_tf.glsl"
+uniform mat4 worldToTex;
+uniform vec3 eye;
+uniform vec3 forward;
+uniform float dx;              // slice distance along the view direction (mm)
+uniform int orthographic;
+uniform int uExplode;          // exploded view: also draw the clipped-away part ...
+uniform vec3 uExplodeOffset;   // ... displaced by this offset (mm)
+in vec3 worldPos;
+layout(location = 0) out vec4 outColour;
+
+#ifdef INCISE_GRADIENT_OPACITY
+uniform float uOpacityPerGradient;  // scale / window: extinction x clamp(|grad| x this, 0, 1)
+#endif
+
+// HOOK: clip_test - defines `float clipWeight(vec3 world)`: 0 clips this fragment away, 1 keeps it, values between fade its extinction (continuous clip volumes); and `float removedWeight(vec3 world)`: the weight of the clipped-away part at world, for exploded views (0 where a technique cannot tell). A technique that shifts or maps the fragment depth writes gl_FragDepth in clipWeight, on every path that returns a non-zero weight. With INCISE_CLIP_IMPREGNATION it also defines `float clipDistance(vec3 p)` (signed mm, < 0 inside) and `vec3 clipDistanceNormal(vec3 p)` (its unit gradient).
+
+// HOOK: gradient - defines `vec3 volumeGradient(vec3 tex)`: the data gradient in world units (value per mm) at texture coordinate tex, as VolumeData::gradient. Only lit variants call it.
+
+// HOOK: clip_surface - defines `vec3 clipSurfaceShade(vec3 p, vec3 colour, vec3 toEye, bool skin, vec3 clipNormal, vec3 volumeLit)` and `vec4 clipSurfaceLayer(vec3 tex, vec3 d, vec3 n)` as in ray/raycast.frag; the slices use only the first (the surface model's layer is drawn by slice/clip_surface_layer.frag).
+
+// HOOK: shade - defines `vec3 shadeSample(vec3 p, vec3 tex, vec3 colour, vec3 d, bool skin, vec3 clipNormal)`: the colour of the volume sample at world p / texture tex with unlit emission `colour` seen along d; unlit variants return `colour`.
+
+void main() {
+  const vec3 tex = (worldToTex * vec4(worldPos, 1.0)).xyz;
+  float w = insideVolume(tex) ? clipWeight(worldPos) : 0.0;
+  // The clipped-away part, displaced: sampled where it came from.
+  float wRemoved = 0.0;
+  vec3 texRemoved = tex;
+  const vec3 source = worldPos - uExplodeOffset;
+  if (uExplode != 0) {
+    texRemoved = (worldToTex * vec4(source, 1.0)).xyz;
+    if (insideVolume(texRemoved)) wRemoved = removedWeight(source);
+  }
+  if (!(w > 0.0) && !(wRemoved > 0.0)) discard;
+  // This pixel's ray direction: toward the slice point (perspective) or the view axis.
+  const vec3 d = orthographic != 0 ? forward : normalize(worldPos - eye);
+  vec4 a = w > 0.0 ? classify(tex) : vec4(0.0);
+  vec4 b = wRemoved > 0.0 ? classify(texRemoved) : vec4(0.0);
+#ifdef INCISE_GRADIENT_OPACITY
+  if (w > 0.0) a.a *= clamp(length(volumeGradient(tex)) * uOpacityPerGradient, 0.0, 1.0);
+  if (wRemoved > 0.0) b.a *= clamp(length(volumeGradient(texRemoved)) * uOpacityPerGradient, 0.0, 1.0);
+#endif
+  const vec3 ca = w > 0.0 ? shadeSample(worldPos, tex, a.rgb, d, false, vec3(0.0)) : vec3(0.0);
+  const vec3 cb = wRemoved > 0.0 ? shadeSample(source, texRemoved, b.rgb, d, false, vec3(0.0)) : vec3(0.0);
+  // Overlapping media add their extinctions; the colour is weighted by extinction.
+  const float tau = a.a * w + b.a * wRemoved;
+  const vec3 colour = tau > 0.0 ? (ca * a.a * w + cb * b.a * wRemoved) / tau : vec3(0.0);
+  // The slice distance along this ray: dx / cos(angle to the view axis).
+  const float ds = orthographic != 0 ? dx : dx / dot(d, forward);
+  const float alpha = 1.0 - exp(-tau * ds);
+  outColour = vec4(colour * alpha, alpha);
+}

@@ -1,0 +1,87 @@
+#pragma once
+// The texture-based slice renderer: the paper's own setting, reproduced faithfully.
+// View-aligned slices through the 3D texture (planes perpendicular to the view direction,
+// dx apart), composited front to back into an RGBA32F target with the "under" operator;
+// each fragment is classified by the transfer function and opacity-corrected for the
+// slice distance along its ray, and the clipping technique's per-fragment test (GLSL
+// snippet + fixed-function state, render/slice/techniques.h) decides visibility.
+//
+// Lit scenes (paper section 5) use the ray caster's optical model (common/optical_model.glsl and
+// its gradient / shade / clip_surface snippets, the same Shading block): Blinn-Phong with
+// the central-difference data gradient on every slice fragment; the surface model (5.5)
+// with multipass clipping, the clip surface drawn as a lit layer before each depth pair's
+// slices (slice/clip_surface_layer.frag, volume and surface parts interleaved in depth order); the
+// impregnation layer with the voxel-distance technique. Other combinations throw.
+//
+// The ray caster (render/ray/ray_renderer.h) is the production path; this renderer is the
+// reproduction and the comparison. Both are judged by the CPU reference.
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "io/image_write.h"
+#include "io/triangle_mesh.h"
+#include "render/clip/clip_resources.h"
+#include "render/slice/techniques.h"
+#include "render/common/feature_key.h"
+#include "render/common/shading_block.h"
+#include "render/gl/gl_util.h"
+#include "render/render_report.h"
+#include "render/scene.h"
+#include "render/volume_data.h"
+#include "render/common/volume_textures.h"
+
+namespace incise {
+
+// Meshes of the scene's procedural clip shapes (tessellated with `detail`) with the
+// objects' transforms as poses, and, for voxel techniques, their voxelization on a grid
+// over the data with the object's sdf spacing (or the data's finest spacing).
+GlClipGeometry proceduralClipGeometry(const Scene& scene, const VolumeData& data, int detail = 96);
+
+// The slice program of a scene: the technique's clip_test snippet and the shading bits of
+// its variant key (Shading, GradientTexture, ClipImpregnation, ClipSurface); programs are
+// cached per name().
+struct SliceVariant {
+  std::string snippet = "slice/clip_none.glsl";
+  VariantKey key;
+  std::string name() const;  // "slice+slice/clip_multipass.glsl+shading+clip-surface"
+};
+
+class SliceRenderer {
+ public:
+  // The variant `scene` calls for; throws std::invalid_argument for what the slice
+  // renderer cannot draw (a lit clip surface model its technique cannot separate, ...).
+  static SliceVariant variantFor(const Scene& scene);
+  // The program's generated sources, without GL (tests inspect them).
+  static gl::ProgramSources sources(const SliceVariant& variant);
+  // Every slice program variant, generated from the slice technique list (glslang
+  // validation covers these, the surface program and slicePassPrograms()).
+  static std::vector<SliceVariant> supportedVariants();
+  // The surface model's clip-surface program (slice/clip_surface_layer.frag) for `key`.
+  static gl::ProgramDesc surfaceProgramDesc(VariantKey key);
+
+  SliceRenderer();  // needs a current GL 4.5 context
+  ~SliceRenderer();
+  SliceRenderer(const SliceRenderer&) = delete;
+  SliceRenderer& operator=(const SliceRenderer&) = delete;
+
+  ImageRGBA render(const Scene& scene, const VolumeData& data, const GlClipGeometry& clip,
+                   RenderReport* report = nullptr);
+
+ private:
+  const gl::Program& program(const SliceVariant& variant);
+  void ensureTarget(int w, int h);  // the RGBA32F + depth compositing target
+  VolumeTextures textures_;
+  std::map<std::string, gl::Program> programs_;
+  gl::Program surface_;  // slice/clip_surface_layer.frag, built on first use
+  ShadingBlock shading_;
+  std::map<ClipTechnique, std::unique_ptr<SliceClipTechnique>> techniques_;
+  std::vector<std::unique_ptr<GpuMesh>> meshes_;
+  uint64_t uploadedId_ = 0;
+  gl::Framebuffer fbo_;
+  gl::Texture colour_, depth_;
+  int width_ = 0, height_ = 0;
+  gl::VertexArray vao_;
+};
+
+}  // namespace incise

@@ -1,0 +1,66 @@
+#pragma once
+// The clipping techniques of paper sections 3 and 4 as the slice renderer runs them:
+// each is one class here plus one GLSL snippet filling the slice shader's clip_test hook.
+// A technique builds its per-frame depth textures in prepare() (from the clip meshes,
+// every frame: moving a clip object costs no preprocessing), then the renderer sweeps all
+// slices front to back once per sweep, after beginSweep() has set the technique's
+// fixed-function state and uniforms.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "render/camera.h"
+#include "render/clip/clip_volume.h"
+#include "render/common/depth_layers.h"
+#include "render/gl/program.h"
+#include "render/scene.h"
+
+namespace incise {
+
+struct SliceClipFrame {
+  const ClipSettings* clip = nullptr;
+  const std::vector<ClipMeshInstance>* meshes = nullptr;  // depth-based techniques
+  const ClipVolume* volume = nullptr;                     // voxel techniques
+  const Camera* camera = nullptr;
+  int width = 0, height = 0;
+  GLuint compositeFbo = 0;  // the slices' target; its depth attachment is the depth buffer
+  bool clipSurfaceNormals = false;  // the surface model (5.5) lights each pair's start: peel normals too
+};
+
+class SliceClipTechnique {
+ public:
+  virtual ~SliceClipTechnique() = default;
+  // The GLSL file that fills hook clip_test.
+  virtual const char* snippet() const = 0;
+  // Builds this frame's clip data; returns the number of slice sweeps.
+  virtual int prepare(const SliceClipFrame& frame) = 0;
+  // Sets state and uniforms for sweep `sweep` (the slice program is bound; texture units
+  // from 4 up are the technique's).
+  virtual void beginSweep(int sweep, const gl::Program& program, const SliceClipFrame& frame) = 0;
+  // The surface model (paper 5.5): binds, for sweep `sweep`, the sweep's pair starts as
+  // `uIntervals` (RGBA32F array: z_start, z_end, start layer or -1) and the peeled layers'
+  // normals as `uLayerNormals` on units 4 and 5 of `program` (slice/clip_surface_layer.frag), sets
+  // `uInterval`; returns false where the technique cannot separate the clip surface
+  // (every single-pass technique; multipass without clipSurfaceNormals).
+  virtual bool bindClipSurface(int /*sweep*/, const gl::Program& /*program*/) { return false; }
+  virtual int peelLayers() const { return 0; }
+  virtual long capHitPixels() const { return 0; }
+};
+
+// The clip_test snippet of a slice technique (no GL); nullptr for other techniques.
+const char* sliceClipSnippet(ClipTechnique technique);
+
+// Every slice technique, in the order of the paper (3.1-3.6, then section 4).
+std::vector<ClipTechnique> sliceClipTechniques();
+
+// The programs of the techniques' own passes (clip faces, shifted faces, near-plane
+// closing, the 1/z mid/scale pass, multipass pairs, depth peeling): built from these, and
+// validated from these by the tests. slicePassProgram throws std::logic_error for an unknown label.
+std::vector<gl::ProgramDesc> slicePassPrograms();
+gl::ProgramDesc slicePassProgram(const std::string& label);
+
+// Throws std::invalid_argument when the technique cannot do the scene's mode (e.g.
+// two-pass rendering is convex cutting only) or is not a slice technique.
+std::unique_ptr<SliceClipTechnique> makeSliceClipTechnique(ClipTechnique technique, ClipMode mode);
+
+}  // namespace incise
