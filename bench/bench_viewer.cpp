@@ -23,7 +23,7 @@
 #include "app/viewer/view_math.h"
 #include "render/clip/clip_resources.h"
 #include "render/gl/context.h"
-#include "render/ray_renderer.h"
+#include "render/ray/ray_renderer.h"
 
 namespace incise {
 namespace {

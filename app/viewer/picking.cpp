@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "render/ray_integration.h"
+#include "render/step_scheme.h"
 
 namespace incise::viewer {
 

@@ -29,8 +29,8 @@
 #include "io/error.h"
 #include "render/clip/clip_resources.h"
 #include "render/gl/gl_util.h"
-#include "render/ray_renderer.h"
-#include "render/slice_renderer.h"
+#include "render/ray/ray_renderer.h"
+#include "render/slice/slice_renderer.h"
 
 namespace incise::viewer {
 
