@@ -16,3 +16,4 @@ target_link_libraries(incise_cli PUBLIC incise_render_gl incise_render_core inci
 
 add_executable(incise main.cpp)
 target_link_libraries(incise PRIVATE incise_cli incise_warnings)
+add_subdirectory(study)  # incise study (app/study/), linked into incise

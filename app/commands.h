@@ -12,5 +12,6 @@ int runPhantom(const Args& args);  // app/cmd_phantom.cpp
 int runInfo(const Args& args);     // app/cmd_info.cpp
 int runMesh(const Args& args);     // app/cmd_mesh.cpp
 int runSdf(const Args& args);      // app/cmd_sdf.cpp
+int runStudy(const Args& args);    // app/study/cmd_study.cpp
 
 }  // namespace incise::app

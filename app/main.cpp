@@ -13,6 +13,7 @@ commands:
   info      describe a volume, label map, DICOM folder or mesh
   mesh      extract a closed mesh from segments of a label map
   sdf       compute a signed distance volume from segments or a mesh
+  study     what accuracy costs in time: every technique and setting on a scene, timed and judged
 
 `incise <command> --help` describes each. With no options, `incise render --out F.png`
 renders the built-in default scene (the paper's Fig. 9 cube cut by a sphere).
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
     if (cmd == "info") return incise::app::runInfo(args);
     if (cmd == "mesh") return incise::app::runMesh(args);
     if (cmd == "sdf") return incise::app::runSdf(args);
+    if (cmd == "study") return incise::app::runStudy(args);
   } catch (const std::exception& e) {
     std::cerr << "incise " << cmd << ": " << e.what() << "\n";
     return 1;

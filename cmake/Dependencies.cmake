@@ -48,3 +48,5 @@ if(INCISE_WITH_EGL)
   endif()
 endif()
 find_program(GLSLANG_VALIDATOR glslangValidator)
+# PLplot with its cairo drivers (pngcairo, svgcairo): the plots of incise study.
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)

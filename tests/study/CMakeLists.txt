@@ -1,0 +1,5 @@
+add_executable(incise_study_tests study_test.cpp)
+target_link_libraries(incise_study_tests PRIVATE incise_study GTest::gtest_main incise_warnings)
+target_compile_definitions(incise_study_tests PRIVATE INCISE_EXE="$<TARGET_FILE:incise>")
+add_dependencies(incise_study_tests incise)
+gtest_discover_tests(incise_study_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
