@@ -37,7 +37,10 @@ recommendation.txt.
   --budget-ms T         frame budget for the recommendation (default: the scene's own setting's time)
   --frames N            timed frames per combination (default 5, quick 3)
   --size WxH            override the scene's image size
-  --convergence         also the clip-surface models as dx -> 0 (DIR/convergence.csv/.png/.svg)
+  --convergence         instead of the sweep: the clip-surface models as dx -> 0 (the scene's
+                        step x 4, 2, 1, 1/2 and 1/4; quick: to 1/2), GL ray caster and CPU
+                        reference against the reference at the finest dx / 4
+                        (DIR/convergence.csv, convergence.png/.svg)
   --context osmesa|egl  offscreen GL context (default osmesa)
   --cache DIR           segment-mesh cache (default $XDG_CACHE_HOME/incise); --no-cache to bypass
 )";
@@ -154,6 +157,16 @@ void studyOne(Scene scene, const std::string& name, const ParsedArgs& a, const s
   }
   LoadedScene loaded = loadSceneData(scene);
   for (const auto& n : loaded.notes) std::cerr << "incise study: " << n << "\n";
+  if (a.has("convergence")) {
+    std::vector<double> steps = {4.0, 2.0, 1.0, 0.5};
+    if (!opt.quick) steps.push_back(0.25);
+    for (double& dx : steps) dx *= scene.render.stepMm;
+    const auto points = study::runConvergence(scene, loaded.data, steps, opt.context, opt.progress);
+    study::writeConvergence(points, name, out);
+    std::cout << name << ": convergence of the clip-surface models at " << steps.size() << " steps written to "
+              << out.string() << "\n";
+    return;
+  }
   const study::StudyResult r = study::runStudy(scene, loaded.data, name, opt);
   study::writeOutputs(r, out);
   size_t drawn = 0;
@@ -161,14 +174,6 @@ void studyOne(Scene scene, const std::string& name, const ParsedArgs& a, const s
   std::cout << name << ": " << drawn << " combinations drawn, " << (r.rows.size() - drawn) << " refused, "
             << r.front.size() << " on the Pareto front, " << r.wallSeconds << " s\n"
             << r.recommendation << "\n";
-  if (a.has("convergence")) {
-    std::vector<double> steps = {4.0, 2.0, 1.0, 0.5};
-    if (!opt.quick) steps.push_back(0.25);
-    for (double& dx : steps) dx *= scene.render.stepMm;
-    const auto points = study::runConvergence(scene, loaded.data, steps, opt.context, opt.progress);
-    study::writeConvergence(points, name, out);
-    std::cout << name << ": convergence of the clip-surface models written\n";
-  }
 }
 
 }  // namespace

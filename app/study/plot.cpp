@@ -111,8 +111,11 @@ void plotErrorVsTime(const StudyResult& r, const std::filesystem::path& file, co
   limits(eLo, eHi, y0, y1);
   plschr(0, 0.8);
   plenv(x0, x1, y0, y1, 0, 30);  // log x, log y
-  pllab("frame time (ms, median)", "total RMSE against the exact geometry", ("incise study: " + r.sceneName).c_str());
-  plmtex("b", 4.6, 0.5, 0.5, "blue: ray caster, red: slice renderer, grey: other clip-surface model; green: Pareto front");
+  pllab("frame time (ms, median)", "total RMSE against the exact geometry", "");
+  plmtex("t", 2.2, 0.5, 0.5, ("incise study: " + r.sceneName).c_str());
+  plschr(0, 0.6);
+  plmtex("t", 0.8, 0.5, 0.5, "blue: ray caster, red: slice renderer, grey: other clip-surface model; green: Pareto front");
+  plschr(0, 0.8);
   // Points, labelled with their row number in study.csv / study.md.
   for (size_t i = 0; i < r.rows.size(); ++i) {
     const Row& w = r.rows[i];
@@ -170,9 +173,11 @@ void plotConvergence(const std::vector<ConvergencePoint>& points, const std::str
   limits(eLo, eHi, y0, y1);
   plschr(0, 0.8);
   plenv(x0, x1, y0, y1, 0, 30);
-  pllab("dx (mm)", "RMSE against the reference at the finest dx / 4",
-        ("clip-surface models as dx -> 0: " + sceneName).c_str());
-  plmtex("b", 4.6, 0.5, 0.5, "solid: GL ray caster, dashed: CPU reference at the same dx");
+  pllab("dx (mm)", "RMSE against the reference at the finest dx / 4", "");
+  plmtex("t", 2.2, 0.5, 0.5, ("clip-surface models as dx -> 0: " + sceneName).c_str());
+  plschr(0, 0.6);
+  plmtex("t", 0.8, 0.5, 0.5, "solid: GL ray caster, dashed: CPU reference at the same dx");
+  plschr(0, 0.8);
   const int colours[] = {2, 3, 4, 6, 7};
   for (size_t m = 0; m < models.size(); ++m) {
     std::vector<PLFLT> xs, gl, cpu;

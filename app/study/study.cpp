@@ -62,8 +62,12 @@ double dataSpacing(const VolumeData& data) {
 // Progress bar on stderr (a terminal only).
 class Progress {
  public:
-  explicit Progress(bool on) : on_(on && isatty(2)) {}
+  explicit Progress(bool on) : on_(on && isatty(2)), lines_(on && !on_) {}
   void show(size_t done, size_t total, const std::string& what) {
+    if (lines_ && total > 0 && done * 10 / total != lastDecile_) {  // not a terminal: a line every 10 %
+      lastDecile_ = done * 10 / total;
+      std::fprintf(stderr, "incise study: %zu/%zu %s\n", done, total, what.c_str());
+    }
     if (!on_) return;
     const int width = 30;
     const int filled = total ? int(double(done) / double(total) * width) : 0;
@@ -78,7 +82,8 @@ class Progress {
   }
 
  private:
-  bool on_;
+  bool on_, lines_;
+  size_t lastDecile_ = size_t(-1);
 };
 
 // Texture memory the variant allocates, from the textures the renderers create for it
@@ -538,12 +543,11 @@ StudyResult runStudy(const Scene& scene, const VolumeData& data, const std::stri
       result.baseVariant = key.name();
       Drawer drawer;
       const ClipResources& r = resources(s).res;
-      const double withMs = median(timeFrames(drawer, s, data, r, frames).ms);
+      timeFrames(drawer, s, data, r, 0);  // warm-up
       for (Feature f : allFeatures()) {
         if (!key.has(f)) continue;
         FeatureCost fc;
         fc.feature = featureName(f);
-        fc.withMs = withMs;
         const FeatureEdit* fe = nullptr;
         for (const auto& e : featureEdits())
           if (e.f == f) fe = &e;
@@ -562,8 +566,20 @@ StudyResult runStudy(const Scene& scene, const VolumeData& data, const std::stri
           } else {
             const uint32_t alsoDropped = key.bits & ~k2.bits & ~uint32_t(f);
             if (alsoDropped) fc.note = "also drops " + bitsNamed(alsoDropped);
+            // With and without alternate frame by frame, so a change in the machine's load
+            // between them does not pass for a cost.
             const ClipResources& r2 = resources(off).res;
-            fc.withoutMs = median(timeFrames(drawer, off, data, r2, frames).ms);
+            RenderReport rep;
+            drawer.draw(off, data, r2, rep);  // warm-up of the variant without the bit
+            std::vector<double> on, offMs;
+            for (int i = 0; i < frames; ++i) {
+              drawer.draw(s, data, r, rep);
+              on.push_back(rep.frameMs);
+              drawer.draw(off, data, r2, rep);
+              offMs.push_back(rep.frameMs);
+            }
+            fc.withMs = median(on);
+            fc.withoutMs = median(offMs);
             fc.measured = true;
           }
         } catch (const std::exception& e) {
