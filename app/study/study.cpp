@@ -311,9 +311,16 @@ std::string recommendationLine(const std::vector<Row>& rows, double targetError,
   const Row* mostAccurate = nullptr;
   for (const Row& r : rows) {
     if (!r.drawn || !r.sceneLook) continue;
-    if (!mostAccurate || r.total.rmse < mostAccurate->total.rmse) mostAccurate = &r;
-    if (r.total.rmse <= targetError && (!fastest || r.medianMs < fastest->medianMs)) fastest = &r;
-    if (r.medianMs <= budgetMs && (!accurate || r.total.rmse < accurate->total.rmse)) accurate = &r;
+    // Ties go to the faster (more accurate) setting.
+    auto moreAccurate = [&](const Row* o) {
+      return !o || r.total.rmse < o->total.rmse || (r.total.rmse == o->total.rmse && r.medianMs < o->medianMs);
+    };
+    auto faster = [&](const Row* o) {
+      return !o || r.medianMs < o->medianMs || (r.medianMs == o->medianMs && r.total.rmse < o->total.rmse);
+    };
+    if (moreAccurate(mostAccurate)) mostAccurate = &r;
+    if (r.total.rmse <= targetError && faster(fastest)) fastest = &r;
+    if (r.medianMs <= budgetMs && moreAccurate(accurate)) accurate = &r;
   }
   char b[512];
   std::string out;
