@@ -96,6 +96,7 @@ std::string markdown(const StudyResult& r) {
   o << "# Accuracy study: " << r.sceneName << "\n\n";
   o << "**Recommendation**: " << r.recommendation << ".\n\n";
   o << "- Device: " << r.device << "; timing: " << r.timing << ". Frame times on a shared, loaded machine are upper bounds.\n";
+  o << "- Setup: " << r.setupNote << ".\n";
   o << "- Scene's own setting: `" << r.scene.label() << "` (variant `" << r.baseVariant << "`).\n";
   o << "- Total error: against the CPU reference with the exact clip geometry (shapes in closed form, meshes and segment "
        "meshes intersected exactly) at dx = "
@@ -105,7 +106,9 @@ std::string markdown(const StudyResult& r) {
   o << "- Errors over RGB in [0, 1]: RMSE, max, 99th percentile of the per-pixel largest channel error, PSNR, the "
        "fraction of pixels off by more than 1/255, SSIM of the luminance (7x7).\n";
   o << "- Texture memory is an estimate from the textures the variant allocates (the render report has no figure).\n";
-  o << "- Wall time of the study: " << fmt(r.wallSeconds, "%.1f") << " s.\n\n";
+  o << "- Wall time of the study: " << fmt(r.wallSeconds, "%.1f") << " s (CPU references " << fmt(r.referenceSeconds, "%.1f")
+    << " s, clip resources " << fmt(r.resolveSeconds, "%.1f") << " s, feature costs " << fmt(r.featureSeconds, "%.1f")
+    << " s, the rest the GL sweep).\n\n";
   o << "![error against time](error-vs-time.png)\n\n";
 
   o << "## Pareto front (scene's look)\n\n| # | setting | frame ms | total RMSE | PSNR dB | SSIM |\n|---|---|---|---|---|---|\n";
@@ -144,7 +147,7 @@ std::string markdown(const StudyResult& r) {
     }
   if (!any) o << "- nothing\n";
   o << "\n## What each effect costs at the scene's own setting\n\nEach feature bit of the variant key `" << r.baseVariant
-    << "` switched off once by the scene edit shown (medians of the same number of frames).\n\n"
+    << "` switched off once by the scene edit shown (medians of frames drawn with and without the bit alternately; --quick: 2 each).\n\n"
        "| feature | switched off by | with ms | without ms | cost ms | note |\n|---|---|---|---|---|---|\n";
   for (const FeatureCost& f : r.featureCosts) {
     o << "| " << f.feature << " | " << mdCell(f.edit) << " | " << (f.measured ? fmt(f.withMs, "%.3g") : "-") << " | "

@@ -351,6 +351,11 @@ StudyResult runStudy(const Scene& scene, const VolumeData& data, const std::stri
   result.timing = "median of " + std::to_string(frames) +
                   " frames after one warm-up frame, each timed by the renderer (glFinish, then the CPU clock "
                   "around the draw, glFinish again); spread = min..max";
+  result.setupNote = opt.quick ? "warm: one renderer of each kind for the whole sweep, so a row's setup is its clip "
+                                 "resources plus the program builds and uploads its first frame needed that earlier "
+                                 "rows had not made"
+                               : "cold: a fresh renderer per combination (clip resources, texture uploads, gradient "
+                                 "precomputation, program builds of the first frame)";
 
   gl::Backend backend;
   try {
@@ -446,7 +451,9 @@ StudyResult runStudy(const Scene& scene, const VolumeData& data, const std::stri
   // --- references -----------------------------------------------------------------------
   const double minStep = *std::min_element(steps.begin(), steps.end());
   result.fineStepMm = minStep / (opt.quick ? 2.0 : 4.0);
+  const auto exactStart = Clock::now();
   const ClipResources exact = exactResources(scene, data, opt.cacheDir);
+  result.resolveSeconds += msSince(exactStart) / 1000.0;
   std::map<std::string, ImageRGBA> exactRefs;  // by look
   auto lookKey = [](const Setting& s) { return std::string(s.shading ? "lit:" : "unlit:") + modelName(s.clipSurface); };
   auto exactReference = [&](const Setting& s) -> const ImageRGBA& {
@@ -459,7 +466,9 @@ StudyResult runStudy(const Scene& scene, const VolumeData& data, const std::stri
       if (r.clip.enabled()) r.clip.technique = ClipTechnique::Analytic;
       ReferenceOptions ro;
       ro.stepMm = result.fineStepMm;
+      const auto t0 = Clock::now();
       it = exactRefs.emplace(k, ReferenceRenderer(ro).render(r, data, nullptr, exact.exact)).first;
+      result.referenceSeconds += msSince(t0) / 1000.0;
     }
     return it->second;
   };
@@ -481,6 +490,7 @@ StudyResult runStudy(const Scene& scene, const VolumeData& data, const std::stri
       const auto t0 = Clock::now();
       Resolved r{resolveClipResources(s, data, 96, opt.cacheDir), 0};
       r.ms = msSince(t0);
+      result.resolveSeconds += r.ms / 1000.0;
       it = resolved.emplace(key, std::move(r)).first;
     }
     return it->second;
@@ -488,6 +498,7 @@ StudyResult runStudy(const Scene& scene, const VolumeData& data, const std::stri
 
   Progress progress(opt.progress);
   size_t done = 0;
+  Drawer shared;
   for (const auto& v : perPair) {
     std::string pairRefusal;  // the base setting's refusal: later rows refused alike are not repeated
     for (const Setting& st : v) {
@@ -507,7 +518,10 @@ StudyResult runStudy(const Scene& scene, const VolumeData& data, const std::stri
       }
       try {
         const Resolved& r = resources(s);
-        Drawer drawer;  // a fresh renderer: the setup time includes this variant's program builds
+        // Full sweep: a fresh renderer per combination, so its setup is the cold one (uploads,
+        // gradients, program builds). Quick: one renderer of each kind for the whole sweep.
+        Drawer fresh;
+        Drawer& drawer = opt.quick ? shared : fresh;
         Timed t = timeFrames(drawer, s, data, r.res, frames);
         row.drawn = true;
         row.frames = frames;
@@ -525,7 +539,11 @@ StudyResult runStudy(const Scene& scene, const VolumeData& data, const std::stri
         row.total = compareImages(resample(row.image, ref.width, ref.height), ref);
         // Implementation error: the reference at the same settings and representation.
         auto it = implRefs.find(row.label);
-        if (it == implRefs.end()) it = implRefs.emplace(row.label, opt.implementationReference(s, data, r.res)).first;
+        if (it == implRefs.end()) {
+          const auto t0 = Clock::now();
+          it = implRefs.emplace(row.label, opt.implementationReference(s, data, r.res)).first;
+          result.referenceSeconds += msSince(t0) / 1000.0;
+        }
         if (it->second.image) row.implementation = compareImages(row.image, *it->second.image);
         else row.implementationNote = it->second.unavailable;
       } catch (const std::invalid_argument& e) {
@@ -543,12 +561,15 @@ StudyResult runStudy(const Scene& scene, const VolumeData& data, const std::stri
   progress.done();
 
   // --- what each feature costs at the scene's own setting --------------------------------
+  const auto featureStart = Clock::now();
   {
     const Scene s = applySetting(scene, base);
     try {
       const VariantKey key = variantOf(s, data);
       result.baseVariant = key.name();
-      Drawer drawer;
+      Drawer fresh;
+      Drawer& drawer = opt.quick ? shared : fresh;
+      const int featureFrames = opt.quick ? 2 : frames;
       const ClipResources& r = resources(s).res;
       timeFrames(drawer, s, data, r, 0);  // warm-up
       for (Feature f : allFeatures()) {
@@ -579,7 +600,7 @@ StudyResult runStudy(const Scene& scene, const VolumeData& data, const std::stri
             RenderReport rep;
             drawer.draw(off, data, r2, rep);  // warm-up of the variant without the bit
             std::vector<double> on, offMs;
-            for (int i = 0; i < frames; ++i) {
+            for (int i = 0; i < featureFrames; ++i) {
               drawer.draw(s, data, r, rep);
               on.push_back(rep.frameMs);
               drawer.draw(off, data, r2, rep);
@@ -602,6 +623,7 @@ StudyResult runStudy(const Scene& scene, const VolumeData& data, const std::stri
     }
   }
 
+  result.featureSeconds = msSince(featureStart) / 1000.0;
   result.front = paretoFront(result.rows);
   result.targetError = opt.targetError.value_or(0.01);
   double ownMs = 0;

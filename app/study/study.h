@@ -103,6 +103,7 @@ struct StudyResult {
   std::string sceneName;
   std::string device;
   std::string timing;        // how frames were timed
+  std::string setupNote;     // what the setup column holds (cold or warm renderers)
   double fineStepMm = 0;
   Setting scene;             // the scene's own setting
   std::string baseVariant;   // its variant key
@@ -113,6 +114,8 @@ struct StudyResult {
   std::string recommendation;
   ImageRGBA exactReference;  // the scene's look, exact geometry, fine step, scene size
   double wallSeconds = 0;
+  // Where the wall time went besides the GL renders.
+  double referenceSeconds = 0, resolveSeconds = 0, featureSeconds = 0;
 };
 
 // Runs the sweep. Needs no current GL context (makes its own offscreen one).
