@@ -13,11 +13,12 @@
 #include <sstream>
 
 #include "io/error.h"
-#include "render/features.h"
+#include "render/common/feature_key.h"
+#include "render/common/volume_textures.h"
 #include "render/gl/context.h"
-#include "render/ray_renderer.h"
+#include "render/ray/ray_renderer.h"
 #include "render/reference/reference_renderer.h"
-#include "render/slice_renderer.h"
+#include "render/slice/slice_renderer.h"
 
 namespace incise::study {
 
