@@ -24,3 +24,4 @@ if(INCISE_WITH_GLFW)
   target_link_libraries(incise PRIVATE incise_viewer)
   target_compile_definitions(incise PRIVATE INCISE_WITH_VIEWER)
 endif()
+add_subdirectory(study)  # incise study (app/study/), linked into incise

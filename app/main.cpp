@@ -17,6 +17,7 @@ commands:
   info      describe a volume, label map, DICOM folder or mesh
   mesh      extract a closed mesh from segments of a label map
   sdf       compute a signed distance volume from segments or a mesh
+  study     what accuracy costs in time: every technique and setting on a scene, timed and judged
 
 `incise <command> --help` describes each. With no options, `incise render --out F.png`
 renders the built-in default scene (the paper's Fig. 9 cube cut by a sphere).
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
 #ifdef INCISE_WITH_VIEWER
     if (cmd == "view") return incise::viewer::runView(args);
 #endif
+    if (cmd == "study") return incise::app::runStudy(args);
   } catch (const std::exception& e) {
     std::cerr << "incise " << cmd << ": " << e.what() << "\n";
     return 1;
