@@ -4,6 +4,8 @@
 // frame; data, textures, meshes and programs stay resident) and once the mouse stops:
 //   preview  256x256 (the viewer's preview scale 0.5 of a 512x512 pane), step x 2
 //   full     512x512, the scene's step
+//   preview_128 / preview_64: the smaller previews the viewer falls back to when the
+//            256x256 one takes more than about 50 ms
 // Figures per frame: wall_ms (render + readback, what the window waits for, plus the
 // texture upload it does next is not included) and gpu_ms (RenderReport::frameMs).
 // The first render of each configuration (uploads, program builds) is done before timing.
@@ -73,7 +75,7 @@ Fixture& fixture() {
   return f;
 }
 
-void interaction(benchmark::State& state, ClipTechnique t, bool preview) {
+void interaction(benchmark::State& state, ClipTechnique t, bool preview, int previewSize = 256) {
   Fixture& f = fixture();
   if (!f.ok) {
     state.SkipWithError("the TotalSegmentator CT is not in ../shared/data");
@@ -82,7 +84,7 @@ void interaction(benchmark::State& state, ClipTechnique t, bool preview) {
   Scene s = f.scene;
   s.clip.technique = t;
   if (preview) {
-    s.render.width = s.render.height = 256;
+    s.render.width = s.render.height = previewSize;
     s.render.stepMm *= 2.0;
   }
   ClipResources& clip = f.clip[t];
@@ -114,6 +116,10 @@ void interaction(benchmark::State& state, ClipTechnique t, bool preview) {
 
 BENCHMARK_CAPTURE(interaction, ray_depth_preview, ClipTechnique::RayDepth, true)->Unit(benchmark::kMillisecond)->Iterations(10);
 BENCHMARK_CAPTURE(interaction, ray_depth_full, ClipTechnique::RayDepth, false)->Unit(benchmark::kMillisecond)->Iterations(3);
+// The viewer lowers the preview's resolution until a preview frame takes about 50 ms
+// (down to 1/8 of the pane): what the smaller previews cost.
+BENCHMARK_CAPTURE(interaction, ray_depth_preview_128, ClipTechnique::RayDepth, true, 128)->Unit(benchmark::kMillisecond)->Iterations(10);
+BENCHMARK_CAPTURE(interaction, ray_depth_preview_64, ClipTechnique::RayDepth, true, 64)->Unit(benchmark::kMillisecond)->Iterations(10);
 BENCHMARK_CAPTURE(interaction, voxel_distance_preview, ClipTechnique::VoxelDistance, true)->Unit(benchmark::kMillisecond)->Iterations(10);
 BENCHMARK_CAPTURE(interaction, voxel_distance_full, ClipTechnique::VoxelDistance, false)->Unit(benchmark::kMillisecond)->Iterations(3);
 
