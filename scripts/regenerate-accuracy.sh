@@ -3,8 +3,9 @@
 # suite, the engine cut by a sphere (the paper's Fig. 6), the TotalSegmentator CT with its
 # liver and spleen cut away, and the convergence of the clip-surface models as dx -> 0.
 # Needs a build (scripts/setup.sh) and ../shared/data. Sizes are small (64^2 phantoms, 128^2
-# engine, 96^2 CT) so it runs in minutes on the 2-core development machine; pass --quick for a
-# coarse pass (about a minute per scene).
+# engine, 96^2 CT): 742 s and 1285 s on the shared 2-core development machine under a load
+# average of 14-19 (the engine is most of it); pass --quick for a coarse pass (seconds per
+# phantom and for the CT, about 75-90 s for the engine under that load).
 #   bash scripts/regenerate-accuracy.sh [--quick]
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
