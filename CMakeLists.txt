@@ -12,13 +12,23 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(INCISE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(INCISE_WITH_GLFW "Build the GLFW window backend" ON)
 option(INCISE_WITH_EGL "Build the EGL headless backend" ON)
+# The libFuzzer harnesses of fuzz/ (docs/fuzzing.md): clang++-14 only, a build folder of its own.
+option(INCISE_FUZZ "Build the libFuzzer harnesses (needs clang++-14; -fsanitize=fuzzer,address,undefined)" OFF)
 
 # Warnings for our own targets only (third-party headers are SYSTEM).
 add_library(incise_warnings INTERFACE)
-target_compile_options(incise_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
+target_compile_options(incise_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>
   -Wno-missing-field-initializers)
 if(INCISE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(INCISE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "INCISE_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -34,5 +44,6 @@ add_subdirectory(io)
 add_subdirectory(segmentation)
 add_subdirectory(render)
 add_subdirectory(app)
+add_subdirectory(fuzz)
 add_subdirectory(tests)
 add_subdirectory(bench)

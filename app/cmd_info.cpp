@@ -30,6 +30,13 @@ void printGrid(std::ostream& out, const Grid& g) {
       << "               k (" << g.direction[2].x << ", " << g.direction[2].y << ", " << g.direction[2].z << ")\n";
 }
 
+std::string unitText(const Volume& v) {
+  if (v.unit.empty()) return "(unit unknown)";
+  std::string s = v.unit == "HU" ? "HU (Hounsfield units" : v.unit;
+  if (!v.unitSource.empty()) s += (v.unit == "HU" ? ", from " : " (from ") + v.unitSource;
+  return s + (v.unit == "HU" || !v.unitSource.empty() ? ")" : "");
+}
+
 void printNotes(std::ostream& out, const std::vector<std::string>& notes) {
   for (const auto& n : notes) out << "  note: " << n << "\n";
 }
@@ -72,13 +79,14 @@ int runInfo(const Args& args) {
         out << "    " << value << "\t" << lm.nameOf(value) << "\t" << count << " voxels\n";
     } else {
       if (std::filesystem::is_directory(path)) {
-        const auto series = listDicomSeries(path);
+        const auto series = listDicomSeries(path, options);
         out << path << ": DICOM folder, " << series.size() << " series\n";
         for (size_t i = 0; i < series.size(); ++i)
           out << "  [" << i << "] " << series[i].modality << " '" << series[i].description << "', "
               << series[i].slices << " slice(s) of " << series[i].columns << "x" << series[i].rows << ", UID "
               << (series[i].uid.empty() ? "(empty or missing)" : series[i].uid) << "\n";
         if (series.size() > 1 && options.series.empty()) {
+          printNotes(out, notes);
           std::cout << out.str() << "choose one with --series N for details\n";
           return 0;
         }
@@ -89,8 +97,7 @@ int runInfo(const Args& args) {
       const ValueRange r = v.range();
       out << "  scalar type: " << scalarTypeName(v.scalarType()) << " (rescale slope " << v.rescaleSlope()
           << ", intercept " << v.rescaleIntercept() << ")\n"
-          << "  value range: " << r.min << " .. " << r.max << " " << (v.unit.empty() ? "(unit unknown)" : v.unit)
-          << "\n";
+          << "  value range: " << r.min << " .. " << r.max << " " << unitText(v) << "\n";
     }
     printNotes(out, notes);
   } catch (const InputError& e) {

@@ -18,21 +18,40 @@ namespace incise::app {
 namespace {
 
 constexpr const char* kUsage = R"(usage: incise mesh LABELS --label N[,M...] --out FILE [options]
+       incise mesh --repair MESH --out FILE
   LABELS            label map (NIfTI, NRRD, DICOM SEG-like NIfTI)
   --label N[,M...]  the segment(s); several labels form one object
   --out FILE        .stl, .obj, .ply, .off or .vtp (mm, patient frame LPS)
   --smooth S        windowed-sinc smoothing strength 0..1 (default 0.5; 0 = off)
   --triangles N     decimate to at most N triangles (default: no decimation)
   --cache DIR       cache folder (default $XDG_CACHE_HOME/incise); --no-cache to bypass
+  --repair          MESH is a mesh file (.stl .obj .ply .off .vtk .vtp): merge duplicates,
+                    split non-manifold places, stitch borders, fill holes, orient outward
 A mesh that is not closed and 2-manifold after repair is refused (exit 1) with the
 counts; clip with `incise sdf` (voxel clipping) instead.
 )";
+
+// --repair: the mesh file closed for depth-based clipping, with a report of what changed.
+int repairMeshFile(const std::filesystem::path& in, const std::filesystem::path& out) {
+  RepairOptions options;
+  options.fillHoles = true;
+  const RepairedMesh repaired = repairMesh(loadMesh(in), options);
+  const RepairReport& r = repaired.report;
+  std::cout << in.string() << ": before: " << r.before.describe() << "\n";
+  if (!r.usableForDepthClipping) {
+    std::cerr << "incise mesh: " << in.string() << ": " << r.message << "\n";
+    return 1;
+  }
+  saveMesh(out, repaired.mesh);
+  std::cout << "wrote " << out.string() << ": " << r.after.describe() << "\n" << r.message << "\n";
+  return 0;
+}
 
 }  // namespace
 
 int runMesh(const Args& args) {
   try {
-    ArgParser p(args, {"label", "out", "smooth", "triangles", "cache"}, {"no-cache"});
+    ArgParser p(args, {"label", "out", "smooth", "triangles", "cache"}, {"no-cache", "repair"});
     if (p.help() || p.positional().size() != 1) {
       (p.help() ? std::cout : std::cerr) << kUsage;
       return p.help() ? 0 : 2;
@@ -42,6 +61,7 @@ int runMesh(const Args& args) {
     const std::string ext = out.extension().string();
     if (ext != ".stl" && ext != ".obj" && ext != ".ply" && ext != ".off" && ext != ".vtp")
       throw UsageError("--out: '" + out.string() + "' must end in .stl, .obj, .ply, .off or .vtp");
+    if (p.has("repair")) return repairMeshFile(in, out);
     std::vector<int32_t> labels;
     try {
       labels = parseLabelSet(p.require("label"));

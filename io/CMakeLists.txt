@@ -1,5 +1,5 @@
 # io: the project's data model (Grid, Volume, LabelMap, TriangleMesh) and every file format.
-# vtk_bridge.cpp (and the DICOM reader for GDCM) are the only files that see third-party types.
+# vtk_bridge.cpp (and dicom_gdcm.cpp for GDCM) are the only files that see third-party types.
 add_library(incise_io
   grid.cpp
   volume.cpp
@@ -16,6 +16,10 @@ add_library(incise_io
   nrrd.cpp
   mesh_files.cpp
   dicom_series.cpp
+  dicom_assembly.cpp
+  dicom_gdcm.cpp
+  isolated.cpp
+  hounsfield.cpp
   vtk_bridge.cpp
 )
 target_include_directories(incise_io PUBLIC ${PROJECT_SOURCE_DIR})

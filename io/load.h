@@ -33,7 +33,8 @@ struct SeriesSummary {
 
 Volume loadVolume(const std::filesystem::path& path, const LoadOptions& options = {});
 LabelMap loadLabelMap(const std::filesystem::path& path, const LoadOptions& options = {});
-std::vector<SeriesSummary> listDicomSeries(const std::filesystem::path& folder);
+// Files in the folder that claim to be DICOM but cannot be read go to options.notes.
+std::vector<SeriesSummary> listDicomSeries(const std::filesystem::path& folder, const LoadOptions& options = {});
 // True when the file declares itself a label map (.seg.nrrd, NIfTI label intent, an
 // embedded or sidecar label table): what `incise info` uses to choose.
 bool looksLikeLabelMap(const std::filesystem::path& path);

@@ -18,7 +18,11 @@ void checkImageSize(const std::string& file, const std::string& field, uint64_t 
 }
 
 void addNote(const LoadOptions& options, const std::string& file, const std::string& text) {
-  if (options.notes) options.notes->push_back(file + ": " + text);
+  if (!options.notes) return;
+  const std::string note = file + ": " + text;
+  // The same fact seen twice (a folder listed, then loaded) is said once.
+  if (std::find(options.notes->begin(), options.notes->end(), note) == options.notes->end())
+    options.notes->push_back(note);
 }
 
 std::string lowerName(const std::filesystem::path& path) {

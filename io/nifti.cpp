@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "io/error.h"
+#include "io/hounsfield.h"
 #include "io/image_write.h"
 #include "io/label_table.h"
 #include "io/load_support.h"
@@ -126,11 +127,12 @@ void writeAtomically(const std::filesystem::path& path, const glm::ivec3& dims, 
 
 Volume readNiftiVolume(const std::filesystem::path& path, const LoadOptions& options) {
   const std::string file = path.string();
-  checkedHeader(file);
+  const NiftiHeader hdr = checkedHeader(file);
   vtkbridge::NiftiImage img = decode(file, options);
   const Grid grid = chooseGrid(img, file, options);
   Volume v(grid, std::move(img.voxels), img.slope, img.intercept);
   v.checkFinite(file);
+  recogniseHounsfield(v, {"", hdr.description + (hdr.intentName.empty() ? "" : " " + hdr.intentName)});
   return v;
 }
 

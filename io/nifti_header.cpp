@@ -55,6 +55,19 @@ uint64_t NiftiHeader::voxelBytes() const {
   return total;
 }
 
+namespace {
+
+// A fixed-size text field: up to the first NUL, printable characters only, trimmed.
+std::string text(const uint8_t* p, size_t n) {
+  std::string s;
+  for (size_t i = 0; i < n && p[i] != 0; ++i) s += (p[i] >= 32 && p[i] < 127) ? char(p[i]) : '?';
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  while (!s.empty() && s.front() == ' ') s.erase(s.begin());
+  return s;
+}
+
+}  // namespace
+
 NiftiHeader readNiftiHeader(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(path, "file", "does not exist");
   GzFile f(path);
@@ -87,6 +100,8 @@ NiftiHeader readNiftiHeader(const std::string& path) {
     hdr.sclInter = get<float>(h, 116, sw);
     hdr.qformCode = get<int16_t>(h, 252, sw);
     hdr.sformCode = get<int16_t>(h, 254, sw);
+    hdr.description = text(h + 148, 80);
+    hdr.intentName = text(h + 328, 16);
   } else {
     if (!f.read(h + 348, 540 - 348)) throw InputError(path, "header", "truncated NIfTI-2 header");
     if (std::memcmp(h + 4, "n+2", 4) != 0 && std::memcmp(h + 4, "ni2", 4) != 0)
@@ -104,6 +119,8 @@ NiftiHeader readNiftiHeader(const std::string& path) {
     hdr.qformCode = get<int32_t>(h, 344, sw);
     hdr.sformCode = get<int32_t>(h, 348, sw);
     hdr.intentCode = get<int32_t>(h, 504, sw);
+    hdr.description = text(h + 240, 80);
+    hdr.intentName = text(h + 508, 16);
   }
   if (hdr.dim[0] < 1 || hdr.dim[0] > 7)
     throw InputError(path, "dim[0]", "expected 1..7 dimensions, got " + std::to_string(hdr.dim[0]));

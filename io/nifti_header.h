@@ -23,6 +23,7 @@ struct NiftiHeader {
   int64_t voxOffset = 0;
   double sclSlope = 0.0, sclInter = 0.0;
   int qformCode = 0, sformCode = 0, intentCode = 0;
+  std::string description, intentName;  // descrip, intent_name (NUL-terminated text, trimmed)
   std::vector<NiftiExtension> extensions;
 
   uint64_t voxelBytes() const;  // product of dims 1..dim[0] times bitpix/8 (saturating)

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "io/error.h"
+#include "io/hounsfield.h"
 #include "io/label_table.h"
 #include "io/load_support.h"
 
@@ -338,6 +339,8 @@ Volume readNrrdVolume(const std::filesystem::path& path, const LoadOptions& opti
   NrrdImage img = readNrrd(path, options);
   Volume v(img.grid, std::move(img.voxels));
   v.checkFinite(path.string());
+  const auto units = img.header.fields.find("sample units");
+  recogniseHounsfield(v, {"", units == img.header.fields.end() ? "" : units->second});
   return v;
 }
 

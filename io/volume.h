@@ -34,7 +34,8 @@ class Volume {
   const VoxelBuffer& voxels() const { return voxels_; }
   double rescaleSlope() const { return slope_; }
   double rescaleIntercept() const { return intercept_; }
-  std::string unit;  // "HU", "" when unknown
+  std::string unit;        // "HU", "" when unknown
+  std::string unitSource;  // why the unit is known ("DICOM Modality CT", "the value range ...")
 
   double value(size_t linear) const;  // physical
   double value(int i, int j, int k) const { return value(grid_.linearIndex(i, j, k)); }

@@ -17,6 +17,9 @@
 #include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Polygon_mesh_processing/border.h>
+#include <CGAL/Polygon_mesh_processing/stitch_borders.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/helpers.h>
 
@@ -32,21 +35,26 @@ Point toPoint(const glm::dvec3& v) { return Point(v.x, v.y, v.z); }
 
 }  // namespace
 
-TriangleMesh repairMesh(const TriangleMesh& in, bool searchSelfIntersections, RepairStats& stats) {
-  stats = RepairStats{};
-  std::vector<Point> points;
+namespace {
+
+// The polygon soup of `in` (triangles with an index out of range dropped and counted).
+void toSoup(const TriangleMesh& in, std::vector<Point>& points, std::vector<std::vector<size_t>>& polygons,
+            RepairStats& stats) {
   points.reserve(in.vertices.size());
   for (const auto& v : in.vertices) points.push_back(toPoint(v));
-  std::vector<std::vector<size_t>> polygons;
   polygons.reserve(in.triangles.size());
   for (const auto& t : in.triangles) {
     if (t[0] >= points.size() || t[1] >= points.size() || t[2] >= points.size()) {
-      ++stats.polygonsRemoved;  // an index out of range: drop the triangle
+      ++stats.polygonsRemoved;
       continue;
     }
     polygons.push_back({t[0], t[1], t[2]});
   }
+}
 
+// Soup repair (duplicates, degenerate polygons), consistent orientation (splitting
+// non-manifold vertices and edges), then a halfedge mesh without degenerate faces.
+Mesh soupToMesh(std::vector<Point>& points, std::vector<std::vector<size_t>>& polygons, RepairStats& stats) {
   const size_t p0 = points.size(), f0 = polygons.size();
   PMP::repair_polygon_soup(points, polygons);
   stats.pointsMerged = p0 > points.size() ? p0 - points.size() : 0;
@@ -54,30 +62,46 @@ TriangleMesh repairMesh(const TriangleMesh& in, bool searchSelfIntersections, Re
   const size_t p1 = points.size();
   PMP::orient_polygon_soup(points, polygons);
   stats.pointsDuplicated = points.size() - p1;
-
   Mesh sm;
   PMP::polygon_soup_to_polygon_mesh(points, polygons, sm);
   const size_t facesBefore = sm.number_of_faces();
   stats.degenerateRemovalComplete = PMP::remove_degenerate_faces(sm);
   sm.collect_garbage();
   stats.degenerateFacesRemoved = facesBefore - sm.number_of_faces();
-  stats.closed = CGAL::is_closed(sm) && sm.number_of_faces() > 0;
+  return sm;
+}
 
-  if (searchSelfIntersections && sm.number_of_faces() > 0) {
-    std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>> pairs;
-    PMP::self_intersections(faces(sm), sm, std::back_inserter(pairs));
-    stats.selfIntersections = pairs.size();
-    stats.selfIntersectionsSearched = true;
+size_t cycleLength(const Mesh& sm, Mesh::Halfedge_index h) {
+  size_t n = 0;
+  for (auto e : CGAL::halfedges_around_face(h, sm)) {
+    (void)e;
+    ++n;
   }
-  if (stats.closed) {
-    if (stats.selfIntersectionsSearched && stats.selfIntersections == 0) {
-      // Nested components (the inner wall of a shell) get the orientation that bounds
-      // the solid between them.
-      PMP::orient_to_bound_a_volume(sm);
-      stats.orientedToBoundVolume = true;
+  return n;
+}
+
+// Stitches coincident borders, then closes each remaining hole up to the bound with a
+// minimal-area triangulation (CGAL's triangulate_hole).
+void fillHoles(Mesh& sm, const RepairSettings& settings, RepairStats& stats) {
+  stats.edgesStitched = PMP::stitch_borders(sm);
+  std::vector<Mesh::Halfedge_index> cycles;
+  PMP::extract_boundary_cycles(sm, std::back_inserter(cycles));
+  for (auto h : cycles) {
+    const size_t edges = cycleLength(sm, h);
+    std::vector<Mesh::Face_index> added;
+    if (edges <= settings.maxHoleEdges) PMP::triangulate_hole(sm, h, std::back_inserter(added));
+    if (added.empty()) {
+      ++stats.holesLeft;
+      stats.largestHoleLeft = std::max(stats.largestHoleLeft, edges);
+    } else {
+      ++stats.holesFilled;
+      stats.trianglesAdded += added.size();
     }
   }
+  sm.collect_garbage();
+}
 
+TriangleMesh fromMesh(const Mesh& sm) {
   TriangleMesh out;
   out.vertices.reserve(sm.number_of_vertices());
   for (auto v : sm.vertices()) {
@@ -94,6 +118,32 @@ TriangleMesh repairMesh(const TriangleMesh& in, bool searchSelfIntersections, Re
     }
     if (n == 3) out.triangles.push_back(t);
   }
+  return out;
+}
+
+}  // namespace
+
+TriangleMesh repairMesh(const TriangleMesh& in, const RepairSettings& settings, RepairStats& stats) {
+  stats = RepairStats{};
+  std::vector<Point> points;
+  std::vector<std::vector<size_t>> polygons;
+  toSoup(in, points, polygons, stats);
+  Mesh sm = soupToMesh(points, polygons, stats);
+  if (settings.fillHoles && !CGAL::is_closed(sm) && sm.number_of_faces() > 0) fillHoles(sm, settings, stats);
+  stats.closed = CGAL::is_closed(sm) && sm.number_of_faces() > 0;
+  if (settings.searchSelfIntersections && sm.number_of_faces() > 0) {
+    std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>> pairs;
+    PMP::self_intersections(faces(sm), sm, std::back_inserter(pairs));
+    stats.selfIntersections = pairs.size();
+    stats.selfIntersectionsSearched = true;
+  }
+  if (stats.closed && stats.selfIntersectionsSearched && stats.selfIntersections == 0) {
+    // Nested components (the inner wall of a shell) get the orientation that bounds
+    // the solid between them.
+    PMP::orient_to_bound_a_volume(sm);
+    stats.orientedToBoundVolume = true;
+  }
+  TriangleMesh out = fromMesh(sm);
   if (out.signedVolume() < 0.0) {
     for (auto& t : out.triangles) std::swap(t[1], t[2]);
     stats.reversed = true;

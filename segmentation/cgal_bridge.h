@@ -22,11 +22,21 @@ struct RepairStats {
   bool selfIntersectionsSearched = false;
   bool orientedToBoundVolume = false;  // orient_to_bound_a_volume applied (closed, no self-intersection)
   bool reversed = false;               // whole mesh reversed to make the volume positive
+  size_t edgesStitched = 0;      // pairs of coincident border edges stitched together (fillHoles)
+  size_t holesFilled = 0, trianglesAdded = 0;  // holes closed by triangulation (fillHoles)
+  size_t holesLeft = 0;          // holes not closed: longer than the bound or not triangulable
+  size_t largestHoleLeft = 0;    // edges around the largest hole left
+};
+
+struct RepairSettings {
+  bool searchSelfIntersections = true;
+  bool fillHoles = false;        // stitch coincident borders, then triangulate each hole
+  size_t maxHoleEdges = 10000;   // holes with more edges are left (and reported)
 };
 
 // Polygon-soup repair, manifold conversion, degenerate-face removal and orientation by
 // CGAL Polygon Mesh Processing.
-TriangleMesh repairMesh(const TriangleMesh& in, bool searchSelfIntersections, RepairStats& stats);
+TriangleMesh repairMesh(const TriangleMesh& in, const RepairSettings& settings, RepairStats& stats);
 
 // An AABB tree over a triangle soup (degenerate triangles left out): distances and line
 // crossings. Queries are const and may run on several threads at once.

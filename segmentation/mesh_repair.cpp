@@ -16,7 +16,11 @@ RepairedMesh repairMesh(const TriangleMesh& mesh, const RepairOptions& options) 
     return out;
   }
   cgal::RepairStats s;
-  out.mesh = cgal::repairMesh(mesh, options.searchSelfIntersections, s);
+  cgal::RepairSettings settings;
+  settings.searchSelfIntersections = options.searchSelfIntersections;
+  settings.fillHoles = options.fillHoles;
+  settings.maxHoleEdges = options.maxHoleEdges;
+  out.mesh = cgal::repairMesh(mesh, settings, s);
   r.after = analyzeMesh(out.mesh);
   r.verticesMerged = s.pointsMerged;
   r.trianglesRemoved = s.polygonsRemoved;
@@ -24,6 +28,11 @@ RepairedMesh repairMesh(const TriangleMesh& mesh, const RepairOptions& options) 
   r.degenerateRemoved = s.degenerateFacesRemoved;
   r.selfIntersections = s.selfIntersections;
   r.selfIntersectionsSearched = s.selfIntersectionsSearched;
+  r.edgesStitched = s.edgesStitched;
+  r.holesFilled = s.holesFilled;
+  r.trianglesAdded = s.trianglesAdded;
+  r.holesLeft = s.holesLeft;
+  r.largestHoleLeft = s.largestHoleLeft;
   r.reoriented = s.reversed || r.before.inconsistentEdges > 0 || (s.orientedToBoundVolume && r.before.signedVolume < 0);
 
   const MeshReport& a = r.after;
@@ -40,6 +49,12 @@ RepairedMesh repairMesh(const TriangleMesh& mesh, const RepairOptions& options) 
   did(r.trianglesRemoved, "degenerate/duplicate triangles removed");
   did(r.verticesSplit, "vertices split at non-manifold places");
   did(r.degenerateRemoved, "degenerate faces collapsed");
+  did(r.edgesStitched, "border edge pairs stitched");
+  if (r.holesFilled > 0) {
+    m << (any ? ", " : "repaired: ") << r.holesFilled << " hole" << (r.holesFilled == 1 ? "" : "s") << " filled with "
+      << r.trianglesAdded << " triangles";
+    any = true;
+  }
   if (r.reoriented) {
     m << (any ? ", " : "repaired: ") << "orientation made consistent and outward";
     any = true;
@@ -56,6 +71,9 @@ RepairedMesh repairMesh(const TriangleMesh& mesh, const RepairOptions& options) 
       << " non-manifold edges, " << a.inconsistentEdges << " inconsistently oriented edges, "
       << a.degenerateTriangles << " degenerate triangles, " << a.components << " components remain after repair";
     if (!(a.signedVolume > 0.0)) m << ", enclosed volume " << a.signedVolume << " mm^3";
+    if (r.holesLeft > 0)
+      m << "; " << r.holesLeft << " hole" << (r.holesLeft == 1 ? "" : "s") << " could not be closed (largest "
+        << r.largestHoleLeft << " edges)";
     m << ". Use voxel clipping (a signed distance volume of the segment) instead.";
   }
   r.message = m.str();

@@ -6,6 +6,7 @@ add_executable(incise_segmentation_tests
   test_clip_shapes.cpp
   test_sdf_volume.cpp
   test_real_data.cpp
+  test_mesh_repair.cpp
 )
 target_link_libraries(incise_segmentation_tests PRIVATE incise_segmentation incise_test_support
   GTest::gtest_main incise_warnings)
