@@ -232,7 +232,7 @@ class Batch {
 
   void fail(size_t index, const std::string& why) {
     results_[index].ok = false;
-    results_[index].field = "DICOM";
+    results_[index].field = limits_.field;
     results_[index].problem = why;
     finish(index);
   }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "io/error.h"
+#include "io/isolated.h"
 #include "io/image_write.h"
 #include "io/load_support.h"
 #include "io/vtk_bridge.h"
@@ -206,6 +207,49 @@ void validateMesh(const TriangleMesh& mesh, const std::string& file) {
                                             " of " + std::to_string(mesh.vertices.size()));
 }
 
+namespace {
+
+std::string serializeMesh(const TriangleMesh& m) {
+  const uint64_t nv = m.vertices.size(), nt = m.triangles.size();
+  std::string out(16 + nv * sizeof(glm::dvec3) + nt * sizeof(m.triangles[0]), '\0');
+  std::memcpy(out.data(), &nv, 8);
+  std::memcpy(out.data() + 8, &nt, 8);
+  std::memcpy(out.data() + 16, m.vertices.data(), nv * sizeof(glm::dvec3));
+  std::memcpy(out.data() + 16 + nv * sizeof(glm::dvec3), m.triangles.data(), nt * sizeof(m.triangles[0]));
+  return out;
+}
+
+TriangleMesh deserializeMesh(const std::string& bytes, const std::string& file) {
+  uint64_t nv = 0, nt = 0;
+  if (bytes.size() >= 16) {
+    std::memcpy(&nv, bytes.data(), 8);
+    std::memcpy(&nt, bytes.data() + 8, 8);
+  }
+  TriangleMesh m;
+  if (bytes.size() < 16 || nv > bytes.size() || nt > bytes.size() ||
+      bytes.size() != 16 + nv * sizeof(glm::dvec3) + nt * sizeof(m.triangles[0]))
+    throw InputError(file, "VTK", "the reader process sent a truncated mesh");
+  m.vertices.resize(nv);
+  m.triangles.resize(nt);
+  std::memcpy(m.vertices.data(), bytes.data() + 16, nv * sizeof(glm::dvec3));
+  std::memcpy(m.triangles.data(), bytes.data() + 16 + nv * sizeof(glm::dvec3), nt * sizeof(m.triangles[0]));
+  return m;
+}
+
+// VTK's PLY, legacy and XML readers crash on some corrupt files (the legacy reader
+// dereferences null in vtkDataReader::ReadString, found by the mesh fuzzer): they run in a
+// reader process like GDCM (io/isolated.h).
+TriangleMesh readThroughVtk(const std::string& file) {
+  IsolationLimits limits;
+  limits.secondsPerItem = 120.0;
+  limits.field = "VTK";
+  const auto r = runIsolated(1, [&](size_t) { return serializeMesh(vtkbridge::readPolyMesh(file)); }, limits);
+  if (!r[0].ok) throw InputError(file, r[0].field, r[0].problem);
+  return deserializeMesh(r[0].data, file);
+}
+
+}  // namespace
+
 TriangleMesh readMeshFile(const std::filesystem::path& path) {
   const std::string n = lowerName(path);
   const std::string file = path.string();
@@ -214,7 +258,7 @@ TriangleMesh readMeshFile(const std::filesystem::path& path) {
   if (endsWith(n, ".stl")) mesh = readStl(path);
   else if (endsWith(n, ".obj")) mesh = readObj(path);
   else if (endsWith(n, ".off")) mesh = readOff(path);
-  else if (endsWith(n, ".ply") || endsWith(n, ".vtk") || endsWith(n, ".vtp")) mesh = vtkbridge::readPolyMesh(file);
+  else if (endsWith(n, ".ply") || endsWith(n, ".vtk") || endsWith(n, ".vtp")) mesh = readThroughVtk(file);
   else throw InputError(file, "extension", "not a mesh format (.stl .obj .ply .off .vtk .vtp)");
   validateMesh(mesh, file);
   return mesh;

@@ -6,8 +6,10 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
+#include <type_traits>
 
 #include "io/error.h"
 #include "io/hounsfield.h"
@@ -203,6 +205,20 @@ VoxelBuffer decodeVoxels(const std::string& file, Raw type, const std::string& b
   throw InputError(file, "type", "unsupported");
 }
 
+// One ASCII value stored as T; a value T cannot hold (NaN, out of range) is refused, not
+// converted (the conversion is undefined behaviour; found by the nrrd fuzzer).
+template <typename T>
+void storeAscii(const std::string& file, double v, size_t i, char* p) {
+  const bool fits = std::is_floating_point_v<T>
+                        ? !std::isnan(v)
+                        : (v >= double(std::numeric_limits<T>::lowest()) && v < double(std::numeric_limits<T>::max()) + 1.0);
+  if (!fits)
+    throw InputError(file, "data", "ascii value " + std::to_string(i) + " (" + std::to_string(v) +
+                                       ") does not fit the declared type");
+  const T x = T(v);
+  std::memcpy(p, &x, sizeof x);
+}
+
 std::string asciiToBytes(const std::string& file, const std::string& text, Raw type, size_t n) {
   std::string out(n * rawSize(type), '\0');
   std::istringstream s(text);
@@ -211,16 +227,16 @@ std::string asciiToBytes(const std::string& file, const std::string& text, Raw t
     if (!(s >> v)) throw InputError(file, "data", "ascii data ends after " + std::to_string(i) + " values");
     char* p = out.data() + i * rawSize(type);
     switch (type) {
-      case Raw::U8: { uint8_t x = uint8_t(v); std::memcpy(p, &x, 1); break; }
-      case Raw::I8: { int8_t x = int8_t(v); std::memcpy(p, &x, 1); break; }
-      case Raw::I16: { int16_t x = int16_t(v); std::memcpy(p, &x, 2); break; }
-      case Raw::U16: { uint16_t x = uint16_t(v); std::memcpy(p, &x, 2); break; }
-      case Raw::I32: { int32_t x = int32_t(v); std::memcpy(p, &x, 4); break; }
-      case Raw::U32: { uint32_t x = uint32_t(v); std::memcpy(p, &x, 4); break; }
-      case Raw::I64: { int64_t x = int64_t(v); std::memcpy(p, &x, 8); break; }
-      case Raw::U64: { uint64_t x = uint64_t(v); std::memcpy(p, &x, 8); break; }
-      case Raw::F32: { float x = float(v); std::memcpy(p, &x, 4); break; }
-      case Raw::F64: std::memcpy(p, &v, 8); break;
+      case Raw::U8: storeAscii<uint8_t>(file, v, i, p); break;
+      case Raw::I8: storeAscii<int8_t>(file, v, i, p); break;
+      case Raw::I16: storeAscii<int16_t>(file, v, i, p); break;
+      case Raw::U16: storeAscii<uint16_t>(file, v, i, p); break;
+      case Raw::I32: storeAscii<int32_t>(file, v, i, p); break;
+      case Raw::U32: storeAscii<uint32_t>(file, v, i, p); break;
+      case Raw::I64: storeAscii<int64_t>(file, v, i, p); break;
+      case Raw::U64: storeAscii<uint64_t>(file, v, i, p); break;
+      case Raw::F32: storeAscii<float>(file, v, i, p); break;
+      case Raw::F64: storeAscii<double>(file, v, i, p); break;
     }
   }
   return out;

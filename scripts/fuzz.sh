@@ -5,6 +5,7 @@
 # seeds build-fuzz/corpus/<target>/ from ../shared/data (fuzz/make_seeds.py) and the kept
 # regressions, and leaves any crasher in build-fuzz/findings/<target>/. Prints one line per
 # target: executions, corpus size, findings. Exit 1 when something was found.
+# INCISE_FUZZ_BIN=DIR runs the harnesses already built in DIR (no configure or build).
 # A finding becomes a regression: minimise it (fuzz_<target> -minimize_crash=1 FILE), copy it
 # to fuzz/regressions/<target>/, fix the reader; the normal test suite then reads it.
 set -uo pipefail
@@ -20,13 +21,18 @@ mapfile -t pkgs < <(sed -n 's/^# fuzz: *//p' "$here/deps/debian-packages.txt")
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || apt-get install -y "$p" || exit 2
 done
-if [ ! -f "$build/build.ninja" ]; then
+bin="${INCISE_FUZZ_BIN:-}"
+if [ -z "$bin" ] && [ ! -f "$build/build.ninja" ]; then
   cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DINCISE_FUZZ=ON \
     -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 > "$build.configure.log" 2>&1 \
     || { cat "$build.configure.log"; exit 2; }
 fi
-cmake --build "$build" --target incise_fuzzers --parallel "$(nproc)" > "$build/fuzz-build.log" 2>&1 \
-  || { tail -n 40 "$build/fuzz-build.log"; exit 2; }
+if [ -z "$bin" ]; then
+  cmake --build "$build" --target incise_fuzzers --parallel "$(nproc)" > "$build/fuzz-build.log" 2>&1 \
+    || { tail -n 40 "$build/fuzz-build.log"; exit 2; }
+  bin="$build/fuzz"
+fi
+mkdir -p "$build"
 python3 "$here/fuzz/make_seeds.py" "$shared" "$here" "$build/corpus" || exit 2
 
 # The child processes of the DICOM reader get a null (bad_alloc) for absurd sizes instead of
@@ -41,7 +47,7 @@ for t in "${targets[@]}"; do
   max_len=65536
   case "$t" in dicom_file|nifti) max_len=400000 ;; esac
   log="$build/fuzz-$t.log"
-  "$build/fuzz/fuzz_$t" "$corpus" -max_total_time="$seconds" -max_len="$max_len" -timeout=60 \
+  "$bin/fuzz_$t" "$corpus" -max_total_time="$seconds" -max_len="$max_len" -timeout=60 \
     -rss_limit_mb=4096 -malloc_limit_mb=4096 -print_final_stats=1 -artifact_prefix="$findings/" > "$log" 2>&1
   rc=$?
   runs="$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -n 1)"
