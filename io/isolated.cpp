@@ -62,6 +62,9 @@ uint64_t addressSpaceBytes() {
 
 [[noreturn]] void childMain(size_t start, size_t count, const std::function<std::string(size_t)>& work,
                             const IsolationLimits& limits, int out) {
+  // Handlers the parent installed (libFuzzer's and the sanitizers' crash reporters, an
+  // application's) must not run here: the child dies plainly and the parent reports it.
+  for (const int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) ::signal(sig, SIG_DFL);
   if (!underAddressSanitizer()) {
     const rlimit r{addressSpaceBytes() + limits.extraBytes, addressSpaceBytes() + limits.extraBytes};
     ::setrlimit(RLIMIT_AS, &r);

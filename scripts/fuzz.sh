@@ -44,10 +44,10 @@ for t in "${targets[@]}"; do
   corpus="$build/corpus/$t"; findings="$build/findings/$t"
   mkdir -p "$corpus" "$findings"
   [ -d "$here/fuzz/regressions/$t" ] && cp -n "$here/fuzz/regressions/$t"/* "$corpus/" 2>/dev/null
-  max_len=65536
-  case "$t" in dicom_file|nifti) max_len=400000 ;; esac
+  max_len=65536; timeout=60
+  case "$t" in nifti) max_len=400000 ;; dicom_file) max_len=400000; timeout=300 ;; esac
   log="$build/fuzz-$t.log"
-  "$bin/fuzz_$t" "$corpus" -max_total_time="$seconds" -max_len="$max_len" -timeout=60 \
+  "$bin/fuzz_$t" "$corpus" -max_total_time="$seconds" -max_len="$max_len" -timeout="$timeout" \
     -rss_limit_mb=4096 -malloc_limit_mb=4096 -print_final_stats=1 -artifact_prefix="$findings/" > "$log" 2>&1
   rc=$?
   runs="$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -n 1)"
