@@ -1,6 +1,7 @@
 // A child process per batch of items (see isolated.h).
 #include "io/isolated.h"
 
+#include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/mman.h>
@@ -130,6 +131,9 @@ class Batch {
       : count_(count), limits_(limits), results_(results), finished_(finished), done_(done), next_(start) {
     int data[2];
     if (::pipe(data) != 0) throw std::runtime_error("cannot create a pipe for the decoder process");
+    // A 1 MiB pipe (Linux's default maximum) instead of 64 KiB: a decoded slice crosses in a
+    // few writes, not dozens of round trips between the two processes.
+    ::fcntl(data[1], F_SETPIPE_SZ, 1 << 20);
     err_ = ::memfd_create("incise-decoder-stderr", MFD_CLOEXEC);
     std::fflush(stdout);
     std::fflush(stderr);
@@ -164,15 +168,15 @@ class Batch {
       if (n < 0 && errno == EINTR) continue;
       if (n < 0) throw std::runtime_error("poll failed while waiting for the decoder process");
       if (fds[0].revents & (POLLIN | POLLHUP)) {
-        char chunk[1 << 16];
-        const ssize_t r = ::read(data_, chunk, sizeof chunk);
+        chunk_.resize(1 << 20);
+        const ssize_t r = ::read(data_, chunk_.data(), chunk_.size());
         if (r < 0 && errno == EINTR) continue;
         if (r <= 0) {
           ::close(data_);
           data_ = -1;
           break;
         }
-        buffer_.append(chunk, size_t(r));
+        buffer_.append(chunk_.data(), size_t(r));
         if (parse()) since = Clock::now();
       }
     }
@@ -276,6 +280,7 @@ class Batch {
   pid_t pid_ = -1;
   int data_ = -1, err_ = -1;
   std::string buffer_;
+  std::vector<char> chunk_;
   size_t current_ = 0, next_ = 0;
   bool busy_ = false;
 };
