@@ -1,7 +1,13 @@
 # app: the `incise` command line. incise_cli holds everything but main() so tests can
 # drive the scene file and the commands.
 add_library(incise_cli
-  arg_parser.cpp
+  cli.cpp
+  framing.cpp
+  clip_options.cpp
+  image_output.cpp
+  views.cpp
+  legend.cpp
+  text/glyph_raster.cpp
   scene_file.cpp
   scene_data.cpp
   render_backend.cpp
@@ -13,6 +19,7 @@ add_library(incise_cli
 )
 target_link_libraries(incise_cli PUBLIC incise_render_gl incise_render_core incise_segmentation incise_io
   PRIVATE incise_warnings nlohmann_json::nlohmann_json)
+target_link_libraries(incise_cli PUBLIC CLI11::CLI11 PRIVATE Freetype::Freetype)
 
 add_executable(incise main.cpp)
 target_link_libraries(incise PRIVATE incise_cli incise_warnings)

@@ -2,8 +2,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
+#include "app/cli.h"
 #include "app/commands.h"
 #include "io/error.h"
 #include "io/grid_mapping.h"
@@ -12,13 +14,11 @@
 namespace incise::app {
 namespace {
 
-const char* kUsage =
-    "usage: incise info PATH [--series N|UID] [--labels] [--resample]\n"
-    "  PATH: a DICOM folder or file, .nii/.nii.gz, .nrrd/.nhdr/.seg.nrrd, or a mesh\n"
-    "        (.stl .obj .ply .off .vtk .vtp)\n"
-    "  --series   choose a series in a folder holding several\n"
-    "  --labels   read the image as a label map\n"
-    "  --resample allow resampling an irregular or tilted DICOM series\n";
+struct InfoArgs {
+  std::string path;
+  LoadOptions options;
+  bool asLabels = false;
+};
 
 void printGrid(std::ostream& out, const Grid& g) {
   out << "  dimensions:  " << g.dims.x << " x " << g.dims.y << " x " << g.dims.z << " voxels\n"
@@ -34,22 +34,11 @@ void printNotes(std::ostream& out, const std::vector<std::string>& notes) {
   for (const auto& n : notes) out << "  note: " << n << "\n";
 }
 
-}  // namespace
-
-int runInfo(const Args& args) {
-  std::string path;
-  LoadOptions options;
-  bool asLabels = false;
-  for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--series" && i + 1 < args.size()) options.series = args[++i];
-    else if (args[i] == "--labels") asLabels = true;
-    else if (args[i] == "--resample") options.allowResample = true;
-    else if (args[i] == "-h" || args[i] == "--help") { std::cout << kUsage; return 0; }
-    else if (!args[i].empty() && args[i][0] == '-') { std::cerr << "incise info: unknown option " << args[i] << "\n" << kUsage; return 2; }
-    else if (path.empty()) path = args[i];
-    else { std::cerr << kUsage; return 2; }
-  }
-  if (path.empty()) { std::cerr << kUsage; return 2; }
+int runInfo(InfoArgs a) {
+  const std::string& path = a.path;
+  LoadOptions& options = a.options;
+  const bool asLabels = a.asLabels;
+  if (path.empty()) throw UsageError("expected a PATH");
   std::vector<std::string> notes;
   options.notes = &notes;
   std::ostringstream out;
@@ -102,6 +91,20 @@ int runInfo(const Args& args) {
   }
   std::cout << out.str();
   return 0;
+}
+
+}  // namespace
+
+void addInfoCommand(CLI::App& root) {
+  auto a = std::make_shared<InfoArgs>();
+  CLI::App& cmd = addCommand(root, "info", "describe a volume, label map, DICOM folder or mesh");
+  cmd.add_option("PATH", a->path,
+                 "a DICOM folder or file, .nii/.nii.gz, .nrrd/.nhdr/.seg.nrrd, or a mesh (.stl .obj .ply .off .vtk "
+                 ".vtp)");
+  cmd.add_option("--series", a->options.series, "choose a series in a folder holding several")->type_name("N|UID");
+  cmd.add_flag("--labels", a->asLabels, "read the image as a label map");
+  cmd.add_flag("--resample", a->options.allowResample, "allow resampling an irregular or tilted DICOM series");
+  onRun(cmd, [a] { return runInfo(*a); });
 }
 
 }  // namespace incise::app

@@ -1,147 +1,306 @@
-// incise render: one scene to one image, offscreen.
+// incise render: one scene to one image (or a set of views), offscreen.
 #include <filesystem>
-#include <fstream>
 #include <iostream>
+#include <memory>
+#include <sstream>
 
-#include "app/arg_parser.h"
+#include "app/cli.h"
+#include "app/clip_options.h"
 #include "app/commands.h"
+#include "app/framing.h"
+#include "app/image_output.h"
+#include "app/legend.h"
 #include "app/render_backend.h"
 #include "app/scene_data.h"
 #include "app/scene_file.h"
+#include "app/views.h"
 #include "io/error.h"
 #include "segmentation/geometry_cache.h"
 
 namespace incise::app {
 
 namespace {
-constexpr const char* kUsage = R"(usage: incise render [VOLUME | --phantom NAME] [options] --out IMAGE.png
 
-  VOLUME               NIfTI (.nii, .nii.gz), NRRD (.nrrd, .nhdr) or a DICOM folder
-  --phantom NAME       fig9 | segmentation | segmentation-aniso | segmentation-oblique
-  --labels FILE        label map for the volume
-  --series N|UID       DICOM folder with several series
-  --scene FILE.json    a scene file (options given here override it)
-  --out FILE.png       output image (written only when the render succeeds)
-  --size WxH           image size (default 512x512)
-  --camera AZ,EL[,DIST]  orbit camera angles in degrees (and distance in mm)
-  --projection perspective|orthographic
-  --tf PRESET|FILE     ct-bone | ct-soft-tissue | ct-angio | mr-default | fig9 | grayscale,
-                       or a .json file: {"window", "level", "points": [[u, r, g, b, opacity], ...]}
-  --window W --level L transfer-function window/level (physical units, e.g. HU)
-  --step MM            sampling distance dx along the ray (default 0.5 mm)
-  --reference-step MM  the CPU reference's step (default dx / 4)
-  --backend gl|cpu     GL (default) or the CPU reference
-  --renderer auto|ray|slice  which GL renderer (auto: the ray caster unless the clip
-                       technique is one of the paper's slice techniques)
-  --context osmesa|egl offscreen GL context (default osmesa)
-  --report FILE.json   write the render report (timings, layers, warnings)
-  --cache DIR          cache for segment meshes (default $XDG_CACHE_HOME/incise); --no-cache to bypass
-  --save-scene FILE    write the complete scene used, to reproduce the image exactly
-  --float              also write a float image (IMAGE.pfm)
+// The options as given (empty: not given, so the scene file's value stays).
+struct RenderArgs {
+  std::string volume, phantom, labels, series, scene, out, size, camera, projection, tf, window, level, step,
+      referenceStep, backend = "gl", renderer, context = "osmesa", cache, report, saveScene, phantomSize;
+  bool floatOutput = false, noCache = false;
+  // Output for illustrations.
+  std::string frame, background, bitDepth, samples, views, turntable, legend;
+  ClipArgs clip;
+};
 
-With no volume, scene or phantom, renders the built-in default scene.
-)";
+// --background, --bit-depth, --samples.
+void applyOutputOptions(const RenderArgs& a, Scene& scene) {
+  RenderSettings& r = scene.render;
+  if (a.background == "transparent") {
+    r.transparentBackground = true;
+  } else if (!a.background.empty()) {
+    const auto c = parseNumbers("--background", a.background);
+    for (double v : c)
+      if (v < 0.0 || v > 1.0) throw UsageError("--background: expected R,G,B in [0, 1] or transparent, got '" + a.background + "'");
+    r.background = glm::dvec3(c[0], c[1], c[2]);
+    r.transparentBackground = false;
+  }
+  if (!a.bitDepth.empty()) r.bitDepth = std::stoi(a.bitDepth);
+  if (!a.samples.empty()) r.samples = std::stoi(a.samples);
+  if (std::max(r.width, r.height) * r.samples > 16384)
+    throw UsageError("--samples: " + std::to_string(r.samples) + " x " + std::to_string(std::max(r.width, r.height)) +
+                     " pixels is more than 16384 a side; lower --samples or --size");
+}
+
+// The scene the options describe: the default scene, a scene file or a volume, then
+// every option given on top.
+Scene sceneFromArgs(const RenderArgs& a) {
+  Scene scene = defaultScene();
+  if (!a.scene.empty()) scene = readSceneFile(a.scene);
+  if (!a.volume.empty() || !a.phantom.empty()) {
+    if (!a.volume.empty() && !a.phantom.empty()) throw UsageError("give either VOLUME or --phantom, not both");
+    // A volume given on the command line replaces the default scene's content.
+    if (a.scene.empty()) {
+      scene = Scene{};
+      scene.render = defaultScene().render;
+    }
+    scene.volume = VolumeSource{};
+    if (!a.volume.empty()) scene.volume.path = a.volume;
+    else scene.volume.phantom = a.phantom;
+  }
+  if (!a.labels.empty()) scene.volume.labelsPath = a.labels;
+  if (!a.series.empty()) scene.volume.series = a.series;
+  if (!a.phantomSize.empty()) scene.volume.phantomSize = std::stoi(a.phantomSize);
+  if (!a.size.empty()) parseImageSize("--size", a.size, scene.render.width, scene.render.height);
+  if (!a.step.empty()) scene.render.stepMm = std::stod(a.step);
+  if (!a.referenceStep.empty()) scene.render.referenceStepMm = std::stod(a.referenceStep);
+  scene.render.floatOutput = scene.render.floatOutput || a.floatOutput;
+  if (!a.renderer.empty()) scene.render.renderer = enumFromName<RendererChoice>(a.renderer);
+  if (!a.projection.empty()) scene.camera.projection = enumFromName<Projection>(a.projection);
+  if (!a.tf.empty()) {
+    if (a.tf.size() > 5 && a.tf.substr(a.tf.size() - 5) == ".json") {
+      scene.tf = readTransferFunctionFile(a.tf);  // InputError names the file and field
+    } else {
+      try {
+        scene.tf = TransferFunction::preset(a.tf);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--tf: ") + e.what() + " (or a .json transfer-function file)");
+      }
+    }
+    scene.tfSet = true;
+  }
+  return scene;
+}
+
+// --camera AZ,EL[,DIST]: the orbit angles, framing `corners` (at DIST mm when given).
+void applyCameraOption(const RenderArgs& a, Scene& scene, const std::vector<glm::dvec3>& corners) {
+  if (a.camera.empty()) return;
+  const auto c = parseNumbers("--camera", a.camera);
+  if (c.size() == 3 && !(c[2] > 0)) throw UsageError("--camera: expected a distance > 0");
+  if (c[1] < -90 || c[1] > 90) throw UsageError("--camera: expected an elevation in [-90, 90], got '" + a.camera + "'");
+  Camera framed;
+  framed.azimuthDeg = c[0];
+  framed.elevationDeg = c[1];
+  framed.projection = scene.camera.projection;
+  framed.fovYDeg = scene.camera.fovYDeg;
+  scene.camera = framed;
+  frameCamera(scene, corners);
+  if (c.size() == 3) {  // the same target, from the distance asked for
+    scene.camera.distance = c[2];
+    frameCamera(scene, corners, Camera::Keep{true, true, false, false});
+  }
+}
+
+// The views asked for (--views, --turntable); empty: the scene's one camera.
+std::vector<ViewAngles> viewsFromArgs(const RenderArgs& a, const Scene& scene) {
+  if (!a.views.empty() && !a.turntable.empty()) throw UsageError("--views and --turntable: give one of them");
+  if (!a.views.empty()) return parseViews("--views", a.views);
+  if (!a.turntable.empty()) return turntable(std::stoi(a.turntable), scene.camera.azimuthDeg, scene.camera.elevationDeg);
+  return {};
+}
+
+struct Outputs {
+  std::filesystem::path image, report, scene;
+};
+
+// Renders `scene` and writes what was asked for; returns the image (straight alpha).
+ImageRGBA renderAndWrite(const RenderArgs& a, const Scene& scene, const VolumeData& data, const Outputs& out) {
+  RenderReport report;
+  if (!cameraSeesVolume(scene.camera, data.grid, scene.render.width, scene.render.height))
+    report.warnings.push_back(cameraSeesNothingWarning(scene.camera, data.grid));
+  const std::filesystem::path cacheDir =
+      a.noCache ? std::filesystem::path()
+                : (a.cache.empty() ? GeometryCache::defaultDirectory() : std::filesystem::path(a.cache));
+  OutputImage image = renderOutputImage(scene, data, a.backend, a.context, report, cacheDir);
+  writeOutputPng(out.image, image, scene.render);
+  if (scene.render.floatOutput) writePfm(std::filesystem::path(out.image).replace_extension(".pfm"), image.image);
+  if (!out.report.empty()) {
+    const std::string j = report.toJson() + "\n";
+    writeFileAtomically(out.report, std::vector<uint8_t>(j.begin(), j.end()));
+  }
+  if (!out.scene.empty()) writeSceneFile(out.scene, scene);
+  for (const auto& n : report.notes) std::cerr << "incise render: " << n << "\n";
+  for (const auto& w : report.warnings) std::cerr << "incise render: warning: " << w << "\n";
+  std::cout << "wrote " << std::filesystem::absolute(out.image).lexically_normal().string() << " ("
+            << image.image.width << "x" << image.image.height << ", " << report.backend << ", " << report.frameMs
+            << " ms)\n";
+  if (image.premultiplied)
+    for (size_t p = 0; p < image.image.rgba.size(); p += 4) {
+      const float al = image.image.rgba[p + 3];
+      for (int c = 0; c < 3; ++c) image.image.rgba[p + c] = al > 0.0f ? image.image.rgba[p + c] / al : 0.0f;
+    }
+  return image.image;
+}
+
+std::string angleCaption(const ViewAngles& v) {
+  std::ostringstream s;
+  s << "az " << v.azimuthDeg << "  el " << v.elevationDeg;
+  return s.str();
+}
+
+int runRender(const RenderArgs& a) {
+  if (a.out.empty()) throw UsageError("--out is required");
+  Scene scene = sceneFromArgs(a);
+  std::vector<std::string> notes;
+  applyClipOptions(a.clip, scene, notes);
+  applyOutputOptions(a, scene);
+  const std::vector<ViewAngles> views = viewsFromArgs(a, scene);
+  LoadedScene loaded = loadSceneData(scene);
+  // Window/level adjust whatever transfer function the scene ended up with.
+  if (!a.window.empty()) scene.tf.window = std::stod(a.window);
+  if (!a.level.empty()) scene.tf.level = std::stod(a.level);
+  const FrameMode frame = a.frame.empty() ? FrameMode::Volume : enumFromName<FrameMode>(a.frame);
+  const std::vector<glm::dvec3> corners = framedCorners(scene, loaded.data, frame, &notes);
+  applyCameraOption(a, scene, corners);
+  if (!a.frame.empty() && a.camera.empty()) frameCamera(scene, corners);  // the scene's angles, framed anew
+  for (const auto& n : loaded.notes) std::cerr << "incise render: " << n << "\n";
+  for (const auto& n : notes) std::cerr << "incise render: " << n << "\n";
+
+  if (views.empty()) {
+    renderAndWrite(a, scene, loaded.data, {a.out, a.report, a.saveScene});
+  } else {
+    std::vector<ImageRGBA> frames;
+    std::vector<std::string> captions;
+    for (size_t i = 0; i < views.size(); ++i) {
+      Scene v = scene;
+      v.camera.azimuthDeg = views[i].azimuthDeg;
+      v.camera.elevationDeg = views[i].elevationDeg;
+      frameCamera(v, corners);
+      auto numbered = [&](const std::string& p) {
+        return p.empty() ? std::filesystem::path() : numberedPath(p, i, views.size());
+      };
+      frames.push_back(renderAndWrite(a, v, loaded.data, {numbered(a.out), numbered(a.report), numbered(a.saveScene)}));
+      captions.push_back(angleCaption(views[i]));
+    }
+    const auto sheet = sheetPath(a.out);
+    writePng(sheet, contactSheet(frames, captions));
+    std::cout << "wrote " << std::filesystem::absolute(sheet).lexically_normal().string() << " (contact sheet, "
+              << frames.size() << " views)\n";
+  }
+  if (!a.legend.empty()) {
+    const auto entries = legendEntries(scene, loaded.data);
+    if (entries.empty())
+      std::cerr << "incise render: note: --legend: the scene has no label map, so the legend lists no segments\n";
+    writePng(a.legend, legendImage(entries));
+    std::cout << "wrote " << std::filesystem::absolute(a.legend).lexically_normal().string() << " (legend, "
+              << entries.size() << " segments)\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
-int runRender(const Args& args) {
-  try {
-    ArgParser p(args,
-                {"phantom", "labels", "series", "scene", "out", "size", "camera", "projection", "tf", "window",
-                 "level", "step", "reference-step", "backend", "renderer", "context", "cache", "report", "save-scene", "phantom-size"},
-                {"float", "no-cache"});
-    if (p.help()) {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (p.positional().size() > 1) throw UsageError("expected at most one VOLUME argument");
-    const std::string out = p.require("out");
-
-    Scene scene = defaultScene();
-    if (auto sf = p.get("scene")) scene = readSceneFile(*sf);
-    if (!p.positional().empty() || p.has("phantom")) {
-      if (!p.positional().empty() && p.has("phantom")) throw UsageError("give either VOLUME or --phantom, not both");
-      // A volume given on the command line replaces the default scene's content.
-      if (!p.has("scene")) {
-        scene = Scene{};
-        scene.render = defaultScene().render;
-      }
-      scene.volume = VolumeSource{};
-      if (!p.positional().empty()) scene.volume.path = p.positional()[0];
-      else scene.volume.phantom = *p.get("phantom");
-    }
-    if (auto v = p.get("labels")) scene.volume.labelsPath = *v;
-    if (auto v = p.get("series")) scene.volume.series = *v;
-    scene.volume.phantomSize = p.integer("phantom-size", scene.volume.phantomSize, 0, 1024);
-    p.size("size", scene.render.width, scene.render.height);
-    scene.render.stepMm = p.number("step", scene.render.stepMm, 1e-3, 100.0);
-    scene.render.referenceStepMm = p.number("reference-step", scene.render.referenceStepMm, 1e-3, 100.0);
-    scene.render.floatOutput = scene.render.floatOutput || p.has("float");
-    if (auto v = p.get("renderer")) {
-      if (*v == "auto") scene.render.renderer = RendererChoice::Auto;
-      else if (*v == "ray") scene.render.renderer = RendererChoice::Ray;
-      else if (*v == "slice") scene.render.renderer = RendererChoice::Slice;
-      else throw UsageError("--renderer: expected auto, ray or slice, got '" + *v + "'");
-    }
-    if (auto v = p.get("tf")) {
-      if (v->size() > 5 && v->substr(v->size() - 5) == ".json") {
-        scene.tf = readTransferFunctionFile(*v);  // InputError names the file and field
-      } else {
-        try {
-          scene.tf = TransferFunction::preset(*v);
-        } catch (const std::invalid_argument& e) {
-          throw UsageError(std::string("--tf: ") + e.what() + " (or a .json transfer-function file)");
-        }
-      }
-      scene.tfSet = true;
-    }
-    LoadedScene loaded = loadSceneData(scene);
-    // Window/level adjust whatever transfer function the scene ended up with.
-    scene.tf.window = p.number("window", scene.tf.window, 1e-9, 1e9);
-    scene.tf.level = p.number("level", scene.tf.level, -1e9, 1e9);
-    if (p.has("camera")) {
-      const auto c = p.numbers("camera");
-      if (c.size() < 2 || c.size() > 3) throw UsageError("--camera: expected AZ,EL or AZ,EL,DIST");
-      Camera framed = Camera::framing(loaded.data.grid.centre(), loaded.data.grid.diagonal(), c[0], c[1]);
-      if (c.size() == 3) {
-        if (!(c[2] > 0)) throw UsageError("--camera: expected a distance > 0");
-        framed.distance = c[2];
-        framed.nearMm = std::max(1.0, c[2] - loaded.data.grid.diagonal());
-        framed.farMm = c[2] + loaded.data.grid.diagonal();
-      }
-      framed.projection = scene.camera.projection;
-      scene.camera = framed;
-    }
-    if (auto v = p.get("projection")) {
-      if (*v == "perspective") scene.camera.projection = Projection::Perspective;
-      else if (*v == "orthographic") scene.camera.projection = Projection::Orthographic;
-      else throw UsageError("--projection: expected perspective or orthographic, got '" + *v + "'");
-    }
-    for (const auto& n : loaded.notes) std::cerr << "incise render: " << n << "\n";
-
-    RenderReport report;
-    const std::filesystem::path cacheDir =
-        p.has("no-cache") ? std::filesystem::path() : std::filesystem::path(p.get("cache").value_or(GeometryCache::defaultDirectory().string()));
-    const ImageRGBA image = renderScene(scene, loaded.data, p.get("backend").value_or("gl"),
-                                        p.get("context").value_or("osmesa"), report, cacheDir);
-    writePng(out, image);
-    if (scene.render.floatOutput) writePfm(std::filesystem::path(out).replace_extension(".pfm"), image);
-    if (auto r = p.get("report")) {
-      const std::string j = report.toJson() + "\n";
-      writeFileAtomically(*r, std::vector<uint8_t>(j.begin(), j.end()));
-    }
-    if (auto s = p.get("save-scene")) writeSceneFile(*s, scene);
-    for (const auto& n : report.notes) std::cerr << "incise render: " << n << "\n";
-    for (const auto& w : report.warnings) std::cerr << "incise render: warning: " << w << "\n";
-    std::cout << "wrote " << std::filesystem::absolute(out).lexically_normal().string() << " (" << image.width << "x"
-              << image.height << ", " << report.backend << ", " << report.frameMs << " ms)\n";
-    return 0;
-  } catch (const UsageError& e) {
-    std::cerr << "incise render: " << e.what() << "\n(see incise render --help)\n";
-    return 2;
-  } catch (const InputError& e) {
-    std::cerr << "incise render: " << e.what() << "\n";
-    return 1;
-  }
+void addRenderCommand(CLI::App& root) {
+  auto a = std::make_shared<RenderArgs>();
+  CLI::App& cmd = addCommand(root, "render", "render a volume or phantom to an image (offscreen)");
+  cmd.footer(
+      "With no volume, scene or phantom, renders the built-in default scene.\n"
+      "Options given with --scene override the scene file's values.");
+  cmd.add_option("VOLUME", a->volume, "NIfTI (.nii, .nii.gz), NRRD (.nrrd, .nhdr) or a DICOM folder");
+  cmd.add_option("--phantom", a->phantom, "fig9 | segmentation | segmentation-aniso | segmentation-oblique")
+      ->type_name("NAME");
+  cmd.add_option("--phantom-size", a->phantomSize, "phantom grid size in voxels (0: the phantom's default)")
+      ->type_name("N")
+      ->check(integerIn(0, 1024));
+  cmd.add_option("--labels", a->labels, "label map for the volume")->type_name("FILE");
+  cmd.add_option("--series", a->series, "DICOM folder with several series: which one")->type_name("N|UID");
+  cmd.add_option("--scene", a->scene, "a scene file (options given here override it)")->type_name("FILE.json");
+  cmd.add_option("--out", a->out, "output image (written only when the render succeeds); required")
+      ->type_name("FILE.png");
+  cmd.add_option("--size", a->size, "image size in pixels (default 512x512)")->type_name("WxH")->check(imageSizeValue());
+  cmd.add_option("--camera", a->camera, "orbit camera angles in degrees (and distance in mm), framing the volume")
+      ->type_name("AZ,EL[,DIST]")
+      ->check(numberList(2, 3, "AZ,EL or AZ,EL,DIST"));
+  cmd.add_option("--projection", a->projection)->type_name(enumChoices<Projection>("|"))->check(enumValue<Projection>());
+  cmd.add_option("--tf", a->tf,
+                 "ct-bone | ct-soft-tissue | ct-angio | mr-default | fig9 | grayscale, or a .json file: "
+                 "{\"window\", \"level\", \"points\": [[u, r, g, b, opacity], ...]}")
+      ->type_name("PRESET|FILE");
+  cmd.add_option("--window", a->window, "transfer-function window (physical units, e.g. HU)")
+      ->type_name("W")
+      ->check(numberIn(1e-9, 1e9));
+  cmd.add_option("--level", a->level, "transfer-function level")->type_name("L")->check(numberIn(-1e9, 1e9));
+  cmd.add_option("--step", a->step, "sampling distance dx along the ray (default 0.5 mm)")
+      ->type_name("MM")
+      ->check(numberIn(1e-3, 100.0));
+  cmd.add_option("--reference-step", a->referenceStep, "the CPU reference's step (default dx / 4)")
+      ->type_name("MM")
+      ->check(numberIn(1e-3, 100.0));
+  cmd.add_option("--backend", a->backend, "GL (default) or the CPU reference")
+      ->type_name("gl|cpu")
+      ->check(oneOf({"gl", "cpu"}));
+  cmd.add_option("--renderer", a->renderer,
+                 "which GL renderer (auto: the ray caster unless the clip technique is one of the paper's slice "
+                 "techniques)")
+      ->type_name(enumChoices<RendererChoice>("|"))
+      ->check(enumValue<RendererChoice>());
+  cmd.add_option("--context", a->context, "offscreen GL context (default osmesa)")
+      ->type_name("osmesa|egl")
+      ->check(oneOf({"osmesa", "egl"}));
+  cmd.add_option("--report", a->report, "write the render report (timings, layers, warnings)")
+      ->type_name("FILE.json");
+  cmd.add_option("--cache", a->cache, "cache for segment meshes (default $XDG_CACHE_HOME/incise)")->type_name("DIR");
+  cmd.add_flag("--no-cache", a->noCache, "do not read or write the geometry cache");
+  cmd.add_option("--save-scene", a->saveScene, "write the complete scene used, to reproduce the image exactly")
+      ->type_name("FILE.json");
+  cmd.add_flag("--float", a->floatOutput, "also write a float image (IMAGE.pfm)");
+  const std::string out = "Output for illustrations";
+  cmd.add_option("--frame", a->frame,
+                 "frame the camera on the whole volume, or on what stays visible after clipping and the transfer "
+                 "function (90% of the image's binding side)")
+      ->type_name(enumChoices<FrameMode>("|"))
+      ->check(enumValue<FrameMode>())
+      ->group(out);
+  cmd.add_option("--background", a->background,
+                 "background colour (0..1 each), or transparent: an RGBA PNG whose alpha is the volume's coverage")
+      ->type_name("R,G,B|transparent")
+      ->check(CLI::Validator(
+          [](std::string& s) -> std::string {
+            return s == "transparent" ? std::string() : numberList(3, 3, "R,G,B or transparent")(s);
+          },
+          ""))
+      ->group(out);
+  cmd.add_option("--bit-depth", a->bitDepth, "PNG bits per channel (default 8)")
+      ->type_name("8|16")
+      ->check(oneOf({"8", "16"}))
+      ->group(out);
+  cmd.add_option("--samples", a->samples,
+                 "supersampling: N x N samples per pixel (the image rendered at N x the size, box filtered)")
+      ->type_name("N")
+      ->check(integerIn(1, 8))
+      ->group(out);
+  cmd.add_option("--views", a->views,
+                 "several views: numbered images IMAGE_000.png ... and a contact sheet IMAGE_sheet.png")
+      ->type_name("AZ,EL;AZ,EL...")
+      ->group(out);
+  cmd.add_option("--turntable", a->turntable,
+                 "N views around the superior axis from the camera's azimuth, at its elevation (as --views)")
+      ->type_name("N")
+      ->check(integerIn(1, 360))
+      ->group(out);
+  cmd.add_option("--legend", a->legend, "also write a legend image: the segments' names and colours")
+      ->type_name("FILE.png")
+      ->group(out);
+  addClipOptions(cmd, a->clip);
+  onRun(cmd, [a] { return runRender(*a); });
 }
 
 }  // namespace incise::app

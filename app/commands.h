@@ -1,16 +1,27 @@
 #pragma once
-// One function per subcommand; each takes the arguments after the subcommand name,
-// prints its own usage on bad arguments and returns the process exit code.
-#include <string>
-#include <vector>
+// The subcommands of `incise`, one file each (app/cmd_*.cpp). To add one (say `incise
+// view` in app/viewer/):
+//   1. write `void addViewCommand(CLI::App& root)`: `CLI::App& cmd = addCommand(root,
+//      "view", "one line for incise --help")`, its options (validators and value parsers
+//      in app/cli.h; option names as the other commands spell them: --out, --size WxH
+//      for an image or window size, --scene, --labels), then `onRun(cmd, [...] { ...;
+//      return 0; })`;
+//   2. declare it below and add it to kCommands (the order of `incise --help`).
+// Parsing, `--help`, usage on error (exit 2) and the catch ladder (InputError: exit 1)
+// come from app/cli.cpp; a command only throws UsageError or InputError.
+#include <CLI/CLI.hpp>
 
 namespace incise::app {
 
-using Args = std::vector<std::string>;
-int runRender(const Args& args);   // app/cmd_render.cpp
-int runPhantom(const Args& args);  // app/cmd_phantom.cpp
-int runInfo(const Args& args);     // app/cmd_info.cpp
-int runMesh(const Args& args);     // app/cmd_mesh.cpp
-int runSdf(const Args& args);      // app/cmd_sdf.cpp
+void addRenderCommand(CLI::App& root);   // app/cmd_render.cpp
+void addPhantomCommand(CLI::App& root);  // app/cmd_phantom.cpp
+void addInfoCommand(CLI::App& root);     // app/cmd_info.cpp
+void addMeshCommand(CLI::App& root);     // app/cmd_mesh.cpp
+void addSdfCommand(CLI::App& root);      // app/cmd_sdf.cpp
+
+using AddCommand = void (*)(CLI::App& root);
+inline constexpr AddCommand kCommands[] = {
+    addRenderCommand, addPhantomCommand, addInfoCommand, addMeshCommand, addSdfCommand,
+};
 
 }  // namespace incise::app

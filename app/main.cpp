@@ -1,41 +1,8 @@
-// incise: segmentation-driven volume clipping. One file per subcommand (app/cmd_*.cpp).
-#include <cstring>
-#include <iostream>
+// incise: segmentation-driven volume clipping. One file per subcommand (app/cmd_*.cpp),
+// registered in app/commands.h; parsing and the catch ladder are app/cli.cpp.
+#include <string>
+#include <vector>
 
-#include "app/commands.h"
+#include "app/cli.h"
 
-namespace {
-constexpr const char* kUsage = R"(usage: incise <command> [options]
-
-commands:
-  render    render a volume or phantom to an image (offscreen)
-  phantom   write a phantom (NIfTI volume + label map) to a folder
-  info      describe a volume, label map, DICOM folder or mesh
-  mesh      extract a closed mesh from segments of a label map
-  sdf       compute a signed distance volume from segments or a mesh
-
-`incise <command> --help` describes each. With no options, `incise render --out F.png`
-renders the built-in default scene (the paper's Fig. 9 cube cut by a sphere).
-)";
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
-    std::cout << kUsage;
-    return argc < 2 ? 2 : 0;
-  }
-  const std::string cmd = argv[1];
-  const incise::app::Args args(argv + 2, argv + argc);
-  try {
-    if (cmd == "render") return incise::app::runRender(args);
-    if (cmd == "phantom") return incise::app::runPhantom(args);
-    if (cmd == "info") return incise::app::runInfo(args);
-    if (cmd == "mesh") return incise::app::runMesh(args);
-    if (cmd == "sdf") return incise::app::runSdf(args);
-  } catch (const std::exception& e) {
-    std::cerr << "incise " << cmd << ": " << e.what() << "\n";
-    return 1;
-  }
-  std::cerr << "incise: unknown command '" << cmd << "'\n" << kUsage;
-  return 2;
-}
+int main(int argc, char** argv) { return incise::app::runIncise(std::vector<std::string>(argv + 1, argv + argc)); }

@@ -2,7 +2,7 @@
 
 #include <memory>
 
-#include "app/arg_parser.h"
+#include "app/cli.h"
 #include "render/clip/clip_resources.h"
 #include "render/gl/context.h"
 #include "render/ray_renderer.h"

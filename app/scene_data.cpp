@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "app/framing.h"
 #include "io/error.h"
 #include "io/load.h"
 #include "segmentation/phantoms.h"
@@ -34,6 +35,47 @@ TransferFunction defaultTransferFunction(const Volume& volume, const VolumeData&
   return tf;
 }
 
+void colourSegmentsFromTable(Scene& scene, const VolumeData& data, std::vector<std::string>& notes) {
+  if (!data.labels) return;
+  std::string coloured;
+  for (auto& st : scene.segments) {
+    if (st.colour || st.tf) continue;
+    const auto it = data.labels->table.find(st.label);
+    if (it == data.labels->table.end()) continue;
+    const auto& rgb = it->second.rgb;
+    st.colour = glm::dvec3(rgb[0], rgb[1], rgb[2]) / 255.0;
+    coloured += (coloured.empty() ? "" : ", ") + std::to_string(st.label);
+  }
+  if (!coloured.empty()) notes.push_back("segments " + coloured + ": coloured from the label table");
+}
+
+void frameUnsetCamera(Scene& scene, const VolumeData& data, std::vector<std::string>& notes) {
+  if (!scene.cameraSet) {
+    Camera c;  // a three-quarter view from the front left, above
+    c.azimuthDeg = 30.0;
+    c.elevationDeg = 20.0;
+    c.projection = scene.camera.projection;
+    scene.camera = c;
+    frameCamera(scene, gridCorners(data.grid));
+    scene.cameraSet = true;
+    scene.cameraGiven = CameraFieldsGiven{};
+    return;
+  }
+  const CameraFieldsGiven g = scene.cameraGiven;
+  if (g.all()) return;
+  frameCamera(scene, gridCorners(data.grid), Camera::Keep{g.target, g.distance, g.orthoHeight, g.nearFar});
+  std::string framed;
+  auto add = [&](bool given, const char* name) {
+    if (!given) framed += (framed.empty() ? "" : ", ") + std::string(name);
+  };
+  add(g.target, "target");
+  add(g.distance, "distance");
+  add(g.orthoHeight || scene.camera.projection == Projection::Perspective, "ortho_height");
+  add(g.nearFar, "near/far");
+  notes.push_back("camera: " + framed + " not given; set to frame the volume");
+  scene.cameraGiven = CameraFieldsGiven{};
+}
+
 LoadedScene loadSceneData(Scene& scene) {
   LoadedScene out;
   std::optional<LabelMap> labels;
@@ -62,6 +104,7 @@ LoadedScene loadSceneData(Scene& scene) {
     labels = std::move(lm);
   }
   out.data = VolumeData::fromVolume(volume, std::move(labels));
+  colourSegmentsFromTable(scene, out.data, out.notes);
   if (scene.smoothSegmentBoundaries && !scene.segments.empty()) {
     if (!out.data.labels) throw InputError("", "smooth_segment_boundaries", "the scene has no label map");
     std::vector<int> styled;
@@ -77,10 +120,7 @@ LoadedScene loadSceneData(Scene& scene) {
          << "; --tf, --window, --level override)";
     out.notes.push_back(note.str());
   }
-  if (!scene.cameraSet) {
-    scene.camera = Camera::framing(out.data.grid.centre(), out.data.grid.diagonal(), 30.0, 20.0);
-    scene.cameraSet = true;
-  }
+  frameUnsetCamera(scene, out.data, out.notes);
   return out;
 }
 

@@ -14,9 +14,16 @@ struct LoadedScene {
   std::vector<std::string> notes;  // what loading did that the user should know (resampling, ...)
 };
 
-// Loads the scene's data; a scene without a camera gets one framing the volume, and one
+// Loads the scene's data; a scene without a camera (or with a partial one) gets one framing
+// the volume, and one
 // without a transfer function gets defaultTransferFunction (both reported in notes).
 LoadedScene loadSceneData(Scene& scene);
 TransferFunction defaultTransferFunction(const Volume& volume, const VolumeData& data);
+// Segments styled without a colour (or a transfer function of their own) take their
+// label-table colour, when the table has one (reported in `notes`).
+void colourSegmentsFromTable(Scene& scene, const VolumeData& data, std::vector<std::string>& notes);
+// No camera: a three-quarter view framing the volume (app/framing.h). A partial camera
+// (Scene::cameraGiven): the fields not given frame the volume, reported in `notes`.
+void frameUnsetCamera(Scene& scene, const VolumeData& data, std::vector<std::string>& notes);
 
 }  // namespace incise

@@ -1,5 +1,6 @@
 #include "app/scene_file.h"
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -79,16 +80,16 @@ class Reader {
     }
     return r;
   }
+  // An enum by its name table (render/scene.h).
   template <class E>
-  E choice(const std::string& key, E def, std::initializer_list<std::pair<const char*, E>> options) {
+  E choice(const std::string& key, E def) {
     if (!has(key)) return def;
     const std::string s = string(key, "");
-    std::string names;
-    for (const auto& [n, e] : options) {
-      if (s == n) return e;
-      names += (names.empty() ? "" : ", ") + std::string(n);
+    try {
+      return enumFromName<E>(s);
+    } catch (const std::invalid_argument& e) {
+      fail(key, e.what());
     }
-    fail(key, "expected one of " + names + ", got '" + s + "'");
   }
   Reader child(const std::string& key) { return Reader(raw(key), file_, join(key)); }
   const std::string& file() const { return file_; }
@@ -218,6 +219,149 @@ TransferFunction readTransferFunction(Reader t) {
   return tf;
 }
 
+
+void readVolume(Reader v, Scene& s) {
+  s.volume.path = v.string("path", "");
+  s.volume.phantom = v.string("phantom", "");
+  s.volume.phantomSize = v.integer("phantom_size", 0, 0, 1024);
+  s.volume.labelsPath = v.string("labels", "");
+  s.volume.series = v.string("series", "");
+  if (s.volume.path.empty() == s.volume.phantom.empty()) v.fail("", "expected exactly one of path or phantom");
+  v.finish();
+}
+
+// Fields left out are framed on load (Scene::cameraGiven).
+void readCamera(Reader c, Scene& s) {
+  Camera& cam = s.camera;
+  CameraFieldsGiven& given = s.cameraGiven;
+  given.target = c.has("target");
+  given.distance = c.has("distance");
+  given.orthoHeight = c.has("ortho_height");
+  given.nearFar = c.has("near") || c.has("far");
+  cam.target = c.vec3("target", cam.target);
+  cam.distance = c.number("distance", cam.distance, 1e-3, 1e6);
+  cam.azimuthDeg = c.number("azimuth", 0.0, -3600, 3600);
+  cam.elevationDeg = c.number("elevation", 0.0, -90, 90);
+  cam.rollDeg = c.number("roll", 0.0, -3600, 3600);
+  cam.projection = c.choice("projection", Projection::Perspective);
+  cam.fovYDeg = c.number("fov_y", cam.fovYDeg, 1.0, 170.0);
+  cam.orthoHeight = c.number("ortho_height", cam.orthoHeight, 1e-3, 1e6);
+  cam.nearMm = c.number("near", cam.nearMm, 1e-4, 1e6);
+  cam.farMm = c.number("far", cam.farMm, 1e-3, 1e7);
+  if (given.nearFar && !(cam.farMm > cam.nearMm)) c.fail("far", "expected far > near");
+  c.finish();
+  s.cameraSet = true;
+}
+
+void readRender(Reader r, RenderSettings& rs) {
+  rs.renderer = r.choice("renderer", RendererChoice::Auto);
+  rs.width = r.integer("width", rs.width, 1, 16384);
+  rs.height = r.integer("height", rs.height, 1, 16384);
+  rs.stepMm = r.number("step_mm", rs.stepMm, 1e-3, 100.0);
+  rs.background = r.vec3("background", rs.background);
+  rs.earlyTermination = r.number("early_termination", rs.earlyTermination, 0.0, 1.0);
+  rs.floatOutput = r.boolean("float_output", rs.floatOutput);
+  rs.referenceStepMm = r.number("reference_step_mm", rs.referenceStepMm, 0.0, 100.0);
+  rs.transparentBackground = r.boolean("transparent_background", rs.transparentBackground);
+  rs.bitDepth = r.integer("bit_depth", rs.bitDepth, 8, 16);
+  if (rs.bitDepth != 8 && rs.bitDepth != 16) r.fail("bit_depth", "expected 8 or 16, got " + std::to_string(rs.bitDepth));
+  rs.samples = r.integer("samples", rs.samples, 1, 8);
+  if (std::max(rs.width, rs.height) * rs.samples > 16384)
+    r.fail("samples", "the supersampled image (size x samples) must stay within 16384 pixels a side");
+  r.finish();
+}
+
+void readClip(Reader c, ClipSettings& clip) {
+  try {
+    clip.technique = clipTechniqueFromName(c.string("technique", "none"));
+  } catch (const std::invalid_argument& e) {
+    c.fail("technique", e.what());
+  }
+  clip.mode = c.choice("mode", ClipMode::Cut);
+  clip.combine = c.choice("combine", ClipCombine::Union);
+  clip.maxPeelLayers = c.integer("max_peel_layers", clip.maxPeelLayers, 2, 64);
+  clip.fadeWidthMm = c.number("fade_width_mm", 0.0, 0.0, 1000.0);
+  clip.explodeOffsetMm = c.vec3("explode_offset_mm", glm::dvec3(0.0));
+  if (c.has("objects")) {
+    const json& objs = c.raw("objects");
+    if (!objs.is_array()) c.fail("objects", "expected an array");
+    for (size_t i = 0; i < objs.size(); ++i)
+      clip.objects.push_back(readClipObject(Reader(objs[i], c.file(), c.join("objects[" + std::to_string(i) + "]"))));
+  }
+  if (clip.technique != ClipTechnique::None && clip.objects.empty())
+    c.fail("objects", "a clip technique is set but no clip object is given");
+  c.finish();
+}
+
+Light readLight(Reader l) {
+  Light light;
+  light.headlight = l.boolean("headlight", !l.has("direction"));
+  light.direction = l.vec3("direction", light.direction);
+  if (glm::length(light.direction) < 1e-12) l.fail("direction", "expected a non-zero direction");
+  light.direction = glm::normalize(light.direction);
+  light.colour = l.vec3("colour", light.colour);
+  l.finish();
+  return light;
+}
+
+void readShading(Reader h, Shading& sh) {
+  sh.enabled = h.boolean("enabled", true);
+  sh.ambient = h.number("ambient", sh.ambient, 0, 10);
+  sh.diffuse = h.number("diffuse", sh.diffuse, 0, 10);
+  sh.specular = h.number("specular", sh.specular, 0, 10);
+  sh.shininess = h.number("shininess", sh.shininess, 1, 1024);
+  sh.precomputedGradients = h.boolean("precomputed_gradients", sh.precomputedGradients);
+  sh.gradientOpacityModulation = h.boolean("gradient_opacity_modulation", sh.gradientOpacityModulation);
+  sh.gradientOpacityScaleMm = h.number("gradient_opacity_scale_mm", sh.gradientOpacityScaleMm, 1e-3, 1e4);
+  sh.clipSurface = h.choice("clip_surface", ClipSurfaceModel::None);
+  sh.weight = h.choice("weight", WeightFunction::Step);
+  sh.layerThicknessMm = h.number("layer_thickness_mm", sh.layerThicknessMm, 1e-3, 100);
+  sh.markClipSurface = h.boolean("mark_clip_surface", sh.markClipSurface);
+  if (h.has("lights")) {
+    const json& ls = h.raw("lights");
+    if (!ls.is_array()) h.fail("lights", "expected an array");
+    sh.lights.clear();
+    for (size_t i = 0; i < ls.size(); ++i)
+      sh.lights.push_back(readLight(Reader(ls[i], h.file(), h.join("lights[" + std::to_string(i) + "]"))));
+  }
+  if (sh.enabled && sh.lights.empty()) sh.lights.push_back(Light{});
+  h.finish();
+}
+
+SegmentStyle readSegmentStyle(Reader g) {
+  SegmentStyle st;
+  st.label = g.integer("label", 0, 1, 1 << 30);
+  if (!g.has("label")) g.fail("label", "missing; expected the segment's label number");
+  st.visibility = g.choice("visibility", SegmentVisibility::Shown);
+  st.ghostOpacity = g.number("ghost_opacity", st.ghostOpacity, 0.0, 1.0);
+  if (g.has("colour")) {
+    st.colour = g.vec3("colour", glm::dvec3(1.0));
+    for (int c = 0; c < 3; ++c)
+      if (!((*st.colour)[c] >= 0.0 && (*st.colour)[c] <= 1.0)) g.fail("colour", "expected components in [0,1]");
+  }
+  if (g.has("tf_preset")) {
+    try {
+      st.tf = TransferFunction::preset(g.string("tf_preset", ""));
+    } catch (const std::invalid_argument& e) {
+      g.fail("tf_preset", e.what());
+    }
+  }
+  g.finish();
+  return st;
+}
+
+void readSegments(Reader& top, Scene& s) {
+  const json& segs = top.raw("segments");
+  if (!segs.is_array()) top.fail("segments", "expected an array of segment styles");
+  for (size_t i = 0; i < segs.size(); ++i) {
+    const std::string path = "segments[" + std::to_string(i) + "]";
+    const SegmentStyle st = readSegmentStyle(Reader(segs[i], top.file(), path));
+    if (s.styleOf(st.label))
+      throw InputError(top.file(), path + ".label", "segment " + std::to_string(st.label) + " is styled twice");
+    s.segments.push_back(st);
+  }
+}
+
 }  // namespace
 
 Scene parseScene(const std::string& text, const std::string& file) {
@@ -231,147 +375,19 @@ Scene parseScene(const std::string& text, const std::string& file) {
   Scene s;
   s.cameraSet = false;
   s.clip = ClipSettings{};
-  s.volume = VolumeSource{};
-  const int version = top.integer("incise_scene", 1, 1, 1);
-  (void)version;
+  top.integer("incise_scene", 1, 1, 1);  // the format version
   if (!top.has("volume")) top.fail("volume", "missing; expected {\"path\": ...} or {\"phantom\": ...}");
-  {
-    Reader v = top.child("volume");
-    s.volume.path = v.string("path", "");
-    s.volume.phantom = v.string("phantom", "");
-    s.volume.phantomSize = v.integer("phantom_size", 0, 0, 1024);
-    s.volume.labelsPath = v.string("labels", "");
-    s.volume.series = v.string("series", "");
-    if (s.volume.path.empty() == s.volume.phantom.empty())
-      v.fail("", "expected exactly one of path or phantom");
-    v.finish();
-  }
-  if (top.has("camera")) {
-    Reader c = top.child("camera");
-    Camera& cam = s.camera;
-    cam.target = c.vec3("target", cam.target);
-    cam.distance = c.number("distance", cam.distance, 1e-3, 1e6);
-    cam.azimuthDeg = c.number("azimuth", 0.0, -3600, 3600);
-    cam.elevationDeg = c.number("elevation", 0.0, -90, 90);
-    cam.rollDeg = c.number("roll", 0.0, -3600, 3600);
-    cam.projection = c.choice("projection", Projection::Perspective,
-                              {{"perspective", Projection::Perspective}, {"orthographic", Projection::Orthographic}});
-    cam.fovYDeg = c.number("fov_y", cam.fovYDeg, 1.0, 170.0);
-    cam.orthoHeight = c.number("ortho_height", cam.orthoHeight, 1e-3, 1e6);
-    cam.nearMm = c.number("near", cam.nearMm, 1e-4, 1e6);
-    cam.farMm = c.number("far", cam.farMm, 1e-3, 1e7);
-    if (!(cam.farMm > cam.nearMm)) c.fail("far", "expected far > near");
-    c.finish();
-    s.cameraSet = true;
-  }
+  readVolume(top.child("volume"), s);
+  if (top.has("camera")) readCamera(top.child("camera"), s);
   if (top.has("transfer_function")) {
     s.tfSet = true;
     s.tf = readTransferFunction(top.child("transfer_function"));
   }
-  if (top.has("render")) {
-    Reader r = top.child("render");
-    RenderSettings& rs = s.render;
-    rs.renderer = r.choice("renderer", RendererChoice::Auto,
-                           {{"auto", RendererChoice::Auto}, {"ray", RendererChoice::Ray}, {"slice", RendererChoice::Slice}});
-    rs.width = r.integer("width", rs.width, 1, 16384);
-    rs.height = r.integer("height", rs.height, 1, 16384);
-    rs.stepMm = r.number("step_mm", rs.stepMm, 1e-3, 100.0);
-    rs.background = r.vec3("background", rs.background);
-    rs.earlyTermination = r.number("early_termination", rs.earlyTermination, 0.0, 1.0);
-    rs.floatOutput = r.boolean("float_output", rs.floatOutput);
-    rs.referenceStepMm = r.number("reference_step_mm", rs.referenceStepMm, 0.0, 100.0);
-    r.finish();
-  }
-  if (top.has("clip")) {
-    Reader c = top.child("clip");
-    try {
-      s.clip.technique = clipTechniqueFromName(c.string("technique", "none"));
-    } catch (const std::invalid_argument& e) {
-      c.fail("technique", e.what());
-    }
-    s.clip.mode = c.choice("mode", ClipMode::Cut, {{"probe", ClipMode::Probe}, {"cut", ClipMode::Cut}});
-    s.clip.combine = c.choice("combine", ClipCombine::Union,
-                              {{"union", ClipCombine::Union}, {"intersection", ClipCombine::Intersection}});
-    s.clip.maxPeelLayers = c.integer("max_peel_layers", s.clip.maxPeelLayers, 2, 64);
-    s.clip.fadeWidthMm = c.number("fade_width_mm", 0.0, 0.0, 1000.0);
-    s.clip.explodeOffsetMm = c.vec3("explode_offset_mm", glm::dvec3(0.0));
-    if (c.has("objects")) {
-      const json& objs = c.raw("objects");
-      if (!objs.is_array()) c.fail("objects", "expected an array");
-      for (size_t i = 0; i < objs.size(); ++i)
-        s.clip.objects.push_back(readClipObject(Reader(objs[i], file, c.join("objects[" + std::to_string(i) + "]"))));
-    }
-    if (s.clip.technique != ClipTechnique::None && s.clip.objects.empty())
-      c.fail("objects", "a clip technique is set but no clip object is given");
-    c.finish();
-  }
-  if (top.has("shading")) {
-    Reader h = top.child("shading");
-    Shading& sh = s.shading;
-    sh.enabled = h.boolean("enabled", true);
-    sh.ambient = h.number("ambient", sh.ambient, 0, 10);
-    sh.diffuse = h.number("diffuse", sh.diffuse, 0, 10);
-    sh.specular = h.number("specular", sh.specular, 0, 10);
-    sh.shininess = h.number("shininess", sh.shininess, 1, 1024);
-    sh.precomputedGradients = h.boolean("precomputed_gradients", sh.precomputedGradients);
-    sh.gradientOpacityModulation = h.boolean("gradient_opacity_modulation", sh.gradientOpacityModulation);
-    sh.gradientOpacityScaleMm = h.number("gradient_opacity_scale_mm", sh.gradientOpacityScaleMm, 1e-3, 1e4);
-    sh.clipSurface = h.choice("clip_surface", ClipSurfaceModel::None,
-                              {{"none", ClipSurfaceModel::None}, {"skin", ClipSurfaceModel::Skin},
-                               {"impregnation", ClipSurfaceModel::Impregnation}, {"surface", ClipSurfaceModel::Surface}});
-    sh.weight = h.choice("weight", WeightFunction::Step,
-                         {{"step", WeightFunction::Step}, {"linear", WeightFunction::Linear}, {"smooth", WeightFunction::Smooth}});
-    sh.layerThicknessMm = h.number("layer_thickness_mm", sh.layerThicknessMm, 1e-3, 100);
-    sh.markClipSurface = h.boolean("mark_clip_surface", sh.markClipSurface);
-    if (h.has("lights")) {
-      const json& ls = h.raw("lights");
-      if (!ls.is_array()) h.fail("lights", "expected an array");
-      sh.lights.clear();
-      for (size_t i = 0; i < ls.size(); ++i) {
-        Reader l(ls[i], file, h.join("lights[" + std::to_string(i) + "]"));
-        Light light;
-        light.headlight = l.boolean("headlight", !l.has("direction"));
-        light.direction = l.vec3("direction", light.direction);
-        if (glm::length(light.direction) < 1e-12) l.fail("direction", "expected a non-zero direction");
-        light.direction = glm::normalize(light.direction);
-        light.colour = l.vec3("colour", light.colour);
-        l.finish();
-        sh.lights.push_back(light);
-      }
-    }
-    if (sh.enabled && sh.lights.empty()) sh.lights.push_back(Light{});
-    h.finish();
-  }
+  if (top.has("render")) readRender(top.child("render"), s.render);
+  if (top.has("clip")) readClip(top.child("clip"), s.clip);
+  if (top.has("shading")) readShading(top.child("shading"), s.shading);
   s.smoothSegmentBoundaries = top.boolean("smooth_segment_boundaries", false);
-  if (top.has("segments")) {
-    const json& segs = top.raw("segments");
-    if (!segs.is_array()) top.fail("segments", "expected an array of segment styles");
-    for (size_t i = 0; i < segs.size(); ++i) {
-      Reader g(segs[i], file, "segments[" + std::to_string(i) + "]");
-      SegmentStyle st;
-      st.label = g.integer("label", 0, 1, 1 << 30);
-      if (!g.has("label")) g.fail("label", "missing; expected the segment's label number");
-      st.visibility = g.choice("visibility", SegmentVisibility::Shown,
-                               {{"shown", SegmentVisibility::Shown}, {"clipped", SegmentVisibility::Clipped},
-                                {"ghosted", SegmentVisibility::Ghosted}});
-      st.ghostOpacity = g.number("ghost_opacity", st.ghostOpacity, 0.0, 1.0);
-      if (g.has("colour")) {
-        st.colour = g.vec3("colour", glm::dvec3(1.0));
-        for (int c = 0; c < 3; ++c)
-          if (!((*st.colour)[c] >= 0.0 && (*st.colour)[c] <= 1.0)) g.fail("colour", "expected components in [0,1]");
-      }
-      if (g.has("tf_preset")) {
-        try {
-          st.tf = TransferFunction::preset(g.string("tf_preset", ""));
-        } catch (const std::invalid_argument& e) {
-          g.fail("tf_preset", e.what());
-        }
-      }
-      g.finish();
-      if (s.styleOf(st.label)) g.fail("label", "segment " + std::to_string(st.label) + " is styled twice");
-      s.segments.push_back(st);
-    }
-  }
+  if (top.has("segments")) readSegments(top, s);
   top.finish();
   return s;
 }
@@ -392,83 +408,106 @@ Scene readSceneFile(const std::filesystem::path& path) {
   return s;
 }
 
-std::string sceneToJson(const Scene& s) {
-  json j;
-  j["incise_scene"] = 1;
+namespace {
+
+json volumeJson(const VolumeSource& vs) {
   json v;
-  if (!s.volume.path.empty()) v["path"] = s.volume.path;
-  else v["phantom"] = s.volume.phantom;
-  if (s.volume.phantomSize) v["phantom_size"] = s.volume.phantomSize;
-  if (!s.volume.labelsPath.empty()) v["labels"] = s.volume.labelsPath;
-  if (!s.volume.series.empty()) v["series"] = s.volume.series;
-  j["volume"] = v;
-  const Camera& c = s.camera;
-  j["camera"] = {{"target", vec(c.target)}, {"distance", c.distance}, {"azimuth", c.azimuthDeg},
-                 {"elevation", c.elevationDeg}, {"roll", c.rollDeg},
-                 {"projection", c.projection == Projection::Perspective ? "perspective" : "orthographic"},
-                 {"fov_y", c.fovYDeg}, {"ortho_height", c.orthoHeight}, {"near", c.nearMm}, {"far", c.farMm}};
+  if (!vs.path.empty()) v["path"] = vs.path;
+  else v["phantom"] = vs.phantom;
+  if (vs.phantomSize) v["phantom_size"] = vs.phantomSize;
+  if (!vs.labelsPath.empty()) v["labels"] = vs.labelsPath;
+  if (!vs.series.empty()) v["series"] = vs.series;
+  return v;
+}
+
+json cameraJson(const Camera& c) {
+  return {{"target", vec(c.target)}, {"distance", c.distance}, {"azimuth", c.azimuthDeg},
+          {"elevation", c.elevationDeg}, {"roll", c.rollDeg}, {"projection", enumName(c.projection)},
+          {"fov_y", c.fovYDeg}, {"ortho_height", c.orthoHeight}, {"near", c.nearMm}, {"far", c.farMm}};
+}
+
+json transferFunctionJson(const TransferFunction& tf) {
   json pts = json::array();
-  for (const auto& p : s.tf.points) pts.push_back({p.u, p.colour.r, p.colour.g, p.colour.b, p.opacity});
-  j["transfer_function"] = {{"window", s.tf.window}, {"level", s.tf.level}, {"points", pts}};
-  const RenderSettings& r = s.render;
-  static const char* renderers[] = {"auto", "ray", "slice"};
-  j["render"] = {{"renderer", renderers[int(r.renderer)]}, {"width", r.width}, {"height", r.height}, {"step_mm", r.stepMm}, {"background", vec(r.background)},
-                 {"early_termination", r.earlyTermination}, {"float_output", r.floatOutput},
-                 {"reference_step_mm", r.referenceStepMm}};
-  json objs = json::array();
-  for (const auto& o : s.clip.objects) {
-    json jo;
-    if (o.shape) {
-      const ClipShape& sh = *o.shape;
-      jo["shape"] = shapeKindName(sh.kind);
-      jo["centre"] = vec(sh.centre);
-      json rot = json::array();
-      for (int i = 0; i < 9; ++i) rot.push_back(sh.rotation[i / 3][i % 3]);
-      jo["rotation"] = rot;
-      jo["scale"] = sh.scale;
-      jo["radius"] = sh.radius;
-      jo["minor_radius"] = sh.minorRadius;
-      jo["half_height"] = sh.halfHeight;
-      jo["half_extents"] = vec(sh.halfExtents);
-    }
-    if (!o.meshPath.empty()) jo["mesh"] = o.meshPath;
-    if (!o.labels.empty()) jo["labels"] = o.labels;
-    json tr = json::array();
-    for (int i = 0; i < 16; ++i) tr.push_back(o.transform[i / 4][i % 4]);
-    jo["transform"] = tr;
-    if (o.sdfSpacingMm > 0) jo["sdf_spacing_mm"] = o.sdfSpacingMm;
-    objs.push_back(jo);
+  for (const auto& p : tf.points) pts.push_back({p.u, p.colour.r, p.colour.g, p.colour.b, p.opacity});
+  return {{"window", tf.window}, {"level", tf.level}, {"points", pts}};
+}
+
+json renderJson(const RenderSettings& r) {
+  return {{"renderer", enumName(r.renderer)}, {"width", r.width}, {"height", r.height}, {"step_mm", r.stepMm},
+          {"background", vec(r.background)}, {"early_termination", r.earlyTermination},
+          {"float_output", r.floatOutput}, {"reference_step_mm", r.referenceStepMm},
+          {"transparent_background", r.transparentBackground}, {"bit_depth", r.bitDepth}, {"samples", r.samples}};
+}
+
+json clipObjectJson(const ClipObject& o) {
+  json jo;
+  if (o.shape) {
+    const ClipShape& sh = *o.shape;
+    jo["shape"] = shapeKindName(sh.kind);
+    jo["centre"] = vec(sh.centre);
+    json rot = json::array();
+    for (int i = 0; i < 9; ++i) rot.push_back(sh.rotation[i / 3][i % 3]);
+    jo["rotation"] = rot;
+    jo["scale"] = sh.scale;
+    jo["radius"] = sh.radius;
+    jo["minor_radius"] = sh.minorRadius;
+    jo["half_height"] = sh.halfHeight;
+    jo["half_extents"] = vec(sh.halfExtents);
   }
-  j["clip"] = {{"technique", clipTechniqueName(s.clip.technique)},
-               {"mode", s.clip.mode == ClipMode::Probe ? "probe" : "cut"},
-               {"combine", s.clip.combine == ClipCombine::Union ? "union" : "intersection"},
-               {"max_peel_layers", s.clip.maxPeelLayers},
-               {"fade_width_mm", s.clip.fadeWidthMm},
-               {"explode_offset_mm", vec(s.clip.explodeOffsetMm)},
-               {"objects", objs}};
-  const Shading& sh = s.shading;
-  static const char* surf[] = {"none", "skin", "impregnation", "surface"};
-  static const char* wf[] = {"step", "linear", "smooth"};
+  if (!o.meshPath.empty()) jo["mesh"] = o.meshPath;
+  if (!o.labels.empty()) jo["labels"] = o.labels;
+  json tr = json::array();
+  for (int i = 0; i < 16; ++i) tr.push_back(o.transform[i / 4][i % 4]);
+  jo["transform"] = tr;
+  if (o.sdfSpacingMm > 0) jo["sdf_spacing_mm"] = o.sdfSpacingMm;
+  return jo;
+}
+
+json clipJson(const ClipSettings& c) {
+  json objs = json::array();
+  for (const auto& o : c.objects) objs.push_back(clipObjectJson(o));
+  return {{"technique", enumName(c.technique)}, {"mode", enumName(c.mode)}, {"combine", enumName(c.combine)},
+          {"max_peel_layers", c.maxPeelLayers}, {"fade_width_mm", c.fadeWidthMm},
+          {"explode_offset_mm", vec(c.explodeOffsetMm)}, {"objects", objs}};
+}
+
+json shadingJson(const Shading& sh) {
   json lights = json::array();
   for (const auto& l : sh.lights)
     lights.push_back({{"headlight", l.headlight}, {"direction", vec(l.direction)}, {"colour", vec(l.colour)}});
-  j["shading"] = {{"enabled", sh.enabled}, {"ambient", sh.ambient}, {"diffuse", sh.diffuse},
-                  {"specular", sh.specular}, {"shininess", sh.shininess},
-                  {"precomputed_gradients", sh.precomputedGradients},
-                  {"gradient_opacity_modulation", sh.gradientOpacityModulation},
-                  {"gradient_opacity_scale_mm", sh.gradientOpacityScaleMm},
-                  {"clip_surface", surf[int(sh.clipSurface)]}, {"weight", wf[int(sh.weight)]},
-                  {"layer_thickness_mm", sh.layerThicknessMm}, {"mark_clip_surface", sh.markClipSurface},
-                  {"lights", lights}};
+  return {{"enabled", sh.enabled}, {"ambient", sh.ambient}, {"diffuse", sh.diffuse},
+          {"specular", sh.specular}, {"shininess", sh.shininess},
+          {"precomputed_gradients", sh.precomputedGradients},
+          {"gradient_opacity_modulation", sh.gradientOpacityModulation},
+          {"gradient_opacity_scale_mm", sh.gradientOpacityScaleMm},
+          {"clip_surface", enumName(sh.clipSurface)}, {"weight", enumName(sh.weight)},
+          {"layer_thickness_mm", sh.layerThicknessMm}, {"mark_clip_surface", sh.markClipSurface},
+          {"lights", lights}};
+}
+
+json segmentsJson(const std::vector<SegmentStyle>& styles) {
   json segs = json::array();
-  static const char* vis[] = {"shown", "clipped", "ghosted"};
-  for (const auto& st : s.segments) {
-    json g = {{"label", st.label}, {"visibility", vis[int(st.visibility)]}, {"ghost_opacity", st.ghostOpacity}};
+  for (const auto& st : styles) {
+    json g = {{"label", st.label}, {"visibility", enumName(st.visibility)}, {"ghost_opacity", st.ghostOpacity}};
     if (st.colour) g["colour"] = vec(*st.colour);
     if (st.tf) g["tf_preset"] = st.tf->presetName;
     segs.push_back(g);
   }
-  j["segments"] = segs;
+  return segs;
+}
+
+}  // namespace
+
+std::string sceneToJson(const Scene& s) {
+  json j;
+  j["incise_scene"] = 1;
+  j["volume"] = volumeJson(s.volume);
+  j["camera"] = cameraJson(s.camera);
+  j["transfer_function"] = transferFunctionJson(s.tf);
+  j["render"] = renderJson(s.render);
+  j["clip"] = clipJson(s.clip);
+  j["shading"] = shadingJson(s.shading);
+  j["segments"] = segmentsJson(s.segments);
   j["smooth_segment_boundaries"] = s.smoothSegmentBoundaries;
   return j.dump(2) + "\n";
 }

@@ -7,6 +7,8 @@ find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(CLI11 2 REQUIRED)  # the command line (app/cli.h)
+find_package(Freetype REQUIRED)  # legend text (app/text/)
 
 # Debian's VTK 9.1 config references MPI::MPI_C even for modules that never use MPI.
 # We link no MPI module, so an empty imported target satisfies it without openmpi.

@@ -1,5 +1,6 @@
 #include "render/camera.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -83,6 +84,78 @@ Camera Camera::framing(const glm::dvec3& centre, double diagonalMm, double azimu
   c.nearMm = std::max(1.0, c.distance - diagonalMm);
   c.farMm = c.distance + diagonalMm;
   return c;
+}
+
+void Camera::fit(const std::vector<glm::dvec3>& points, double aspect, double fill, Keep keep) {
+  if (points.empty()) return;
+  const Frame f = frame();  // the basis depends on the angles and roll only
+  glm::dvec3 lo(1e300), hi(-1e300), mean(0.0);
+  for (const auto& p : points) mean += p / double(points.size());
+  // View coordinates relative to `origin`: x right, y up, z forward.
+  auto view = [&](const glm::dvec3& p, const glm::dvec3& origin) {
+    const glm::dvec3 r = p - origin;
+    return glm::dvec3(glm::dot(r, f.right), glm::dot(r, f.up), glm::dot(r, f.forward));
+  };
+  for (const auto& p : points) {
+    lo = glm::min(lo, view(p, mean));
+    hi = glm::max(hi, view(p, mean));
+  }
+  const double span = std::max(glm::length(hi - lo), 1e-6);
+  if (projection == Projection::Perspective) {
+    const double ty = fill * std::tan(rad(fovYDeg) * 0.5), tx = ty * aspect;
+    if (!keep.target && !keep.distance) {
+      // Tightest eye (ex, ey, ez) in view coordinates: every point within the frustum
+      // |x - ex| <= tx (z - ez), |y - ey| <= ty (z - ez); per axis the two sides meet.
+      double ax = -1e300, bx = -1e300, ay = -1e300, by = -1e300;
+      for (const auto& p : points) {
+        const glm::dvec3 v = view(p, mean);
+        ax = std::max(ax, v.x - tx * v.z);
+        bx = std::max(bx, -v.x - tx * v.z);
+        ay = std::max(ay, v.y - ty * v.z);
+        by = std::max(by, -v.y - ty * v.z);
+      }
+      const double ezx = -(ax + bx) / (2.0 * tx), ezy = -(ay + by) / (2.0 * ty);
+      const double ez = std::min(ezx, ezy);
+      target = mean + 0.5 * (ax - bx) * f.right + 0.5 * (ay - by) * f.up;
+      distance = std::max(-ez, 1e-3);
+    } else if (keep.target && !keep.distance) {
+      double d = 1e-3;
+      for (const auto& p : points) {
+        const glm::dvec3 v = view(p, target);
+        d = std::max(d, std::max(std::abs(v.x) / tx, std::abs(v.y) / ty) - v.z);
+      }
+      distance = d;
+    } else if (!keep.target) {
+      target = mean + 0.5 * (lo.x + hi.x) * f.right + 0.5 * (lo.y + hi.y) * f.up;
+    }
+  } else {
+    if (!keep.target) target = mean + 0.5 * (lo.x + hi.x) * f.right + 0.5 * (lo.y + hi.y) * f.up;
+    if (!keep.orthoHeight) {
+      double hx = 0.0, hy = 0.0;
+      for (const auto& p : points) {
+        const glm::dvec3 v = view(p, target);
+        hx = std::max(hx, std::abs(v.x));
+        hy = std::max(hy, std::abs(v.y));
+      }
+      orthoHeight = std::max(2.0 * std::max(hy, hx / aspect) / fill, 1e-3);
+    }
+    if (!keep.distance) {
+      double zmin = 1e300;
+      for (const auto& p : points) zmin = std::min(zmin, view(p, target).z);
+      distance = std::max(-zmin, 0.0) + 0.1 * span + 1.0;  // the eye in front of every point
+    }
+  }
+  if (!keep.nearFar) {
+    double dmin = 1e300, dmax = -1e300;
+    const glm::dvec3 eye = frame().eye;
+    for (const auto& p : points) {
+      const double d = glm::dot(p - eye, f.forward);
+      dmin = std::min(dmin, d);
+      dmax = std::max(dmax, d);
+    }
+    nearMm = std::max(0.1, dmin - 0.05 * span - 1.0);
+    farMm = std::max(nearMm + 1.0, dmax + 0.05 * span + 1.0);
+  }
 }
 
 }  // namespace incise

@@ -5,11 +5,18 @@
 //   toward superior; roll turns the image about the view direction.
 // - Pixel (x, y), y = 0 the top row, is sampled at its centre.
 // - A ray is origin + t * dir with |dir| = 1 and t in mm.
+#include <vector>
+
 #include <glm/glm.hpp>
 
 namespace incise {
 
 enum class Projection { Perspective, Orthographic };
+
+// The camera fields Camera::fit leaves as they are.
+struct CameraFitKeep {
+  bool target = false, distance = false, orthoHeight = false, nearFar = false;
+};
 
 struct Camera {
   glm::dvec3 target{0.0};
@@ -37,9 +44,17 @@ struct Camera {
   double windowDepth(double zEye) const;
   double eyeDepth(double windowDepth) const;
 
-  // A camera framing a box of diagonal `diagonalMm` around `centre`.
+  // A camera framing a box of diagonal `diagonalMm` around `centre` (its bounding sphere).
   static Camera framing(const glm::dvec3& centre, double diagonalMm, double azimuth = 0.0,
                         double elevation = 0.0);
+
+  // Frames `points` (a box's corners, say) for an image of `aspect` = width / height:
+  // keeps the angles, roll, projection and field of view and sets what `keep` does not
+  // name, so the points' projection fills `fill` of the image on its binding side and is
+  // centred (perspective: the exact tightest eye position; orthographic: the height).
+  // Near and far bracket the points.
+  using Keep = CameraFitKeep;
+  void fit(const std::vector<glm::dvec3>& points, double aspect, double fill = 0.9, Keep keep = {});
 };
 
 }  // namespace incise

@@ -1,43 +1,6 @@
 #include "render/scene.h"
 
-#include <stdexcept>
-
 namespace incise {
-
-namespace {
-struct TechniqueName {
-  ClipTechnique t;
-  const char* name;
-};
-constexpr TechniqueName kTechniques[] = {
-    {ClipTechnique::None, "none"},
-    {ClipTechnique::Analytic, "analytic"},
-    {ClipTechnique::RayDepth, "ray-depth"},
-    {ClipTechnique::SingleBoundary, "single-boundary"},
-    {ClipTechnique::TwoPass, "two-pass"},
-    {ClipTechnique::DepthShift, "depth-shift"},
-    {ClipTechnique::InverseZ, "inverse-z"},
-    {ClipTechnique::ShadowTest, "shadow-test"},
-    {ClipTechnique::Multipass, "multipass"},
-    {ClipTechnique::VoxelBinary, "voxel-binary"},
-    {ClipTechnique::VoxelDistance, "voxel-distance"},
-};
-}  // namespace
-
-const char* clipTechniqueName(ClipTechnique t) {
-  for (const auto& n : kTechniques)
-    if (n.t == t) return n.name;
-  return "?";
-}
-
-ClipTechnique clipTechniqueFromName(const std::string& name) {
-  std::string known;
-  for (const auto& n : kTechniques) {
-    if (name == n.name) return n.t;
-    known += (known.empty() ? "" : ", ") + std::string(n.name);
-  }
-  throw std::invalid_argument("unknown clip technique '" + name + "'; expected one of: " + known);
-}
 
 Scene defaultScene() {
   Scene s;

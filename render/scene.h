@@ -3,6 +3,7 @@
 // The scene file (JSON, app/scene_file.*) is a one-to-one image of this struct; the
 // renderers read only this (plus the loaded data), never global options.
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,56 @@
 #include "segmentation/clip_shapes.h"
 
 namespace incise {
+
+// One name table per enum (the kFeatures pattern): the names the scene file, the command
+// line, reports and error messages use, declared next to each enum as
+// `template <> struct EnumNames<E> { what; table[] }`. enumName(v) prints,
+// enumFromName<E>(s) parses (std::invalid_argument "unknown clip mode 'x'; expected one
+// of: probe, cut"), enumChoices<E>() lists the names.
+template <class E>
+struct EnumName {
+  E value;
+  const char* name;
+};
+template <class E>
+struct EnumNames;  // specialised for each enum below
+
+template <class E>
+const char* enumName(E v) {
+  for (const auto& n : EnumNames<E>::table)
+    if (n.value == v) return n.name;
+  return "?";
+}
+template <class E>
+std::string enumChoices(const char* separator = ", ") {
+  std::string s;
+  for (const auto& n : EnumNames<E>::table) s += (s.empty() ? "" : separator) + std::string(n.name);
+  return s;
+}
+template <class E>
+bool enumTryFromName(const std::string& name, E& out) {
+  for (const auto& n : EnumNames<E>::table)
+    if (name == n.name) {
+      out = n.value;
+      return true;
+    }
+  return false;
+}
+template <class E>
+E enumFromName(const std::string& name) {
+  E e{};
+  if (!enumTryFromName(name, e))
+    throw std::invalid_argument("unknown " + std::string(EnumNames<E>::what) + " '" + name + "'; expected one of: " +
+                                enumChoices<E>());
+  return e;
+}
+
+template <>
+struct EnumNames<Projection> {
+  static constexpr const char* what = "projection";
+  static constexpr EnumName<Projection> table[] = {{Projection::Perspective, "perspective"},
+                                                   {Projection::Orthographic, "orthographic"}};
+};
 
 // Where the volume comes from: a file, or a phantom from the catalogue.
 struct VolumeSource {
@@ -25,6 +76,17 @@ struct VolumeSource {
 
 enum class ClipMode { Probe, Cut };  // probe keeps the inside, cut keeps the outside
 enum class ClipCombine { Union, Intersection };
+template <>
+struct EnumNames<ClipMode> {
+  static constexpr const char* what = "clip mode";
+  static constexpr EnumName<ClipMode> table[] = {{ClipMode::Probe, "probe"}, {ClipMode::Cut, "cut"}};
+};
+template <>
+struct EnumNames<ClipCombine> {
+  static constexpr const char* what = "clip combination";
+  static constexpr EnumName<ClipCombine> table[] = {{ClipCombine::Union, "union"},
+                                                    {ClipCombine::Intersection, "intersection"}};
+};
 
 // How clipping is evaluated. Depth-based techniques (paper section 3) use the clip
 // object's mesh; voxel techniques (section 4) its distance volume.
@@ -41,8 +103,26 @@ enum class ClipTechnique {
   VoxelBinary,     // 4, nearest
   VoxelDistance,   // 4, signed distance, trilinear
 };
-const char* clipTechniqueName(ClipTechnique t);
-ClipTechnique clipTechniqueFromName(const std::string& name);  // throws std::invalid_argument
+template <>
+struct EnumNames<ClipTechnique> {
+  static constexpr const char* what = "clip technique";
+  static constexpr EnumName<ClipTechnique> table[] = {
+      {ClipTechnique::None, "none"},
+      {ClipTechnique::Analytic, "analytic"},
+      {ClipTechnique::RayDepth, "ray-depth"},
+      {ClipTechnique::SingleBoundary, "single-boundary"},
+      {ClipTechnique::TwoPass, "two-pass"},
+      {ClipTechnique::DepthShift, "depth-shift"},
+      {ClipTechnique::InverseZ, "inverse-z"},
+      {ClipTechnique::ShadowTest, "shadow-test"},
+      {ClipTechnique::Multipass, "multipass"},
+      {ClipTechnique::VoxelBinary, "voxel-binary"},
+      {ClipTechnique::VoxelDistance, "voxel-distance"},
+  };
+};
+// The renderers' spelling of enumName / enumFromName for the technique.
+inline const char* clipTechniqueName(ClipTechnique t) { return enumName(t); }
+inline ClipTechnique clipTechniqueFromName(const std::string& name) { return enumFromName<ClipTechnique>(name); }
 
 struct ClipObject {
   std::optional<ClipShape> shape;   // procedural
@@ -77,6 +157,20 @@ struct Light {
 
 enum class ClipSurfaceModel { None, Skin, Impregnation, Surface };
 enum class WeightFunction { Step, Linear, Smooth };
+template <>
+struct EnumNames<ClipSurfaceModel> {
+  static constexpr const char* what = "clip-surface model";
+  static constexpr EnumName<ClipSurfaceModel> table[] = {{ClipSurfaceModel::None, "none"},
+                                                         {ClipSurfaceModel::Skin, "skin"},
+                                                         {ClipSurfaceModel::Impregnation, "impregnation"},
+                                                         {ClipSurfaceModel::Surface, "surface"}};
+};
+template <>
+struct EnumNames<WeightFunction> {
+  static constexpr const char* what = "weight function";
+  static constexpr EnumName<WeightFunction> table[] = {
+      {WeightFunction::Step, "step"}, {WeightFunction::Linear, "linear"}, {WeightFunction::Smooth, "smooth"}};
+};
 
 struct Shading {
   bool enabled = false;
@@ -94,6 +188,13 @@ struct Shading {
 // Volume tagging (paper section 2 / 4): per segment of the label map a visibility and
 // a material, in one pass, without baking a new volume.
 enum class SegmentVisibility { Shown, Clipped, Ghosted };
+template <>
+struct EnumNames<SegmentVisibility> {
+  static constexpr const char* what = "segment visibility";
+  static constexpr EnumName<SegmentVisibility> table[] = {{SegmentVisibility::Shown, "shown"},
+                                                          {SegmentVisibility::Clipped, "clipped"},
+                                                          {SegmentVisibility::Ghosted, "ghosted"}};
+};
 struct SegmentStyle {
   int label = 0;
   SegmentVisibility visibility = SegmentVisibility::Shown;
@@ -106,6 +207,12 @@ struct SegmentStyle {
 // analytic, ray-depth and voxel clipping; the slice renderer for the paper's slice
 // techniques and for fading / exploded voxel views (which only it draws).
 enum class RendererChoice { Auto, Ray, Slice };
+template <>
+struct EnumNames<RendererChoice> {
+  static constexpr const char* what = "renderer";
+  static constexpr EnumName<RendererChoice> table[] = {
+      {RendererChoice::Auto, "auto"}, {RendererChoice::Ray, "ray"}, {RendererChoice::Slice, "slice"}};
+};
 
 struct RenderSettings {
   RendererChoice renderer = RendererChoice::Auto;
@@ -115,12 +222,24 @@ struct RenderSettings {
   double earlyTermination = 1.0 / 512;  // stop a ray when transmittance falls below this
   double referenceStepMm = 0.0;         // CPU reference step; 0: a quarter of stepMm
   bool floatOutput = false;
+  // Output for illustrations (app/image_output: the renderers draw one opaque image each):
+  bool transparentBackground = false;   // RGBA PNG, alpha = 1 - transmittance
+  int bitDepth = 8;                     // PNG bits per channel: 8 or 16
+  int samples = 1;                      // supersampling: samples x samples per pixel, box filtered
+};
+
+// Which camera fields a scene file gave; the others frame the volume on load
+// (app/scene_data.cpp), so a camera with angles only still sees the volume.
+struct CameraFieldsGiven {
+  bool target = true, distance = true, orthoHeight = true, nearFar = true;
+  bool all() const { return target && distance && orthoHeight && nearFar; }
 };
 
 struct Scene {
   VolumeSource volume;
   Camera camera;
   bool cameraSet = false;               // false: frame the volume on load
+  CameraFieldsGiven cameraGiven;        // with cameraSet: the fields not given are framed on load
   TransferFunction tf = TransferFunction::preset("fig9");
   bool tfSet = false;                   // false: chosen from the data on load (CT or not)
   RenderSettings render;

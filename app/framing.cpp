@@ -1,0 +1,148 @@
+#include "app/framing.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace incise {
+
+namespace {
+
+std::vector<glm::dvec3> boxCorners(const glm::dvec3& lo, const glm::dvec3& hi) {
+  std::vector<glm::dvec3> c;
+  for (int i = 0; i < 8; ++i) c.emplace_back(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
+  return c;
+}
+
+// Is `world` inside clip object `o`? A mesh file is answered conservatively (inside for
+// a probe, outside for a cut): it never shrinks the visible bounds.
+bool insideObject(const ClipObject& o, const glm::dvec3& world, const VolumeData& data, bool cut) {
+  if (o.shape) return o.shape->inside(world);
+  const glm::dvec3 local = glm::dvec3(glm::inverse(o.transform) * glm::dvec4(world, 1.0));
+  if (!o.labels.empty()) {
+    if (!data.labels) return false;
+    const int l = data.labelAt(data.grid.toIndex(local));
+    return std::find(o.labels.begin(), o.labels.end(), l) != o.labels.end();
+  }
+  return !cut;
+}
+
+bool keptByClip(const ClipSettings& clip, const glm::dvec3& world, const VolumeData& data) {
+  if (!clip.enabled()) return true;
+  const bool cut = clip.mode == ClipMode::Cut;
+  bool any = false, all = true;
+  for (const auto& o : clip.objects) {
+    const bool in = insideObject(o, world, data, cut);
+    any = any || in;
+    all = all && in;
+  }
+  const bool inside = clip.combine == ClipCombine::Union ? any : all;
+  return cut ? !inside : inside;
+}
+
+bool visibleValue(const Scene& scene, const VolumeData& data, size_t voxel) {
+  const TransferFunction* tf = &scene.tf;
+  if (data.labels && !scene.segments.empty()) {
+    if (const SegmentStyle* st = scene.styleOf(data.labels->labels[voxel])) {
+      if (st->visibility == SegmentVisibility::Clipped) return false;
+      if (st->tf) tf = &*st->tf;
+    }
+  }
+  return tf->at(data.values[voxel]).tau > 0.0;
+}
+
+}  // namespace
+
+std::vector<glm::dvec3> gridCorners(const Grid& grid) {
+  std::vector<glm::dvec3> c;
+  const glm::dvec3 hi = glm::dvec3(grid.dims) - 0.5;
+  for (const auto& i : boxCorners(glm::dvec3(-0.5), hi)) c.push_back(grid.toWorld(i));
+  return c;
+}
+
+std::optional<std::vector<glm::dvec3>> visibleCorners(const Scene& scene, const VolumeData& data) {
+  const Grid& g = data.grid;
+  const glm::ivec3 stride = glm::max(glm::ivec3(1), (g.dims + 95) / 96);
+  glm::dvec3 lo(1e300), hi(-1e300);
+  bool found = false;
+  for (int k = 0; k < g.dims.z; k += stride.z)
+    for (int j = 0; j < g.dims.y; j += stride.y)
+      for (int i = 0; i < g.dims.x; i += stride.x) {
+        if (!visibleValue(scene, data, g.linearIndex(i, j, k))) continue;
+        const glm::dvec3 w = g.toWorld(glm::dvec3(i, j, k));
+        if (!keptByClip(scene.clip, w, data)) continue;
+        // The sample stands for the stride's cell around it.
+        for (const auto& c : boxCorners(glm::dvec3(i, j, k) - glm::dvec3(stride) * 0.5,
+                                        glm::dvec3(i, j, k) + glm::dvec3(stride) * 0.5)) {
+          const glm::dvec3 cw = g.toWorld(c);
+          lo = glm::min(lo, cw);
+          hi = glm::max(hi, cw);
+        }
+        found = true;
+      }
+  if (!found) return std::nullopt;
+  return boxCorners(lo, hi);
+}
+
+std::vector<glm::dvec3> framedCorners(const Scene& scene, const VolumeData& data, FrameMode mode,
+                                      std::vector<std::string>* notes) {
+  if (mode == FrameMode::Visible) {
+    if (auto c = visibleCorners(scene, data)) return *c;
+    if (notes) notes->push_back("--frame visible: nothing is visible after clipping; framing the whole volume");
+  }
+  return gridCorners(data.grid);
+}
+
+void frameCamera(Scene& scene, const std::vector<glm::dvec3>& corners, Camera::Keep keep) {
+  scene.camera.fit(corners, double(scene.render.width) / double(scene.render.height), kFrameFill, keep);
+}
+
+bool cameraSeesVolume(const Camera& camera, const Grid& grid, int width, int height) {
+  const glm::dmat4 toIndex = grid.worldToIndex();
+  const glm::dvec3 lo(-0.5), hi = glm::dvec3(grid.dims) - 0.5;
+  const Camera::Frame f = camera.frame();
+  {
+    const glm::dvec3 e = glm::dvec3(toIndex * glm::dvec4(f.eye, 1.0));
+    if (glm::all(glm::greaterThanEqual(e, lo)) && glm::all(glm::lessThanEqual(e, hi))) return true;
+  }
+  // A corner in front of the eye inside the image.
+  const glm::dmat4 clip = camera.projectionMatrix(double(width) / height) * camera.view();
+  for (const auto& c : gridCorners(grid)) {
+    const glm::dvec4 p = clip * glm::dvec4(c, 1.0);
+    if (p.w > 0 && std::abs(p.x) <= p.w && std::abs(p.y) <= p.w && p.z >= -p.w && p.z <= p.w) return true;
+  }
+  // Rays on a 33 x 33 lattice over the image (edges included) against the grid's box.
+  const int n = 33;
+  for (int b = 0; b < n; ++b)
+    for (int a = 0; a < n; ++a) {
+      glm::dvec3 o, d;
+      camera.ray(-0.5 + double(a) / (n - 1) * width, -0.5 + double(b) / (n - 1) * height, width, height, o, d);
+      const double t0 = camera.nearT(d), t1 = camera.farMm / glm::dot(d, f.forward);
+      const glm::dvec3 oi = glm::dvec3(toIndex * glm::dvec4(o, 1.0)), di = glm::dvec3(toIndex * glm::dvec4(d, 0.0));
+      double tmin = t0, tmax = t1;
+      for (int k = 0; k < 3 && tmin <= tmax; ++k) {
+        if (std::abs(di[k]) < 1e-15) {
+          if (oi[k] < lo[k] || oi[k] > hi[k]) tmax = -1e300;
+          continue;
+        }
+        double ta = (lo[k] - oi[k]) / di[k], tb = (hi[k] - oi[k]) / di[k];
+        if (ta > tb) std::swap(ta, tb);
+        tmin = std::max(tmin, ta);
+        tmax = std::min(tmax, tb);
+      }
+      if (tmin <= tmax) return true;
+    }
+  return false;
+}
+
+std::string cameraSeesNothingWarning(const Camera& camera, const Grid& grid) {
+  std::ostringstream s;
+  const glm::dvec3 c = grid.centre(), t = camera.target;
+  s << "the camera sees no voxel of the volume: it looks at (" << t.x << ", " << t.y << ", " << t.z << ") mm from "
+    << camera.distance << " mm (azimuth " << camera.azimuthDeg << ", elevation " << camera.elevationDeg
+    << "), the volume's centre is (" << c.x << ", " << c.y << ", " << c.z << ") mm; leave camera.target and "
+    << "camera.distance out of the scene file (or use --camera AZ,EL) to frame the volume";
+  return s.str();
+}
+
+}  // namespace incise

@@ -1,0 +1,41 @@
+#pragma once
+// Camera framing for scenes that leave the camera (or some of its fields) out, and for
+// illustrations: the volume's projected bounds fill 90% of the image's binding side
+// (`--frame volume`), or only what stays visible after clipping (`--frame visible`).
+// And the check that a camera sees the volume at all.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "render/scene.h"
+#include "render/volume_data.h"
+
+namespace incise {
+
+enum class FrameMode { Volume, Visible };
+template <>
+struct EnumNames<FrameMode> {
+  static constexpr const char* what = "framing";
+  static constexpr EnumName<FrameMode> table[] = {{FrameMode::Volume, "volume"}, {FrameMode::Visible, "visible"}};
+};
+
+inline constexpr double kFrameFill = 0.9;  // of the image's binding side
+
+// The 8 corners (world, mm) of the grid's extent (voxel centres +- half a voxel).
+std::vector<glm::dvec3> gridCorners(const Grid& grid);
+// World-aligned box of what the scene leaves visible: voxels with a non-zero extinction
+// in the transfer function, not hidden by segment styles, kept by the clip (shapes by
+// their signed distance, segments by the label map; mesh files do not shrink it). Sampled on
+// a lattice of at most ~96 points a side. Empty when nothing is visible.
+std::optional<std::vector<glm::dvec3>> visibleCorners(const Scene& scene, const VolumeData& data);
+// The corners `mode` frames; Visible falls back to the volume (with a note) when nothing is visible.
+std::vector<glm::dvec3> framedCorners(const Scene& scene, const VolumeData& data, FrameMode mode,
+                                      std::vector<std::string>* notes = nullptr);
+// Frames scene.camera on `corners`, keeping the fields in `keep`.
+void frameCamera(Scene& scene, const std::vector<glm::dvec3>& corners, Camera::Keep keep = {});
+// False when no pixel's ray meets the volume's extent between the near and far planes.
+bool cameraSeesVolume(const Camera& camera, const Grid& grid, int width, int height);
+// The warning for a camera that sees nothing, naming where it looks.
+std::string cameraSeesNothingWarning(const Camera& camera, const Grid& grid);
+
+}  // namespace incise
