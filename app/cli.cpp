@@ -224,6 +224,12 @@ int runIncise(const std::vector<std::string>& args) {
   } catch (const CLI::CallForAllHelp&) {
     std::cout << root.help("", CLI::AppFormatMode::All);
     return 0;
+  } catch (const CLI::ArgumentMismatch& e) {
+    // CLI11 says "--tf: At Most 1 required but received 2" for an option given twice.
+    std::string m = e.what();
+    const auto at = m.find(": At Most 1 required");
+    printUsageError(command, at == std::string::npos ? m : m.substr(0, at) + ": given more than once");
+    return 2;
   } catch (const CLI::ParseError& e) {
     printUsageError(command, e.what());
     return 2;

@@ -162,7 +162,7 @@ int runRender(const RenderArgs& a) {
   std::vector<std::string> notes;
   applyClipOptions(a.clip, scene, notes);
   applyOutputOptions(a, scene);
-  const std::vector<ViewAngles> views = viewsFromArgs(a, scene);
+  viewsFromArgs(a, scene);  // bad --views fail before loading
   LoadedScene loaded = loadSceneData(scene);
   // Window/level adjust whatever transfer function the scene ended up with.
   if (!a.window.empty()) scene.tf.window = std::stod(a.window);
@@ -171,6 +171,7 @@ int runRender(const RenderArgs& a) {
   const std::vector<glm::dvec3> corners = framedCorners(scene, loaded.data, frame, &notes);
   applyCameraOption(a, scene, corners);
   if (!a.frame.empty() && a.camera.empty()) frameCamera(scene, corners);  // the scene's angles, framed anew
+  const std::vector<ViewAngles> views = viewsFromArgs(a, scene);  // a turntable starts at the camera's angles
   for (const auto& n : loaded.notes) std::cerr << "incise render: " << n << "\n";
   for (const auto& n : notes) std::cerr << "incise render: " << n << "\n";
 
