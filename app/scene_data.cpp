@@ -46,7 +46,9 @@ void colourSegmentsFromTable(Scene& scene, const VolumeData& data, std::vector<s
     st.colour = glm::dvec3(rgb[0], rgb[1], rgb[2]) / 255.0;
     coloured += (coloured.empty() ? "" : ", ") + std::to_string(st.label);
   }
-  if (!coloured.empty()) notes.push_back("segments " + coloured + ": coloured from the label table");
+  if (!coloured.empty())
+    notes.push_back((coloured.find(',') == std::string::npos ? "segment " : "segments ") + coloured +
+                    ": coloured from the label table");
 }
 
 void frameUnsetCamera(Scene& scene, const VolumeData& data, std::vector<std::string>& notes) {
@@ -61,7 +63,8 @@ void frameUnsetCamera(Scene& scene, const VolumeData& data, std::vector<std::str
     scene.cameraGiven = CameraFieldsGiven{};
     return;
   }
-  const CameraFieldsGiven g = scene.cameraGiven;
+  CameraFieldsGiven g = scene.cameraGiven;
+  if (scene.camera.projection == Projection::Perspective) g.orthoHeight = true;  // not used by the image
   if (g.all()) return;
   frameCamera(scene, gridCorners(data.grid), Camera::Keep{g.target, g.distance, g.orthoHeight, g.nearFar});
   std::string framed;
@@ -70,7 +73,7 @@ void frameUnsetCamera(Scene& scene, const VolumeData& data, std::vector<std::str
   };
   add(g.target, "target");
   add(g.distance, "distance");
-  add(g.orthoHeight || scene.camera.projection == Projection::Perspective, "ortho_height");
+  add(g.orthoHeight, "ortho_height");
   add(g.nearFar, "near/far");
   notes.push_back("camera: " + framed + " not given; set to frame the volume");
   scene.cameraGiven = CameraFieldsGiven{};

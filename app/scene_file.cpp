@@ -433,10 +433,14 @@ json transferFunctionJson(const TransferFunction& tf) {
 }
 
 json renderJson(const RenderSettings& r) {
-  return {{"renderer", enumName(r.renderer)}, {"width", r.width}, {"height", r.height}, {"step_mm", r.stepMm},
-          {"background", vec(r.background)}, {"early_termination", r.earlyTermination},
-          {"float_output", r.floatOutput}, {"reference_step_mm", r.referenceStepMm},
-          {"transparent_background", r.transparentBackground}, {"bit_depth", r.bitDepth}, {"samples", r.samples}};
+  json j = {{"renderer", enumName(r.renderer)}, {"width", r.width}, {"height", r.height}, {"step_mm", r.stepMm},
+            {"background", vec(r.background)}, {"early_termination", r.earlyTermination},
+            {"float_output", r.floatOutput}, {"reference_step_mm", r.referenceStepMm}};
+  // The illustration outputs only when asked for, so earlier scenes save as they did.
+  if (r.transparentBackground) j["transparent_background"] = true;
+  if (r.bitDepth != 8) j["bit_depth"] = r.bitDepth;
+  if (r.samples != 1) j["samples"] = r.samples;
+  return j;
 }
 
 json clipObjectJson(const ClipObject& o) {
