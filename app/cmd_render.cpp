@@ -167,8 +167,8 @@ int runRender(const RenderArgs& a) {
   // Window/level adjust whatever transfer function the scene ended up with.
   if (!a.window.empty()) scene.tf.window = std::stod(a.window);
   if (!a.level.empty()) scene.tf.level = std::stod(a.level);
-  const FrameMode frame = a.frame.empty() ? FrameMode::Volume : enumFromName<FrameMode>(a.frame);
-  const std::vector<glm::dvec3> corners = framedCorners(scene, loaded.data, frame, &notes);
+  const FrameMode frame = a.frame.empty() ? FrameMode::Content : enumFromName<FrameMode>(a.frame);
+  const std::vector<glm::dvec3> corners = framedPoints(scene, loaded.data, frame, &notes);
   applyCameraOption(a, scene, corners);
   if (!a.frame.empty() && a.camera.empty()) frameCamera(scene, corners);  // the scene's angles, framed anew
   const std::vector<ViewAngles> views = viewsFromArgs(a, scene);  // a turntable starts at the camera's angles
@@ -265,8 +265,8 @@ void addRenderCommand(CLI::App& root) {
   cmd.add_flag("--float", a->floatOutput, "also write a float image (IMAGE.pfm)");
   const std::string out = "Output for illustrations";
   cmd.add_option("--frame", a->frame,
-                 "frame the camera on the whole volume, or on what stays visible after clipping and the transfer "
-                 "function (90% of the image's binding side)")
+                 "what fills 90% of the image's binding side: the grid's box, what the transfer function shows "
+                 "(default), or what of that stays visible after clipping")
       ->type_name(enumChoices<FrameMode>("|"))
       ->check(enumValue<FrameMode>())
       ->group(out);

@@ -60,35 +60,67 @@ std::vector<glm::dvec3> gridCorners(const Grid& grid) {
   return c;
 }
 
-std::optional<std::vector<glm::dvec3>> visibleCorners(const Scene& scene, const VolumeData& data) {
+std::vector<glm::dvec3> shownPoints(const Scene& scene, const VolumeData& data, bool clipped) {
   const Grid& g = data.grid;
   const glm::ivec3 stride = glm::max(glm::ivec3(1), (g.dims + 95) / 96);
-  glm::dvec3 lo(1e300), hi(-1e300);
-  bool found = false;
-  for (int k = 0; k < g.dims.z; k += stride.z)
-    for (int j = 0; j < g.dims.y; j += stride.y)
-      for (int i = 0; i < g.dims.x; i += stride.x) {
-        if (!visibleValue(scene, data, g.linearIndex(i, j, k))) continue;
-        const glm::dvec3 w = g.toWorld(glm::dvec3(i, j, k));
-        if (!keptByClip(scene.clip, w, data)) continue;
-        // The sample stands for the stride's cell around it.
-        for (const auto& c : boxCorners(glm::dvec3(i, j, k) - glm::dvec3(stride) * 0.5,
-                                        glm::dvec3(i, j, k) + glm::dvec3(stride) * 0.5)) {
-          const glm::dvec3 cw = g.toWorld(c);
-          lo = glm::min(lo, cw);
-          hi = glm::max(hi, cw);
-        }
-        found = true;
+  const glm::ivec3 n = (g.dims + stride - 1) / stride;  // lattice size
+  std::vector<char> shown(size_t(n.x) * n.y * n.z, 0);
+  auto at = [&](int i, int j, int k) -> char& { return shown[(size_t(k) * n.y + j) * n.x + i]; };
+  for (int k = 0; k < n.z; ++k)
+    for (int j = 0; j < n.y; ++j)
+      for (int i = 0; i < n.x; ++i) {
+        const glm::ivec3 v = glm::ivec3(i, j, k) * stride;
+        if (!visibleValue(scene, data, g.linearIndex(v.x, v.y, v.z))) continue;
+        if (clipped && !keptByClip(scene.clip, g.toWorld(glm::dvec3(v)), data)) continue;
+        at(i, j, k) = 1;
       }
-  if (!found) return std::nullopt;
-  return boxCorners(lo, hi);
+  // The first and last shown sample of every lattice row along each axis hold every
+  // support point of the set (the point furthest along any direction), so framing them
+  // frames it all; each stands for its cell (half a stride around it).
+  std::vector<glm::dvec3> points;
+  auto emit = [&](int i, int j, int k) {
+    const glm::dvec3 c = glm::dvec3(glm::ivec3(i, j, k) * stride);
+    const glm::dvec3 h = glm::dvec3(stride) * 0.5;
+    for (int q = 0; q < 8; ++q)
+      points.push_back(g.toWorld(c + glm::dvec3(q & 1 ? h.x : -h.x, q & 2 ? h.y : -h.y, q & 4 ? h.z : -h.z)));
+  };
+  for (int axis = 0; axis < 3; ++axis) {
+    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    for (int u = 0; u < n[a1]; ++u)
+      for (int v = 0; v < n[a2]; ++v) {
+        int first = -1, last = -1;
+        for (int t = 0; t < n[axis]; ++t) {
+          glm::ivec3 idx;
+          idx[axis] = t;
+          idx[a1] = u;
+          idx[a2] = v;
+          if (at(idx.x, idx.y, idx.z)) {
+            if (first < 0) first = t;
+            last = t;
+          }
+        }
+        if (first < 0) continue;
+        for (int t : {first, last}) {
+          glm::ivec3 idx;
+          idx[axis] = t;
+          idx[a1] = u;
+          idx[a2] = v;
+          emit(idx.x, idx.y, idx.z);
+        }
+      }
+  }
+  return points;
 }
 
-std::vector<glm::dvec3> framedCorners(const Scene& scene, const VolumeData& data, FrameMode mode,
-                                      std::vector<std::string>* notes) {
-  if (mode == FrameMode::Visible) {
-    if (auto c = visibleCorners(scene, data)) return *c;
-    if (notes) notes->push_back("--frame visible: nothing is visible after clipping; framing the whole volume");
+std::vector<glm::dvec3> framedPoints(const Scene& scene, const VolumeData& data, FrameMode mode,
+                                     std::vector<std::string>* notes) {
+  if (mode != FrameMode::Volume) {
+    std::vector<glm::dvec3> p = shownPoints(scene, data, mode == FrameMode::Visible);
+    if (!p.empty()) return p;
+    if (notes)
+      notes->push_back(std::string("framing: nothing is ") +
+                       (mode == FrameMode::Visible ? "visible after clipping" : "shown by the transfer function") +
+                       "; framing the whole volume");
   }
   return gridCorners(data.grid);
 }

@@ -58,7 +58,7 @@ void frameUnsetCamera(Scene& scene, const VolumeData& data, std::vector<std::str
     c.elevationDeg = 20.0;
     c.projection = scene.camera.projection;
     scene.camera = c;
-    frameCamera(scene, gridCorners(data.grid));
+    frameCamera(scene, framedPoints(scene, data, FrameMode::Content, &notes));
     scene.cameraSet = true;
     scene.cameraGiven = CameraFieldsGiven{};
     return;
@@ -66,7 +66,8 @@ void frameUnsetCamera(Scene& scene, const VolumeData& data, std::vector<std::str
   CameraFieldsGiven g = scene.cameraGiven;
   if (scene.camera.projection == Projection::Perspective) g.orthoHeight = true;  // not used by the image
   if (g.all()) return;
-  frameCamera(scene, gridCorners(data.grid), Camera::Keep{g.target, g.distance, g.orthoHeight, g.nearFar});
+  frameCamera(scene, framedPoints(scene, data, FrameMode::Content, &notes),
+              Camera::Keep{g.target, g.distance, g.orthoHeight, g.nearFar});
   std::string framed;
   auto add = [&](bool given, const char* name) {
     if (!given) framed += (framed.empty() ? "" : ", ") + std::string(name);

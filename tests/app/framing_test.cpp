@@ -10,6 +10,7 @@
 #include "io/load.h"
 #include "segmentation/phantoms.h"
 #include "tests/app/cli_support.h"
+#include "tests/support/image_compare.h"
 
 namespace incise {
 namespace {
@@ -156,6 +157,28 @@ TEST(Framing, ACameraThatSeesNoVoxelIsAWarning) {
                             (d / "b.png").string());
   ASSERT_EQ(ok.code, 0) << ok.output;
   EXPECT_EQ(ok.output.find("sees no voxel"), std::string::npos) << ok.output;
+}
+
+// The case: the TotalSegmentator CT filled a band of the image; framed on what the
+// transfer function shows, the body fills 90% of the binding side (the grid's box: 70%).
+TEST(Framing, TheTotalSegmentatorCtFillsTheImage) {
+  const std::string ct = "totalsegmentator-ct-mr-examples/ct/example_ct_sm.nii.gz";
+  if (!test::hasSharedData(ct)) GTEST_SKIP() << "no TotalSegmentator data";
+  const fs::path d = test::scratchDir("framing-ct");
+  double fill[2];
+  const char* modes[] = {"content", "volume"};
+  for (int i = 0; i < 2; ++i) {
+    const fs::path p = d / (std::string(modes[i]) + ".png");
+    const auto r = runIncise("render " + test::sharedData(ct) + " --tf ct-soft-tissue --size 128x128 --step 2 --frame " +
+                             modes[i] + " --out " + p.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    fill[i] = fillOfShorterSide(readPng(p));
+  }
+  std::printf("TotalSegmentator CT: the body fills %.2f of the binding side framed on its content, %.2f on the grid\n",
+              fill[0], fill[1]);
+  EXPECT_GE(fill[0], 0.85);
+  EXPECT_LE(fill[0], 0.95);
+  EXPECT_GT(fill[0], fill[1]);
 }
 
 TEST(Framing, CameraOptionWithADistanceKeepsIt) {
