@@ -21,5 +21,14 @@ target_link_libraries(incise_cli PUBLIC incise_render_gl incise_render_core inci
   PRIVATE incise_warnings nlohmann_json::nlohmann_json)
 target_link_libraries(incise_cli PUBLIC CLI11::CLI11 PRIVATE Freetype::Freetype)
 
+if(INCISE_WITH_GLFW)
+  add_subdirectory(viewer)
+endif()
+
 add_executable(incise main.cpp)
 target_link_libraries(incise PRIVATE incise_cli incise_warnings)
+if(INCISE_WITH_GLFW)
+  target_link_libraries(incise PRIVATE incise_viewer)
+  target_compile_definitions(incise PRIVATE INCISE_WITH_VIEWER)
+endif()
+add_subdirectory(study)  # incise study (app/study/), linked into incise

@@ -192,11 +192,23 @@ void parseImageSize(const std::string& flag, const std::string& text, int& width
   height = b;
 }
 
+void addPassThroughCommand(CLI::App& root, const std::string& name, const std::string& description,
+                           std::function<int(const std::vector<std::string>&)> run) {
+  CLI::App* cmd = root.add_subcommand(name, description);
+  cmd->prefix_command();   // everything after the name goes to `run`
+  cmd->set_help_flag();    // --help too: the command answers it
+  cmd->callback([cmd, run] { exitCode() = run(cmd->remaining()); });
+}
+
 int runIncise(const std::vector<std::string>& args) {
+  return runIncise(args, std::vector<AddCommand>(std::begin(kCommands), std::end(kCommands)));
+}
+
+int runIncise(const std::vector<std::string>& args, const std::vector<AddCommand>& commands) {
   CLI::App root("incise: segmentation-driven volume clipping (Weiskopf, Engel, Ertl 2003)", "incise");
   root.footer(kFooter);
   root.require_subcommand(0, 1);
-  for (AddCommand add : kCommands) add(root);
+  for (AddCommand add : commands) add(root);
   if (args.empty()) {
     std::cout << root.help();
     return 2;

@@ -6,10 +6,11 @@
 //      in app/cli.h; option names as the other commands spell them: --out, --size WxH
 //      for an image or window size, --scene, --labels), then `onRun(cmd, [...] { ...;
 //      return 0; })`;
-//   2. declare it below and add it to kCommands (the order of `incise --help`).
+//   2. declare it below and add it to kCommands (the order of `incise --help`), or, for a
+//      command in a library linked only into the executable, to the list in app/main.cpp.
 // Parsing, `--help`, usage on error (exit 2) and the catch ladder (InputError: exit 1)
 // come from app/cli.cpp; a command only throws UsageError or InputError.
-#include <CLI/CLI.hpp>
+#include "app/cli.h"
 
 namespace incise::app {
 
@@ -19,7 +20,10 @@ void addInfoCommand(CLI::App& root);     // app/cmd_info.cpp
 void addMeshCommand(CLI::App& root);     // app/cmd_mesh.cpp
 void addSdfCommand(CLI::App& root);      // app/cmd_sdf.cpp
 
-using AddCommand = void (*)(CLI::App& root);
+// The commands of incise_cli. Commands in libraries linked only into the executable
+// (`incise view`, app/viewer/; `incise study`, app/study/) are added in app/main.cpp;
+// they parse their own arguments for now (addPassThroughCommand in app/cli.h) and can
+// move onto CLI11 with an addXxxCommand like these.
 inline constexpr AddCommand kCommands[] = {
     addRenderCommand, addPhantomCommand, addInfoCommand, addMeshCommand, addSdfCommand,
 };
