@@ -303,7 +303,7 @@ TEST(Illustration, BadOutputAndClipValuesAreNamedExactly) {
        "--samples: 8 x 4096 pixels is more than 16384 a side; lower --samples or --size"},
       {vol + " --background 2,0,0", "--background: expected R,G,B in [0, 1] or transparent, got '2,0,0'"},
       {vol + " --background clear", "--background: expected R,G,B or transparent (comma-separated numbers), got 'clear'"},
-      {vol + " --frame all", "--frame: expected volume or visible, got 'all'"},
+      {vol + " --frame all", "--frame: expected volume, content or visible, got 'all'"},
       {vol + " --views 10", "--views: expected AZ,EL;AZ,EL... (degrees, elevation in [-90, 90]), got '10'"},
       {vol + " --views 0,0 --turntable 4", "--views and --turntable: give one of them"},
       {vol + " --turntable 0", "--turntable: expected an integer in [1, 360], got 0"},
