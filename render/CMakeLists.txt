@@ -35,6 +35,15 @@ add_library(incise_render_gl
   ray/tagging.cpp
   ray/shading.cpp
   slice/slice_renderer.cpp
+  slice/slice_params.cpp
   slice/techniques.cpp
+  slice/passes.cpp
+  slice/single_boundary.cpp
+  slice/two_pass.cpp
+  slice/depth_shift.cpp
+  slice/inverse_z.cpp
+  slice/shadow_test.cpp
+  slice/multipass.cpp
+  slice/voxel.cpp
 )
 target_link_libraries(incise_render_gl PUBLIC incise_render_core incise_gl PRIVATE incise_warnings)

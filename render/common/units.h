@@ -31,5 +31,6 @@ inline constexpr GLuint RayParams = BLOCK_RAY_PARAMS;
 inline constexpr GLuint ClipShapes = BLOCK_CLIP_SHAPES;
 inline constexpr GLuint Shading = BLOCK_SHADING;
 inline constexpr GLuint SegmentStyles = BLOCK_SEGMENT_STYLES;
+inline constexpr GLuint SliceParams = BLOCK_SLICE_PARAMS;
 
 }  // namespace incise::block

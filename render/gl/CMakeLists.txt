@@ -9,6 +9,7 @@ set(INCISE_SHADER_FILES
   ${INCISE_SHADER_DIR}/common/units.glsl
   ${INCISE_SHADER_DIR}/common/fullscreen.vert
   ${INCISE_SHADER_DIR}/common/optical_model.glsl
+  ${INCISE_SHADER_DIR}/common/classify_tf.glsl
   ${INCISE_SHADER_DIR}/common/gradient_none.glsl
   ${INCISE_SHADER_DIR}/common/gradient_central.glsl
   ${INCISE_SHADER_DIR}/common/gradient_texture.glsl
@@ -34,7 +35,7 @@ set(INCISE_SHADER_FILES
   # slice/: the slice renderer: slice.frag, the paper's slice techniques (3.1-3.6, 4) and their passes
   ${INCISE_SHADER_DIR}/slice/slice.vert
   ${INCISE_SHADER_DIR}/slice/slice.frag
-  ${INCISE_SHADER_DIR}/slice/classify_tf.glsl
+  ${INCISE_SHADER_DIR}/slice/slice_params.glsl
   ${INCISE_SHADER_DIR}/slice/clip_surface_layer.frag
   ${INCISE_SHADER_DIR}/slice/clip_none.glsl
   ${INCISE_SHADER_DIR}/slice/clip_depth_test.glsl

@@ -6,35 +6,26 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include "render/common/gl_binding.h"
 #include "render/common/units.h"
+#include "render/slice/slice_params.h"
 
 namespace incise {
 
 namespace {
 using Clock = std::chrono::steady_clock;
 
-// The volume (unit::Volume), its transfer function (unit::Transfer) and the window mapping, as the
-// slice and clip-surface programs both read them.
-void bindVolumeAndTransfer(const gl::Program& p, const VolumeTextures& textures, const TransferFunction& tf) {
-  const auto& g = gl::fn();
-  const double lo = tf.level - 0.5 * tf.window;
-  g.glUniform3f(p.uniform("transferMap"), float(lo), float(1.0 / tf.window), float(kTransferTableSize));
-  g.glActiveTexture(GL_TEXTURE0 + unit::Volume);
-  g.glBindTexture(GL_TEXTURE_3D, textures.volume());
-  g.glUniform1i(p.uniform("uVolume"), unit::Volume);
-  g.glActiveTexture(GL_TEXTURE0 + unit::Transfer);
-  g.glBindTexture(GL_TEXTURE_1D, textures.transfer());
-  g.glUniform1i(p.uniform("uTransfer"), unit::Transfer);
+// The volume (unit::Volume) and its transfer function (unit::Transfer), as the slice and
+// clip-surface programs both read them (the window mapping is in the SliceParams block).
+void bindVolumeAndTransfer(const VolumeTextures& textures) {
+  bindTexture(unit::Volume, GL_TEXTURE_3D, textures.volume());
+  bindTexture(unit::Transfer, GL_TEXTURE_1D, textures.transfer());
 }
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 // The slices span the volume's extent in eye depth (and the exploded part's), from the near
 // plane on, dx apart. Throws for a step that would need more than 100000 slices.
-struct SliceRange {
-  double zMin = 0.0, dx = 0.0;
-  int slices = 0;
-};
-SliceRange sliceRange(const Scene& scene, const VolumeData& data, const Camera::Frame& fr) {
+slice::SliceStack sliceStack(const Scene& scene, const VolumeData& data, const Camera::Frame& fr) {
   double zMin = 1e300, zMax = -1e300;
   auto extend = [&](const glm::dvec3& offset) {
     for (int c = 0; c < 8; ++c) {
@@ -49,7 +40,7 @@ SliceRange sliceRange(const Scene& scene, const VolumeData& data, const Camera::
   if (scene.clip.exploded()) extend(scene.clip.explodeOffsetMm);
   zMin = std::max(zMin, scene.camera.nearMm);
   zMax = std::min(zMax, scene.camera.farMm);
-  SliceRange r;
+  slice::SliceStack r;
   r.zMin = zMin;
   r.dx = scene.render.stepMm;
   r.slices = zMax > zMin ? int(std::ceil((zMax - zMin) / r.dx)) : 0;
@@ -224,131 +215,76 @@ void SliceRenderer::ensureTarget(int w, int h) {
   height_ = h;
 }
 
-ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, const GlClipGeometry& clip,
-                                RenderReport* report) {
-  const auto setupStart = Clock::now();
-  const auto& g = gl::fn();
-  const int w = scene.render.width, h = scene.render.height;
-  textures_.update(data, scene.tf, false);
-
-  ensureTarget(w, h);
-
+SliceClipTechnique* SliceRenderer::technique(const Scene& scene) {
   const ClipTechnique tech = scene.clip.enabled() ? scene.clip.technique : ClipTechnique::None;
-  const SliceVariant variant = variantFor(scene);  // throws for what this renderer cannot draw
-  const bool lit = variant.key.has(Feature::Shading);
-  const bool surfaceModel = variant.key.has(Feature::ClipSurface);
-  SliceClipTechnique* technique = nullptr;
-  if (tech != ClipTechnique::None) {
-    auto& slot = techniques_[tech];
-    if (!slot) slot = makeSliceClipTechnique(tech, scene.clip.mode);
-    technique = slot.get();
-  }
-  // Clip meshes are uploaded once per geometry; their poses are per frame.
+  if (tech == ClipTechnique::None) return nullptr;
+  auto& slot = techniques_[tech];
+  if (!slot) slot = makeSliceClipTechnique(tech, scene.clip.mode);
+  return slot.get();
+}
+
+std::vector<ClipMeshInstance> SliceRenderer::clipInstances(const Scene& scene, const GlClipGeometry& clip) {
+  const ClipTechnique tech = scene.clip.enabled() ? scene.clip.technique : ClipTechnique::None;
   const bool depthBased = isDepthTechnique(tech) && tech != ClipTechnique::RayDepth;
-  if (depthBased && uploadedId_ != clip.id) {
+  if (!depthBased) return {};
+  // Clip meshes are uploaded once per geometry; their poses are per frame.
+  if (uploadedId_ != clip.id) {
     meshes_.clear();
     for (const auto& m : clip.meshes) meshes_.push_back(std::make_unique<GpuMesh>(m));
     uploadedId_ = clip.id;
   }
   std::vector<ClipMeshInstance> instances;
-  for (size_t i = 0; i < meshes_.size() && depthBased; ++i)
-    instances.push_back({meshes_[i].get(), clip.poses.at(i)});
-  if (depthBased && instances.empty()) throw std::invalid_argument("clip: no clip mesh given");
-  if (depthBased && tech != ClipTechnique::Multipass && instances.size() > 1)
+  for (size_t i = 0; i < meshes_.size(); ++i) instances.push_back({meshes_[i].get(), clip.poses.at(i)});
+  if (instances.empty()) throw std::invalid_argument("clip: no clip mesh given");
+  if (tech != ClipTechnique::Multipass && instances.size() > 1)
     throw std::invalid_argument(std::string("clip: ") + clipTechniqueName(tech) +
                                 " takes one convex clip object; use multipass to combine several");
-  const gl::Program& prog = program(variant);
-  const double setupMs = msSince(setupStart);
+  return instances;
+}
 
-  const auto frameStart = Clock::now();
-  const Camera& cam = scene.camera;
-  const Camera::Frame fr = cam.frame();
-  const double aspect = double(w) / h;
-  const SliceRange range = sliceRange(scene, data, fr);
-  const double zMin = range.zMin, dx = range.dx;
-  const int slices = range.slices;
-
+void SliceRenderer::clearTarget(int w, int h) {
+  const auto& g = gl::fn();
   g.glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
   g.glDrawBuffer(GL_COLOR_ATTACHMENT0);
-  gl::ScopedViewport viewport(0, 0, w, h);
   const float clearColour[4] = {0, 0, 0, 0};
   g.glClearBufferfv(GL_COLOR, 0, clearColour);
   const float one = 1.0f;
   g.glClearBufferfv(GL_DEPTH, 0, &one);
-  SliceClipFrame frame{&scene.clip, &instances, clip.volume ? &*clip.volume : nullptr, &cam, w, h, fbo_.id(), surfaceModel};
-  const int sweeps = technique ? technique->prepare(frame) : 1;
+}
 
-  prog.use();
-  const glm::mat4 proj(cam.projectionMatrix(aspect));
-  const glm::mat4 viewToWorld(glm::inverse(cam.view()));
-  glm::dmat4 indexToTex(1.0);
-  for (int a = 0; a < 3; ++a) {
-    indexToTex[a][a] = 1.0 / data.grid.dims[a];
-    indexToTex[3][a] = 0.5 / data.grid.dims[a];
-  }
-  const glm::mat4 worldToTex(indexToTex * data.grid.worldToIndex());
-  const double tanHalf = std::tan(glm::radians(cam.fovYDeg) * 0.5);
-  auto setCommon = [&] {
-    g.glUniformMatrix4fv(prog.uniform("projection"), 1, GL_FALSE, glm::value_ptr(proj));
-    g.glUniformMatrix4fv(prog.uniform("viewToWorld"), 1, GL_FALSE, glm::value_ptr(viewToWorld));
-    g.glUniformMatrix4fv(prog.uniform("worldToTex"), 1, GL_FALSE, glm::value_ptr(worldToTex));
-    g.glUniform2f(prog.uniform("halfSizePerDepth"), float(tanHalf * aspect), float(tanHalf));
-    g.glUniform2f(prog.uniform("orthoHalfSize"), float(0.5 * cam.orthoHeight * aspect), float(0.5 * cam.orthoHeight));
-    g.glUniform1i(prog.uniform("orthographic"), cam.projection == Projection::Orthographic ? 1 : 0);
-    g.glUniform3f(prog.uniform("eye"), float(fr.eye.x), float(fr.eye.y), float(fr.eye.z));
-    g.glUniform3f(prog.uniform("forward"), float(fr.forward.x), float(fr.forward.y), float(fr.forward.z));
-    g.glUniform1f(prog.uniform("dx"), float(dx));
-    g.glUniform1i(prog.uniform("uExplode"), scene.clip.exploded() ? 1 : 0);
-    const glm::vec3 off(scene.clip.explodeOffsetMm);
-    g.glUniform3f(prog.uniform("uExplodeOffset"), off.x, off.y, off.z);
-    bindVolumeAndTransfer(prog, textures_, scene.tf);
-  };
-  if (lit) {
-    // The shared Shading block (block::Shading) and, if asked for, the gradient texture.
-    shading_.bind(scene, data, variant.key, prog, textures_);
-  }
-  // The surface model (5.5): the clip surface at the start of pair `sweep`, a lit layer
-  // composited "under" what is in front of it and before that pair's slices.
-  auto drawClipSurface = [&](int sweep) {
-    if (!surface_) surface_ = gl::Program::build(surfaceProgramDesc(variant.key));
-    if (!technique->bindClipSurface(sweep, surface_))
-      throw std::logic_error(std::string("clip: '") + technique->snippet() + "' cannot separate the clip surface");
-    const glm::mat4 windowToWorld(glm::inverse(cam.projectionMatrix(aspect) * cam.view()));
-    g.glUniformMatrix4fv(surface_.uniform("windowToWorld"), 1, GL_FALSE, glm::value_ptr(windowToWorld));
-    g.glUniformMatrix4fv(surface_.uniform("worldToTex"), 1, GL_FALSE, glm::value_ptr(worldToTex));
-    g.glUniform2f(surface_.uniform("viewport"), float(w), float(h));
-    g.glUniform3f(surface_.uniform("eye"), float(fr.eye.x), float(fr.eye.y), float(fr.eye.z));
-    g.glUniform3f(surface_.uniform("forward"), float(fr.forward.x), float(fr.forward.y), float(fr.forward.z));
-    g.glUniform1i(surface_.uniform("orthographic"), cam.projection == Projection::Orthographic ? 1 : 0);
-    bindVolumeAndTransfer(surface_, textures_, scene.tf);
-    g.glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
-    g.glDrawBuffer(GL_COLOR_ATTACHMENT0);
-    g.glDisable(GL_DEPTH_TEST);
-    g.glEnable(GL_BLEND);
-    g.glBlendFuncSeparate(GL_ONE_MINUS_DST_ALPHA, GL_ONE, GL_ONE_MINUS_DST_ALPHA, GL_ONE);
-    g.glBindVertexArray(vao_.id());
-    g.glDrawArrays(GL_TRIANGLES, 0, 3);
-  };
+void SliceRenderer::bindUnder() {
+  const auto& g = gl::fn();
+  g.glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
+  g.glDrawBuffer(GL_COLOR_ATTACHMENT0);
   g.glEnable(GL_BLEND);
   g.glBlendFuncSeparate(GL_ONE_MINUS_DST_ALPHA, GL_ONE, GL_ONE_MINUS_DST_ALPHA, GL_ONE);  // front-to-back "under"
+  g.glBindVertexArray(vao_.id());
+}
+
+void SliceRenderer::drawClipSurface(SliceClipTechnique& technique, int sweep, VariantKey key) {
+  if (!surface_) surface_ = gl::Program::build(surfaceProgramDesc(key));
+  if (!technique.bindClipSurface(sweep, surface_))
+    throw std::logic_error(std::string("clip: '") + technique.snippet() + "' cannot separate the clip surface");
+  bindVolumeAndTransfer(textures_);
+  bindUnder();
+  gl::fn().glDisable(GL_DEPTH_TEST);
+  gl::fn().glDrawArrays(GL_TRIANGLES, 0, 3);
+}
+
+void SliceRenderer::drawSlices(const gl::Program& prog, const slice::SliceStack& stack) {
+  const auto& g = gl::fn();
+  bindUnder();
+  prog.use();
+  bindVolumeAndTransfer(textures_);
   const GLint zLoc = prog.uniform("zEye");
-  for (int s = 0; s < sweeps; ++s) {
-    // A technique may draw its clip faces here, so the slices' state is set after it.
-    if (technique) technique->beginSweep(s, prog, frame);
-    else g.glDisable(GL_DEPTH_TEST);
-    if (surfaceModel) drawClipSurface(s);
-    g.glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
-    g.glDrawBuffer(GL_COLOR_ATTACHMENT0);
-    g.glEnable(GL_BLEND);
-    g.glBlendFuncSeparate(GL_ONE_MINUS_DST_ALPHA, GL_ONE, GL_ONE_MINUS_DST_ALPHA, GL_ONE);
-    g.glBindVertexArray(vao_.id());
-    prog.use();
-    setCommon();
-    for (int k = 0; k < slices; ++k) {
-      g.glUniform1f(zLoc, float(zMin + (k + 0.5) * dx));
-      g.glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-    }
+  for (int k = 0; k < stack.slices; ++k) {
+    g.glUniform1f(zLoc, float(stack.zMin + (k + 0.5) * stack.dx));
+    g.glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
   }
+}
+
+void SliceRenderer::resetState() {
+  const auto& g = gl::fn();
   g.glBindVertexArray(0);
   for (GLuint u : {unit::SliceClip0, unit::SliceClip1, unit::SlicePass0, unit::SlicePass1})
     g.glBindSampler(u, 0);  // techniques' shadow samplers
@@ -356,25 +292,64 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
   g.glDisable(GL_DEPTH_TEST);
   g.glDepthMask(GL_TRUE);
   gl::checkGlError("slice rendering");
+}
+
+ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, const GlClipGeometry& clip,
+                                RenderReport* report) {
+  const auto setupStart = Clock::now();
+  const int w = scene.render.width, h = scene.render.height;
+  textures_.update(data, scene.tf, false);
+  ensureTarget(w, h);
+  const SliceVariant variant = variantFor(scene);  // throws for what this renderer cannot draw
+  SliceClipTechnique* tech = technique(scene);
+  std::vector<ClipMeshInstance> instances = clipInstances(scene, clip);
+  const gl::Program& prog = program(variant);
+  const double setupMs = msSince(setupStart);
+
+  const auto frameStart = Clock::now();
+  const slice::SliceStack stack = sliceStack(scene, data, scene.camera.frame());
+  gl::ScopedViewport viewport(0, 0, w, h);
+  clearTarget(w, h);
+  const bool surfaceModel = variant.key.has(Feature::ClipSurface);
+  SliceClipFrame frame{&scene.clip, &instances, clip.volume ? &*clip.volume : nullptr, &scene.camera, w, h, fbo_.id(), surfaceModel};
+  const int sweeps = tech ? tech->prepare(frame) : 1;
+  uploadBlock(params_, block::SliceParams, slice::sliceParams(scene, data, stack.dx));
+  if (variant.key.has(Feature::Shading)) {
+    prog.use();
+    shading_.bind(scene, data, variant.key, prog, textures_);  // block::Shading and the gradient texture
+  }
+  for (int s = 0; s < sweeps; ++s) {
+    // A technique may draw its clip faces here, so the slices' state is set after it.
+    if (tech) tech->beginSweep(s, prog, frame);
+    else gl::fn().glDisable(GL_DEPTH_TEST);
+    // The surface model (5.5): the clip surface at the start of pair s, a lit layer
+    // composited "under" what is in front of it and before that pair's slices.
+    if (surfaceModel) drawClipSurface(*tech, s, variant.key);
+    drawSlices(prog, stack);
+  }
+  resetState();
   ImageRGBA img = gl::readColor(fbo_.id(), w, h);  // glReadPixels waits for the GPU
   const double frameMs = msSince(frameStart);
   const long nonFinite = compositeBackground(img, scene.render.background);
-  if (report) {
-    report->backend = "gl-slice";
-    report->technique = clipTechniqueName(tech);
-    report->variant = variant.name();
-    report->setupMs = setupMs + textures_.uploadMs();
-    report->frameMs = frameMs;
-    report->peelLayers = technique ? technique->peelLayers() : 0;
-    report->capHitPixels = technique ? technique->capHitPixels() : 0;
-    report->nonFinitePixels = nonFinite;
-    if (report->capHitPixels > 0)
-      report->warnings.push_back("depth peeling hit its cap of " + std::to_string(scene.clip.maxPeelLayers) +
-                                 " layers at " + std::to_string(report->capHitPixels) + " pixels; clipping there is incomplete");
-    const char* renderer = reinterpret_cast<const char*>(g.glGetString(GL_RENDERER));
-    report->device = renderer ? renderer : "?";
-  }
+  if (report) fillReport(*report, scene, variant, tech, setupMs, frameMs, nonFinite);
   return img;
+}
+
+void SliceRenderer::fillReport(RenderReport& report, const Scene& scene, const SliceVariant& variant,
+                               const SliceClipTechnique* tech, double setupMs, double frameMs, long nonFinite) {
+  report.backend = "gl-slice";
+  report.technique = clipTechniqueName(scene.clip.enabled() ? scene.clip.technique : ClipTechnique::None);
+  report.variant = variant.name();
+  report.setupMs = setupMs + textures_.uploadMs();
+  report.frameMs = frameMs;
+  report.peelLayers = tech ? tech->peelLayers() : 0;
+  report.capHitPixels = tech ? tech->capHitPixels() : 0;
+  report.nonFinitePixels = nonFinite;
+  if (report.capHitPixels > 0)
+    report.warnings.push_back("depth peeling hit its cap of " + std::to_string(scene.clip.maxPeelLayers) +
+                              " layers at " + std::to_string(report.capHitPixels) + " pixels; clipping there is incomplete");
+  const char* renderer = reinterpret_cast<const char*>(gl::fn().glGetString(GL_RENDERER));
+  report.device = renderer ? renderer : "?";
 }
 
 }  // namespace incise

@@ -22,6 +22,7 @@
 #include "io/image_write.h"
 #include "io/triangle_mesh.h"
 #include "render/clip/clip_resources.h"
+#include "render/slice/slice_params.h"
 #include "render/slice/techniques.h"
 #include "render/common/feature_key.h"
 #include "render/common/shading_block.h"
@@ -71,6 +72,16 @@ class SliceRenderer {
  private:
   const gl::Program& program(const SliceVariant& variant);
   void ensureTarget(int w, int h);  // the RGBA32F + depth compositing target
+  void clearTarget(int w, int h);
+  SliceClipTechnique* technique(const Scene& scene);  // made on first use; nullptr without a clip
+  // The depth techniques' clip meshes (uploaded once per geometry) with this frame's poses.
+  std::vector<ClipMeshInstance> clipInstances(const Scene& scene, const GlClipGeometry& clip);
+  void bindUnder();  // the compositing target with front-to-back "under" blending
+  void drawClipSurface(SliceClipTechnique& technique, int sweep, VariantKey key);
+  void drawSlices(const gl::Program& prog, const slice::SliceStack& stack);
+  void resetState();
+  void fillReport(RenderReport& report, const Scene& scene, const SliceVariant& variant,
+                  const SliceClipTechnique* tech, double setupMs, double frameMs, long nonFinite);
   VolumeTextures textures_;
   std::map<std::string, gl::Program> programs_;
   gl::Program surface_;  // slice/clip_surface_layer.frag, built on first use
@@ -82,6 +93,7 @@ class SliceRenderer {
   gl::Texture colour_, depth_;
   int width_ = 0, height_ = 0;
   gl::VertexArray vao_;
+  gl::Buffer params_ = gl::Buffer::create();  // block::SliceParams
 };
 
 }  // namespace incise

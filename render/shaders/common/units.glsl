@@ -31,5 +31,6 @@
 #define BLOCK_CLIP_SHAPES 1      // the analytic technique's posed shapes
 #define BLOCK_SHADING 2          // the optical model's parameters (both renderers)
 #define BLOCK_SEGMENT_STYLES 3   // volume tagging's style table
+#define BLOCK_SLICE_PARAMS 4     // the slice renderer's camera, step and transfer block
 
 #endif

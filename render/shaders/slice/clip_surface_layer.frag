@@ -7,30 +7,24 @@
 // triangle; pixels whose pair starts at the near plane, is empty, or starts outside the
 // volume draw nothing (there the reference's interval does not start on a clip surface).
 #include "common/units.glsl"
-#include "slice/classify_tf.glsl"
+#include "slice/slice_params.glsl"
 #include "common/optical_model.glsl"
 #include "common/clip_surface_layer.glsl"
 layout(binding = UNIT_SLICE_CLIP0) uniform sampler2DArray uIntervals;     // RGBA32F: (z_start, z_end, start layer or -1, 0) per pair
 layout(binding = UNIT_SLICE_CLIP1) uniform sampler2DArray uLayerNormals;  // RGBA32F: unit face normal (world) per peeled layer
 uniform int uInterval;                 // k
-uniform mat4 windowToWorld;            // inverse(projection * view) after window -> NDC
-uniform vec2 viewport;                 // width, height (pixels)
-uniform mat4 worldToTex;
-uniform vec3 eye;
-uniform vec3 forward;
-uniform int orthographic;
 layout(location = 0) out vec4 outColour;
 
 void main() {
   const ivec2 px = ivec2(gl_FragCoord.xy);
   const vec4 iv = texelFetch(uIntervals, ivec3(px, uInterval), 0);
   if (iv.z < 0.0 || !(iv.x > 0.0) || !(iv.x < 1.0)) discard;
-  const vec4 ndc = vec4(gl_FragCoord.xy / viewport * 2.0 - 1.0, iv.x * 2.0 - 1.0, 1.0);
-  const vec4 h = windowToWorld * ndc;
+  const vec4 ndc = vec4(gl_FragCoord.xy / slice.viewport.xy * 2.0 - 1.0, iv.x * 2.0 - 1.0, 1.0);
+  const vec4 h = slice.windowToWorld * ndc;
   const vec3 world = h.xyz / h.w;
-  const vec3 tex = (worldToTex * vec4(world, 1.0)).xyz;
+  const vec3 tex = (slice.worldToTex * vec4(world, 1.0)).xyz;
   if (!insideVolume(tex)) discard;
-  const vec3 d = orthographic != 0 ? forward : normalize(world - eye);
+  const vec3 d = sliceOrthographic() ? slice.forward.xyz : normalize(world - slice.eye.xyz);
   const vec3 n = texelFetch(uLayerNormals, ivec3(px, int(iv.z + 0.5)), 0).xyz;
   outColour = clipSurfaceLayer(tex, d, n);
 }

@@ -5,14 +5,7 @@
 // after it. Shading is the ray caster's optical model (common/optical_model.glsl through the
 // gradient / clip_surface / shade snippets); unlit variants fill those hooks with the
 // *_none snippets and fetch no gradient.
-#include "slice/classify_tf.glsl"
-uniform mat4 worldToTex;
-uniform vec3 eye;
-uniform vec3 forward;
-uniform float dx;              // slice distance along the view direction (mm)
-uniform int orthographic;
-uniform int uExplode;          // exploded view: also draw the clipped-away part ...
-uniform vec3 uExplodeOffset;   // ... displaced by this offset (mm)
+#include "slice/slice_params.glsl"
 in vec3 worldPos;
 layout(location = 0) out vec4 outColour;
 
@@ -29,19 +22,19 @@ uniform float uOpacityPerGradient;  // scale / window: extinction x clamp(|grad|
 // HOOK: shade - defines `vec3 shadeSample(vec3 p, vec3 tex, vec3 colour, vec3 d, bool skin, vec3 clipNormal)`: the colour of the volume sample at world p / texture tex with unlit emission `colour` seen along d; unlit variants return `colour`.
 
 void main() {
-  const vec3 tex = (worldToTex * vec4(worldPos, 1.0)).xyz;
+  const vec3 tex = (slice.worldToTex * vec4(worldPos, 1.0)).xyz;
   float w = insideVolume(tex) ? clipWeight(worldPos) : 0.0;
   // The clipped-away part, displaced: sampled where it came from.
   float wRemoved = 0.0;
   vec3 texRemoved = tex;
-  const vec3 source = worldPos - uExplodeOffset;
-  if (uExplode != 0) {
-    texRemoved = (worldToTex * vec4(source, 1.0)).xyz;
+  const vec3 source = worldPos - slice.explode.xyz;
+  if (slice.explode.w != 0.0) {
+    texRemoved = (slice.worldToTex * vec4(source, 1.0)).xyz;
     if (insideVolume(texRemoved)) wRemoved = removedWeight(source);
   }
   if (!(w > 0.0) && !(wRemoved > 0.0)) discard;
   // This pixel's ray direction: toward the slice point (perspective) or the view axis.
-  const vec3 d = orthographic != 0 ? forward : normalize(worldPos - eye);
+  const vec3 d = sliceOrthographic() ? slice.forward.xyz : normalize(worldPos - slice.eye.xyz);
   vec4 a = w > 0.0 ? classify(tex) : vec4(0.0);
   vec4 b = wRemoved > 0.0 ? classify(texRemoved) : vec4(0.0);
 #ifdef INCISE_GRADIENT_OPACITY
@@ -54,7 +47,8 @@ void main() {
   const float tau = a.a * w + b.a * wRemoved;
   const vec3 colour = tau > 0.0 ? (ca * a.a * w + cb * b.a * wRemoved) / tau : vec3(0.0);
   // The slice distance along this ray: dx / cos(angle to the view axis).
-  const float ds = orthographic != 0 ? dx : dx / dot(d, forward);
+  const float dx = slice.forward.w;
+  const float ds = sliceOrthographic() ? dx : dx / dot(d, slice.forward.xyz);
   const float alpha = 1.0 - exp(-tau * ds);
   outColour = vec4(colour * alpha, alpha);
 }

@@ -1,0 +1,34 @@
+// Paper 3.3, depth shift (convex probing), in the slice renderer (GLSL: render/shaders/slice/clip_depth_shift.glsl, clip_faces_shifted.frag).
+#include "render/slice/passes.h"
+
+namespace incise::slice {
+
+namespace {
+
+// 3.3: convex probing in one pass by shifting every depth by -z_front.
+class DepthShift final : public SliceClipTechnique {
+ public:
+  const char* snippet() const override { return sliceClipSnippet(ClipTechnique::DepthShift); }
+  int prepare(const SliceClipFrame& f) override {
+    faces_.frontAndBack(f);
+    faces_.draw(f, f.compositeFbo, true, faces_.closedFront());  // z_back - z_front into the depth buffer
+    return 1;
+  }
+  void beginSweep(int, const gl::Program& p, const SliceClipFrame&) override {
+    const auto& g = gl::fn();
+    p.use();
+    bindPassTexture(GL_TEXTURE_2D, unit::SliceClip0, faces_.closedFront(), p, "uZFront");
+    g.glEnable(GL_DEPTH_TEST);
+    g.glDepthMask(GL_FALSE);
+    g.glDepthFunc(GL_LEQUAL);
+  }
+
+ private:
+  FacePass faces_;
+};
+
+}  // namespace
+
+std::unique_ptr<SliceClipTechnique> makeDepthShift() { return std::make_unique<DepthShift>(); }
+
+}  // namespace incise::slice

@@ -1,0 +1,84 @@
+// Paper 3.6, multipass clipping (concave, depth peeling), in the slice renderer (GLSL: render/shaders/slice/clip_multipass.glsl, multipass_pairs.frag).
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "render/slice/passes.h"
+
+namespace incise::slice {
+
+namespace {
+
+// 3.6: concave clip objects. The depth structure is peeled, each pixel's visible depth
+// pairs are formed (winding count, probe or cut) and the slices are swept once per pair,
+// front to back, each sweep a local probe against its two boundaries.
+class Multipass final : public SliceClipTechnique {
+ public:
+  Multipass() : intervals_("slice/multipass_pairs.frag") {}
+  const char* snippet() const override { return sliceClipSnippet(ClipTechnique::Multipass); }
+  int prepare(const SliceClipFrame& f) override {
+    const auto& g = gl::fn();
+    if (f.meshes->size() > 4) throw std::invalid_argument("clip: multipass clipping combines at most 4 meshes");
+    normals_ = f.clipSurfaceNormals;
+    layers_.build(*f.meshes, *f.camera, f.width, f.height, f.clip->maxPeelLayers, normals_);
+    const bool cut = f.clip->mode == ClipMode::Cut;
+    // L layers give at most L/2 probe pairs, L/2 + 1 cut pairs (the unpaired ends).
+    pairs_ = layers_.layerCount() / 2 + (cut ? 1 : 0);
+    if (pairs_ == 0) pairs_ = 1;
+    if (!pairTex_ || pw_ != f.width || ph_ != f.height || pairCap_ < pairs_) {
+      pairTex_ = gl::Texture::create();
+      pairCap_ = std::max(pairs_, 4);
+      g.glBindTexture(GL_TEXTURE_2D_ARRAY, pairTex_.id());
+      g.glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_RGBA32F, f.width, f.height, pairCap_);
+      g.glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      g.glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+      pw_ = f.width;
+      ph_ = f.height;
+    }
+    const gl::Program& p = intervals_.program();
+    p.use();
+    bindPassTexture(GL_TEXTURE_2D_ARRAY, unit::SliceClip0, layers_.texture(), p, "uLayers");
+    g.glUniform1i(p.uniform("uLayerCount"), layers_.layerCount());
+    g.glUniform1i(p.uniform("uObjects"), int(f.meshes->size()));
+    g.glUniform1i(p.uniform("uIntersection"), f.clip->combine == ClipCombine::Intersection ? 1 : 0);
+    g.glUniform1i(p.uniform("uCut"), cut ? 1 : 0);
+    for (int k = 0; k < pairs_; ++k) {
+      g.glUniform1i(p.uniform("uInterval"), k);
+      intervals_.run(pairTex_.id(), k, f.width, f.height);
+    }
+    g.glBindFramebuffer(GL_FRAMEBUFFER, f.compositeFbo);
+    return pairs_;
+  }
+  void beginSweep(int sweep, const gl::Program& p, const SliceClipFrame&) override {
+    p.use();
+    bindPassTexture(GL_TEXTURE_2D_ARRAY, unit::SliceClip0, pairTex_.id(), p, "uIntervals");
+    gl::fn().glUniform1i(p.uniform("uInterval"), sweep);
+    gl::fn().glDisable(GL_DEPTH_TEST);
+  }
+  bool bindClipSurface(int sweep, const gl::Program& p) override {
+    if (!normals_) return false;
+    p.use();
+    bindPassTexture(GL_TEXTURE_2D_ARRAY, unit::SliceClip0, pairTex_.id(), p, "uIntervals");
+    bindPassTexture(GL_TEXTURE_2D_ARRAY, unit::SliceClip1, layers_.normals(), p, "uLayerNormals");
+    gl::fn().glUniform1i(p.uniform("uInterval"), sweep);
+    return true;
+  }
+  int peelLayers() const override { return layers_.layerCount(); }
+  long capHitPixels() const override { return layers_.capHitPixels(); }
+
+ private:
+  DepthLayers layers_;
+  FullscreenPass intervals_;
+  gl::Texture pairTex_;  // RGBA32F per pair: z_start, z_end, start layer (-1: near plane)
+  int pairs_ = 0, pairCap_ = 0, pw_ = 0, ph_ = 0;
+  bool normals_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<SliceClipTechnique> makeMultipass() { return std::make_unique<Multipass>(); }
+
+}  // namespace incise::slice

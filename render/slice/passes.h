@@ -1,0 +1,177 @@
+#pragma once
+// What the slice techniques (one .cpp each: single_boundary, two_pass, depth_shift, inverse_z,
+// shadow_test, multipass, voxel) share: the clip-face depth passes and a fullscreen pass into
+// a float texture, and each technique's factory for the registry in techniques.cpp.
+#include <memory>
+#include <string>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "render/common/units.h"
+#include "render/gl/gl_util.h"
+#include "render/slice/techniques.h"
+
+namespace incise::slice {
+
+// Binds `tex` to unit `u` (unit::X) for `target` and points sampler uniform `name` of `p` at it.
+void bindPassTexture(GLenum target, GLuint u, GLuint tex, const gl::Program& p, const char* name);
+
+// Renders the front or back faces of the clip meshes into a depth buffer.
+class FacePass {
+ public:
+  FacePass() {
+    plain_ = gl::Program::build(slicePassProgram("clip-faces"));
+    shifted_ = gl::Program::build(slicePassProgram("clip-faces-shifted"));
+    close_ = gl::Program::build(slicePassProgram("close-near-plane"));
+    fbo_ = gl::Framebuffer::create();
+    closeFbo_ = gl::Framebuffer::create();
+    vao_ = gl::VertexArray::create();
+  }
+  // Front and back faces into own depth textures, then z_front closed by the near plane
+  // (slice/close_near_plane.frag) into `closedFront()`; with `intoFbo` also into that FBO's depth.
+  void frontAndBack(const SliceClipFrame& f, GLuint intoFbo = 0) {
+    toTexture(f, front_, fw_, fh_, false);
+    toTexture(f, back_, bw_, bh_, true);
+    int cw = fw_, ch = fh_;
+    ensureDepthTexture(closed_, cw, ch, f.width, f.height);
+    const auto& g = gl::fn();
+    g.glBindFramebuffer(GL_FRAMEBUFFER, closeFbo_.id());
+    g.glFramebufferTexture(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, closed_.id(), 0);
+    g.glDrawBuffer(GL_NONE);
+    gl::checkFramebuffer("closed z_front");
+    closeInto(f, closeFbo_.id());
+    if (intoFbo) closeInto(f, intoFbo);
+    g.glBindFramebuffer(GL_FRAMEBUFFER, f.compositeFbo);
+  }
+  GLuint closedFront() const { return closed_.id(); }
+  GLuint back() const { return back_.id(); }
+  // Into the depth attachment of `fbo` (cleared to 1 first). `shiftBy`: a z_front
+  // texture for the shifted pass of 3.3, or 0.
+  void draw(const SliceClipFrame& f, GLuint fbo, bool backFaces, GLuint shiftBy = 0) {
+    const auto& g = gl::fn();
+    g.glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    gl::ScopedViewport vp(0, 0, f.width, f.height);
+    g.glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    g.glDepthMask(GL_TRUE);
+    const float one = 1.0f;
+    g.glClearBufferfv(GL_DEPTH, 0, &one);
+    gl::ScopedEnable depth(GL_DEPTH_TEST, true);
+    gl::ScopedEnable cull(GL_CULL_FACE, true);
+    gl::ScopedEnable blend(GL_BLEND, false);
+    gl::ScopedEnable depthClamp(GL_DEPTH_CLAMP, true);  // faces beyond far / before near still count
+    g.glDepthFunc(GL_LESS);
+    g.glCullFace(backFaces ? GL_FRONT : GL_BACK);
+    const gl::Program& p = shiftBy ? shifted_ : plain_;
+    p.use();
+    if (shiftBy) {
+      g.glActiveTexture(GL_TEXTURE0 + unit::SliceClip0);
+      g.glBindTexture(GL_TEXTURE_2D, shiftBy);
+      g.glUniform1i(p.uniform("uZFront"), unit::SliceClip0);
+    }
+    const glm::dmat4 vp2 = f.camera->projectionMatrix(double(f.width) / f.height) * f.camera->view();
+    for (const auto& m : *f.meshes) {
+      const glm::mat4 mvp(vp2 * m.model);
+      g.glUniformMatrix4fv(p.uniform("modelViewProjection"), 1, GL_FALSE, glm::value_ptr(mvp));
+      g.glFrontFace(glm::determinant(glm::dmat3(m.model)) < 0.0 ? GL_CW : GL_CCW);
+      m.mesh->draw();
+    }
+    g.glFrontFace(GL_CCW);
+    g.glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    gl::checkGlError(backFaces ? "clip back faces" : "clip front faces");
+  }
+  static void ensureDepthTexture(gl::Texture& tex, int& w, int& h, int width, int height) {
+    if (tex && w == width && h == height) return;
+    const auto& g = gl::fn();
+    tex = gl::Texture::create();
+    g.glBindTexture(GL_TEXTURE_2D, tex.id());
+    g.glTexStorage2D(GL_TEXTURE_2D, 1, GL_DEPTH_COMPONENT32F, width, height);
+    g.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    g.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    g.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    g.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    w = width;
+    h = height;
+  }
+  // Into an own depth texture of the frame's size; returns it.
+  GLuint toTexture(const SliceClipFrame& f, gl::Texture& tex, int& w, int& h, bool backFaces) {
+    const auto& g = gl::fn();
+    ensureDepthTexture(tex, w, h, f.width, f.height);
+    g.glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
+    g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, 0, 0);
+    g.glFramebufferTexture(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, tex.id(), 0);
+    g.glDrawBuffer(GL_NONE);
+    gl::checkFramebuffer("clip face depth texture");
+    draw(f, fbo_.id(), backFaces);
+    g.glBindFramebuffer(GL_FRAMEBUFFER, f.compositeFbo);
+    return tex.id();
+  }
+
+ private:
+  void closeInto(const SliceClipFrame& f, GLuint fbo) {
+    const auto& g = gl::fn();
+    g.glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    gl::ScopedViewport vp(0, 0, f.width, f.height);
+    gl::ScopedEnable depth(GL_DEPTH_TEST, true);
+    gl::ScopedEnable blend(GL_BLEND, false);
+    g.glDepthFunc(GL_ALWAYS);
+    g.glDepthMask(GL_TRUE);
+    g.glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    close_.use();
+    bindPassTexture(GL_TEXTURE_2D, unit::SlicePass0, front_.id(), close_, "uZFront");
+    bindPassTexture(GL_TEXTURE_2D, unit::SlicePass1, back_.id(), close_, "uZBack");
+    g.glBindVertexArray(vao_.id());
+    g.glDrawArrays(GL_TRIANGLES, 0, 3);
+    g.glBindVertexArray(0);
+    g.glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    g.glDepthFunc(GL_LESS);
+    gl::checkGlError("closing z_front at the near plane");
+  }
+  gl::Program plain_, shifted_, close_;
+  gl::Framebuffer fbo_, closeFbo_;
+  gl::VertexArray vao_;
+  gl::Texture front_, back_, closed_;
+  int fw_ = 0, fh_ = 0, bw_ = 0, bh_ = 0;
+};
+
+// A fullscreen pass into a float colour texture (slice/inverse_z_mid_scale.frag, slice/multipass_pairs.frag).
+class FullscreenPass {
+ public:
+  // `fragment`: the label of a slicePassPrograms() entry.
+  explicit FullscreenPass(const char* fragment) {
+    program_ = gl::Program::build(slicePassProgram(fragment));
+    fbo_ = gl::Framebuffer::create();
+    vao_ = gl::VertexArray::create();
+  }
+  const gl::Program& program() const { return program_; }
+  // Renders into `tex` (layer `layer` of an array texture when layer >= 0).
+  void run(GLuint tex, int layer, int w, int h) {
+    const auto& g = gl::fn();
+    g.glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
+    if (layer >= 0) g.glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, tex, 0, layer);
+    else g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, tex, 0);
+    g.glDrawBuffer(GL_COLOR_ATTACHMENT0);
+    gl::checkFramebuffer(std::string("fullscreen pass ") + program_.sources().fragment.files.back());
+    gl::ScopedViewport vp(0, 0, w, h);
+    gl::ScopedEnable depth(GL_DEPTH_TEST, false);
+    gl::ScopedEnable blend(GL_BLEND, false);
+    g.glBindVertexArray(vao_.id());
+    g.glDrawArrays(GL_TRIANGLES, 0, 3);
+    g.glBindVertexArray(0);
+  }
+
+ private:
+  gl::Program program_;
+  gl::Framebuffer fbo_;
+  gl::VertexArray vao_;
+};
+
+// The techniques, one file each (paper 3.1-3.6 and section 4).
+std::unique_ptr<SliceClipTechnique> makeSingleBoundary(ClipMode mode);  // single_boundary.cpp
+std::unique_ptr<SliceClipTechnique> makeTwoPass();                      // two_pass.cpp
+std::unique_ptr<SliceClipTechnique> makeDepthShift();                   // depth_shift.cpp
+std::unique_ptr<SliceClipTechnique> makeInverseZ();                     // inverse_z.cpp
+std::unique_ptr<SliceClipTechnique> makeShadowTest(ClipMode mode);      // shadow_test.cpp
+std::unique_ptr<SliceClipTechnique> makeMultipass();                    // multipass.cpp
+std::unique_ptr<SliceClipTechnique> makeVoxel(bool binary, ClipMode mode);  // voxel.cpp
+
+}  // namespace incise::slice

@@ -1,0 +1,34 @@
+// Paper 3.1, single boundary, in the slice renderer (GLSL: render/shaders/slice/clip_depth_test.glsl).
+#include "render/slice/passes.h"
+
+namespace incise::slice {
+
+namespace {
+
+// 3.1: the clip geometry's front faces in the depth buffer; the depth test keeps the
+// volume in front of it (cut) or behind it (probe). View-dependent by design (Fig. 9h).
+class SingleBoundary final : public SliceClipTechnique {
+ public:
+  explicit SingleBoundary(ClipMode mode) : mode_(mode) {}
+  const char* snippet() const override { return sliceClipSnippet(ClipTechnique::SingleBoundary); }
+  int prepare(const SliceClipFrame& f) override {
+    faces_.draw(f, f.compositeFbo, false);
+    return 1;
+  }
+  void beginSweep(int, const gl::Program&, const SliceClipFrame&) override {
+    const auto& g = gl::fn();
+    g.glEnable(GL_DEPTH_TEST);
+    g.glDepthMask(GL_FALSE);
+    g.glDepthFunc(mode_ == ClipMode::Cut ? GL_LESS : GL_GREATER);
+  }
+
+ private:
+  ClipMode mode_;
+  FacePass faces_;
+};
+
+}  // namespace
+
+std::unique_ptr<SliceClipTechnique> makeSingleBoundary(ClipMode mode) { return std::make_unique<SingleBoundary>(mode); }
+
+}  // namespace incise::slice
