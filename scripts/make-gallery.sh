@@ -70,9 +70,9 @@ while IFS=$'\t' read -r name figure caption; do
   scene="$scenes/$name.json"
   [ -f "$scene" ] || { echo "make-gallery: $scene is listed in gallery.tsv but missing" >&2; exit 1; }
   echo "make-gallery: $name ($figure)" >&2
-  "$incise" render --scene "$scene" --out "$images/$name.png" --report "$work/$name.report.json" >/dev/null
-  "$incise" render --scene "$scene" --size "$error_size" --float --out "$work/$name.gl.png" >/dev/null
-  "$incise" render --scene "$scene" --size "$error_size" --float --backend cpu --out "$work/$name.cpu.png" >/dev/null
+  "$incise" render --scene "$scene" --out "$images/$name.png" --report "$work/$name.report.json" >/dev/null 2>"$work/log" || { cat "$work/log" >&2; exit 1; }
+  "$incise" render --scene "$scene" --size "$error_size" --float --out "$work/$name.gl.png" >/dev/null 2>"$work/log" || { cat "$work/log" >&2; exit 1; }
+  "$incise" render --scene "$scene" --size "$error_size" --float --backend cpu --out "$work/$name.cpu.png" >/dev/null 2>"$work/log" || { cat "$work/log" >&2; exit 1; }
   err="$(rmse "$work/$name.gl.pfm" "$work/$name.cpu.pfm")"
   ms="$(frame_ms "$work/$name.report.json" frame_ms)"
   tech="$(field "$work/$name.report.json" technique)"
@@ -86,6 +86,19 @@ done < "$scenes/gallery.tsv"
   echo "Command for every image: \`build/app/incise render --scene sample_data/gallery/NAME.json --out docs/images/gallery/NAME.png\`;"
   echo "the error: the same with \`--size ${error_size} --float\`, once with \`--backend cpu\`, RMSE of the two \`.pfm\` files."
   echo "The script took $(( $(date +%s) - start )) s for these scenes on the machine above."
+  echo
+  echo "Not rebuilt: Fig. 9d (the clip geometry drawn as an opaque sphere: a surface rendering, not a clip)."
+  echo "Fig. 13's orbital data set is not public; the CT head stands in. The paper draws Fig. 12 with the"
+  echo "shadow test (3.5) and a lit cut; this slice renderer lights the cut with the surface model on the"
+  echo "multipass technique only (paper 5.5: single-pass convex cutting cannot separate the surface part),"
+  echo "so Fig. 12 is shown twice: shadow test with volume shading, and multipass with the surface model."
+  echo
+  echo "Known problems (first run, 2026-12-15): the Fig. 11 images (MR head, preset mr-default) are saturated"
+  echo "white and the Fig. 12/13 images (CT head, presets ct-bone / ct-soft-tissue on this uint8 series of unknown"
+  echo "unit) are dark: their transfer functions and cameras still have to be fitted to these data sets, and until"
+  echo "then they do not show the paper's effect. Within a figure group several techniques print the same RMSE"
+  echo "to four digits (e.g. 0.0330 for 9b, 9c and its 3.5/3.6 versions): the error at 128x128 is dominated by"
+  echo "something common to the group, not by the clip; this is not yet explained."
 } >> "$work/gallery.md"
 [ ${#wanted[@]} -gt 0 ] && { echo "make-gallery: a partial run; docs/gallery.md left as it was, the table is in $doc.partial" >&2; cp "$work/gallery.md" "$doc.partial"; exit 0; }
 mv "$work/gallery.md" "$doc"
