@@ -15,3 +15,21 @@ target_link_libraries(incise_bench_clipping PRIVATE incise_render_gl)
 # The GL ray caster's frame time per feature (llvmpipe, OSMesa).
 incise_add_benchmark(incise_bench_render bench_render.cpp)
 target_link_libraries(incise_bench_render PRIVATE incise_render_gl)
+
+# The scenes of Table 1, GL-free: shared by incise_bench_table1 and the VTK peer.
+add_library(incise_bench_scenes STATIC table1_scenes.cpp)
+target_include_directories(incise_bench_scenes PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(incise_bench_scenes PUBLIC incise_render_core PRIVATE incise_warnings)
+target_compile_definitions(incise_bench_scenes PUBLIC INCISE_SHARED_DATA="${INCISE_SHARED_DATA}")
+
+# The paper's Table 1 on real data, both GL renderers (prints Markdown; not a test).
+add_executable(incise_bench_table1 bench_table1.cpp)
+target_link_libraries(incise_bench_table1 PRIVATE incise_bench_scenes incise_render_gl incise_warnings)
+
+# How frame time and one-time costs grow with image, volume, peel layers, segments.
+add_executable(incise_bench_scaling bench_scaling.cpp)
+target_link_libraries(incise_bench_scaling PRIVATE incise_bench_scenes incise_render_gl incise_warnings)
+
+# The VTK peer (vtkGPUVolumeRayCastMapper, vtkFixedPointVolumeRayCastMapper): only where
+# VTK's rendering modules are present; never linked into the product.
+add_subdirectory(vtk_peer)

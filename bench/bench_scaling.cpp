@@ -1,0 +1,326 @@
+// How cost grows (issue 13): frame time against image pixels (256^2 .. 2048^2), volume size
+// (synthetic int16 CTs 128^3 .. 512^3 and 512x512x1000), peel layers (1..4 spheres along the
+// view: 2..8 layers), clipped segments (1..40 of the TotalSegmentator CT's 61-label map), and
+// the one-time costs (load, texture upload, gradient precomputation, distance volume, mesh,
+// shader compile per variant), each with the exponent it shows: the log-log slope
+// d ln(time) / d ln(size) between the first and the last point of a series.
+// Frame times: median of --frames frames after a warm-up (RenderReport::frameMs, glFinish +
+// CPU clock). Prints Markdown.
+//
+//   build/bench/incise_bench_scaling [--quick] [--frames 3] [--only image,volume,layers,segments,once]
+//       [--big] (lit renders of the >= 512^3 volumes too) [--context osmesa|egl]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench/bench_common.h"
+#include "bench/table1_scenes.h"
+#include "io/load.h"
+#include "render/clip/clip_resources.h"
+#include "render/gl/context.h"
+#include "render/ray_renderer.h"
+#include "render/slice_renderer.h"
+#include "render/volume_textures.h"
+
+namespace incise::bench {
+namespace {
+
+struct Options {
+  bool quick = false, big = false;
+  int frames = 3;
+  std::string only = "image,volume,layers,segments,once";
+  std::string context = "osmesa";
+};
+
+std::string fmt(double v, int prec = 1) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", prec, v);
+  return b;
+}
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+double slope(double x0, double y0, double x1, double y1) { return std::log(y1 / y0) / std::log(x1 / x0); }
+
+struct Timed {
+  double ms = 0.0, firstMs = 0.0;
+  int layers = 0;
+  std::string error;
+};
+
+// First frame (compile, upload) then the median of `frames`.
+template <typename Draw>
+Timed timeFrames(int frames, Draw draw) {
+  Timed t;
+  try {
+    const auto t0 = std::chrono::steady_clock::now();
+    RenderReport warm;
+    draw(warm);
+    t.firstMs = msSince(t0);
+    std::vector<double> ms;
+    for (int i = 0; i < frames; ++i) {
+      RenderReport r;
+      draw(r);
+      ms.push_back(r.frameMs);
+      t.layers = r.peelLayers;
+    }
+    t.ms = median(ms);
+  } catch (const std::exception& e) {
+    t.error = e.what();
+  }
+  return t;
+}
+
+Row rowOf(const std::string& id) {
+  for (const auto& r : table1Rows())
+    if (r.id == id) return r;
+  throw std::logic_error("no row " + id);
+}
+
+void imageSeries(const Options& o, std::ostream& out) {
+  const Dataset d = loadDataset("bonsai", INCISE_SHARED_DATA);
+  out << "\n### Image pixels (bonsai 256^3, ray caster, step 1 mm)\n\n| pixels | plain ms | ms / Mpixel | shaded ms | ms / Mpixel |\n|---:|---:|---:|---:|---:|\n";
+  RayRenderer ray;
+  std::vector<int> sizes = o.quick ? std::vector<int>{256, 512} : std::vector<int>{256, 512, 1024, 2048};
+  std::vector<double> plain, lit;
+  for (int s : sizes) {
+    const ClipResources none;
+    const Timed a = timeFrames(o.frames, [&](RenderReport& r) { ray.render(sceneFor(d, rowOf("ray.none.off"), s), d.data, none, &r); });
+    const Timed b = timeFrames(o.frames, [&](RenderReport& r) { ray.render(sceneFor(d, rowOf("ray.none.volume"), s), d.data, none, &r); });
+    const double mp = double(s) * s / 1e6;
+    out << "| " << s << "^2 | " << fmt(a.ms) << " | " << fmt(a.ms / mp) << " | " << fmt(b.ms) << " | " << fmt(b.ms / mp) << " |\n";
+    plain.push_back(a.ms);
+    lit.push_back(b.ms);
+  }
+  const double p0 = double(sizes.front()) * sizes.front(), p1 = double(sizes.back()) * sizes.back();
+  out << "\nExponent in pixels: plain " << fmt(slope(p0, plain.front(), p1, plain.back()), 2) << ", shaded "
+      << fmt(slope(p0, lit.front(), p1, lit.back()), 2) << " (1.0 = linear).\n";
+}
+
+void volumeSeries(const Options& o, std::ostream& out, gl::GlContext& ctx) {
+  out << "\n### Volume size (synthetic int16 CT, 1 mm, ray caster, 256^2, step 1 mm)\n\n"
+      << "| volume | voxels | load+convert ms | plain ms | shaded ms | GPU 3D textures plain / shaded | B/voxel shaded |\n"
+      << "|---|---:|---:|---:|---:|---:|---:|\n";
+  std::vector<glm::ivec3> dims = {{128, 128, 128}, {256, 256, 256}, {384, 384, 384}, {512, 512, 512}, {512, 512, 1000}};
+  if (o.quick) dims = {{128, 128, 128}, {256, 256, 256}};
+  std::vector<double> n, plain;
+  for (glm::ivec3 dm : dims) {
+    Timed a, b;
+    TextureMemory ma, mb;
+    Dataset d = syntheticDataset(dm, glm::dvec3(1.0));
+    const size_t voxels = d.data.grid.voxelCount();
+    {
+      RayRenderer ray;
+      a = timeFrames(o.frames, [&](RenderReport& r) { ray.render(sceneFor(d, rowOf("ray.none.off"), 256), d.data, ClipResources{}, &r); });
+      ma = textureMemory(ctx);
+    }
+    const bool lit = o.big || voxels < size_t(512) * 512 * 512;
+    if (lit) {
+      RayRenderer ray;
+      b = timeFrames(o.frames, [&](RenderReport& r) { ray.render(sceneFor(d, rowOf("ray.none.volume"), 256), d.data, ClipResources{}, &r); });
+      mb = textureMemory(ctx);
+    }
+    auto cell = [](const Timed& t) { return t.error.empty() ? fmt(t.ms) : "failed: " + t.error; };
+    out << "| " << dm.x << "x" << dm.y << "x" << dm.z << " | " << voxels << " | " << fmt(d.loadMs, 0) << " | " << cell(a) << " | "
+        << (lit ? cell(b) : "not run (--big)") << " | " << fmt(ma.bytes3d / 1048576.0, 0) << " / "
+        << (lit && b.error.empty() ? fmt(mb.bytes3d / 1048576.0, 0) : "-") << " MiB | "
+        << (lit && b.error.empty() ? fmt(double(mb.bytes3d) / double(voxels), 1) : "-") << " |\n";
+    if (a.error.empty()) {
+      n.push_back(std::cbrt(double(voxels)));
+      plain.push_back(a.ms);
+    }
+  }
+  if (n.size() >= 2)
+    out << "\nExponent in edge length N (voxels^(1/3)): plain " << fmt(slope(n.front(), plain.front(), n.back(), plain.back()), 2)
+        << " (1.0: linear in the samples per ray; memory grows as N^3).\n";
+}
+
+// k spheres along the view direction: 2k depth layers.
+void layerSeries(const Options& o, std::ostream& out) {
+  const Dataset d = loadDataset("bonsai", INCISE_SHARED_DATA);
+  out << "\n### Peel layers (bonsai, k spheres along the view, cut, 512^2)\n\n| spheres | layers found | ray-depth ms | multipass (slice) ms |\n|---:|---:|---:|---:|\n";
+  const int size = o.quick ? 256 : 512;
+  std::vector<double> L, rd, mp;
+  for (int k = 1; k <= 4; ++k) {
+    Scene s = sceneFor(d, rowOf("ray.ray-depth.concave-cut.off"), size);
+    const Camera::Frame f = d.camera.frame();
+    const double diag = d.data.grid.diagonal(), r = 0.35 * diag / (2.0 * k);
+    s.clip.objects.clear();
+    for (int i = 0; i < k; ++i) {
+      ClipObject ob;
+      ob.shape = ClipShape::sphere(d.data.grid.centre() + (double(i) - 0.5 * (k - 1)) * 2.1 * r * f.forward, r);
+      s.clip.objects.push_back(ob);
+    }
+    const ClipResources res = resolveClipResources(s, d.data);
+    Timed a, b;
+    {
+      RayRenderer ray;
+      a = timeFrames(o.frames, [&](RenderReport& rep) { ray.render(s, d.data, res, &rep); });
+    }
+    {
+      Scene m = s;
+      m.clip.technique = ClipTechnique::Multipass;
+      m.render.renderer = RendererChoice::Slice;
+      SliceRenderer slice;
+      b = timeFrames(o.frames, [&](RenderReport& rep) { slice.render(m, d.data, res.gl, &rep); });
+    }
+    out << "| " << k << " | " << a.layers << " | " << (a.error.empty() ? fmt(a.ms) : a.error) << " | "
+        << (b.error.empty() ? fmt(b.ms) : b.error) << " |\n";
+    if (a.error.empty() && b.error.empty() && a.layers > 0) {
+      L.push_back(a.layers);
+      rd.push_back(a.ms);
+      mp.push_back(b.ms);
+    }
+  }
+  if (L.size() >= 2)
+    out << "\nExponent in layers: ray-depth " << fmt(slope(L.front(), rd.front(), L.back(), rd.back()), 2) << ", multipass "
+        << fmt(slope(L.front(), mp.front(), L.back(), mp.back()), 2) << ".\n";
+}
+
+void segmentSeries(const Options& o, std::ostream& out) {
+  const std::string ts = std::string(INCISE_SHARED_DATA) + "/totalsegmentator-ct-mr-examples/ct/";
+  LoadOptions lo;
+  lo.progress = false;
+  Dataset d;
+  d.name = "ct-large";
+  Volume v = loadVolume(ts + "example_ct.nii.gz", lo);
+  LabelMap lm = loadLabelMap(ts + "example_seg_fast_force_split.nii.gz", lo);
+  std::vector<int> present;
+  for (const auto& [label, count] : lm.voxelCounts()) present.push_back(label);
+  d.data = VolumeData::fromVolume(v, std::move(lm));
+  d.tf = TransferFunction::preset("ct-soft-tissue");
+  d.camera = Camera::framing(d.data.grid.centre(), d.data.grid.diagonal(), 30.0, 20.0);
+  d.stepMm = std::min({d.data.grid.spacing.x, d.data.grid.spacing.y, d.data.grid.spacing.z});
+  out << "\n### Clipped segments (TotalSegmentator CT 122x101x112, 3 mm, 61 labels; cut; 256^2)\n\n"
+      << "| segments | mesh ms | ray-depth ms (layers) | distance volume ms | voxel-distance ms | tagging (clipped) ms |\n|---:|---:|---:|---:|---:|---:|\n";
+  std::vector<int> counts = o.quick ? std::vector<int>{1, 5} : std::vector<int>{1, 5, 10, 20, 40};
+  for (int n : counts) {
+    d.segment.assign(present.begin(), present.begin() + std::min<size_t>(n, present.size()));
+    Scene s = sceneFor(d, rowOf("ray.ray-depth.concave-cut.off"), 256);
+    auto t0 = std::chrono::steady_clock::now();
+    std::string meshMs, rd;
+    try {
+      const ClipResources res = resolveClipResources(s, d.data);
+      meshMs = fmt(msSince(t0), 0);
+      RayRenderer ray;
+      const Timed a = timeFrames(o.frames, [&](RenderReport& rep) { ray.render(s, d.data, res, &rep); });
+      rd = a.error.empty() ? fmt(a.ms) + " (" + std::to_string(a.layers) + ")" : a.error;
+    } catch (const std::exception& e) {
+      meshMs = "failed: " + std::string(e.what());
+    }
+    Scene sv = sceneFor(d, rowOf("ray.voxel-distance.concave-cut.off"), 256);
+    t0 = std::chrono::steady_clock::now();
+    std::string distMs, vd;
+    try {
+      const ClipResources res = resolveClipResources(sv, d.data);
+      distMs = fmt(msSince(t0), 0);
+      RayRenderer ray;
+      const Timed a = timeFrames(o.frames, [&](RenderReport& rep) { ray.render(sv, d.data, res, &rep); });
+      vd = a.error.empty() ? fmt(a.ms) : a.error;
+    } catch (const std::exception& e) {
+      distMs = "failed: " + std::string(e.what());
+    }
+    Scene st = sceneFor(d, rowOf("ray.none.off"), 256);
+    for (int l : d.segment) st.segments.push_back(SegmentStyle{l, SegmentVisibility::Clipped});
+    RayRenderer ray;
+    const Timed t = timeFrames(o.frames, [&](RenderReport& rep) { ray.render(st, d.data, ClipResources{}, &rep); });
+    out << "| " << d.segment.size() << " | " << meshMs << " | " << rd << " | " << distMs << " | " << vd << " | "
+        << (t.error.empty() ? fmt(t.ms) : "refused: " + t.error) << " |\n";
+  }
+}
+
+void oneTimeCosts(const Options& o, std::ostream& out) {
+  out << "\n### One-time costs\n\n| data | voxels | load ms | volume upload ms | gradients (compute + upload) ms | distance volume ms | mesh ms |\n"
+      << "|---|---:|---:|---:|---:|---:|---:|\n";
+  std::vector<std::string> names = o.quick ? std::vector<std::string>{"engine"} : datasetNames();
+  for (const auto& name : names) {
+    const Dataset d = loadDataset(name, INCISE_SHARED_DATA);
+    VolumeTextures tex;
+    auto t0 = std::chrono::steady_clock::now();
+    tex.update(d.data, d.tf, true);
+    const double upload = msSince(t0);
+    t0 = std::chrono::steady_clock::now();
+    tex.updateGradients(d.data);
+    const double grad = msSince(t0);
+    t0 = std::chrono::steady_clock::now();
+    const ClipResources v = resolveClipResources(sceneFor(d, rowOf("ray.voxel-distance.concave-cut.off"), 256), d.data);
+    const double dist = msSince(t0);
+    t0 = std::chrono::steady_clock::now();
+    const ClipResources m = resolveClipResources(sceneFor(d, rowOf("ray.ray-depth.concave-cut.off"), 256), d.data);
+    const double mesh = msSince(t0);
+    out << "| " << name << " | " << d.data.grid.voxelCount() << " | " << fmt(d.loadMs, 0) << " | " << fmt(upload, 0) << " | "
+        << fmt(grad, 0) << " | " << fmt(dist, 0) << " | " << fmt(mesh, 0) << " |\n";
+  }
+  // Shader compile per variant: the first frame of a new variant on a renderer whose textures
+  // are already resident, less a steady frame.
+  const Dataset d = loadDataset("engine", INCISE_SHARED_DATA);
+  out << "\nShader build per variant (engine, 256^2: first frame of the variant on a warm renderer less its median frame):\n\n"
+      << "| row | variant | build ms |\n|---|---|---:|\n";
+  RayRenderer ray;
+  ray.render(sceneFor(d, rowOf("ray.none.volume"), 256), d.data, ClipResources{}, nullptr);  // uploads
+  for (const Row& row : table1Rows()) {
+    if (row.renderer != RowRenderer::Ray) continue;
+    const Scene s = sceneFor(d, row, 256);
+    try {
+      const ClipResources res = resolveClipResources(s, d.data);
+      const Timed t = timeFrames(1, [&](RenderReport& rep) { ray.render(s, d.data, res, &rep); });
+      RenderReport rep;
+      ray.render(s, d.data, res, &rep);
+      out << "| " << row.id << " | " << rep.variant << " | " << (t.error.empty() ? fmt(t.firstMs - t.ms, 0) : t.error) << " |\n";
+    } catch (const std::exception& e) {
+      out << "| " << row.id << " | - | refused: " << e.what() << " |\n";
+    }
+  }
+}
+
+int run(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(a + ": expected a value");
+      return argv[++i];
+    };
+    if (a == "--quick") {
+      o.quick = true;
+      o.frames = 1;
+    } else if (a == "--big") {
+      o.big = true;
+    } else if (a == "--frames") {
+      o.frames = std::stoi(value());
+    } else if (a == "--only") {
+      o.only = value();
+    } else if (a == "--context") {
+      o.context = value();
+    } else {
+      throw std::invalid_argument("unknown option '" + a + "' (see the header of bench/bench_scaling.cpp)");
+    }
+  }
+  auto ctx = gl::createContext(gl::backendFromName(o.context), 16, 16);
+  std::cout << "## How cost grows (incise_bench_scaling)\n\nDevice: " << ctx->renderer() << ".\n";
+  auto want = [&](const char* s) { return o.only.find(s) != std::string::npos; };
+  if (want("image")) imageSeries(o, std::cout);
+  if (want("volume")) volumeSeries(o, std::cout, *ctx);
+  if (want("layers")) layerSeries(o, std::cout);
+  if (want("segments")) segmentSeries(o, std::cout);
+  if (want("once")) oneTimeCosts(o, std::cout);
+  std::cout.flush();
+  return 0;
+}
+
+}  // namespace
+}  // namespace incise::bench
+
+int main(int argc, char** argv) {
+  try {
+    return incise::bench::run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "incise_bench_scaling: " << e.what() << "\n";
+    return 1;
+  }
+}

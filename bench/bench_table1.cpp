@@ -1,0 +1,263 @@
+// The paper's Table 1 rebuilt on real data, in one run: every clipping technique, both GL
+// renderers, shading off and on with each clip-surface model, on the engine, the bonsai and
+// the TotalSegmentator CT (segment clip: the liver), step one voxel, at each image size.
+// Columns: ms per frame (median of --frames frames after one warm-up frame; RenderReport::
+// frameMs, glFinish + CPU clock), fps, the ratio to "no clipping" of the same renderer and
+// shading, the GPU memory of the row's 3D textures (a fresh renderer per row, so only what
+// the row uploads) and the first frame (uploads, program builds, clip geometry).
+// Prints Markdown; --tsv FILE also writes one line per (data set, row, size) for scripts
+// (scripts/bench-vs-vtk.sh joins it with the VTK peer).
+//
+//   build/bench/incise_bench_table1 [--quick] [--data engine,bonsai,ct] [--sizes 512,1024]
+//       [--frames 5] [--rows SUBSTRING] [--context osmesa|egl] [--data-root ../shared/data]
+//       [--tsv FILE]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "bench/bench_common.h"
+#include "bench/table1_scenes.h"
+#include "render/clip/clip_resources.h"
+#include "render/gl/context.h"
+#include "render/ray_renderer.h"
+#include "render/slice_renderer.h"
+
+namespace incise::bench {
+namespace {
+
+struct Options {
+  std::vector<std::string> data = datasetNames();
+  std::vector<int> sizes = {512, 1024};
+  int frames = 5;
+  std::string rows;  // comma-separated substrings of row ids to run (empty: all)
+  std::string context = "osmesa";
+  std::string dataRoot = INCISE_SHARED_DATA;
+  std::string tsv;
+};
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(a + ": expected a value");
+      return argv[++i];
+    };
+    if (a == "--quick") {
+      o.sizes = {256};
+      o.frames = 2;
+    } else if (a == "--data") {
+      o.data = split(value());
+    } else if (a == "--sizes") {
+      o.sizes.clear();
+      for (const auto& s : split(value())) o.sizes.push_back(std::stoi(s));
+    } else if (a == "--frames") {
+      o.frames = std::stoi(value());
+    } else if (a == "--rows") {
+      o.rows = value();
+    } else if (a == "--context") {
+      o.context = value();
+    } else if (a == "--data-root") {
+      o.dataRoot = value();
+    } else if (a == "--tsv") {
+      o.tsv = value();
+    } else {
+      throw std::invalid_argument("unknown option '" + a + "' (see the header of bench/bench_table1.cpp)");
+    }
+  }
+  if (o.frames < 1) throw std::invalid_argument("--frames: expected >= 1");
+  return o;
+}
+
+struct Cell {
+  double ms = 0.0;
+  long nonFinite = 0;
+};
+struct Result {
+  Row row;
+  std::map<int, Cell> bySize;
+  std::string refused;
+  TextureMemory memory;
+  double firstFrameMs = 0.0;  // clip resolve + setup of the first frame at the first size
+  std::string variant;
+  int layers = 0;
+};
+
+std::string fmt(double v, int prec = 1) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", prec, v);
+  return b;
+}
+
+std::string clipKey(const Row& r) {
+  if (r.object == RowObject::None) return "none";
+  const bool voxel = isVoxelTechnique(r.technique), depth = isDepthTechnique(r.technique);
+  return std::to_string(int(r.object)) + (voxel ? "v" : depth ? "d" : "a") + std::to_string(int(r.mode));
+}
+
+std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext& ctx) {
+  std::vector<Result> results;
+  std::map<std::string, ClipResources> clips;
+  for (const Row& row : table1Rows()) {
+    bool wanted = o.rows.empty();
+    for (const auto& part : split(o.rows)) wanted = wanted || row.id.find(part) != std::string::npos;
+    if (!wanted) continue;
+    Result res{row, {}, {}, {}, 0.0, {}, 0};
+    try {
+      const auto t0 = std::chrono::steady_clock::now();
+      const Scene first = sceneFor(d, row, o.sizes.front());
+      auto it = clips.find(clipKey(row));
+      if (it == clips.end()) it = clips.emplace(clipKey(row), resolveClipResources(first, d.data)).first;
+      const ClipResources& clip = it->second;
+      std::unique_ptr<RayRenderer> ray;
+      std::unique_ptr<SliceRenderer> slice;
+      if (row.renderer == RowRenderer::Ray)
+        ray = std::make_unique<RayRenderer>();
+      else
+        slice = std::make_unique<SliceRenderer>();
+      bool firstFrame = true;
+      for (int size : o.sizes) {
+        const Scene s = sceneFor(d, row, size);
+        auto draw = [&](RenderReport& rep) {
+          if (ray)
+            ray->render(s, d.data, clip, &rep);
+          else
+            slice->render(s, d.data, clip.gl, &rep);
+        };
+        RenderReport warm;
+        draw(warm);
+        if (firstFrame) {
+          res.firstFrameMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+          res.variant = warm.variant;
+          firstFrame = false;
+        }
+        std::vector<double> ms;
+        Cell cell;
+        for (int f = 0; f < o.frames; ++f) {
+          RenderReport rep;
+          draw(rep);
+          ms.push_back(rep.frameMs);
+          cell.nonFinite = std::max(cell.nonFinite, rep.nonFinitePixels);
+          res.layers = rep.peelLayers;
+        }
+        cell.ms = median(ms);
+        res.bySize[size] = cell;
+      }
+      res.memory = textureMemory(ctx);
+    } catch (const std::exception& e) {
+      res.refused = e.what();
+    }
+    std::cerr << "  " << d.name << " " << row.id << ": "
+              << (res.refused.empty() ? fmt(res.bySize.begin()->second.ms) + " ms" : "refused: " + res.refused) << "\n";
+    results.push_back(std::move(res));
+  }
+  return results;
+}
+
+// The "no clipping" row of the same renderer and shading (clip-surface models compare with
+// volume shading: they are volume shading plus the clip surface).
+const Result* baselineOf(const std::vector<Result>& all, const Row& row) {
+  const bool lit = row.shading != RowShading::Off;
+  const RowShading want = !lit ? RowShading::Off : row.shading == RowShading::OnTheFly ? RowShading::OnTheFly : RowShading::Volume;
+  for (const auto& r : all)
+    if (r.row.renderer == row.renderer && r.row.object == RowObject::None && r.row.shading == want && r.refused.empty())
+      return &r;
+  return nullptr;
+}
+
+void printTable(const Dataset& d, const std::vector<Result>& results, const Options& o, std::ostream& out) {
+  const Grid& g = d.data.grid;
+  out << "\n### " << d.name << ": " << g.dims.x << "x" << g.dims.y << "x" << g.dims.z << ", spacing " << fmt(g.spacing.x, 2)
+      << " x " << fmt(g.spacing.y, 2) << " x " << fmt(g.spacing.z, 2) << " mm, step " << fmt(d.stepMm, 2) << " mm, TF "
+      << d.tf.presetName << " (window " << fmt(d.tf.window) << ", level " << fmt(d.tf.level) << "), load " << fmt(d.loadMs, 0)
+      << " ms\n\n";
+  out << "| renderer | technique | clip | shading |";
+  for (int s : o.sizes) out << " " << s << "^2 ms | fps | x none |";
+  out << " GPU 3D textures | B/voxel | first frame ms |\n|---|---|---|---|";
+  for (size_t i = 0; i < o.sizes.size(); ++i) out << "---:|---:|---:|";
+  out << "---:|---:|---:|\n";
+  const double voxels = double(g.voxelCount());
+  for (const auto& r : results) {
+    const Row& row = r.row;
+    std::string clip = rowObjectName(row.object, d);
+    if (row.object != RowObject::None) clip += row.mode == ClipMode::Probe ? " probe" : " cut";
+    out << "| " << (row.renderer == RowRenderer::Ray ? "ray" : "slice") << " | "
+        << (row.object == RowObject::None ? "none" : clipTechniqueName(row.technique)) << " | " << clip << " | "
+        << rowShadingName(row.shading) << " |";
+    if (!r.refused.empty()) {
+      std::string msg = r.refused;
+      for (char& c : msg)
+        if (c == '|') c = '/';
+      out << " refused: " << msg;
+      for (size_t i = 0; i < o.sizes.size() * 3 + 2; ++i) out << " |";
+      out << "\n";
+      continue;
+    }
+    const Result* base = baselineOf(results, row);
+    for (int s : o.sizes) {
+      const Cell& c = r.bySize.at(s);
+      out << " " << fmt(c.ms) << (c.nonFinite ? " (" + std::to_string(c.nonFinite) + " non-finite px)" : "") << " | "
+          << fmt(1000.0 / c.ms) << " | ";
+      if (base && base->bySize.count(s)) out << fmt(c.ms / base->bySize.at(s).ms, 2) << "x";
+      out << " |";
+    }
+    out << " " << fmt(double(r.memory.bytes3d) / (1024.0 * 1024.0)) << " MiB (" << r.memory.count3d << ") | "
+        << fmt(double(r.memory.bytes3d) / voxels, 1) << " | " << fmt(r.firstFrameMs, 0) << " |\n";
+  }
+}
+
+int run(int argc, char** argv) {
+  const Options o = parse(argc, argv);
+  auto ctx = gl::createContext(gl::backendFromName(o.context), 16, 16);
+  std::ofstream tsv;
+  if (!o.tsv.empty()) {
+    tsv.open(o.tsv);
+    if (!tsv) throw std::runtime_error(o.tsv + ": cannot open for writing");
+    tsv << "dataset\trow\tsize\tms\n";
+  }
+  std::ostringstream md;
+  md << "## Table 1 (incise_bench_table1)\n\nDevice: " << ctx->renderer() << " (" << ctx->version() << "). Frames: median of "
+     << o.frames << " after one warm-up; ms from glFinish + CPU clock. x none: over the same renderer's unclipped row with "
+     << "the same shading (clip-surface models: over volume shading). GPU 3D textures: level 0 of every 3D texture the "
+     << "row's renderer holds (count), per data voxel.\n";
+  for (const auto& name : o.data) {
+    std::cerr << "loading " << name << "\n";
+    const Dataset d = loadDataset(name, o.dataRoot);
+    const auto results = runDataset(d, o, *ctx);
+    printTable(d, results, o, md);
+    if (tsv)
+      for (const auto& r : results)
+        if (r.refused.empty())
+          for (const auto& [size, cell] : r.bySize) tsv << d.name << "\t" << r.row.id << "\t" << size << "\t" << cell.ms << "\n";
+  }
+  std::cout << md.str();
+  return 0;
+}
+
+}  // namespace
+}  // namespace incise::bench
+
+int main(int argc, char** argv) {
+  try {
+    return incise::bench::run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "incise_bench_table1: " << e.what() << "\n";
+    return 1;
+  }
+}
