@@ -10,7 +10,7 @@
 //
 //   build/bench/incise_bench_table1 [--quick] [--data engine,bonsai,ct] [--sizes 512,1024]
 //       [--frames 5] [--rows SUBSTRING] [--context osmesa|egl] [--data-root ../shared/data]
-//       [--tsv FILE]
+//       [--save DIR] [--tsv FILE] [--slow-frame-ms 15000] (rows whose warm-up frame is slower: one timed frame)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -25,6 +25,7 @@
 
 #include "bench/bench_common.h"
 #include "bench/table1_scenes.h"
+#include "io/image_write.h"
 #include "render/clip/clip_resources.h"
 #include "render/gl/context.h"
 #include "render/ray_renderer.h"
@@ -41,6 +42,8 @@ struct Options {
   std::string context = "osmesa";
   std::string dataRoot = INCISE_SHARED_DATA;
   std::string tsv;
+  std::string save;  // folder: the last frame of each row and size as PNG
+  double slowFrameMs = 15000.0;  // a warm-up frame slower than this: one timed frame only
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -75,6 +78,10 @@ Options parse(int argc, char** argv) {
       o.context = value();
     } else if (a == "--data-root") {
       o.dataRoot = value();
+    } else if (a == "--slow-frame-ms") {
+      o.slowFrameMs = std::stod(value());
+    } else if (a == "--save") {
+      o.save = value();
     } else if (a == "--tsv") {
       o.tsv = value();
     } else {
@@ -88,6 +95,7 @@ Options parse(int argc, char** argv) {
 struct Cell {
   double ms = 0.0;
   long nonFinite = 0;
+  int frames = 0;
 };
 struct Result {
   Row row;
@@ -134,11 +142,12 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
       bool firstFrame = true;
       for (int size : o.sizes) {
         const Scene s = sceneFor(d, row, size);
+        ImageRGBA last;
         auto draw = [&](RenderReport& rep) {
           if (ray)
-            ray->render(s, d.data, clip, &rep);
+            last = ray->render(s, d.data, clip, &rep);
           else
-            slice->render(s, d.data, clip.gl, &rep);
+            last = slice->render(s, d.data, clip.gl, &rep);
         };
         RenderReport warm;
         draw(warm);
@@ -149,7 +158,9 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
         }
         std::vector<double> ms;
         Cell cell;
-        for (int f = 0; f < o.frames; ++f) {
+        const int frames = warm.frameMs > o.slowFrameMs ? 1 : o.frames;
+        cell.frames = frames;
+        for (int f = 0; f < frames; ++f) {
           RenderReport rep;
           draw(rep);
           ms.push_back(rep.frameMs);
@@ -157,6 +168,7 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
           res.layers = rep.peelLayers;
         }
         cell.ms = median(ms);
+        if (!o.save.empty()) writePng(o.save + "/" + d.name + "." + row.id + "." + std::to_string(size) + ".png", last);
         res.bySize[size] = cell;
       }
       res.memory = textureMemory(ctx);
@@ -212,7 +224,7 @@ void printTable(const Dataset& d, const std::vector<Result>& results, const Opti
     const Result* base = baselineOf(results, row);
     for (int s : o.sizes) {
       const Cell& c = r.bySize.at(s);
-      out << " " << fmt(c.ms) << (c.nonFinite ? " (" + std::to_string(c.nonFinite) + " non-finite px)" : "") << " | "
+      out << " " << fmt(c.ms) << (c.frames < o.frames ? " (1 frame)" : "") << (c.nonFinite ? " (" + std::to_string(c.nonFinite) + " non-finite px)" : "") << " | "
           << fmt(1000.0 / c.ms) << " | ";
       if (base && base->bySize.count(s)) out << fmt(c.ms / base->bySize.at(s).ms, 2) << "x";
       out << " |";

@@ -17,7 +17,7 @@ find_package(VTK 9.1 QUIET OPTIONAL_COMPONENTS RenderingCore RenderingOpenGL2 Re
 if(TARGET VTK::RenderingVolumeOpenGL2 AND TARGET VTK::RenderingOpenGL2 AND TARGET X11::X11 AND TARGET GLEW::GLEW)
   add_executable(incise_vtk_peer vtk_peer.cpp)
   target_link_libraries(incise_vtk_peer PRIVATE incise_bench_scenes VTK::RenderingCore VTK::RenderingOpenGL2
-    VTK::RenderingVolume VTK::RenderingVolumeOpenGL2 incise_warnings)
+    VTK::RenderingVolume VTK::RenderingVolumeOpenGL2 VTK::IOImage incise_warnings)
   vtk_module_autoinit(TARGETS incise_vtk_peer MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
   message(STATUS "bench: VTK rendering modules found, building incise_vtk_peer")
 else()

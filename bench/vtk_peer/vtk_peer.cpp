@@ -13,7 +13,7 @@
 // Prints TSV (dataset, row, our row, size, ms) on stdout. Needs an X display (xvfb-run).
 //
 //   xvfb-run -s '-screen 0 2100x2100x24' build/bench/vtk_peer/incise_vtk_peer
-//       [--data engine,bonsai,ct] [--sizes 512,1024] [--frames 5] [--data-root DIR]
+//       [--data engine,bonsai,ct] [--sizes 512,1024] [--frames 5] [--data-root DIR] [--save DIR]
 #include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkFixedPointVolumeRayCastMapper.h>
@@ -22,6 +22,7 @@
 #include <vtkNew.h>
 #include <vtkOpenGLRenderWindow.h>
 #include <vtkPiecewiseFunction.h>
+#include <vtkPNGWriter.h>
 #include <vtkPlane.h>
 #include <vtkPointData.h>
 #include <vtkRenderWindow.h>
@@ -29,6 +30,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkVolume.h>
 #include <vtkVolumeProperty.h>
+#include <vtkWindowToImageFilter.h>
 
 #include <chrono>
 #include <cmath>
@@ -188,6 +190,7 @@ int run(int argc, char** argv) {
   std::vector<int> sizes = {512, 1024};
   int frames = 5;
   std::string root = INCISE_SHARED_DATA;
+  std::string save;  // folder for a PNG of each row's last frame
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (i + 1 >= argc) throw std::invalid_argument(a + ": expected a value");
@@ -201,6 +204,8 @@ int run(int argc, char** argv) {
       frames = std::stoi(v);
     } else if (a == "--data-root") {
       root = v;
+    } else if (a == "--save") {
+      save = v;
     } else {
       throw std::invalid_argument("unknown option '" + a + "'");
     }
@@ -275,6 +280,15 @@ int run(int argc, char** argv) {
         ren->AddVolume(vol);
         applyCamera(s.camera, ren);
         const double ms = renderMs(win, frames);
+        if (!save.empty()) {
+          vtkNew<vtkWindowToImageFilter> grab;
+          grab->SetInput(win);
+          grab->ReadFrontBufferOff();
+          vtkNew<vtkPNGWriter> png;
+          png->SetFileName((save + "/" + d.name + "." + pr.id + "." + std::to_string(size) + ".png").c_str());
+          png->SetInputConnection(grab->GetOutputPort());
+          png->Write();
+        }
         if (!printedDevice) {
           if (auto* gl = vtkOpenGLRenderWindow::SafeDownCast(win.GetPointer()))
           {
