@@ -23,9 +23,9 @@
 #include "io/load.h"
 #include "render/clip/clip_resources.h"
 #include "render/gl/context.h"
-#include "render/ray_renderer.h"
-#include "render/slice_renderer.h"
-#include "render/volume_textures.h"
+#include "render/ray/ray_renderer.h"
+#include "render/slice/slice_renderer.h"
+#include "render/common/volume_textures.h"
 
 namespace incise::bench {
 namespace {

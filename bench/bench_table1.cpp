@@ -28,8 +28,8 @@
 #include "io/image_write.h"
 #include "render/clip/clip_resources.h"
 #include "render/gl/context.h"
-#include "render/ray_renderer.h"
-#include "render/slice_renderer.h"
+#include "render/ray/ray_renderer.h"
+#include "render/slice/slice_renderer.h"
 
 namespace incise::bench {
 namespace {

@@ -15,6 +15,8 @@ std::string RenderReport::toJson() const {
   j["peel_layers"] = peelLayers;
   j["cap_hit_pixels"] = capHitPixels;
   j["non_finite_pixels"] = nonFinitePixels;
+  if (textureBytes > 0) j["texture_bytes"] = textureBytes;
+  if (!volumeFormat.empty()) j["volume_format"] = volumeFormat;
   j["notes"] = notes;
   j["warnings"] = warnings;
   return j.dump(2);

@@ -15,6 +15,8 @@ struct RenderReport {
   int peelLayers = 0;             // depth layers found (depth clipping)
   long capHitPixels = 0;          // pixels with more layers than the cap
   long nonFinitePixels = 0;
+  unsigned long long textureBytes = 0;  // GPU: the volume-sized 3D textures held (ray caster)
+  std::string volumeFormat;             // GPU: the volume texture's format ("R16_SNORM", ...)
   std::vector<std::string> notes;      // what the render did that the user should know
   std::vector<std::string> warnings;   // what may make the image wrong
   std::string toJson() const;

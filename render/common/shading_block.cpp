@@ -54,7 +54,9 @@ void ShadingBlock::bind(const Scene& scene, const VolumeData& data, VariantKey k
   const glm::dmat3 toWorld = grid.direction * glm::dmat3(glm::dvec3(1.0 / grid.spacing.x, 0, 0),
                                                           glm::dvec3(0, 1.0 / grid.spacing.y, 0),
                                                           glm::dvec3(0, 0, 1.0 / grid.spacing.z));
-  const glm::mat4 m{glm::mat3(toWorld)};
+  // The volume texture holds texel values, physical = texel * scale + offset (the ray
+  // caster's integer data, render/common/volume_textures.h): on-the-fly differences scale.
+  const glm::mat4 m{glm::mat3(toWorld * textures.valueScale())};
   for (int c = 0; c < 4; ++c)
     for (int r = 0; r < 4; ++r) p.indexGradToWorld[c * 4 + r] = m[c][r];
   put3(p.texel, 1.0 / glm::dvec3(grid.dims), 1e-3 * scene.tf.window);

@@ -17,6 +17,7 @@ inline constexpr GLuint Labels = UNIT_LABELS;
 inline constexpr GLuint TagTransfer = UNIT_TAG_TRANSFER;
 inline constexpr GLuint SegmentDistance0 = UNIT_SEGMENT_DISTANCE0;
 inline constexpr GLuint SegmentDistance1 = UNIT_SEGMENT_DISTANCE1;
+inline constexpr GLuint Occupancy = UNIT_OCCUPANCY;
 inline constexpr GLuint SliceClip0 = UNIT_SLICE_CLIP0;
 inline constexpr GLuint SliceClip1 = UNIT_SLICE_CLIP1;
 inline constexpr GLuint SlicePass0 = UNIT_SLICE_PASS0;

@@ -29,9 +29,10 @@ struct RayParamsGpu {
   float projection[4];  // tan(fovY/2), aspect, ortho height, near
   float viewport[4];    // width, height, dx, early-termination transmittance
   float background[4];
-  float transfer[4];    // window low, 1 / window, table size
+  float transfer[4];    // window low, 1 / window (texel units), table size
+  float bricks[4];      // dims / brick size, skip empty bricks
 };
-static_assert(sizeof(RayParamsGpu) == 64 + 8 * 16, "RayParams: std140 size");
+static_assert(sizeof(RayParamsGpu) == 64 + 9 * 16, "RayParams: std140 size");
 static_assert(offsetof(RayParamsGpu, eye) == 64 && offsetof(RayParamsGpu, transfer) == 64 + 7 * 16,
               "RayParams: std140 offsets");
 
@@ -85,7 +86,7 @@ void checkSupported(const Scene& scene, const VolumeData& data, const ClipResour
     if (r->clips && r->check) r->check(scene, clip);
 }
 
-RayParamsGpu rayParams(const Scene& scene, const VolumeData& data) {
+RayParamsGpu rayParams(const Scene& scene, const VolumeData& data, const VolumeTextures& textures, bool skipEmpty) {
   RayParamsGpu p{};
   const Grid& g = data.grid;
   const glm::dmat4 indexToTex = glm::scale(glm::dmat4(1.0), 1.0 / glm::dvec3(g.dims)) *
@@ -108,9 +109,12 @@ RayParamsGpu rayParams(const Scene& scene, const VolumeData& data) {
   p.viewport[2] = float(scene.render.stepMm);
   p.viewport[3] = float(scene.render.earlyTermination);
   put3(p.background, scene.render.background, 1.0);
-  p.transfer[0] = float(scene.tf.level - 0.5 * scene.tf.window);
-  p.transfer[1] = float(1.0 / scene.tf.window);
+  // u = (physical - low) / window with physical = texel * scale + offset, in texel units.
+  const double scale = textures.valueScale(), offset = textures.valueOffset();
+  p.transfer[0] = float((scene.tf.level - 0.5 * scene.tf.window - offset) / scale);
+  p.transfer[1] = float(scale / scene.tf.window);
   p.transfer[2] = float(kTransferTableSize);
+  put3(p.bricks, glm::dvec3(g.dims) / double(kBrickSize), skipEmpty && textures.occupancy() ? 1.0 : 0.0);
   return p;
 }
 
@@ -124,6 +128,7 @@ struct RayRenderer::Impl {
   VolumeTextures textures;
   gl::ColorTarget target;
   std::map<const ray::RayTechnique*, std::unique_ptr<ray::RayPart>> parts;  // made on first use
+  bool skipEmpty = true;
 
   ray::RayPart* part(const ray::RayTechnique* t) {
     if (!t->make) return nullptr;
@@ -195,6 +200,8 @@ std::vector<VariantKey> RayRenderer::supportedVariants() {
 
 int RayRenderer::cachedPrograms() const { return int(impl_->programs.size()); }
 
+void RayRenderer::setEmptySpaceSkipping(bool on) { impl_->skipEmpty = on; }
+
 ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, RenderReport* report) {
   const ClipResources clip = scene.clip.enabled() ? resolveClipResources(scene, data) : ClipResources{};
   return render(scene, data, clip, report);
@@ -208,10 +215,18 @@ ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, const 
   Impl& im = *impl_;
   const auto& g = gl::fn();
   const gl::Program& prog = im.program(key);
-  im.textures.update(data, scene.tf, key.has(Feature::Tagging));
+  im.textures.update(data, scene.tf, key.has(Feature::Tagging), /*compact=*/true);
+  if (im.skipEmpty) {
+    // Empty-space skipping for every transfer function the frame classifies with.
+    std::vector<const TransferFunction*> tfs = {&scene.tf};
+    if (key.has(Feature::Tagging))
+      for (const auto& st : scene.segments)
+        if (st.tf) tfs.push_back(&*st.tf);
+    im.textures.updateOccupancy(data, tfs);
+  }
   const int w = scene.render.width, h = scene.render.height;
   if (!im.target.fbo || im.target.width != w || im.target.height != h) im.target = gl::makeColorTarget(w, h);
-  uploadBlock(im.rayUbo, block::RayParams, rayParams(scene, data));
+  uploadBlock(im.rayUbo, block::RayParams, rayParams(scene, data, im.textures, im.skipEmpty));
   const ray::Frame frame{scene, data, clip, key, prog, w, h, im.textures};
   std::vector<ray::RayPart*> parts;
   for (const ray::RayTechnique* t : ray::activeTechniques(key))
@@ -225,6 +240,7 @@ ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, const 
     for (ray::RayPart* p : parts) p->bind(frame);
     bindTexture(unit::Volume, GL_TEXTURE_3D, im.textures.volume());
     bindTexture(unit::Transfer, GL_TEXTURE_1D, im.textures.transfer());
+    bindTexture(unit::Occupancy, GL_TEXTURE_3D, im.textures.occupancy());
     gl::ScopedFramebuffer bindTarget(im.target.fbo.id());
     gl::ScopedViewport viewport(0, 0, vw, vh);
     gl::ScopedEnable noDepth(GL_DEPTH_TEST, false);
@@ -264,6 +280,8 @@ ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, const 
     report->setupMs = setupMs;
     report->frameMs = frameMs;
     report->nonFinitePixels = nonFinite;
+    report->textureBytes = im.textures.bytes();
+    report->volumeFormat = im.textures.volumeFormat();
     for (ray::RayPart* p : parts) p->report(frame, *report);
     if (!scene.segments.empty() && !data.labels)
       report->warnings.push_back("scene.segments: the volume has no label map, so volume tagging changes nothing");

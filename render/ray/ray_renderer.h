@@ -17,6 +17,10 @@
 // - shading (paper 5.1-5.5): Blinn-Phong with on-the-fly or precomputed gradients, the
 //   skin, impregnation and surface clip-surface models, the clip-surface mark.
 // - volume tagging (scene.segments, up to kMaxSegmentStyles styled labels).
+// Speed (docs/performance.md): native-type volume textures (R16_SNORM / R16 for integer
+// data, render/common/volume_textures.h), empty-space skipping over a brick occupancy grid
+// rebuilt when the transfer functions change, lighting only samples with extinction, early
+// ray termination. None changes the image beyond float rounding.
 // Each feature is a bit of the variant key (render/common/feature_key.h) and one snippet; a
 // program is compiled per key. GL objects (textures, programs, the render target) are
 // kept between frames and re-made only when their input changes.
@@ -64,6 +68,10 @@ class RayRenderer {
 
   // Programs compiled so far (tests: one per variant key).
   int cachedPrograms() const;
+
+  // Empty-space skipping (on by default; the image is the same either way, only the time
+  // differs): off for tests and benchmarks that compare.
+  void setEmptySpaceSkipping(bool on);
 
  private:
   struct Impl;

@@ -74,8 +74,8 @@ void TaggingPart::bind(const Frame& f) {
       const std::vector<float> t = st.tf->table(kTransferTableSize);
       tables.insert(tables.end(), t.begin(), t.end());
       g.info[2] = ++layers;  // layer (index + 1) of the array
-      g.window[0] = float(st.tf->level - 0.5 * st.tf->window);
-      g.window[1] = float(1.0 / st.tf->window);
+      g.window[0] = float((st.tf->level - 0.5 * st.tf->window - textures.valueOffset()) / textures.valueScale());
+      g.window[1] = float(textures.valueScale() / st.tf->window);
     }
   }
   s.count[0] = int(f.scene.segments.size());

@@ -11,6 +11,7 @@ add_executable(incise_render_gl_tests
   gl_ray_clip_test.cpp
   gl_ray_shading_test.cpp
   gl_ray_voxel_test.cpp
+  gl_ray_speed_test.cpp
 )
 target_link_libraries(incise_render_gl_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
   incise_warnings)

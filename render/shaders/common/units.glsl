@@ -6,18 +6,19 @@
 #define INCISE_UNITS_GLSL
 
 // Both renderers: the data (render/common/volume_textures.h).
-#define UNIT_VOLUME 0            // R32F 3D: physical values
+#define UNIT_VOLUME 0            // R32F 3D: physical values (ray caster: R16_SNORM / R16 for integer data)
 #define UNIT_TRANSFER 1          // RGBA32F 1D: transfer table (colour, tau)
-#define UNIT_GRADIENT 2          // RGBA32F 3D: precomputed gradient (shading)
+#define UNIT_GRADIENT 2          // RGBA32F 3D: precomputed gradient (shading; ray caster on integer data: RGBA16F)
 
 // Ray caster techniques (render/ray/).
 #define UNIT_RAY_CLIP_LAYERS 3   // RG32F 2D array: peeled depth layers (ray-depth)
 #define UNIT_RAY_CLIP_NORMALS 4  // RGBA32F 2D array: their face normals
 #define UNIT_RAY_CLIP_VOLUME 5   // R32F 3D: clip mask / signed distance (voxel)
-#define UNIT_LABELS 6            // R32I 3D: label map (tagging)
+#define UNIT_LABELS 6            // R32I / R16I / R8I 3D: label map (tagging)
 #define UNIT_TAG_TRANSFER 7      // RGBA32F 1D array: per-segment transfer tables (tagging)
 #define UNIT_SEGMENT_DISTANCE0 8 // RGBA32F 3D: segment distances 0-3 (smooth boundaries)
 #define UNIT_SEGMENT_DISTANCE1 9 // RGBA32F 3D: segment distances 4-7
+#define UNIT_OCCUPANCY 10        // R8 3D: one texel per brick, 0 where empty (empty-space skipping)
 
 // Slice techniques (render/slice/): a technique's own textures, and the clip-face passes.
 #define UNIT_SLICE_CLIP0 4       // first technique texture (z_front, z_mid/scale, pairs, clip volume)

@@ -10,5 +10,7 @@ layout(std140, binding = BLOCK_RAY_PARAMS) uniform RayParams {
   vec4 projection;  // x: tan(fovY / 2), y: aspect (w / h), z: orthographic height mm, w: near mm
   vec4 viewport;    // x: width, y: height (pixels), z: dx (mm), w: early-termination transmittance
   vec4 background;  // rgb: background colour, seen through the final transmittance
-  vec4 transfer;    // x: window low end (physical), y: 1 / window width, z: table size
+  vec4 transfer;    // x: window low end, y: 1 / window width (both in texel units: physical =
+                    // texel * scale + offset folded in, render/common/volume_textures.h), z: table size
+  vec4 bricks;      // xyz: volume dims / brick size, w: 1 to skip empty bricks (uOccupancy)
 } ray;

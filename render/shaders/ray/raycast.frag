@@ -5,8 +5,13 @@
 #include "common/units.glsl"
 #include "ray/ray_params.glsl"
 
-layout(binding = UNIT_VOLUME) uniform sampler3D uVolume;    // physical values, R32F
+layout(binding = UNIT_VOLUME) uniform sampler3D uVolume;    // texel values: physical = texel * scale + offset (folded into ray.transfer)
 layout(binding = UNIT_TRANSFER) uniform sampler1D uTransfer;  // rgb: emission colour, a: extinction tau (1/mm)
+// Empty-space skipping (render/common/volume_textures.h): one texel per brick of the volume,
+// 0 where every transfer function of the frame has zero extinction at every value a
+// trilinear sample inside the brick can take. Skipping whole steps there leaves the image
+// bit for bit the same.
+layout(binding = UNIT_OCCUPANCY) uniform sampler3D uOccupancy;
 layout(location = 0) out vec4 outColour;
 
 #ifndef MAX_INTERVALS
@@ -61,6 +66,26 @@ bool volumeInterval(vec3 oTex, vec3 dTex, out float t0, out float t1) {
   return t1 > t0;
 }
 
+// Whether the brick holding texture coordinate tex is empty (ray.bricks.xyz: bricks per unit
+// of texture space, i.e. dims / brick size).
+bool brickEmpty(vec3 tex) {
+  const ivec3 n = textureSize(uOccupancy, 0);
+  const ivec3 b = clamp(ivec3(floor(tex * ray.bricks.xyz)), ivec3(0), n - 1);
+  return texelFetch(uOccupancy, b, 0).r == 0.0;
+}
+
+// The t where the ray oTex + t dTex leaves the brick holding tex.
+float brickExit(vec3 oTex, vec3 dTex, vec3 tex) {
+  const vec3 b = floor(tex * ray.bricks.xyz);
+  const vec3 lo = b / ray.bricks.xyz, hi = (b + 1.0) / ray.bricks.xyz;
+  float t = 3.0e38;
+  for (int k = 0; k < 3; ++k) {
+    if (dTex[k] > 0.0) t = min(t, (hi[k] - oTex[k]) / dTex[k]);
+    else if (dTex[k] < 0.0) t = min(t, (lo[k] - oTex[k]) / dTex[k]);
+  }
+  return t;
+}
+
 void main() {
   vec3 o, d;
   float tStart;
@@ -94,15 +119,25 @@ void main() {
         // ceil(len / dx) steps, the last one shortened; the epsilon keeps an exact multiple
         // from adding an empty step (float: 1e-5 where the double reference uses 1e-9).
         const int n = max(1, int(ceil(len / dx - 1.0e-5)));
+        bool probe = ray.bricks.w > 0.5;  // look at the occupancy after a transparent sample only
         for (int s = 0; s < n; ++s) {
           const float t0 = ta + float(s) * dx;
           const float ds = (s == n - 1) ? (tb - t0) : dx;
           const float t = t0 + 0.5 * ds;
           const vec3 tex = oTex + t * dTex;
+          if (probe && brickEmpty(tex)) {
+            // Every step whose midpoint lies in this brick is transparent: go on with the
+            // first one whose midpoint is at or past the brick's exit.
+            const int next = int(ceil((brickExit(oTex, dTex, tex) - ta) / dx - 0.5));
+            s = max(s, next - 1);
+            continue;
+          }
           vec4 cs = classify(tex);
 #ifdef INCISE_GRADIENT_OPACITY
           cs.a *= clamp(length(volumeGradient(tex)) * uOpacityPerGradient, 0.0, 1.0);
 #endif
+          probe = ray.bricks.w > 0.5 && !(cs.a > 0.0);
+          if (!(cs.a > 0.0)) continue;  // no extinction, no emission: nothing to light or add
           const vec3 c = shadeSample(o + t * d, tex, cs.rgb, d, onSurface && s == 0, startNormal.xyz);
           const float alpha = 1.0 - exp(-cs.a * ds);
           colour += T * alpha * c;
