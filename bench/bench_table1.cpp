@@ -10,7 +10,8 @@
 //
 //   build/bench/incise_bench_table1 [--quick] [--data engine,bonsai,ct] [--sizes 512,1024]
 //       [--frames 5] [--rows SUBSTRING] [--context osmesa|egl] [--data-root ../shared/data]
-//       [--save DIR] [--tsv FILE] [--slow-frame-ms 15000] (rows whose warm-up frame is slower: one timed frame)
+//       [--save DIR] [--tsv FILE] [--ab] (ray rows also without the levers, frames alternating) [--no-levers] (ray caster without native-type textures and
+//       empty-space skipping: the before of docs/performance.md, in the same build) [--slow-frame-ms 15000] (rows whose warm-up frame is slower: one timed frame)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -43,7 +44,9 @@ struct Options {
   std::string dataRoot = INCISE_SHARED_DATA;
   std::string tsv;
   std::string save;  // folder: the last frame of each row and size as PNG
-  double slowFrameMs = 15000.0;  // a warm-up frame slower than this: one timed frame only
+  double slowFrameMs = 15000.0;
+  bool levers = true;  // false: the ray caster without native textures and empty-space skipping
+  bool ab = false;     // ray rows also without the levers, frames alternating, in the same run  // a warm-up frame slower than this: one timed frame only
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -80,6 +83,10 @@ Options parse(int argc, char** argv) {
       o.dataRoot = value();
     } else if (a == "--slow-frame-ms") {
       o.slowFrameMs = std::stod(value());
+    } else if (a == "--ab") {
+      o.ab = true;
+    } else if (a == "--no-levers") {
+      o.levers = false;
     } else if (a == "--save") {
       o.save = value();
     } else if (a == "--tsv") {
@@ -96,6 +103,7 @@ struct Cell {
   double ms = 0.0;
   long nonFinite = 0;
   int frames = 0;
+  double msOff = 0.0;  // --ab: the same row without the levers
 };
 struct Result {
   Row row;
@@ -135,8 +143,17 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
       const ClipResources& clip = it->second;
       std::unique_ptr<RayRenderer> ray;
       std::unique_ptr<SliceRenderer> slice;
-      if (row.renderer == RowRenderer::Ray)
+      if (row.renderer == RowRenderer::Ray) {
         ray = std::make_unique<RayRenderer>();
+        ray->setEmptySpaceSkipping(o.levers);
+        ray->setNativeTextures(o.levers);
+      }
+      std::unique_ptr<RayRenderer> rayOff;
+      if (o.ab && ray) {
+        rayOff = std::make_unique<RayRenderer>();
+        rayOff->setEmptySpaceSkipping(false);
+        rayOff->setNativeTextures(false);
+      }
       else
         slice = std::make_unique<SliceRenderer>();
       bool firstFrame = true;
@@ -156,21 +173,32 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
           res.variant = warm.variant;
           firstFrame = false;
         }
-        std::vector<double> ms;
+        std::vector<double> ms, msOff;
         Cell cell;
+        if (rayOff) {
+          RenderReport w2;
+          rayOff->render(s, d.data, clip, &w2);
+        }
         const int frames = warm.frameMs > o.slowFrameMs ? 1 : o.frames;
         cell.frames = frames;
         for (int f = 0; f < frames; ++f) {
           RenderReport rep;
           draw(rep);
           ms.push_back(rep.frameMs);
+          if (rayOff) {
+            RenderReport r2;
+            rayOff->render(s, d.data, clip, &r2);
+            msOff.push_back(r2.frameMs);
+          }
           cell.nonFinite = std::max(cell.nonFinite, rep.nonFinitePixels);
           res.layers = rep.peelLayers;
         }
         cell.ms = median(ms);
+        cell.msOff = median(msOff);
         if (!o.save.empty()) writePng(o.save + "/" + d.name + "." + row.id + "." + std::to_string(size) + ".png", last);
         res.bySize[size] = cell;
       }
+      rayOff.reset();  // only the row's own renderer counts
       res.memory = textureMemory(ctx);
     } catch (const std::exception& e) {
       res.refused = e.what();
@@ -200,9 +228,9 @@ void printTable(const Dataset& d, const std::vector<Result>& results, const Opti
       << d.tf.presetName << " (window " << fmt(d.tf.window) << ", level " << fmt(d.tf.level) << "), load " << fmt(d.loadMs, 0)
       << " ms\n\n";
   out << "| renderer | technique | clip | shading |";
-  for (int s : o.sizes) out << " " << s << "^2 ms | fps | x none |";
+  for (int s : o.sizes) out << " " << s << "^2 ms | fps | x none |" << (o.ab ? " no levers ms | speed-up |" : "");
   out << " GPU 3D textures | B/voxel | first frame ms |\n|---|---|---|---|";
-  for (size_t i = 0; i < o.sizes.size(); ++i) out << "---:|---:|---:|";
+  for (size_t i = 0; i < o.sizes.size(); ++i) out << "---:|---:|---:|" << (o.ab ? "---:|---:|" : "");
   out << "---:|---:|---:|\n";
   const double voxels = double(g.voxelCount());
   for (const auto& r : results) {
@@ -217,7 +245,7 @@ void printTable(const Dataset& d, const std::vector<Result>& results, const Opti
       for (char& c : msg)
         if (c == '|') c = '/';
       out << " refused: " << msg;
-      for (size_t i = 0; i < o.sizes.size() * 3 + 2; ++i) out << " |";
+      for (size_t i = 0; i < o.sizes.size() * (o.ab ? 5 : 3) + 2; ++i) out << " |";
       out << "\n";
       continue;
     }
@@ -228,6 +256,7 @@ void printTable(const Dataset& d, const std::vector<Result>& results, const Opti
           << fmt(1000.0 / c.ms) << " | ";
       if (base && base->bySize.count(s)) out << fmt(c.ms / base->bySize.at(s).ms, 2) << "x";
       out << " |";
+      if (o.ab) out << " " << (c.msOff > 0 ? fmt(c.msOff) + " | " + fmt(c.msOff / c.ms, 2) + "x" : " - | -") << " |";
     }
     out << " " << fmt(double(r.memory.bytes3d) / (1024.0 * 1024.0)) << " MiB (" << r.memory.count3d << ") | "
         << fmt(double(r.memory.bytes3d) / voxels, 1) << " | " << fmt(r.firstFrameMs, 0) << " |\n";

@@ -129,6 +129,7 @@ struct RayRenderer::Impl {
   gl::ColorTarget target;
   std::map<const ray::RayTechnique*, std::unique_ptr<ray::RayPart>> parts;  // made on first use
   bool skipEmpty = true;
+  bool compact = true;
 
   ray::RayPart* part(const ray::RayTechnique* t) {
     if (!t->make) return nullptr;
@@ -201,6 +202,7 @@ std::vector<VariantKey> RayRenderer::supportedVariants() {
 int RayRenderer::cachedPrograms() const { return int(impl_->programs.size()); }
 
 void RayRenderer::setEmptySpaceSkipping(bool on) { impl_->skipEmpty = on; }
+void RayRenderer::setNativeTextures(bool on) { impl_->compact = on; }
 
 ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, RenderReport* report) {
   const ClipResources clip = scene.clip.enabled() ? resolveClipResources(scene, data) : ClipResources{};
@@ -215,7 +217,7 @@ ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, const 
   Impl& im = *impl_;
   const auto& g = gl::fn();
   const gl::Program& prog = im.program(key);
-  im.textures.update(data, scene.tf, key.has(Feature::Tagging), /*compact=*/true);
+  im.textures.update(data, scene.tf, key.has(Feature::Tagging), im.compact);
   if (im.skipEmpty) {
     // Empty-space skipping for every transfer function the frame classifies with.
     std::vector<const TransferFunction*> tfs = {&scene.tf};

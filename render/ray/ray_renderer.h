@@ -72,6 +72,9 @@ class RayRenderer {
   // Empty-space skipping (on by default; the image is the same either way, only the time
   // differs): off for tests and benchmarks that compare.
   void setEmptySpaceSkipping(bool on);
+  // Native-type textures for integer data (on by default; off: R32F / R32I / RGBA32F as the
+  // slice renderer has them): for benchmarks comparing both in one run.
+  void setNativeTextures(bool on);
 
  private:
   struct Impl;
