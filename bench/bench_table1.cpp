@@ -146,7 +146,7 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
       if (row.renderer == RowRenderer::Ray) {
         ray = std::make_unique<RayRenderer>();
         ray->setEmptySpaceSkipping(o.levers);
-        ray->setNativeTextures(o.levers);
+        ray->setNativeTextures(o.levers);  // forced: automatic only from 2^26 voxels
       }
       std::unique_ptr<RayRenderer> rayOff;
       if (o.ab && ray) {

@@ -120,6 +120,10 @@ RayParamsGpu rayParams(const Scene& scene, const VolumeData& data, const VolumeT
 
 }  // namespace
 
+// Automatic native-type textures from this many voxels (a 406^3 volume, 256 MiB as R32F, 1.25 GiB
+// lit): smaller volumes keep the R32F path, bit for bit the images of before.
+constexpr size_t kNativeTexturesFromVoxels = size_t(1) << 26;
+
 struct RayRenderer::Impl {
   std::map<VariantKey, gl::Program> programs;
   std::set<VariantKey> warmed;  // programs drawn once (driver compile done)
@@ -129,7 +133,7 @@ struct RayRenderer::Impl {
   gl::ColorTarget target;
   std::map<const ray::RayTechnique*, std::unique_ptr<ray::RayPart>> parts;  // made on first use
   bool skipEmpty = true;
-  bool compact = true;
+  int compact = -1;  // -1: automatic (large volumes only), 0 off, 1 on
 
   ray::RayPart* part(const ray::RayTechnique* t) {
     if (!t->make) return nullptr;
@@ -202,7 +206,7 @@ std::vector<VariantKey> RayRenderer::supportedVariants() {
 int RayRenderer::cachedPrograms() const { return int(impl_->programs.size()); }
 
 void RayRenderer::setEmptySpaceSkipping(bool on) { impl_->skipEmpty = on; }
-void RayRenderer::setNativeTextures(bool on) { impl_->compact = on; }
+void RayRenderer::setNativeTextures(bool on) { impl_->compact = on ? 1 : 0; }
 
 ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, RenderReport* report) {
   const ClipResources clip = scene.clip.enabled() ? resolveClipResources(scene, data) : ClipResources{};
@@ -217,7 +221,8 @@ ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, const 
   Impl& im = *impl_;
   const auto& g = gl::fn();
   const gl::Program& prog = im.program(key);
-  im.textures.update(data, scene.tf, key.has(Feature::Tagging), im.compact);
+  im.textures.update(data, scene.tf, key.has(Feature::Tagging),
+                      im.compact == 1 || (im.compact < 0 && data.grid.voxelCount() >= kNativeTexturesFromVoxels));
   if (im.skipEmpty) {
     // Empty-space skipping for every transfer function the frame classifies with.
     std::vector<const TransferFunction*> tfs = {&scene.tf};

@@ -72,8 +72,10 @@ class RayRenderer {
   // Empty-space skipping (on by default; the image is the same either way, only the time
   // differs): off for tests and benchmarks that compare.
   void setEmptySpaceSkipping(bool on);
-  // Native-type textures for integer data (on by default; off: R32F / R32I / RGBA32F as the
-  // slice renderer has them): for benchmarks comparing both in one run.
+  // Native-type textures for integer data (render/common/volume_textures.h). By default only
+  // for volumes of 2^26 voxels and more, where R32F would not fit (a whole-body CT); smaller
+  // ones keep R32F / R32I / RGBA32F, whose images match the reference to float rounding bit
+  // for bit as before. Setting it forces it on or off (tests, benchmarks).
   void setNativeTextures(bool on);
 
  private:

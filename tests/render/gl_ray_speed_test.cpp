@@ -102,6 +102,7 @@ TEST(GlRaySpeed, NativeInt16TexturesMatchTheReferenceInFourBytesAVoxel) {
   liver.colour = glm::dvec3(0.8, 0.3, 0.2);
   s.segments = {liver};
   RayRenderer gl;
+  gl.setNativeTextures(true);  // automatic only from 2^26 voxels
   RenderReport report;
   const ImageRGBA actual = gl.render(s, data, &report);
   ReferenceOptions opt;
