@@ -323,8 +323,13 @@ class Multipass final : public SliceClipTechnique {
     normals_ = f.clipSurfaceNormals;
     layers_.build(*f.meshes, *f.camera, f.width, f.height, f.clip->maxPeelLayers, normals_);
     const bool cut = f.clip->mode == ClipMode::Cut;
-    // L layers give at most L/2 probe pairs, L/2 + 1 cut pairs (the unpaired ends).
-    pairs_ = layers_.layerCount() / 2 + (cut ? 1 : 0);
+    // Visible pairs from L boundaries: a ray ends outside every (closed) clip object, so it
+    // ends invisible in probe mode and visible in cut mode; the visibility changes at most
+    // L times. Probe: at most ceil(L/2) pairs (L odd when the camera starts inside, e.g.
+    // inside one sphere looking at a second: [near, back 1] and [front 2, back 2]).
+    // Cut: at most L/2 + 1 pairs (the unpaired ends).
+    const int layerCount = layers_.layerCount();
+    pairs_ = cut ? layerCount / 2 + 1 : (layerCount + 1) / 2;
     if (pairs_ == 0) pairs_ = 1;
     if (!pairTex_ || pw_ != f.width || ph_ != f.height || pairCap_ < pairs_) {
       pairTex_ = gl::Texture::create();
