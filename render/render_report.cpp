@@ -14,6 +14,7 @@ std::string RenderReport::toJson() const {
   j["frame_ms"] = frameMs;
   j["peel_layers"] = peelLayers;
   j["cap_hit_pixels"] = capHitPixels;
+  j["interval_overflow_pixels"] = intervalOverflowPixels;
   j["non_finite_pixels"] = nonFinitePixels;
   j["notes"] = notes;
   j["warnings"] = warnings;

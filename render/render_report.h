@@ -14,6 +14,7 @@ struct RenderReport {
   double frameMs = 0.0;           // the render itself (GL: glFinish + CPU clock)
   int peelLayers = 0;             // depth layers found (depth clipping)
   long capHitPixels = 0;          // pixels with more layers than the cap
+  long intervalOverflowPixels = 0;  // ray caster: pixels with more visible clip intervals than it keeps
   long nonFinitePixels = 0;
   std::vector<std::string> notes;      // what the render did that the user should know
   std::vector<std::string> warnings;   // what may make the image wrong

@@ -1,5 +1,8 @@
 #include "render/common/depth_layers.h"
 
+#include <stdexcept>
+#include <string>
+
 #include <glm/gtc/type_ptr.hpp>
 
 #include "render/common/units.h"
@@ -52,10 +55,15 @@ void DepthLayers::allocate(int w, int h, int maxLayers) {
   depth_ = gl::Texture::create();
   g.glBindTexture(GL_TEXTURE_2D, depth_.id());
   g.glTexStorage2D(GL_TEXTURE_2D, 1, GL_DEPTH_COMPONENT32F, w, h);
+  keyDepth_ = gl::Texture::create();
+  g.glBindTexture(GL_TEXTURE_2D, keyDepth_.id());
+  g.glTexStorage2D(GL_TEXTURE_2D, 1, GL_DEPTH_COMPONENT32F, w, h);
   for (auto& p : prev_) {
     p = gl::Texture::create();
-    setupFloatTexture2D(p, GL_R32F, w, h);
+    setupFloatTexture2D(p, GL_RG32F, w, h);
   }
+  nearest_ = gl::Texture::create();
+  setupFloatTexture2D(nearest_, GL_R32F, w, h);
   scratch_ = gl::Texture::create();
   setupFloatTexture2D(scratch_, GL_RG32F, w, h);
   gl::checkGlError("allocate depth layers");
@@ -63,44 +71,71 @@ void DepthLayers::allocate(int w, int h, int maxLayers) {
 
 bool DepthLayers::peel(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj, int pass) {
   const auto& g = gl::fn();
-  // Layer `pass` (or the scratch texture past the cap) and the ping-pong depth.
-  if (pass < capacity_) g.glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, layers_.id(), 0, pass);
-  else g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, scratch_.id(), 0);
-  g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, prev_[pass % 2].id(), 0);
-  g.glFramebufferTexture(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, depth_.id(), 0);
-  const bool normals = withNormals_ && pass < capacity_;
-  if (normals) g.glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, normals_.id(), 0, pass);
-  else g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, 0, 0);
-  const GLenum bufs[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
-  g.glDrawBuffers(normals ? 3 : 2, bufs);
-  gl::checkFramebuffer("depth peel pass " + std::to_string(pass));
-  const float emptyLayer[4] = {1.0f, 0.0f, 0.0f, 0.0f};
-  const float farDepth[4] = {1.0f, 0.0f, 0.0f, 0.0f};
-  g.glClearBufferfv(GL_COLOR, 0, emptyLayer);
-  g.glClearBufferfv(GL_COLOR, 1, farDepth);
-  const float one = 1.0f;
-  g.glClearBufferfv(GL_DEPTH, 0, &one);
-
   program_.use();
   g.glUniform1i(program_.uniform("firstPass"), pass == 0 ? 1 : 0);
   g.glActiveTexture(GL_TEXTURE0 + unit::PeelPrevious);
   g.glBindTexture(GL_TEXTURE_2D, prev_[(pass + 1) % 2].id());
   g.glUniform1i(program_.uniform("previousDepth"), unit::PeelPrevious);
+  const auto drawAll = [&] {
+    double base = 0.0;
+    for (size_t i = 0; i < meshes.size(); ++i) {
+      const glm::mat4 mvp(viewProj * meshes[i].model);
+      g.glUniformMatrix4fv(program_.uniform("modelViewProjection"), 1, GL_FALSE, glm::value_ptr(mvp));
+      const glm::mat4 model(meshes[i].model);
+      g.glUniformMatrix4fv(program_.uniform("model"), 1, GL_FALSE, glm::value_ptr(model));
+      g.glUniform1f(program_.uniform("objectCode"), float(i + 1));
+      g.glUniform1f(program_.uniform("primitiveBase"), float(base));
+      // A mirroring pose flips the winding: keep "front" meaning "outside".
+      g.glFrontFace(glm::determinant(glm::dmat3(meshes[i].model)) < 0.0 ? GL_CW : GL_CCW);
+      meshes[i].mesh->draw();
+      base += meshes[i].mesh->indexCount() / 3;
+    }
+    g.glFrontFace(GL_CCW);
+  };
+
+  // Pass 1: the nearest depth after the previous layer, into `nearest_`.
+  g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, nearest_.id(), 0);
+  g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, 0, 0);
+  g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, 0, 0);
+  g.glFramebufferTexture(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, depth_.id(), 0);
+  const GLenum bufs[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+  g.glDrawBuffers(1, bufs);
+  gl::checkFramebuffer("depth peel pass " + std::to_string(pass));
+  const float farDepth[4] = {1.0f, 0.0f, 0.0f, 0.0f};
+  const float one = 1.0f;
+  g.glClearBufferfv(GL_COLOR, 0, farDepth);
+  g.glClearBufferfv(GL_DEPTH, 0, &one);
+  g.glUniform1i(program_.uniform("keyPass"), 0);
+  g.glDepthFunc(GL_LEQUAL);  // a face clamped to the far plane (depth 1) must still beat the clear value
   g.glBeginQuery(GL_ANY_SAMPLES_PASSED, query_.id());
-  for (size_t i = 0; i < meshes.size(); ++i) {
-    const glm::mat4 mvp(viewProj * meshes[i].model);
-    g.glUniformMatrix4fv(program_.uniform("modelViewProjection"), 1, GL_FALSE, glm::value_ptr(mvp));
-    const glm::mat4 model(meshes[i].model);
-    g.glUniformMatrix4fv(program_.uniform("model"), 1, GL_FALSE, glm::value_ptr(model));
-    g.glUniform1f(program_.uniform("objectCode"), float(i + 1));
-    // A mirroring pose flips the winding: keep "front" meaning "outside".
-    g.glFrontFace(glm::determinant(glm::dmat3(meshes[i].model)) < 0.0 ? GL_CW : GL_CCW);
-    meshes[i].mesh->draw();
-  }
+  drawAll();
   g.glEndQuery(GL_ANY_SAMPLES_PASSED);
-  g.glFrontFace(GL_CCW);
   GLuint any = 0;
   g.glGetQueryObjectuiv(query_.id(), GL_QUERY_RESULT, &any);
+
+  // Pass 2: at that depth, the fragment with the smallest key writes the layer.
+  // Layer `pass` (or the scratch texture past the cap) and the ping-pong (depth, key).
+  if (pass < maxLayers_) g.glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, layers_.id(), 0, pass);
+  else g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, scratch_.id(), 0);
+  g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, prev_[pass % 2].id(), 0);
+  g.glFramebufferTexture(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, keyDepth_.id(), 0);
+  const bool normals = withNormals_ && pass < maxLayers_;
+  if (normals) g.glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, normals_.id(), 0, pass);
+  g.glDrawBuffers(normals ? 3 : 2, bufs);
+  gl::checkFramebuffer("depth peel key pass " + std::to_string(pass));
+  const float emptyLayer[4] = {1.0f, 0.0f, 0.0f, 0.0f};
+  g.glClearBufferfv(GL_COLOR, 0, emptyLayer);
+  g.glClearBufferfv(GL_COLOR, 1, farDepth);
+  g.glClearBufferfv(GL_DEPTH, 0, &one);
+  if (any != 0) {
+    g.glActiveTexture(GL_TEXTURE0 + unit::PeelNearest);
+    g.glBindTexture(GL_TEXTURE_2D, nearest_.id());
+    g.glUniform1i(program_.uniform("nearestDepth"), unit::PeelNearest);
+    g.glUniform1i(program_.uniform("keyPass"), 1);
+    g.glDepthFunc(GL_LESS);  // keys are unique and below 1
+    drawAll();
+    g.glDepthFunc(GL_LEQUAL);
+  }
   return any != 0;
 }
 
@@ -109,7 +144,14 @@ void DepthLayers::build(const std::vector<ClipMeshInstance>& meshes, const Camer
   const auto& g = gl::fn();
   allocate(w, h, maxLayers);
   withNormals_ = withNormals;
+  maxLayers_ = maxLayers;  // a layer past it peels into the scratch texture (cap-hit count)
   const glm::dmat4 viewProj = camera.projectionMatrix(double(w) / h) * camera.view();
+  double triangles = 0.0;
+  for (const auto& m : meshes) triangles += m.mesh->indexCount() / 3;
+  if (triangles >= kMaxPeelTriangles)
+    throw std::invalid_argument("clip: depth peeling orders coincident faces by triangle number and takes fewer than " +
+                                std::to_string(long(kMaxPeelTriangles)) + " triangles in all; the clip meshes have " +
+                                std::to_string(long(triangles)));
   g.glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
   gl::ScopedViewport viewport(0, 0, w, h);
   gl::ScopedEnable depthTest(GL_DEPTH_TEST, true);
@@ -119,7 +161,6 @@ void DepthLayers::build(const std::vector<ClipMeshInstance>& meshes, const Camer
   // still count in the winding: depth clamping keeps it, at depth 1 or 0, instead of
   // clipping it away. A front face before the near plane then opens an interval there.
   gl::ScopedEnable depthClamp(GL_DEPTH_CLAMP, true);
-  g.glDepthFunc(GL_LEQUAL);  // a face clamped to the far plane (depth 1) must still beat the clear value
   g.glDepthMask(GL_TRUE);
   count_ = 0;
   capHit_ = 0;

@@ -14,6 +14,10 @@
 // Geometry beyond the far plane or before the near plane is kept by depth clamping (at
 // depth 1 or 0), so the counts stay right for large clip objects such as half-spaces.
 //
+// Coincident fragments (coincident faces, faces clamped to depth 0 or 1) peel as separate
+// layers, ordered by triangle number (shaders/common/depth_peel.frag): every crossing counts.
+// Each layer takes two passes over the meshes (nearest depth, then smallest key there).
+//
 // The number of layers is found, not guessed: peel until an occlusion query reports no
 // fragment, up to `maxLayers`; when the cap is hit one more peel counts the pixels that
 // had more layers (capHitPixels).
@@ -35,6 +39,8 @@ struct ClipMeshInstance {
 
 class DepthLayers {
  public:
+  // Triangle numbers are the tie-break key, exact in float: all meshes together stay below.
+  static constexpr double kMaxPeelTriangles = 16777215.0;
   DepthLayers();  // needs a current context
   static gl::ProgramDesc programDesc();  // the peel program (tests validate it)
   // Peels `meshes` as seen by `camera` at width x height. `withNormals`: also fill
@@ -58,9 +64,9 @@ class DepthLayers {
 
   gl::Program program_;
   gl::Framebuffer fbo_;
-  gl::Texture layers_, normals_, depth_, prev_[2], scratch_;
+  gl::Texture layers_, normals_, depth_, keyDepth_, prev_[2], nearest_, scratch_;
   gl::Query query_;
-  int width_ = 0, height_ = 0, capacity_ = 0, count_ = 0;
+  int width_ = 0, height_ = 0, capacity_ = 0, maxLayers_ = 0, count_ = 0;
   long capHit_ = 0;
   bool withNormals_ = false;
 };

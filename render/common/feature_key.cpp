@@ -88,12 +88,16 @@ VariantKey variantKeyFor(const Scene& scene) {
   return k;
 }
 
+int maxIntervals(VariantKey key) {
+  const bool manyIntervals = key.has(Feature::ClipDepth) || key.has(Feature::ClipVoxelBinary) ||
+                             key.has(Feature::ClipVoxelDistance) || key.has(Feature::ClipTorus);
+  return manyIntervals ? kMaxDepthIntervals : kMaxClipIntervals;
+}
+
 std::string variantDefines(VariantKey key) {
   std::string s = "// variant: " + key.name() + "\n";
   s += "#define MAX_CLIP_SHAPES " + std::to_string(kMaxClipShapes) + "\n";
-  const bool manyIntervals = key.has(Feature::ClipDepth) || key.has(Feature::ClipVoxelBinary) ||
-                             key.has(Feature::ClipVoxelDistance) || key.has(Feature::ClipTorus);
-  s += "#define MAX_INTERVALS " + std::to_string(manyIntervals ? kMaxDepthIntervals : kMaxClipIntervals) + "\n";
+  s += "#define MAX_INTERVALS " + std::to_string(maxIntervals(key)) + "\n";
   s += "#define MAX_LIGHTS " + std::to_string(kMaxLights) + "\n";
   s += "#define MAX_SEGMENT_STYLES " + std::to_string(kMaxSegmentStyles) + "\n";
   s += "#define MAX_DEPTH_OBJECTS " + std::to_string(kMaxDepthObjects) + "\n";

@@ -56,6 +56,9 @@ VariantKey variantKeyFor(const Scene& scene);
 
 // The GLSL #define block of `key` (after #version, before the first file): the limits,
 // then one INCISE_<FEATURE> 1 per bit set.
+// MAX_INTERVALS of the variant: visible clip intervals a ray keeps (more are counted per pixel,
+// RenderReport::intervalOverflowPixels).
+int maxIntervals(VariantKey key);
 std::string variantDefines(VariantKey key);
 
 // The name of each feature bit ("ortho", "clip", "clip-analytic", "shading").

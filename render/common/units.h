@@ -22,6 +22,7 @@ inline constexpr GLuint SliceClip1 = UNIT_SLICE_CLIP1;
 inline constexpr GLuint SlicePass0 = UNIT_SLICE_PASS0;
 inline constexpr GLuint SlicePass1 = UNIT_SLICE_PASS1;
 inline constexpr GLuint PeelPrevious = UNIT_PEEL_PREVIOUS;
+inline constexpr GLuint PeelNearest = UNIT_PEEL_NEAREST;
 
 }  // namespace incise::unit
 
@@ -31,5 +32,6 @@ inline constexpr GLuint RayParams = BLOCK_RAY_PARAMS;
 inline constexpr GLuint ClipShapes = BLOCK_CLIP_SHAPES;
 inline constexpr GLuint Shading = BLOCK_SHADING;
 inline constexpr GLuint SegmentStyles = BLOCK_SEGMENT_STYLES;
+inline constexpr GLuint RayIntervalOverflow = ATOMIC_RAY_INTERVAL_OVERFLOW;  // atomic counter buffer binding
 
 }  // namespace incise::block

@@ -121,6 +121,7 @@ struct RayRenderer::Impl {
   std::set<VariantKey> warmed;  // programs drawn once (driver compile done)
   gl::VertexArray emptyVao = gl::VertexArray::create();
   gl::Buffer rayUbo = gl::Buffer::create();
+  gl::Buffer overflowCounter = gl::Buffer::create();  // ATOMIC_RAY_INTERVAL_OVERFLOW
   VolumeTextures textures;
   gl::ColorTarget target;
   std::map<const ray::RayTechnique*, std::unique_ptr<ray::RayPart>> parts;  // made on first use
@@ -247,11 +248,19 @@ ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, const 
   g.glFinish();  // GL_TIME_ELAPSED reads far too low on llvmpipe: time with the CPU clock
   const auto frameStart = Clock::now();
   for (ray::RayPart* p : parts) p->prepare(frame);  // depth layers are peeled every frame: part of it
+  const GLuint zero = 0;
+  g.glBindBuffer(GL_ATOMIC_COUNTER_BUFFER, im.overflowCounter.id());
+  g.glBufferData(GL_ATOMIC_COUNTER_BUFFER, sizeof(GLuint), &zero, GL_DYNAMIC_READ);
+  g.glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, block::RayIntervalOverflow, im.overflowCounter.id());
   draw(w, h);
   g.glFinish();
   const double frameMs = msSince(frameStart);
   gl::checkGlError("ray casting " + std::to_string(w) + "x" + std::to_string(h) + " (variant " + key.name() + ")");
   ImageRGBA img = gl::readColor(im.target);
+  GLuint overflow = 0;
+  g.glBindBuffer(GL_ATOMIC_COUNTER_BUFFER, im.overflowCounter.id());
+  g.glGetBufferSubData(GL_ATOMIC_COUNTER_BUFFER, 0, sizeof(GLuint), &overflow);
+  g.glBindBuffer(GL_ATOMIC_COUNTER_BUFFER, 0);
 
   if (report) {
     long nonFinite = 0;
@@ -264,6 +273,11 @@ ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, const 
     report->setupMs = setupMs;
     report->frameMs = frameMs;
     report->nonFinitePixels = nonFinite;
+    report->intervalOverflowPixels = long(overflow);
+    if (overflow > 0)
+      report->warnings.push_back("clip: " + std::to_string(overflow) + " pixels have more visible clip intervals than " +
+                                 "the ray caster keeps (" + std::to_string(maxIntervals(key)) +
+                                 "); the intervals past it are not drawn there");
     for (ray::RayPart* p : parts) p->report(frame, *report);
     if (!scene.segments.empty() && !data.labels)
       report->warnings.push_back("scene.segments: the volume has no label map, so volume tagging changes nothing");

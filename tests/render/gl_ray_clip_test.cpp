@@ -13,6 +13,7 @@
 
 #include "io/load.h"
 #include "render/clip/clip_resources.h"
+#include "render/common/feature_key.h"
 #include "render/ray/ray_renderer.h"
 #include "render/reference/reference_renderer.h"
 #include "tests/render/gl_test_env.h"
@@ -169,6 +170,89 @@ TEST(GlRayDepth, CameraInsideAClipSphere) {
     scene.clip.mode = mode;
     compareWithReference(std::string("gl-ray-depth-camera-inside-") + (mode == ClipMode::Cut ? "cut" : "probe"),
                          scene, data, meshResources(scene, data), 2e-4, 0.03);
+  }
+}
+
+TEST(GlRayDepth, CoincidentFacesPeelAsSeparateLayers) {
+  // Issue 11: two clip objects with the same surface give every pixel two fragments at
+  // exactly the same depth. Peeling that discarded z <= previous kept one of them, so the
+  // other object's winding count stayed 0 and the intersection probe drew nothing.
+  auto ctx = test::makeTestContext();
+  const VolumeData data = test::phantomData("fig9", 64);
+  const double r = 0.5 * data.grid.diagonal() / std::sqrt(3.0);
+  Scene scene = depthScene(data);
+  const ClipShape s = ClipShape::sphere(data.grid.centre() + glm::dvec3(0.2, -0.2, 0.2) * r, 0.7 * r);
+  scene.clip.objects = {shapeObject(s), shapeObject(s)};
+  for (ClipCombine combine : {ClipCombine::Intersection, ClipCombine::Union})
+    for (ClipMode mode : {ClipMode::Probe, ClipMode::Cut}) {
+      scene.clip.combine = combine;
+      scene.clip.mode = mode;
+      const std::string name = std::string("gl-ray-depth-coincident-") +
+                               (combine == ClipCombine::Union ? "union-" : "intersection-") +
+                               (mode == ClipMode::Cut ? "cut" : "probe");
+      const Measured m = compareWithReference(name, scene, data, meshResources(scene, data), 2e-4, 0.03);
+      EXPECT_EQ(m.report.peelLayers, 4) << name << ": each object's front and back are their own layers";
+    }
+}
+
+// `n` cubes of edge 1.5 mm, 3 mm apart along the line through `c` in direction `dir`, as
+// one mesh (one clip object with n components).
+TriangleMesh cubeRow(const glm::dvec3& c, const glm::dvec3& dir, int n) {
+  TriangleMesh all;
+  for (int i = 0; i < n; ++i) {
+    const TriangleMesh cube = ClipShape::box(c + (i - 0.5 * (n - 1)) * 3.0 * dir, glm::dvec3(0.75)).mesh(4);
+    const uint32_t base = uint32_t(all.vertices.size());
+    all.vertices.insert(all.vertices.end(), cube.vertices.begin(), cube.vertices.end());
+    for (auto t : cube.triangles) all.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  }
+  return all;
+}
+
+TEST(GlRayDepth, MoreIntervalsThanTheRayKeepsAreReportedPerPixel) {
+  // Issue 11: a ray keeps MAX_INTERVALS (16) visible intervals while max_peel_layers
+  // allows 64 layers (up to 33 intervals); the rest were dropped silently. Now every pixel
+  // that drops one is counted in the report, and the image is right where none drops.
+  auto ctx = test::makeTestContext();
+  const VolumeData data = test::phantomData("fig9", 64);
+  Scene scene = depthScene(data, Projection::Orthographic, 48);
+  scene.camera = Camera::framing(data.grid.centre(), data.grid.diagonal(), 0.0, 0.0);
+  scene.camera.projection = Projection::Orthographic;
+  scene.camera.orthoHeight = 24.0;
+  scene.clip.maxPeelLayers = 64;
+  scene.clip.mode = ClipMode::Probe;
+  const glm::dvec3 forward = scene.camera.frame().forward;
+  // One clip object (the renderers take its geometry from the resources below).
+  scene.clip.objects = {shapeObject(ClipShape::box(data.grid.centre(), glm::dvec3(1.0)))};
+  for (int cubes : {12, 20}) {
+    ClipResources res;
+    // Off the pixel grid by a fraction of a pixel (0.5 mm): no cube edge through a pixel centre.
+    res.gl.meshes = {cubeRow(data.grid.centre() + glm::dvec3(0.13, 0.0, 0.07), forward, cubes)};
+    res.gl.poses = {glm::dmat4(1.0)};
+    ClipSettings meshesOnly = scene.clip;
+    meshesOnly.objects.clear();
+    res.exact = exactClipGeometry(meshesOnly, res.gl.meshes);
+    RayRenderer gl;
+    RenderReport report;
+    const ImageRGBA img = gl.render(scene, data, res, &report);
+    std::printf("[ measure  ] %d cubes in a row: %d layers, %ld pixels over the interval limit\n", cubes,
+                report.peelLayers, report.intervalOverflowPixels);
+    EXPECT_EQ(report.peelLayers, 2 * cubes);
+    EXPECT_EQ(report.capHitPixels, 0);
+    if (cubes <= kMaxDepthIntervals) {
+      EXPECT_EQ(report.intervalOverflowPixels, 0);
+      compareWithReference("gl-ray-depth-cube-row-12", scene, data, res, 2e-4, 0.03);
+    } else {
+      // The cubes' 1.5 mm face covers 3 x 3 pixels at 0.5 mm per pixel.
+      EXPECT_GE(report.intervalOverflowPixels, 4);
+      EXPECT_LE(report.intervalOverflowPixels, 16);
+      bool warned = false;
+      for (const auto& w : report.warnings) warned = warned || w.find("visible clip intervals") != std::string::npos;
+      EXPECT_TRUE(warned) << "the report must warn about the dropped intervals";
+      EXPECT_NE(report.toJson().find("\"interval_overflow_pixels\": " + std::to_string(report.intervalOverflowPixels)),
+                std::string::npos)
+          << report.toJson();
+    }
+    (void)img;
   }
 }
 

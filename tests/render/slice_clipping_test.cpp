@@ -167,6 +167,30 @@ TEST_F(SliceClipping, CameraInsideTheClipSphere) {
   }
 }
 
+TEST_F(SliceClipping, MultipassProbeWithAnOddLayerCount) {
+  // Issue 11: the camera inside one probe sphere looking at a second gives three layers
+  // (back of the first, front and back of the second) and two visible pairs; L/2 pairs
+  // lost the second sphere (RMSE 0.044 before the fix).
+  scene_.camera.target = glm::dvec3(0.0, -16.0, 0.0);
+  scene_.camera.distance = 6.0;
+  scene_.camera.azimuthDeg = 0.0;
+  scene_.camera.elevationDeg = 0.0;
+  scene_.camera.nearMm = 0.5;
+  scene_.camera.fovYDeg = 70.0;
+  const glm::dvec3 eye = scene_.camera.frame().eye;
+  ClipObject a, b;
+  a.shape = ClipShape::sphere(eye + 0.6 * (glm::dvec3(0.0, -16.0, 0.0) - eye), 12.0);
+  b.shape = ClipShape::sphere(glm::dvec3(0.0, 12.0, 0.0), 10.0);
+  ASSERT_LT(glm::length(eye - a.shape->centre), 12.0) << "the camera must start inside the first sphere";
+  scene_.clip.technique = ClipTechnique::Multipass;
+  scene_.clip.mode = ClipMode::Probe;
+  scene_.clip.objects = {a, b};
+  RenderReport r;
+  const test::ImageError e = compare("camera inside one of two probe spheres", &r);
+  EXPECT_EQ(r.peelLayers % 2, 1) << "the scene must peel an odd number of layers";
+  expectAccurate(e, lastReport_);
+}
+
 TEST_F(SliceClipping, BoxPartlyOutsideTheVolumeAndCrossingTheNearPlane) {
   scene_.camera.distance = 40.0;
   scene_.camera.nearMm = 5.0;

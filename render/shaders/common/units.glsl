@@ -24,12 +24,16 @@
 #define UNIT_SLICE_CLIP1 5       // second (z_back, layer normals)
 #define UNIT_SLICE_PASS0 6       // near-plane closing pass: z_front
 #define UNIT_SLICE_PASS1 7       // near-plane closing pass: z_back
-#define UNIT_PEEL_PREVIOUS 0     // depth peeling: the previous layer's depth (render/common/depth_layers.h)
+#define UNIT_PEEL_PREVIOUS 0     // depth peeling: the previous layer's depth and key (render/common/depth_layers.h)
+#define UNIT_PEEL_NEAREST 1      // depth peeling: this layer's depth (found by the depth pass)
 
 // Uniform blocks (std140).
 #define BLOCK_RAY_PARAMS 0       // the ray caster's camera and step block
 #define BLOCK_CLIP_SHAPES 1      // the analytic technique's posed shapes
 #define BLOCK_SHADING 2          // the optical model's parameters (both renderers)
 #define BLOCK_SEGMENT_STYLES 3   // volume tagging's style table
+
+// Atomic counters.
+#define ATOMIC_RAY_INTERVAL_OVERFLOW 0  // ray caster: pixels whose clip intervals exceeded MAX_INTERVALS
 
 #endif

@@ -69,7 +69,11 @@ vec3 shapeNormalLocal(int kind, ClipShapeGpu s, vec3 p) {
 void pushShapeSpan(int kind, ClipShapeGpu s, vec3 o, vec3 d, float t0, float t1, float lo, float hi,
                    inout ClipSpan out_[MAX_INTERVALS], inout int n) {
   const float c0 = max(t0, lo), c1 = min(t1, hi);
-  if (!(c1 > c0) || n >= MAX_INTERVALS) return;
+  if (!(c1 > c0)) return;
+  if (n >= MAX_INTERVALS) {
+    intervalsDropped();
+    return;
+  }
   const mat3 toWorld = transpose(mat3(s.worldToLocal));  // R / scale: normalized below
   out_[n].t = vec2(c0, c1) * s.params.z;
   out_[n].n0 = t0 > lo ? vec4(normalize(toWorld * shapeNormalLocal(kind, s, o + c0 * d)), 1.0) : vec4(0.0);

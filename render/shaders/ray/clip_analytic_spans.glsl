@@ -21,6 +21,8 @@ int clipSpanUnion(ClipSpan a[MAX_INTERVALS], int na, ClipSpan b[MAX_INTERVALS], 
       }
     } else if (m < MAX_INTERVALS) {
       o[m++] = s;
+    } else {
+      intervalsDropped();
     }
   }
   return m;
@@ -39,6 +41,7 @@ int clipSpanIntersection(ClipSpan a[MAX_INTERVALS], int na, ClipSpan b[MAX_INTER
     }
     if (a[i].t.y < b[j].t.y) ++i; else ++j;
   }
+  if (m == MAX_INTERVALS && i < na && j < nb) intervalsDropped();  // conservative: the rest may overlap
   return m;
 }
 
@@ -66,9 +69,13 @@ int clipSpansToVisible(ClipSpan inside[MAX_INTERVALS], int n, bool cut, float a,
       nt = inside[i].n1;
     }
   }
-  if (t < b && m < MAX_INTERVALS) {
-    iv[m] = vec2(t, b);
-    n0[m++] = nt;
+  if (t < b) {
+    if (m < MAX_INTERVALS) {
+      iv[m] = vec2(t, b);
+      n0[m++] = nt;
+    } else {
+      intervalsDropped();
+    }
   }
   return m;
 }

@@ -54,16 +54,24 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
       if (now) {
         start = t;
         startNormal = vec4(texelFetch(uClipNormals, ivec3(px, i), 0).xyz, 1.0);
-      } else if (t > start && m < MAX_INTERVALS) {
-        iv[m] = vec2(start, t);
-        n0[m++] = startNormal;
+      } else if (t > start) {
+        if (m < MAX_INTERVALS) {
+          iv[m] = vec2(start, t);
+          n0[m++] = startNormal;
+        } else {
+          intervalsDropped();
+        }
       }
     }
     visible = now;
   }
-  if (visible && b > start && m < MAX_INTERVALS) {
-    iv[m] = vec2(start, b);
-    n0[m++] = startNormal;
+  if (visible && b > start) {
+    if (m < MAX_INTERVALS) {
+      iv[m] = vec2(start, b);
+      n0[m++] = startNormal;
+    } else {
+      intervalsDropped();
+    }
   }
   return m;
 }

@@ -54,17 +54,25 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
 #else
         startNormal = vec4(clipFieldNormal(o + tc * d), 1.0);
 #endif
-      } else if (tc > start && m < MAX_INTERVALS) {
-        iv[m] = vec2(start, tc);
-        n0[m++] = startNormal;
+      } else if (tc > start) {
+        if (m < MAX_INTERVALS) {
+          iv[m] = vec2(start, tc);
+          n0[m++] = startNormal;
+        } else {
+          intervalsDropped();
+        }
       }
       visible = now;
     }
     tPrev = t;
   }
-  if (visible && b > start && m < MAX_INTERVALS) {
-    iv[m] = vec2(start, b);
-    n0[m++] = startNormal;
+  if (visible && b > start) {
+    if (m < MAX_INTERVALS) {
+      iv[m] = vec2(start, b);
+      n0[m++] = startNormal;
+    } else {
+      intervalsDropped();
+    }
   }
   return m;
 }

@@ -19,7 +19,13 @@ uniform float uOpacityPerGradient;  // scale / window: extinction x clamp(|grad|
 
 // HOOK: classify - defines `vec4 classify(vec3 tex)`: emission colour (rgb) and extinction tau per mm (a) of the volume at texture coordinate tex, after volume tagging if the variant has it.
 
-// HOOK: clip_intervals - defines `int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS], out vec4 n0[MAX_INTERVALS])`: the sorted, disjoint, non-empty parts of [a, b] to integrate along the world ray o + t d (|d| = 1, t in mm), in iv[0 .. count-1]; returns count (0 .. MAX_INTERVALS). n0[i].xyz is the unit clip-surface normal at iv[i].x and n0[i].w 1 when that start lies on a clip surface (0 where it is the volume's entry or the near plane). Probe/cut and union/intersection are the snippet's business. With INCISE_CLIP_IMPREGNATION it also defines `float clipDistance(vec3 p)` (signed mm, < 0 inside the combined clip object) and `vec3 clipDistanceNormal(vec3 p)` (its unit gradient).
+// A clip snippet that finds more visible intervals than MAX_INTERVALS calls intervalsDropped();
+// the pixel is counted once (RenderReport::intervalOverflowPixels), never silently wrong.
+layout(binding = ATOMIC_RAY_INTERVAL_OVERFLOW, offset = 0) uniform atomic_uint uIntervalOverflow;
+bool gIntervalsDropped = false;
+void intervalsDropped() { gIntervalsDropped = true; }
+
+// HOOK: clip_intervals - defines `int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS], out vec4 n0[MAX_INTERVALS])`: the sorted, disjoint, non-empty parts of [a, b] to integrate along the world ray o + t d (|d| = 1, t in mm), in iv[0 .. count-1]; returns count (0 .. MAX_INTERVALS), calling intervalsDropped() when it had to drop one. n0[i].xyz is the unit clip-surface normal at iv[i].x and n0[i].w 1 when that start lies on a clip surface (0 where it is the volume's entry or the near plane). Probe/cut and union/intersection are the snippet's business. With INCISE_CLIP_IMPREGNATION it also defines `float clipDistance(vec3 p)` (signed mm, < 0 inside the combined clip object) and `vec3 clipDistanceNormal(vec3 p)` (its unit gradient).
 
 // HOOK: gradient - defines `vec3 volumeGradient(vec3 tex)`: the data gradient in world units (value per mm) at texture coordinate tex, as VolumeData::gradient (central differences of one voxel in index space, or the precomputed texture). Only shading variants call it.
 
@@ -77,6 +83,7 @@ void main() {
       vec2 iv[MAX_INTERVALS];
       vec4 n0[MAX_INTERVALS];
       const int count = visibleIntervals(o, d, a, b, iv, n0);
+      if (gIntervalsDropped) atomicCounterIncrement(uIntervalOverflow);
       bool go = true;
       for (int i = 0; i < count && go; ++i) {
         // Copied out of the array: indexing it per step is slow on SIMD rasterizers (llvmpipe).
