@@ -50,6 +50,49 @@ test::ImageError againstExact(RayRenderer& gl, const std::string& name, const Sc
   return err;
 }
 
+// Pixels that differ from the background by more than 1e-3 in any channel.
+int touchedPixels(const ImageRGBA& img, const glm::dvec3& bg) {
+  int n = 0;
+  for (size_t p = 0; p * 4 < img.rgba.size(); ++p)
+    for (int c = 0; c < 3; ++c)
+      if (std::abs(img.rgba[p * 4 + c] - bg[c]) > 1e-3) {
+        ++n;
+        break;
+      }
+  return n;
+}
+
+TEST(GlRayVoxel, AStructureThinnerThanTheStepIsNotSteppedOver) {
+  // Issue 11: the ray caster probed the clip volume only at step boundaries, so a probe slab
+  // thinner than dx vanished at most pixels. A 1 mm slab on a 0.5 mm clip texture, dx 3 mm:
+  // the slab must show where the reference (exact slab) shows it.
+  auto ctx = test::makeTestContext();
+  const VolumeData data = test::phantomData("fig9", 64);
+  Scene s = test::phantomScene(data, "fig9", Projection::Perspective, 3.0, 64);
+  s.clip.mode = ClipMode::Probe;
+  ClipObject slab;
+  const glm::dvec3 f = s.camera.frame().forward;
+  // A slab facing the camera (local z along the view direction), through the centre.
+  const glm::dvec3 x = glm::normalize(glm::cross(f, glm::dvec3(0, 0, 1))), y = glm::cross(f, x);
+  slab.shape = ClipShape::box(data.grid.centre(), glm::dvec3(100.0, 100.0, 0.5), glm::dmat3(x, y, f));
+  slab.sdfSpacingMm = 0.5;
+  s.clip.objects = {slab};
+  for (ClipTechnique t : {ClipTechnique::VoxelBinary, ClipTechnique::VoxelDistance}) {
+    s.clip.technique = t;
+    const ClipResources clip = resolveClipResources(s, data);
+    RayRenderer gl;
+    const ImageRGBA actual = gl.render(s, data, clip, nullptr);
+    ReferenceOptions opt;
+    opt.stepMm = s.render.stepMm;
+    const ImageRGBA expected = ReferenceRenderer(opt).render(s, data, nullptr, clip.exact);
+    const int a = touchedPixels(actual, s.render.background), e = touchedPixels(expected, s.render.background);
+    std::printf("[ measure  ] thin slab, %s: %d pixels drawn, reference %d\n", clipTechniqueName(t), a, e);
+    ASSERT_GT(e, 1000) << "the slab must cover most of the volume's image";
+    EXPECT_GT(a, 0.97 * e) << clipTechniqueName(t) << ": the slab was stepped over";
+    EXPECT_LT(a, 1.03 * e) << clipTechniqueName(t);
+  }
+}
+
 TEST(GlRayVoxel, TrilinearDistanceBeatsTheNearestMask) {
   auto ctx = test::makeTestContext();
   const VolumeData data = test::phantomData("fig9", 64);

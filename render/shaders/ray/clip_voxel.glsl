@@ -1,8 +1,8 @@
 // Fills hook `clip_intervals` with voxel clipping (paper section 4) in the ray caster: the
 // clip volume (render/clip/clip_volume.h) on its own grid, placed by its pose through
 // texture coordinates. VoxelBinary (INCISE_CLIP_VOXEL_BINARY): the inside mask sampled
-// nearest; VoxelDistance: the signed distance sampled trilinearly. The ray is probed at the
-// step boundaries a + s dx; each change of visibility is bisected, so the clip surface sits
+// nearest; VoxelDistance: the signed distance sampled trilinearly. The ray is probed every
+// min(dx, half a clip voxel); each change of visibility is bisected, so the clip surface sits
 // sub-step (binary: on the voxel faces, distance: on the trilinear zero crossing). Probe
 // keeps the inside, cut the outside (inversion). Distance normals: the field's gradient.
 #include "common/units.glsl"
@@ -36,9 +36,14 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
   float start = a;
   vec4 startNormal = vec4(0.0);
   int m = 0;
-  const int n = max(1, int(ceil((b - a) / dx - 1.0e-5)));
+  // Probe at the clip texture's own spacing too (issue 11): at most half a clip voxel per
+  // axis between probes, so a structure one clip voxel thin is not stepped over when the
+  // volume step dx is larger. Bisection then places each crossing.
+  const vec3 perAxis = abs(tcD) / uClipVoxel.xyz;  // clip voxels per mm along the ray, per axis
+  const float h = min(dx, 0.5 / max(max(perAxis.x, perAxis.y), max(perAxis.z, 1.0e-6)));
+  const int n = max(1, int(ceil((b - a) / h - 1.0e-5)));
   for (int s = 1; s <= n; ++s) {
-    const float t = s == n ? b : a + float(s) * dx;
+    const float t = s == n ? b : a + float(s) * h;
     const bool now = (clipFieldAt(tcO + t * tcD) < 0.0) != cut;
     if (now != visible) {
       float t0 = tPrev, t1 = t;  // bisection: t0 keeps the old state, t1 the new one
