@@ -14,6 +14,7 @@ struct RenderReport {
   double frameMs = 0.0;           // the render itself (GL: glFinish + CPU clock)
   int peelLayers = 0;             // depth layers found (depth clipping)
   long capHitPixels = 0;          // pixels with more layers than the cap
+  long intervalOverflowPixels = 0;  // ray caster: pixels with more visible clip intervals than it keeps
   long nonFinitePixels = 0;
   unsigned long long textureBytes = 0;  // GPU: the volume-sized 3D textures held (ray caster)
   std::string volumeFormat;             // GPU: the volume texture's format ("R16_SNORM", ...)
