@@ -19,6 +19,13 @@ option(INCISE_FUZZ "Build the libFuzzer harnesses (needs clang++-14; -fsanitize=
 add_library(incise_warnings INTERFACE)
 target_compile_options(incise_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>
   -Wno-missing-field-initializers)
+# CI builds with warnings as errors (.ci/run sets INCISE_WERROR). GCC 12's -Wmaybe-uninitialized and
+# -Wrestrict fire inside libstdc++ (std::regex, std::string) on correct code, so they stay warnings.
+option(INCISE_WERROR "Treat compiler warnings as errors" OFF)
+if(INCISE_WERROR)
+  target_compile_options(incise_warnings INTERFACE -Werror
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-error=maybe-uninitialized -Wno-error=restrict>)
+endif()
 if(INCISE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -21,7 +21,7 @@ if(INCISE_FUZZ)
     add_dependencies(incise_fuzzers fuzz_${t})
   endforeach()
 else()
-  add_executable(incise_fuzz_regression_tests test_fuzz_regressions.cpp)
+  add_executable(incise_fuzz_regression_tests fuzz_regressions_test.cpp)
   target_link_libraries(incise_fuzz_regression_tests PRIVATE incise_fuzz_targets GTest::gtest_main incise_warnings)
   target_compile_definitions(incise_fuzz_regression_tests PRIVATE
     INCISE_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/regressions")

@@ -40,10 +40,6 @@ void pngWriteToVector(png_structp png, png_bytep data, png_size_t len) {
   auto* v = static_cast<std::vector<uint8_t>*>(png_get_io_ptr(png));
   v->insert(v->end(), data, data + len);
 }
-uint8_t toByte(float v) {
-  if (!(v >= 0.0f)) v = 0.0f;  // NaN -> 0
-  return uint8_t(std::lround(std::min(v, 1.0f) * 255.0f));
-}
 }  // namespace
 
 void writePng(const std::filesystem::path& path, const ImageRGBA& image) { writePng(path, image, PngFormat{}); }

@@ -264,7 +264,7 @@ void cylinderIntervals(const ClipShape& sh, const glm::dvec3& o, const glm::dvec
 }
 
 // The half-space z <= 0 (local).
-void halfSpaceIntervals(const ClipShape& sh, const glm::dvec3& o, const glm::dvec3& d, double lo, double hi,
+void halfSpaceIntervals(const ClipShape& /*sh*/, const glm::dvec3& o, const glm::dvec3& d, double lo, double hi,
                         std::vector<ClipInterval>& out) {
   if (d.z == 0.0) {
     if (o.z < 0.0) pushClipped(out, -kInf, kInf, lo, hi);

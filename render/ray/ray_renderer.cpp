@@ -76,14 +76,14 @@ void checkSupported(const Scene& scene, const VolumeData& data, const ClipResour
   if (!RayRenderer::rendersTechnique(t)) {
     std::string names = "none";
     std::vector<std::string> clipNames;
-    for (const auto& r : ray::rayTechniques())
-      if (r.clips) clipNames.push_back(r.name);
+    for (const auto& tech : ray::rayTechniques())
+      if (tech.clips) clipNames.push_back(tech.name);
     for (size_t i = 0; i < clipNames.size(); ++i) names += (i + 1 == clipNames.size() ? " and " : ", ") + clipNames[i];
     throw std::invalid_argument(std::string("clip.technique: '") + clipTechniqueName(t) +
                                 "' is a slice technique (SliceRenderer); the GL ray caster renders " + names);
   }
-  for (const ray::RayTechnique* r : active)
-    if (r->clips && r->check) r->check(scene, clip);
+  for (const ray::RayTechnique* tech : active)
+    if (tech->clips && tech->check) tech->check(scene, clip);
 }
 
 RayParamsGpu rayParams(const Scene& scene, const VolumeData& data, const VolumeTextures& textures, bool skipEmpty) {

@@ -242,7 +242,7 @@ std::vector<ClipMeshInstance> SliceRenderer::clipInstances(const Scene& scene, c
   return instances;
 }
 
-void SliceRenderer::clearTarget(int w, int h) {
+void SliceRenderer::clearTarget(int /*w*/, int /*h*/) {
   const auto& g = gl::fn();
   g.glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
   g.glDrawBuffer(GL_COLOR_ATTACHMENT0);

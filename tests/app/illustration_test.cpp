@@ -111,8 +111,8 @@ TEST(Illustration, SupersamplingSmoothsTheCutEdge) {
   const ImageRGBA ref = readPng(d / "ref.png");
   for (int i = 0; i < 3; ++i) {
     const fs::path p = d / ("s" + std::to_string(samples[i]) + ".png");
-    const auto r = runIncise(scene + "--samples " + std::to_string(samples[i]) + " --out " + p.string());
-    ASSERT_EQ(r.code, 0) << r.output;
+    const auto run = runIncise(scene + "--samples " + std::to_string(samples[i]) + " --out " + p.string());
+    ASSERT_EQ(run.code, 0) << run.output;
     const ImageRGBA img = readPng(p);
     ASSERT_EQ(img.width, 40);
     err[i] = rmse(img, ref);

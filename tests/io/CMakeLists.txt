@@ -1,15 +1,15 @@
 # tests for io: one executable; real-data tests skip when ../shared/data is absent.
 add_executable(incise_io_tests
   io_test_util.cpp
-  test_nifti.cpp
-  test_nrrd.cpp
-  test_labels.cpp
-  test_mesh.cpp
-  test_dicom.cpp
-  test_bad_input.cpp
-  test_real_data.cpp
-  test_isolation.cpp
-  test_dicom_assembly.cpp
+  nifti_test.cpp
+  nrrd_test.cpp
+  labels_test.cpp
+  mesh_test.cpp
+  dicom_test.cpp
+  bad_input_test.cpp
+  real_data_test.cpp
+  isolation_test.cpp
+  dicom_assembly_test.cpp
 )
 target_include_directories(incise_io_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(incise_io_tests PRIVATE incise_io incise_test_support GTest::gtest_main ZLIB::ZLIB

@@ -1,12 +1,12 @@
 # tests for segmentation
 add_executable(incise_segmentation_tests
-  test_distance_transform.cpp
-  test_label_to_mesh.cpp
-  test_mesh_distance.cpp
-  test_clip_shapes.cpp
-  test_sdf_volume.cpp
-  test_real_data.cpp
-  test_mesh_repair.cpp
+  distance_transform_test.cpp
+  label_to_mesh_test.cpp
+  mesh_distance_test.cpp
+  clip_shapes_test.cpp
+  sdf_volume_test.cpp
+  real_data_test.cpp
+  mesh_repair_test.cpp
 )
 target_link_libraries(incise_segmentation_tests PRIVATE incise_segmentation incise_test_support
   GTest::gtest_main incise_warnings)
