@@ -144,8 +144,7 @@ CLI::Validator labelList() {
 
 std::string orList(const std::vector<std::string>& names) {
   std::string s;
-  for (size_t i = 0; i < names.size(); ++i)
-    s += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  for (size_t i = 0; i < names.size(); ++i) s += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
   return s;
 }
 
@@ -195,8 +194,8 @@ void parseImageSize(const std::string& flag, const std::string& text, int& width
 void addPassThroughCommand(CLI::App& root, const std::string& name, const std::string& description,
                            std::function<int(const std::vector<std::string>&)> run) {
   CLI::App* cmd = root.add_subcommand(name, description);
-  cmd->prefix_command();   // everything after the name goes to `run`
-  cmd->set_help_flag();    // --help too: the command answers it
+  cmd->prefix_command();  // everything after the name goes to `run`
+  cmd->set_help_flag();   // --help too: the command answers it
   cmd->callback([cmd, run] { exitCode() = run(cmd->remaining()); });
 }
 

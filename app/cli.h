@@ -30,12 +30,12 @@ CLI::App& addCommand(CLI::App& root, const std::string& name, const std::string&
 void onRun(CLI::App& command, std::function<int()> run);
 
 // Validators (check the text before CLI11 converts it, so conversion cannot fail).
-CLI::Validator numberIn(double lo, double hi);       // a finite number in [lo, hi]
+CLI::Validator numberIn(double lo, double hi);  // a finite number in [lo, hi]
 CLI::Validator integerIn(long long lo, long long hi);
-CLI::Validator imageSizeValue();                     // WxH, each in [1, 16384]
+CLI::Validator imageSizeValue();  // WxH, each in [1, 16384]
 // `count` comma-separated numbers ("X,Y,Z,R"); `minCount` < `count` allows shorter lists.
 CLI::Validator numberList(size_t minCount, size_t count, const std::string& shape);
-CLI::Validator labelList();                          // "5,1": positive integers
+CLI::Validator labelList();  // "5,1": positive integers
 // "a, b or c"
 std::string orList(const std::vector<std::string>& names);
 CLI::Validator oneOf(const std::vector<std::string>& names);  // "expected gl or cpu, got 'x'"

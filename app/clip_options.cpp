@@ -64,8 +64,8 @@ void applyClipOptions(const ClipArgs& a, Scene& scene, std::vector<std::string>&
     clip.mode = mode.value_or(ClipMode::Cut);
     if (!a.cutLabels.empty() || !a.probeLabels.empty()) {
       ClipObject o;
-      o.labels = a.cutLabels.empty() ? parseLabels("--probe-labels", a.probeLabels)
-                                     : parseLabels("--cut-labels", a.cutLabels);
+      o.labels =
+          a.cutLabels.empty() ? parseLabels("--probe-labels", a.probeLabels) : parseLabels("--cut-labels", a.cutLabels);
       clip.objects.push_back(o);
     }
     for (const auto& s : a.spheres) {

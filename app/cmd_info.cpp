@@ -71,8 +71,8 @@ int runInfo(InfoArgs a) {
         const auto series = listDicomSeries(path, options);
         out << path << ": DICOM folder, " << series.size() << " series\n";
         for (size_t i = 0; i < series.size(); ++i)
-          out << "  [" << i << "] " << series[i].modality << " '" << series[i].description << "', "
-              << series[i].slices << " slice(s) of " << series[i].columns << "x" << series[i].rows << ", UID "
+          out << "  [" << i << "] " << series[i].modality << " '" << series[i].description << "', " << series[i].slices
+              << " slice(s) of " << series[i].columns << "x" << series[i].rows << ", UID "
               << (series[i].uid.empty() ? "(empty or missing)" : series[i].uid) << "\n";
         if (series.size() > 1 && options.series.empty()) {
           printNotes(out, notes);

@@ -66,7 +66,9 @@ int runMesh(const MeshArgs& a) {
   const bool tty = ::isatty(2);
 
   CacheKey key("segment-mesh-v1");
-  key.addFile("labels", in).add("label", labels).add("smooth", options.smoothing)
+  key.addFile("labels", in)
+      .add("label", labels)
+      .add("smooth", options.smoothing)
       .add("triangles", double(options.maxTriangles));
   const GeometryCache cache(!a.cache.empty() ? std::filesystem::path(a.cache) : GeometryCache::defaultDirectory());
   const bool useCache = !a.noCache;
@@ -103,8 +105,9 @@ int runMesh(const MeshArgs& a) {
     }
   }
   saveMesh(out, *mesh);  // atomic: no partial file on failure
-  std::cout << "wrote " << out.string() << ": " << mesh->triangleCount() << " triangles, "
-            << mesh->vertexCount() << " vertices\n" << summary << "\n";
+  std::cout << "wrote " << out.string() << ": " << mesh->triangleCount() << " triangles, " << mesh->vertexCount()
+            << " vertices\n"
+            << summary << "\n";
   return 0;
 }
 

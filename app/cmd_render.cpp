@@ -39,7 +39,8 @@ void applyOutputOptions(const RenderArgs& a, Scene& scene) {
   } else if (!a.background.empty()) {
     const auto c = parseNumbers("--background", a.background);
     for (double v : c)
-      if (v < 0.0 || v > 1.0) throw UsageError("--background: expected R,G,B in [0, 1] or transparent, got '" + a.background + "'");
+      if (v < 0.0 || v > 1.0)
+        throw UsageError("--background: expected R,G,B in [0, 1] or transparent, got '" + a.background + "'");
     r.background = glm::dvec3(c[0], c[1], c[2]);
     r.transparentBackground = false;
   }
@@ -63,8 +64,10 @@ Scene sceneFromArgs(const RenderArgs& a) {
       scene.render = defaultScene().render;
     }
     scene.volume = VolumeSource{};
-    if (!a.volume.empty()) scene.volume.path = a.volume;
-    else scene.volume.phantom = a.phantom;
+    if (!a.volume.empty())
+      scene.volume.path = a.volume;
+    else
+      scene.volume.phantom = a.phantom;
   }
   if (!a.labels.empty()) scene.volume.labelsPath = a.labels;
   if (!a.series.empty()) scene.volume.series = a.series;
@@ -113,7 +116,8 @@ void applyCameraOption(const RenderArgs& a, Scene& scene, const std::vector<glm:
 std::vector<ViewAngles> viewsFromArgs(const RenderArgs& a, const Scene& scene) {
   if (!a.views.empty() && !a.turntable.empty()) throw UsageError("--views and --turntable: give one of them");
   if (!a.views.empty()) return parseViews("--views", a.views);
-  if (!a.turntable.empty()) return turntable(std::stoi(a.turntable), scene.camera.azimuthDeg, scene.camera.elevationDeg);
+  if (!a.turntable.empty())
+    return turntable(std::stoi(a.turntable), scene.camera.azimuthDeg, scene.camera.elevationDeg);
   return {};
 }
 
@@ -139,9 +143,8 @@ ImageRGBA renderAndWrite(const RenderArgs& a, const Scene& scene, const VolumeDa
   if (!out.scene.empty()) writeSceneFile(out.scene, scene);
   for (const auto& n : report.notes) std::cerr << "incise render: " << n << "\n";
   for (const auto& w : report.warnings) std::cerr << "incise render: warning: " << w << "\n";
-  std::cout << "wrote " << std::filesystem::absolute(out.image).lexically_normal().string() << " ("
-            << image.image.width << "x" << image.image.height << ", " << report.backend << ", " << report.frameMs
-            << " ms)\n";
+  std::cout << "wrote " << std::filesystem::absolute(out.image).lexically_normal().string() << " (" << image.image.width
+            << "x" << image.image.height << ", " << report.backend << ", " << report.frameMs << " ms)\n";
   if (image.premultiplied)
     for (size_t p = 0; p < image.image.rgba.size(); p += 4) {
       const float al = image.image.rgba[p + 3];
@@ -171,7 +174,7 @@ int runRender(const RenderArgs& a) {
   const std::vector<glm::dvec3> corners = framedPoints(scene, loaded.data, frame, &notes);
   applyCameraOption(a, scene, corners);
   if (!a.frame.empty() && a.camera.empty()) frameCamera(scene, corners);  // the scene's angles, framed anew
-  const std::vector<ViewAngles> views = viewsFromArgs(a, scene);  // a turntable starts at the camera's angles
+  const std::vector<ViewAngles> views = viewsFromArgs(a, scene);          // a turntable starts at the camera's angles
   for (const auto& n : loaded.notes) std::cerr << "incise render: " << n << "\n";
   for (const auto& n : notes) std::cerr << "incise render: " << n << "\n";
 
@@ -226,11 +229,15 @@ void addRenderCommand(CLI::App& root) {
   cmd.add_option("--scene", a->scene, "a scene file (options given here override it)")->type_name("FILE.json");
   cmd.add_option("--out", a->out, "output image (written only when the render succeeds); required")
       ->type_name("FILE.png");
-  cmd.add_option("--size", a->size, "image size in pixels (default 512x512)")->type_name("WxH")->check(imageSizeValue());
+  cmd.add_option("--size", a->size, "image size in pixels (default 512x512)")
+      ->type_name("WxH")
+      ->check(imageSizeValue());
   cmd.add_option("--camera", a->camera, "orbit camera angles in degrees (and distance in mm), framing the volume")
       ->type_name("AZ,EL[,DIST]")
       ->check(numberList(2, 3, "AZ,EL or AZ,EL,DIST"));
-  cmd.add_option("--projection", a->projection)->type_name(enumChoices<Projection>("|"))->check(enumValue<Projection>());
+  cmd.add_option("--projection", a->projection)
+      ->type_name(enumChoices<Projection>("|"))
+      ->check(enumValue<Projection>());
   cmd.add_option("--tf", a->tf,
                  "ct-bone | ct-soft-tissue | ct-angio | mr-default | fig9 | grayscale, or a .json file: "
                  "{\"window\", \"level\", \"points\": [[u, r, g, b, opacity], ...]}")
@@ -256,8 +263,7 @@ void addRenderCommand(CLI::App& root) {
   cmd.add_option("--context", a->context, "offscreen GL context (default osmesa)")
       ->type_name("osmesa|egl")
       ->check(oneOf({"osmesa", "egl"}));
-  cmd.add_option("--report", a->report, "write the render report (timings, layers, warnings)")
-      ->type_name("FILE.json");
+  cmd.add_option("--report", a->report, "write the render report (timings, layers, warnings)")->type_name("FILE.json");
   cmd.add_option("--cache", a->cache, "cache for segment meshes (default $XDG_CACHE_HOME/incise)")->type_name("DIR");
   cmd.add_flag("--no-cache", a->noCache, "do not read or write the geometry cache");
   cmd.add_option("--save-scene", a->saveScene, "write the complete scene used, to reproduce the image exactly")

@@ -32,7 +32,8 @@ int runSdf(const SdfArgs& a) {
   if (a.out.empty()) throw UsageError("--out is required");
   const std::filesystem::path out = a.out;
   const std::string name = out.filename().string();
-  if (name.size() < 4 || (name.substr(name.size() - 4) != ".nii" && (name.size() < 7 || name.substr(name.size() - 7) != ".nii.gz")))
+  if (name.size() < 4 ||
+      (name.substr(name.size() - 4) != ".nii" && (name.size() < 7 || name.substr(name.size() - 7) != ".nii.gz")))
     throw UsageError("--out: '" + out.string() + "' must end in .nii or .nii.gz");
   const double spacing = a.spacing;
   const bool tty = ::isatty(2);
@@ -110,7 +111,8 @@ int runSdf(const SdfArgs& a) {
   float lo, hi;
   sdf->range(lo, hi);
   std::cout << "wrote " << out.string() << ": " << sdf->grid.describe() << ", distance " << lo << " .. " << hi
-            << " mm, " << secs << " s\n" << summary << "\n";
+            << " mm, " << secs << " s\n"
+            << summary << "\n";
   return 0;
 }
 
@@ -132,8 +134,9 @@ void addSdfCommand(CLI::App& root) {
                  "bounding-box diagonal)")
       ->type_name("MM")
       ->check(numberIn(0.0, 1000.0));
-  cmd.add_option("--band", a->band, "mesh: exact distances within V voxels of the surface, clamped beyond "
-                                    "(default 3; 0 = everywhere)")
+  cmd.add_option("--band", a->band,
+                 "mesh: exact distances within V voxels of the surface, clamped beyond "
+                 "(default 3; 0 = everywhere)")
       ->type_name("V")
       ->check(numberIn(0.0, 1000.0));
   cmd.add_option("--cache", a->cache, "cache folder (default $XDG_CACHE_HOME/incise)")->type_name("DIR");

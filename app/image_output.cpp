@@ -26,8 +26,7 @@ ImageRGBA boxDownsample(const ImageRGBA& image, int factor) {
 }
 
 OutputImage renderOutputImage(const Scene& scene, const VolumeData& data, const std::string& backend,
-                              const std::string& context, RenderReport& report,
-                              const std::filesystem::path& cacheDir) {
+                              const std::string& context, RenderReport& report, const std::filesystem::path& cacheDir) {
   const int n = std::max(1, scene.render.samples);
   Scene big = scene;
   big.render.width = scene.render.width * n;

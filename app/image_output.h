@@ -26,8 +26,7 @@ struct OutputImage {
 };
 
 OutputImage renderOutputImage(const Scene& scene, const VolumeData& data, const std::string& backend,
-                              const std::string& context, RenderReport& report,
-                              const std::filesystem::path& cacheDir);
+                              const std::string& context, RenderReport& report, const std::filesystem::path& cacheDir);
 // Mean of each factor x factor block (the box filter); width and height divide by factor.
 ImageRGBA boxDownsample(const ImageRGBA& image, int factor);
 // PNG at the scene's bit depth, straight alpha.

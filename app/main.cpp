@@ -23,9 +23,8 @@ void addViewCommand(CLI::App& root) {
 }
 #endif
 void addStudyCommand(CLI::App& root) {
-  addPassThroughCommand(root, "study",
-                        "what accuracy costs in time: every technique and setting on a scene, timed and judged",
-                        runStudy);
+  addPassThroughCommand(
+      root, "study", "what accuracy costs in time: every technique and setting on a scene, timed and judged", runStudy);
 }
 }  // namespace
 

@@ -116,7 +116,8 @@ LoadedScene loadSceneData(Scene& scene) {
     out.data.computeSegmentDistances(styled);
   }
   if (!scene.tfSet) {
-    scene.tf = scene.volume.phantom == "fig9" ? TransferFunction::preset("fig9") : defaultTransferFunction(volume, out.data);
+    scene.tf =
+        scene.volume.phantom == "fig9" ? TransferFunction::preset("fig9") : defaultTransferFunction(volume, out.data);
     scene.tfSet = true;
     std::ostringstream note;
     note << "transfer function: " << scene.tf.presetName << ", window " << scene.tf.window << " level "

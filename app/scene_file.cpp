@@ -45,8 +45,7 @@ class Reader {
     const json& v = j_.at(key);
     if (!v.is_number()) fail(key, "expected a number, got " + std::string(v.type_name()));
     const double d = v.get<double>();
-    if (!(d >= lo && d <= hi))
-      fail(key, "expected a value in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(d));
+    if (!(d >= lo && d <= hi)) fail(key, "expected a value in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(d));
     return d;
   }
   int integer(const std::string& key, int def, int lo, int hi) {
@@ -54,7 +53,9 @@ class Reader {
     const json& v = j_.at(key);
     if (!v.is_number_integer()) fail(key, "expected an integer, got " + v.dump());
     const long long d = v.get<long long>();
-    if (d < lo || d > hi) fail(key, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(d));
+    if (d < lo || d > hi)
+      fail(key,
+           "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(d));
     return int(d);
   }
   bool boolean(const std::string& key, bool def) {
@@ -206,8 +207,8 @@ TransferFunction readTransferFunction(Reader t) {
       if (!p.is_array() || p.size() != 5) t.fail("points[" + std::to_string(i) + "]", "expected [u, r, g, b, opacity]");
       for (const auto& x : p)
         if (!x.is_number()) t.fail("points[" + std::to_string(i) + "]", "expected numbers");
-      tf.points.push_back({p[0].get<double>(), {p[1].get<double>(), p[2].get<double>(), p[3].get<double>()},
-                           p[4].get<double>()});
+      tf.points.push_back(
+          {p[0].get<double>(), {p[1].get<double>(), p[2].get<double>(), p[3].get<double>()}, p[4].get<double>()});
     }
   }
   try {
@@ -218,7 +219,6 @@ TransferFunction readTransferFunction(Reader t) {
   t.finish();
   return tf;
 }
-
 
 void readVolume(Reader v, Scene& s) {
   s.volume.path = v.string("path", "");
@@ -264,7 +264,8 @@ void readRender(Reader r, RenderSettings& rs) {
   rs.referenceStepMm = r.number("reference_step_mm", rs.referenceStepMm, 0.0, 100.0);
   rs.transparentBackground = r.boolean("transparent_background", rs.transparentBackground);
   rs.bitDepth = r.integer("bit_depth", rs.bitDepth, 8, 16);
-  if (rs.bitDepth != 8 && rs.bitDepth != 16) r.fail("bit_depth", "expected 8 or 16, got " + std::to_string(rs.bitDepth));
+  if (rs.bitDepth != 8 && rs.bitDepth != 16)
+    r.fail("bit_depth", "expected 8 or 16, got " + std::to_string(rs.bitDepth));
   rs.samples = r.integer("samples", rs.samples, 1, 8);
   if (std::max(rs.width, rs.height) * rs.samples > 16384)
     r.fail("samples", "the supersampled image (size x samples) must stay within 16384 pixels a side");
@@ -412,8 +413,10 @@ namespace {
 
 json volumeJson(const VolumeSource& vs) {
   json v;
-  if (!vs.path.empty()) v["path"] = vs.path;
-  else v["phantom"] = vs.phantom;
+  if (!vs.path.empty())
+    v["path"] = vs.path;
+  else
+    v["phantom"] = vs.phantom;
   if (vs.phantomSize) v["phantom_size"] = vs.phantomSize;
   if (!vs.labelsPath.empty()) v["labels"] = vs.labelsPath;
   if (!vs.series.empty()) v["series"] = vs.series;
@@ -421,9 +424,11 @@ json volumeJson(const VolumeSource& vs) {
 }
 
 json cameraJson(const Camera& c) {
-  return {{"target", vec(c.target)}, {"distance", c.distance}, {"azimuth", c.azimuthDeg},
-          {"elevation", c.elevationDeg}, {"roll", c.rollDeg}, {"projection", enumName(c.projection)},
-          {"fov_y", c.fovYDeg}, {"ortho_height", c.orthoHeight}, {"near", c.nearMm}, {"far", c.farMm}};
+  return {{"target", vec(c.target)}, {"distance", c.distance},
+          {"azimuth", c.azimuthDeg}, {"elevation", c.elevationDeg},
+          {"roll", c.rollDeg},       {"projection", enumName(c.projection)},
+          {"fov_y", c.fovYDeg},      {"ortho_height", c.orthoHeight},
+          {"near", c.nearMm},        {"far", c.farMm}};
 }
 
 json transferFunctionJson(const TransferFunction& tf) {
@@ -433,9 +438,14 @@ json transferFunctionJson(const TransferFunction& tf) {
 }
 
 json renderJson(const RenderSettings& r) {
-  json j = {{"renderer", enumName(r.renderer)}, {"width", r.width}, {"height", r.height}, {"step_mm", r.stepMm},
-            {"background", vec(r.background)}, {"early_termination", r.earlyTermination},
-            {"float_output", r.floatOutput}, {"reference_step_mm", r.referenceStepMm}};
+  json j = {{"renderer", enumName(r.renderer)},
+            {"width", r.width},
+            {"height", r.height},
+            {"step_mm", r.stepMm},
+            {"background", vec(r.background)},
+            {"early_termination", r.earlyTermination},
+            {"float_output", r.floatOutput},
+            {"reference_step_mm", r.referenceStepMm}};
   // The illustration outputs only when asked for, so earlier scenes save as they did.
   if (r.transparentBackground) j["transparent_background"] = true;
   if (r.bitDepth != 8) j["bit_depth"] = r.bitDepth;
@@ -470,22 +480,31 @@ json clipObjectJson(const ClipObject& o) {
 json clipJson(const ClipSettings& c) {
   json objs = json::array();
   for (const auto& o : c.objects) objs.push_back(clipObjectJson(o));
-  return {{"technique", enumName(c.technique)}, {"mode", enumName(c.mode)}, {"combine", enumName(c.combine)},
-          {"max_peel_layers", c.maxPeelLayers}, {"fade_width_mm", c.fadeWidthMm},
-          {"explode_offset_mm", vec(c.explodeOffsetMm)}, {"objects", objs}};
+  return {{"technique", enumName(c.technique)},
+          {"mode", enumName(c.mode)},
+          {"combine", enumName(c.combine)},
+          {"max_peel_layers", c.maxPeelLayers},
+          {"fade_width_mm", c.fadeWidthMm},
+          {"explode_offset_mm", vec(c.explodeOffsetMm)},
+          {"objects", objs}};
 }
 
 json shadingJson(const Shading& sh) {
   json lights = json::array();
   for (const auto& l : sh.lights)
     lights.push_back({{"headlight", l.headlight}, {"direction", vec(l.direction)}, {"colour", vec(l.colour)}});
-  return {{"enabled", sh.enabled}, {"ambient", sh.ambient}, {"diffuse", sh.diffuse},
-          {"specular", sh.specular}, {"shininess", sh.shininess},
+  return {{"enabled", sh.enabled},
+          {"ambient", sh.ambient},
+          {"diffuse", sh.diffuse},
+          {"specular", sh.specular},
+          {"shininess", sh.shininess},
           {"precomputed_gradients", sh.precomputedGradients},
           {"gradient_opacity_modulation", sh.gradientOpacityModulation},
           {"gradient_opacity_scale_mm", sh.gradientOpacityScaleMm},
-          {"clip_surface", enumName(sh.clipSurface)}, {"weight", enumName(sh.weight)},
-          {"layer_thickness_mm", sh.layerThicknessMm}, {"mark_clip_surface", sh.markClipSurface},
+          {"clip_surface", enumName(sh.clipSurface)},
+          {"weight", enumName(sh.weight)},
+          {"layer_thickness_mm", sh.layerThicknessMm},
+          {"mark_clip_surface", sh.markClipSurface},
           {"lights", lights}};
 }
 

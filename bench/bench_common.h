@@ -51,8 +51,7 @@ inline TextureMemory textureMemory(const gl::GlContext& ctx, unsigned maxName = 
   // Clear any error the probes left (a name that is not a texture of a supported target).
   using GetError = unsigned (*)();
   if (auto ge = reinterpret_cast<GetError>(ctx.getProcAddress("glGetError")))
-    while (ge() != 0) {
-    }
+    while (ge() != 0) {}
   return m;
 }
 

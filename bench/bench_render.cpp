@@ -74,9 +74,8 @@ Scene withFeature(const VolumeData& data, const std::string& feature) {
   return s;
 }
 
-const char* const kFeatures[] = {"plain",           "disabled",          "shading-on-the-fly",
-                                 "shading-precomputed", "clip-analytic", "clip-ray-depth",
-                                 "clip-voxel-binary",   "clip-voxel-distance"};
+const char* const kFeatures[] = {"plain",         "disabled",       "shading-on-the-fly", "shading-precomputed",
+                                 "clip-analytic", "clip-ray-depth", "clip-voxel-binary",  "clip-voxel-distance"};
 
 void BM_RayFrame(benchmark::State& state) {
   Fixture& f = fixture();

@@ -84,16 +84,20 @@ Row rowOf(const std::string& id) {
 
 void imageSeries(const Options& o, std::ostream& out) {
   const Dataset d = loadDataset("bonsai", INCISE_SHARED_DATA);
-  out << "\n### Image pixels (bonsai 256^3, ray caster, step 1 mm)\n\n| pixels | plain ms | ms / Mpixel | shaded ms | ms / Mpixel |\n|---:|---:|---:|---:|---:|\n";
+  out << "\n### Image pixels (bonsai 256^3, ray caster, step 1 mm)\n\n| pixels | plain ms | ms / Mpixel | shaded ms | "
+         "ms / Mpixel |\n|---:|---:|---:|---:|---:|\n";
   RayRenderer ray;
   std::vector<int> sizes = o.quick ? std::vector<int>{256, 512} : std::vector<int>{256, 512, 1024, 2048};
   std::vector<double> plain, lit;
   for (int s : sizes) {
     const ClipResources none;
-    const Timed a = timeFrames(o.frames, [&](RenderReport& r) { ray.render(sceneFor(d, rowOf("ray.none.off"), s), d.data, none, &r); });
-    const Timed b = timeFrames(o.frames, [&](RenderReport& r) { ray.render(sceneFor(d, rowOf("ray.none.volume"), s), d.data, none, &r); });
+    const Timed a = timeFrames(
+        o.frames, [&](RenderReport& r) { ray.render(sceneFor(d, rowOf("ray.none.off"), s), d.data, none, &r); });
+    const Timed b = timeFrames(
+        o.frames, [&](RenderReport& r) { ray.render(sceneFor(d, rowOf("ray.none.volume"), s), d.data, none, &r); });
     const double mp = double(s) * s / 1e6;
-    out << "| " << s << "^2 | " << fmt(a.ms) << " | " << fmt(a.ms / mp) << " | " << fmt(b.ms) << " | " << fmt(b.ms / mp) << " |\n";
+    out << "| " << s << "^2 | " << fmt(a.ms) << " | " << fmt(a.ms / mp) << " | " << fmt(b.ms) << " | " << fmt(b.ms / mp)
+        << " |\n";
     plain.push_back(a.ms);
     lit.push_back(b.ms);
   }
@@ -104,7 +108,8 @@ void imageSeries(const Options& o, std::ostream& out) {
 
 void volumeSeries(const Options& o, std::ostream& out, gl::GlContext& ctx) {
   out << "\n### Volume size (synthetic int16 CT, 1 mm, ray caster, 256^2, step 1 mm)\n\n"
-      << "| volume | voxels | load+convert ms | plain ms | shaded ms | GPU 3D textures plain / shaded | B/voxel shaded |\n"
+      << "| volume | voxels | load+convert ms | plain ms | shaded ms | GPU 3D textures plain / shaded | B/voxel shaded "
+         "|\n"
       << "|---|---:|---:|---:|---:|---:|---:|\n";
   std::vector<glm::ivec3> dims = {{128, 128, 128}, {256, 256, 256}, {384, 384, 384}, {512, 512, 512}, {512, 512, 1000}};
   if (o.quick) dims = {{128, 128, 128}, {256, 256, 256}};
@@ -116,18 +121,22 @@ void volumeSeries(const Options& o, std::ostream& out, gl::GlContext& ctx) {
     const size_t voxels = d.data.grid.voxelCount();
     {
       RayRenderer ray;
-      a = timeFrames(o.frames, [&](RenderReport& r) { ray.render(sceneFor(d, rowOf("ray.none.off"), 256), d.data, ClipResources{}, &r); });
+      a = timeFrames(o.frames, [&](RenderReport& r) {
+        ray.render(sceneFor(d, rowOf("ray.none.off"), 256), d.data, ClipResources{}, &r);
+      });
       ma = textureMemory(ctx);
     }
     const bool lit = o.big || voxels < size_t(512) * 512 * 512;
     if (lit) {
       RayRenderer ray;
-      b = timeFrames(o.frames, [&](RenderReport& r) { ray.render(sceneFor(d, rowOf("ray.none.volume"), 256), d.data, ClipResources{}, &r); });
+      b = timeFrames(o.frames, [&](RenderReport& r) {
+        ray.render(sceneFor(d, rowOf("ray.none.volume"), 256), d.data, ClipResources{}, &r);
+      });
       mb = textureMemory(ctx);
     }
     auto cell = [](const Timed& t) { return t.error.empty() ? fmt(t.ms) : "failed: " + t.error; };
-    out << "| " << dm.x << "x" << dm.y << "x" << dm.z << " | " << voxels << " | " << fmt(d.loadMs, 0) << " | " << cell(a) << " | "
-        << (lit ? cell(b) : "not run (--big)") << " | " << fmt(ma.bytes3d / 1048576.0, 0) << " / "
+    out << "| " << dm.x << "x" << dm.y << "x" << dm.z << " | " << voxels << " | " << fmt(d.loadMs, 0) << " | "
+        << cell(a) << " | " << (lit ? cell(b) : "not run (--big)") << " | " << fmt(ma.bytes3d / 1048576.0, 0) << " / "
         << (lit && b.error.empty() ? fmt(mb.bytes3d / 1048576.0, 0) : "-") << " MiB | "
         << (lit && b.error.empty() ? fmt(double(mb.bytes3d) / double(voxels), 1) : "-") << " |\n";
     if (a.error.empty()) {
@@ -136,14 +145,16 @@ void volumeSeries(const Options& o, std::ostream& out, gl::GlContext& ctx) {
     }
   }
   if (n.size() >= 2)
-    out << "\nExponent in edge length N (voxels^(1/3)): plain " << fmt(slope(n.front(), plain.front(), n.back(), plain.back()), 2)
+    out << "\nExponent in edge length N (voxels^(1/3)): plain "
+        << fmt(slope(n.front(), plain.front(), n.back(), plain.back()), 2)
         << " (1.0: linear in the samples per ray; memory grows as N^3).\n";
 }
 
 // k spheres along the view direction: 2k depth layers.
 void layerSeries(const Options& o, std::ostream& out) {
   const Dataset d = loadDataset("bonsai", INCISE_SHARED_DATA);
-  out << "\n### Peel layers (bonsai, k spheres along the view, cut, 512^2)\n\n| spheres | layers found | ray-depth ms | multipass (slice) ms |\n|---:|---:|---:|---:|\n";
+  out << "\n### Peel layers (bonsai, k spheres along the view, cut, 512^2)\n\n| spheres | layers found | ray-depth ms "
+         "| multipass (slice) ms |\n|---:|---:|---:|---:|\n";
   const int size = o.quick ? 256 : 512;
   std::vector<double> L, rd, mp;
   for (int k = 1; k <= 4; ++k) {
@@ -178,8 +189,8 @@ void layerSeries(const Options& o, std::ostream& out) {
     }
   }
   if (L.size() >= 2)
-    out << "\nExponent in layers: ray-depth " << fmt(slope(L.front(), rd.front(), L.back(), rd.back()), 2) << ", multipass "
-        << fmt(slope(L.front(), mp.front(), L.back(), mp.back()), 2) << ".\n";
+    out << "\nExponent in layers: ray-depth " << fmt(slope(L.front(), rd.front(), L.back(), rd.back()), 2)
+        << ", multipass " << fmt(slope(L.front(), mp.front(), L.back(), mp.back()), 2) << ".\n";
 }
 
 void segmentSeries(const Options& o, std::ostream& out) {
@@ -197,7 +208,8 @@ void segmentSeries(const Options& o, std::ostream& out) {
   d.camera = Camera::framing(d.data.grid.centre(), d.data.grid.diagonal(), 30.0, 20.0);
   d.stepMm = std::min({d.data.grid.spacing.x, d.data.grid.spacing.y, d.data.grid.spacing.z});
   out << "\n### Clipped segments (TotalSegmentator CT 122x101x112, 3 mm, 61 labels; cut; 256^2)\n\n"
-      << "| segments | mesh ms | ray-depth ms (layers) | distance volume ms | voxel-distance ms | tagging (clipped) ms |\n|---:|---:|---:|---:|---:|---:|\n";
+      << "| segments | mesh ms | ray-depth ms (layers) | distance volume ms | voxel-distance ms | tagging (clipped) ms "
+         "|\n|---:|---:|---:|---:|---:|---:|\n";
   std::vector<int> counts = o.quick ? std::vector<int>{1, 5} : std::vector<int>{1, 5, 10, 20, 40};
   for (int n : counts) {
     d.segment.assign(present.begin(), present.begin() + std::min<size_t>(n, present.size()));
@@ -235,7 +247,8 @@ void segmentSeries(const Options& o, std::ostream& out) {
 }
 
 void oneTimeCosts(const Options& o, std::ostream& out) {
-  out << "\n### One-time costs\n\n| data | voxels | load ms | volume upload ms | gradients (compute + upload) ms | distance volume ms | mesh ms |\n"
+  out << "\n### One-time costs\n\n| data | voxels | load ms | volume upload ms | gradients (compute + upload) ms | "
+         "distance volume ms | mesh ms |\n"
       << "|---|---:|---:|---:|---:|---:|---:|\n";
   std::vector<std::string> names = o.quick ? std::vector<std::string>{"engine"} : datasetNames();
   for (const auto& name : names) {
@@ -253,13 +266,14 @@ void oneTimeCosts(const Options& o, std::ostream& out) {
     t0 = std::chrono::steady_clock::now();
     const ClipResources m = resolveClipResources(sceneFor(d, rowOf("ray.ray-depth.concave-cut.off"), 256), d.data);
     const double mesh = msSince(t0);
-    out << "| " << name << " | " << d.data.grid.voxelCount() << " | " << fmt(d.loadMs, 0) << " | " << fmt(upload, 0) << " | "
-        << fmt(grad, 0) << " | " << fmt(dist, 0) << " | " << fmt(mesh, 0) << " |\n";
+    out << "| " << name << " | " << d.data.grid.voxelCount() << " | " << fmt(d.loadMs, 0) << " | " << fmt(upload, 0)
+        << " | " << fmt(grad, 0) << " | " << fmt(dist, 0) << " | " << fmt(mesh, 0) << " |\n";
   }
   // Shader compile per variant: the first frame of a new variant on a renderer whose textures
   // are already resident, less a steady frame.
   const Dataset d = loadDataset("engine", INCISE_SHARED_DATA);
-  out << "\nShader build per variant (engine, 256^2: first frame of the variant on a warm renderer less its median frame):\n\n"
+  out << "\nShader build per variant (engine, 256^2: first frame of the variant on a warm renderer less its median "
+         "frame):\n\n"
       << "| row | variant | build ms |\n|---|---|---:|\n";
   RayRenderer ray;
   ray.render(sceneFor(d, rowOf("ray.none.volume"), 256), d.data, ClipResources{}, nullptr);  // uploads
@@ -271,7 +285,8 @@ void oneTimeCosts(const Options& o, std::ostream& out) {
       const Timed t = timeFrames(1, [&](RenderReport& rep) { ray.render(s, d.data, res, &rep); });
       RenderReport rep;
       ray.render(s, d.data, res, &rep);
-      out << "| " << row.id << " | " << rep.variant << " | " << (t.error.empty() ? fmt(t.firstMs - t.ms, 0) : t.error) << " |\n";
+      out << "| " << row.id << " | " << rep.variant << " | " << (t.error.empty() ? fmt(t.firstMs - t.ms, 0) : t.error)
+          << " |\n";
     } catch (const std::exception& e) {
       out << "| " << row.id << " | - | refused: " << e.what() << " |\n";
     }

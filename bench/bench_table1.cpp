@@ -10,8 +10,9 @@
 //
 //   build/bench/incise_bench_table1 [--quick] [--data engine,bonsai,ct] [--sizes 512,1024]
 //       [--frames 5] [--rows SUBSTRING] [--context osmesa|egl] [--data-root ../shared/data]
-//       [--save DIR] [--tsv FILE] [--ab] (ray rows also without the levers, frames alternating) [--no-levers] (ray caster without native-type textures and
-//       empty-space skipping: the before of docs/performance.md, in the same build) [--slow-frame-ms 15000] (rows whose warm-up frame is slower: one timed frame)
+//       [--save DIR] [--tsv FILE] [--ab] (ray rows also without the levers, frames alternating) [--no-levers] (ray
+//       caster without native-type textures and empty-space skipping: the before of docs/performance.md, in the same
+//       build) [--slow-frame-ms 15000] (rows whose warm-up frame is slower: one timed frame)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -46,7 +47,8 @@ struct Options {
   std::string save;  // folder: the last frame of each row and size as PNG
   double slowFrameMs = 15000.0;
   bool levers = true;  // false: the ray caster without native textures and empty-space skipping
-  bool ab = false;     // ray rows also without the levers, frames alternating, in the same run  // a warm-up frame slower than this: one timed frame only
+  bool ab = false;  // ray rows also without the levers, frames alternating, in the same run  // a warm-up frame slower
+                    // than this: one timed frame only
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -153,8 +155,7 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
         rayOff = std::make_unique<RayRenderer>();
         rayOff->setEmptySpaceSkipping(false);
         rayOff->setNativeTextures(false);
-      }
-      else
+      } else
         slice = std::make_unique<SliceRenderer>();
       bool firstFrame = true;
       for (int size : o.sizes) {
@@ -214,7 +215,9 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
 // volume shading: they are volume shading plus the clip surface).
 const Result* baselineOf(const std::vector<Result>& all, const Row& row) {
   const bool lit = row.shading != RowShading::Off;
-  const RowShading want = !lit ? RowShading::Off : row.shading == RowShading::OnTheFly ? RowShading::OnTheFly : RowShading::Volume;
+  const RowShading want = !lit                                  ? RowShading::Off
+                          : row.shading == RowShading::OnTheFly ? RowShading::OnTheFly
+                                                                : RowShading::Volume;
   for (const auto& r : all)
     if (r.row.renderer == row.renderer && r.row.object == RowObject::None && r.row.shading == want && r.refused.empty())
       return &r;
@@ -223,10 +226,10 @@ const Result* baselineOf(const std::vector<Result>& all, const Row& row) {
 
 void printTable(const Dataset& d, const std::vector<Result>& results, const Options& o, std::ostream& out) {
   const Grid& g = d.data.grid;
-  out << "\n### " << d.name << ": " << g.dims.x << "x" << g.dims.y << "x" << g.dims.z << ", spacing " << fmt(g.spacing.x, 2)
-      << " x " << fmt(g.spacing.y, 2) << " x " << fmt(g.spacing.z, 2) << " mm, step " << fmt(d.stepMm, 2) << " mm, TF "
-      << d.tf.presetName << " (window " << fmt(d.tf.window) << ", level " << fmt(d.tf.level) << "), load " << fmt(d.loadMs, 0)
-      << " ms\n\n";
+  out << "\n### " << d.name << ": " << g.dims.x << "x" << g.dims.y << "x" << g.dims.z << ", spacing "
+      << fmt(g.spacing.x, 2) << " x " << fmt(g.spacing.y, 2) << " x " << fmt(g.spacing.z, 2) << " mm, step "
+      << fmt(d.stepMm, 2) << " mm, TF " << d.tf.presetName << " (window " << fmt(d.tf.window) << ", level "
+      << fmt(d.tf.level) << "), load " << fmt(d.loadMs, 0) << " ms\n\n";
   out << "| renderer | technique | clip | shading |";
   for (int s : o.sizes) out << " " << s << "^2 ms | fps | x none |" << (o.ab ? " no levers ms | speed-up |" : "");
   out << " GPU 3D textures | B/voxel | first frame ms |\n|---|---|---|---|";
@@ -252,8 +255,9 @@ void printTable(const Dataset& d, const std::vector<Result>& results, const Opti
     const Result* base = baselineOf(results, row);
     for (int s : o.sizes) {
       const Cell& c = r.bySize.at(s);
-      out << " " << fmt(c.ms) << (c.frames < o.frames ? " (1 frame)" : "") << (c.nonFinite ? " (" + std::to_string(c.nonFinite) + " non-finite px)" : "") << " | "
-          << fmt(1000.0 / c.ms) << " | ";
+      out << " " << fmt(c.ms) << (c.frames < o.frames ? " (1 frame)" : "")
+          << (c.nonFinite ? " (" + std::to_string(c.nonFinite) + " non-finite px)" : "") << " | " << fmt(1000.0 / c.ms)
+          << " | ";
       if (base && base->bySize.count(s)) out << fmt(c.ms / base->bySize.at(s).ms, 2) << "x";
       out << " |";
       if (o.ab) out << " " << (c.msOff > 0 ? fmt(c.msOff) + " | " + fmt(c.msOff / c.ms, 2) + "x" : " - | -") << " |";
@@ -273,8 +277,9 @@ int run(int argc, char** argv) {
     tsv << "dataset\trow\tsize\tms\n";
   }
   std::ostringstream md;
-  md << "## Table 1 (incise_bench_table1)\n\nDevice: " << ctx->renderer() << " (" << ctx->version() << "). Frames: median of "
-     << o.frames << " after one warm-up; ms from glFinish + CPU clock. x none: over the same renderer's unclipped row with "
+  md << "## Table 1 (incise_bench_table1)\n\nDevice: " << ctx->renderer() << " (" << ctx->version()
+     << "). Frames: median of " << o.frames
+     << " after one warm-up; ms from glFinish + CPU clock. x none: over the same renderer's unclipped row with "
      << "the same shading (clip-surface models: over volume shading). GPU 3D textures: level 0 of every 3D texture the "
      << "row's renderer holds (count), per data voxel.\n";
   for (const auto& name : o.data) {
@@ -285,7 +290,8 @@ int run(int argc, char** argv) {
     if (tsv)
       for (const auto& r : results)
         if (r.refused.empty())
-          for (const auto& [size, cell] : r.bySize) tsv << d.name << "\t" << r.row.id << "\t" << size << "\t" << cell.ms << "\n";
+          for (const auto& [size, cell] : r.bySize)
+            tsv << d.name << "\t" << r.row.id << "\t" << size << "\t" << cell.ms << "\n";
   }
   std::cout << md.str();
   return 0;

@@ -47,7 +47,8 @@ struct Fixture {
     scene.volume.labelsPath = kSeg;
     const auto t0 = std::chrono::steady_clock::now();
     data = std::move(loadSceneData(scene).data);
-    scene.camera = viewer::fitCamera(Camera::framing(data.grid.centre(), data.grid.diagonal(), 30.0, 20.0), data.grid, 1.0);
+    scene.camera =
+        viewer::fitCamera(Camera::framing(data.grid.centre(), data.grid.diagonal(), 30.0, 20.0), data.grid, 1.0);
     scene.render.width = scene.render.height = 512;
     scene.shading.enabled = true;
     scene.shading.lights = {Light{}};
@@ -114,14 +115,26 @@ void interaction(benchmark::State& state, ClipTechnique t, bool preview, int pre
   state.counters["size"] = s.render.width;
 }
 
-BENCHMARK_CAPTURE(interaction, ray_depth_preview, ClipTechnique::RayDepth, true)->Unit(benchmark::kMillisecond)->Iterations(10);
-BENCHMARK_CAPTURE(interaction, ray_depth_full, ClipTechnique::RayDepth, false)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(interaction, ray_depth_preview, ClipTechnique::RayDepth, true)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(10);
+BENCHMARK_CAPTURE(interaction, ray_depth_full, ClipTechnique::RayDepth, false)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 // The viewer lowers the preview's resolution until a preview frame takes about 50 ms
 // (down to 1/8 of the pane): what the smaller previews cost.
-BENCHMARK_CAPTURE(interaction, ray_depth_preview_128, ClipTechnique::RayDepth, true, 128)->Unit(benchmark::kMillisecond)->Iterations(10);
-BENCHMARK_CAPTURE(interaction, ray_depth_preview_64, ClipTechnique::RayDepth, true, 64)->Unit(benchmark::kMillisecond)->Iterations(10);
-BENCHMARK_CAPTURE(interaction, voxel_distance_preview, ClipTechnique::VoxelDistance, true)->Unit(benchmark::kMillisecond)->Iterations(10);
-BENCHMARK_CAPTURE(interaction, voxel_distance_full, ClipTechnique::VoxelDistance, false)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(interaction, ray_depth_preview_128, ClipTechnique::RayDepth, true, 128)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(10);
+BENCHMARK_CAPTURE(interaction, ray_depth_preview_64, ClipTechnique::RayDepth, true, 64)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(10);
+BENCHMARK_CAPTURE(interaction, voxel_distance_preview, ClipTechnique::VoxelDistance, true)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(10);
+BENCHMARK_CAPTURE(interaction, voxel_distance_full, ClipTechnique::VoxelDistance, false)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 }  // namespace
 }  // namespace incise

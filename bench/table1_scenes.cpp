@@ -68,22 +68,32 @@ Dataset loadDataset(const std::string& name, const std::string& dataRoot) {
 
 const char* rowShadingName(RowShading s) {
   switch (s) {
-    case RowShading::Off: return "off";
-    case RowShading::Volume: return "volume";
-    case RowShading::OnTheFly: return "volume, on-the-fly gradients";
-    case RowShading::Skin: return "skin";
-    case RowShading::Impregnation: return "impregnation";
-    case RowShading::Surface: return "surface";
+    case RowShading::Off:
+      return "off";
+    case RowShading::Volume:
+      return "volume";
+    case RowShading::OnTheFly:
+      return "volume, on-the-fly gradients";
+    case RowShading::Skin:
+      return "skin";
+    case RowShading::Impregnation:
+      return "impregnation";
+    case RowShading::Surface:
+      return "surface";
   }
   return "?";
 }
 
 const char* rowObjectName(RowObject o, const Dataset& d) {
   switch (o) {
-    case RowObject::None: return "-";
-    case RowObject::HalfSpace: return "half-space";
-    case RowObject::Sphere: return "sphere";
-    case RowObject::Concave: return d.segment.empty() ? "torus" : "segment";
+    case RowObject::None:
+      return "-";
+    case RowObject::HalfSpace:
+      return "half-space";
+    case RowObject::Sphere:
+      return "sphere";
+    case RowObject::Concave:
+      return d.segment.empty() ? "torus" : "segment";
   }
   return "?";
 }
@@ -160,15 +170,20 @@ Scene sceneFor(const Dataset& d, const Row& row, int size) {
     s.clip.mode = row.mode;
     ClipObject o;
     switch (row.object) {
-      case RowObject::HalfSpace: o.shape = ClipShape::halfSpace(c, d.camera.frame().right); break;
-      case RowObject::Sphere: o.shape = ClipShape::sphere(c - 0.15 * diag * d.camera.frame().forward, 0.25 * diag); break;
+      case RowObject::HalfSpace:
+        o.shape = ClipShape::halfSpace(c, d.camera.frame().right);
+        break;
+      case RowObject::Sphere:
+        o.shape = ClipShape::sphere(c - 0.15 * diag * d.camera.frame().forward, 0.25 * diag);
+        break;
       case RowObject::Concave:
         if (d.segment.empty())
           o.shape = ClipShape::torus(c, 0.2 * diag, 0.08 * diag);
         else
           o.labels = d.segment;
         break;
-      case RowObject::None: break;
+      case RowObject::None:
+        break;
     }
     s.clip.objects = {o};
   }
@@ -177,10 +192,17 @@ Scene sceneFor(const Dataset& d, const Row& row, int size) {
     s.shading.lights = {Light{}};
     s.shading.precomputedGradients = row.shading != RowShading::OnTheFly;
     switch (row.shading) {
-      case RowShading::Skin: s.shading.clipSurface = ClipSurfaceModel::Skin; break;
-      case RowShading::Impregnation: s.shading.clipSurface = ClipSurfaceModel::Impregnation; break;
-      case RowShading::Surface: s.shading.clipSurface = ClipSurfaceModel::Surface; break;
-      default: break;
+      case RowShading::Skin:
+        s.shading.clipSurface = ClipSurfaceModel::Skin;
+        break;
+      case RowShading::Impregnation:
+        s.shading.clipSurface = ClipSurfaceModel::Impregnation;
+        break;
+      case RowShading::Surface:
+        s.shading.clipSurface = ClipSurfaceModel::Surface;
+        break;
+      default:
+        break;
     }
   }
   return s;

@@ -42,8 +42,7 @@ template <typename F>
 void refusedCleanly(F&& read) {
   try {
     read();
-  } catch (const InputError&) {
-  }
+  } catch (const InputError&) {}
 }
 
 LoadOptions quietOptions() {
@@ -144,9 +143,12 @@ void dicomSeries(const uint8_t* data, size_t size) {
       d.dims[1] = unsigned(s.rows);
       d.dims[2] = 1;
       const size_t n = size_t(s.columns) * size_t(s.rows);
-      if (type % 3 == 0) d.voxels = std::vector<int16_t>(n, int16_t(type));
-      else if (type % 3 == 1) d.voxels = std::vector<uint16_t>(n, uint16_t(type * 7));
-      else d.voxels = std::vector<float>(n, float(type) / 3.0f);
+      if (type % 3 == 0)
+        d.voxels = std::vector<int16_t>(n, int16_t(type));
+      else if (type % 3 == 1)
+        d.voxels = std::vector<uint16_t>(n, uint16_t(type * 7));
+      else
+        d.voxels = std::vector<float>(n, float(type) / 3.0f);
       d.slope = (&s == &slices.front()) ? slope : 1.0;
       d.intercept = intercept;
       out.push_back(std::move(d));
@@ -175,8 +177,10 @@ void labelTable(const uint8_t* data, size_t size) {
   if (size == 0) return;
   const std::string text(reinterpret_cast<const char*>(data + 1), size - 1);
   refusedCleanly([&] {
-    if (data[0] & 1) parseCaretLabelTable(text);
-    else parseLabelTableText(text, "input.tsv");
+    if (data[0] & 1)
+      parseCaretLabelTable(text);
+    else
+      parseLabelTableText(text, "input.tsv");
   });
 }
 

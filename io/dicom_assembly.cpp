@@ -248,8 +248,8 @@ Volume resampledVolume(Grid g, const std::vector<Slice>& slices, const std::vect
                        const StackGeometry& geo, const std::string& where, const LoadOptions& options) {
   const double length = slices.back().along - slices.front().along;
   const double count = std::round(length / geo.step) + 1;
-  checkImageSize(where, "ImagePositionPatient", uint64_t(g.dims.x) * uint64_t(g.dims.y) * 4 *
-                                                    uint64_t(std::clamp(count, 2.0, 1e12)));
+  checkImageSize(where, "ImagePositionPatient",
+                 uint64_t(g.dims.x) * uint64_t(g.dims.y) * 4 * uint64_t(std::clamp(count, 2.0, 1e12)));
   g.dims.z = int(count);
   g.spacing.z = length / double(g.dims.z - 1);
   g.validate(where);
@@ -300,8 +300,9 @@ std::string serialize(const Decoded& d) {
   w.put(d.row);
   w.put(d.column);
   w.put(d.spacing);
-  std::visit([&](const auto& v) { w.put(std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof v[0])); },
-             d.voxels);
+  std::visit(
+      [&](const auto& v) { w.put(std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof v[0])); },
+      d.voxels);
   return w.bytes;
 }
 
@@ -323,12 +324,23 @@ Decoded deserializeDecoded(const std::string& bytes, const std::string& file) {
     return v;
   };
   switch (type) {
-    case 0: d.voxels = fill(std::vector<uint8_t>{}); break;
-    case 1: d.voxels = fill(std::vector<int16_t>{}); break;
-    case 2: d.voxels = fill(std::vector<uint16_t>{}); break;
-    case 3: d.voxels = fill(std::vector<int32_t>{}); break;
-    case 4: d.voxels = fill(std::vector<float>{}); break;
-    default: throw InputError(file, "DICOM", "the decoder process sent an unknown voxel type");
+    case 0:
+      d.voxels = fill(std::vector<uint8_t>{});
+      break;
+    case 1:
+      d.voxels = fill(std::vector<int16_t>{});
+      break;
+    case 2:
+      d.voxels = fill(std::vector<uint16_t>{});
+      break;
+    case 3:
+      d.voxels = fill(std::vector<int32_t>{});
+      break;
+    case 4:
+      d.voxels = fill(std::vector<float>{});
+      break;
+    default:
+      throw InputError(file, "DICOM", "the decoder process sent an unknown voxel type");
   }
   const uint64_t n = uint64_t(d.dims[0]) * d.dims[1] * d.dims[2];
   if (std::visit([](const auto& v) { return uint64_t(v.size()); }, d.voxels) != n)
@@ -370,8 +382,8 @@ std::string describeSeries(const std::vector<Series>& series) {
   std::ostringstream s;
   for (size_t i = 0; i < series.size(); ++i) {
     const auto& m = series[i].summary;
-    s << "\n  " << i << ": " << m.modality << " '" << m.description << "', " << m.slices << " slice(s) of "
-      << m.columns << "x" << m.rows << ", SeriesInstanceUID " << (m.uid.empty() ? "(empty or missing)" : m.uid);
+    s << "\n  " << i << ": " << m.modality << " '" << m.description << "', " << m.slices << " slice(s) of " << m.columns
+      << "x" << m.rows << ", SeriesInstanceUID " << (m.uid.empty() ? "(empty or missing)" : m.uid);
   }
   return s.str();
 }
@@ -380,9 +392,9 @@ const Series& chooseSeries(const std::vector<Series>& series, const std::string&
   if (series.empty()) throw InputError(folder, "DICOM", "no DICOM image files found");
   if (options.series.empty()) {
     if (series.size() == 1) return series[0];
-    throw InputError(folder, "series", std::to_string(series.size()) +
-                                           " series in this folder; choose one by index or SeriesInstanceUID:" +
-                                           describeSeries(series));
+    throw InputError(folder, "series",
+                     std::to_string(series.size()) +
+                         " series in this folder; choose one by index or SeriesInstanceUID:" + describeSeries(series));
   }
   char* end = nullptr;
   const long index = std::strtol(options.series.c_str(), &end, 10);
@@ -391,12 +403,13 @@ const Series& chooseSeries(const std::vector<Series>& series, const std::string&
   for (const auto& s : series)
     if (s.summary.uid == options.series) {
       if (match)
-        throw InputError(folder, "series", "UID " + options.series + " names several series; choose by index:" +
-                                               describeSeries(series));
+        throw InputError(folder, "series",
+                         "UID " + options.series + " names several series; choose by index:" + describeSeries(series));
       match = &s;
     }
   if (!match)
-    throw InputError(folder, "series", "no series '" + options.series + "'; the folder holds:" + describeSeries(series));
+    throw InputError(folder, "series",
+                     "no series '" + options.series + "'; the folder holds:" + describeSeries(series));
   return *match;
 }
 

@@ -16,9 +16,9 @@
 namespace incise::dicom {
 namespace {
 
-const gdcm::Tag kGdcmTags[kTagCount] = {
-    {0x0020, 0x000e}, {0x0020, 0x0052}, {0x0020, 0x0037}, {0x0020, 0x0032}, {0x0028, 0x0010}, {0x0028, 0x0011},
-    {0x0008, 0x103e}, {0x0028, 0x0030}, {0x0008, 0x0008}, {0x0008, 0x0060}, {0x0028, 0x0008}, {0x0008, 0x0070}};
+const gdcm::Tag kGdcmTags[kTagCount] = {{0x0020, 0x000e}, {0x0020, 0x0052}, {0x0020, 0x0037}, {0x0020, 0x0032},
+                                        {0x0028, 0x0010}, {0x0028, 0x0011}, {0x0008, 0x103e}, {0x0028, 0x0030},
+                                        {0x0008, 0x0008}, {0x0008, 0x0060}, {0x0028, 0x0008}, {0x0008, 0x0070}};
 
 std::string trimmed(const char* v) {
   if (!v) return {};
@@ -46,19 +46,24 @@ std::vector<T> take(const std::vector<char>& buffer, uint64_t n) {
 VoxelBuffer voxelsOf(const std::string& file, const gdcm::PixelFormat& pf, const std::vector<char>& buffer,
                      uint64_t n) {
   switch (pf.GetScalarType()) {
-    case gdcm::PixelFormat::UINT8: return take<uint8_t>(buffer, n);
+    case gdcm::PixelFormat::UINT8:
+      return take<uint8_t>(buffer, n);
     case gdcm::PixelFormat::INT8: {
       const auto v = take<int8_t>(buffer, n);
       return std::vector<int16_t>(v.begin(), v.end());
     }
-    case gdcm::PixelFormat::UINT16: return take<uint16_t>(buffer, n);
-    case gdcm::PixelFormat::INT16: return take<int16_t>(buffer, n);
-    case gdcm::PixelFormat::INT32: return take<int32_t>(buffer, n);
+    case gdcm::PixelFormat::UINT16:
+      return take<uint16_t>(buffer, n);
+    case gdcm::PixelFormat::INT16:
+      return take<int16_t>(buffer, n);
+    case gdcm::PixelFormat::INT32:
+      return take<int32_t>(buffer, n);
     case gdcm::PixelFormat::UINT32: {
       const auto v = take<uint32_t>(buffer, n);
       return std::vector<float>(v.begin(), v.end());
     }
-    case gdcm::PixelFormat::FLOAT32: return take<float>(buffer, n);
+    case gdcm::PixelFormat::FLOAT32:
+      return take<float>(buffer, n);
     default:
       throw InputError(file, "BitsAllocated", std::string("unsupported pixel format ") + pf.GetScalarTypeAsString());
   }
@@ -93,8 +98,9 @@ Decoded decodeFile(const std::string& file, bool splitMosaic) {
   }
   const gdcm::PixelFormat pf = image.GetPixelFormat();
   if (pf.GetSamplesPerPixel() != 1)
-    throw InputError(file, "SamplesPerPixel", "expected a greyscale image, got " +
-                                                  std::to_string(pf.GetSamplesPerPixel()) + " samples per pixel");
+    throw InputError(
+        file, "SamplesPerPixel",
+        "expected a greyscale image, got " + std::to_string(pf.GetSamplesPerPixel()) + " samples per pixel");
   Decoded d;
   const unsigned* dims = image.GetDimensions();
   d.dims[0] = dims[0];

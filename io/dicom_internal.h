@@ -17,8 +17,19 @@
 namespace incise::dicom {
 
 enum Tag {
-  kSeriesUid, kFrameOfReference, kOrientation, kPosition, kRows, kColumns, kDescription, kPixelSpacing,
-  kImageType, kModality, kFrames, kManufacturer, kTagCount
+  kSeriesUid,
+  kFrameOfReference,
+  kOrientation,
+  kPosition,
+  kRows,
+  kColumns,
+  kDescription,
+  kPixelSpacing,
+  kImageType,
+  kModality,
+  kFrames,
+  kManufacturer,
+  kTagCount
 };
 
 // What the scanner found in one file: the tags above as trimmed text ("" when absent).

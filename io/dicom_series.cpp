@@ -21,7 +21,7 @@ using dicom::FileHeader;
 using dicom::Series;
 using dicom::Slice;
 
-constexpr double kScanSeconds = 30.0;    // header of one file
+constexpr double kScanSeconds = 30.0;     // header of one file
 constexpr double kDecodeSeconds = 120.0;  // pixel data of one file (JPEG 2000 on a slow machine)
 
 std::vector<std::string> filesUnder(const std::filesystem::path& folder) {
@@ -56,8 +56,8 @@ struct ScanResult {
 
 ScanResult scan(const std::filesystem::path& folder) {
   const std::vector<std::string> files = filesUnder(folder);
-  const auto results = runIsolated(
-      files.size(), [&](size_t i) { return dicom::serialize(dicom::scanFile(files[i])); }, {kScanSeconds});
+  const auto results =
+      runIsolated(files.size(), [&](size_t i) { return dicom::serialize(dicom::scanFile(files[i])); }, {kScanSeconds});
   std::vector<FileHeader> headers;
   ScanResult out;
   for (size_t i = 0; i < files.size(); ++i) {

@@ -17,9 +17,7 @@ glm::dmat4 Grid::indexToWorld() const {
 
 glm::dmat4 Grid::worldToIndex() const { return glm::inverse(indexToWorld()); }
 
-glm::dvec3 Grid::toWorld(const glm::dvec3& index) const {
-  return origin + direction * (spacing * index);
-}
+glm::dvec3 Grid::toWorld(const glm::dvec3& index) const { return origin + direction * (spacing * index); }
 
 glm::dvec3 Grid::toIndex(const glm::dvec3& world) const {
   // direction is orthonormal: its inverse is its transpose.
@@ -44,15 +42,14 @@ bool Grid::sameAs(const Grid& o, double tol) const {
 void Grid::validate(const std::string& file) const {
   for (int a = 0; a < 3; ++a) {
     if (dims[a] <= 0)
-      throw InputError(file, "dimensions", "expected positive sizes, got " +
-                                               std::to_string(dims.x) + "x" + std::to_string(dims.y) +
-                                               "x" + std::to_string(dims.z));
+      throw InputError(file, "dimensions",
+                       "expected positive sizes, got " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
+                           std::to_string(dims.z));
     if (!std::isfinite(spacing[a]) || spacing[a] <= 0.0)
-      throw InputError(file, "spacing", "expected finite spacing > 0 mm, got " +
-                                            std::to_string(spacing[a]) + " on axis " +
-                                            std::to_string(a));
-    if (!std::isfinite(origin[a]))
-      throw InputError(file, "origin", "expected a finite origin");
+      throw InputError(
+          file, "spacing",
+          "expected finite spacing > 0 mm, got " + std::to_string(spacing[a]) + " on axis " + std::to_string(a));
+    if (!std::isfinite(origin[a])) throw InputError(file, "origin", "expected a finite origin");
   }
   const glm::dmat3 g = glm::transpose(direction) * direction;
   for (int a = 0; a < 3; ++a)
@@ -63,9 +60,8 @@ void Grid::validate(const std::string& file) const {
 
 std::string Grid::describe() const {
   std::ostringstream s;
-  s << dims.x << "x" << dims.y << "x" << dims.z << " voxels, spacing " << spacing.x << " x "
-    << spacing.y << " x " << spacing.z << " mm, origin (" << origin.x << ", " << origin.y << ", "
-    << origin.z << ") mm LPS, direction [";
+  s << dims.x << "x" << dims.y << "x" << dims.z << " voxels, spacing " << spacing.x << " x " << spacing.y << " x "
+    << spacing.z << " mm, origin (" << origin.x << ", " << origin.y << ", " << origin.z << ") mm LPS, direction [";
   for (int c = 0; c < 3; ++c) {
     s << (c ? "; " : "") << direction[c].x << " " << direction[c].y << " " << direction[c].z;
   }
@@ -74,8 +70,8 @@ std::string Grid::describe() const {
 }
 
 void checkFailed(const char* expr, const char* file, int line, const std::string& msg) {
-  throw std::logic_error(std::string("internal check failed: ") + expr + " at " + file + ":" +
-                         std::to_string(line) + ": " + msg);
+  throw std::logic_error(std::string("internal check failed: ") + expr + " at " + file + ":" + std::to_string(line) +
+                         ": " + msg);
 }
 
 }  // namespace incise

@@ -17,13 +17,11 @@ namespace incise {
 
 struct Grid {
   glm::ivec3 dims{0};
-  glm::dvec3 spacing{1.0};           // mm, all > 0
-  glm::dvec3 origin{0.0};            // world position of voxel (0,0,0) centre
-  glm::dmat3 direction{1.0};         // orthonormal columns (i, j, k axis directions)
+  glm::dvec3 spacing{1.0};    // mm, all > 0
+  glm::dvec3 origin{0.0};     // world position of voxel (0,0,0) centre
+  glm::dmat3 direction{1.0};  // orthonormal columns (i, j, k axis directions)
 
-  size_t voxelCount() const {
-    return size_t(dims.x) * size_t(dims.y) * size_t(dims.z);
-  }
+  size_t voxelCount() const { return size_t(dims.x) * size_t(dims.y) * size_t(dims.z); }
   size_t linearIndex(int i, int j, int k) const {
     return (size_t(k) * size_t(dims.y) + size_t(j)) * size_t(dims.x) + size_t(i);
   }

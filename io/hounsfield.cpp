@@ -29,7 +29,8 @@ double airFraction(const Volume& v) {
 void recogniseHounsfield(Volume& v, const UnitEvidence& e) {
   if (!v.unit.empty()) return;
   std::string modality = e.modality;
-  std::transform(modality.begin(), modality.end(), modality.begin(), [](unsigned char c) { return char(std::toupper(c)); });
+  std::transform(modality.begin(), modality.end(), modality.begin(),
+                 [](unsigned char c) { return char(std::toupper(c)); });
   if (modality == "CT") {
     v.unit = "HU";
     v.unitSource = "DICOM Modality CT";

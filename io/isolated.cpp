@@ -85,8 +85,8 @@ uint64_t addressSpaceBytes() {
       send(out, kFailed, i, e.field() + std::string(1, '\0') + what);
     } catch (const std::bad_alloc&) {
       send(out, kFailed, i,
-           std::string(1, '\0') + "needs more memory than the bound of " +
-               std::to_string(limits.extraBytes >> 20) + " MiB (corrupt size fields?)");
+           std::string(1, '\0') + "needs more memory than the bound of " + std::to_string(limits.extraBytes >> 20) +
+               " MiB (corrupt size fields?)");
     } catch (const std::exception& e) {
       send(out, kFailed, i, std::string(1, '\0') + e.what());
     } catch (...) {
@@ -98,13 +98,20 @@ uint64_t addressSpaceBytes() {
 
 std::string signalName(int sig) {
   switch (sig) {
-    case SIGABRT: return "SIGABRT (an assertion or abort inside the decoder)";
-    case SIGSEGV: return "SIGSEGV (a crash inside the decoder)";
-    case SIGBUS: return "SIGBUS (a crash inside the decoder)";
-    case SIGFPE: return "SIGFPE (an arithmetic fault inside the decoder)";
-    case SIGILL: return "SIGILL (a crash inside the decoder)";
-    case SIGKILL: return "SIGKILL";
-    default: return "signal " + std::to_string(sig);
+    case SIGABRT:
+      return "SIGABRT (an assertion or abort inside the decoder)";
+    case SIGSEGV:
+      return "SIGSEGV (a crash inside the decoder)";
+    case SIGBUS:
+      return "SIGBUS (a crash inside the decoder)";
+    case SIGFPE:
+      return "SIGFPE (an arithmetic fault inside the decoder)";
+    case SIGILL:
+      return "SIGILL (a crash inside the decoder)";
+    case SIGKILL:
+      return "SIGKILL";
+    default:
+      return "signal " + std::to_string(sig);
   }
 }
 
@@ -118,7 +125,8 @@ std::string lastLine(const std::string& text) {
   size_t end = text.size();
   while (end > 0 && (text[end - 1] == '\n' || text[end - 1] == '\r' || text[end - 1] == ' ')) --end;
   const size_t begin = text.rfind('\n', end == 0 ? 0 : end - 1);
-  std::string line = text.substr(begin == std::string::npos ? 0 : begin + 1, end - (begin == std::string::npos ? 0 : begin + 1));
+  std::string line =
+      text.substr(begin == std::string::npos ? 0 : begin + 1, end - (begin == std::string::npos ? 0 : begin + 1));
   if (line.size() > 300) line = line.substr(0, 300) + "...";
   return line;
 }

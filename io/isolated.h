@@ -19,9 +19,9 @@
 namespace incise {
 
 struct IsolationLimits {
-  double secondsPerItem = 120.0;           // wall time for one item (one file)
+  double secondsPerItem = 120.0;             // wall time for one item (one file)
   uint64_t extraBytes = uint64_t(12) << 30;  // address space the child may add to the parent's
-  std::string field = "DICOM";  // InputError field of an item whose child died or hung
+  std::string field = "DICOM";               // InputError field of an item whose child died or hung
 };
 
 struct IsolatedResult {

@@ -17,8 +17,8 @@ struct LabelInfo {
 
 struct LabelMap {
   Grid grid;
-  std::vector<int32_t> labels;           // grid.voxelCount() entries
-  std::map<int32_t, LabelInfo> table;    // names and colours, may be partial
+  std::vector<int32_t> labels;         // grid.voxelCount() entries
+  std::map<int32_t, LabelInfo> table;  // names and colours, may be partial
 
   int32_t at(int i, int j, int k) const { return labels[grid.linearIndex(i, j, k)]; }
   // Voxel count per non-zero label present.

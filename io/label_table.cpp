@@ -46,8 +46,7 @@ LabelTable parseCaretLabelTable(const std::string& xml) {
     try {
       LabelInfo info;
       info.name = trim(name);
-      info.rgb = {unitToByte(std::stod(attribute(tag, "Red"))),
-                  unitToByte(std::stod(attribute(tag, "Green"))),
+      info.rgb = {unitToByte(std::stod(attribute(tag, "Red"))), unitToByte(std::stod(attribute(tag, "Green"))),
                   unitToByte(std::stod(attribute(tag, "Blue")))};
       table[int32_t(std::stol(key))] = info;
     } catch (const std::exception&) {
@@ -87,8 +86,8 @@ LabelTable parseLabelTableText(const std::string& text, const std::string& file)
     const long value = std::strtol(valueText.c_str(), &end, 10);
     if (valueText.empty() || *end != '\0') {
       if (lineNo == 1 || table.empty()) continue;  // a header row such as "value name R G B"
-      throw InputError(file, "line " + std::to_string(lineNo), "expected an integer label value, got '" +
-                                                                   valueText + "'");
+      throw InputError(file, "line " + std::to_string(lineNo),
+                       "expected an integer label value, got '" + valueText + "'");
     }
     std::array<double, 3> c{200, 200, 200};
     bool haveColour = bool(row >> c[0] >> c[1] >> c[2]);
@@ -101,8 +100,8 @@ LabelTable parseLabelTableText(const std::string& text, const std::string& file)
   // Colours are 0..1 (TSV from Python tools) or 0..255 (Slicer): decide per file.
   for (const auto& [value, c] : colours)
     for (int k = 0; k < 3; ++k)
-      table[value].rgb[size_t(k)] = anyAboveOne ? uint8_t(std::clamp(std::lround(c[size_t(k)]), 0L, 255L))
-                                                : unitToByte(c[size_t(k)]);
+      table[value].rgb[size_t(k)] =
+          anyAboveOne ? uint8_t(std::clamp(std::lround(c[size_t(k)]), 0L, 255L)) : unitToByte(c[size_t(k)]);
   return table;
 }
 

@@ -36,11 +36,16 @@ void requireExists(const std::filesystem::path& path) {
 Volume loadVolume(const std::filesystem::path& path, const LoadOptions& options) {
   requireExists(path);
   switch (formatOf(path)) {
-    case Format::Dicom: return readDicomSeries(path, options);
-    case Format::Nifti: return readNiftiVolume(path, options);
-    case Format::Nrrd: return readNrrdVolume(path, options);
-    case Format::Mesh: throw InputError(path.string(), "format", "is a mesh, not a volume");
-    case Format::Unknown: break;
+    case Format::Dicom:
+      return readDicomSeries(path, options);
+    case Format::Nifti:
+      return readNiftiVolume(path, options);
+    case Format::Nrrd:
+      return readNrrdVolume(path, options);
+    case Format::Mesh:
+      throw InputError(path.string(), "format", "is a mesh, not a volume");
+    case Format::Unknown:
+      break;
   }
   throw InputError(path.string(), "format",
                    "unknown volume format (expected a DICOM folder or file, .nii, .nii.gz, .nrrd, .nhdr)");
@@ -49,27 +54,32 @@ Volume loadVolume(const std::filesystem::path& path, const LoadOptions& options)
 LabelMap loadLabelMap(const std::filesystem::path& path, const LoadOptions& options) {
   requireExists(path);
   switch (formatOf(path)) {
-    case Format::Nifti: return readNiftiLabels(path, options);
-    case Format::Nrrd: return readNrrdLabels(path, options);
+    case Format::Nifti:
+      return readNiftiLabels(path, options);
+    case Format::Nrrd:
+      return readNrrdLabels(path, options);
     case Format::Dicom:
       throw InputError(path.string(), "format", "DICOM segmentations are not supported; use NIfTI or .seg.nrrd");
-    default: break;
+    default:
+      break;
   }
   throw InputError(path.string(), "format", "unknown label map format (expected .nii, .nii.gz, .nrrd, .seg.nrrd)");
 }
 
 bool looksLikeLabelMap(const std::filesystem::path& path) {
   switch (formatOf(path)) {
-    case Format::Nifti: return niftiLooksLikeLabels(path);
-    case Format::Nrrd: return nrrdLooksLikeLabels(path);
-    default: return false;
+    case Format::Nifti:
+      return niftiLooksLikeLabels(path);
+    case Format::Nrrd:
+      return nrrdLooksLikeLabels(path);
+    default:
+      return false;
   }
 }
 
 bool looksLikeMesh(const std::filesystem::path& path) { return isMeshPath(path); }
 
-LabelMap resampleLabelsOnto(const LabelMap& labels, const Grid& target, const std::string& file,
-                            std::string* report) {
+LabelMap resampleLabelsOnto(const LabelMap& labels, const Grid& target, const std::string& file, std::string* report) {
   if (labels.grid.sameAs(target)) {
     if (report) *report = "label map already on the volume grid";
     return labels;

@@ -24,11 +24,11 @@ struct LoadOptions {
 
 // A summary of one DICOM series in a folder (for listing and choosing).
 struct SeriesSummary {
-  std::string uid;             // may be empty
+  std::string uid;  // may be empty
   std::string description;
   int slices = 0;
   int rows = 0, columns = 0;
-  std::string modality;        // "CT", "MR", ...
+  std::string modality;  // "CT", "MR", ...
 };
 
 Volume loadVolume(const std::filesystem::path& path, const LoadOptions& options = {});

@@ -11,10 +11,8 @@ namespace incise {
 void checkImageSize(const std::string& file, const std::string& field, uint64_t bytes) {
   if (bytes > kMaxImageBytes)
     throw InputError(file, field,
-                     "the header asks for " + std::to_string(bytes / (1024 * 1024)) +
-                         " MiB of voxels, more than the " +
-                         std::to_string(kMaxImageBytes / (1024 * 1024)) +
-                         " MiB limit; the header is probably corrupt");
+                     "the header asks for " + std::to_string(bytes / (1024 * 1024)) + " MiB of voxels, more than the " +
+                         std::to_string(kMaxImageBytes / (1024 * 1024)) + " MiB limit; the header is probably corrupt");
 }
 
 void addNote(const LoadOptions& options, const std::string& file, const std::string& text) {

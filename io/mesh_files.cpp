@@ -105,9 +105,9 @@ TriangleMesh readObj(const std::filesystem::path& path) {
         const long i = std::strtol(corner.c_str(), nullptr, 10);  // "7/3/2" -> 7
         const long r = objIndex(i, mesh.vertices.size());
         if (i == 0 || r < 0 || size_t(r) >= mesh.vertices.size())
-          throw InputError(file, "line " + std::to_string(lineNo),
-                           "face index " + corner + " out of range (" + std::to_string(mesh.vertices.size()) +
-                               " vertices so far)");
+          throw InputError(
+              file, "line " + std::to_string(lineNo),
+              "face index " + corner + " out of range (" + std::to_string(mesh.vertices.size()) + " vertices so far)");
         idx.push_back(r);
       }
       for (size_t k = 2; k < idx.size(); ++k)  // fan triangulation of polygons
@@ -160,7 +160,8 @@ std::vector<uint8_t> stlBytes(const TriangleMesh& mesh) {
   std::memcpy(b.data() + 80, &n, 4);
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {
     const auto& tri = mesh.triangles[t];
-    const glm::dvec3 nrm = glm::cross(mesh.vertices[tri[1]] - mesh.vertices[tri[0]], mesh.vertices[tri[2]] - mesh.vertices[tri[0]]);
+    const glm::dvec3 nrm =
+        glm::cross(mesh.vertices[tri[1]] - mesh.vertices[tri[0]], mesh.vertices[tri[2]] - mesh.vertices[tri[0]]);
     const double l = glm::length(nrm);
     float v[12];
     for (int c = 0; c < 3; ++c) v[c] = l > 0 ? float(nrm[c] / l) : 0.0f;
@@ -174,12 +175,16 @@ std::vector<uint8_t> stlBytes(const TriangleMesh& mesh) {
 std::string textBytes(const TriangleMesh& mesh, bool obj) {
   std::ostringstream s;
   s.precision(17);
-  if (obj) s << "# incise mesh, mm, LPS\n";
-  else s << "OFF\n" << mesh.vertices.size() << " " << mesh.triangles.size() << " 0\n";
+  if (obj)
+    s << "# incise mesh, mm, LPS\n";
+  else
+    s << "OFF\n" << mesh.vertices.size() << " " << mesh.triangles.size() << " 0\n";
   for (const auto& p : mesh.vertices) s << (obj ? "v " : "") << p.x << " " << p.y << " " << p.z << "\n";
   for (const auto& t : mesh.triangles) {
-    if (obj) s << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
-    else s << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
+    if (obj)
+      s << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
+    else
+      s << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
   }
   return s.str();
 }
@@ -203,8 +208,9 @@ void validateMesh(const TriangleMesh& mesh, const std::string& file) {
   for (size_t t = 0; t < mesh.triangles.size(); ++t)
     for (uint32_t v : mesh.triangles[t])
       if (v >= mesh.vertices.size())
-        throw InputError(file, "faces", "triangle " + std::to_string(t) + " uses vertex " + std::to_string(v) +
-                                            " of " + std::to_string(mesh.vertices.size()));
+        throw InputError(file, "faces",
+                         "triangle " + std::to_string(t) + " uses vertex " + std::to_string(v) + " of " +
+                             std::to_string(mesh.vertices.size()));
 }
 
 namespace {
@@ -243,7 +249,8 @@ TriangleMesh readThroughVtk(const std::string& file) {
   IsolationLimits limits;
   limits.secondsPerItem = 120.0;
   limits.field = "VTK";
-  const auto r = runIsolated(1, [&](size_t) { return serializeMesh(vtkbridge::readPolyMesh(file)); }, limits);
+  const auto r = runIsolated(
+      1, [&](size_t) { return serializeMesh(vtkbridge::readPolyMesh(file)); }, limits);
   if (!r[0].ok) throw InputError(file, r[0].field, r[0].problem);
   return deserializeMesh(r[0].data, file);
 }
@@ -255,11 +262,16 @@ TriangleMesh readMeshFile(const std::filesystem::path& path) {
   const std::string file = path.string();
   if (!std::filesystem::exists(path)) throw InputError(file, "file", "does not exist");
   TriangleMesh mesh;
-  if (endsWith(n, ".stl")) mesh = readStl(path);
-  else if (endsWith(n, ".obj")) mesh = readObj(path);
-  else if (endsWith(n, ".off")) mesh = readOff(path);
-  else if (endsWith(n, ".ply") || endsWith(n, ".vtk") || endsWith(n, ".vtp")) mesh = readThroughVtk(file);
-  else throw InputError(file, "extension", "not a mesh format (.stl .obj .ply .off .vtk .vtp)");
+  if (endsWith(n, ".stl"))
+    mesh = readStl(path);
+  else if (endsWith(n, ".obj"))
+    mesh = readObj(path);
+  else if (endsWith(n, ".off"))
+    mesh = readOff(path);
+  else if (endsWith(n, ".ply") || endsWith(n, ".vtk") || endsWith(n, ".vtp"))
+    mesh = readThroughVtk(file);
+  else
+    throw InputError(file, "extension", "not a mesh format (.stl .obj .ply .off .vtk .vtp)");
   validateMesh(mesh, file);
   return mesh;
 }

@@ -19,8 +19,8 @@ namespace {
 constexpr int kIntentLabel = 1002;  // NIFTI_INTENT_LABEL
 
 // RAS+ (NIfTI) -> LPS (DICOM, the project's frame): x and y change sign.
-const glm::dmat4 kRasToLps = glm::dmat4(glm::dvec4(-1, 0, 0, 0), glm::dvec4(0, -1, 0, 0),
-                                        glm::dvec4(0, 0, 1, 0), glm::dvec4(0, 0, 0, 1));
+const glm::dmat4 kRasToLps =
+    glm::dmat4(glm::dvec4(-1, 0, 0, 0), glm::dvec4(0, -1, 0, 0), glm::dvec4(0, 0, 1, 0), glm::dvec4(0, 0, 0, 1));
 
 bool hasShear(const glm::dmat4& m) {
   glm::dvec3 c[3] = {glm::dvec3(m[0]), glm::dvec3(m[1]), glm::dvec3(m[2])};
@@ -54,9 +54,9 @@ NiftiHeader checkedHeader(const std::string& file) {
   const uint64_t payload = niftiPayloadBytes(file);
   const uint64_t needed = uint64_t(hdr.voxOffset) + bytes;
   if (payload != 0 && needed < (uint64_t(1) << 32) && payload < needed)
-    throw InputError(file, "voxel data",
-                     "truncated: the header needs " + std::to_string(needed) + " bytes, the file holds " +
-                         std::to_string(payload));
+    throw InputError(
+        file, "voxel data",
+        "truncated: the header needs " + std::to_string(needed) + " bytes, the file holds " + std::to_string(payload));
   return hdr;
 }
 
@@ -82,8 +82,9 @@ Grid chooseGrid(const vtkbridge::NiftiImage& img, const std::string& file, const
 vtkbridge::NiftiImage decode(const std::string& file, const LoadOptions& options) {
   vtkbridge::NiftiImage img = vtkbridge::readNifti(file);
   if (img.components != 1)
-    throw InputError(file, "dim[5]", "expected one scalar per voxel, got " + std::to_string(img.components) +
-                                         " components (vector or RGB image)");
+    throw InputError(
+        file, "dim[5]",
+        "expected one scalar per voxel, got " + std::to_string(img.components) + " components (vector or RGB image)");
   if (img.timePoints > 1)
     addNote(options, file, std::to_string(img.timePoints) + " time points: only the first is loaded");
   if (img.lossyConversion) addNote(options, file, img.fileType + " voxels narrowed to 32 bits");
@@ -149,8 +150,9 @@ LabelMap readNiftiLabels(const std::filesystem::path& path, const LoadOptions& o
         for (size_t i = 0; i < v.size(); ++i) {
           const double x = double(v[i]) * slope + inter;
           if (!std::isfinite(x) || x != std::round(x) || std::abs(x) > 2147483647.0)
-            throw InputError(file, "voxel data", "voxel " + std::to_string(i) + " holds " + std::to_string(x) +
-                                                     ": a label map needs integer values");
+            throw InputError(
+                file, "voxel data",
+                "voxel " + std::to_string(i) + " holds " + std::to_string(x) + ": a label map needs integer values");
           out[i] = int32_t(x);
         }
         return out;

@@ -23,9 +23,7 @@ class GzFile {
   GzFile& operator=(const GzFile&) = delete;
   bool ok() const { return f_ != nullptr; }
   // Reads exactly n bytes or returns false (truncated or corrupt stream).
-  bool read(void* dst, size_t n) {
-    return gzread(f_, dst, unsigned(n)) == int(n);
-  }
+  bool read(void* dst, size_t n) { return gzread(f_, dst, unsigned(n)) == int(n); }
   bool skip(int64_t n) { return gzseek(f_, z_off_t(n), SEEK_CUR) >= 0; }
 
  private:
@@ -81,8 +79,8 @@ NiftiHeader readNiftiHeader(const std::string& path) {
     size = get<int32_t>(h, 0, true);
   }
   if (size != 348 && size != 540)
-    throw InputError(path, "sizeof_hdr", "not a NIfTI file (expected 348 or 540, got " +
-                                             std::to_string(get<int32_t>(h, 0, false)) + ")");
+    throw InputError(path, "sizeof_hdr",
+                     "not a NIfTI file (expected 348 or 540, got " + std::to_string(get<int32_t>(h, 0, false)) + ")");
   const bool sw = hdr.byteSwapped;
   if (size == 348) {
     if (std::memcmp(h + 344, "n+1", 4) != 0 && std::memcmp(h + 344, "ni1", 4) != 0)

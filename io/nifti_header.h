@@ -15,9 +15,9 @@ struct NiftiExtension {
 };
 
 struct NiftiHeader {
-  int version = 1;                 // 1 or 2
+  int version = 1;  // 1 or 2
   bool byteSwapped = false;
-  std::array<int64_t, 8> dim{};    // dim[0] = number of dimensions
+  std::array<int64_t, 8> dim{};  // dim[0] = number of dimensions
   std::array<double, 8> pixdim{};
   int datatype = 0, bitpix = 0;
   int64_t voxOffset = 0;

@@ -85,18 +85,42 @@ std::string field(const NrrdHeader& h, const std::string& file, const std::strin
 }
 
 Raw parseType(const std::string& file, const std::string& t) {
-  static const std::map<std::string, Raw> types = {
-      {"uchar", Raw::U8}, {"unsigned char", Raw::U8}, {"uint8", Raw::U8}, {"uint8_t", Raw::U8},
-      {"signed char", Raw::I8}, {"int8", Raw::I8}, {"int8_t", Raw::I8},
-      {"short", Raw::I16}, {"short int", Raw::I16}, {"signed short", Raw::I16},
-      {"signed short int", Raw::I16}, {"int16", Raw::I16}, {"int16_t", Raw::I16},
-      {"ushort", Raw::U16}, {"unsigned short", Raw::U16}, {"unsigned short int", Raw::U16},
-      {"uint16", Raw::U16}, {"uint16_t", Raw::U16},
-      {"int", Raw::I32}, {"signed int", Raw::I32}, {"int32", Raw::I32}, {"int32_t", Raw::I32},
-      {"uint", Raw::U32}, {"unsigned int", Raw::U32}, {"uint32", Raw::U32}, {"uint32_t", Raw::U32},
-      {"longlong", Raw::I64}, {"long long", Raw::I64}, {"int64", Raw::I64}, {"int64_t", Raw::I64},
-      {"ulonglong", Raw::U64}, {"unsigned long long", Raw::U64}, {"uint64", Raw::U64}, {"uint64_t", Raw::U64},
-      {"float", Raw::F32}, {"double", Raw::F64}};
+  static const std::map<std::string, Raw> types = {{"uchar", Raw::U8},
+                                                   {"unsigned char", Raw::U8},
+                                                   {"uint8", Raw::U8},
+                                                   {"uint8_t", Raw::U8},
+                                                   {"signed char", Raw::I8},
+                                                   {"int8", Raw::I8},
+                                                   {"int8_t", Raw::I8},
+                                                   {"short", Raw::I16},
+                                                   {"short int", Raw::I16},
+                                                   {"signed short", Raw::I16},
+                                                   {"signed short int", Raw::I16},
+                                                   {"int16", Raw::I16},
+                                                   {"int16_t", Raw::I16},
+                                                   {"ushort", Raw::U16},
+                                                   {"unsigned short", Raw::U16},
+                                                   {"unsigned short int", Raw::U16},
+                                                   {"uint16", Raw::U16},
+                                                   {"uint16_t", Raw::U16},
+                                                   {"int", Raw::I32},
+                                                   {"signed int", Raw::I32},
+                                                   {"int32", Raw::I32},
+                                                   {"int32_t", Raw::I32},
+                                                   {"uint", Raw::U32},
+                                                   {"unsigned int", Raw::U32},
+                                                   {"uint32", Raw::U32},
+                                                   {"uint32_t", Raw::U32},
+                                                   {"longlong", Raw::I64},
+                                                   {"long long", Raw::I64},
+                                                   {"int64", Raw::I64},
+                                                   {"int64_t", Raw::I64},
+                                                   {"ulonglong", Raw::U64},
+                                                   {"unsigned long long", Raw::U64},
+                                                   {"uint64", Raw::U64},
+                                                   {"uint64_t", Raw::U64},
+                                                   {"float", Raw::F32},
+                                                   {"double", Raw::F64}};
   auto it = types.find(t);
   if (it == types.end()) throw InputError(file, "type", "unsupported NRRD type '" + t + "'");
   return it->second;
@@ -104,10 +128,18 @@ Raw parseType(const std::string& file, const std::string& t) {
 
 size_t rawSize(Raw r) {
   switch (r) {
-    case Raw::U8: case Raw::I8: return 1;
-    case Raw::I16: case Raw::U16: return 2;
-    case Raw::I32: case Raw::U32: case Raw::F32: return 4;
-    default: return 8;
+    case Raw::U8:
+    case Raw::I8:
+      return 1;
+    case Raw::I16:
+    case Raw::U16:
+      return 2;
+    case Raw::I32:
+    case Raw::U32:
+    case Raw::F32:
+      return 4;
+    default:
+      return 8;
   }
 }
 
@@ -150,8 +182,9 @@ std::string inflateAll(const std::string& file, const char* data, size_t size, s
   const size_t produced = expected - z.avail_out;
   inflateEnd(&z);
   if (produced < expected)
-    throw InputError(file, "data", "gzip data truncated or corrupt: " + std::to_string(produced) + " of " +
-                                       std::to_string(expected) + " bytes (zlib " + std::to_string(rc) + ")");
+    throw InputError(file, "data",
+                     "gzip data truncated or corrupt: " + std::to_string(produced) + " of " + std::to_string(expected) +
+                         " bytes (zlib " + std::to_string(rc) + ")");
   return out;
 }
 
@@ -191,16 +224,26 @@ struct NrrdImage {
 
 VoxelBuffer decodeVoxels(const std::string& file, Raw type, const std::string& bytes, size_t n, bool swap) {
   switch (type) {
-    case Raw::U8: return convert<uint8_t, uint8_t>(bytes, n, false);
-    case Raw::I8: return convert<int16_t, int8_t>(bytes, n, false);
-    case Raw::I16: return convert<int16_t, int16_t>(bytes, n, swap);
-    case Raw::U16: return convert<uint16_t, uint16_t>(bytes, n, swap);
-    case Raw::I32: return convert<int32_t, int32_t>(bytes, n, swap);
-    case Raw::U32: return wide<uint32_t>(bytes, n, swap);
-    case Raw::I64: return wide<int64_t>(bytes, n, swap);
-    case Raw::U64: return wide<uint64_t>(bytes, n, swap);
-    case Raw::F32: return convert<float, float>(bytes, n, swap);
-    case Raw::F64: return convert<float, double>(bytes, n, swap);
+    case Raw::U8:
+      return convert<uint8_t, uint8_t>(bytes, n, false);
+    case Raw::I8:
+      return convert<int16_t, int8_t>(bytes, n, false);
+    case Raw::I16:
+      return convert<int16_t, int16_t>(bytes, n, swap);
+    case Raw::U16:
+      return convert<uint16_t, uint16_t>(bytes, n, swap);
+    case Raw::I32:
+      return convert<int32_t, int32_t>(bytes, n, swap);
+    case Raw::U32:
+      return wide<uint32_t>(bytes, n, swap);
+    case Raw::I64:
+      return wide<int64_t>(bytes, n, swap);
+    case Raw::U64:
+      return wide<uint64_t>(bytes, n, swap);
+    case Raw::F32:
+      return convert<float, float>(bytes, n, swap);
+    case Raw::F64:
+      return convert<float, double>(bytes, n, swap);
   }
   throw InputError(file, "type", "unsupported");
 }
@@ -209,12 +252,13 @@ VoxelBuffer decodeVoxels(const std::string& file, Raw type, const std::string& b
 // converted (the conversion is undefined behaviour; found by the nrrd fuzzer).
 template <typename T>
 void storeAscii(const std::string& file, double v, size_t i, char* p) {
-  const bool fits = std::is_floating_point_v<T>
-                        ? !std::isnan(v)
-                        : (v >= double(std::numeric_limits<T>::lowest()) && v < double(std::numeric_limits<T>::max()) + 1.0);
+  const bool fits = std::is_floating_point_v<T> ? !std::isnan(v)
+                                                : (v >= double(std::numeric_limits<T>::lowest()) &&
+                                                   v < double(std::numeric_limits<T>::max()) + 1.0);
   if (!fits)
-    throw InputError(file, "data", "ascii value " + std::to_string(i) + " (" + std::to_string(v) +
-                                       ") does not fit the declared type");
+    throw InputError(
+        file, "data",
+        "ascii value " + std::to_string(i) + " (" + std::to_string(v) + ") does not fit the declared type");
   const T x = T(v);
   std::memcpy(p, &x, sizeof x);
 }
@@ -227,16 +271,36 @@ std::string asciiToBytes(const std::string& file, const std::string& text, Raw t
     if (!(s >> v)) throw InputError(file, "data", "ascii data ends after " + std::to_string(i) + " values");
     char* p = out.data() + i * rawSize(type);
     switch (type) {
-      case Raw::U8: storeAscii<uint8_t>(file, v, i, p); break;
-      case Raw::I8: storeAscii<int8_t>(file, v, i, p); break;
-      case Raw::I16: storeAscii<int16_t>(file, v, i, p); break;
-      case Raw::U16: storeAscii<uint16_t>(file, v, i, p); break;
-      case Raw::I32: storeAscii<int32_t>(file, v, i, p); break;
-      case Raw::U32: storeAscii<uint32_t>(file, v, i, p); break;
-      case Raw::I64: storeAscii<int64_t>(file, v, i, p); break;
-      case Raw::U64: storeAscii<uint64_t>(file, v, i, p); break;
-      case Raw::F32: storeAscii<float>(file, v, i, p); break;
-      case Raw::F64: storeAscii<double>(file, v, i, p); break;
+      case Raw::U8:
+        storeAscii<uint8_t>(file, v, i, p);
+        break;
+      case Raw::I8:
+        storeAscii<int8_t>(file, v, i, p);
+        break;
+      case Raw::I16:
+        storeAscii<int16_t>(file, v, i, p);
+        break;
+      case Raw::U16:
+        storeAscii<uint16_t>(file, v, i, p);
+        break;
+      case Raw::I32:
+        storeAscii<int32_t>(file, v, i, p);
+        break;
+      case Raw::U32:
+        storeAscii<uint32_t>(file, v, i, p);
+        break;
+      case Raw::I64:
+        storeAscii<int64_t>(file, v, i, p);
+        break;
+      case Raw::U64:
+        storeAscii<uint64_t>(file, v, i, p);
+        break;
+      case Raw::F32:
+        storeAscii<float>(file, v, i, p);
+        break;
+      case Raw::F64:
+        storeAscii<double>(file, v, i, p);
+        break;
     }
   }
   return out;
@@ -256,7 +320,8 @@ NrrdImage readNrrd(const std::filesystem::path& path, const LoadOptions& options
     for (int64_t v; s >> v;) sizes.push_back(v);
   }
   if (dimension < 2 || dimension > 4 || int(sizes.size()) != dimension)
-    throw InputError(file, "sizes", "expected 2 to 4 sizes matching 'dimension', got '" + field(h, file, "sizes") + "'");
+    throw InputError(file, "sizes",
+                     "expected 2 to 4 sizes matching 'dimension', got '" + field(h, file, "sizes") + "'");
   for (int64_t s : sizes)
     if (s < 1) throw InputError(file, "sizes", "expected positive sizes, got '" + field(h, file, "sizes") + "'");
 
@@ -279,18 +344,22 @@ NrrdImage readNrrd(const std::filesystem::path& path, const LoadOptions& options
   }
   std::vector<int> spatial;
   for (size_t a = 0; a < sizes.size(); ++a)
-    if (dirs[a]) spatial.push_back(int(a));
+    if (dirs[a])
+      spatial.push_back(int(a));
     else if (sizes[a] != 1)
-      throw InputError(file, "sizes", "non-spatial axis " + std::to_string(a) + " has " + std::to_string(sizes[a]) +
-                                          " entries (a multi-layer or vector image); expected one scalar per voxel");
+      throw InputError(file, "sizes",
+                       "non-spatial axis " + std::to_string(a) + " has " + std::to_string(sizes[a]) +
+                           " entries (a multi-layer or vector image); expected one scalar per voxel");
   if (spatial.size() == 2) spatial.push_back(-1);
   if (spatial.size() != 3) throw InputError(file, "space directions", "expected three spatial axes");
 
   // Frame: the project's is LPS; RAS and LAS flip axes here.
   glm::dvec3 flip(1.0);
   const std::string space = field(h, file, "space", false);
-  if (space == "right-anterior-superior" || space == "RAS") flip = {-1, -1, 1};
-  else if (space == "left-anterior-superior" || space == "LAS") flip = {1, -1, 1};
+  if (space == "right-anterior-superior" || space == "RAS")
+    flip = {-1, -1, 1};
+  else if (space == "left-anterior-superior" || space == "LAS")
+    flip = {1, -1, 1};
   else if (!space.empty() && space != "left-posterior-superior" && space != "LPS")
     addNote(options, file, "space '" + space + "' taken as LPS");
   Grid& g = img.grid;
@@ -321,8 +390,8 @@ NrrdImage readNrrd(const std::filesystem::path& path, const LoadOptions& options
   if (!dataFile.empty()) {
     if (dataFile.rfind("LIST", 0) == 0 || dataFile.find('%') != std::string::npos)
       throw InputError(file, "data file", "multi-file data ('" + dataFile + "') is not supported");
-    const auto dataPath = std::filesystem::path(dataFile).is_absolute() ? std::filesystem::path(dataFile)
-                                                                      : path.parent_path() / dataFile;
+    const auto dataPath =
+        std::filesystem::path(dataFile).is_absolute() ? std::filesystem::path(dataFile) : path.parent_path() / dataFile;
     data = readAll(dataPath.string());
   } else {
     data = bytes.substr(std::min(h.dataOffset, bytes.size()));
@@ -333,8 +402,9 @@ NrrdImage readNrrd(const std::filesystem::path& path, const LoadOptions& options
   if (encoding == "raw") {
     const size_t offset = skip == -1 ? (data.size() >= needed ? data.size() - needed : 0) : size_t(std::max(0L, skip));
     if (data.size() < offset + needed)
-      throw InputError(file, "data", "truncated: " + std::to_string(needed) + " bytes expected, " +
-                                         std::to_string(data.size() > offset ? data.size() - offset : 0) + " present");
+      throw InputError(file, "data",
+                       "truncated: " + std::to_string(needed) + " bytes expected, " +
+                           std::to_string(data.size() > offset ? data.size() - offset : 0) + " present");
     raw = data.substr(offset, needed);
   } else if (encoding == "gzip" || encoding == "gz") {
     raw = inflateAll(file, data.data(), data.size(), needed);
@@ -379,9 +449,13 @@ LabelMap readNrrdLabels(const std::filesystem::path& path, const LoadOptions& op
       img.voxels);
   // Slicer: Segment<N>_Name, _LabelValue (default N + 1), _Color "r g b" in 0..1.
   const auto& kv = img.header.keyValues;
-  for (int s = 0; kv.count("Segment" + std::to_string(s) + "_ID") || kv.count("Segment" + std::to_string(s) + "_Name"); ++s) {
+  for (int s = 0; kv.count("Segment" + std::to_string(s) + "_ID") || kv.count("Segment" + std::to_string(s) + "_Name");
+       ++s) {
     const std::string prefix = "Segment" + std::to_string(s) + "_";
-    auto get = [&](const std::string& k) { auto it = kv.find(prefix + k); return it == kv.end() ? std::string() : it->second; };
+    auto get = [&](const std::string& k) {
+      auto it = kv.find(prefix + k);
+      return it == kv.end() ? std::string() : it->second;
+    };
     const std::string layer = get("Layer");
     if (!layer.empty() && std::atoi(layer.c_str()) != 0)
       throw InputError(file, prefix + "Layer", "segments in several layers (overlapping) are not supported");
@@ -392,7 +466,8 @@ LabelMap readNrrdLabels(const std::filesystem::path& path, const LoadOptions& op
     std::istringstream c(get("Color"));
     double r, gr, b;
     if (c >> r >> gr >> b)
-      info.rgb = {uint8_t(std::lround(std::clamp(r, 0.0, 1.0) * 255)), uint8_t(std::lround(std::clamp(gr, 0.0, 1.0) * 255)),
+      info.rgb = {uint8_t(std::lround(std::clamp(r, 0.0, 1.0) * 255)),
+                  uint8_t(std::lround(std::clamp(gr, 0.0, 1.0) * 255)),
                   uint8_t(std::lround(std::clamp(b, 0.0, 1.0) * 255))};
     lm.table[label] = info;
   }

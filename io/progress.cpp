@@ -8,8 +8,11 @@
 namespace incise {
 
 ProgressBar::ProgressBar(std::string label, size_t total, bool enabled)
-    : label_(std::move(label)), total_(total), active_(enabled && isatty(STDERR_FILENO) == 1),
-      start_(std::chrono::steady_clock::now()), lastDraw_(start_) {
+    : label_(std::move(label)),
+      total_(total),
+      active_(enabled && isatty(STDERR_FILENO) == 1),
+      start_(std::chrono::steady_clock::now()),
+      lastDraw_(start_) {
   if (active_) draw(true);
 }
 
@@ -38,8 +41,7 @@ void ProgressBar::draw(bool force) {
   const double seconds = std::chrono::duration<double>(now - start_).count();
   std::string bar(size_t(filled), '#');
   bar.append(size_t(width - filled), ' ');
-  std::fprintf(stderr, "\r%s [%s] %zu/%zu  %.1f s", label_.c_str(), bar.c_str(), done_, total_,
-               seconds);
+  std::fprintf(stderr, "\r%s [%s] %zu/%zu  %.1f s", label_.c_str(), bar.c_str(), done_, total_, seconds);
   std::fflush(stderr);
 }
 

@@ -10,8 +10,7 @@ namespace incise {
 
 double TriangleMesh::signedVolume() const {
   double v = 0.0;
-  for (const auto& t : triangles)
-    v += glm::dot(vertices[t[0]], glm::cross(vertices[t[1]], vertices[t[2]]));
+  for (const auto& t : triangles) v += glm::dot(vertices[t[0]], glm::cross(vertices[t[1]], vertices[t[2]]));
   return v / 6.0;
 }
 
@@ -54,13 +53,15 @@ MeshReport analyzeMesh(const TriangleMesh& mesh) {
   r.vertices = mesh.vertices.size();
   r.triangles = mesh.triangles.size();
   // Directed edge counts keyed by the undirected edge.
-  struct EdgeUse { int forward = 0, backward = 0; };
+  struct EdgeUse {
+    int forward = 0, backward = 0;
+  };
   std::unordered_map<uint64_t, EdgeUse> edges;
   edges.reserve(mesh.triangles.size() * 2);
   UnionFind uf(mesh.vertices.size());
   for (const auto& t : mesh.triangles) {
-    const glm::dvec3 n = glm::cross(mesh.vertices[t[1]] - mesh.vertices[t[0]],
-                                    mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    const glm::dvec3 n =
+        glm::cross(mesh.vertices[t[1]] - mesh.vertices[t[0]], mesh.vertices[t[2]] - mesh.vertices[t[0]]);
     if (glm::dot(n, n) <= 0.0 || t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) ++r.degenerateTriangles;
     for (int e = 0; e < 3; ++e) {
       uint32_t a = t[e], b = t[(e + 1) % 3];
@@ -73,9 +74,12 @@ MeshReport analyzeMesh(const TriangleMesh& mesh) {
   }
   for (const auto& [key, u] : edges) {
     const int total = u.forward + u.backward;
-    if (total == 1) ++r.boundaryEdges;
-    else if (total > 2) ++r.nonManifoldEdges;
-    else if (u.forward != 1) ++r.inconsistentEdges;
+    if (total == 1)
+      ++r.boundaryEdges;
+    else if (total > 2)
+      ++r.nonManifoldEdges;
+    else if (u.forward != 1)
+      ++r.inconsistentEdges;
   }
   std::vector<char> used(mesh.vertices.size(), 0);
   for (const auto& t : mesh.triangles) used[t[0]] = used[t[1]] = used[t[2]] = 1;
@@ -83,7 +87,10 @@ MeshReport analyzeMesh(const TriangleMesh& mesh) {
   for (size_t v = 0; v < mesh.vertices.size(); ++v) {
     if (!used[v]) continue;
     const uint32_t root = uf.find(uint32_t(v));
-    if (!seenRoot[root]) { seenRoot[root] = 1; ++r.components; }
+    if (!seenRoot[root]) {
+      seenRoot[root] = 1;
+      ++r.components;
+    }
   }
   r.signedVolume = mesh.signedVolume();
   return r;
@@ -95,9 +102,8 @@ std::string MeshReport::describe() const {
     << (closed() ? "closed" : "open") << ", " << (manifold() ? "manifold" : "non-manifold") << ", "
     << (consistentlyOriented() ? (signedVolume > 0 ? "oriented outward" : "oriented inward")
                                : "inconsistently oriented")
-    << "; boundary edges " << boundaryEdges << ", non-manifold edges " << nonManifoldEdges
-    << ", degenerate triangles " << degenerateTriangles << ", enclosed volume " << signedVolume
-    << " mm^3";
+    << "; boundary edges " << boundaryEdges << ", non-manifold edges " << nonManifoldEdges << ", degenerate triangles "
+    << degenerateTriangles << ", enclosed volume " << signedVolume << " mm^3";
   return s.str();
 }
 

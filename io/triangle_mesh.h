@@ -34,7 +34,7 @@ struct MeshReport {
   bool closed() const { return boundaryEdges == 0 && nonManifoldEdges == 0; }
   bool manifold() const { return nonManifoldEdges == 0; }
   bool consistentlyOriented() const { return inconsistentEdges == 0; }
-  double signedVolume = 0.0;     // > 0: outward
+  double signedVolume = 0.0;  // > 0: outward
   std::string describe() const;
 };
 MeshReport analyzeMesh(const TriangleMesh& mesh);

@@ -10,22 +10,30 @@ namespace incise {
 
 const char* scalarTypeName(ScalarType t) {
   switch (t) {
-    case ScalarType::UInt8: return "uint8";
-    case ScalarType::Int16: return "int16";
-    case ScalarType::UInt16: return "uint16";
-    case ScalarType::Int32: return "int32";
-    case ScalarType::Float32: return "float32";
+    case ScalarType::UInt8:
+      return "uint8";
+    case ScalarType::Int16:
+      return "int16";
+    case ScalarType::UInt16:
+      return "uint16";
+    case ScalarType::Int32:
+      return "int32";
+    case ScalarType::Float32:
+      return "float32";
   }
   return "?";
 }
 
 size_t scalarTypeSize(ScalarType t) {
   switch (t) {
-    case ScalarType::UInt8: return 1;
+    case ScalarType::UInt8:
+      return 1;
     case ScalarType::Int16:
-    case ScalarType::UInt16: return 2;
+    case ScalarType::UInt16:
+      return 2;
     case ScalarType::Int32:
-    case ScalarType::Float32: return 4;
+    case ScalarType::Float32:
+      return 4;
   }
   return 0;
 }
@@ -36,9 +44,7 @@ Volume::Volume(Grid grid, VoxelBuffer voxels, double slope, double intercept)
   INCISE_CHECK(n == grid_.voxelCount(), "voxel buffer size does not match the grid");
 }
 
-Volume Volume::fromFloats(Grid grid, std::vector<float> values) {
-  return Volume(grid, VoxelBuffer(std::move(values)));
-}
+Volume Volume::fromFloats(Grid grid, std::vector<float> values) { return Volume(grid, VoxelBuffer(std::move(values))); }
 
 ScalarType Volume::scalarType() const { return ScalarType(voxels_.index()); }
 
@@ -81,8 +87,7 @@ void Volume::checkFinite(const std::string& file) const {
   if (const auto* f = std::get_if<std::vector<float>>(&voxels_)) {
     for (size_t i = 0; i < f->size(); ++i)
       if (!std::isfinite((*f)[i]))
-        throw InputError(file, "voxel data",
-                         "voxel " + std::to_string(i) + " is NaN or Inf; expected finite values");
+        throw InputError(file, "voxel data", "voxel " + std::to_string(i) + " is NaN or Inf; expected finite values");
   }
   if (!std::isfinite(slope_) || !std::isfinite(intercept_) || slope_ == 0.0)
     throw InputError(file, "rescale", "expected a finite, non-zero slope and finite intercept");

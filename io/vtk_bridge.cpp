@@ -89,20 +89,42 @@ VoxelBuffer wideIntegers(const In* src, size_t n, bool& lossy) {
 VoxelBuffer convertScalars(vtkImageData* image, size_t n, std::string& type, bool& lossy) {
   void* p = image->GetScalarPointer();
   switch (image->GetScalarType()) {
-    case VTK_UNSIGNED_CHAR: type = "uint8"; return copyAs<uint8_t>(static_cast<uint8_t*>(p), n);
+    case VTK_UNSIGNED_CHAR:
+      type = "uint8";
+      return copyAs<uint8_t>(static_cast<uint8_t*>(p), n);
     case VTK_CHAR:
-    case VTK_SIGNED_CHAR: type = "int8"; return copyAs<int16_t>(static_cast<int8_t*>(p), n);
-    case VTK_SHORT: type = "int16"; return copyAs<int16_t>(static_cast<int16_t*>(p), n);
-    case VTK_UNSIGNED_SHORT: type = "uint16"; return copyAs<uint16_t>(static_cast<uint16_t*>(p), n);
-    case VTK_INT: type = "int32"; return copyAs<int32_t>(static_cast<int32_t*>(p), n);
-    case VTK_UNSIGNED_INT: type = "uint32"; return wideIntegers(static_cast<uint32_t*>(p), n, lossy);
+    case VTK_SIGNED_CHAR:
+      type = "int8";
+      return copyAs<int16_t>(static_cast<int8_t*>(p), n);
+    case VTK_SHORT:
+      type = "int16";
+      return copyAs<int16_t>(static_cast<int16_t*>(p), n);
+    case VTK_UNSIGNED_SHORT:
+      type = "uint16";
+      return copyAs<uint16_t>(static_cast<uint16_t*>(p), n);
+    case VTK_INT:
+      type = "int32";
+      return copyAs<int32_t>(static_cast<int32_t*>(p), n);
+    case VTK_UNSIGNED_INT:
+      type = "uint32";
+      return wideIntegers(static_cast<uint32_t*>(p), n, lossy);
     case VTK_LONG:
-    case VTK_LONG_LONG: type = "int64"; return wideIntegers(static_cast<int64_t*>(p), n, lossy);
+    case VTK_LONG_LONG:
+      type = "int64";
+      return wideIntegers(static_cast<int64_t*>(p), n, lossy);
     case VTK_UNSIGNED_LONG:
-    case VTK_UNSIGNED_LONG_LONG: type = "uint64"; return wideIntegers(static_cast<uint64_t*>(p), n, lossy);
-    case VTK_FLOAT: type = "float32"; return copyAs<float>(static_cast<float*>(p), n);
-    case VTK_DOUBLE: type = "float64"; lossy = true; return copyAs<float>(static_cast<double*>(p), n);
-    default: break;
+    case VTK_UNSIGNED_LONG_LONG:
+      type = "uint64";
+      return wideIntegers(static_cast<uint64_t*>(p), n, lossy);
+    case VTK_FLOAT:
+      type = "float32";
+      return copyAs<float>(static_cast<float*>(p), n);
+    case VTK_DOUBLE:
+      type = "float64";
+      lossy = true;
+      return copyAs<float>(static_cast<double*>(p), n);
+    default:
+      break;
   }
   type = image->GetScalarTypeAsString();
   return {};
@@ -263,8 +285,7 @@ TriangleMesh readPolyMesh(const std::string& path) {
   vtkNew<vtkIdList> ids;
   for (polys->InitTraversal(); polys->GetNextCell(ids);) {
     if (ids->GetNumberOfIds() != 3) continue;
-    mesh.triangles.push_back(
-        {uint32_t(ids->GetId(0)), uint32_t(ids->GetId(1)), uint32_t(ids->GetId(2))});
+    mesh.triangles.push_back({uint32_t(ids->GetId(0)), uint32_t(ids->GetId(1)), uint32_t(ids->GetId(2))});
   }
   return mesh;
 }

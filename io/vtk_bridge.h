@@ -16,9 +16,9 @@ namespace incise::vtkbridge {
 // maps from VTK index (i, j, k) to the file's RAS+ millimetres.
 struct NiftiImage {
   glm::ivec3 dims{0};
-  VoxelBuffer voxels;                    // converted to the nearest Volume scalar type
-  std::string fileType;                  // "int32", "float64", ... as stored
-  bool lossyConversion = false;          // float64 / 64-bit ints narrowed
+  VoxelBuffer voxels;                                          // converted to the nearest Volume scalar type
+  std::string fileType;                                        // "int32", "float64", ... as stored
+  bool lossyConversion = false;                                // float64 / 64-bit ints narrowed
   std::optional<glm::dmat4> qformIndexToRas, sformIndexToRas;  // absent when the code is 0
   glm::dvec3 pixdim{1.0};
   double slope = 1.0, intercept = 0.0;

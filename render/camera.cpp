@@ -51,8 +51,7 @@ glm::dmat4 Camera::view() const {
 }
 
 glm::dmat4 Camera::projectionMatrix(double aspect) const {
-  if (projection == Projection::Perspective)
-    return glm::perspective(rad(fovYDeg), aspect, nearMm, farMm);
+  if (projection == Projection::Perspective) return glm::perspective(rad(fovYDeg), aspect, nearMm, farMm);
   const double h = 0.5 * orthoHeight, w = h * aspect;
   return glm::ortho(-w, w, -h, h, nearMm, farMm);
 }
@@ -63,8 +62,7 @@ double Camera::nearT(const glm::dvec3& dir) const {
 }
 
 double Camera::windowDepth(double z) const {
-  if (projection == Projection::Perspective)
-    return (farMm / (farMm - nearMm)) * (1.0 - nearMm / z);
+  if (projection == Projection::Perspective) return (farMm / (farMm - nearMm)) * (1.0 - nearMm / z);
   return (z - nearMm) / (farMm - nearMm);
 }
 

@@ -20,7 +20,7 @@ struct CameraFitKeep {
 
 struct Camera {
   glm::dvec3 target{0.0};
-  double distance = 400.0;     // mm from target to eye
+  double distance = 400.0;  // mm from target to eye
   double azimuthDeg = 0.0;
   double elevationDeg = 0.0;
   double rollDeg = 0.0;
@@ -45,8 +45,7 @@ struct Camera {
   double eyeDepth(double windowDepth) const;
 
   // A camera framing a box of diagonal `diagonalMm` around `centre` (its bounding sphere).
-  static Camera framing(const glm::dvec3& centre, double diagonalMm, double azimuth = 0.0,
-                        double elevation = 0.0);
+  static Camera framing(const glm::dvec3& centre, double diagonalMm, double azimuth = 0.0, double elevation = 0.0);
 
   // Frames `points` (a box's corners, say) for an image of `aspect` = width / height:
   // keeps the angles, roll, projection and field of view and sets what `keep` does not

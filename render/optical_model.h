@@ -35,8 +35,8 @@ inline double gradientConfidence(double gradientMagnitude, double epsilon) {
 
 // Blinn-Phong, two-sided (a cut face is lit from whichever side the viewer sees).
 // `n` unit normal (any orientation), `toEye` unit vector from the sample to the eye.
-inline glm::dvec3 blinnPhong(const Shading& sh, const glm::dvec3& colour, const glm::dvec3& n,
-                             const glm::dvec3& toEye, const glm::dvec3& viewForward, double confidence) {
+inline glm::dvec3 blinnPhong(const Shading& sh, const glm::dvec3& colour, const glm::dvec3& n, const glm::dvec3& toEye,
+                             const glm::dvec3& viewForward, double confidence) {
   glm::dvec3 nn = glm::dot(n, toEye) < 0.0 ? -n : n;
   glm::dvec3 result = sh.ambient * colour;
   for (const Light& light : sh.lights) {
@@ -63,8 +63,10 @@ inline double layerWeight(WeightFunction f, double d, double thickness) {
   const double x = d / thickness;
   if (x >= 1.0 || x < 0.0) return 0.0;
   switch (f) {
-    case WeightFunction::Step: return 1.0;
-    case WeightFunction::Linear: return 1.0 - x;
+    case WeightFunction::Step:
+      return 1.0;
+    case WeightFunction::Linear:
+      return 1.0 - x;
     case WeightFunction::Smooth: {
       const double y = 1.0 - x;
       return y * y * (3.0 - 2.0 * y);  // smoothstep from the layer's far side

@@ -53,8 +53,8 @@ template <class E>
 E enumFromName(const std::string& name) {
   E e{};
   if (!enumTryFromName(name, e))
-    throw std::invalid_argument("unknown " + std::string(EnumNames<E>::what) + " '" + name + "'; expected one of: " +
-                                enumChoices<E>());
+    throw std::invalid_argument("unknown " + std::string(EnumNames<E>::what) + " '" + name +
+                                "'; expected one of: " + enumChoices<E>());
   return e;
 }
 
@@ -67,11 +67,11 @@ struct EnumNames<Projection> {
 
 // Where the volume comes from: a file, or a phantom from the catalogue.
 struct VolumeSource {
-  std::string path;          // NIfTI / NRRD / DICOM folder
-  std::string phantom;       // phantom name when path is empty
-  int phantomSize = 0;       // 0: the phantom's default
-  std::string labelsPath;    // optional label map
-  std::string series;        // DICOM: series index or UID when the folder holds several
+  std::string path;        // NIfTI / NRRD / DICOM folder
+  std::string phantom;     // phantom name when path is empty
+  int phantomSize = 0;     // 0: the phantom's default
+  std::string labelsPath;  // optional label map
+  std::string series;      // DICOM: series index or UID when the folder holds several
 };
 
 enum class ClipMode { Probe, Cut };  // probe keeps the inside, cut keeps the outside
@@ -125,11 +125,11 @@ inline const char* clipTechniqueName(ClipTechnique t) { return enumName(t); }
 inline ClipTechnique clipTechniqueFromName(const std::string& name) { return enumFromName<ClipTechnique>(name); }
 
 struct ClipObject {
-  std::optional<ClipShape> shape;   // procedural
-  std::string meshPath;             // a mesh file
-  std::vector<int> labels;          // segments of the scene's label map, as one object
-  glm::dmat4 transform{1.0};        // applied to mesh / segment / distance volume (world)
-  double sdfSpacingMm = 0.0;        // voxel clip texture spacing; 0: the data's spacing
+  std::optional<ClipShape> shape;  // procedural
+  std::string meshPath;            // a mesh file
+  std::vector<int> labels;         // segments of the scene's label map, as one object
+  glm::dmat4 transform{1.0};       // applied to mesh / segment / distance volume (world)
+  double sdfSpacingMm = 0.0;       // voxel clip texture spacing; 0: the data's spacing
 };
 
 struct ClipSettings {
@@ -152,7 +152,7 @@ struct ClipSettings {
 struct Light {
   glm::dvec3 direction{0.0, 1.0, 0.0};  // direction the light travels (world), normalized
   glm::dvec3 colour{1.0};
-  bool headlight = true;                // follows the camera (direction = view forward)
+  bool headlight = true;  // follows the camera (direction = view forward)
 };
 
 enum class ClipSurfaceModel { None, Skin, Impregnation, Surface };
@@ -181,8 +181,8 @@ struct Shading {
   double gradientOpacityScaleMm = 10.0;    // full extinction where the value changes by a window over this
   ClipSurfaceModel clipSurface = ClipSurfaceModel::None;
   WeightFunction weight = WeightFunction::Step;
-  double layerThicknessMm = 2.0;   // impregnation thickness; also dx_srf for the surface model
-  bool markClipSurface = false;    // extra ambient term on the clip surface (Fig. 13b)
+  double layerThicknessMm = 2.0;  // impregnation thickness; also dx_srf for the surface model
+  bool markClipSurface = false;   // extra ambient term on the clip surface (Fig. 13b)
 };
 
 // Volume tagging (paper section 2 / 4): per segment of the label map a visibility and
@@ -217,15 +217,15 @@ struct EnumNames<RendererChoice> {
 struct RenderSettings {
   RendererChoice renderer = RendererChoice::Auto;
   int width = 512, height = 512;
-  double stepMm = 0.5;                  // dx along the ray / between slices
+  double stepMm = 0.5;  // dx along the ray / between slices
   glm::dvec3 background{0.0};
   double earlyTermination = 1.0 / 512;  // stop a ray when transmittance falls below this
   double referenceStepMm = 0.0;         // CPU reference step; 0: a quarter of stepMm
   bool floatOutput = false;
   // Output for illustrations (app/image_output: the renderers draw one opaque image each):
-  bool transparentBackground = false;   // RGBA PNG, alpha = 1 - transmittance
-  int bitDepth = 8;                     // PNG bits per channel: 8 or 16
-  int samples = 1;                      // supersampling: samples x samples per pixel, box filtered
+  bool transparentBackground = false;  // RGBA PNG, alpha = 1 - transmittance
+  int bitDepth = 8;                    // PNG bits per channel: 8 or 16
+  int samples = 1;                     // supersampling: samples x samples per pixel, box filtered
 };
 
 // Which camera fields a scene file gave; the others frame the volume on load
@@ -238,10 +238,10 @@ struct CameraFieldsGiven {
 struct Scene {
   VolumeSource volume;
   Camera camera;
-  bool cameraSet = false;               // false: frame the volume on load
-  CameraFieldsGiven cameraGiven;        // with cameraSet: the fields not given are framed on load
+  bool cameraSet = false;         // false: frame the volume on load
+  CameraFieldsGiven cameraGiven;  // with cameraSet: the fields not given are framed on load
   TransferFunction tf = TransferFunction::preset("fig9");
-  bool tfSet = false;                   // false: chosen from the data on load (CT or not)
+  bool tfSet = false;  // false: chosen from the data on load (CT or not)
   RenderSettings render;
   ClipSettings clip;
   Shading shading;

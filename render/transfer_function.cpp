@@ -6,17 +6,14 @@
 
 namespace incise {
 
-double extinctionFromOpacity(double opacity) {
-  return -std::log(1.0 - std::clamp(opacity, 0.0, 0.999));
-}
+double extinctionFromOpacity(double opacity) { return -std::log(1.0 - std::clamp(opacity, 0.0, 0.999)); }
 
 TransferFunction::Sample TransferFunction::at(double v) const {
   if (points.empty()) return {glm::dvec3(0.0), 0.0};
   const double u = normalized(v);
   if (u <= points.front().u) return {points.front().colour, extinctionFromOpacity(points.front().opacity)};
   if (u >= points.back().u) return {points.back().colour, extinctionFromOpacity(points.back().opacity)};
-  auto hi = std::upper_bound(points.begin(), points.end(), u,
-                             [](double x, const TfPoint& p) { return x < p.u; });
+  auto hi = std::upper_bound(points.begin(), points.end(), u, [](double x, const TfPoint& p) { return x < p.u; });
   auto lo = hi - 1;
   const double w = (hi->u > lo->u) ? (u - lo->u) / (hi->u - lo->u) : 0.0;
   const glm::dvec3 c = glm::mix(lo->colour, hi->colour, w);
@@ -46,19 +43,17 @@ void TransferFunction::validate() const {
     const auto& p = points[i];
     const std::string where = "points[" + std::to_string(i) + "]";
     if (!(p.u >= 0.0 && p.u <= 1.0)) throw std::invalid_argument(where + ": expected u in [0,1]");
-    if (i > 0 && p.u < points[i - 1].u)
-      throw std::invalid_argument(where + ": expected positions in increasing order");
+    if (i > 0 && p.u < points[i - 1].u) throw std::invalid_argument(where + ": expected positions in increasing order");
     for (int c = 0; c < 3; ++c)
       if (!(p.colour[c] >= 0.0 && p.colour[c] <= 1.0))
         throw std::invalid_argument(where + ": expected colour components in [0,1]");
-    if (!(p.opacity >= 0.0 && p.opacity <= 1.0))
-      throw std::invalid_argument(where + ": expected opacity in [0,1]");
+    if (!(p.opacity >= 0.0 && p.opacity <= 1.0)) throw std::invalid_argument(where + ": expected opacity in [0,1]");
   }
 }
 
 const std::vector<std::string>& TransferFunction::presetNames() {
-  static const std::vector<std::string> n = {"ct-bone", "ct-soft-tissue", "ct-angio", "mr-default", "fig9",
-                                             "grayscale"};
+  static const std::vector<std::string> n = {"ct-bone",    "ct-soft-tissue", "ct-angio",
+                                             "mr-default", "fig9",           "grayscale"};
   return n;
 }
 
@@ -66,28 +61,43 @@ TransferFunction TransferFunction::preset(const std::string& name) {
   TransferFunction tf;
   tf.presetName = name;
   if (name == "ct-bone") {
-    tf.level = 500; tf.window = 1400;  // -200 .. 1200 HU
-    tf.points = {{0.0, {0, 0, 0}, 0.0}, {0.28, {0.75, 0.45, 0.35}, 0.0}, {0.40, {0.9, 0.7, 0.55}, 0.08},
-                 {0.60, {1.0, 0.95, 0.85}, 0.5}, {1.0, {1, 1, 1}, 0.8}};
+    tf.level = 500;
+    tf.window = 1400;  // -200 .. 1200 HU
+    tf.points = {{0.0, {0, 0, 0}, 0.0},
+                 {0.28, {0.75, 0.45, 0.35}, 0.0},
+                 {0.40, {0.9, 0.7, 0.55}, 0.08},
+                 {0.60, {1.0, 0.95, 0.85}, 0.5},
+                 {1.0, {1, 1, 1}, 0.8}};
   } else if (name == "ct-soft-tissue") {
-    tf.level = 40; tf.window = 500;  // -210 .. 290 HU
-    tf.points = {{0.0, {0, 0, 0}, 0.0}, {0.35, {0.55, 0.25, 0.15}, 0.0}, {0.45, {0.85, 0.45, 0.35}, 0.04},
-                 {0.6, {0.95, 0.75, 0.6}, 0.12}, {1.0, {1, 1, 0.95}, 0.5}};
+    tf.level = 40;
+    tf.window = 500;  // -210 .. 290 HU
+    tf.points = {{0.0, {0, 0, 0}, 0.0},
+                 {0.35, {0.55, 0.25, 0.15}, 0.0},
+                 {0.45, {0.85, 0.45, 0.35}, 0.04},
+                 {0.6, {0.95, 0.75, 0.6}, 0.12},
+                 {1.0, {1, 1, 0.95}, 0.5}};
   } else if (name == "ct-angio") {
-    tf.level = 250; tf.window = 600;
-    tf.points = {{0.0, {0, 0, 0}, 0.0}, {0.4, {0.6, 0.1, 0.1}, 0.0}, {0.55, {0.9, 0.3, 0.2}, 0.2},
-                 {1.0, {1, 0.95, 0.9}, 0.7}};
+    tf.level = 250;
+    tf.window = 600;
+    tf.points = {
+        {0.0, {0, 0, 0}, 0.0}, {0.4, {0.6, 0.1, 0.1}, 0.0}, {0.55, {0.9, 0.3, 0.2}, 0.2}, {1.0, {1, 0.95, 0.9}, 0.7}};
   } else if (name == "mr-default") {
-    tf.level = 0.5; tf.window = 1.0;  // normalized intensities; set window/level from the data
-    tf.points = {{0.0, {0, 0, 0}, 0.0}, {0.15, {0.3, 0.2, 0.15}, 0.0}, {0.4, {0.8, 0.6, 0.5}, 0.05},
-                 {1.0, {1, 1, 1}, 0.3}};
+    tf.level = 0.5;
+    tf.window = 1.0;  // normalized intensities; set window/level from the data
+    tf.points = {
+        {0.0, {0, 0, 0}, 0.0}, {0.15, {0.3, 0.2, 0.15}, 0.0}, {0.4, {0.8, 0.6, 0.5}, 0.05}, {1.0, {1, 1, 1}, 0.3}};
   } else if (name == "fig9") {
     // The paper's look: blue to yellow along the profile, brown-orange on the boundary (value 1).
-    tf.level = 0.5; tf.window = 1.0;
-    tf.points = {{0.0, {0, 0, 0}, 0.0}, {0.2, {0.15, 0.25, 0.9}, 0.04}, {0.8, {0.95, 0.9, 0.15}, 0.04},
-                 {0.9, {0.95, 0.9, 0.15}, 0.04}, {1.0, {0.8, 0.45, 0.15}, 0.6}};
+    tf.level = 0.5;
+    tf.window = 1.0;
+    tf.points = {{0.0, {0, 0, 0}, 0.0},
+                 {0.2, {0.15, 0.25, 0.9}, 0.04},
+                 {0.8, {0.95, 0.9, 0.15}, 0.04},
+                 {0.9, {0.95, 0.9, 0.15}, 0.04},
+                 {1.0, {0.8, 0.45, 0.15}, 0.6}};
   } else if (name == "grayscale") {
-    tf.level = 0.5; tf.window = 1.0;
+    tf.level = 0.5;
+    tf.window = 1.0;
     tf.points = {{0.0, {0, 0, 0}, 0.0}, {1.0, {1, 1, 1}, 0.1}};
   } else {
     std::string known;

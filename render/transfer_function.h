@@ -15,9 +15,9 @@
 namespace incise {
 
 struct TfPoint {
-  double u;             // normalized position in the window
-  glm::dvec3 colour;    // emission colour, [0,1]
-  double opacity;       // per mm, [0, 0.999]
+  double u;           // normalized position in the window
+  glm::dvec3 colour;  // emission colour, [0,1]
+  double opacity;     // per mm, [0, 0.999]
 };
 
 struct TransferFunction {

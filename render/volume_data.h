@@ -11,9 +11,9 @@ namespace incise {
 
 struct VolumeData {
   Grid grid;
-  std::vector<float> values;          // physical values, x fastest
+  std::vector<float> values;  // physical values, x fastest
   ValueRange range;
-  std::optional<LabelMap> labels;     // on `grid`
+  std::optional<LabelMap> labels;  // on `grid`
 
   static VolumeData fromVolume(const Volume& v, std::optional<LabelMap> labels = std::nullopt);
   // Trilinear sample at a continuous index position; clamped to the edge voxels

@@ -12,26 +12,26 @@
 namespace incise::cgal {
 
 struct RepairStats {
-  size_t pointsMerged = 0;       // duplicate points merged by the soup repair
-  size_t polygonsRemoved = 0;    // degenerate or duplicate polygons removed from the soup
-  size_t pointsDuplicated = 0;   // points split to make non-manifold vertices/edges manifold
+  size_t pointsMerged = 0;      // duplicate points merged by the soup repair
+  size_t polygonsRemoved = 0;   // degenerate or duplicate polygons removed from the soup
+  size_t pointsDuplicated = 0;  // points split to make non-manifold vertices/edges manifold
   size_t degenerateFacesRemoved = 0;
   bool degenerateRemovalComplete = true;
   bool closed = false;
   size_t selfIntersections = 0;  // pairs of intersecting faces (when searched)
   bool selfIntersectionsSearched = false;
-  bool orientedToBoundVolume = false;  // orient_to_bound_a_volume applied (closed, no self-intersection)
-  bool reversed = false;               // whole mesh reversed to make the volume positive
-  size_t edgesStitched = 0;      // pairs of coincident border edges stitched together (fillHoles)
+  bool orientedToBoundVolume = false;          // orient_to_bound_a_volume applied (closed, no self-intersection)
+  bool reversed = false;                       // whole mesh reversed to make the volume positive
+  size_t edgesStitched = 0;                    // pairs of coincident border edges stitched together (fillHoles)
   size_t holesFilled = 0, trianglesAdded = 0;  // holes closed by triangulation (fillHoles)
-  size_t holesLeft = 0;          // holes not closed: longer than the bound or not triangulable
-  size_t largestHoleLeft = 0;    // edges around the largest hole left
+  size_t holesLeft = 0;                        // holes not closed: longer than the bound or not triangulable
+  size_t largestHoleLeft = 0;                  // edges around the largest hole left
 };
 
 struct RepairSettings {
   bool searchSelfIntersections = true;
-  bool fillHoles = false;        // stitch coincident borders, then triangulate each hole
-  size_t maxHoleEdges = 10000;   // holes with more edges are left (and reported)
+  bool fillHoles = false;       // stitch coincident borders, then triangulate each hole
+  size_t maxHoleEdges = 10000;  // holes with more edges are left (and reported)
 };
 
 // Polygon-soup repair, manifold conversion, degenerate-face removal and orientation by

@@ -68,8 +68,14 @@ void weld(TriangleMesh& m, double eps) {
     uint32_t found = uint32_t(-1);
     // Poles only: check against the last few kept vertices and the first ones.
     for (size_t k = 0; k < kept.size(); ++k)
-      if (glm::length(kept[k] - m.vertices[i]) < eps) { found = uint32_t(k); break; }
-    if (found == uint32_t(-1)) { kept.push_back(m.vertices[i]); found = uint32_t(kept.size() - 1); }
+      if (glm::length(kept[k] - m.vertices[i]) < eps) {
+        found = uint32_t(k);
+        break;
+      }
+    if (found == uint32_t(-1)) {
+      kept.push_back(m.vertices[i]);
+      found = uint32_t(kept.size() - 1);
+    }
     remap[i] = found;
   }
   std::vector<std::array<uint32_t, 3>> tris;
@@ -103,11 +109,16 @@ TriangleMesh boxMesh(const glm::dvec3& h) {
 
 const char* shapeKindName(ShapeKind k) {
   switch (k) {
-    case ShapeKind::Sphere: return "sphere";
-    case ShapeKind::Box: return "box";
-    case ShapeKind::Cylinder: return "cylinder";
-    case ShapeKind::HalfSpace: return "half-space";
-    case ShapeKind::Torus: return "torus";
+    case ShapeKind::Sphere:
+      return "sphere";
+    case ShapeKind::Box:
+      return "box";
+    case ShapeKind::Cylinder:
+      return "cylinder";
+    case ShapeKind::HalfSpace:
+      return "half-space";
+    case ShapeKind::Torus:
+      return "torus";
   }
   return "?";
 }
@@ -118,8 +129,7 @@ ShapeKind shapeKindFromName(const std::string& n) {
   if (n == "cylinder") return ShapeKind::Cylinder;
   if (n == "half-space" || n == "halfspace" || n == "plane") return ShapeKind::HalfSpace;
   if (n == "torus") return ShapeKind::Torus;
-  throw std::invalid_argument("unknown shape '" + n +
-                              "'; expected sphere, box, cylinder, half-space or torus");
+  throw std::invalid_argument("unknown shape '" + n + "'; expected sphere, box, cylinder, half-space or torus");
 }
 
 ClipShape ClipShape::sphere(glm::dvec3 c, double r) {
@@ -166,20 +176,28 @@ ClipShape ClipShape::torus(glm::dvec3 c, double R, double r, glm::dmat3 rot) {
   return s;
 }
 
-glm::dvec3 ClipShape::toLocal(const glm::dvec3& w) const {
-  return glm::transpose(rotation) * (w - centre) / scale;
-}
+glm::dvec3 ClipShape::toLocal(const glm::dvec3& w) const { return glm::transpose(rotation) * (w - centre) / scale; }
 glm::dvec3 ClipShape::toWorld(const glm::dvec3& l) const { return centre + rotation * (l * scale); }
 
 double ClipShape::sdf(const glm::dvec3& world) const {
   const glm::dvec3 p = toLocal(world);
   double d = 0.0;
   switch (kind) {
-    case ShapeKind::Sphere: d = glm::length(p) - radius; break;
-    case ShapeKind::Box: d = sdfBoxLocal(p, halfExtents); break;
-    case ShapeKind::Cylinder: d = sdfCylinderLocal(p, radius, halfHeight); break;
-    case ShapeKind::HalfSpace: d = p.z; break;
-    case ShapeKind::Torus: d = sdfTorusLocal(p, radius, minorRadius); break;
+    case ShapeKind::Sphere:
+      d = glm::length(p) - radius;
+      break;
+    case ShapeKind::Box:
+      d = sdfBoxLocal(p, halfExtents);
+      break;
+    case ShapeKind::Cylinder:
+      d = sdfCylinderLocal(p, radius, halfHeight);
+      break;
+    case ShapeKind::HalfSpace:
+      d = p.z;
+      break;
+    case ShapeKind::Torus:
+      d = sdfTorusLocal(p, radius, minorRadius);
+      break;
   }
   return d * scale;
 }
@@ -193,8 +211,8 @@ glm::dvec3 ClipShape::gradient(const glm::dvec3& w) const {
   return len > 0.0 ? g / len : glm::dvec3(0, 0, 1);
 }
 
-bool intersectAabb(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& lo,
-                   const glm::dvec3& hi, double& t0, double& t1) {
+bool intersectAabb(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& lo, const glm::dvec3& hi, double& t0,
+                   double& t1) {
   t0 = -kInf;
   t1 = kInf;
   for (int a = 0; a < 3; ++a) {
@@ -223,7 +241,10 @@ void sphereIntervals(const ClipShape& sh, const glm::dvec3& o, const glm::dvec3&
     // Numerically stable roots.
     const double q = -b - std::copysign(s, b);
     double t0 = q, t1 = c / q;
-    if (q == 0.0) { t0 = -s; t1 = s; }
+    if (q == 0.0) {
+      t0 = -s;
+      t1 = s;
+    }
     if (t0 > t1) std::swap(t0, t1);
     pushClipped(out, t0, t1, lo, hi);
   }
@@ -270,8 +291,10 @@ void halfSpaceIntervals(const ClipShape& /*sh*/, const glm::dvec3& o, const glm:
     if (o.z < 0.0) pushClipped(out, -kInf, kInf, lo, hi);
   } else {
     const double t = -o.z / d.z;
-    if (d.z > 0.0) pushClipped(out, -kInf, t, lo, hi);
-    else pushClipped(out, t, kInf, lo, hi);
+    if (d.z > 0.0)
+      pushClipped(out, -kInf, t, lo, hi);
+    else
+      pushClipped(out, t, kInf, lo, hi);
   }
 }
 
@@ -301,11 +324,16 @@ void torusIntervals(const ClipShape& sh, const glm::dvec3& o, const glm::dvec3& 
       double a0 = t, a1 = tn;  // bisection to machine-level precision
       for (int it = 0; it < 200 && a1 - a0 > eps; ++it) {
         const double m = 0.5 * (a0 + a1);
-        if ((f(m) < 0.0) == in) a0 = m; else a1 = m;
+        if ((f(m) < 0.0) == in)
+          a0 = m;
+        else
+          a1 = m;
       }
       const double tc = 0.5 * (a0 + a1);
-      if (in) pushClipped(out, start, tc, lo, hi);
-      else start = tc;
+      if (in)
+        pushClipped(out, start, tc, lo, hi);
+      else
+        start = tc;
       in = !in;
     }
     t = tn;
@@ -316,19 +344,29 @@ void torusIntervals(const ClipShape& sh, const glm::dvec3& o, const glm::dvec3& 
 
 }  // namespace
 
-std::vector<ClipInterval> ClipShape::intersect(const glm::dvec3& ow, const glm::dvec3& dw,
-                                               double tMin, double tMax) const {
+std::vector<ClipInterval> ClipShape::intersect(const glm::dvec3& ow, const glm::dvec3& dw, double tMin,
+                                               double tMax) const {
   // In local units t_local = t_world / scale.
   const glm::dvec3 o = toLocal(ow);
   const glm::dvec3 d = glm::transpose(rotation) * dw;  // unit length
   const double lo = tMin / scale, hi = tMax / scale;
   std::vector<ClipInterval> out;
   switch (kind) {
-    case ShapeKind::Sphere: sphereIntervals(*this, o, d, lo, hi, out); break;
-    case ShapeKind::Box: boxIntervals(*this, o, d, lo, hi, out); break;
-    case ShapeKind::Cylinder: cylinderIntervals(*this, o, d, lo, hi, out); break;
-    case ShapeKind::HalfSpace: halfSpaceIntervals(*this, o, d, lo, hi, out); break;
-    case ShapeKind::Torus: torusIntervals(*this, o, d, lo, hi, out); break;
+    case ShapeKind::Sphere:
+      sphereIntervals(*this, o, d, lo, hi, out);
+      break;
+    case ShapeKind::Box:
+      boxIntervals(*this, o, d, lo, hi, out);
+      break;
+    case ShapeKind::Cylinder:
+      cylinderIntervals(*this, o, d, lo, hi, out);
+      break;
+    case ShapeKind::HalfSpace:
+      halfSpaceIntervals(*this, o, d, lo, hi, out);
+      break;
+    case ShapeKind::Torus:
+      torusIntervals(*this, o, d, lo, hi, out);
+      break;
   }
   for (auto& iv : out) {
     iv.t0 *= scale;
@@ -353,7 +391,9 @@ TriangleMesh ClipShape::mesh(int detail, double extent) const {
       });
       weld(m, 1e-9 * radius);
       break;
-    case ShapeKind::Box: m = boxMesh(halfExtents); break;
+    case ShapeKind::Box:
+      m = boxMesh(halfExtents);
+      break;
     case ShapeKind::HalfSpace:
       m = boxMesh(glm::dvec3(extent, extent, extent * 0.5 / scale));
       for (auto& p : m.vertices) p.z -= extent * 0.5 / scale;
@@ -386,8 +426,7 @@ TriangleMesh ClipShape::mesh(int detail, double extent) const {
   return m;
 }
 
-std::vector<ClipInterval> intervalUnion(const std::vector<ClipInterval>& a,
-                                        const std::vector<ClipInterval>& b) {
+std::vector<ClipInterval> intervalUnion(const std::vector<ClipInterval>& a, const std::vector<ClipInterval>& b) {
   std::vector<ClipInterval> all(a);
   all.insert(all.end(), b.begin(), b.end());
   std::sort(all.begin(), all.end(), [](auto& x, auto& y) { return x.t0 < y.t0; });
@@ -405,8 +444,7 @@ std::vector<ClipInterval> intervalUnion(const std::vector<ClipInterval>& a,
   return out;
 }
 
-std::vector<ClipInterval> intervalIntersection(const std::vector<ClipInterval>& a,
-                                               const std::vector<ClipInterval>& b) {
+std::vector<ClipInterval> intervalIntersection(const std::vector<ClipInterval>& a, const std::vector<ClipInterval>& b) {
   std::vector<ClipInterval> out;
   size_t i = 0, j = 0;
   while (i < a.size() && j < b.size()) {
@@ -418,8 +456,7 @@ std::vector<ClipInterval> intervalIntersection(const std::vector<ClipInterval>& 
   return out;
 }
 
-std::vector<ClipInterval> intervalComplement(const std::vector<ClipInterval>& a, double tMin,
-                                             double tMax) {
+std::vector<ClipInterval> intervalComplement(const std::vector<ClipInterval>& a, double tMin, double tMax) {
   // The complement's ends are the same surfaces seen from the other side.
   std::vector<ClipInterval> out;
   double t = tMin;

@@ -33,10 +33,10 @@ struct ClipShape {
   glm::dmat3 rotation{1.0};  // columns: local x, y, z axes in world
   double scale = 1.0;
   // Local parameters (mm, before scale):
-  double radius = 10.0;              // sphere, cylinder radius; torus major radius
-  double minorRadius = 3.0;          // torus tube radius
-  double halfHeight = 10.0;          // cylinder half-length along local z
-  glm::dvec3 halfExtents{10.0};      // box
+  double radius = 10.0;          // sphere, cylinder radius; torus major radius
+  double minorRadius = 3.0;      // torus tube radius
+  double halfHeight = 10.0;      // cylinder half-length along local z
+  glm::dvec3 halfExtents{10.0};  // box
   // HalfSpace: inside is local z < 0 (the plane through `centre` with normal local z).
 
   static ClipShape sphere(glm::dvec3 c, double r);
@@ -53,8 +53,7 @@ struct ClipShape {
   // Sorted, disjoint intervals where the ray o + t d (|d| = 1) is inside, for t in
   // [tMin, tMax]. Closed form for sphere, box, cylinder, half-space; robust sphere
   // tracing plus bisection for the torus.
-  std::vector<ClipInterval> intersect(const glm::dvec3& o, const glm::dvec3& d, double tMin,
-                                      double tMax) const;
+  std::vector<ClipInterval> intersect(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax) const;
   // Closed, outward-oriented mesh. `detail` sets the tessellation; a half-space becomes a
   // box of half-size `extent` behind its plane.
   TriangleMesh mesh(int detail = 64, double extent = 1000.0) const;
@@ -64,16 +63,13 @@ struct ClipShape {
 };
 
 // Intersection of a ray with an axis-aligned box; false when it misses.
-bool intersectAabb(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& lo,
-                   const glm::dvec3& hi, double& t0, double& t1);
+bool intersectAabb(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& lo, const glm::dvec3& hi, double& t0,
+                   double& t1);
 
 // Interval-list algebra (both inputs sorted and disjoint).
-std::vector<ClipInterval> intervalUnion(const std::vector<ClipInterval>& a,
-                                        const std::vector<ClipInterval>& b);
-std::vector<ClipInterval> intervalIntersection(const std::vector<ClipInterval>& a,
-                                               const std::vector<ClipInterval>& b);
+std::vector<ClipInterval> intervalUnion(const std::vector<ClipInterval>& a, const std::vector<ClipInterval>& b);
+std::vector<ClipInterval> intervalIntersection(const std::vector<ClipInterval>& a, const std::vector<ClipInterval>& b);
 // Complement within [tMin, tMax].
-std::vector<ClipInterval> intervalComplement(const std::vector<ClipInterval>& a, double tMin,
-                                             double tMax);
+std::vector<ClipInterval> intervalComplement(const std::vector<ClipInterval>& a, double tMin, double tMax);
 
 }  // namespace incise

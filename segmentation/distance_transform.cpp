@@ -92,13 +92,13 @@ void binaryLine(LineBuffers& b, int n, double w) {
   }
 }
 
-void squaredEdt(std::vector<float>& f, glm::ivec3 dims, glm::dvec3 spacing, std::vector<int32_t>* nearest,
-                int threads, bool binaryInput);
+void squaredEdt(std::vector<float>& f, glm::ivec3 dims, glm::dvec3 spacing, std::vector<int32_t>* nearest, int threads,
+                bool binaryInput);
 
 }  // namespace
 
-void squaredDistanceTransform(std::vector<float>& f, glm::ivec3 dims, glm::dvec3 spacing,
-                              std::vector<int32_t>* nearest, int threads) {
+void squaredDistanceTransform(std::vector<float>& f, glm::ivec3 dims, glm::dvec3 spacing, std::vector<int32_t>* nearest,
+                              int threads) {
   squaredEdt(f, dims, spacing, nearest, threads, false);
 }
 
@@ -108,12 +108,12 @@ constexpr int kGroup = 16;
 
 // The 1D transform along `axis` (1: y, 2: z) of every line, kGroup lines with consecutive
 // x at a time: reads and writes then touch whole cache lines.
-void transformStridedLines(std::vector<float>& f, std::vector<int32_t>* nearest, glm::ivec3 dims, int axis,
-                           double w, int threads) {
+void transformStridedLines(std::vector<float>& f, std::vector<int32_t>* nearest, glm::ivec3 dims, int axis, double w,
+                           int threads) {
   const int len = dims[axis];
   const size_t slice = size_t(dims.x) * size_t(dims.y);
   const size_t stride = axis == 1 ? size_t(dims.x) : slice;
-  const int outer = axis == 1 ? dims.z : dims.y;          // the other axis
+  const int outer = axis == 1 ? dims.z : dims.y;  // the other axis
   const size_t outerStride = axis == 1 ? slice : size_t(dims.x);
   const int chunks = (dims.x + kGroup - 1) / kGroup;
   parallelFor(size_t(outer) * size_t(chunks), threads, [&](size_t begin, size_t end) {
@@ -155,8 +155,8 @@ void transformStridedLines(std::vector<float>& f, std::vector<int32_t>* nearest,
   });
 }
 
-void squaredEdt(std::vector<float>& f, glm::ivec3 dims, glm::dvec3 spacing, std::vector<int32_t>* nearest,
-                int threads, bool binaryInput) {
+void squaredEdt(std::vector<float>& f, glm::ivec3 dims, glm::dvec3 spacing, std::vector<int32_t>* nearest, int threads,
+                bool binaryInput) {
   const size_t n = size_t(dims.x) * size_t(dims.y) * size_t(dims.z);
   INCISE_CHECK(f.size() == n, "distance transform input size does not match the grid");
   if (n == 0) return;
@@ -192,13 +192,14 @@ void squaredEdt(std::vector<float>& f, glm::ivec3 dims, glm::dvec3 spacing, std:
           any = any || b.f[p] < kInf;
         }
         if (!any) continue;  // stays infinite, nearest stays -1
-        if (axis == 0 && binaryInput) binaryLine(b, len, w);
-        else edt1d(b, len, w);
+        if (axis == 0 && binaryInput)
+          binaryLine(b, len, w);
+        else
+          edt1d(b, len, w);
         for (int p = 0; p < len; ++p) f[s0 + size_t(p) * stride] = b.d[p];
         if (nearest) {
           for (int p = 0; p < len; ++p) b.nearIn[p] = (*nearest)[s0 + size_t(p) * stride];
-          for (int p = 0; p < len; ++p)
-            (*nearest)[s0 + size_t(p) * stride] = b.arg[p] < 0 ? -1 : b.nearIn[b.arg[p]];
+          for (int p = 0; p < len; ++p) (*nearest)[s0 + size_t(p) * stride] = b.arg[p] < 0 ? -1 : b.nearIn[b.arg[p]];
         }
       }
     });
@@ -207,8 +208,7 @@ void squaredEdt(std::vector<float>& f, glm::ivec3 dims, glm::dvec3 spacing, std:
 
 }  // namespace
 
-SignedDistanceVolume signedDistanceFromMask(const std::vector<uint8_t>& inside, const Grid& grid,
-                                            int threads) {
+SignedDistanceVolume signedDistanceFromMask(const std::vector<uint8_t>& inside, const Grid& grid, int threads) {
   const size_t n = grid.voxelCount();
   INCISE_CHECK(inside.size() == n, "mask size does not match the grid");
   SignedDistanceVolume out;
@@ -299,8 +299,8 @@ Grid resampledGrid(const Grid& g, double spacingMm) {
   return r;
 }
 
-std::vector<uint8_t> labelMaskOnGrid(const LabelMap& labelMap, const std::vector<int32_t>& labels,
-                                     const Grid& target, int threads) {
+std::vector<uint8_t> labelMaskOnGrid(const LabelMap& labelMap, const std::vector<int32_t>& labels, const Grid& target,
+                                     int threads) {
   const Grid& lg = labelMap.grid;
   std::vector<uint8_t> src(lg.voxelCount());
   // A lookup table over the wanted labels' range (labels are small integers).
@@ -344,10 +344,11 @@ std::vector<uint8_t> labelMaskOnGrid(const LabelMap& labelMap, const std::vector
 SignedDistanceVolume signedDistanceFromLabels(const LabelMap& labelMap, const std::vector<int32_t>& labels,
                                               const LabelDistanceOptions& options) {
   Grid target = labelMap.grid;
-  if (options.target) target = *options.target;
-  else if (options.spacing > 0.0) target = resampledGrid(labelMap.grid, options.spacing);
-  return signedDistanceFromMask(labelMaskOnGrid(labelMap, labels, target, options.threads), target,
-                                options.threads);
+  if (options.target)
+    target = *options.target;
+  else if (options.spacing > 0.0)
+    target = resampledGrid(labelMap.grid, options.spacing);
+  return signedDistanceFromMask(labelMaskOnGrid(labelMap, labels, target, options.threads), target, options.threads);
 }
 
 }  // namespace incise

@@ -31,8 +31,7 @@ void squaredDistanceTransform(std::vector<float>& f, glm::ivec3 dims, glm::dvec3
 
 // Signed distance of a mask (non-zero = inside) on `grid`. A mask with no inside (or no
 // outside) voxel gives +grid.diagonal() (or -grid.diagonal()) everywhere.
-SignedDistanceVolume signedDistanceFromMask(const std::vector<uint8_t>& inside, const Grid& grid,
-                                            int threads = 0);
+SignedDistanceVolume signedDistanceFromMask(const std::vector<uint8_t>& inside, const Grid& grid, int threads = 0);
 
 struct LabelDistanceOptions {
   // The grid the distances are computed on, independent of the label grid (the clip
@@ -56,7 +55,7 @@ SignedDistanceVolume signedDistanceFromLabels(const LabelMap& labelMap, const st
 Grid resampledGrid(const Grid& g, double spacingMm);
 
 // The inside mask of `labels` sampled on `target` (see signedDistanceFromLabels).
-std::vector<uint8_t> labelMaskOnGrid(const LabelMap& labelMap, const std::vector<int32_t>& labels,
-                                     const Grid& target, int threads = 0);
+std::vector<uint8_t> labelMaskOnGrid(const LabelMap& labelMap, const std::vector<int32_t>& labels, const Grid& target,
+                                     int threads = 0);
 
 }  // namespace incise

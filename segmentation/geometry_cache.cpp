@@ -102,8 +102,7 @@ CacheKey& CacheKey::addFile(std::string_view name, const std::filesystem::path& 
   const auto size = std::filesystem::file_size(canonical);
   const auto mtime = std::filesystem::last_write_time(canonical).time_since_epoch();
   std::ostringstream s;
-  s << canonical.string() << "|" << size << "|"
-    << std::chrono::duration_cast<std::chrono::nanoseconds>(mtime).count();
+  s << canonical.string() << "|" << size << "|" << std::chrono::duration_cast<std::chrono::nanoseconds>(mtime).count();
   return add(name, s.str());
 }
 

@@ -20,9 +20,9 @@ std::string SegmentMeshReport::describe() const {
     s << ": no voxels (empty segment), no mesh";
     return s.str();
   }
-  s << ": " << voxels << " voxels in " << voxelComponents << " component" << (voxelComponents == 1 ? "" : "s")
-    << ", " << trianglesExtracted << " triangles extracted, " << trianglesFinal << " kept; volume "
-    << meshVolume << " mm^3 (voxels " << voxelVolume << " mm^3)";
+  s << ": " << voxels << " voxels in " << voxelComponents << " component" << (voxelComponents == 1 ? "" : "s") << ", "
+    << trianglesExtracted << " triangles extracted, " << trianglesFinal << " kept; volume " << meshVolume
+    << " mm^3 (voxels " << voxelVolume << " mm^3)";
   if (smoothingSkipped) s << "; too small to smooth, kept unsmoothed";
   return s.str();
 }
@@ -63,8 +63,8 @@ void requireLabelsPresent(const LabelMap& labels, const std::vector<int32_t>& la
     if (!asked.empty()) asked += ',';
     asked += std::to_string(l);
   }
-  throw std::invalid_argument("none of the labels asked for (" + asked + ") has a voxel; labels present: " +
-                              (present.empty() ? std::string("none") : present));
+  throw std::invalid_argument("none of the labels asked for (" + asked +
+                              ") has a voxel; labels present: " + (present.empty() ? std::string("none") : present));
 }
 
 size_t countComponents(const std::vector<uint8_t>& mask, glm::ivec3 dims) {

@@ -27,25 +27,25 @@ struct MeshOptions {
 
 struct SegmentMeshReport {
   std::vector<int32_t> labels;
-  size_t voxels = 0;          // voxels of the segment
+  size_t voxels = 0;           // voxels of the segment
   size_t voxelComponents = 0;  // "5" or "2,3,7" -> labels (each > 0, no duplicates); throws std::invalid_argument.
-std::vector<int32_t> parseLabelSet(const std::string& text);
-// Throws std::invalid_argument naming the labels present when none of `labelSet` has a voxel.
-void requireLabelsPresent(const LabelMap& labels, const std::vector<int32_t>& labelSet);
+  std::vector<int32_t> parseLabelSet(const std::string& text);
+  // Throws std::invalid_argument naming the labels present when none of `labelSet` has a voxel.
+  void requireLabelsPresent(const LabelMap& labels, const std::vector<int32_t>& labelSet);
 
-// 26-connected components of those voxels
+  // 26-connected components of those voxels
   size_t trianglesExtracted = 0, trianglesFinal = 0;
   bool smoothingSkipped = false;  // a tiny segment kept unsmoothed (smoothing would collapse it)
-  double voxelVolume = 0.0;   // voxels * voxel volume, mm^3
-  double meshVolume = 0.0;    // signed volume of the final mesh, mm^3
+  double voxelVolume = 0.0;       // voxels * voxel volume, mm^3
+  double meshVolume = 0.0;        // signed volume of the final mesh, mm^3
   bool empty() const { return voxels == 0; }
   std::string describe() const;
 };
 
 // Throws std::invalid_argument for an empty label list or a label map whose size does
 // not match its grid. An empty segment gives an empty mesh (report.empty()).
-TriangleMesh labelToMesh(const LabelMap& labels, const std::vector<int32_t>& labelSet,
-                         const MeshOptions& options = {}, SegmentMeshReport* report = nullptr);
+TriangleMesh labelToMesh(const LabelMap& labels, const std::vector<int32_t>& labelSet, const MeshOptions& options = {},
+                         SegmentMeshReport* report = nullptr);
 
 // "5" or "2,3,7" -> labels (each > 0, no duplicates); throws std::invalid_argument.
 std::vector<int32_t> parseLabelSet(const std::string& text);

@@ -50,8 +50,9 @@ void refuseOddLines(const MeshDistanceReport& r, const MeshReport& m) {
   if (r.oddLines == 0) return;
   std::ostringstream s;
   s << r.oddLines << " of " << r.lines << " grid lines cross the mesh an odd number of times: its surfaces overlap or "
-    << "pass through each other (" << m.boundaryEdges << " boundary edges, " << m.nonManifoldEdges << " non-manifold edges, "
-    << m.components << " components), so ray parity cannot tell inside from outside there. Repair the mesh, "
+    << "pass through each other (" << m.boundaryEdges << " boundary edges, " << m.nonManifoldEdges
+    << " non-manifold edges, " << m.components
+    << " components), so ray parity cannot tell inside from outside there. Repair the mesh, "
     << "or clip with the segment's label map instead.";
   throw MeshSignError(s.str());
 }
@@ -153,8 +154,8 @@ size_t fillDistances(const cgal::MeshQuery& query, const Grid& grid, const std::
 
 }  // namespace
 
-SignedDistanceVolume meshSignedDistance(const TriangleMesh& mesh, const Grid& grid,
-                                        const MeshDistanceOptions& options, MeshDistanceReport* report) {
+SignedDistanceVolume meshSignedDistance(const TriangleMesh& mesh, const Grid& grid, const MeshDistanceOptions& options,
+                                        MeshDistanceReport* report) {
   MeshDistanceReport local;
   MeshDistanceReport& r = report ? *report : local;
   r = MeshDistanceReport{};

@@ -23,12 +23,12 @@ namespace incise {
 struct MeshDistanceOptions {
   double bandVoxels = 3.0;  // <= 0: exact distances everywhere
   int threads = 0;
-  int maxRetries = 8;       // perturbed shots per degenerate line
+  int maxRetries = 8;  // perturbed shots per degenerate line
 };
 
 struct MeshDistanceReport {
   size_t triangles = 0;
-  size_t bandVoxels = 0;         // voxels whose distance was computed exactly
+  size_t bandVoxels = 0;  // voxels whose distance was computed exactly
   size_t lines = 0, retriedLines = 0, oddLines = 0;
   double bandMm = 0.0;
   std::string describe() const;
@@ -40,8 +40,7 @@ class MeshSignError : public std::runtime_error {
 };
 
 SignedDistanceVolume meshSignedDistance(const TriangleMesh& mesh, const Grid& grid,
-                                        const MeshDistanceOptions& options = {},
-                                        MeshDistanceReport* report = nullptr);
+                                        const MeshDistanceOptions& options = {}, MeshDistanceReport* report = nullptr);
 
 // An axis-aligned grid with isotropic `spacingMm` covering the mesh's bounds plus `marginMm`.
 Grid gridAroundMesh(const TriangleMesh& mesh, double spacingMm, double marginMm);

@@ -36,8 +36,8 @@ RepairedMesh repairMesh(const TriangleMesh& mesh, const RepairOptions& options) 
   r.reoriented = s.reversed || r.before.inconsistentEdges > 0 || (s.orientedToBoundVolume && r.before.signedVolume < 0);
 
   const MeshReport& a = r.after;
-  r.usableForDepthClipping = a.triangles > 0 && a.closed() && a.consistentlyOriented() &&
-                             a.degenerateTriangles == 0 && a.signedVolume > 0.0;
+  r.usableForDepthClipping =
+      a.triangles > 0 && a.closed() && a.consistentlyOriented() && a.degenerateTriangles == 0 && a.signedVolume > 0.0;
   std::ostringstream m;
   bool any = false;
   auto did = [&](size_t n, const char* what) {
@@ -61,15 +61,15 @@ RepairedMesh repairMesh(const TriangleMesh& mesh, const RepairOptions& options) 
   }
   if (any) m << ". ";
   if (r.usableForDepthClipping) {
-    m << "closed 2-manifold, outward, " << a.components << " component" << (a.components == 1 ? "" : "s")
-      << ", volume " << a.signedVolume << " mm^3";
+    m << "closed 2-manifold, outward, " << a.components << " component" << (a.components == 1 ? "" : "s") << ", volume "
+      << a.signedVolume << " mm^3";
     if (r.selfIntersections > 0)
       m << "; warning: " << r.selfIntersections
         << " self-intersecting face pairs (depth clipping may show artifacts where the surface crosses itself)";
   } else {
     m << "not usable for depth-based clipping: " << a.boundaryEdges << " boundary edges, " << a.nonManifoldEdges
-      << " non-manifold edges, " << a.inconsistentEdges << " inconsistently oriented edges, "
-      << a.degenerateTriangles << " degenerate triangles, " << a.components << " components remain after repair";
+      << " non-manifold edges, " << a.inconsistentEdges << " inconsistently oriented edges, " << a.degenerateTriangles
+      << " degenerate triangles, " << a.components << " components remain after repair";
     if (!(a.signedVolume > 0.0)) m << ", enclosed volume " << a.signedVolume << " mm^3";
     if (r.holesLeft > 0)
       m << "; " << r.holesLeft << " hole" << (r.holesLeft == 1 ? "" : "s") << " could not be closed (largest "

@@ -24,14 +24,14 @@ struct RepairOptions {
 };
 
 struct RepairReport {
-  MeshReport before, after;       // edge-counting facts (io/triangle_mesh.h)
+  MeshReport before, after;  // edge-counting facts (io/triangle_mesh.h)
   size_t verticesMerged = 0, trianglesRemoved = 0, verticesSplit = 0, degenerateRemoved = 0;
   size_t edgesStitched = 0, holesFilled = 0, trianglesAdded = 0, holesLeft = 0, largestHoleLeft = 0;
-  size_t selfIntersections = 0;   // intersecting face pairs after repair
+  size_t selfIntersections = 0;  // intersecting face pairs after repair
   bool selfIntersectionsSearched = false;
-  bool reoriented = false;         // orientation changed to face outward
+  bool reoriented = false;  // orientation changed to face outward
   bool usableForDepthClipping = false;
-  std::string message;             // one paragraph: what was done, what is wrong, what to do
+  std::string message;  // one paragraph: what was done, what is wrong, what to do
 };
 
 struct RepairedMesh {

@@ -10,8 +10,7 @@
 namespace incise {
 
 const std::vector<std::string>& phantomNames() {
-  static const std::vector<std::string> names = {"fig9", "segmentation", "segmentation-aniso",
-                                                 "segmentation-oblique"};
+  static const std::vector<std::string> names = {"fig9", "segmentation", "segmentation-aniso", "segmentation-oblique"};
   return names;
 }
 
@@ -39,8 +38,9 @@ Grid centredGrid(glm::ivec3 dims, glm::dvec3 spacing, glm::dmat3 dir = glm::dmat
 Phantom fig9(int n) {
   Phantom p;
   p.name = "fig9";
-  p.description = "the paper's Fig. 9 test cube: piecewise linear values along the vertical (S) axis, "
-                  "value 1 on the outer voxel layer";
+  p.description =
+      "the paper's Fig. 9 test cube: piecewise linear values along the vertical (S) axis, "
+      "value 1 on the outer voxel layer";
   Grid g = centredGrid(glm::ivec3(n), glm::dvec3(1.0));
   std::vector<float> v(g.voxelCount());
   for (int k = 0; k < n; ++k)
@@ -72,9 +72,8 @@ std::vector<PhantomSegment> segmentationAnatomy(double voxelMm) {
   segs.push_back({2, "liver", [liver](const glm::dvec3& p) { return liver.sdf(p); }});
   segs.push_back({3, "kidney", [kidney](const glm::dvec3& p) { return kidney.sdf(p); }});
   segs.push_back({4, "bowel", [bowel](const glm::dvec3& p) { return bowel.sdf(p); }});
-  segs.push_back({5, "capsule", [capsule, shellHalf](const glm::dvec3& p) {
-                    return std::abs(capsule.sdf(p)) - shellHalf;
-                  }});
+  segs.push_back(
+      {5, "capsule", [capsule, shellHalf](const glm::dvec3& p) { return std::abs(capsule.sdf(p)) - shellHalf; }});
   // One voxel: a cube of one voxel's size (on the isotropic grid) around `nodule`.
   const S nod = S::box(nodule, glm::dvec3(0.5 * voxelMm));
   segs.push_back({6, "nodule", [nod](const glm::dvec3& p) { return nod.sdf(p); }});
@@ -84,8 +83,9 @@ std::vector<PhantomSegment> segmentationAnatomy(double voxelMm) {
 Phantom segmentation(const std::string& name, glm::ivec3 dims, glm::dvec3 spacing, glm::dmat3 dir) {
   Phantom p;
   p.name = name;
-  p.description = "segmentation phantom: a body (cylinder) with a liver (sphere), a kidney (box), "
-                  "bowel (torus), a 3 mm capsule (thin spherical shell) and a one-voxel nodule";
+  p.description =
+      "segmentation phantom: a body (cylinder) with a liver (sphere), a kidney (box), "
+      "bowel (torus), a 3 mm capsule (thin spherical shell) and a one-voxel nodule";
   Grid g = centredGrid(dims, spacing, dir);
   // Snap the grid so a voxel centre sits on the nodule's centre (the one-voxel segment).
   const glm::dvec3 nodule(40.0, -40.0, -40.0);
@@ -97,7 +97,7 @@ Phantom segmentation(const std::string& name, glm::ivec3 dims, glm::dvec3 spacin
   LabelMap lm;
   lm.grid = g;
   lm.labels.assign(g.voxelCount(), 0);
-  const std::array<uint8_t, 3> colours[] = {{0, 0, 0},     {230, 190, 160}, {170, 60, 50},  {220, 160, 60},
+  const std::array<uint8_t, 3> colours[] = {{0, 0, 0},       {230, 190, 160}, {170, 60, 50}, {220, 160, 60},
                                             {210, 120, 140}, {90, 160, 220},  {250, 250, 80}};
   for (const auto& s : p.segments) lm.table[s.label] = LabelInfo{s.name, colours[s.label]};
   for (int k = 0; k < dims.z; ++k)
@@ -140,8 +140,7 @@ Phantom makePhantom(const std::string& name, int size) {
     const glm::ivec3 dims(glm::round(glm::dvec3(160.0) / spacing));
     return segmentation(name, dims, spacing, glm::dmat3(1.0));
   }
-  if (name == "segmentation-oblique")
-    return segmentation(name, glm::ivec3(n), glm::dvec3(mm), tilt(20.0, 15.0));
+  if (name == "segmentation-oblique") return segmentation(name, glm::ivec3(n), glm::dvec3(mm), tilt(20.0, 15.0));
   std::string known;
   for (const auto& k : phantomNames()) known += (known.empty() ? "" : ", ") + k;
   throw std::invalid_argument("unknown phantom '" + name + "'; expected one of: " + known);

@@ -11,10 +11,14 @@ namespace incise {
 
 const char* sdfStorageName(SdfStorage s) {
   switch (s) {
-    case SdfStorage::Unorm8: return "unorm8";
-    case SdfStorage::Unorm16: return "unorm16";
-    case SdfStorage::Float16: return "f16";
-    case SdfStorage::Float32: return "f32";
+    case SdfStorage::Unorm8:
+      return "unorm8";
+    case SdfStorage::Unorm16:
+      return "unorm16";
+    case SdfStorage::Float16:
+      return "f16";
+    case SdfStorage::Float32:
+      return "f32";
   }
   return "?";
 }
@@ -27,10 +31,14 @@ SdfStorage sdfStorageFromName(const std::string& name) {
 
 size_t sdfStorageBytes(SdfStorage s) {
   switch (s) {
-    case SdfStorage::Unorm8: return 1;
-    case SdfStorage::Unorm16: return 2;
-    case SdfStorage::Float16: return 2;
-    case SdfStorage::Float32: return 4;
+    case SdfStorage::Unorm8:
+      return 1;
+    case SdfStorage::Unorm16:
+      return 2;
+    case SdfStorage::Float16:
+      return 2;
+    case SdfStorage::Float32:
+      return 4;
   }
   return 4;
 }
@@ -110,7 +118,9 @@ PackedSdf packForGpu(const SignedDistanceVolume& sdf, SdfStorage format, double 
     const float d = sdf.distance[i];
     uint8_t* out = p.texels.data() + i * bytes;
     switch (format) {
-      case SdfStorage::Unorm8: out[0] = uint8_t(unorm(d, 255.0)); break;
+      case SdfStorage::Unorm8:
+        out[0] = uint8_t(unorm(d, 255.0));
+        break;
       case SdfStorage::Unorm16: {
         const uint16_t c = uint16_t(unorm(d, 65535.0));
         std::memcpy(out, &c, 2);
@@ -121,7 +131,9 @@ PackedSdf packForGpu(const SignedDistanceVolume& sdf, SdfStorage format, double 
         std::memcpy(out, &h, 2);
         break;
       }
-      case SdfStorage::Float32: std::memcpy(out, &d, 4); break;
+      case SdfStorage::Float32:
+        std::memcpy(out, &d, 4);
+        break;
     }
   }
   return p;
@@ -130,7 +142,8 @@ PackedSdf packForGpu(const SignedDistanceVolume& sdf, SdfStorage format, double 
 double unpackTexel(const PackedSdf& p, size_t index) {
   const uint8_t* in = p.texels.data() + index * sdfStorageBytes(p.format);
   switch (p.format) {
-    case SdfStorage::Unorm8: return (in[0] / 255.0 - 0.5) * 2.0 * p.range;
+    case SdfStorage::Unorm8:
+      return (in[0] / 255.0 - 0.5) * 2.0 * p.range;
     case SdfStorage::Unorm16: {
       uint16_t c;
       std::memcpy(&c, in, 2);

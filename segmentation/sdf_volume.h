@@ -31,7 +31,7 @@ size_t sdfStorageBytes(SdfStorage s);                    // bytes per texel
 
 struct SignedDistanceVolume {
   Grid grid;
-  std::vector<float> distance;  // grid.voxelCount() values, mm, < 0 inside
+  std::vector<float> distance;                            // grid.voxelCount() values, mm, < 0 inside
   double band = std::numeric_limits<double>::infinity();  // |d| clamped to this outside the band
 
   float at(int i, int j, int k) const { return distance[grid.linearIndex(i, j, k)]; }
@@ -57,7 +57,7 @@ struct SignedDistanceVolume {
 struct PackedSdf {
   SdfStorage format = SdfStorage::Float32;
   glm::ivec3 dims{0};
-  double range = 0.0;          // mm, the normalization range of Unorm formats
+  double range = 0.0;           // mm, the normalization range of Unorm formats
   std::vector<uint8_t> texels;  // dims product * sdfStorageBytes(format) bytes
 };
 PackedSdf packForGpu(const SignedDistanceVolume& sdf, SdfStorage format, double range);

@@ -86,8 +86,10 @@ TriangleMesh extractSmoothDecimate(const std::vector<uint8_t>& mask, glm::ivec3 
     // surface when smoothing would lose more than a third of the enclosed volume.
     const double before = std::abs(toMesh(pd).signedVolume());
     const double after = std::abs(toMesh(smoother->GetOutput()).signedVolume());
-    if (after >= (2.0 / 3.0) * before) pd = smoother->GetOutput();
-    else stats.smoothingSkipped = true;
+    if (after >= (2.0 / 3.0) * before)
+      pd = smoother->GetOutput();
+    else
+      stats.smoothingSkipped = true;
   }
 
   if (options.maxTriangles > 0 && size_t(pd->GetNumberOfPolys()) > options.maxTriangles) {

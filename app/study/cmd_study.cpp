@@ -56,8 +56,8 @@ struct ParsedArgs {
 };
 
 ParsedArgs parse(const std::vector<std::string>& args) {
-  static const std::set<std::string> valued = {"scene", "suite", "out", "target-error", "budget-ms", "frames",
-                                               "size", "context", "cache"};
+  static const std::set<std::string> valued = {"scene",  "suite", "out",     "target-error", "budget-ms",
+                                               "frames", "size",  "context", "cache"};
   static const std::set<std::string> switches = {"quick", "convergence", "no-cache", "help"};
   ParsedArgs a;
   for (size_t i = 0; i < args.size(); ++i) {
@@ -197,7 +197,8 @@ int runStudy(const std::vector<std::string>& args) {
     if (opt.context != "osmesa" && opt.context != "egl")
       throw StudyUsageError("--context: expected osmesa or egl, got '" + opt.context + "'");
     if (!a.has("no-cache"))
-      opt.cacheDir = a.values.count("cache") ? std::filesystem::path(a.values.at("cache")) : GeometryCache::defaultDirectory();
+      opt.cacheDir =
+          a.values.count("cache") ? std::filesystem::path(a.values.at("cache")) : GeometryCache::defaultDirectory();
     opt.progress = true;
     const std::filesystem::path out = a.values.at("out");
 

@@ -122,7 +122,8 @@ ImageRGBA differenceHeatMap(const ImageRGBA& image, const ImageRGBA& reference, 
   out.rgba.assign(image.rgba.size(), 1.0f);
   for (size_t p = 0; p < size_t(image.width) * image.height; ++p) {
     double worst = 0.0;
-    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(double(image.rgba[p * 4 + c]) - reference.rgba[p * 4 + c]));
+    for (int c = 0; c < 3; ++c)
+      worst = std::max(worst, std::abs(double(image.rgba[p * 4 + c]) - reference.rgba[p * 4 + c]));
     const double t = std::isfinite(worst) ? std::clamp(worst / fullScale, 0.0, 1.0) : 1.0;
     // black -> red -> yellow -> white
     out.rgba[p * 4 + 0] = float(std::clamp(3.0 * t, 0.0, 1.0));

@@ -37,10 +37,14 @@ std::string mdCell(std::string s) {
 
 const char* modelName(ClipSurfaceModel m) {
   switch (m) {
-    case ClipSurfaceModel::None: return "none";
-    case ClipSurfaceModel::Skin: return "skin";
-    case ClipSurfaceModel::Impregnation: return "impregnation";
-    case ClipSurfaceModel::Surface: return "surface";
+    case ClipSurfaceModel::None:
+      return "none";
+    case ClipSurfaceModel::Skin:
+      return "skin";
+    case ClipSurfaceModel::Impregnation:
+      return "impregnation";
+    case ClipSurfaceModel::Surface:
+      return "surface";
   }
   return "?";
 }
@@ -85,7 +89,8 @@ std::string csv(const StudyResult& r) {
       << fmt(m.over1of255) << "," << fmt(m.ssim, "%.6f") << ",";
     std::string note;
     if (w.capHitPixels > 0) note = std::to_string(w.capHitPixels) + " pixels hit the peel-layer cap";
-    if (w.total.nonFinite > 0) note += (note.empty() ? "" : "; ") + std::to_string(w.total.nonFinite) + " non-finite pixels";
+    if (w.total.nonFinite > 0)
+      note += (note.empty() ? "" : "; ") + std::to_string(w.total.nonFinite) + " non-finite pixels";
     o << csvCell(note) << "\n";
   }
   return o.str();
@@ -95,10 +100,12 @@ std::string markdown(const StudyResult& r) {
   std::ostringstream o;
   o << "# Accuracy study: " << r.sceneName << "\n\n";
   o << "**Recommendation**: " << r.recommendation << ".\n\n";
-  o << "- Device: " << r.device << "; timing: " << r.timing << ". Frame times on a shared, loaded machine are upper bounds.\n";
+  o << "- Device: " << r.device << "; timing: " << r.timing
+    << ". Frame times on a shared, loaded machine are upper bounds.\n";
   o << "- Setup: " << r.setupNote << ".\n";
   o << "- Scene's own setting: `" << r.scene.label() << "` (variant `" << r.baseVariant << "`).\n";
-  o << "- Total error: against the CPU reference with the exact clip geometry (shapes in closed form, meshes and segment "
+  o << "- Total error: against the CPU reference with the exact clip geometry (shapes in closed form, meshes and "
+       "segment "
        "meshes intersected exactly) at dx = "
     << fmt(r.fineStepMm) << " mm, at the scene's size (smaller images resampled bilinearly).\n";
   o << "- Implementation error: against the CPU reference evaluating the same representation at the same dx and "
@@ -106,12 +113,13 @@ std::string markdown(const StudyResult& r) {
   o << "- Errors over RGB in [0, 1]: RMSE, max, 99th percentile of the per-pixel largest channel error, PSNR, the "
        "fraction of pixels off by more than 1/255, SSIM of the luminance (7x7).\n";
   o << "- Texture memory is an estimate from the textures the variant allocates (the render report has no figure).\n";
-  o << "- Wall time of the study: " << fmt(r.wallSeconds, "%.1f") << " s (CPU references " << fmt(r.referenceSeconds, "%.1f")
-    << " s, clip resources " << fmt(r.resolveSeconds, "%.1f") << " s, feature costs " << fmt(r.featureSeconds, "%.1f")
-    << " s, the rest the GL sweep).\n\n";
+  o << "- Wall time of the study: " << fmt(r.wallSeconds, "%.1f") << " s (CPU references "
+    << fmt(r.referenceSeconds, "%.1f") << " s, clip resources " << fmt(r.resolveSeconds, "%.1f") << " s, feature costs "
+    << fmt(r.featureSeconds, "%.1f") << " s, the rest the GL sweep).\n\n";
   o << "![error against time](error-vs-time.png)\n\n";
 
-  o << "## Pareto front (scene's look)\n\n| # | setting | frame ms | total RMSE | PSNR dB | SSIM |\n|---|---|---|---|---|---|\n";
+  o << "## Pareto front (scene's look)\n\n| # | setting | frame ms | total RMSE | PSNR dB | SSIM "
+       "|\n|---|---|---|---|---|---|\n";
   for (size_t i : r.front) {
     const Row& w = r.rows[i];
     o << "| " << i << " | " << w.label << " | " << fmt(w.medianMs, "%.3g") << " | " << fmt(w.total.rmse) << " | "
@@ -121,7 +129,8 @@ std::string markdown(const StudyResult& r) {
        "first); bottom: the largest channel difference from the reference (black 0, white "
     << kHeatScale << " and above).\n\n";
 
-  o << "## Every combination\n\n| # | setting | frame ms (min..max) | setup ms | tex MiB (est.) | layers | impl. RMSE | "
+  o << "## Every combination\n\n| # | setting | frame ms (min..max) | setup ms | tex MiB (est.) | layers | impl. RMSE "
+       "| "
        "total RMSE | max | p99 | PSNR dB | > 1/255 | SSIM |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (size_t i = 0; i < r.rows.size(); ++i) {
     const Row& w = r.rows[i];
@@ -146,13 +155,15 @@ std::string markdown(const StudyResult& r) {
       any = true;
     }
   if (!any) o << "- nothing\n";
-  o << "\n## What each effect costs at the scene's own setting\n\nEach feature bit of the variant key `" << r.baseVariant
-    << "` switched off once by the scene edit shown (medians of frames drawn with and without the bit alternately; --quick: 2 each).\n\n"
+  o << "\n## What each effect costs at the scene's own setting\n\nEach feature bit of the variant key `"
+    << r.baseVariant
+    << "` switched off once by the scene edit shown (medians of frames drawn with and without the bit alternately; "
+       "--quick: 2 each).\n\n"
        "| feature | switched off by | with ms | without ms | cost ms | note |\n|---|---|---|---|---|---|\n";
   for (const FeatureCost& f : r.featureCosts) {
     o << "| " << f.feature << " | " << mdCell(f.edit) << " | " << (f.measured ? fmt(f.withMs, "%.3g") : "-") << " | "
-      << (f.measured ? fmt(f.withoutMs, "%.3g") : "-") << " | " << (f.measured ? fmt(f.withMs - f.withoutMs, "%+.3g") : "-")
-      << " | " << mdCell(f.note) << " |\n";
+      << (f.measured ? fmt(f.withoutMs, "%.3g") : "-") << " | "
+      << (f.measured ? fmt(f.withMs - f.withoutMs, "%+.3g") : "-") << " | " << mdCell(f.note) << " |\n";
   }
   return o.str();
 }
@@ -212,7 +223,8 @@ void writeConvergence(const std::vector<ConvergencePoint>& points, const std::st
   std::filesystem::create_directories(dir);
   std::ostringstream o;
   o << "model,dx_mm,gl_rmse,reference_rmse\n";
-  for (const auto& p : points) o << p.model << "," << fmt(p.dx) << "," << fmt(p.glRmse, "%.6g") << "," << fmt(p.referenceRmse, "%.6g") << "\n";
+  for (const auto& p : points)
+    o << p.model << "," << fmt(p.dx) << "," << fmt(p.glRmse, "%.6g") << "," << fmt(p.referenceRmse, "%.6g") << "\n";
   writeText(dir / "convergence.csv", o.str());
   plotConvergence(points, sceneName, dir / "convergence.png", "pngcairo");
   plotConvergence(points, sceneName, dir / "convergence.svg", "svgcairo");

@@ -114,7 +114,8 @@ void plotErrorVsTime(const StudyResult& r, const std::filesystem::path& file, co
   pllab("frame time (ms, median)", "total RMSE against the exact geometry", "");
   plmtex("t", 2.2, 0.5, 0.5, ("incise study: " + r.sceneName).c_str());
   plschr(0, 0.6);
-  plmtex("t", 0.8, 0.5, 0.5, "blue: ray caster, red: slice renderer, grey: other clip-surface model; green: Pareto front");
+  plmtex("t", 0.8, 0.5, 0.5,
+         "blue: ray caster, red: slice renderer, grey: other clip-surface model; green: Pareto front");
   plschr(0, 0.8);
   // Points, labelled with their row number in study.csv / study.md.
   for (size_t i = 0; i < r.rows.size(); ++i) {

@@ -35,10 +35,14 @@ std::string num(double v) {
 
 const char* modelName(ClipSurfaceModel m) {
   switch (m) {
-    case ClipSurfaceModel::None: return "none";
-    case ClipSurfaceModel::Skin: return "skin";
-    case ClipSurfaceModel::Impregnation: return "impregnation";
-    case ClipSurfaceModel::Surface: return "surface";
+    case ClipSurfaceModel::None:
+      return "none";
+    case ClipSurfaceModel::Skin:
+      return "skin";
+    case ClipSurfaceModel::Impregnation:
+      return "impregnation";
+    case ClipSurfaceModel::Surface:
+      return "surface";
   }
   return "?";
 }
@@ -95,9 +99,9 @@ double textureMiB(const Scene& s, const VolumeData& data, VariantKey key, const 
   double bytes = voxels * 4.0 + kTransferTableSize * 16.0;  // R32F volume, RGBA32F table
   if (key.has(Feature::Tagging)) bytes += voxels * 4.0;     // R32I labels
   if (key.has(Feature::Shading) && key.has(Feature::GradientTexture)) bytes += voxels * 16.0;  // RGBA32F gradients
-  if (key.has(Feature::SmoothSegments)) bytes += voxels * 32.0;  // two RGBA32F distance textures
+  if (key.has(Feature::SmoothSegments)) bytes += voxels * 32.0;                // two RGBA32F distance textures
   if (res.gl.volume) bytes += double(res.gl.volume->grid.voxelCount()) * 4.0;  // R32F clip volume
-  bytes += px * (16.0 + 4.0);  // RGBA32F colour + 32F depth target
+  bytes += px * (16.0 + 4.0);                                                  // RGBA32F colour + 32F depth target
   if (usesPeelCap(s.clip.technique) && s.clip.enabled())
     bytes += px * (8.0 + 16.0) * s.clip.maxPeelLayers + px * 20.0;  // RG32F + RGBA32F layer arrays, scratch
   return bytes / (1024.0 * 1024.0);
@@ -155,7 +159,8 @@ struct FeatureEdit {
 };
 const std::vector<FeatureEdit>& featureEdits() {
   static const std::vector<FeatureEdit> e = {
-      {Feature::Orthographic, "camera.projection: perspective", [](Scene& s) { s.camera.projection = Projection::Perspective; }},
+      {Feature::Orthographic, "camera.projection: perspective",
+       [](Scene& s) { s.camera.projection = Projection::Perspective; }},
       {Feature::Clip, "clip.technique: none", [](Scene& s) { s.clip.technique = ClipTechnique::None; }},
       {Feature::ClipAnalytic, "clip.technique: none", [](Scene& s) { s.clip.technique = ClipTechnique::None; }},
       {Feature::ClipDepth, "clip.technique: none", [](Scene& s) { s.clip.technique = ClipTechnique::None; }},
@@ -164,15 +169,19 @@ const std::vector<FeatureEdit>& featureEdits() {
       {Feature::Shading, "shading.enabled: false", [](Scene& s) { s.shading.enabled = false; }},
       {Feature::GradientTexture, "shading.precomputed_gradients: false (on the fly)",
        [](Scene& s) { s.shading.precomputedGradients = false; }},
-      {Feature::ClipSkin, "shading.clip_surface: none", [](Scene& s) { s.shading.clipSurface = ClipSurfaceModel::None; }},
+      {Feature::ClipSkin, "shading.clip_surface: none",
+       [](Scene& s) { s.shading.clipSurface = ClipSurfaceModel::None; }},
       {Feature::ClipImpregnation, "shading.clip_surface: none",
        [](Scene& s) { s.shading.clipSurface = ClipSurfaceModel::None; }},
-      {Feature::ClipSurface, "shading.clip_surface: none", [](Scene& s) { s.shading.clipSurface = ClipSurfaceModel::None; }},
-      {Feature::Tagging, "segments: none", [](Scene& s) {
+      {Feature::ClipSurface, "shading.clip_surface: none",
+       [](Scene& s) { s.shading.clipSurface = ClipSurfaceModel::None; }},
+      {Feature::Tagging, "segments: none",
+       [](Scene& s) {
          s.segments.clear();
          s.smoothSegmentBoundaries = false;
        }},
-      {Feature::SmoothSegments, "smooth_segment_boundaries: false", [](Scene& s) { s.smoothSegmentBoundaries = false; }},
+      {Feature::SmoothSegments, "smooth_segment_boundaries: false",
+       [](Scene& s) { s.smoothSegmentBoundaries = false; }},
       {Feature::GradientOpacity, "shading.gradient_opacity_modulation: false",
        [](Scene& s) { s.shading.gradientOpacityModulation = false; }},
   };
@@ -248,7 +257,8 @@ Setting sceneSetting(const Scene& scene, const VolumeData& data) {
   return st;
 }
 
-ImplementationReference sameRepresentationReference(const Scene& scene, const VolumeData& data, const ClipResources& clip) {
+ImplementationReference sameRepresentationReference(const Scene& scene, const VolumeData& data,
+                                                    const ClipResources& clip) {
   ImplementationReference r;
   const ClipTechnique t = scene.clip.enabled() ? scene.clip.technique : ClipTechnique::None;
   if (scene.render.renderer == RendererChoice::Slice) {
@@ -344,7 +354,8 @@ std::string recommendationLine(const std::vector<Row>& rows, double targetError,
   return out + b;
 }
 
-StudyResult runStudy(const Scene& scene, const VolumeData& data, const std::string& sceneName, const StudyOptions& opt) {
+StudyResult runStudy(const Scene& scene, const VolumeData& data, const std::string& sceneName,
+                     const StudyOptions& opt) {
   const auto wall = Clock::now();
   StudyResult result;
   result.sceneName = sceneName;
@@ -373,8 +384,9 @@ StudyResult runStudy(const Scene& scene, const VolumeData& data, const std::stri
   const bool clipped = scene.clip.enabled();
   std::vector<double> steps = {base.stepMm * 2, base.stepMm};
   if (!opt.quick) steps.push_back(base.stepMm / 2);
-  const double baseSpacing = clipped && scene.clip.objects.front().sdfSpacingMm > 0 ? scene.clip.objects.front().sdfSpacingMm
-                                                                                     : dataSpacing(data);
+  const double baseSpacing = clipped && scene.clip.objects.front().sdfSpacingMm > 0
+                                 ? scene.clip.objects.front().sdfSpacingMm
+                                 : dataSpacing(data);
   std::vector<double> spacings = {baseSpacing};
   if (!opt.quick) spacings = {baseSpacing * 2, baseSpacing};
   std::vector<int> caps = {scene.clip.maxPeelLayers};
@@ -385,7 +397,8 @@ StudyResult runStudy(const Scene& scene, const VolumeData& data, const std::stri
   if (!opt.quick && scene.shading.enabled) gradients = {true, false};
   std::vector<ClipSurfaceModel> models = {base.clipSurface};
   if (!opt.quick && scene.shading.enabled && clipped)
-    models = {ClipSurfaceModel::None, ClipSurfaceModel::Skin, ClipSurfaceModel::Impregnation, ClipSurfaceModel::Surface};
+    models = {ClipSurfaceModel::None, ClipSurfaceModel::Skin, ClipSurfaceModel::Impregnation,
+              ClipSurfaceModel::Surface};
   std::vector<std::pair<int, int>> sizes = {{base.width, base.height}};
   if (!opt.quick && base.width >= 32 && base.height >= 32) sizes.push_back({base.width / 2, base.height / 2});
 
@@ -545,16 +558,20 @@ StudyResult runStudy(const Scene& scene, const VolumeData& data, const std::stri
           it = implRefs.emplace(row.label, opt.implementationReference(s, data, r.res)).first;
           result.referenceSeconds += msSince(t0) / 1000.0;
         }
-        if (it->second.image) row.implementation = compareImages(row.image, *it->second.image);
-        else row.implementationNote = it->second.unavailable;
+        if (it->second.image)
+          row.implementation = compareImages(row.image, *it->second.image);
+        else
+          row.implementationNote = it->second.unavailable;
       } catch (const std::invalid_argument& e) {
         row.refusal = e.what();
       } catch (const InputError& e) {
         row.refusal = e.what();
       }
       if (!row.drawn) {
-        if (sameSetting(st, v.front())) pairRefusal = row.refusal;
-        else if (row.refusal == pairRefusal) continue;
+        if (sameSetting(st, v.front()))
+          pairRefusal = row.refusal;
+        else if (row.refusal == pairRefusal)
+          continue;
       }
       result.rows.push_back(std::move(row));
     }
@@ -639,8 +656,9 @@ StudyResult runStudy(const Scene& scene, const VolumeData& data, const std::stri
   return result;
 }
 
-std::vector<ConvergencePoint> runConvergence(const Scene& scene, const VolumeData& data, const std::vector<double>& steps,
-                                             const std::string& context, bool progressOn) {
+std::vector<ConvergencePoint> runConvergence(const Scene& scene, const VolumeData& data,
+                                             const std::vector<double>& steps, const std::string& context,
+                                             bool progressOn) {
   if (steps.empty()) throw std::invalid_argument("convergence: no steps");
   auto ctx = gl::createContext(gl::backendFromName(context), 16, 16);
   const double fine = *std::min_element(steps.begin(), steps.end()) / 4.0;

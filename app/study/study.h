@@ -60,13 +60,13 @@ ImplementationReference sameRepresentationReference(const Scene& scene, const Vo
                                                     const ClipResources& clip);
 
 struct StudyOptions {
-  bool quick = false;              // coarse sweep: two steps, the scene's other settings
-  int frames = 0;                  // timed frames per combination after one warm-up (0: 5, quick 3)
+  bool quick = false;                 // coarse sweep: two steps, the scene's other settings
+  int frames = 0;                     // timed frames per combination after one warm-up (0: 5, quick 3)
   std::optional<double> targetError;  // RMSE for the recommendation (default 0.01)
   std::optional<double> budgetMs;     // frame budget for the recommendation (default: the scene's own setting's time)
-  std::string context = "osmesa";  // offscreen GL context: osmesa | egl
-  std::filesystem::path cacheDir;  // segment-mesh cache (empty: none)
-  bool progress = false;           // draw a progress bar on stderr
+  std::string context = "osmesa";     // offscreen GL context: osmesa | egl
+  std::filesystem::path cacheDir;     // segment-mesh cache (empty: none)
+  bool progress = false;              // draw a progress bar on stderr
   ImplementationReferenceFn implementationReference = sameRepresentationReference;
 };
 
@@ -74,39 +74,39 @@ struct Row {
   Setting setting;
   std::string label;
   bool drawn = false;
-  std::string refusal;  // the renderer's message when not drawn
+  std::string refusal;    // the renderer's message when not drawn
   bool sceneLook = true;  // same shading and clip-surface model as the scene (on the Pareto front)
   bool sceneSetting = false;
   // Timing: medians of `frames` frames after a warm-up (glFinish + CPU clock, the render report).
   int frames = 0;
   double medianMs = 0, minMs = 0, maxMs = 0;
-  double setupMs = 0;    // clip resources (meshes, clip volumes) + the first frame's uploads and program builds
-  double textureMiB = 0; // estimated from the textures the variant needs (the report has no figure)
+  double setupMs = 0;     // clip resources (meshes, clip volumes) + the first frame's uploads and program builds
+  double textureMiB = 0;  // estimated from the textures the variant needs (the report has no figure)
   std::string variant;
   int peelLayers = 0;
   long capHitPixels = 0;
-  ErrorMetrics total;                  // against the exact geometry at the fine step (scene size)
+  ErrorMetrics total;  // against the exact geometry at the fine step (scene size)
   std::optional<ErrorMetrics> implementation;
-  std::string implementationNote;      // "n/a (...)" when there is none
-  ImageRGBA image;                     // the rendering (its own size)
+  std::string implementationNote;  // "n/a (...)" when there is none
+  ImageRGBA image;                 // the rendering (its own size)
 };
 
 struct FeatureCost {
   std::string feature;  // the variant-key bit
   std::string edit;     // the scene edit that switches it off
   double withMs = 0, withoutMs = 0;
-  std::string note;     // bits the edit dropped too, or why it could not be measured
+  std::string note;  // bits the edit dropped too, or why it could not be measured
   bool measured = false;
 };
 
 struct StudyResult {
   std::string sceneName;
   std::string device;
-  std::string timing;        // how frames were timed
-  std::string setupNote;     // what the setup column holds (cold or warm renderers)
+  std::string timing;     // how frames were timed
+  std::string setupNote;  // what the setup column holds (cold or warm renderers)
   double fineStepMm = 0;
-  Setting scene;             // the scene's own setting
-  std::string baseVariant;   // its variant key
+  Setting scene;            // the scene's own setting
+  std::string baseVariant;  // its variant key
   std::vector<Row> rows;
   std::vector<FeatureCost> featureCosts;
   std::vector<size_t> front;  // Pareto front (indices into rows), time increasing, error decreasing
@@ -119,7 +119,8 @@ struct StudyResult {
 };
 
 // Runs the sweep. Needs no current GL context (makes its own offscreen one).
-StudyResult runStudy(const Scene& scene, const VolumeData& data, const std::string& sceneName, const StudyOptions& options);
+StudyResult runStudy(const Scene& scene, const VolumeData& data, const std::string& sceneName,
+                     const StudyOptions& options);
 
 // Drawn rows of the scene's look, sorted by time, each more accurate (total RMSE) than all
 // faster ones.
@@ -136,8 +137,9 @@ struct ConvergencePoint {
   double dx = 0;
   double glRmse = 0, referenceRmse = 0;
 };
-std::vector<ConvergencePoint> runConvergence(const Scene& scene, const VolumeData& data, const std::vector<double>& steps,
-                                             const std::string& context, bool progress);
+std::vector<ConvergencePoint> runConvergence(const Scene& scene, const VolumeData& data,
+                                             const std::vector<double>& steps, const std::string& context,
+                                             bool progress);
 // DIR/convergence.csv, convergence.png/.svg
 void writeConvergence(const std::vector<ConvergencePoint>& points, const std::string& sceneName,
                       const std::filesystem::path& dir);

@@ -111,9 +111,8 @@ void Canvas::image(GLuint tex, double x, double y, double w, double h, bool topR
   g.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, nearest ? GL_NEAREST : GL_LINEAR);
   const float v0 = topRowFirst ? 0.f : 1.f, v1 = topRowFirst ? 1.f : 0.f;
   const float X0 = float(x), Y0 = float(y), X1 = float(x + w), Y1 = float(y + h);
-  const std::vector<Vertex> q = {{X0, Y0, 0, v0, 1, 1, 1, 1}, {X1, Y0, 1, v0, 1, 1, 1, 1},
-                                 {X1, Y1, 1, v1, 1, 1, 1, 1}, {X0, Y0, 0, v0, 1, 1, 1, 1},
-                                 {X1, Y1, 1, v1, 1, 1, 1, 1}, {X0, Y1, 0, v1, 1, 1, 1, 1}};
+  const std::vector<Vertex> q = {{X0, Y0, 0, v0, 1, 1, 1, 1}, {X1, Y0, 1, v0, 1, 1, 1, 1}, {X1, Y1, 1, v1, 1, 1, 1, 1},
+                                 {X0, Y0, 0, v0, 1, 1, 1, 1}, {X1, Y1, 1, v1, 1, 1, 1, 1}, {X0, Y1, 0, v1, 1, 1, 1, 1}};
   g.glDisable(GL_BLEND);
   draw(q, GL_TRIANGLES, 1, tex);
 }
@@ -132,7 +131,8 @@ void Canvas::line(glm::dvec2 a, glm::dvec2 b, const glm::vec4& c) {
 void Canvas::circle(glm::dvec2 centre, double radius, const glm::vec4& c, int segments) {
   for (int i = 0; i < segments; ++i) {
     const double a0 = 2.0 * std::numbers::pi * i / segments, a1 = 2.0 * std::numbers::pi * (i + 1) / segments;
-    line(centre + radius * glm::dvec2(std::cos(a0), std::sin(a0)), centre + radius * glm::dvec2(std::cos(a1), std::sin(a1)), c);
+    line(centre + radius * glm::dvec2(std::cos(a0), std::sin(a0)),
+         centre + radius * glm::dvec2(std::cos(a1), std::sin(a1)), c);
   }
 }
 
@@ -152,7 +152,8 @@ double Canvas::text(double x, double y, const std::string& utf8, const glm::vec4
     if (gl.w > 0 && gl.h > 0) {
       const float X0 = float(std::round(x) + gl.bearingX), Y0 = float(std::round(y) - gl.bearingY);
       const float X1 = X0 + float(gl.w), Y1 = Y0 + float(gl.h);
-      const float u0 = float(gl.x) * iw, v0 = float(gl.y) * ih, u1 = float(gl.x + gl.w) * iw, v1 = float(gl.y + gl.h) * ih;
+      const float u0 = float(gl.x) * iw, v0 = float(gl.y) * ih, u1 = float(gl.x + gl.w) * iw,
+                  v1 = float(gl.y + gl.h) * ih;
       const Vertex q[6] = {{X0, Y0, u0, v0, c.r, c.g, c.b, c.a}, {X1, Y0, u1, v0, c.r, c.g, c.b, c.a},
                            {X1, Y1, u1, v1, c.r, c.g, c.b, c.a}, {X0, Y0, u0, v0, c.r, c.g, c.b, c.a},
                            {X1, Y1, u1, v1, c.r, c.g, c.b, c.a}, {X0, Y1, u0, v1, c.r, c.g, c.b, c.a}};

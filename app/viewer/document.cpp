@@ -195,9 +195,15 @@ void Document::setVisibility(int label, SegmentVisibility v) {
 
 void Document::cycleVisibility(int label) {
   switch (visibilityOf(label)) {
-    case SegmentVisibility::Shown: setVisibility(label, SegmentVisibility::Ghosted); break;
-    case SegmentVisibility::Ghosted: setVisibility(label, SegmentVisibility::Clipped); break;
-    case SegmentVisibility::Clipped: setVisibility(label, SegmentVisibility::Shown); break;
+    case SegmentVisibility::Shown:
+      setVisibility(label, SegmentVisibility::Ghosted);
+      break;
+    case SegmentVisibility::Ghosted:
+      setVisibility(label, SegmentVisibility::Clipped);
+      break;
+    case SegmentVisibility::Clipped:
+      setVisibility(label, SegmentVisibility::Shown);
+      break;
   }
 }
 
@@ -217,11 +223,21 @@ void Document::clipWithShape(ShapeKind kind, const glm::dvec3& centre, double si
   // voxel techniques voxelize the unposed shape over the data's grid.
   ClipShape s;
   switch (kind) {
-    case ShapeKind::Sphere: s = ClipShape::sphere(centre, 0.5 * size); break;
-    case ShapeKind::Box: s = ClipShape::box(centre, glm::dvec3(0.35 * size), rotation); break;
-    case ShapeKind::Cylinder: s = ClipShape::cylinder(centre, 0.3 * size, 0.6 * size, rotation); break;
-    case ShapeKind::HalfSpace: s = ClipShape::halfSpace(centre, rotation[2]); break;
-    case ShapeKind::Torus: s = ClipShape::torus(centre, 0.4 * size, 0.12 * size, rotation); break;
+    case ShapeKind::Sphere:
+      s = ClipShape::sphere(centre, 0.5 * size);
+      break;
+    case ShapeKind::Box:
+      s = ClipShape::box(centre, glm::dvec3(0.35 * size), rotation);
+      break;
+    case ShapeKind::Cylinder:
+      s = ClipShape::cylinder(centre, 0.3 * size, 0.6 * size, rotation);
+      break;
+    case ShapeKind::HalfSpace:
+      s = ClipShape::halfSpace(centre, rotation[2]);
+      break;
+    case ShapeKind::Torus:
+      s = ClipShape::torus(centre, 0.4 * size, 0.12 * size, rotation);
+      break;
   }
   ClipObject o;
   o.shape = s;

@@ -90,12 +90,13 @@ class Document {
 
   // Segment edits (labels of the scene's label map).
   SegmentVisibility visibilityOf(int label) const;
-  void cycleVisibility(int label);                       // shown -> ghosted -> cut away -> shown
+  void cycleVisibility(int label);  // shown -> ghosted -> cut away -> shown
   void setVisibility(int label, SegmentVisibility v);
   // The segments become one clip object (replacing the clip objects), technique `t`.
   void clipWithSegments(const std::vector<int>& labels, ClipMode mode, ClipTechnique t);
   // A procedural shape at `centre` sized to `sizeMm` becomes the clip object.
-  void clipWithShape(ShapeKind kind, const glm::dvec3& centre, double sizeMm, const glm::dmat3& rotation, ClipTechnique t);
+  void clipWithShape(ShapeKind kind, const glm::dvec3& centre, double sizeMm, const glm::dmat3& rotation,
+                     ClipTechnique t);
   void clipWithMesh(const std::string& path, ClipTechnique t);
 
   // World centre of clip object `i` (shape centre or segment centroid, posed).

@@ -28,23 +28,40 @@ const std::map<std::string, int>& keyTable() {
     for (int i = 1; i <= 12; ++i) t[std::string("F").append(std::to_string(i))] = GLFW_KEY_F1 + i - 1;
     for (int i = 0; i <= 9; ++i) t[std::string("KP_").append(std::to_string(i))] = GLFW_KEY_KP_0 + i;
     const std::pair<const char*, int> named[] = {
-        {"SPACE", GLFW_KEY_SPACE},         {"ESCAPE", GLFW_KEY_ESCAPE},
-        {"ENTER", GLFW_KEY_ENTER},         {"TAB", GLFW_KEY_TAB},
-        {"BACKSPACE", GLFW_KEY_BACKSPACE}, {"INSERT", GLFW_KEY_INSERT},
-        {"DELETE", GLFW_KEY_DELETE},       {"RIGHT", GLFW_KEY_RIGHT},
-        {"LEFT", GLFW_KEY_LEFT},           {"DOWN", GLFW_KEY_DOWN},
-        {"UP", GLFW_KEY_UP},               {"PAGE_UP", GLFW_KEY_PAGE_UP},
-        {"PAGE_DOWN", GLFW_KEY_PAGE_DOWN}, {"HOME", GLFW_KEY_HOME},
-        {"END", GLFW_KEY_END},             {"LEFT_BRACKET", GLFW_KEY_LEFT_BRACKET},
-        {"RIGHT_BRACKET", GLFW_KEY_RIGHT_BRACKET}, {"MINUS", GLFW_KEY_MINUS},
-        {"EQUAL", GLFW_KEY_EQUAL},         {"COMMA", GLFW_KEY_COMMA},
-        {"PERIOD", GLFW_KEY_PERIOD},       {"SLASH", GLFW_KEY_SLASH},
-        {"SEMICOLON", GLFW_KEY_SEMICOLON}, {"APOSTROPHE", GLFW_KEY_APOSTROPHE},
-        {"BACKSLASH", GLFW_KEY_BACKSLASH}, {"GRAVE_ACCENT", GLFW_KEY_GRAVE_ACCENT},
-        {"KP_ADD", GLFW_KEY_KP_ADD},       {"KP_SUBTRACT", GLFW_KEY_KP_SUBTRACT},
-        {"LEFT_SHIFT", GLFW_KEY_LEFT_SHIFT}, {"RIGHT_SHIFT", GLFW_KEY_RIGHT_SHIFT},
-        {"LEFT_CONTROL", GLFW_KEY_LEFT_CONTROL}, {"RIGHT_CONTROL", GLFW_KEY_RIGHT_CONTROL},
-        {"LEFT_ALT", GLFW_KEY_LEFT_ALT},   {"RIGHT_ALT", GLFW_KEY_RIGHT_ALT},
+        {"SPACE", GLFW_KEY_SPACE},
+        {"ESCAPE", GLFW_KEY_ESCAPE},
+        {"ENTER", GLFW_KEY_ENTER},
+        {"TAB", GLFW_KEY_TAB},
+        {"BACKSPACE", GLFW_KEY_BACKSPACE},
+        {"INSERT", GLFW_KEY_INSERT},
+        {"DELETE", GLFW_KEY_DELETE},
+        {"RIGHT", GLFW_KEY_RIGHT},
+        {"LEFT", GLFW_KEY_LEFT},
+        {"DOWN", GLFW_KEY_DOWN},
+        {"UP", GLFW_KEY_UP},
+        {"PAGE_UP", GLFW_KEY_PAGE_UP},
+        {"PAGE_DOWN", GLFW_KEY_PAGE_DOWN},
+        {"HOME", GLFW_KEY_HOME},
+        {"END", GLFW_KEY_END},
+        {"LEFT_BRACKET", GLFW_KEY_LEFT_BRACKET},
+        {"RIGHT_BRACKET", GLFW_KEY_RIGHT_BRACKET},
+        {"MINUS", GLFW_KEY_MINUS},
+        {"EQUAL", GLFW_KEY_EQUAL},
+        {"COMMA", GLFW_KEY_COMMA},
+        {"PERIOD", GLFW_KEY_PERIOD},
+        {"SLASH", GLFW_KEY_SLASH},
+        {"SEMICOLON", GLFW_KEY_SEMICOLON},
+        {"APOSTROPHE", GLFW_KEY_APOSTROPHE},
+        {"BACKSLASH", GLFW_KEY_BACKSLASH},
+        {"GRAVE_ACCENT", GLFW_KEY_GRAVE_ACCENT},
+        {"KP_ADD", GLFW_KEY_KP_ADD},
+        {"KP_SUBTRACT", GLFW_KEY_KP_SUBTRACT},
+        {"LEFT_SHIFT", GLFW_KEY_LEFT_SHIFT},
+        {"RIGHT_SHIFT", GLFW_KEY_RIGHT_SHIFT},
+        {"LEFT_CONTROL", GLFW_KEY_LEFT_CONTROL},
+        {"RIGHT_CONTROL", GLFW_KEY_RIGHT_CONTROL},
+        {"LEFT_ALT", GLFW_KEY_LEFT_ALT},
+        {"RIGHT_ALT", GLFW_KEY_RIGHT_ALT},
     };
     for (const auto& [n, k] : named) t[n] = k;
     return t;
@@ -54,11 +71,16 @@ const std::map<std::string, int>& keyTable() {
 
 const char* typeName(EventType t) {
   switch (t) {
-    case EventType::Key: return "key";
-    case EventType::Button: return "button";
-    case EventType::Cursor: return "cursor";
-    case EventType::Scroll: return "scroll";
-    case EventType::WaitIdle: return "wait_idle";
+    case EventType::Key:
+      return "key";
+    case EventType::Button:
+      return "button";
+    case EventType::Cursor:
+      return "cursor";
+    case EventType::Scroll:
+      return "scroll";
+    case EventType::WaitIdle:
+      return "wait_idle";
   }
   return "?";
 }
@@ -118,12 +140,18 @@ EventLog parseEventLog(const std::string& text, const std::string& fileName) {
     if (ev.t < last) throw InputError(fileName, at + ".t", "expected times in increasing order");
     last = ev.t;
     const std::string type = e.value("type", std::string());
-    if (type == "key") ev.type = EventType::Key;
-    else if (type == "button") ev.type = EventType::Button;
-    else if (type == "cursor") ev.type = EventType::Cursor;
-    else if (type == "scroll") ev.type = EventType::Scroll;
-    else if (type == "wait_idle") ev.type = EventType::WaitIdle;
-    else throw InputError(fileName, at + ".type", "expected key, button, cursor, scroll or wait_idle, got '" + type + "'");
+    if (type == "key")
+      ev.type = EventType::Key;
+    else if (type == "button")
+      ev.type = EventType::Button;
+    else if (type == "cursor")
+      ev.type = EventType::Cursor;
+    else if (type == "scroll")
+      ev.type = EventType::Scroll;
+    else if (type == "wait_idle")
+      ev.type = EventType::WaitIdle;
+    else
+      throw InputError(fileName, at + ".type", "expected key, button, cursor, scroll or wait_idle, got '" + type + "'");
     ev.x = number("x", 0.0);
     ev.y = number("y", 0.0);
     ev.dx = number("dx", 0.0);
@@ -137,7 +165,8 @@ EventLog parseEventLog(const std::string& text, const std::string& fileName) {
       ev.action = found;
     }
     if (e.contains("mods")) {
-      if (!e["mods"].is_array()) throw InputError(fileName, at + ".mods", "expected an array of shift, ctrl, alt, super");
+      if (!e["mods"].is_array())
+        throw InputError(fileName, at + ".mods", "expected an array of shift, ctrl, alt, super");
       for (const auto& m : e["mods"]) {
         bool ok = false;
         for (const auto& [n, bit] : kMods)
@@ -147,10 +176,14 @@ EventLog parseEventLog(const std::string& text, const std::string& fileName) {
     }
     if (ev.type == EventType::Key) {
       if (!e.contains("key")) throw InputError(fileName, at + ".key", "missing");
-      if (e["key"].is_number_integer()) ev.key = e["key"];
-      else if (e["key"].is_string()) ev.key = keyFromName(e["key"].get<std::string>());
-      else ev.key = -1;
-      if (ev.key < 0) throw InputError(fileName, at + ".key", "expected a GLFW key name (\"A\", \"F1\", \"ESCAPE\", ...) or code");
+      if (e["key"].is_number_integer())
+        ev.key = e["key"];
+      else if (e["key"].is_string())
+        ev.key = keyFromName(e["key"].get<std::string>());
+      else
+        ev.key = -1;
+      if (ev.key < 0)
+        throw InputError(fileName, at + ".key", "expected a GLFW key name (\"A\", \"F1\", \"ESCAPE\", ...) or code");
     }
     if (ev.type == EventType::Button) {
       const std::string b = e.value("button", std::string("left"));
@@ -185,11 +218,14 @@ std::string eventLogToJson(const EventLog& log) {
     e["type"] = typeName(ev.type);
     if (ev.type == EventType::Key) {
       const std::string n = keyName(ev.key);
-      if (n.empty()) e["key"] = ev.key;
-      else e["key"] = n;
+      if (n.empty())
+        e["key"] = ev.key;
+      else
+        e["key"] = n;
     }
     if (ev.type == EventType::Button) e["button"] = kButtons[ev.button < 0 || ev.button > 2 ? 0 : ev.button];
-    if (ev.type == EventType::Key || ev.type == EventType::Button) e["action"] = kActions[ev.action < 0 || ev.action > 2 ? 1 : ev.action];
+    if (ev.type == EventType::Key || ev.type == EventType::Button)
+      e["action"] = kActions[ev.action < 0 || ev.action > 2 ? 1 : ev.action];
     if (ev.mods) {
       json m = json::array();
       for (const auto& [n, bit] : kMods)

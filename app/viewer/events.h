@@ -27,10 +27,10 @@ enum class EventType { Key, Button, Cursor, Scroll, WaitIdle };
 struct InputEvent {
   double t = 0.0;
   EventType type = EventType::Cursor;
-  int key = 0;          // GLFW key code (Key)
-  int button = 0;       // 0 left, 1 right, 2 middle (Button)
-  int action = 1;       // 0 release, 1 press, 2 repeat (Key, Button)
-  int mods = 0;         // GLFW_MOD_* bits
+  int key = 0;                // GLFW key code (Key)
+  int button = 0;             // 0 left, 1 right, 2 middle (Button)
+  int action = 1;             // 0 release, 1 press, 2 repeat (Key, Button)
+  int mods = 0;               // GLFW_MOD_* bits
   double x = 0.0, y = 0.0;    // cursor position (Button, Cursor, Scroll)
   double dx = 0.0, dy = 0.0;  // scroll offsets
 };

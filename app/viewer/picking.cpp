@@ -28,8 +28,10 @@ std::optional<PickResult> pickRay(const Scene& scene, const VolumeData& data, co
       double tau = scene.tf.at(data.sample(index)).tau;
       const int label = data.labels ? data.labelAt(index) : 0;
       if (const SegmentStyle* st = scene.styleOf(label)) {
-        if (st->visibility == SegmentVisibility::Clipped) tau = 0.0;
-        else if (st->visibility == SegmentVisibility::Ghosted) tau *= st->ghostOpacity;
+        if (st->visibility == SegmentVisibility::Clipped)
+          tau = 0.0;
+        else if (st->visibility == SegmentVisibility::Ghosted)
+          tau *= st->ghostOpacity;
         if (st->tf && st->visibility != SegmentVisibility::Clipped) {
           tau = st->tf->at(data.sample(index)).tau;
           if (st->visibility == SegmentVisibility::Ghosted) tau *= st->ghostOpacity;

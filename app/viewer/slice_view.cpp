@@ -9,9 +9,12 @@ namespace incise::viewer {
 
 const char* sliceAxisName(SliceAxis a) {
   switch (a) {
-    case SliceAxis::Axial: return "axial";
-    case SliceAxis::Coronal: return "coronal";
-    case SliceAxis::Sagittal: return "sagittal";
+    case SliceAxis::Axial:
+      return "axial";
+    case SliceAxis::Coronal:
+      return "coronal";
+    case SliceAxis::Sagittal:
+      return "sagittal";
   }
   return "?";
 }
@@ -20,9 +23,12 @@ namespace {
 // Image size (columns, rows) of a slice along `axis`.
 glm::ivec2 sliceSize(const Grid& g, SliceAxis axis) {
   switch (axis) {
-    case SliceAxis::Axial: return {g.dims.x, g.dims.y};
-    case SliceAxis::Coronal: return {g.dims.x, g.dims.z};
-    case SliceAxis::Sagittal: return {g.dims.y, g.dims.z};
+    case SliceAxis::Axial:
+      return {g.dims.x, g.dims.y};
+    case SliceAxis::Coronal:
+      return {g.dims.x, g.dims.z};
+    case SliceAxis::Sagittal:
+      return {g.dims.y, g.dims.z};
   }
   return {1, 1};
 }
@@ -42,9 +48,12 @@ glm::dvec3 sliceToIndex(const VolumeData& data, SliceAxis axis, int index, doubl
   auto along = [](double v, int n, bool flip) { return flip ? double(n - 1) - v : v; };
   const double up = double(g.dims.z - 1) - row;  // superior at the top
   switch (axis) {
-    case SliceAxis::Axial: return {along(col, g.dims.x, flipI), along(row, g.dims.y, flipJ), double(index)};
-    case SliceAxis::Coronal: return {along(col, g.dims.x, flipI), double(index), along(up, g.dims.z, flipK)};
-    case SliceAxis::Sagittal: return {double(index), along(col, g.dims.y, flipJ), along(up, g.dims.z, flipK)};
+    case SliceAxis::Axial:
+      return {along(col, g.dims.x, flipI), along(row, g.dims.y, flipJ), double(index)};
+    case SliceAxis::Coronal:
+      return {along(col, g.dims.x, flipI), double(index), along(up, g.dims.z, flipK)};
+    case SliceAxis::Sagittal:
+      return {double(index), along(col, g.dims.y, flipJ), along(up, g.dims.z, flipK)};
   }
   return {0, 0, 0};
 }
@@ -90,7 +99,8 @@ SliceImage renderSlice(const Scene& scene, const VolumeData& data, SliceAxis axi
           const glm::dvec3 lc = it != data.labels->table.end()
                                     ? glm::dvec3(it->second.rgb[0], it->second.rgb[1], it->second.rgb[2]) / 255.0
                                     : glm::dvec3(0.8);
-          const double a = l == options.highlightLabel ? std::min(1.0, options.labelOpacity * 2.0) : options.labelOpacity;
+          const double a =
+              l == options.highlightLabel ? std::min(1.0, options.labelOpacity * 2.0) : options.labelOpacity;
           c = (1.0 - a) * c + a * lc;
         }
       }

@@ -24,8 +24,8 @@ struct SliceImage {
 
 struct SliceOptions {
   double labelOpacity = 0.35;
-  int highlightLabel = 0;   // drawn brighter
-  int activeObject = 0;     // its outline in yellow, the others in cyan
+  int highlightLabel = 0;  // drawn brighter
+  int activeObject = 0;    // its outline in yellow, the others in cyan
 };
 
 // Number of slices along `axis` and the image for slice `index` (clamped).

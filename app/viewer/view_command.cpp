@@ -132,9 +132,9 @@ and an overlay; F1 in the window lists the bindings (docs/viewer.md).
 int runView(const std::vector<std::string>& args) {
   try {
     Args p(args,
-                {"phantom", "labels", "series", "scene", "mesh", "size", "record", "replay", "screenshot-dir",
-                 "save-scene", "state-dir", "cache", "preview-scale", "phantom-size"},
-                {"no-restore", "no-autosave", "no-cache", "stay"});
+           {"phantom", "labels", "series", "scene", "mesh", "size", "record", "replay", "screenshot-dir", "save-scene",
+            "state-dir", "cache", "preview-scale", "phantom-size"},
+           {"no-restore", "no-autosave", "no-cache", "stay"});
     if (p.help()) {
       std::cout << kUsage;
       return 0;
@@ -148,8 +148,10 @@ int runView(const std::vector<std::string>& args) {
     }
     if (!p.positional().empty() || p.has("phantom")) {
       o.scene.volume = VolumeSource{};
-      if (!p.positional().empty()) o.scene.volume.path = p.positional()[0];
-      else o.scene.volume.phantom = *p.get("phantom");
+      if (!p.positional().empty())
+        o.scene.volume.path = p.positional()[0];
+      else
+        o.scene.volume.phantom = *p.get("phantom");
     } else if (!p.has("scene")) {
       throw UsageError("expected a VOLUME, --phantom NAME or --scene FILE");
     }

@@ -318,10 +318,10 @@ void ViewerApp::pollLoading() {
   framed_ = true;
   // For scripts and tests driving the window: where the panes are.
   std::cout << "layout pane3d " << pane3d_.x << " " << pane3d_.y << " " << pane3d_.w << " " << pane3d_.h << " slice "
-            << paneSlice_.x << " " << paneSlice_.y << " " << paneSlice_.w << " " << paneSlice_.h << " list " << paneList_.x
-            << " " << paneList_.y << " " << paneList_.w << " " << paneList_.h << " row " << canvas_->lineHeight() + 4
-            << " first-row " << paneList_.y + 4 + canvas_->lineHeight() + 4 << " state-x " << paneList_.x + paneList_.w - 70
-            << std::endl;
+            << paneSlice_.x << " " << paneSlice_.y << " " << paneSlice_.w << " " << paneSlice_.h << " list "
+            << paneList_.x << " " << paneList_.y << " " << paneList_.w << " " << paneList_.h << " row "
+            << canvas_->lineHeight() + 4 << " first-row " << paneList_.y + 4 + canvas_->lineHeight() + 4 << " state-x "
+            << paneList_.x + paneList_.w - 70 << std::endl;
   sliceIndex_ = sliceCount(*data_, sliceAxis_) / 2;
   std::ostringstream os;
   os << "loaded in " << seconds(load_.started, Clock::now()) << " s: " << data_->grid.dims.x << "x"
@@ -398,8 +398,8 @@ void ViewerApp::pollClip() {
 
 ClipGeometry ViewerApp::pickClip(const Scene& s) const {
   if (!s.clip.enabled()) return {};
-  const bool allShapes =
-      std::all_of(s.clip.objects.begin(), s.clip.objects.end(), [](const ClipObject& o) { return o.shape.has_value(); });
+  const bool allShapes = std::all_of(s.clip.objects.begin(), s.clip.objects.end(),
+                                     [](const ClipObject& o) { return o.shape.has_value(); });
   if (allShapes) return exactClipGeometry(s.clip);
   if (!clip_ || !clip_->exact || clipResolvedFor_.objects.size() != s.clip.objects.size()) return {};
   // The exact geometry was built at the poses it was resolved with: carry the ray into
@@ -454,7 +454,8 @@ Scene ViewerApp::renderScene() const {
     if (it != data_->labels->table.end())
       c = glm::min(glm::dvec3(1.0), glm::dvec3(it->second.rgb[0], it->second.rgb[1], it->second.rgb[2]) / 255.0 * 1.4 +
                                         glm::dvec3(0.15));
-    auto st = std::find_if(s.segments.begin(), s.segments.end(), [&](const SegmentStyle& x) { return x.label == hovered_; });
+    auto st =
+        std::find_if(s.segments.begin(), s.segments.end(), [&](const SegmentStyle& x) { return x.label == hovered_; });
     if (st == s.segments.end()) {
       SegmentStyle h;
       h.label = hovered_;
@@ -529,8 +530,10 @@ void ViewerApp::render3d(Quality q) {
   if (q == Quality::Preview && renderError_.empty()) {
     // The preview's resolution follows its cost: aim at 50 ms per frame (down to 1/8 of
     // the pane), never finer than --preview-scale.
-    if (renderMs_ > 60.0) previewScale_ = std::max(0.125, previewScale_ * std::sqrt(50.0 / renderMs_));
-    else if (renderMs_ < 30.0) previewScale_ = std::min(opt_.previewScale, previewScale_ * 1.15);
+    if (renderMs_ > 60.0)
+      previewScale_ = std::max(0.125, previewScale_ * std::sqrt(50.0 / renderMs_));
+    else if (renderMs_ < 30.0)
+      previewScale_ = std::min(opt_.previewScale, previewScale_ * 1.15);
   }
   shownQuality_ = ready ? q : Quality::Preview;  // a stale clip is never "full quality"
   shownRevision_ = doc_.revision();
@@ -598,8 +601,7 @@ void ViewerApp::updateSlice() {
   key << int(sliceAxis_) << ":" << sliceIndex_ << ":" << hovered_ << ":" << active_ << ":" << s.tf.window << ":"
       << s.tf.level << ":" << clipKey(s);
   for (const auto& o : s.clip.objects)
-    for (int c = 0; c < 4; ++c)
-      key << o.transform[c].x << "," << o.transform[c].y << "," << o.transform[c].z << ";";
+    for (int c = 0; c < 4; ++c) key << o.transform[c].x << "," << o.transform[c].y << "," << o.transform[c].z << ";";
   if (key.str() == sliceKey_ && sliceTex_) return;
   sliceKey_ = key.str();
   SliceOptions so;
@@ -667,7 +669,8 @@ void ViewerApp::drawFrame() {
     for (int y = 0; y < fbH_; ++y)
       for (int x = 0; x < fbW_; ++x)
         for (int c = 0; c < 4; ++c)
-          img.rgba[(size_t(y) * fbW_ + x) * 4 + c] = c == 3 ? 1.0f : px[(size_t(fbH_ - 1 - y) * fbW_ + x) * 4 + c] / 255.0f;
+          img.rgba[(size_t(y) * fbW_ + x) * 4 + c] =
+              c == 3 ? 1.0f : px[(size_t(fbH_ - 1 - y) * fbW_ + x) * 4 + c] / 255.0f;
     for (const auto& n : pendingNames_) {
       try {
         writePng(opt_.screenshotDir / (n + "-window.png"), img);
@@ -743,7 +746,8 @@ void ViewerApp::drawSegmentList() {
     }
     const bool sel = std::find(selection_.begin(), selection_.end(), label) != selection_.end();
     if (sel || label == hovered_)
-      c.rect(paneList_.x + 2, y - c.ascender() - 2, paneList_.w - 4, lh, sel ? glm::vec4(0.25f, 0.3f, 0.45f, 1) : glm::vec4(0.2f, 0.2f, 0.24f, 1));
+      c.rect(paneList_.x + 2, y - c.ascender() - 2, paneList_.w - 4, lh,
+             sel ? glm::vec4(0.25f, 0.3f, 0.45f, 1) : glm::vec4(0.2f, 0.2f, 0.24f, 1));
     auto it = data_->labels->table.find(label);
     const glm::vec4 col = it != data_->labels->table.end() ? rgbOf(it->second.rgb) : glm::vec4(0.8f, 0.8f, 0.8f, 1);
     c.rect(paneList_.x + 8, y - c.ascender() + 2, 12, 12, col);
@@ -784,11 +788,21 @@ bool ViewerApp::handleGeometry(glm::dvec2& centre, double& ring) const {
   if (o.shape) {
     const ClipShape s = posedShape(o);
     switch (s.kind) {
-      case ShapeKind::Sphere: r = s.radius * s.scale; break;
-      case ShapeKind::Box: r = glm::length(s.halfExtents) * s.scale * 0.8; break;
-      case ShapeKind::Cylinder: r = std::max(s.radius, s.halfHeight) * s.scale; break;
-      case ShapeKind::Torus: r = (s.radius + s.minorRadius) * s.scale; break;
-      case ShapeKind::HalfSpace: r = 0.15 * data_->grid.diagonal(); break;
+      case ShapeKind::Sphere:
+        r = s.radius * s.scale;
+        break;
+      case ShapeKind::Box:
+        r = glm::length(s.halfExtents) * s.scale * 0.8;
+        break;
+      case ShapeKind::Cylinder:
+        r = std::max(s.radius, s.halfHeight) * s.scale;
+        break;
+      case ShapeKind::Torus:
+        r = (s.radius + s.minorRadius) * s.scale;
+        break;
+      case ShapeKind::HalfSpace:
+        r = 0.15 * data_->grid.diagonal();
+        break;
     }
   }
   ring = std::clamp(r / mmPerPixelAt(c), 24.0, 0.45 * std::min(pane3d_.w, pane3d_.h));
@@ -811,7 +825,10 @@ void ViewerApp::drawHandles() {
   glm::dvec2 c;
   double ring;
   if (!handleGeometry(c, ring)) return;
-  const int hot = drag_ == Drag::Translate ? 1 : drag_ == Drag::Rotate ? 2 : drag_ == Drag::Scale ? 3 : handleAt(mx_, my_);
+  const int hot = drag_ == Drag::Translate ? 1
+                  : drag_ == Drag::Rotate  ? 2
+                  : drag_ == Drag::Scale   ? 3
+                                           : handleAt(mx_, my_);
   const glm::vec4 on(1.0f, 0.85f, 0.2f, 1.0f), off(0.3f, 0.85f, 1.0f, 0.9f);
   canvas_->circle(c, ring, hot == 2 ? on : off, 64);
   canvas_->frame(c.x - 6, c.y - 6, 12, 12, hot == 1 ? on : off);
@@ -858,8 +875,11 @@ void ViewerApp::drawOverlay() {
   const std::string tech = s.clip.enabled() ? clipTechniqueName(s.clip.technique) : "no clip";
   st << tech;
   if (s.clip.enabled()) st << " (" << (s.clip.mode == ClipMode::Cut ? "cut" : "probe") << ")";
-  st << "  |  " << (shownQuality_ == Quality::Full ? "full" : shownQuality_ == Quality::Preview ? "preview" : "-") << " "
-     << viewW_ << "x" << viewH_;
+  st << "  |  "
+     << (shownQuality_ == Quality::Full      ? "full"
+         : shownQuality_ == Quality::Preview ? "preview"
+                                             : "-")
+     << " " << viewW_ << "x" << viewH_;
   st.setf(std::ios::fixed);
   st.precision(1);
   st << "  |  " << renderMs_ << " ms (GL " << report_.frameMs << ")";
@@ -948,13 +968,17 @@ void ViewerApp::feedReplay(double dt) {
   while (replayNext_ < replay_.events.size() && replay_.events[replayNext_].t <= replayClock_) {
     const InputEvent& e = replay_.events[replayNext_++];
     switch (e.type) {
-      case EventType::Key: onKey(e.key, e.action, e.mods); break;
+      case EventType::Key:
+        onKey(e.key, e.action, e.mods);
+        break;
       case EventType::Button:
         onCursor(e.x, e.y);
         mods_ = e.mods;
         onButton(e.button, e.action, e.mods);
         break;
-      case EventType::Cursor: onCursor(e.x, e.y); break;
+      case EventType::Cursor:
+        onCursor(e.x, e.y);
+        break;
       case EventType::Scroll:
         onCursor(e.x, e.y);
         onScroll(e.dx, e.dy);
@@ -1082,7 +1106,8 @@ void ViewerApp::newShape() {
     doc_.cut().clip.mode = ClipMode::Cut;
   });
   active_ = 0;
-  message(std::string("clip object: ") + shapeKindName(k) + " at the " + (lastPick_ ? "picked point" : "volume centre"));
+  message(std::string("clip object: ") + shapeKindName(k) + " at the " +
+          (lastPick_ ? "picked point" : "volume centre"));
 }
 
 void ViewerApp::needVoxelTechnique(const char* what) {
@@ -1138,8 +1163,10 @@ void ViewerApp::onKey(int key, int action, int mods) {
     return;
   }
   if (key == GLFW_KEY_ESCAPE) {
-    if (help_) help_ = false;
-    else selection_.clear();
+    if (help_)
+      help_ = false;
+    else
+      selection_.clear();
     return;
   }
   if (ctrl && key == GLFW_KEY_Q) {
@@ -1152,28 +1179,53 @@ void ViewerApp::onKey(int key, int action, int mods) {
     if (ctrl) {
       switch (key) {
         case GLFW_KEY_Z:
-          if (shift ? doc_.redo() : doc_.undo()) message(shift ? "redo" : "undo");
-          else message(shift ? "nothing to redo" : "nothing to undo");
+          if (shift ? doc_.redo() : doc_.undo())
+            message(shift ? "redo" : "undo");
+          else
+            message(shift ? "nothing to redo" : "nothing to undo");
           return;
         case GLFW_KEY_Y:
           message(doc_.redo() ? "redo" : "nothing to redo");
           return;
-        case GLFW_KEY_S: saveScene(defaultScenePath()); return;
-        default: return;
+        case GLFW_KEY_S:
+          saveScene(defaultScenePath());
+          return;
+        default:
+          return;
       }
     }
     switch (key) {
-      case GLFW_KEY_1: case GLFW_KEY_KP_1: setView(0, 0); break;
-      case GLFW_KEY_2: case GLFW_KEY_KP_2: setView(180, 0); break;
-      case GLFW_KEY_3: case GLFW_KEY_KP_3: setView(90, 0); break;
-      case GLFW_KEY_4: case GLFW_KEY_KP_4: setView(-90, 0); break;
-      case GLFW_KEY_5: case GLFW_KEY_KP_5: setView(0, 90); break;
-      case GLFW_KEY_6: case GLFW_KEY_KP_6: setView(0, -90); break;
+      case GLFW_KEY_1:
+      case GLFW_KEY_KP_1:
+        setView(0, 0);
+        break;
+      case GLFW_KEY_2:
+      case GLFW_KEY_KP_2:
+        setView(180, 0);
+        break;
+      case GLFW_KEY_3:
+      case GLFW_KEY_KP_3:
+        setView(90, 0);
+        break;
+      case GLFW_KEY_4:
+      case GLFW_KEY_KP_4:
+        setView(-90, 0);
+        break;
+      case GLFW_KEY_5:
+      case GLFW_KEY_KP_5:
+        setView(0, 90);
+        break;
+      case GLFW_KEY_6:
+      case GLFW_KEY_KP_6:
+        setView(0, -90);
+        break;
       case GLFW_KEY_R:
         view.camera = home_;
         doc_.touch();
         break;
-      case GLFW_KEY_F: frameVolume(); break;
+      case GLFW_KEY_F:
+        frameVolume();
+        break;
       case GLFW_KEY_C:
         if (selection_.empty()) {
           message("select segments first (click them in the 3D view or the list)");
@@ -1198,10 +1250,14 @@ void ViewerApp::onKey(int key, int action, int mods) {
         });
         break;
       }
-      case GLFW_KEY_N: newShape(); break;
+      case GLFW_KEY_N:
+        newShape();
+        break;
       case GLFW_KEY_M:
-        if (opt_.meshPath.empty()) message("no mesh: start with --mesh FILE", true);
-        else doc_.edit([&] { doc_.clipWithMesh(opt_.meshPath, ClipTechnique::RayDepth); });
+        if (opt_.meshPath.empty())
+          message("no mesh: start with --mesh FILE", true);
+        else
+          doc_.edit([&] { doc_.clipWithMesh(opt_.meshPath, ClipTechnique::RayDepth); });
         active_ = 0;
         break;
       case GLFW_KEY_DELETE:
@@ -1215,15 +1271,21 @@ void ViewerApp::onKey(int key, int action, int mods) {
         if (!doc_.scene().clip.objects.empty()) active_ = (active_ + 1) % doc_.scene().clip.objects.size();
         doc_.touch();
         break;
-      case GLFW_KEY_T: cycleTechnique(shift ? -1 : 1); break;
+      case GLFW_KEY_T:
+        cycleTechnique(shift ? -1 : 1);
+        break;
       case GLFW_KEY_K:
         doc_.edit([&] { doc_.keyhole() = !doc_.keyhole(); });
         message(doc_.keyhole() ? "keyhole on: it follows the mouse" : "keyhole off");
         break;
       case GLFW_KEY_EQUAL:
-      case GLFW_KEY_KP_ADD: doc_.edit([&] { doc_.keyholeRadiusMm() *= 1.25; }); break;
+      case GLFW_KEY_KP_ADD:
+        doc_.edit([&] { doc_.keyholeRadiusMm() *= 1.25; });
+        break;
       case GLFW_KEY_MINUS:
-      case GLFW_KEY_KP_SUBTRACT: doc_.edit([&] { doc_.keyholeRadiusMm() /= 1.25; }); break;
+      case GLFW_KEY_KP_SUBTRACT:
+        doc_.edit([&] { doc_.keyholeRadiusMm() /= 1.25; });
+        break;
       case GLFW_KEY_E:
         doc_.edit([&] {
           needVoxelTechnique("exploded views");
@@ -1240,7 +1302,9 @@ void ViewerApp::onKey(int key, int action, int mods) {
           w = w < 1.0 ? 4.0 : w < 8.0 ? 10.0 : 0.0;
         });
         break;
-      case GLFW_KEY_L: doc_.edit([&] { doc_.cut().shading.enabled = !doc_.scene().shading.enabled; }); break;
+      case GLFW_KEY_L:
+        doc_.edit([&] { doc_.cut().shading.enabled = !doc_.scene().shading.enabled; });
+        break;
       case GLFW_KEY_I:
       case GLFW_KEY_J:
       case GLFW_KEY_U: {
@@ -1255,10 +1319,20 @@ void ViewerApp::onKey(int key, int action, int mods) {
         });
         break;
       }
-      case GLFW_KEY_LEFT_BRACKET: doc_.edit([&] { doc_.cut().shading.layerThicknessMm /= 1.25; }); break;
-      case GLFW_KEY_RIGHT_BRACKET: doc_.edit([&] { doc_.cut().shading.layerThicknessMm *= 1.25; }); break;
-      case GLFW_KEY_A: doc_.edit([&] { doc_.cut().shading.markClipSurface = !doc_.scene().shading.markClipSurface; }); break;
-      case GLFW_KEY_F2: case GLFW_KEY_F3: case GLFW_KEY_F4: case GLFW_KEY_F5: case GLFW_KEY_F6: {
+      case GLFW_KEY_LEFT_BRACKET:
+        doc_.edit([&] { doc_.cut().shading.layerThicknessMm /= 1.25; });
+        break;
+      case GLFW_KEY_RIGHT_BRACKET:
+        doc_.edit([&] { doc_.cut().shading.layerThicknessMm *= 1.25; });
+        break;
+      case GLFW_KEY_A:
+        doc_.edit([&] { doc_.cut().shading.markClipSurface = !doc_.scene().shading.markClipSurface; });
+        break;
+      case GLFW_KEY_F2:
+      case GLFW_KEY_F3:
+      case GLFW_KEY_F4:
+      case GLFW_KEY_F5:
+      case GLFW_KEY_F6: {
         const char* names[] = {"ct-soft-tissue", "ct-bone", "ct-angio", "mr-default", "grayscale"};
         view.tf = TransferFunction::preset(names[key - GLFW_KEY_F2]);
         if (key == GLFW_KEY_F5 || key == GLFW_KEY_F6) {
@@ -1276,14 +1350,21 @@ void ViewerApp::onKey(int key, int action, int mods) {
         doc_.touch();
         break;
       case GLFW_KEY_P:
-      case GLFW_KEY_F12: ++screenshotsPending_; break;
+      case GLFW_KEY_F12:
+        ++screenshotsPending_;
+        break;
       case GLFW_KEY_TAB:
         sliceAxis_ = SliceAxis((int(sliceAxis_) + 1) % 3);
         sliceIndex_ = sliceCount(*data_, sliceAxis_) / 2;
         break;
-      case GLFW_KEY_PAGE_UP: sliceIndex_ = std::min(sliceCount(*data_, sliceAxis_) - 1, sliceIndex_ + 1); break;
-      case GLFW_KEY_PAGE_DOWN: sliceIndex_ = std::max(0, sliceIndex_ - 1); break;
-      default: break;
+      case GLFW_KEY_PAGE_UP:
+        sliceIndex_ = std::min(sliceCount(*data_, sliceAxis_) - 1, sliceIndex_ + 1);
+        break;
+      case GLFW_KEY_PAGE_DOWN:
+        sliceIndex_ = std::max(0, sliceIndex_ - 1);
+        break;
+      default:
+        break;
     }
   } catch (const std::exception& e) {
     message(e.what(), true);
@@ -1302,7 +1383,8 @@ void ViewerApp::onButton(int button, int action, int mods) {
     pressY_ = my_;
     if (pane3d_.contains(mx_, my_)) {
       const int h = button == GLFW_MOUSE_BUTTON_LEFT ? handleAt(mx_, my_) : 0;
-      if (h != 0 || (button == GLFW_MOUSE_BUTTON_LEFT && (mods & GLFW_MOD_CONTROL) && !doc_.scene().clip.objects.empty())) {
+      if (h != 0 ||
+          (button == GLFW_MOUSE_BUTTON_LEFT && (mods & GLFW_MOD_CONTROL) && !doc_.scene().clip.objects.empty())) {
         drag_ = h == 2 ? Drag::Rotate : h == 3 ? Drag::Scale : Drag::Translate;
         doc_.beginEdit();
       } else if (button == GLFW_MOUSE_BUTTON_MIDDLE || (button == GLFW_MOUSE_BUTTON_LEFT && (mods & GLFW_MOD_SHIFT))) {
@@ -1315,7 +1397,8 @@ void ViewerApp::onButton(int button, int action, int mods) {
     } else if (paneSlice_.contains(mx_, my_) && button == GLFW_MOUSE_BUTTON_LEFT) {
       const Rect r = sliceRect(paneSlice_, sliceImage_);
       if (r.contains(mx_, my_) && !doc_.scene().clip.objects.empty()) {
-        const double col = (mx_ - r.x) / r.w * sliceImage_.width - 0.5, row = (my_ - r.y) / r.h * sliceImage_.height - 0.5;
+        const double col = (mx_ - r.x) / r.w * sliceImage_.width - 0.5,
+                     row = (my_ - r.y) / r.h * sliceImage_.height - 0.5;
         const glm::dvec3 world = data_->grid.toWorld(sliceToIndex(*data_, sliceAxis_, sliceIndex_, col, row));
         const glm::dvec3 c = objectWorldCentre();
         doc_.edit([&] { doc_.translateObject(active_, world - c); });
@@ -1397,8 +1480,10 @@ void ViewerApp::onCursor(double x, double y) {
       auto onBall = [&](double px, double py) {
         glm::dvec3 v((px - c.x) / ring, -(py - c.y) / ring, 0.0);
         const double r2 = v.x * v.x + v.y * v.y;
-        if (r2 > 1.0) v /= std::sqrt(r2);
-        else v.z = std::sqrt(1.0 - r2);
+        if (r2 > 1.0)
+          v /= std::sqrt(r2);
+        else
+          v.z = std::sqrt(1.0 - r2);
         return v;
       };
       const glm::dvec3 a = onBall(x - dx, y - dy), b = onBall(x, y);
@@ -1419,7 +1504,8 @@ void ViewerApp::onCursor(double x, double y) {
       if (before > 2.0 && after > 2.0) doc_.scaleObject(active_, after / before, objectWorldCentre());
       break;
     }
-    default: break;
+    default:
+      break;
   }
 }
 
@@ -1486,8 +1572,8 @@ int ViewerApp::run() {
     const auto frameStart = Clock::now();
     const double dt = seconds(last, frameStart);
     last = frameStart;
-    const bool busy = !data_ || clipJob_.running() || warmQueue_.size() > 0 ||
-                      shownRevision_ != doc_.revision() || shownQuality_ != Quality::Full;
+    const bool busy = !data_ || clipJob_.running() || warmQueue_.size() > 0 || shownRevision_ != doc_.revision() ||
+                      shownQuality_ != Quality::Full;
     Window::waitEvents(busy || !replay_.events.empty() || screenshotsPending_ ? 0.0 : 0.05);
     try {
       pollLoading();
@@ -1541,8 +1627,7 @@ int ViewerApp::run() {
   if (opt_.autosave && data_ && doc_.revision() != savedRevision_) {
     try {
       writeSceneFile(autosave_, doc_.scene());
-    } catch (const std::exception&) {
-    }
+    } catch (const std::exception&) {}
   }
   return loadFailed_ ? 1 : 0;
 }

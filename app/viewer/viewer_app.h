@@ -16,20 +16,20 @@
 namespace incise::viewer {
 
 struct ViewerOptions {
-  Scene scene;                         // its volume source names the case
-  bool sceneFromFile = false;          // --scene given: do not restore the autosave over it
-  int width = 1200, height = 760;      // window size
-  std::filesystem::path record;        // write input events here on exit
-  std::filesystem::path replay;        // drive the window from these events
+  Scene scene;                     // its volume source names the case
+  bool sceneFromFile = false;      // --scene given: do not restore the autosave over it
+  int width = 1200, height = 760;  // window size
+  std::filesystem::path record;    // write input events here on exit
+  std::filesystem::path replay;    // drive the window from these events
   std::filesystem::path screenshotDir = ".";
-  std::filesystem::path saveScene;     // Ctrl+S target (default: <screenshot dir>/<case>.scene.json)
-  std::filesystem::path stateDir;      // autosave folder (default: autosaveDirectory())
+  std::filesystem::path saveScene;  // Ctrl+S target (default: <screenshot dir>/<case>.scene.json)
+  std::filesystem::path stateDir;   // autosave folder (default: autosaveDirectory())
   bool restore = true, autosave = true;
-  std::filesystem::path cacheDir;      // geometry cache (empty: none)
-  std::string meshPath;                // the mesh M makes the clip object
+  std::filesystem::path cacheDir;  // geometry cache (empty: none)
+  std::string meshPath;            // the mesh M makes the clip object
   bool exitAfterReplay = true;
-  double previewScale = 0.5;           // preview resolution while dragging
-  double previewStepFactor = 2.0;      // ... and its longer step
+  double previewScale = 0.5;       // preview resolution while dragging
+  double previewStepFactor = 2.0;  // ... and its longer step
 };
 
 // Opens the window and runs until it is closed (or the replay ends). Returns the exit

@@ -65,12 +65,10 @@ void Window::setSink(InputSink* sink) {
   glfwSetMouseButtonCallback(window_, [](GLFWwindow* w, int button, int action, int mods) {
     guarded(w, [&](InputSink& s) { s.onButton(button, action, mods); });
   });
-  glfwSetCursorPosCallback(window_, [](GLFWwindow* w, double x, double y) {
-    guarded(w, [&](InputSink& s) { s.onCursor(x, y); });
-  });
-  glfwSetScrollCallback(window_, [](GLFWwindow* w, double dx, double dy) {
-    guarded(w, [&](InputSink& s) { s.onScroll(dx, dy); });
-  });
+  glfwSetCursorPosCallback(
+      window_, [](GLFWwindow* w, double x, double y) { guarded(w, [&](InputSink& s) { s.onCursor(x, y); }); });
+  glfwSetScrollCallback(
+      window_, [](GLFWwindow* w, double dx, double dy) { guarded(w, [&](InputSink& s) { s.onScroll(dx, dy); }); });
 }
 
 bool Window::shouldClose() const { return glfwWindowShouldClose(window_); }
@@ -79,8 +77,10 @@ void Window::setTitle(const std::string& title) { glfwSetWindowTitle(window_, ti
 void Window::framebufferSize(int& w, int& h) const { glfwGetFramebufferSize(window_, &w, &h); }
 void Window::cursor(double& x, double& y) const { glfwGetCursorPos(window_, &x, &y); }
 void Window::waitEvents(double seconds) {
-  if (seconds <= 0.0) glfwPollEvents();
-  else glfwWaitEventsTimeout(seconds);
+  if (seconds <= 0.0)
+    glfwPollEvents();
+  else
+    glfwWaitEventsTimeout(seconds);
 }
 
 }  // namespace incise::viewer

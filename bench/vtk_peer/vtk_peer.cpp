@@ -69,8 +69,7 @@ Flip axisFlip(const Grid& g, const std::string& file) {
       throw std::invalid_argument(file + ": direction: the VTK peer takes axis-aligned grids only");
     f.sign[a] = col[a] > 0 ? 1 : -1;
   }
-  for (int a = 0; a < 3; ++a)
-    f.origin[a] = f.sign[a] > 0 ? g.origin[a] : g.origin[a] - g.spacing[a] * (g.dims[a] - 1);
+  for (int a = 0; a < 3; ++a) f.origin[a] = f.sign[a] > 0 ? g.origin[a] : g.origin[a] - g.spacing[a] * (g.dims[a] - 1);
   return f;
 }
 
@@ -290,11 +289,12 @@ int run(int argc, char** argv) {
           png->Write();
         }
         if (!printedDevice) {
-          if (auto* gl = vtkOpenGLRenderWindow::SafeDownCast(win.GetPointer()))
-          {
+          if (auto* gl = vtkOpenGLRenderWindow::SafeDownCast(win.GetPointer())) {
             const std::string caps = gl->ReportCapabilities();
             const size_t at = caps.find("OpenGL renderer string:");
-            std::cerr << "VTK device: " << (at == std::string::npos ? caps.substr(0, 200) : caps.substr(at, caps.find('\n', at) - at)) << "\n";
+            std::cerr << "VTK device: "
+                      << (at == std::string::npos ? caps.substr(0, 200) : caps.substr(at, caps.find('\n', at) - at))
+                      << "\n";
           }
           printedDevice = true;
         }

@@ -25,9 +25,7 @@ bool isDepthTechnique(ClipTechnique t) {
          t == ClipTechnique::InverseZ || t == ClipTechnique::ShadowTest || t == ClipTechnique::Multipass ||
          t == ClipTechnique::RayDepth;
 }
-bool isVoxelTechnique(ClipTechnique t) {
-  return t == ClipTechnique::VoxelBinary || t == ClipTechnique::VoxelDistance;
-}
+bool isVoxelTechnique(ClipTechnique t) { return t == ClipTechnique::VoxelBinary || t == ClipTechnique::VoxelDistance; }
 
 namespace {
 
@@ -102,8 +100,8 @@ TriangleMesh segmentMesh(const Scene& scene, const VolumeData& data, const ClipO
 // The signed distance of a mesh or segment clip object on its own grid (the object's sdf
 // spacing or the data's finest): from the label map for segments, else from the mesh.
 SignedDistanceVolume objectDistance(const VolumeData& data, const ClipObject& o, const TriangleMesh& mesh) {
-  const double spacing = o.sdfSpacingMm > 0.0 ? o.sdfSpacingMm
-                                              : std::min({data.grid.spacing.x, data.grid.spacing.y, data.grid.spacing.z});
+  const double spacing =
+      o.sdfSpacingMm > 0.0 ? o.sdfSpacingMm : std::min({data.grid.spacing.x, data.grid.spacing.y, data.grid.spacing.z});
   if (!o.labels.empty() && data.labels) {
     LabelDistanceOptions opt;
     opt.spacing = spacing;
@@ -143,7 +141,8 @@ ClipVolume clipVolumeOf(const Scene& scene, const VolumeData& data, const ClipSe
       } else {
         const SignedDistanceVolume* v = &sdfs[sdfIndex++];
         const glm::dmat4 toObject = glm::inverse(o.transform);
-        parts.push_back([v, toObject](const glm::dvec3& p) { return v->sample(glm::dvec3(toObject * glm::dvec4(p, 1.0))); });
+        parts.push_back(
+            [v, toObject](const glm::dvec3& p) { return v->sample(glm::dvec3(toObject * glm::dvec4(p, 1.0))); });
       }
     }
     const bool uni = scene.clip.combine == ClipCombine::Union;
@@ -173,7 +172,8 @@ ClipResources resolveClipResources(const Scene& scene, const VolumeData& data, i
     if (o.shape) {
       ClipShape posed = *o.shape;
       if (!foldSimilarity(o.transform, posed))
-        throw InputError("", field + ".transform", "a procedural shape takes only rotation, uniform scale and translation");
+        throw InputError("", field + ".transform",
+                         "a procedural shape takes only rotation, uniform scale and translation");
       ClipObject e;
       e.shape = posed;
       exactShapes.objects.push_back(e);
@@ -189,8 +189,7 @@ ClipResources resolveClipResources(const Scene& scene, const VolumeData& data, i
     }
     if (isDepthTechnique(tech)) {
       RepairedMesh rm = repairMesh(mesh, RepairOptions{false});
-      if (!rm.report.usableForDepthClipping)
-        throw InputError(o.meshPath, field, rm.report.message);
+      if (!rm.report.usableForDepthClipping) throw InputError(o.meshPath, field, rm.report.message);
       mesh = std::move(rm.mesh);
     }
     exactMeshes.push_back(worldMesh(mesh, o.transform));

@@ -29,8 +29,8 @@ struct GlClipGeometry {
 
 struct ClipResources {
   GlClipGeometry gl;
-  ClipGeometry exact;                // for the CPU reference
-  std::vector<std::string> notes;    // what resolving did (meshes extracted, repaired, ...)
+  ClipGeometry exact;              // for the CPU reference
+  std::vector<std::string> notes;  // what resolving did (meshes extracted, repaired, ...)
 };
 
 bool isDepthTechnique(ClipTechnique t);

@@ -115,8 +115,10 @@ bool DepthLayers::peel(const std::vector<ClipMeshInstance>& meshes, const glm::d
 
   // Pass 2: at that depth, the fragment with the smallest key writes the layer.
   // Layer `pass` (or the scratch texture past the cap) and the ping-pong (depth, key).
-  if (pass < maxLayers_) g.glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, layers_.id(), 0, pass);
-  else g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, scratch_.id(), 0);
+  if (pass < maxLayers_)
+    g.glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, layers_.id(), 0, pass);
+  else
+    g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, scratch_.id(), 0);
   g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, prev_[pass % 2].id(), 0);
   g.glFramebufferTexture(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, keyDepth_.id(), 0);
   const bool normals = withNormals_ && pass < maxLayers_;
@@ -139,8 +141,8 @@ bool DepthLayers::peel(const std::vector<ClipMeshInstance>& meshes, const glm::d
   return any != 0;
 }
 
-void DepthLayers::build(const std::vector<ClipMeshInstance>& meshes, const Camera& camera, int w, int h,
-                        int maxLayers, bool withNormals) {
+void DepthLayers::build(const std::vector<ClipMeshInstance>& meshes, const Camera& camera, int w, int h, int maxLayers,
+                        bool withNormals) {
   const auto& g = gl::fn();
   allocate(w, h, maxLayers);
   withNormals_ = withNormals;

@@ -41,15 +41,15 @@ class DepthLayers {
  public:
   // Triangle numbers are the tie-break key, exact in float: all meshes together stay below.
   static constexpr double kMaxPeelTriangles = 16777215.0;
-  DepthLayers();  // needs a current context
+  DepthLayers();                         // needs a current context
   static gl::ProgramDesc programDesc();  // the peel program (tests validate it)
   // Peels `meshes` as seen by `camera` at width x height. `withNormals`: also fill
   // normals() with each fragment's unit face normal (world), for lighting clip surfaces.
-  void build(const std::vector<ClipMeshInstance>& meshes, const Camera& camera, int width, int height,
-             int maxLayers, bool withNormals = false);
-  GLuint texture() const { return layers_.id(); }  // GL_TEXTURE_2D_ARRAY, RG32F
+  void build(const std::vector<ClipMeshInstance>& meshes, const Camera& camera, int width, int height, int maxLayers,
+             bool withNormals = false);
+  GLuint texture() const { return layers_.id(); }   // GL_TEXTURE_2D_ARRAY, RG32F
   GLuint normals() const { return normals_.id(); }  // GL_TEXTURE_2D_ARRAY, RGBA32F (withNormals)
-  int layerCount() const { return count_; }        // layers holding at least one fragment
+  int layerCount() const { return count_; }         // layers holding at least one fragment
   long capHitPixels() const { return capHit_; }
   int width() const { return width_; }
   int height() const { return height_; }

@@ -12,12 +12,12 @@
 namespace incise {
 
 enum class Feature : uint32_t {
-  Orthographic = 1u << 0,  // parallel rays from the eye plane
-  Clip = 1u << 1,          // some clip geometry restricts the integrated intervals
-  ClipAnalytic = 1u << 2,  // ...given by procedural shapes in closed form (ray/clip_analytic.glsl)
-  Shading = 1u << 3,       // gradient (Phong) shading of the volume
-  ClipTorus = 1u << 4,     // ClipAnalytic with a torus (sphere tracing + bisection)
-  ClipDepth = 1u << 5,     // ClipTechnique::RayDepth: peeled depth layers of clip meshes
+  Orthographic = 1u << 0,       // parallel rays from the eye plane
+  Clip = 1u << 1,               // some clip geometry restricts the integrated intervals
+  ClipAnalytic = 1u << 2,       // ...given by procedural shapes in closed form (ray/clip_analytic.glsl)
+  Shading = 1u << 3,            // gradient (Phong) shading of the volume
+  ClipTorus = 1u << 4,          // ClipAnalytic with a torus (sphere tracing + bisection)
+  ClipDepth = 1u << 5,          // ClipTechnique::RayDepth: peeled depth layers of clip meshes
   ClipVoxelBinary = 1u << 6,    // ClipTechnique::VoxelBinary: nearest inside mask
   ClipVoxelDistance = 1u << 7,  // ClipTechnique::VoxelDistance: trilinear signed distance
   GradientTexture = 1u << 8,    // Shading from a precomputed gradient texture
@@ -26,7 +26,8 @@ enum class Feature : uint32_t {
   ClipSurface = 1u << 11,       // Shading: the clip surface as a lit layer (5.5)
   Tagging = 1u << 12,           // volume tagging: per-label style (scene.segments)
   SmoothSegments = 1u << 13,
-  GradientOpacity = 1u << 14,   // extinction scaled by the gradient magnitude (shading)    // ... with boundaries from the segments' distance fields
+  GradientOpacity = 1u << 14,  // extinction scaled by the gradient magnitude (shading)    // ... with boundaries from
+                               // the segments' distance fields
 };
 
 // Compile-time limits shared by the GLSL (#define block) and the C++ parameter blocks.
@@ -36,7 +37,7 @@ inline constexpr int kMaxClipIntervals = 8;
 inline constexpr int kMaxDepthIntervals = 16;  // depth / voxel variants: many layers per ray
 inline constexpr int kMaxLights = 4;
 inline constexpr int kMaxSegmentStyles = 32;
-inline constexpr int kMaxDepthObjects = 4;     // winding counts per pixel (ivec4)
+inline constexpr int kMaxDepthObjects = 4;  // winding counts per pixel (ivec4)
 
 struct VariantKey {
   uint32_t bits = 0;

@@ -34,9 +34,12 @@ void put3(float* dst, const glm::dvec3& v, double w = 0.0) {
 
 int weightCode(WeightFunction w) {
   switch (w) {
-    case WeightFunction::Step: return 0;
-    case WeightFunction::Linear: return 1;
-    case WeightFunction::Smooth: return 2;
+    case WeightFunction::Step:
+      return 0;
+    case WeightFunction::Linear:
+      return 1;
+    case WeightFunction::Smooth:
+      return 2;
   }
   return 0;
 }
@@ -51,9 +54,9 @@ void ShadingBlock::bind(const Scene& scene, const VolumeData& data, VariantKey k
                                 " lights, got " + std::to_string(sh.lights.size()));
   ShadingParamsGpu p{};
   const Grid& grid = data.grid;
-  const glm::dmat3 toWorld = grid.direction * glm::dmat3(glm::dvec3(1.0 / grid.spacing.x, 0, 0),
-                                                          glm::dvec3(0, 1.0 / grid.spacing.y, 0),
-                                                          glm::dvec3(0, 0, 1.0 / grid.spacing.z));
+  const glm::dmat3 toWorld =
+      grid.direction * glm::dmat3(glm::dvec3(1.0 / grid.spacing.x, 0, 0), glm::dvec3(0, 1.0 / grid.spacing.y, 0),
+                                  glm::dvec3(0, 0, 1.0 / grid.spacing.z));
   // The volume texture holds texel values, physical = texel * scale + offset (the ray
   // caster's integer data, render/common/volume_textures.h): on-the-fly differences scale.
   const glm::mat4 m{glm::mat3(toWorld * textures.valueScale())};

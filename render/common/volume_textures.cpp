@@ -91,24 +91,25 @@ void VolumeTextures::update(const VolumeData& data, const TransferFunction& tf, 
     if (integers && lo >= 0.0 && hi <= 255.0) {
       // uint8 data in R16 (v * 257 / 65535 = v / 255): llvmpipe filters 8-bit formats with
       // 8-bit weights (RMSE 4e-3 against the reference on the engine), 16-bit ones in float.
-      volume_ = uploadSlabs<uint16_t>(d, GL_R16, GL_RED, GL_UNSIGNED_SHORT, 1, GL_LINEAR, "uploading the volume (R16 3D)",
-                                      [&](int z0, int nz, uint16_t* out) {
+      volume_ = uploadSlabs<uint16_t>(d, GL_R16, GL_RED, GL_UNSIGNED_SHORT, 1, GL_LINEAR,
+                                      "uploading the volume (R16 3D)", [&](int z0, int nz, uint16_t* out) {
                                         const float* in = src + size_t(z0) * slice;
-                                        for (size_t i = 0; i < size_t(nz) * slice; ++i) out[i] = uint16_t(in[i] * 257.0f);
+                                        for (size_t i = 0; i < size_t(nz) * slice; ++i)
+                                          out[i] = uint16_t(in[i] * 257.0f);
                                       });
       valueScale_ = 255.0;
       volumeFormat_ = "R16 (8-bit data)";
     } else if (integers && lo >= -32767.0 && hi <= 32767.0) {
-      volume_ = uploadSlabs<int16_t>(d, GL_R16_SNORM, GL_RED, GL_SHORT, 1, GL_LINEAR, "uploading the volume (R16_SNORM 3D)",
-                                     [&](int z0, int nz, int16_t* out) {
+      volume_ = uploadSlabs<int16_t>(d, GL_R16_SNORM, GL_RED, GL_SHORT, 1, GL_LINEAR,
+                                     "uploading the volume (R16_SNORM 3D)", [&](int z0, int nz, int16_t* out) {
                                        const float* in = src + size_t(z0) * slice;
                                        for (size_t i = 0; i < size_t(nz) * slice; ++i) out[i] = int16_t(in[i]);
                                      });
       valueScale_ = 32767.0;
       volumeFormat_ = "R16_SNORM";
     } else if (integers && lo >= 0.0 && hi <= 65535.0) {
-      volume_ = uploadSlabs<uint16_t>(d, GL_R16, GL_RED, GL_UNSIGNED_SHORT, 1, GL_LINEAR, "uploading the volume (R16 3D)",
-                                      [&](int z0, int nz, uint16_t* out) {
+      volume_ = uploadSlabs<uint16_t>(d, GL_R16, GL_RED, GL_UNSIGNED_SHORT, 1, GL_LINEAR,
+                                      "uploading the volume (R16 3D)", [&](int z0, int nz, uint16_t* out) {
                                         const float* in = src + size_t(z0) * slice;
                                         for (size_t i = 0; i < size_t(nz) * slice; ++i) out[i] = uint16_t(in[i]);
                                       });
@@ -157,15 +158,17 @@ void VolumeTextures::update(const VolumeData& data, const TransferFunction& tf, 
     }
     const size_t slice = size_t(d.x) * size_t(d.y);
     if (compact && lo >= -128 && hi <= 127) {
-      labels_ = uploadSlabs<int8_t>(d, GL_R8I, GL_RED_INTEGER, GL_BYTE, 1, GL_NEAREST, "uploading the label map (R8I 3D)",
-                                    [&](int z0, int nz, int8_t* out) {
-                                      for (size_t i = 0; i < size_t(nz) * slice; ++i) out[i] = int8_t(lab[size_t(z0) * slice + i]);
+      labels_ = uploadSlabs<int8_t>(d, GL_R8I, GL_RED_INTEGER, GL_BYTE, 1, GL_NEAREST,
+                                    "uploading the label map (R8I 3D)", [&](int z0, int nz, int8_t* out) {
+                                      for (size_t i = 0; i < size_t(nz) * slice; ++i)
+                                        out[i] = int8_t(lab[size_t(z0) * slice + i]);
                                     });
       labelBytes_ = data.grid.voxelCount();
     } else if (compact && lo >= -32768 && hi <= 32767) {
-      labels_ = uploadSlabs<int16_t>(d, GL_R16I, GL_RED_INTEGER, GL_SHORT, 1, GL_NEAREST, "uploading the label map (R16I 3D)",
-                                     [&](int z0, int nz, int16_t* out) {
-                                       for (size_t i = 0; i < size_t(nz) * slice; ++i) out[i] = int16_t(lab[size_t(z0) * slice + i]);
+      labels_ = uploadSlabs<int16_t>(d, GL_R16I, GL_RED_INTEGER, GL_SHORT, 1, GL_NEAREST,
+                                     "uploading the label map (R16I 3D)", [&](int z0, int nz, int16_t* out) {
+                                       for (size_t i = 0; i < size_t(nz) * slice; ++i)
+                                         out[i] = int16_t(lab[size_t(z0) * slice + i]);
                                      });
       labelBytes_ = data.grid.voxelCount() * 2;
     } else {
@@ -188,23 +191,23 @@ void VolumeTextures::updateGradients(const VolumeData& data) {
   const glm::ivec3 d = data.grid.dims;
   const GLenum format = compact_ ? GL_RGBA16F : GL_RGBA32F;
   gradients_.reset();
-  gradients_ = uploadSlabs<float>(d, format, GL_RGBA, GL_FLOAT, 4, GL_LINEAR,
-                                  compact_ ? "uploading the gradient texture (RGBA16F 3D)"
-                                           : "uploading the gradient texture (RGBA32F 3D)",
-                                  [&](int z0, int nz, float* out) {
-                                    parallelSlices(nz, [&](int kk) {
-                                      const int k = z0 + kk;
-                                      float* px = out + size_t(kk) * size_t(d.x) * size_t(d.y) * 4;
-                                      for (int j = 0; j < d.y; ++j)
-                                        for (int i = 0; i < d.x; ++i, px += 4) {
-                                          const glm::dvec3 gw = data.gradient(glm::dvec3(i, j, k));
-                                          px[0] = float(gw.x);
-                                          px[1] = float(gw.y);
-                                          px[2] = float(gw.z);
-                                          px[3] = 0.0f;
-                                        }
-                                    });
-                                  });
+  gradients_ = uploadSlabs<float>(
+      d, format, GL_RGBA, GL_FLOAT, 4, GL_LINEAR,
+      compact_ ? "uploading the gradient texture (RGBA16F 3D)" : "uploading the gradient texture (RGBA32F 3D)",
+      [&](int z0, int nz, float* out) {
+        parallelSlices(nz, [&](int kk) {
+          const int k = z0 + kk;
+          float* px = out + size_t(kk) * size_t(d.x) * size_t(d.y) * 4;
+          for (int j = 0; j < d.y; ++j)
+            for (int i = 0; i < d.x; ++i, px += 4) {
+              const glm::dvec3 gw = data.gradient(glm::dvec3(i, j, k));
+              px[0] = float(gw.x);
+              px[1] = float(gw.y);
+              px[2] = float(gw.z);
+              px[3] = 0.0f;
+            }
+        });
+      });
   gradientData_ = data.values.data();
   gradientBytes_ = data.grid.voxelCount() * (compact_ ? 8 : 16);
   uploadMs_ = msSince(start);
@@ -306,7 +309,8 @@ void VolumeTextures::updateOccupancy(const VolumeData& data, const std::vector<c
   if (!occupancy_) occupancy_ = gl::Texture::create();
   g.glBindTexture(GL_TEXTURE_3D, occupancy_.id());
   g.glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  g.glTexImage3D(GL_TEXTURE_3D, 0, GL_R8, brickDims_.x, brickDims_.y, brickDims_.z, 0, GL_RED, GL_UNSIGNED_BYTE, occ.data());
+  g.glTexImage3D(GL_TEXTURE_3D, 0, GL_R8, brickDims_.x, brickDims_.y, brickDims_.z, 0, GL_RED, GL_UNSIGNED_BYTE,
+                 occ.data());
   g.glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   linearClampParams(GL_NEAREST);
   g.glBindTexture(GL_TEXTURE_3D, 0);

@@ -51,7 +51,7 @@ class VolumeTextures {
   double valueScale() const { return valueScale_; }
   double valueOffset() const { return valueOffset_; }
   const std::string& volumeFormat() const { return volumeFormat_; }  // "R32F", "R16_SNORM", ...
-  double uploadMs() const { return uploadMs_; }  // time of the last update that uploaded
+  double uploadMs() const { return uploadMs_; }                      // time of the last update that uploaded
   // GPU bytes of the 3D textures held (volume, labels, gradients, occupancy).
   uint64_t bytes() const { return volumeBytes_ + labelBytes_ + gradientBytes_ + occupancyBytes_; }
 

@@ -15,9 +15,12 @@ std::unique_ptr<GlContext> createEglContext(int width, int height);
 
 const char* backendName(Backend b) {
   switch (b) {
-    case Backend::OSMesa: return "osmesa";
-    case Backend::Glfw: return "glfw";
-    case Backend::Egl: return "egl";
+    case Backend::OSMesa:
+      return "osmesa";
+    case Backend::Glfw:
+      return "glfw";
+    case Backend::Egl:
+      return "egl";
   }
   return "?";
 }
@@ -58,14 +61,18 @@ void GlContext::initialize() {
 
 bool backendAvailable(Backend backend) {
   switch (backend) {
-    case Backend::OSMesa: return true;
+    case Backend::OSMesa:
+      return true;
 #ifdef INCISE_WITH_GLFW
-    case Backend::Glfw: return true;
+    case Backend::Glfw:
+      return true;
 #endif
 #ifdef INCISE_WITH_EGL
-    case Backend::Egl: return true;
+    case Backend::Egl:
+      return true;
 #endif
-    default: return false;
+    default:
+      return false;
   }
 }
 
@@ -74,14 +81,18 @@ std::unique_ptr<GlContext> createContext(Backend backend, int width, int height)
     throw std::invalid_argument("createContext: expected a positive size, got " + std::to_string(width) + "x" +
                                 std::to_string(height));
   switch (backend) {
-    case Backend::OSMesa: return createOsmesaContext(width, height);
+    case Backend::OSMesa:
+      return createOsmesaContext(width, height);
 #ifdef INCISE_WITH_GLFW
-    case Backend::Glfw: return createGlfwContext(width, height);
+    case Backend::Glfw:
+      return createGlfwContext(width, height);
 #endif
 #ifdef INCISE_WITH_EGL
-    case Backend::Egl: return createEglContext(width, height);
+    case Backend::Egl:
+      return createEglContext(width, height);
 #endif
-    default: break;
+    default:
+      break;
   }
   throw std::runtime_error(std::string("GL backend '") + backendName(backend) + "' was not built (INCISE_WITH_" +
                            (backend == Backend::Glfw ? "GLFW" : "EGL") + "=OFF)");

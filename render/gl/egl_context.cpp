@@ -67,9 +67,9 @@ class EglContext final : public GlContext {
       if (!ext || !std::strstr(ext, "EGL_KHR_no_config_context")) fail("eglChooseConfig (OpenGL renderable)");
       config = EGL_NO_CONFIG_KHR;
     }
-    const EGLint contextAttribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
-                                     EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-                                     EGL_NONE};
+    const EGLint contextAttribs[] = {
+        EGL_CONTEXT_MAJOR_VERSION,           4,       EGL_CONTEXT_MINOR_VERSION, 5, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+        EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
     ctx_ = eglCreateContext(dpy_, config, EGL_NO_CONTEXT, contextAttribs);
     if (ctx_ == EGL_NO_CONTEXT) fail("eglCreateContext (OpenGL 4.5 core)");
     makeCurrentImpl();
@@ -77,9 +77,7 @@ class EglContext final : public GlContext {
   }
   ~EglContext() override { destroy(); }
 
-  void* getProcAddress(const char* name) const override {
-    return reinterpret_cast<void*>(eglGetProcAddress(name));
-  }
+  void* getProcAddress(const char* name) const override { return reinterpret_cast<void*>(eglGetProcAddress(name)); }
   Backend backend() const override { return Backend::Egl; }
 
  protected:

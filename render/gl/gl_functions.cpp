@@ -11,12 +11,12 @@ thread_local const GlFunctions* tCurrent = nullptr;
 void GlFunctions::load(const ProcLoader& getProcAddress) {
   std::string missing;
   int nMissing = 0;
-#define INCISE_GL_LOAD(name, type)                                   \
-  name = reinterpret_cast<type>(getProcAddress(#name));              \
-  if (!name) {                                                       \
-    if (!missing.empty()) missing += ", ";                           \
-    missing += #name;                                                \
-    ++nMissing;                                                      \
+#define INCISE_GL_LOAD(name, type)                      \
+  name = reinterpret_cast<type>(getProcAddress(#name)); \
+  if (!name) {                                          \
+    if (!missing.empty()) missing += ", ";              \
+    missing += #name;                                   \
+    ++nMissing;                                         \
   }
   INCISE_GL_FUNCTIONS(INCISE_GL_LOAD)
 #undef INCISE_GL_LOAD
@@ -34,8 +34,7 @@ int GlFunctions::count() {
 }
 
 const GlFunctions& fn() {
-  if (!tCurrent)
-    throw std::logic_error("GL call without a current context: call GlContext::makeCurrent() first");
+  if (!tCurrent) throw std::logic_error("GL call without a current context: call GlContext::makeCurrent() first");
   return *tCurrent;
 }
 

@@ -47,9 +47,7 @@ class GlfwContext final : public GlContext {
   }
 
   void swapBuffers() override { glfwSwapBuffers(window_); }
-  void* getProcAddress(const char* name) const override {
-    return reinterpret_cast<void*>(glfwGetProcAddress(name));
-  }
+  void* getProcAddress(const char* name) const override { return reinterpret_cast<void*>(glfwGetProcAddress(name)); }
   Backend backend() const override { return Backend::Glfw; }
   GLFWwindow* window() const { return window_; }
 

@@ -40,14 +40,14 @@ class Handle {
 };
 
 namespace kinds {
-#define INCISE_GL_GEN_KIND(Name, gen, del)                  \
-  struct Name {                                            \
-    static GLuint create() {                               \
-      GLuint id = 0;                                       \
-      fn().gen(1, &id);                                    \
-      return id;                                           \
-    }                                                      \
-    static void destroy(GLuint id) { fn().del(1, &id); }   \
+#define INCISE_GL_GEN_KIND(Name, gen, del)               \
+  struct Name {                                          \
+    static GLuint create() {                             \
+      GLuint id = 0;                                     \
+      fn().gen(1, &id);                                  \
+      return id;                                         \
+    }                                                    \
+    static void destroy(GLuint id) { fn().del(1, &id); } \
   };
 INCISE_GL_GEN_KIND(Texture, glGenTextures, glDeleteTextures)
 INCISE_GL_GEN_KIND(Buffer, glGenBuffers, glDeleteBuffers)
@@ -80,9 +80,7 @@ using ShaderHandle = Handle<kinds::Shader>;
 // Scoped state changes: restore what they found.
 class ScopedEnable {
  public:
-  ScopedEnable(GLenum cap, bool enable) : cap_(cap), was_(fn().glIsEnabled(cap) == GL_TRUE) {
-    set(enable);
-  }
+  ScopedEnable(GLenum cap, bool enable) : cap_(cap), was_(fn().glIsEnabled(cap) == GL_TRUE) { set(enable); }
   ~ScopedEnable() { set(was_); }
   ScopedEnable(const ScopedEnable&) = delete;
   ScopedEnable& operator=(const ScopedEnable&) = delete;

@@ -17,12 +17,18 @@ namespace {
 class OsmesaContext final : public GlContext {
  public:
   OsmesaContext(int width, int height) : GlContext(width, height), buffer_(size_t(width) * height * 4) {
-    const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA,
-                           OSMESA_DEPTH_BITS, 24,
-                           OSMESA_STENCIL_BITS, 8,
-                           OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                           OSMESA_CONTEXT_MAJOR_VERSION, 4,
-                           OSMESA_CONTEXT_MINOR_VERSION, 5,
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           24,
+                           OSMESA_STENCIL_BITS,
+                           8,
+                           OSMESA_PROFILE,
+                           OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION,
+                           4,
+                           OSMESA_CONTEXT_MINOR_VERSION,
+                           5,
                            0};
     ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
     if (!ctx_) throw std::runtime_error("OSMesa: OSMesaCreateContextAttribs failed for an OpenGL 4.5 core context");
@@ -34,9 +40,7 @@ class OsmesaContext final : public GlContext {
     OSMesaDestroyContext(ctx_);
   }
 
-  void* getProcAddress(const char* name) const override {
-    return reinterpret_cast<void*>(OSMesaGetProcAddress(name));
-  }
+  void* getProcAddress(const char* name) const override { return reinterpret_cast<void*>(OSMesaGetProcAddress(name)); }
   Backend backend() const override { return Backend::OSMesa; }
 
  protected:

@@ -43,7 +43,7 @@ struct ProgramDesc {
   std::string fragment;
   std::string defines;  // "#define ..." lines, without #version
   HookMap hooks;
-  std::string label;    // the variant name, for messages
+  std::string label;  // the variant name, for messages
 };
 
 struct ProgramSources {

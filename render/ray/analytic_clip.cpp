@@ -73,7 +73,8 @@ void checkAnalyticClip(const Scene& scene, const ClipResources&) {
     if (!o.shape) throw std::invalid_argument(where + ": analytic clipping needs a procedural shape");
     if (!(o.shape->scale > 0.0)) throw std::invalid_argument(where + ": expected scale > 0");
     if (!posedShape(o))
-      throw std::invalid_argument(where + ".transform: a procedural shape takes only rotation, uniform scale and translation");
+      throw std::invalid_argument(where +
+                                  ".transform: a procedural shape takes only rotation, uniform scale and translation");
   }
 }
 

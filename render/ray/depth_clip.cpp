@@ -34,13 +34,14 @@ class DepthClip final : public RayPart {
 void checkDepthClip(const Scene& scene, const ClipResources& res) {
   const ClipSettings& clip = scene.clip;
   const size_t n = res.gl.meshes.size();
-  if (n == 0) throw std::invalid_argument("clip: ray-depth clipping needs clip meshes (resolveClipResources gave none)");
+  if (n == 0)
+    throw std::invalid_argument("clip: ray-depth clipping needs clip meshes (resolveClipResources gave none)");
   if (int(n) > kMaxDepthObjects)
     throw std::invalid_argument("clip.objects: ray-depth clipping takes at most " + std::to_string(kMaxDepthObjects) +
                                 " objects, got " + std::to_string(n));
   if (res.gl.poses.size() != n)
-    throw std::invalid_argument("clip: " + std::to_string(n) + " clip meshes but " + std::to_string(res.gl.poses.size()) +
-                                " poses");
+    throw std::invalid_argument("clip: " + std::to_string(n) + " clip meshes but " +
+                                std::to_string(res.gl.poses.size()) + " poses");
   if (clip.maxPeelLayers < 1) throw std::invalid_argument("clip.max_peel_layers: expected >= 1");
 }
 

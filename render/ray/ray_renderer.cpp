@@ -29,8 +29,8 @@ struct RayParamsGpu {
   float projection[4];  // tan(fovY/2), aspect, ortho height, near
   float viewport[4];    // width, height, dx, early-termination transmittance
   float background[4];
-  float transfer[4];    // window low, 1 / window (texel units), table size
-  float bricks[4];      // dims / brick size, skip empty bricks
+  float transfer[4];  // window low, 1 / window (texel units), table size
+  float bricks[4];    // dims / brick size, skip empty bricks
 };
 static_assert(sizeof(RayParamsGpu) == 64 + 9 * 16, "RayParams: std140 size");
 static_assert(offsetof(RayParamsGpu, eye) == 64 && offsetof(RayParamsGpu, transfer) == 64 + 7 * 16,
@@ -71,8 +71,9 @@ void checkSupported(const Scene& scene, const VolumeData& data, const ClipResour
   if (!scene.clip.enabled()) return;
   const ClipTechnique t = scene.clip.technique;
   if (scene.clip.fadeWidthMm > 0.0 || scene.clip.exploded())
-    throw std::invalid_argument("clip.fade_width_mm / clip.explode_offset_mm: not in the GL ray caster yet "
-                                "(the CPU reference and the slice renderer's voxel techniques have them)");
+    throw std::invalid_argument(
+        "clip.fade_width_mm / clip.explode_offset_mm: not in the GL ray caster yet "
+        "(the CPU reference and the slice renderer's voxel techniques have them)");
   if (!RayRenderer::rendersTechnique(t)) {
     std::string names = "none";
     std::vector<std::string> clipNames;
@@ -89,8 +90,8 @@ void checkSupported(const Scene& scene, const VolumeData& data, const ClipResour
 RayParamsGpu rayParams(const Scene& scene, const VolumeData& data, const VolumeTextures& textures, bool skipEmpty) {
   RayParamsGpu p{};
   const Grid& g = data.grid;
-  const glm::dmat4 indexToTex = glm::scale(glm::dmat4(1.0), 1.0 / glm::dvec3(g.dims)) *
-                                glm::translate(glm::dmat4(1.0), glm::dvec3(0.5));
+  const glm::dmat4 indexToTex =
+      glm::scale(glm::dmat4(1.0), 1.0 / glm::dvec3(g.dims)) * glm::translate(glm::dmat4(1.0), glm::dvec3(0.5));
   const glm::mat4 w2t(indexToTex * g.worldToIndex());
   std::copy(glm::value_ptr(w2t), glm::value_ptr(w2t) + 16, p.worldToTex);
   const Camera& cam = scene.camera;
@@ -223,7 +224,7 @@ ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, const 
   const auto& g = gl::fn();
   const gl::Program& prog = im.program(key);
   im.textures.update(data, scene.tf, key.has(Feature::Tagging),
-                      im.compact == 1 || (im.compact < 0 && data.grid.voxelCount() >= kNativeTexturesFromVoxels));
+                     im.compact == 1 || (im.compact < 0 && data.grid.voxelCount() >= kNativeTexturesFromVoxels));
   if (im.skipEmpty) {
     // Empty-space skipping for every transfer function the frame classifies with.
     std::vector<const TransferFunction*> tfs = {&scene.tf};
@@ -300,16 +301,17 @@ ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, const 
     report->volumeFormat = im.textures.volumeFormat();
     report->intervalOverflowPixels = long(overflow);
     if (overflow > 0)
-      report->warnings.push_back("clip: " + std::to_string(overflow) + " pixels have more visible clip intervals than " +
-                                 "the ray caster keeps (" + std::to_string(maxIntervals(key)) +
-                                 "); the intervals past it are not drawn there");
+      report->warnings.push_back("clip: " + std::to_string(overflow) +
+                                 " pixels have more visible clip intervals than " + "the ray caster keeps (" +
+                                 std::to_string(maxIntervals(key)) + "); the intervals past it are not drawn there");
     for (ray::RayPart* p : parts) p->report(frame, *report);
     if (!scene.segments.empty() && !data.labels)
       report->warnings.push_back("scene.segments: the volume has no label map, so volume tagging changes nothing");
     if (scene.shading.enabled && scene.shading.clipSurface == ClipSurfaceModel::Impregnation && scene.clip.enabled() &&
         !key.has(Feature::ClipImpregnation))
-      report->warnings.push_back("shading: the impregnation layer needs a clip distance (analytic shapes or a distance "
-                                 "volume); this technique has none, so the layer is empty (as in the reference)");
+      report->warnings.push_back(
+          "shading: the impregnation layer needs a clip distance (analytic shapes or a distance "
+          "volume); this technique has none, so the layer is empty (as in the reference)");
     if (scene.shading.enabled && scene.clip.technique == ClipTechnique::VoxelBinary &&
         scene.shading.clipSurface != ClipSurfaceModel::None)
       report->warnings.push_back("shading: a binary clip mask has no surface normal; clip surface models are off");

@@ -101,7 +101,8 @@ void TaggingPart::bindDistances(const Frame& f) {
   const VolumeData& d = f.data;
   const auto& g = gl::fn();
   if (int(d.distanceLabels.size()) > kMaxSmoothSegments)
-    throw std::invalid_argument("smooth_segment_boundaries: at most " + std::to_string(kMaxSmoothSegments) + " segments");
+    throw std::invalid_argument("smooth_segment_boundaries: at most " + std::to_string(kMaxSmoothSegments) +
+                                " segments");
   if (!distances_[0] || distanceSource_ != d.segmentDistance.front().data()) {
     const glm::ivec3 n = d.grid.dims;
     const size_t voxels = d.grid.voxelCount();

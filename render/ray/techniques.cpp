@@ -17,36 +17,125 @@ constexpr uint32_t kAnyDistance = bit(Feature::ClipAnalytic) | bit(Feature::Clip
 std::vector<RayTechnique> makeRegistry() {
   std::vector<RayTechnique> t;
   // Clip techniques (each fills clip_intervals: two of them in one key are a conflict).
-  t.push_back({"analytic", Feature::ClipAnalytic, bit(Feature::Clip), 0, {{"clip_intervals", "ray/clip_analytic.glsl"}},
-               true, ClipTechnique::Analytic, checkAnalyticClip, makeAnalyticClip});
-  t.push_back({"ray-depth", Feature::ClipDepth, bit(Feature::Clip), 0, {{"clip_intervals", "ray/clip_depth_layers.glsl"}},
-               true, ClipTechnique::RayDepth, checkDepthClip, makeDepthClip});
-  t.push_back({"voxel-binary", Feature::ClipVoxelBinary, bit(Feature::Clip), 0, {{"clip_intervals", "ray/clip_voxel.glsl"}},
-               true, ClipTechnique::VoxelBinary, checkVoxelClip, makeVoxelClip});
-  t.push_back({"voxel-distance", Feature::ClipVoxelDistance, bit(Feature::Clip), 0,
-               {{"clip_intervals", "ray/clip_voxel.glsl"}}, true, ClipTechnique::VoxelDistance, checkVoxelClip,
+  t.push_back({"analytic",
+               Feature::ClipAnalytic,
+               bit(Feature::Clip),
+               0,
+               {{"clip_intervals", "ray/clip_analytic.glsl"}},
+               true,
+               ClipTechnique::Analytic,
+               checkAnalyticClip,
+               makeAnalyticClip});
+  t.push_back({"ray-depth",
+               Feature::ClipDepth,
+               bit(Feature::Clip),
+               0,
+               {{"clip_intervals", "ray/clip_depth_layers.glsl"}},
+               true,
+               ClipTechnique::RayDepth,
+               checkDepthClip,
+               makeDepthClip});
+  t.push_back({"voxel-binary",
+               Feature::ClipVoxelBinary,
+               bit(Feature::Clip),
+               0,
+               {{"clip_intervals", "ray/clip_voxel.glsl"}},
+               true,
+               ClipTechnique::VoxelBinary,
+               checkVoxelClip,
+               makeVoxelClip});
+  t.push_back({"voxel-distance",
+               Feature::ClipVoxelDistance,
+               bit(Feature::Clip),
+               0,
+               {{"clip_intervals", "ray/clip_voxel.glsl"}},
+               true,
+               ClipTechnique::VoxelDistance,
+               checkVoxelClip,
                makeVoxelClip});
   // The optical model and volume tagging.
-  t.push_back({"shading", Feature::Shading, 0, 0, {{"shade", "common/shade_phong.glsl"}}, false, ClipTechnique::None,
-               nullptr, makeShading});
-  t.push_back({"tagging", Feature::Tagging, 0, 0, {{"classify", "ray/classify_tagged.glsl"}}, false, ClipTechnique::None,
-               checkTagging, makeTagging});
+  t.push_back({"shading",
+               Feature::Shading,
+               0,
+               0,
+               {{"shade", "common/shade_phong.glsl"}},
+               false,
+               ClipTechnique::None,
+               nullptr,
+               makeShading});
+  t.push_back({"tagging",
+               Feature::Tagging,
+               0,
+               0,
+               {{"classify", "ray/classify_tagged.glsl"}},
+               false,
+               ClipTechnique::None,
+               checkTagging,
+               makeTagging});
   // Refinements: a snippet or a #define only; their parent's part binds what they read.
-  t.push_back({"clip-torus", Feature::ClipTorus, bit(Feature::Clip) | bit(Feature::ClipAnalytic), 0, {}, false,
-               ClipTechnique::None, nullptr, nullptr});
-  t.push_back({"gradient-texture", Feature::GradientTexture, bit(Feature::Shading), 0,
-               {{"gradient", "common/gradient_texture.glsl"}}, false, ClipTechnique::None, nullptr, nullptr});
-  t.push_back({"gradient-opacity", Feature::GradientOpacity, bit(Feature::Shading), 0, {}, false, ClipTechnique::None,
-               nullptr, nullptr});
-  t.push_back({"skin", Feature::ClipSkin, bit(Feature::Shading) | bit(Feature::Clip), kAnyClip,
-               {{"clip_surface", "common/clip_surface_skin.glsl"}}, false, ClipTechnique::None, nullptr, nullptr});
-  t.push_back({"impregnation", Feature::ClipImpregnation, bit(Feature::Shading) | bit(Feature::Clip), kAnyDistance,
-               {{"clip_surface", "common/clip_surface_impregnation.glsl"}}, false, ClipTechnique::None, nullptr,
+  t.push_back({"clip-torus",
+               Feature::ClipTorus,
+               bit(Feature::Clip) | bit(Feature::ClipAnalytic),
+               0,
+               {},
+               false,
+               ClipTechnique::None,
+               nullptr,
                nullptr});
-  t.push_back({"clip-surface", Feature::ClipSurface, bit(Feature::Shading) | bit(Feature::Clip), kAnyClip,
-               {{"clip_surface", "common/clip_surface_layer.glsl"}}, false, ClipTechnique::None, nullptr, nullptr});
-  t.push_back({"smooth-segments", Feature::SmoothSegments, bit(Feature::Tagging), 0, {}, false, ClipTechnique::None,
-               nullptr, nullptr});
+  t.push_back({"gradient-texture",
+               Feature::GradientTexture,
+               bit(Feature::Shading),
+               0,
+               {{"gradient", "common/gradient_texture.glsl"}},
+               false,
+               ClipTechnique::None,
+               nullptr,
+               nullptr});
+  t.push_back({"gradient-opacity",
+               Feature::GradientOpacity,
+               bit(Feature::Shading),
+               0,
+               {},
+               false,
+               ClipTechnique::None,
+               nullptr,
+               nullptr});
+  t.push_back({"skin",
+               Feature::ClipSkin,
+               bit(Feature::Shading) | bit(Feature::Clip),
+               kAnyClip,
+               {{"clip_surface", "common/clip_surface_skin.glsl"}},
+               false,
+               ClipTechnique::None,
+               nullptr,
+               nullptr});
+  t.push_back({"impregnation",
+               Feature::ClipImpregnation,
+               bit(Feature::Shading) | bit(Feature::Clip),
+               kAnyDistance,
+               {{"clip_surface", "common/clip_surface_impregnation.glsl"}},
+               false,
+               ClipTechnique::None,
+               nullptr,
+               nullptr});
+  t.push_back({"clip-surface",
+               Feature::ClipSurface,
+               bit(Feature::Shading) | bit(Feature::Clip),
+               kAnyClip,
+               {{"clip_surface", "common/clip_surface_layer.glsl"}},
+               false,
+               ClipTechnique::None,
+               nullptr,
+               nullptr});
+  t.push_back({"smooth-segments",
+               Feature::SmoothSegments,
+               bit(Feature::Tagging),
+               0,
+               {},
+               false,
+               ClipTechnique::None,
+               nullptr,
+               nullptr});
   t.push_back({"ortho", Feature::Orthographic, 0, 0, {}, false, ClipTechnique::None, nullptr, nullptr});
   return t;
 }
@@ -55,7 +144,8 @@ std::vector<RayTechnique> makeRegistry() {
 const char* defaultSnippet(const std::string& hook, VariantKey key) {
   if (hook == "classify") return "ray/classify_tf.glsl";
   if (hook == "clip_intervals") return "ray/clip_none.glsl";
-  if (hook == "gradient") return key.has(Feature::Shading) ? "common/gradient_central.glsl" : "common/gradient_none.glsl";
+  if (hook == "gradient")
+    return key.has(Feature::Shading) ? "common/gradient_central.glsl" : "common/gradient_none.glsl";
   if (hook == "shade") return "common/shade_none.glsl";
   if (hook == "clip_surface") return "common/clip_surface_none.glsl";
   throw std::logic_error("ray caster: no default snippet for hook '" + hook + "'");

@@ -41,19 +41,19 @@ struct Frame {
 class RayPart {
  public:
   virtual ~RayPart() = default;
-  virtual void prepare(const Frame&) {}  // before the draw, counted in the frame time (peeling)
+  virtual void prepare(const Frame&) {}   // before the draw, counted in the frame time (peeling)
   virtual void bind(const Frame& f) = 0;  // the program is bound
   virtual void report(const Frame&, RenderReport&) const {}
 };
 
 struct RayTechnique {
-  const char* name;               // for messages
-  Feature bit;                    // selects the technique in the variant key
-  uint32_t needs = 0;          // bits that must be set too (else the technique is inactive)
-  uint32_t needsAny = 0;       // at least one of these bits (0: none needed)
+  const char* name;                                        // for messages
+  Feature bit;                                             // selects the technique in the variant key
+  uint32_t needs = 0;                                      // bits that must be set too (else the technique is inactive)
+  uint32_t needsAny = 0;                                   // at least one of these bits (0: none needed)
   std::vector<std::pair<const char*, const char*>> hooks;  // hook -> snippet it fills
-  bool clips = false;             // a clip technique: checked only when the scene clips
-  ClipTechnique technique = ClipTechnique::None;  // the scene's technique it draws, if a clip technique
+  bool clips = false;                                      // a clip technique: checked only when the scene clips
+  ClipTechnique technique = ClipTechnique::None;           // the scene's technique it draws, if a clip technique
   // Throws std::invalid_argument with the refusal message when it cannot draw the scene.
   void (*check)(const Scene&, const ClipResources&) = nullptr;
   std::unique_ptr<RayPart> (*make)() = nullptr;  // nullptr: nothing to bind

@@ -28,7 +28,8 @@ class VoxelClip final : public RayPart {
 }  // namespace
 
 void checkVoxelClip(const Scene&, const ClipResources& res) {
-  if (!res.gl.volume) throw std::invalid_argument("clip: voxel clipping needs a clip volume (resolveClipResources gave none)");
+  if (!res.gl.volume)
+    throw std::invalid_argument("clip: voxel clipping needs a clip volume (resolveClipResources gave none)");
   const ClipVolume& v = *res.gl.volume;
   if (v.distance.size() != v.grid.voxelCount())
     throw std::invalid_argument("clip volume: expected " + std::to_string(v.grid.voxelCount()) + " distances, got " +

@@ -104,7 +104,8 @@ std::vector<MeshIntervals::Hit> MeshIntervals::hits(const glm::dvec3& o, const g
       stack[sp++] = n.right;
     }
   }
-  std::sort(out.begin(), out.end(), [](const Hit& a, const Hit& b) { return a.t < b.t || (a.t == b.t && a.sign < b.sign); });
+  std::sort(out.begin(), out.end(),
+            [](const Hit& a, const Hit& b) { return a.t < b.t || (a.t == b.t && a.sign < b.sign); });
   // A ray through a shared edge or vertex hits every adjacent triangle at the same t with
   // the same orientation: one crossing. Opposite orientations at one t (a silhouette
   // graze) are both kept and cancel.
@@ -112,7 +113,10 @@ std::vector<MeshIntervals::Hit> MeshIntervals::hits(const glm::dvec3& o, const g
   for (const Hit& h : out) {
     bool dup = false;
     for (size_t k = merged.size(); k-- > 0 && std::abs(merged[k].t - h.t) <= 1e-9 * (1.0 + std::abs(h.t));)
-      if (merged[k].sign == h.sign) { dup = true; break; }
+      if (merged[k].sign == h.sign) {
+        dup = true;
+        break;
+      }
     if (!dup) merged.push_back(h);
   }
   return merged;

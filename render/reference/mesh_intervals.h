@@ -23,7 +23,7 @@ class MeshIntervals {
 
   struct Hit {
     double t;
-    int sign;  // +1 entering (front face), -1 leaving (back face)
+    int sign;           // +1 entering (front face), -1 leaving (back face)
     glm::dvec3 normal;  // unit outward normal of the triangle hit
   };
   // All crossings of the line o + t d, sorted by t, with coincident same-orientation hits

@@ -33,8 +33,10 @@ ClipGeometry exactClipGeometry(const ClipSettings& clip, const std::vector<Trian
     std::vector<ClipInterval> acc;
     bool first = true;
     auto add = [&](std::vector<ClipInterval> iv) {
-      if (first) acc = std::move(iv);
-      else acc = combine == ClipCombine::Union ? intervalUnion(acc, iv) : intervalIntersection(acc, iv);
+      if (first)
+        acc = std::move(iv);
+      else
+        acc = combine == ClipCombine::Union ? intervalUnion(acc, iv) : intervalIntersection(acc, iv);
       first = false;
     };
     for (const auto& s : shapes) add(s.intersect(o, d, t0, t1));
@@ -68,22 +70,23 @@ glm::dvec3 distanceGradient(const std::function<double(const glm::dvec3&)>& f, c
 }
 
 // Volume tagging: the nearest label's style changes the material or hides the sample.
-void applySegmentStyle(const Scene& scene, const VolumeData& data, const glm::dvec3& idx,
-                       TransferFunction::Sample& s) {
+void applySegmentStyle(const Scene& scene, const VolumeData& data, const glm::dvec3& idx, TransferFunction::Sample& s) {
   const bool smooth = scene.smoothSegmentBoundaries && !data.distanceLabels.empty();
   const SegmentStyle* st = scene.styleOf(smooth ? data.smoothLabelAt(idx) : data.labelAt(idx));
   if (!st) return;
   if (st->tf) s = st->tf->at(data.sample(idx));
   if (st->colour) s.colour = *st->colour;
-  if (st->visibility == SegmentVisibility::Clipped) s.tau = 0.0;
-  else if (st->visibility == SegmentVisibility::Ghosted) s.tau *= st->ghostOpacity;
+  if (st->visibility == SegmentVisibility::Clipped)
+    s.tau = 0.0;
+  else if (st->visibility == SegmentVisibility::Ghosted)
+    s.tau *= st->ghostOpacity;
 }
 
 }  // namespace
 
 ReferenceRenderer::RayResult ReferenceRenderer::traceRay(const Scene& scene, const VolumeData& data,
-                                                         const glm::dvec3& o, const glm::dvec3& d,
-                                                         double tStart, const ClipGeometry& clip) const {
+                                                         const glm::dvec3& o, const glm::dvec3& d, double tStart,
+                                                         const ClipGeometry& clip) const {
   if (clip && (scene.clip.fadeWidthMm > 0.0 || scene.clip.exploded()))
     return traceFadedOrExploded(scene, data, o, d, tStart, clip);
   RayResult r;
@@ -94,10 +97,10 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceRay(const Scene& scene, con
   std::vector<ClipInterval> visible{{a, b}};
   if (clip) {
     const auto inside = clip.inside(o, d, a, b);
-    visible = scene.clip.mode == ClipMode::Probe ? intervalIntersection(visible, inside)
-                                                 : intervalComplement(inside, a, b);
+    visible =
+        scene.clip.mode == ClipMode::Probe ? intervalIntersection(visible, inside) : intervalComplement(inside, a, b);
   }
-  const double dx = options_.stepMm > 0.0            ? options_.stepMm
+  const double dx = options_.stepMm > 0.0                ? options_.stepMm
                     : scene.render.referenceStepMm > 0.0 ? scene.render.referenceStepMm
                                                          : scene.render.stepMm * 0.25;
   const double stopT = options_.earlyTermination;
@@ -152,7 +155,8 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceRay(const Scene& scene, con
         auto s = scene.tf.at(data.sample(idx));
         if (tagged) applySegmentStyle(scene, data, idx, s);
         if (lit && sh.gradientOpacityModulation)
-          s.tau *= optics::gradientOpacityWeight(glm::length(data.gradient(idx)), scene.tf.window, sh.gradientOpacityScaleMm);
+          s.tau *= optics::gradientOpacityWeight(glm::length(data.gradient(idx)), scene.tf.window,
+                                                 sh.gradientOpacityScaleMm);
         const bool skin = lit && firstStep && onSurface && sh.clipSurface == ClipSurfaceModel::Skin;
         glm::dvec3 c = volumeColour(p, idx, s.colour, skin ? &iv.n0 : nullptr);
         if (skin && sh.markClipSurface) c += glm::dvec3(0.25) * sh.ambient;
@@ -186,9 +190,12 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceFadedOrExploded(const Scene
   const ClipSettings& cs = scene.clip;
   const double fade = cs.fadeWidthMm;
   if (fade > 0.0 && !clip.distance)
-    throw std::invalid_argument("clip.fade_width_mm: fading needs a clip distance (procedural shapes or a clip volume)");
+    throw std::invalid_argument(
+        "clip.fade_width_mm: fading needs a clip distance (procedural shapes or a clip volume)");
   const double side = cs.mode == ClipMode::Cut ? 1.0 : -1.0;
-  auto visibleWeight = [&](const glm::dvec3& p) { return smoothstep(-0.5 * fade, 0.5 * fade, side * clip.distance(p)); };
+  auto visibleWeight = [&](const glm::dvec3& p) {
+    return smoothstep(-0.5 * fade, 0.5 * fade, side * clip.distance(p));
+  };
   struct Part {
     glm::dvec3 shift{0.0};
     bool removed = false;  // the clipped-away part
@@ -224,7 +231,7 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceFadedOrExploded(const Scene
       if (t > iv.t0 && t < iv.t1) return true;
     return false;
   };
-  const double dx = options_.stepMm > 0.0            ? options_.stepMm
+  const double dx = options_.stepMm > 0.0                ? options_.stepMm
                     : scene.render.referenceStepMm > 0.0 ? scene.render.referenceStepMm
                                                          : scene.render.stepMm * 0.25;
   const Shading& sh = scene.shading;
@@ -249,7 +256,8 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceFadedOrExploded(const Scene
         if (tagged) applySegmentStyle(scene, data, idx, smp);
         if (fade > 0.0) smp.tau *= parts[k].removed ? 1.0 - visibleWeight(p) : visibleWeight(p);
         if (sh.enabled && sh.gradientOpacityModulation)
-          smp.tau *= optics::gradientOpacityWeight(glm::length(data.gradient(idx)), scene.tf.window, sh.gradientOpacityScaleMm);
+          smp.tau *= optics::gradientOpacityWeight(glm::length(data.gradient(idx)), scene.tf.window,
+                                                   sh.gradientOpacityScaleMm);
         glm::dvec3 c = smp.colour;
         if (sh.enabled) {
           const glm::dvec3 g = data.gradient(idx);

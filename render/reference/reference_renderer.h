@@ -30,9 +30,9 @@ struct ClipGeometry {
 ClipGeometry exactClipGeometry(const ClipSettings& clip, const std::vector<TriangleMesh>& meshes = {});
 
 struct ReferenceOptions {
-  double stepMm = 0.0;         // 0: the scene's reference step (or a quarter of its step)
+  double stepMm = 0.0;  // 0: the scene's reference step (or a quarter of its step)
   double earlyTermination = 0.0;
-  int threads = 0;             // 0: hardware concurrency
+  int threads = 0;  // 0: hardware concurrency
 };
 
 class ReferenceRenderer {
@@ -53,8 +53,8 @@ class ReferenceRenderer {
  private:
   // Fading (ClipSettings::fadeWidthMm) and the exploded view (explodeOffsetMm): volume
   // shading only, no clip-surface models.
-  RayResult traceFadedOrExploded(const Scene& scene, const VolumeData& data, const glm::dvec3& o,
-                                 const glm::dvec3& d, double tStart, const ClipGeometry& clip) const;
+  RayResult traceFadedOrExploded(const Scene& scene, const VolumeData& data, const glm::dvec3& o, const glm::dvec3& d,
+                                 double tStart, const ClipGeometry& clip) const;
   ReferenceOptions options_;
 };
 

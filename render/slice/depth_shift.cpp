@@ -1,4 +1,5 @@
-// Paper 3.3, depth shift (convex probing), in the slice renderer (GLSL: render/shaders/slice/clip_depth_shift.glsl, clip_faces_shifted.frag).
+// Paper 3.3, depth shift (convex probing), in the slice renderer (GLSL: render/shaders/slice/clip_depth_shift.glsl,
+// clip_faces_shifted.frag).
 #include "render/slice/passes.h"
 
 namespace incise::slice {

@@ -1,4 +1,5 @@
-// Paper 3.4, the 1/z mapping (convex cutting), in the slice renderer (GLSL: render/shaders/slice/clip_inverse_z.glsl, inverse_z_mid_scale.frag).
+// Paper 3.4, the 1/z mapping (convex cutting), in the slice renderer (GLSL: render/shaders/slice/clip_inverse_z.glsl,
+// inverse_z_mid_scale.frag).
 #include "render/slice/passes.h"
 
 namespace incise::slice {

@@ -1,4 +1,5 @@
-// Paper 3.6, multipass clipping (concave, depth peeling), in the slice renderer (GLSL: render/shaders/slice/clip_multipass.glsl, multipass_pairs.frag).
+// Paper 3.6, multipass clipping (concave, depth peeling), in the slice renderer (GLSL:
+// render/shaders/slice/clip_multipass.glsl, multipass_pairs.frag).
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>

@@ -147,8 +147,10 @@ class FullscreenPass {
   void run(GLuint tex, int layer, int w, int h) {
     const auto& g = gl::fn();
     g.glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
-    if (layer >= 0) g.glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, tex, 0, layer);
-    else g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, tex, 0);
+    if (layer >= 0)
+      g.glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, tex, 0, layer);
+    else
+      g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, tex, 0);
     g.glDrawBuffer(GL_COLOR_ATTACHMENT0);
     gl::checkFramebuffer(std::string("fullscreen pass ") + program_.sources().fragment.files.back());
     gl::ScopedViewport vp(0, 0, w, h);
@@ -166,12 +168,12 @@ class FullscreenPass {
 };
 
 // The techniques, one file each (paper 3.1-3.6 and section 4).
-std::unique_ptr<SliceClipTechnique> makeSingleBoundary(ClipMode mode);  // single_boundary.cpp
-std::unique_ptr<SliceClipTechnique> makeTwoPass();                      // two_pass.cpp
-std::unique_ptr<SliceClipTechnique> makeDepthShift();                   // depth_shift.cpp
-std::unique_ptr<SliceClipTechnique> makeInverseZ();                     // inverse_z.cpp
-std::unique_ptr<SliceClipTechnique> makeShadowTest(ClipMode mode);      // shadow_test.cpp
-std::unique_ptr<SliceClipTechnique> makeMultipass();                    // multipass.cpp
+std::unique_ptr<SliceClipTechnique> makeSingleBoundary(ClipMode mode);      // single_boundary.cpp
+std::unique_ptr<SliceClipTechnique> makeTwoPass();                          // two_pass.cpp
+std::unique_ptr<SliceClipTechnique> makeDepthShift();                       // depth_shift.cpp
+std::unique_ptr<SliceClipTechnique> makeInverseZ();                         // inverse_z.cpp
+std::unique_ptr<SliceClipTechnique> makeShadowTest(ClipMode mode);          // shadow_test.cpp
+std::unique_ptr<SliceClipTechnique> makeMultipass();                        // multipass.cpp
 std::unique_ptr<SliceClipTechnique> makeVoxel(bool binary, ClipMode mode);  // voxel.cpp
 
 }  // namespace incise::slice

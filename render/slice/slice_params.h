@@ -11,7 +11,7 @@
 namespace incise::slice {
 
 struct SliceParamsGpu {
-  float projection[16];     // eye -> clip
+  float projection[16];  // eye -> clip
   float viewToWorld[16];
   float worldToTex[16];     // world (mm) -> volume texture coordinates
   float windowToWorld[16];  // inverse(projection * view)

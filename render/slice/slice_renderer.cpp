@@ -73,10 +73,11 @@ gl::ProgramDesc sliceProgramDesc(const SliceVariant& v) {
   d.fragment = "slice/slice.frag";
   d.defines = variantDefines(k);
   d.hooks["clip_test"] = v.snippet;
-  d.hooks["gradient"] = !lit ? "common/gradient_none.glsl"
+  d.hooks["gradient"] = !lit                              ? "common/gradient_none.glsl"
                         : k.has(Feature::GradientTexture) ? "common/gradient_texture.glsl"
                                                           : "common/gradient_central.glsl";
-  d.hooks["clip_surface"] = k.has(Feature::ClipImpregnation) ? "common/clip_surface_impregnation.glsl" : "common/clip_surface_none.glsl";
+  d.hooks["clip_surface"] =
+      k.has(Feature::ClipImpregnation) ? "common/clip_surface_impregnation.glsl" : "common/clip_surface_none.glsl";
   d.hooks["shade"] = lit ? "common/shade_phong.glsl" : "common/shade_none.glsl";
   d.label = v.name();
   return d;
@@ -89,22 +90,32 @@ void checkShading(const Scene& scene, ClipTechnique tech) {
   const Shading& sh = scene.shading;
   if (!sh.enabled || tech == ClipTechnique::None || sh.clipSurface == ClipSurfaceModel::None) return;
   if (scene.clip.exploded() || scene.clip.fadeWidthMm > 0.0)
-    throw std::invalid_argument("shading.clip_surface: fading and exploded views light the volume only; set the clip surface model to none");
+    throw std::invalid_argument(
+        "shading.clip_surface: fading and exploded views light the volume only; set the clip surface model to none");
   const std::string name = clipTechniqueName(tech);
   switch (sh.clipSurface) {
     case ClipSurfaceModel::Surface:
       if (tech != ClipTechnique::Multipass)
-        throw std::invalid_argument("shading.clip_surface: the surface model (paper 5.5) needs the multipass technique in the slice renderer; '" +
-                                    name + "' clips in one pass and cannot separate the clip surface from the volume (use multipass or the ray caster)");
+        throw std::invalid_argument(
+            "shading.clip_surface: the surface model (paper 5.5) needs the multipass technique in the slice renderer; "
+            "'" +
+            name +
+            "' clips in one pass and cannot separate the clip surface from the volume (use multipass or the ray "
+            "caster)");
       break;
     case ClipSurfaceModel::Impregnation:
       if (tech != ClipTechnique::VoxelDistance)
-        throw std::invalid_argument("shading.clip_surface: the impregnation layer needs a clip distance; in the slice renderer only voxel-distance has one, not '" +
-                                    name + "' (use voxel-distance or the ray caster)");
+        throw std::invalid_argument(
+            "shading.clip_surface: the impregnation layer needs a clip distance; in the slice renderer only "
+            "voxel-distance has one, not '" +
+            name + "' (use voxel-distance or the ray caster)");
       break;
     case ClipSurfaceModel::Skin:
-      throw std::invalid_argument("shading.clip_surface: the skin model is not implemented in the slice renderer; use surface (multipass), impregnation (voxel-distance) or the ray caster");
-    case ClipSurfaceModel::None: break;
+      throw std::invalid_argument(
+          "shading.clip_surface: the skin model is not implemented in the slice renderer; use surface (multipass), "
+          "impregnation (voxel-distance) or the ray caster");
+    case ClipSurfaceModel::None:
+      break;
   }
 }
 
@@ -122,14 +133,18 @@ SliceVariant SliceRenderer::variantFor(const Scene& scene) {
     throw std::invalid_argument(std::string("clip: technique '") + clipTechniqueName(tech) +
                                 "' belongs to the ray caster, not the slice renderer");
   if ((scene.clip.exploded() || scene.clip.fadeWidthMm > 0.0) && !isVoxelTechnique(tech))
-    throw std::invalid_argument("clip: fading and exploded views need a voxel clip technique (voxel-distance or voxel-binary) in the slice renderer");
+    throw std::invalid_argument(
+        "clip: fading and exploded views need a voxel clip technique (voxel-distance or voxel-binary) in the slice "
+        "renderer");
   if (!scene.segments.empty())
     throw std::invalid_argument("segments: volume tagging runs in the ray caster, not the slice renderer");
   checkShading(scene, tech);
   SliceVariant v;
   if (tech != ClipTechnique::None) {
     const char* snippet = sliceClipSnippet(tech);
-    if (!snippet) throw std::invalid_argument(std::string("clip: technique '") + clipTechniqueName(tech) + "' is not a slice-renderer technique");
+    if (!snippet)
+      throw std::invalid_argument(std::string("clip: technique '") + clipTechniqueName(tech) +
+                                  "' is not a slice-renderer technique");
     v.snippet = snippet;
   }
   // The shading bits of the scene's key; the clip bits are the snippet's business.
@@ -176,7 +191,9 @@ std::vector<SliceVariant> SliceRenderer::supportedVariants() {
   return unique;
 }
 
-gl::ProgramSources SliceRenderer::sources(const SliceVariant& variant) { return gl::composeProgram(sliceProgramDesc(variant)); }
+gl::ProgramSources SliceRenderer::sources(const SliceVariant& variant) {
+  return gl::composeProgram(sliceProgramDesc(variant));
+}
 
 GlClipGeometry proceduralClipGeometry(const Scene& scene, const VolumeData& data, int detail) {
   for (const auto& o : scene.clip.objects)
@@ -311,7 +328,8 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
   gl::ScopedViewport viewport(0, 0, w, h);
   clearTarget(w, h);
   const bool surfaceModel = variant.key.has(Feature::ClipSurface);
-  SliceClipFrame frame{&scene.clip, &instances, clip.volume ? &*clip.volume : nullptr, &scene.camera, w, h, fbo_.id(), surfaceModel};
+  SliceClipFrame frame{&scene.clip, &instances,  clip.volume ? &*clip.volume : nullptr, &scene.camera, w, h,
+                       fbo_.id(),   surfaceModel};
   const int sweeps = tech ? tech->prepare(frame) : 1;
   uploadBlock(params_, block::SliceParams, slice::sliceParams(scene, data, stack.dx));
   if (variant.key.has(Feature::Shading)) {
@@ -320,8 +338,10 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
   }
   for (int s = 0; s < sweeps; ++s) {
     // A technique may draw its clip faces here, so the slices' state is set after it.
-    if (tech) tech->beginSweep(s, prog, frame);
-    else gl::fn().glDisable(GL_DEPTH_TEST);
+    if (tech)
+      tech->beginSweep(s, prog, frame);
+    else
+      gl::fn().glDisable(GL_DEPTH_TEST);
     // The surface model (5.5): the clip surface at the start of pair s, a lit layer
     // composited "under" what is in front of it and before that pair's slices.
     if (surfaceModel) drawClipSurface(*tech, s, variant.key);
@@ -347,7 +367,8 @@ void SliceRenderer::fillReport(RenderReport& report, const Scene& scene, const S
   report.nonFinitePixels = nonFinite;
   if (report.capHitPixels > 0)
     report.warnings.push_back("depth peeling hit its cap of " + std::to_string(scene.clip.maxPeelLayers) +
-                              " layers at " + std::to_string(report.capHitPixels) + " pixels; clipping there is incomplete");
+                              " layers at " + std::to_string(report.capHitPixels) +
+                              " pixels; clipping there is incomplete");
   const char* renderer = reinterpret_cast<const char*>(gl::fn().glGetString(GL_RENDERER));
   report.device = renderer ? renderer : "?";
 }

@@ -80,8 +80,8 @@ class SliceRenderer {
   void drawClipSurface(SliceClipTechnique& technique, int sweep, VariantKey key);
   void drawSlices(const gl::Program& prog, const slice::SliceStack& stack);
   void resetState();
-  void fillReport(RenderReport& report, const Scene& scene, const SliceVariant& variant,
-                  const SliceClipTechnique* tech, double setupMs, double frameMs, long nonFinite);
+  void fillReport(RenderReport& report, const Scene& scene, const SliceVariant& variant, const SliceClipTechnique* tech,
+                  double setupMs, double frameMs, long nonFinite);
   VolumeTextures textures_;
   std::map<std::string, gl::Program> programs_;
   gl::Program surface_;  // slice/clip_surface_layer.frag, built on first use

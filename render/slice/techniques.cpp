@@ -67,7 +67,9 @@ std::vector<ClipTechnique> sliceClipTechniques() {
 
 std::unique_ptr<SliceClipTechnique> makeSliceClipTechnique(ClipTechnique t, ClipMode mode) {
   const SliceTechniqueInfo* i = findSliceTechnique(t);
-  if (!i) throw std::invalid_argument(std::string("clip: technique '") + clipTechniqueName(t) + "' is not a slice-renderer technique");
+  if (!i)
+    throw std::invalid_argument(std::string("clip: technique '") + clipTechniqueName(t) +
+                                "' is not a slice-renderer technique");
   if (i->onlyMode && *i->onlyMode != mode) throw std::invalid_argument(i->refusal);
   return i->make(mode);
 }

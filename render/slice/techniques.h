@@ -23,7 +23,7 @@ struct SliceClipFrame {
   const ClipVolume* volume = nullptr;                     // voxel techniques
   const Camera* camera = nullptr;
   int width = 0, height = 0;
-  GLuint compositeFbo = 0;  // the slices' target; its depth attachment is the depth buffer
+  GLuint compositeFbo = 0;          // the slices' target; its depth attachment is the depth buffer
   bool clipSurfaceNormals = false;  // the surface model (5.5) lights each pair's start: peel normals too
 };
 

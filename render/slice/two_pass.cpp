@@ -12,8 +12,10 @@ class TwoPass final : public SliceClipTechnique {
   const char* snippet() const override { return sliceClipSnippet(ClipTechnique::TwoPass); }
   int prepare(const SliceClipFrame&) override { return 2; }
   void beginSweep(int sweep, const gl::Program& p, const SliceClipFrame& f) override {
-    if (sweep == 0) faces_.frontAndBack(f, f.compositeFbo);  // z_front, closed by the near plane
-    else faces_.draw(f, f.compositeFbo, true);               // z_back
+    if (sweep == 0)
+      faces_.frontAndBack(f, f.compositeFbo);  // z_front, closed by the near plane
+    else
+      faces_.draw(f, f.compositeFbo, true);  // z_back
     p.use();
     const auto& g = gl::fn();
     g.glEnable(GL_DEPTH_TEST);

@@ -1,4 +1,5 @@
-// Paper section 4, voxel clipping (binary, distance), in the slice renderer (GLSL: render/shaders/slice/clip_voxel.glsl).
+// Paper section 4, voxel clipping (binary, distance), in the slice renderer (GLSL:
+// render/shaders/slice/clip_voxel.glsl).
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -64,6 +65,8 @@ class Voxel final : public SliceClipTechnique {
 
 }  // namespace
 
-std::unique_ptr<SliceClipTechnique> makeVoxel(bool binary, ClipMode mode) { return std::make_unique<Voxel>(binary, mode); }
+std::unique_ptr<SliceClipTechnique> makeVoxel(bool binary, ClipMode mode) {
+  return std::make_unique<Voxel>(binary, mode);
+}
 
 }  // namespace incise::slice

@@ -6,7 +6,7 @@
 #include "app/cli.h"
 #include "io/image_write.h"
 #include "render/scene.h"
-#include "tests/app/cli_support.h"
+#include "tests/support/cli_support.h"
 
 namespace incise {
 namespace {
@@ -15,8 +15,8 @@ using test::runIncise;
 
 TEST(CliParser, EveryCommandHasGeneratedHelp) {
   const std::pair<const char*, const char*> commands[] = {
-      {"render", "--save-scene"}, {"phantom", "--phantom-size"}, {"info", "--series"},
-      {"mesh", "--triangles"},    {"sdf", "--band"},
+      {"render", "--save-scene"}, {"phantom", "--phantom-size"}, {"info", "--series"}, {"mesh", "--triangles"},
+      {"sdf", "--band"},
   };
   for (const auto& [name, option] : commands) {
     for (const char* flag : {"--help", "-h"}) {
@@ -55,14 +55,16 @@ TEST(CliParser, BadValuesNameTheOptionAndWhatItExpects) {
        "incise render: --projection: expected perspective or orthographic, got 'fisheye'"},
       {"render" + out + " --renderer gpu", "incise render: --renderer: expected auto, ray or slice, got 'gpu'"},
       {"render" + out + " --context wayland", "incise render: --context: expected osmesa or egl, got 'wayland'"},
-      {"render" + out + " --camera 10", "incise render: --camera: expected AZ,EL or AZ,EL,DIST (comma-separated "
-                                        "numbers), got '10'"},
+      {"render" + out + " --camera 10",
+       "incise render: --camera: expected AZ,EL or AZ,EL,DIST (comma-separated "
+       "numbers), got '10'"},
       {"render" + out + " --phantom-size 2.5", "incise render: --phantom-size: expected an integer, got '2.5'"},
       {"render" + out + " --bogus=3", "incise render: unknown option --bogus"},
       {"render a.nii b.nii" + out, "incise render: unexpected argument 'b.nii'"},
       {"render", "incise render: --out is required"},
       {"phantom fig9", "incise phantom: --out is required"},
-      {"phantom fig9 --phantom-size -1" + out, "incise phantom: --phantom-size: expected an integer in [0, 512], got -1"},
+      {"phantom fig9 --phantom-size -1" + out,
+       "incise phantom: --phantom-size: expected an integer in [0, 512], got -1"},
       {"mesh x.nii.gz --label 2 --smooth 2" + out, "incise mesh: --smooth: expected a value in [0, 1], got 2"},
       {"sdf x.nii.gz --label 2 --band -1" + out, "incise sdf: --band: expected a value in [0, 1000], got -1"},
       {"info", "incise info: expected a PATH"},

@@ -58,7 +58,10 @@ TEST(Cli, DefaultSceneRendersANonUniformPng) {
 TEST(Cli, SavedSceneReproducesTheImageExactly) {
   const fs::path d = tempDir();
   ASSERT_EQ(incise("render --phantom segmentation --phantom-size 40 --tf ct-soft-tissue --size 48x40 --camera 20,10 "
-                   "--out " + (d / "a.png").string() + " --save-scene " + (d / "a.json").string()).code, 0);
+                   "--out " +
+                   (d / "a.png").string() + " --save-scene " + (d / "a.json").string())
+                .code,
+            0);
   const CommandResult r = incise("render --scene " + (d / "a.json").string() + " --out " + (d / "b.png").string());
   ASSERT_EQ(r.code, 0) << r.output;
   const ImageRGBA a = readPng(d / "a.png"), b = readPng(d / "b.png");
@@ -102,7 +105,8 @@ TEST(Cli, BadInputIsNamedAndLeavesNoOutput) {
     EXPECT_FALSE(fs::exists(out)) << c.args;
   }
   // No temporary file left behind either.
-  for (const auto& e : fs::directory_iterator(d)) EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+  for (const auto& e : fs::directory_iterator(d))
+    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
 }
 
 TEST(Cli, PhantomCommandWritesVolumeAndLabels) {
@@ -135,7 +139,8 @@ TEST(Cli, MeshAndSdfCommandsOnAPhantomLabelMap) {
   EXPECT_NE(r.output.find("oriented outward"), std::string::npos) << r.output;
   r = incise("sdf " + labels + " --label 2 --no-cache --spacing 4 --out " + (d / "liver_sdf.nii.gz").string());
   ASSERT_EQ(r.code, 0) << r.output;
-  r = incise("sdf --mesh " + (d / "liver.stl").string() + " --no-cache --spacing 4 --out " + (d / "mesh_sdf.nii.gz").string());
+  r = incise("sdf --mesh " + (d / "liver.stl").string() + " --no-cache --spacing 4 --out " +
+             (d / "mesh_sdf.nii.gz").string());
   ASSERT_EQ(r.code, 0) << r.output;
   r = incise("info " + (d / "liver_sdf.nii.gz").string());
   ASSERT_EQ(r.code, 0) << r.output;
@@ -160,7 +165,8 @@ TEST(Cli, ReopeningACaseTakesTheSegmentMeshFromTheCache) {
   const fs::path d = tempDir() / "cache-case";
   fs::remove_all(d);
   ASSERT_EQ(incise("phantom segmentation --size 32 --out " + d.string()).code, 0);
-  std::ofstream(d / "scene.json") << R"({"volume": {"path": "segmentation.nii.gz", "labels": "segmentation_labels.nii.gz"},
+  std::ofstream(d / "scene.json")
+      << R"({"volume": {"path": "segmentation.nii.gz", "labels": "segmentation_labels.nii.gz"},
     "render": {"width": 32, "height": 32, "step_mm": 2},
     "clip": {"technique": "ray-depth", "objects": [{"labels": [2]}]}})";
   const std::string args = "render --scene " + (d / "scene.json").string() + " --cache " + (d / "cache").string() +

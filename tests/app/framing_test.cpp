@@ -9,7 +9,7 @@
 #include "io/image_write.h"
 #include "io/load.h"
 #include "segmentation/phantoms.h"
-#include "tests/app/cli_support.h"
+#include "tests/support/cli_support.h"
 #include "tests/support/image_compare.h"
 
 namespace incise {
@@ -153,8 +153,8 @@ TEST(Framing, ACameraThatSeesNoVoxelIsAWarning) {
   const std::string report((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(report.find("the camera sees no voxel of the volume"), std::string::npos) << report;
   // Looking at it: no warning.
-  const auto ok = runIncise("render " + vol.string() + " --size 32x32 --step 2 --camera 180,0 --out " +
-                            (d / "b.png").string());
+  const auto ok =
+      runIncise("render " + vol.string() + " --size 32x32 --step 2 --camera 180,0 --out " + (d / "b.png").string());
   ASSERT_EQ(ok.code, 0) << ok.output;
   EXPECT_EQ(ok.output.find("sees no voxel"), std::string::npos) << ok.output;
 }
@@ -169,8 +169,9 @@ TEST(Framing, TheTotalSegmentatorCtFillsTheImage) {
   const char* modes[] = {"content", "volume"};
   for (int i = 0; i < 2; ++i) {
     const fs::path p = d / (std::string(modes[i]) + ".png");
-    const auto r = runIncise("render " + test::sharedData(ct) + " --tf ct-soft-tissue --size 128x128 --step 2 --frame " +
-                             modes[i] + " --out " + p.string());
+    const auto r =
+        runIncise("render " + test::sharedData(ct) + " --tf ct-soft-tissue --size 128x128 --step 2 --frame " +
+                  modes[i] + " --out " + p.string());
     ASSERT_EQ(r.code, 0) << r.output;
     fill[i] = fillOfShorterSide(readPng(p));
   }

@@ -15,7 +15,7 @@
 #include "app/scene_file.h"
 #include "io/image_write.h"
 #include "io/load.h"
-#include "tests/app/cli_support.h"
+#include "tests/support/cli_support.h"
 
 namespace incise {
 namespace {
@@ -81,8 +81,8 @@ TEST(Illustration, TransparentBackgroundIsStraightAlphaOfTheCoverage) {
         maxWhite = std::max(maxWhite, double(std::abs(t.at(x, y)[c] * a + (1 - a) - w.at(x, y)[c])));
       }
     }
-  std::printf("transparent: %ld partly covered pixels, max error over black %.4f, over white %.4f\n", partial,
-              maxBlack, maxWhite);
+  std::printf("transparent: %ld partly covered pixels, max error over black %.4f, over white %.4f\n", partial, maxBlack,
+              maxWhite);
   EXPECT_LT(maxBlack, 2.5 / 255);  // two 8-bit quantizations
   EXPECT_LT(maxWhite, 2.5 / 255);
 }
@@ -157,8 +157,8 @@ TEST(Illustration, ClipOptionsCutWhereTheySayAndAreSavedInTheScene) {
   ASSERT_EQ(r.code, 0) << r.output;
   std::string j2 = slurp(s2);
   j2.erase(std::remove_if(j2.begin(), j2.end(), [](char ch) { return ch == ' ' || ch == '\n'; }), j2.end());
-  for (const char* field : {"\"labels\":[2,4]", "\"technique\":\"ray-depth\"", "\"clip_surface\":\"skin\"",
-                            "\"enabled\":true"})
+  for (const char* field :
+       {"\"labels\":[2,4]", "\"technique\":\"ray-depth\"", "\"clip_surface\":\"skin\"", "\"enabled\":true"})
     EXPECT_NE(j2.find(field), std::string::npos) << field << "\n" << j2;
   r = runIncise("render --scene " + s2.string() + " --no-cache --out " + (d / "d.png").string());
   ASSERT_EQ(r.code, 0) << r.output;
@@ -180,7 +180,8 @@ TEST(Illustration, FrameVisibleFillsTheImageWithWhatTheClipKeeps) {
   const glm::dvec3 c = g.centre() + glm::dvec3(6, -6, 4);
   const std::string sphere = std::to_string(c.x) + "," + std::to_string(c.y) + "," + std::to_string(c.z) + ",7";
   // A fairly opaque everywhere transfer function: the probe's sphere is the silhouette.
-  std::ofstream(d / "tf.json") << R"({"window": 100000, "level": 0, "points": [[0, 0.9, 0.8, 0.7, 0.3], [1, 0.9, 0.8, 0.7, 0.3]]})";
+  std::ofstream(d / "tf.json")
+      << R"({"window": 100000, "level": 0, "points": [[0, 0.9, 0.8, 0.7, 0.3], [1, 0.9, 0.8, 0.7, 0.3]]})";
   auto fill = [&](const std::string& frame) {
     const fs::path p = d / (frame + ".png");
     const auto r = runIncise("render " + phantom().volume.string() + " --step 1 --size 48x48 --tf " +
@@ -191,7 +192,8 @@ TEST(Illustration, FrameVisibleFillsTheImageWithWhatTheClipKeeps) {
     int x0 = 99, x1 = -1, y0 = 99, y1 = -1;
     for (int y = 0; y < 48; ++y)
       for (int x = 0; x < 48; ++x)
-        if (img.at(x, y)[3] > 0.05f) x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+        if (img.at(x, y)[3] > 0.05f)
+          x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
     EXPECT_GE(x1, 0) << frame;
     EXPECT_NEAR(0.5 * (x0 + x1), 23.5, 4.0) << frame;  // centred
     EXPECT_NEAR(0.5 * (y0 + y1), 23.5, 4.0) << frame;
@@ -214,14 +216,15 @@ TEST(Illustration, ViewsAndTurntableWriteNumberedFramesAndAContactSheet) {
   EXPECT_FALSE(fs::exists(d / "v.png"));
   EXPECT_NE(slurp(d / "v_002.json").find("\"elevation\": 60.0"), std::string::npos);
   const ImageRGBA sheet = readPng(d / "v_sheet.png");
-  EXPECT_EQ(sheet.width, 2 * 32 + 3 * 8);  // 2 x 2 grid for 3 views, 8 px gaps
+  EXPECT_EQ(sheet.width, 2 * 32 + 3 * 8);   // 2 x 2 grid for 3 views, 8 px gaps
   EXPECT_GT(sheet.height, 2 * 24 + 3 * 8);  // plus captions
   // Each tile is its frame (opaque frames: copied as they are).
   const ImageRGBA f1 = readPng(d / "v_001.png");
   double e = 0;
   for (int y = 0; y < 24; ++y)
     for (int x = 0; x < 32; ++x)
-      for (int c = 0; c < 3; ++c) e = std::max(e, double(std::abs(sheet.at(8 + 32 + 8 + x, 8 + y)[c] - f1.at(x, y)[c])));
+      for (int c = 0; c < 3; ++c)
+        e = std::max(e, double(std::abs(sheet.at(8 + 32 + 8 + x, 8 + y)[c] - f1.at(x, y)[c])));
   EXPECT_LT(e, 1.0 / 255 + 1e-6);
   r = runIncise(base("24x24") + "--turntable 5 --out " + (d / "t.png").string() + " --save-scene " +
                 (d / "t.json").string());
@@ -296,7 +299,8 @@ TEST(Illustration, BadOutputAndClipValuesAreNamedExactly) {
       {vol + " --samples 8 --size 4096x4096",
        "--samples: 8 x 4096 pixels is more than 16384 a side; lower --samples or --size"},
       {vol + " --background 2,0,0", "--background: expected R,G,B in [0, 1] or transparent, got '2,0,0'"},
-      {vol + " --background clear", "--background: expected R,G,B or transparent (comma-separated numbers), got 'clear'"},
+      {vol + " --background clear",
+       "--background: expected R,G,B or transparent (comma-separated numbers), got 'clear'"},
       {vol + " --frame all", "--frame: expected volume, content or visible, got 'all'"},
       {vol + " --views 10", "--views: expected AZ,EL;AZ,EL... (degrees, elevation in [-90, 90]), got '10'"},
       {vol + " --views 0,0 --turntable 4", "--views and --turntable: give one of them"},

@@ -50,8 +50,10 @@ TEST(SceneFile, ErrorsNameTheFieldAndWhatWasExpected) {
             "bad.json: clip.technique: unknown clip technique 'magic'; expected one of: none, analytic, "
             "ray-depth, single-boundary, two-pass, depth-shift, inverse-z, shadow-test, multipass, "
             "voxel-binary, voxel-distance");
-  EXPECT_EQ(errorOf(R"({"volume":{"phantom":"fig9"},"clip":{"technique":"analytic","objects":[{"shape":"sphere","radius":0}]}})"),
-            "bad.json: clip.objects[0].radius: expected a value in [1e-06, 1e+06], got 0");
+  EXPECT_EQ(
+      errorOf(
+          R"({"volume":{"phantom":"fig9"},"clip":{"technique":"analytic","objects":[{"shape":"sphere","radius":0}]}})"),
+      "bad.json: clip.objects[0].radius: expected a value in [1e-06, 1e+06], got 0");
   EXPECT_EQ(errorOf(R"({"volume":{"phantom":"fig9","path":"a.nii"}})"),
             "bad.json: volume: expected exactly one of path or phantom");
   EXPECT_EQ(errorOf(R"({"volume":{"phantom":"fig9"},"camera":{"near":10,"far":5}})"),

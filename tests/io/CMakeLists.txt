@@ -1,6 +1,5 @@
 # tests for io: one executable; real-data tests skip when ../shared/data is absent.
 add_executable(incise_io_tests
-  io_test_util.cpp
   nifti_test.cpp
   nrrd_test.cpp
   labels_test.cpp

@@ -7,7 +7,7 @@
 
 #include "io/error.h"
 #include "io/load.h"
-#include "tests/io/io_test_util.h"
+#include "tests/support/io_test_util.h"
 
 namespace incise {
 namespace {
@@ -121,8 +121,9 @@ TEST(BadInput, EmptyLabelMapAndLabelsBeyondTheTable) {
   labels[1] = 1;
   labels[2] = 200;
   n.setData(labels);
-  n.extension = "<CaretExtension><LabelTable><Label Key=\"1\" Red=\"1\" Green=\"0\" Blue=\"0\"><![CDATA[spleen]]></Label>"
-                "</LabelTable></CaretExtension>";
+  n.extension =
+      "<CaretExtension><LabelTable><Label Key=\"1\" Red=\"1\" Green=\"0\" Blue=\"0\"><![CDATA[spleen]]></Label>"
+      "</LabelTable></CaretExtension>";
   test::writeBytes(dir / "beyond.nii", n.bytes());
   std::vector<std::string> notes;
   LoadOptions o;

@@ -11,7 +11,7 @@
 #include "io/grid_mapping.h"
 #include "io/load.h"
 #include "io/progress.h"
-#include "tests/io/io_test_util.h"
+#include "tests/support/io_test_util.h"
 #include "tests/support/image_compare.h"
 
 namespace incise {
@@ -73,7 +73,8 @@ TEST(Dicom, Jpeg2000CtSeriesWithEmptyUidAndReversedInstanceNumbers) {
 TEST(Dicom, SegmentationNiftiOverlaysTheDicomSeriesVoxelExactly) {
   if (!test::hasSharedData(kTotalSegDicom)) GTEST_SKIP() << "no shared data";
   const Volume ct = loadVolume(test::sharedData(kTotalSegDicom));
-  const LabelMap seg = loadLabelMap(test::sharedData("totalsegmentator-ct-mr-examples/ct_dicom_series/example_seg_dicom.nii.gz"));
+  const LabelMap seg =
+      loadLabelMap(test::sharedData("totalsegmentator-ct-mr-examples/ct_dicom_series/example_seg_dicom.nii.gz"));
   const auto m = findIndexMapping(seg.grid, ct.grid(), 0.01);
   ASSERT_TRUE(m.has_value()) << seg.grid.describe() << "\n" << ct.grid().describe();
   EXPECT_TRUE(m->sameExtent);
@@ -119,7 +120,10 @@ TEST(Dicom, AllNineTransferSyntaxesDecodeToTheReferenceVoxels) {
     ASSERT_EQ(v.grid().dims, glm::ivec3(64, 64, 35));
     const auto m = findIndexMapping(v.grid(), ref.grid(), 0.05);
     ASSERT_TRUE(m.has_value()) << v.grid().describe() << "\n" << ref.grid().describe();
-    ASSERT_TRUE(m->sameExtent) << v.grid().describe() << "\n" << ref.grid().describe() << "\noffset " << m->offset[0] << " " << m->offset[1] << " " << m->offset[2] << " axis " << m->axis[0] << m->axis[1] << m->axis[2] << " sign " << m->sign[0] << m->sign[1] << m->sign[2];
+    ASSERT_TRUE(m->sameExtent) << v.grid().describe() << "\n"
+                               << ref.grid().describe() << "\noffset " << m->offset[0] << " " << m->offset[1] << " "
+                               << m->offset[2] << " axis " << m->axis[0] << m->axis[1] << m->axis[2] << " sign "
+                               << m->sign[0] << m->sign[1] << m->sign[2];
     size_t mismatches = 0;
     for (int k = 0; k < 35; ++k)
       for (int j = 0; j < 64; ++j)
@@ -146,7 +150,8 @@ TEST(Dicom, FolderWithTwoSeriesAsksToChoose) {
     ADD_FAILURE() << "ambiguous folder loaded";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "series");
-    EXPECT_NE(std::string(e.what()).find(": MR 'My Special Series For Testing', 3 slice(s)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(": MR 'My Special Series For Testing', 3 slice(s)"), std::string::npos)
+        << e.what();
   }
   const auto listed = listDicomSeries(dir);
   const size_t ct = listed[0].modality == "CT" ? 0 : 1;

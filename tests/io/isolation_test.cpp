@@ -11,7 +11,7 @@
 #include "io/error.h"
 #include "io/isolated.h"
 #include "io/load.h"
-#include "tests/io/io_test_util.h"
+#include "tests/support/io_test_util.h"
 #include "tests/support/image_compare.h"
 
 namespace incise {
@@ -22,7 +22,8 @@ const char* kTs = "dcm_qa_ts-transfer-syntaxes/In";
 
 std::vector<std::filesystem::path> mutants() {
   std::vector<std::filesystem::path> out;
-  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(INCISE_FUZZ_REGRESSIONS) / "dicom_file"))
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::filesystem::path(INCISE_FUZZ_REGRESSIONS) / "dicom_file"))
     if (e.path().extension() == ".dcm") out.push_back(e.path());
   std::sort(out.begin(), out.end());
   return out;
@@ -67,10 +68,13 @@ TEST(Isolation, InputErrorsAndExceptionsKeepTheirFieldAndMessage) {
 TEST(Isolation, AHangIsStoppedAtTheTimeBound) {
   IsolationLimits limits;
   limits.secondsPerItem = 0.5;
-  const auto r = runIsolated(3, [](size_t i) -> std::string {
-    if (i == 1) std::this_thread::sleep_for(std::chrono::seconds(30));
-    return "ok";
-  }, limits);
+  const auto r = runIsolated(
+      3,
+      [](size_t i) -> std::string {
+        if (i == 1) std::this_thread::sleep_for(std::chrono::seconds(30));
+        return "ok";
+      },
+      limits);
   EXPECT_TRUE(r[0].ok);
   EXPECT_FALSE(r[1].ok);
   EXPECT_EQ(r[1].problem, "the decoder took longer than 0.5 s and was stopped (corrupt or hostile file?)");
@@ -81,10 +85,13 @@ TEST(Isolation, ARunawayAllocationFailsInsideTheMemoryBound) {
   if (underAddressSanitizer()) GTEST_SKIP() << "no address-space limit under AddressSanitizer";
   IsolationLimits limits;
   limits.extraBytes = uint64_t(1) << 30;
-  const auto r = runIsolated(2, [](size_t i) -> std::string {
-    if (i == 0) return std::string(size_t(3) << 30, 'x').substr(0, 1);  // 3 GiB > 1 GiB bound
-    return std::string(size_t(64) << 20, 'y').substr(0, 1);            // 64 MiB fits
-  }, limits);
+  const auto r = runIsolated(
+      2,
+      [](size_t i) -> std::string {
+        if (i == 0) return std::string(size_t(3) << 30, 'x').substr(0, 1);  // 3 GiB > 1 GiB bound
+        return std::string(size_t(64) << 20, 'y').substr(0, 1);             // 64 MiB fits
+      },
+      limits);
   EXPECT_FALSE(r[0].ok);
   EXPECT_EQ(r[0].problem, "needs more memory than the bound of 1024 MiB (corrupt size fields?)");
   EXPECT_TRUE(r[1].ok);
@@ -159,9 +166,9 @@ TEST(DicomIsolation, AFolderOfOnlyCorruptFilesSaysSo) {
     ADD_FAILURE() << "loaded";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "DICOM");
-    EXPECT_NE(std::string(e.what()).find("no readable DICOM image files (" + std::to_string(copied) +
-                                         " unreadable, first "),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("no readable DICOM image files (" + std::to_string(copied) + " unreadable, first "),
+        std::string::npos)
         << e.what();
   }
 }

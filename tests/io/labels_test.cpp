@@ -4,7 +4,7 @@
 #include "io/error.h"
 #include "io/label_table.h"
 #include "io/load.h"
-#include "tests/io/io_test_util.h"
+#include "tests/support/io_test_util.h"
 
 namespace incise {
 namespace {
@@ -13,7 +13,8 @@ TEST(LabelTable, CaretExtensionXmlIsParsed) {
   const std::string xml =
       "<CaretExtension><VolumeInformation Index=\"0\"><LabelTable>\n"
       "<Label Key=\"1\" Red=\"0.0\" Green=\"1.0\" Blue=\"0.0\" Alpha=\"1\"><![CDATA[spleen]]></Label>\n"
-      "<Label Key=\"117\" Red=\"1.0\" Green=\"0.5019607843137255\" Blue=\"0.0\" Alpha=\"1\"><![CDATA[costal_cartilages]]></Label>\n"
+      "<Label Key=\"117\" Red=\"1.0\" Green=\"0.5019607843137255\" Blue=\"0.0\" "
+      "Alpha=\"1\"><![CDATA[costal_cartilages]]></Label>\n"
       "</LabelTable></VolumeInformation></CaretExtension>";
   const LabelTable t = parseCaretLabelTable(xml);
   ASSERT_EQ(t.size(), 2u);
@@ -22,11 +23,13 @@ TEST(LabelTable, CaretExtensionXmlIsParsed) {
 }
 
 TEST(LabelTable, TsvAndSlicerTablesAreParsed) {
-  const LabelTable tsv = parseLabelTableText("# value\tname\tR\tG\tB\n5\tliver\t0.0\t1.0\t1.0\t38634\n7\tleft lung\t1\t0\t0\n", "x.tsv");
+  const LabelTable tsv =
+      parseLabelTableText("# value\tname\tR\tG\tB\n5\tliver\t0.0\t1.0\t1.0\t38634\n7\tleft lung\t1\t0\t0\n", "x.tsv");
   EXPECT_EQ(tsv.at(5).name, "liver");
   EXPECT_EQ(tsv.at(7).name, "left lung");
   EXPECT_EQ(tsv.at(5).rgb, (std::array<uint8_t, 3>{0, 255, 255}));
-  const LabelTable ctbl = parseLabelTableText("# Color table file\n0 Background 0 0 0 0\n3 tumor 250 10 20 255\n", "x.ctbl");
+  const LabelTable ctbl =
+      parseLabelTableText("# Color table file\n0 Background 0 0 0 0\n3 tumor 250 10 20 255\n", "x.ctbl");
   EXPECT_EQ(ctbl.at(3).name, "tumor");
   EXPECT_EQ(ctbl.at(3).rgb, (std::array<uint8_t, 3>{250, 10, 20}));
   EXPECT_THROW(parseLabelTableText("1 a 0 0 0\nx b 0 0 0\n", "bad.tsv"), InputError);

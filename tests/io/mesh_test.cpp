@@ -5,7 +5,7 @@
 
 #include "io/error.h"
 #include "io/load.h"
-#include "tests/io/io_test_util.h"
+#include "tests/support/io_test_util.h"
 #include "tests/support/image_compare.h"
 
 namespace incise {
@@ -47,9 +47,10 @@ TEST(Mesh, AsciiStlLegacyVtkAndTransformAreRead) {
   }
   test::writeText(dir / "ascii.stl", stl + "endsolid t\n");
   EXPECT_TRUE(analyzeMesh(loadMesh(dir / "ascii.stl")).closed());
-  test::writeText(dir / "legacy.vtk",
-                  "# vtk DataFile Version 3.0\ntet\nASCII\nDATASET POLYDATA\nPOINTS 4 float\n0 0 0 10 0 0 0 10 0 0 0 10\n"
-                  "POLYGONS 4 16\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  test::writeText(
+      dir / "legacy.vtk",
+      "# vtk DataFile Version 3.0\ntet\nASCII\nDATASET POLYDATA\nPOINTS 4 float\n0 0 0 10 0 0 0 10 0 0 0 10\n"
+      "POLYGONS 4 16\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
   EXPECT_NEAR(analyzeMesh(loadMesh(dir / "legacy.vtk")).signedVolume, 1000.0 / 6.0, 1e-6);
   glm::dmat4 shift(1.0);
   shift[3] = glm::dvec4(5, 0, 0, 1);

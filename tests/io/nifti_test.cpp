@@ -6,7 +6,7 @@
 #include "io/error.h"
 #include "io/grid_mapping.h"
 #include "io/load.h"
-#include "tests/io/io_test_util.h"
+#include "tests/support/io_test_util.h"
 
 namespace incise {
 namespace {
@@ -111,7 +111,8 @@ TEST(Nifti, Nifti2IsRead) {
   const auto dir = test::scratchDir();
   std::vector<float> data(2 * 3 * 4);
   for (size_t i = 0; i < data.size(); ++i) data[i] = float(i) * 0.5f;
-  test::writeBytes(dir / "two.nii", test::rawNifti2Float({2, 3, 4}, {{{0.5, 0, 0, 1}, {0, 0.5, 0, 2}, {0, 0, 2, 3}}}, data));
+  test::writeBytes(dir / "two.nii",
+                   test::rawNifti2Float({2, 3, 4}, {{{0.5, 0, 0, 1}, {0, 0.5, 0, 2}, {0, 0, 2, 3}}}, data));
   const Volume v = loadVolume(dir / "two.nii");
   EXPECT_EQ(v.grid().dims, glm::ivec3(2, 3, 4));
   EXPECT_NEAR(v.grid().spacing.z, 2.0, 1e-9);

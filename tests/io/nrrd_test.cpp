@@ -5,7 +5,7 @@
 
 #include "io/error.h"
 #include "io/load.h"
-#include "tests/io/io_test_util.h"
+#include "tests/support/io_test_util.h"
 
 namespace incise {
 namespace {
@@ -26,7 +26,8 @@ std::vector<uint8_t> int16Bytes(size_t n, bool bigEndian = false) {
 std::string header(const std::string& encoding, const std::string& extra = "") {
   return "NRRD0004\n# a comment\ntype: short\ndimension: 3\nspace: left-posterior-superior\nsizes: 4 3 2\n"
          "space directions: (0.5,0,0) (0,0.75,0) (0,0,2)\nspace origin: (10,-20,30)\nendian: little\n"
-         "encoding: " + encoding + "\n" + extra;
+         "encoding: " +
+         encoding + "\n" + extra;
 }
 
 void expectVolume(const Volume& v) {
@@ -112,13 +113,18 @@ TEST(Nrrd, BadHeadersAreRefused) {
     }
   };
   expectError("magic.nrrd", "NRRX0004\n", "magic");
-  expectError("huge.nrrd", header("raw").replace(header("raw").find("sizes: 4 3 2"), 12, "sizes: 100000 100000 1000") + "\n", "sizes");
+  expectError("huge.nrrd",
+              header("raw").replace(header("raw").find("sizes: 4 3 2"), 12, "sizes: 100000 100000 1000") + "\n",
+              "sizes");
   expectError("short.nrrd", header("raw") + "\n" + std::string(10, 'x'), "data");
   expectError("gz.nrrd", header("gzip") + "\n" + std::string(10, 'x'), "data");
-  expectError("zero.nrrd", header("raw").replace(header("raw").find("(0.5,0,0)"), 9, "(0,0,0)") + "\n" + std::string(48, 'x'), "spacing");
+  expectError("zero.nrrd",
+              header("raw").replace(header("raw").find("(0.5,0,0)"), 9, "(0,0,0)") + "\n" + std::string(48, 'x'),
+              "spacing");
   expectError("layers.nrrd",
               "NRRD0004\ntype: uchar\ndimension: 4\nsizes: 2 3 3 2\nspace: LPS\n"
-              "space directions: none (1,0,0) (0,1,0) (0,0,1)\nencoding: raw\n\n" + std::string(36, '\0'),
+              "space directions: none (1,0,0) (0,1,0) (0,0,1)\nencoding: raw\n\n" +
+                  std::string(36, '\0'),
               "sizes");
 }
 

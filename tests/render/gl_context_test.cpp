@@ -6,7 +6,7 @@
 #include <type_traits>
 
 #include "render/gl/gl_util.h"
-#include "tests/render/gl_test_env.h"
+#include "tests/support/gl_test_env.h"
 
 namespace incise {
 namespace {

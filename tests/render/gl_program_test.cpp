@@ -13,7 +13,7 @@
 #include "render/gl/shader_sources.h"
 #include "render/ray/ray_renderer.h"
 #include "render/slice/slice_renderer.h"
-#include "tests/render/gl_test_env.h"
+#include "tests/support/gl_test_env.h"
 
 namespace incise {
 namespace {
@@ -81,7 +81,8 @@ TEST(GlProgram, LogMappingHandlesMesaAndGlslangFormats) {
   EXPECT_EQ(gl::mapShaderLog("2:17(5): error: x\n", files), "ray/clip_analytic.glsl:17(5): error: x\n");
   EXPECT_EQ(gl::mapShaderLog("0:200017(5): error: x\n", files), "ray/clip_analytic.glsl:17(5): error: x\n");
   EXPECT_EQ(gl::mapShaderLog("0:3(1): error: y\n", files), "<defines>:3(1): error: y\n");
-  EXPECT_EQ(gl::mapShaderLog("ERROR: 1:123: 'y' : undeclared\n", files), "ERROR: ray/raycast.frag:123: 'y' : undeclared\n");
+  EXPECT_EQ(gl::mapShaderLog("ERROR: 1:123: 'y' : undeclared\n", files),
+            "ERROR: ray/raycast.frag:123: 'y' : undeclared\n");
 }
 
 Scene sceneWith(bool clip, Projection p) {
@@ -134,7 +135,8 @@ TEST(GlVariants, EveryVariantPassesGlslangValidator) {
     p.fragment.text = src.fragment;
     programs.emplace_back("ray+" + key.name(), p);
   }
-  for (const SliceVariant& v : SliceRenderer::supportedVariants()) programs.emplace_back(v.name(), SliceRenderer::sources(v));
+  for (const SliceVariant& v : SliceRenderer::supportedVariants())
+    programs.emplace_back(v.name(), SliceRenderer::sources(v));
   const VariantKey surfaceKey = VariantKey{}.with(Feature::Shading).with(Feature::ClipSurface);
   programs.emplace_back("slice-clip-surface", gl::composeProgram(SliceRenderer::surfaceProgramDesc(surfaceKey)));
   for (const gl::ProgramDesc& d : slicePassPrograms()) programs.emplace_back("pass+" + d.label, gl::composeProgram(d));
@@ -147,8 +149,8 @@ TEST(GlVariants, EveryVariantPassesGlslangValidator) {
       const auto file = dir / (std::to_string(n) + "." + ext);
       std::ofstream(file) << text;
       const auto log = dir / (std::to_string(n) + "." + ext + ".log");
-      const std::string cmd = std::string(INCISE_GLSLANG_VALIDATOR) + " \"" + file.string() + "\" > \"" +
-                              log.string() + "\" 2>&1";
+      const std::string cmd =
+          std::string(INCISE_GLSLANG_VALIDATOR) + " \"" + file.string() + "\" > \"" + log.string() + "\" 2>&1";
       const int rc = std::system(cmd.c_str());
       std::ifstream in(log);
       std::stringstream out;
@@ -158,7 +160,8 @@ TEST(GlVariants, EveryVariantPassesGlslangValidator) {
         if (text.find(std::string("  // ") + s.name + "\n") != std::string::npos) used.insert(s.name);
     }
   }
-  for (const auto& s : gl::embeddedShaders()) EXPECT_TRUE(used.count(s.name)) << s.name << " is in no validated program";
+  for (const auto& s : gl::embeddedShaders())
+    EXPECT_TRUE(used.count(s.name)) << s.name << " is in no validated program";
 }
 #else
 TEST(GlVariants, EveryVariantPassesGlslangValidator) { GTEST_SKIP() << "glslangValidator not found at configure time"; }

@@ -16,7 +16,7 @@
 #include "render/common/feature_key.h"
 #include "render/ray/ray_renderer.h"
 #include "render/reference/reference_renderer.h"
-#include "tests/render/gl_test_env.h"
+#include "tests/support/gl_test_env.h"
 #include "tests/support/image_compare.h"
 
 namespace incise {
@@ -153,7 +153,8 @@ TEST(GlRayDepth, TorusEdgeOnHasExactlyFourLayers) {
   // Axis along world z (image up): every ray through the ring's plane crosses both tubes.
   scene.clip.objects = {shapeObject(ClipShape::torus(data.grid.centre(), 0.6 * r, 0.25 * r))};
   scene.clip.mode = ClipMode::Cut;
-  const Measured m = compareWithReference("gl-ray-depth-torus-edge-on", scene, data, meshResources(scene, data), 2e-4, 0.03);
+  const Measured m =
+      compareWithReference("gl-ray-depth-torus-edge-on", scene, data, meshResources(scene, data), 2e-4, 0.03);
   EXPECT_EQ(m.report.peelLayers, 4);
   EXPECT_EQ(m.report.capHitPixels, 0);
 }
@@ -168,8 +169,8 @@ TEST(GlRayDepth, CameraInsideAClipSphere) {
   scene.clip.objects = {shapeObject(ClipShape::sphere(eye, radius))};
   for (ClipMode mode : {ClipMode::Cut, ClipMode::Probe}) {
     scene.clip.mode = mode;
-    compareWithReference(std::string("gl-ray-depth-camera-inside-") + (mode == ClipMode::Cut ? "cut" : "probe"),
-                         scene, data, meshResources(scene, data), 2e-4, 0.03);
+    compareWithReference(std::string("gl-ray-depth-camera-inside-") + (mode == ClipMode::Cut ? "cut" : "probe"), scene,
+                         data, meshResources(scene, data), 2e-4, 0.03);
   }
 }
 
@@ -265,7 +266,8 @@ TEST(GlRayDepth, BoxOutsideTheVolumeAndThroughTheNearPlane) {
   const glm::dvec3 mid = 0.5 * (f.eye + data.grid.centre()) + 0.2 * data.grid.diagonal() * f.right;
   const double half = 0.5 * glm::length(data.grid.centre() - f.eye) + 5.0;
   const glm::dmat3 rot(f.right, f.up, -f.forward);
-  scene.clip.objects = {shapeObject(ClipShape::box(mid, glm::dvec3(0.3 * data.grid.diagonal(), 0.25 * data.grid.diagonal(), half), rot))};
+  scene.clip.objects = {
+      shapeObject(ClipShape::box(mid, glm::dvec3(0.3 * data.grid.diagonal(), 0.25 * data.grid.diagonal(), half), rot))};
   scene.clip.mode = ClipMode::Cut;
   compareWithReference("gl-ray-depth-box-near-plane", scene, data, meshResources(scene, data), 2e-4, 0.03);
 }
@@ -282,9 +284,10 @@ TEST(GlRayDepth, StanfordBunnyOverTheFig9Phantom) {
   const double scale = 0.9 * data.grid.diagonal() / std::sqrt(3.0) / std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
   ClipObject o;
   o.meshPath = test::sharedData(rel);
-  o.transform = glm::translate(glm::dmat4(1.0), data.grid.centre() + glm::dvec3(0.1, -0.1, 0.0) * data.grid.diagonal()) *
-                glm::rotate(glm::dmat4(1.0), 1.5707963, glm::dvec3(1, 0, 0)) * glm::scale(glm::dmat4(1.0), glm::dvec3(scale)) *
-                glm::translate(glm::dmat4(1.0), -0.5 * (lo + hi));
+  o.transform =
+      glm::translate(glm::dmat4(1.0), data.grid.centre() + glm::dvec3(0.1, -0.1, 0.0) * data.grid.diagonal()) *
+      glm::rotate(glm::dmat4(1.0), 1.5707963, glm::dvec3(1, 0, 0)) * glm::scale(glm::dmat4(1.0), glm::dvec3(scale)) *
+      glm::translate(glm::dmat4(1.0), -0.5 * (lo + hi));
   scene.clip.objects = {o};
   ClipResources clip;
   try {
@@ -296,8 +299,8 @@ TEST(GlRayDepth, StanfordBunnyOverTheFig9Phantom) {
     scene.clip.mode = mode;
     // Measured: RMSE 2.3e-6 / 4.1e-7, max 2.2e-4 / 2.6e-5 (cut / probe); bounds leave room for
     // silhouette pixels on other rasterizers.
-    const Measured m = compareWithReference(std::string("gl-ray-depth-bunny-") + (mode == ClipMode::Cut ? "cut" : "probe"),
-                                            scene, data, clip, 1e-3, 0.15);
+    const Measured m = compareWithReference(
+        std::string("gl-ray-depth-bunny-") + (mode == ClipMode::Cut ? "cut" : "probe"), scene, data, clip, 1e-3, 0.15);
     EXPECT_GE(m.report.peelLayers, 2);
     EXPECT_LT(m.err.fractionOver, 0.01);
   }

@@ -9,7 +9,7 @@
 
 #include "render/ray/ray_renderer.h"
 #include "render/reference/reference_renderer.h"
-#include "tests/render/gl_test_env.h"
+#include "tests/support/gl_test_env.h"
 #include "tests/support/image_compare.h"
 
 namespace incise {
@@ -110,18 +110,17 @@ std::vector<Case> cases() {
     }
   }
   v.push_back({"fig9-union-cut-persp", "fig9", 64, "fig9", 0.5, Projection::Perspective, "union-cut"});
-  v.push_back({"fig9-intersection-probe-ortho", "fig9", 64, "fig9", 0.5, Projection::Orthographic,
-               "intersection-probe"});
+  v.push_back(
+      {"fig9-intersection-probe-ortho", "fig9", 64, "fig9", 0.5, Projection::Orthographic, "intersection-probe"});
   return v;
 }
 
-INSTANTIATE_TEST_SUITE_P(Phantoms, GlVsReference, ::testing::ValuesIn(cases()),
-                         [](const auto& p) {
-                           std::string n = p.param.name;
-                           for (auto& ch : n)
-                             if (ch == '-') ch = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Phantoms, GlVsReference, ::testing::ValuesIn(cases()), [](const auto& p) {
+  std::string n = p.param.name;
+  for (auto& ch : n)
+    if (ch == '-') ch = '_';
+  return n;
+});
 
 // The reference at its default (dx / 4, no early termination): the GL image at the
 // production dx is within the discretization error of the finer integration.

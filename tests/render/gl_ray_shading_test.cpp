@@ -11,7 +11,7 @@
 #include "render/clip/clip_resources.h"
 #include "render/ray/ray_renderer.h"
 #include "render/reference/reference_renderer.h"
-#include "tests/render/gl_test_env.h"
+#include "tests/support/gl_test_env.h"
 #include "tests/support/image_compare.h"
 
 namespace incise {
@@ -72,10 +72,14 @@ Scene litScene(const VolumeData& data, const std::string& clip, ClipSurfaceModel
 
 const char* modelName(ClipSurfaceModel m) {
   switch (m) {
-    case ClipSurfaceModel::None: return "none";
-    case ClipSurfaceModel::Skin: return "skin";
-    case ClipSurfaceModel::Impregnation: return "impregnation";
-    case ClipSurfaceModel::Surface: return "surface";
+    case ClipSurfaceModel::None:
+      return "none";
+    case ClipSurfaceModel::Skin:
+      return "skin";
+    case ClipSurfaceModel::Impregnation:
+      return "impregnation";
+    case ClipSurfaceModel::Surface:
+      return "surface";
   }
   return "?";
 }
@@ -85,8 +89,8 @@ const char* modelName(ClipSurfaceModel m) {
 TEST(GlRayShading, EveryClipSurfaceModelMatchesTheReference) {
   const VolumeData data = test::phantomData("fig9", 64);
   for (const std::string clip : {"sphere-cut", "box-probe"})
-    for (auto model : {ClipSurfaceModel::None, ClipSurfaceModel::Skin, ClipSurfaceModel::Impregnation,
-                       ClipSurfaceModel::Surface}) {
+    for (auto model :
+         {ClipSurfaceModel::None, ClipSurfaceModel::Skin, ClipSurfaceModel::Impregnation, ClipSurfaceModel::Surface}) {
       Scene s = litScene(data, clip, model, false);
       s.shading.markClipSurface = model == ClipSurfaceModel::Surface;
       compareWithReference(std::string("gl-ray-lit-") + clip + "-" + modelName(model), s, data, 2e-5, 5e-3);
@@ -107,8 +111,9 @@ TEST(GlRayShading, UnshadedVariantsFetchNoGradient) {
   Scene s = litScene(data, "sphere-cut", ClipSurfaceModel::Surface, false);
   s.shading.enabled = false;
   const auto plain = RayRenderer::sources(RayRenderer::variantFor(s));
-  for (const char* code : {"common/gradient_central.glsl", "common/gradient_texture.glsl", "uGradient", "common/optical_model.glsl",
-                           "blinnPhong", "ShadingParams", "common/clip_surface_layer.glsl"})
+  for (const char* code :
+       {"common/gradient_central.glsl", "common/gradient_texture.glsl", "uGradient", "common/optical_model.glsl",
+        "blinnPhong", "ShadingParams", "common/clip_surface_layer.glsl"})
     EXPECT_EQ(plain.fragment.find(code), std::string::npos) << code;
   s.shading.enabled = true;
   const auto lit = RayRenderer::sources(RayRenderer::variantFor(s));
@@ -178,7 +183,8 @@ TEST(GlRayShading, ImpregnationAndSurfaceConvergeAsDxShrinks) {
   for (auto model : {ClipSurfaceModel::Impregnation, ClipSurfaceModel::Surface}) {
     LitRamp s(model);
     const double dx = 2.0;
-    const ImageRGBA i1 = s.render(gl, dx), i2 = s.render(gl, dx / 2), i4 = s.render(gl, dx / 4), i8 = s.render(gl, dx / 8);
+    const ImageRGBA i1 = s.render(gl, dx), i2 = s.render(gl, dx / 2), i4 = s.render(gl, dx / 4),
+                    i8 = s.render(gl, dx / 8);
     const double d1 = maxDiff(i1, i2), d2 = maxDiff(i2, i4), d3 = maxDiff(i4, i8);
     std::printf("[ measure  ] GL %s: max differences %g %g %g\n", modelName(model), d1, d2, d3);
     EXPECT_LT(d2, 0.75 * d1) << modelName(model);
@@ -211,8 +217,11 @@ TEST(GlRayShading, EngineWithASphericalCutAndTheSurfaceModel) {
   Scene s;
   s.tf.window = data.range.max - data.range.min;
   s.tf.level = data.range.min + 0.5 * s.tf.window;
-  s.tf.points = {{0.0, {0.0, 0.0, 0.0}, 0.0}, {0.35, {0.2, 0.3, 0.8}, 0.0}, {0.45, {0.3, 0.5, 0.9}, 0.08},
-                 {0.7, {0.9, 0.8, 0.6}, 0.3}, {1.0, {1.0, 1.0, 1.0}, 0.5}};
+  s.tf.points = {{0.0, {0.0, 0.0, 0.0}, 0.0},
+                 {0.35, {0.2, 0.3, 0.8}, 0.0},
+                 {0.45, {0.3, 0.5, 0.9}, 0.08},
+                 {0.7, {0.9, 0.8, 0.6}, 0.3},
+                 {1.0, {1.0, 1.0, 1.0}, 0.5}};
   s.render.width = s.render.height = 96;
   s.render.stepMm = 1.0;
   s.render.background = glm::dvec3(0.1);
@@ -221,7 +230,8 @@ TEST(GlRayShading, EngineWithASphericalCutAndTheSurfaceModel) {
   s.clip.mode = ClipMode::Cut;
   ClipObject sphere;
   const Camera::Frame f = s.camera.frame();
-  sphere.shape = ClipShape::sphere(data.grid.centre() - 0.25 * data.grid.diagonal() * f.forward, 0.35 * data.grid.diagonal());
+  sphere.shape =
+      ClipShape::sphere(data.grid.centre() - 0.25 * data.grid.diagonal() * f.forward, 0.35 * data.grid.diagonal());
   s.clip.objects = {sphere};
   s.shading.enabled = true;
   s.shading.lights = {Light{}};

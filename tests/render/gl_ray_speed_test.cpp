@@ -14,7 +14,7 @@
 #include "render/clip/clip_resources.h"
 #include "render/ray/ray_renderer.h"
 #include "render/reference/reference_renderer.h"
-#include "tests/render/gl_test_env.h"
+#include "tests/support/gl_test_env.h"
 #include "tests/support/image_compare.h"
 
 namespace incise {
@@ -46,12 +46,14 @@ TEST(GlRaySpeed, EmptySpaceSkippingLeavesEveryPixelAsItWas) {
   };
   const Variant variants[] = {
       {"plain", [](Scene&, const VolumeData&) {}},
-      {"lit, on the fly", [](Scene& s, const VolumeData&) {
+      {"lit, on the fly",
+       [](Scene& s, const VolumeData&) {
          s.shading.enabled = true;
          s.shading.lights = {Light{}};
          s.shading.precomputedGradients = false;
        }},
-      {"lit, sphere cut, surface model", [](Scene& s, const VolumeData& d) {
+      {"lit, sphere cut, surface model",
+       [](Scene& s, const VolumeData& d) {
          s.shading.enabled = true;
          s.shading.lights = {Light{}};
          s.shading.clipSurface = ClipSurfaceModel::Surface;
@@ -60,7 +62,8 @@ TEST(GlRaySpeed, EmptySpaceSkippingLeavesEveryPixelAsItWas) {
          o.shape = ClipShape::sphere(d.grid.centre() + glm::dvec3(20, -20, 10), 30.0);
          s.clip.objects = {o};
        }},
-      {"tagging with a segment transfer function", [](Scene& s, const VolumeData&) {
+      {"tagging with a segment transfer function",
+       [](Scene& s, const VolumeData&) {
          SegmentStyle st;
          st.label = 2;
          st.tf = TransferFunction::preset("ct-bone");
@@ -144,7 +147,8 @@ TEST(GlRaySpeed, WholeBodyCtRendersLitAndSegmentClipped) {
           int16_t v = -1000;
           if (q.x * q.x / 0.81 + q.y * q.y / 0.49 < 1.0) {
             v = int16_t(40 + 20 * ((i / 7 + j / 5 + k / 3) % 3));
-            if (q.z > 0.0 && (std::abs(q.x) - 0.4) * (std::abs(q.x) - 0.4) / 0.06 + (q.y + 0.05) * (q.y + 0.05) / 0.12 < 1.0)
+            if (q.z > 0.0 &&
+                (std::abs(q.x) - 0.4) * (std::abs(q.x) - 0.4) / 0.06 + (q.y + 0.05) * (q.y + 0.05) / 0.12 < 1.0)
               v = -800;
             if (q.x * q.x + (q.y - 0.45) * (q.y - 0.45) < 0.012) v = 700;
             const glm::dvec3 h = q - glm::dvec3(-0.35, -0.05, -0.2);
@@ -181,9 +185,10 @@ TEST(GlRaySpeed, WholeBodyCtRendersLitAndSegmentClipped) {
   RenderReport cut;
   const ImageRGBA image = gl.render(s, data, &cut);
   const double diff = maxDifference(image, uncut);
-  std::printf("[ measure  ] 512x512x1000 int16, lit: volume %s, %.2f B/voxel, frame %.0f ms uncut, %.0f ms cut; "
-              "the clip changes pixels by up to %.3f\n",
-              cut.volumeFormat.c_str(), double(cut.textureBytes) / double(g.voxelCount()), plain.frameMs, cut.frameMs, diff);
+  std::printf(
+      "[ measure  ] 512x512x1000 int16, lit: volume %s, %.2f B/voxel, frame %.0f ms uncut, %.0f ms cut; "
+      "the clip changes pixels by up to %.3f\n",
+      cut.volumeFormat.c_str(), double(cut.textureBytes) / double(g.voxelCount()), plain.frameMs, cut.frameMs, diff);
   EXPECT_EQ(cut.volumeFormat, "R16_SNORM");
   EXPECT_LE(double(cut.textureBytes), 4.0 * double(g.voxelCount()));
   EXPECT_EQ(plain.nonFinitePixels, 0);

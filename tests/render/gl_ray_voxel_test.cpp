@@ -11,7 +11,7 @@
 #include "render/clip/clip_resources.h"
 #include "render/ray/ray_renderer.h"
 #include "render/reference/reference_renderer.h"
-#include "tests/render/gl_test_env.h"
+#include "tests/support/gl_test_env.h"
 #include "tests/support/image_compare.h"
 
 namespace incise {
@@ -28,7 +28,8 @@ Scene voxelScene(const VolumeData& data, ClipTechnique t, double spacing) {
   ClipObject sphere, box;
   sphere.shape = ClipShape::sphere(data.grid.centre() + glm::dvec3(0.3, -0.3, 0.3) * r, 0.8 * r);
   sphere.sdfSpacingMm = spacing;
-  box.shape = ClipShape::box(data.grid.centre() + glm::dvec3(-0.5, -0.4, -0.3) * r, glm::dvec3(0.35, 0.3, 0.4) * r, rot);
+  box.shape =
+      ClipShape::box(data.grid.centre() + glm::dvec3(-0.5, -0.4, -0.3) * r, glm::dvec3(0.35, 0.3, 0.4) * r, rot);
   s.clip.objects = {sphere, box};
   return s;
 }
@@ -97,8 +98,10 @@ TEST(GlRayVoxel, TrilinearDistanceBeatsTheNearestMask) {
   auto ctx = test::makeTestContext();
   const VolumeData data = test::phantomData("fig9", 64);
   RayRenderer gl;
-  const auto binary = againstExact(gl, "gl-ray-voxel-binary-2mm", voxelScene(data, ClipTechnique::VoxelBinary, 2.0), data);
-  const auto distance = againstExact(gl, "gl-ray-voxel-distance-2mm", voxelScene(data, ClipTechnique::VoxelDistance, 2.0), data);
+  const auto binary =
+      againstExact(gl, "gl-ray-voxel-binary-2mm", voxelScene(data, ClipTechnique::VoxelBinary, 2.0), data);
+  const auto distance =
+      againstExact(gl, "gl-ray-voxel-distance-2mm", voxelScene(data, ClipTechnique::VoxelDistance, 2.0), data);
   // Measured: binary RMSE 0.0137, max 0.28 (staircase of 2 mm cells); distance RMSE 0.0014,
   // max 0.052 (trilinear rounding of the box's edges).
   EXPECT_LT(distance.rmse, 0.25 * binary.rmse);
@@ -149,7 +152,8 @@ TEST(GlRayVoxel, PosedClipVolumeRendersLikeRevoxelizing) {
     const auto e = test::compareImages(a, b);
     const std::string name = std::string("gl-ray-voxel-posed-") + clipTechniqueName(t);
     const bool failed = e.rmse >= 1e-3;
-    std::printf("[ measure  ] %s vs re-voxelized: %s\n", name.c_str(), test::reportImages(name, a, b, e, failed).c_str());
+    std::printf("[ measure  ] %s vs re-voxelized: %s\n", name.c_str(),
+                test::reportImages(name, a, b, e, failed).c_str());
     // Different sampling grids of the same posed object: interpolation differences only
     // (measured RMSE 7.6e-5 / max 2.3e-3 distance, 7.0e-4 / 0.011 binary).
     EXPECT_LT(e.rmse, t == ClipTechnique::VoxelDistance ? 1e-3 : 5e-3) << name;

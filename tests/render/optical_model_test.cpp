@@ -49,9 +49,7 @@ struct LitScene {
     scene.shading.weight = weight;
     scene.shading.layerThicknessMm = 3.0;
   }
-  ImageRGBA render(double dx) const {
-    return ReferenceRenderer({dx, 0.0, 0}).render(scene, data);
-  }
+  ImageRGBA render(double dx) const { return ReferenceRenderer({dx, 0.0, 0}).render(scene, data); }
 };
 
 TEST(OpticalModel, WeightFunctionsHaveCompactSupport) {
@@ -71,8 +69,8 @@ TEST(OpticalModel, ZeroGradientGivesNoNaN) {
                                           glm::dvec3(0, 1, 0), optics::gradientConfidence(0.0, 1e-3));
   EXPECT_TRUE(std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b));
   // Confidence 0 gives the unlit (ambient + diffuse) colour, whatever the normal.
-  const glm::dvec3 c2 = optics::blinnPhong(sh, glm::dvec3(0.5), glm::dvec3(1, 0, 0), glm::dvec3(0, -1, 0),
-                                           glm::dvec3(0, 1, 0), 0.0);
+  const glm::dvec3 c2 =
+      optics::blinnPhong(sh, glm::dvec3(0.5), glm::dvec3(1, 0, 0), glm::dvec3(0, -1, 0), glm::dvec3(0, 1, 0), 0.0);
   EXPECT_NEAR(glm::length(c - c2), 0.0, 1e-15);
 }
 

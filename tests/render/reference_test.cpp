@@ -169,7 +169,8 @@ TEST(Reference, SegmentStylesRecolourHideAndGhost) {
   VolumeData data = VolumeData::fromVolume(p.volume, p.labels);
   Scene s;
   s.tf = TransferFunction::preset("ct-soft-tissue");
-  SegmentStyle body{1, SegmentVisibility::Clipped}, liver{2, SegmentVisibility::Shown}, kidney{3, SegmentVisibility::Clipped};
+  SegmentStyle body{1, SegmentVisibility::Clipped}, liver{2, SegmentVisibility::Shown},
+      kidney{3, SegmentVisibility::Clipped};
   liver.colour = glm::dvec3(1, 0, 0);
   s.segments = {body, liver, kidney};
   ReferenceRenderer ref({0.25, 0.0, 1});
@@ -216,7 +217,9 @@ class FadeAndExplode : public ::testing::Test {
     tau = scene.tf.at(0.5).tau;
   }
   double transmittance(const glm::dvec3& origin) const {
-    return ReferenceRenderer({0.05, 0.0, 1}).traceRay(scene, data, origin, glm::dvec3(0, 1, 0), 0.0, clip).transmittance;
+    return ReferenceRenderer({0.05, 0.0, 1})
+        .traceRay(scene, data, origin, glm::dvec3(0, 1, 0), 0.0, clip)
+        .transmittance;
   }
   VolumeData data;
   Scene scene;
@@ -281,8 +284,10 @@ TEST(SegmentBoundaries, DistanceFieldsPlaceTheBoundaryWithinHalfAVoxel) {
       worstSmooth = std::max(worstSmooth, std::abs(liverSdf(w)));
     }
   }
-  std::printf("near the liver surface: nearest label wrong at %d of %d points, distance field at %d (worst %.2f mm = %.2f voxel)\n",
-              nearestWrong, samples, smoothWrong, worstSmooth, worstSmooth / voxel);
+  std::printf(
+      "near the liver surface: nearest label wrong at %d of %d points, distance field at %d (worst %.2f mm = %.2f "
+      "voxel)\n",
+      nearestWrong, samples, smoothWrong, worstSmooth, worstSmooth / voxel);
   EXPECT_LT(smoothWrong * 3 / 2, nearestWrong);  // measured 176 vs 314 of 4000
   EXPECT_LT(worstSmooth, 0.5 * voxel);
 }

@@ -12,7 +12,7 @@
 #include "render/common/depth_layers.h"
 #include "render/reference/reference_renderer.h"
 #include "render/slice/slice_renderer.h"
-#include "tests/render/gl_test_env.h"
+#include "tests/support/gl_test_env.h"
 #include "tests/support/image_compare.h"
 
 namespace incise {
@@ -79,8 +79,8 @@ TEST_F(SliceClipping, UnclippedMatchesReference) {
 }
 
 TEST_F(SliceClipping, ConvexCuttingTechniquesMatchReference) {
-  for (ClipTechnique t : {ClipTechnique::TwoPass, ClipTechnique::InverseZ, ClipTechnique::ShadowTest,
-                          ClipTechnique::Multipass}) {
+  for (ClipTechnique t :
+       {ClipTechnique::TwoPass, ClipTechnique::InverseZ, ClipTechnique::ShadowTest, ClipTechnique::Multipass}) {
     clipWith(t, ClipMode::Cut, kSphere);
     renderer_.reset();
     const auto e = compare(std::string("sphere cut, ") + clipTechniqueName(t));
@@ -110,7 +110,8 @@ TEST_F(SliceClipping, SingleBoundaryShowsItsViewDependentError) {
   EXPECT_GT(single.rmse, 3.0 * twoPass.rmse);
   EXPECT_GT(single.fractionOver, 0.02);
   // For a half-space the single boundary is exact.
-  clipWith(ClipTechnique::SingleBoundary, ClipMode::Cut, ClipShape::halfSpace(glm::dvec3(0, -5, 0), glm::dvec3(0, -1, 0)));
+  clipWith(ClipTechnique::SingleBoundary, ClipMode::Cut,
+           ClipShape::halfSpace(glm::dvec3(0, -5, 0), glm::dvec3(0, -1, 0)));
   renderer_.reset();
   expectAccurate(compare("half-space cut, single-boundary"), lastReport_);
 }
@@ -123,7 +124,8 @@ TEST_F(SliceClipping, MultipassHandlesTheConcaveTorusEdgeOn) {
     clipWith(ClipTechnique::Multipass, mode, torus);
     renderer_.reset();
     RenderReport r;
-    const auto e = compare(mode == ClipMode::Cut ? "torus edge-on cut, multipass" : "torus edge-on probe, multipass", &r);
+    const auto e =
+        compare(mode == ClipMode::Cut ? "torus edge-on cut, multipass" : "torus edge-on probe, multipass", &r);
     EXPECT_EQ(r.peelLayers, 4);
     EXPECT_EQ(r.capHitPixels, 0);
     expectAccurate(e, lastReport_);
@@ -221,10 +223,9 @@ TEST_F(SliceClipping, BunnyMeshAsConcaveClipObject) {
   // same triangles exactly (winding numbers).
   const std::string bunny = test::sharedData("meshes/stanford-bunny-npm/bunny_from_npm.obj");
   if (!test::hasSharedData("meshes/stanford-bunny-npm/bunny_from_npm.obj")) GTEST_SKIP() << "no " << bunny;
-  const glm::dmat4 pose = glm::translate(glm::dmat4(1.0), glm::dvec3(8, -8, 8)) *
-                          glm::rotate(glm::dmat4(1.0), -1.2, glm::dvec3(0, 0, 1)) *
-                          glm::scale(glm::dmat4(1.0), glm::dvec3(4.0)) *
-                          glm::translate(glm::dmat4(1.0), glm::dvec3(0, -4.8, 0));
+  const glm::dmat4 pose =
+      glm::translate(glm::dmat4(1.0), glm::dvec3(8, -8, 8)) * glm::rotate(glm::dmat4(1.0), -1.2, glm::dvec3(0, 0, 1)) *
+      glm::scale(glm::dmat4(1.0), glm::dvec3(4.0)) * glm::translate(glm::dmat4(1.0), glm::dvec3(0, -4.8, 0));
   for (ClipMode mode : {ClipMode::Cut, ClipMode::Probe}) {
     scene_.clip.technique = ClipTechnique::Multipass;
     scene_.clip.mode = mode;
@@ -358,9 +359,10 @@ TEST_F(SliceClipping, MultipassCombinesSeveralObjects) {
       scene_.clip.combine = combine;
       scene_.clip.objects = {a, b};
       renderer_.reset();
-      expectAccurate(compare(std::string("two spheres, ") + (combine == ClipCombine::Union ? "union, " : "intersection, ") +
-                             (mode == ClipMode::Cut ? "cut" : "probe")),
-                     lastReport_);
+      expectAccurate(
+          compare(std::string("two spheres, ") + (combine == ClipCombine::Union ? "union, " : "intersection, ") +
+                  (mode == ClipMode::Cut ? "cut" : "probe")),
+          lastReport_);
     }
   scene_.clip.technique = ClipTechnique::ShadowTest;
   renderer_.reset();
@@ -464,11 +466,13 @@ TEST_F(SliceClipping, LitVariantsCompileOnlyWhatTheSceneCallsFor) {
   EXPECT_TRUE(lit.key.has(Feature::Shading));
   EXPECT_NE(lit.name(), plain.name());  // its own program in the cache
   const auto litSrc = SliceRenderer::sources(lit);
-  for (const char* f : {"common/optical_model.glsl", "common/gradient_central.glsl", "common/shade_phong.glsl", "common/clip_surface_none.glsl"})
+  for (const char* f : {"common/optical_model.glsl", "common/gradient_central.glsl", "common/shade_phong.glsl",
+                        "common/clip_surface_none.glsl"})
     EXPECT_TRUE(compiles(litSrc, f)) << f;
   clipWith(ClipTechnique::VoxelDistance, ClipMode::Cut, kSphere);
   light(scene_, ClipSurfaceModel::Impregnation);
-  EXPECT_TRUE(compiles(SliceRenderer::sources(SliceRenderer::variantFor(scene_)), "common/clip_surface_impregnation.glsl"));
+  EXPECT_TRUE(
+      compiles(SliceRenderer::sources(SliceRenderer::variantFor(scene_)), "common/clip_surface_impregnation.glsl"));
   clipWith(ClipTechnique::Multipass, ClipMode::Cut, kSphere);
   light(scene_, ClipSurfaceModel::Surface);
   EXPECT_TRUE(SliceRenderer::variantFor(scene_).key.has(Feature::ClipSurface));
@@ -593,9 +597,10 @@ TEST_F(SliceClipping, SurfaceModelConvergesAsTheSliceDistanceShrinks) {
     const auto c = test::compareImages(images.back(), none, 0.05);
     surface.push_back(c.rmse);
     const auto t = test::compareImages(difference(images.back(), none), refTerm, 0.05);
-    std::printf("surface model, dx %.3f: RMSE to reference %.4f; surface term (vs no model) RMSE %.4f max %.3f, "
-                "%.1f%% of pixels > 0.05; its error vs the reference's term RMSE %.4f max %.3f\n", dx, toRef.back(),
-                c.rmse, c.maxError, 100.0 * c.fractionOver, t.rmse, t.maxError);
+    std::printf(
+        "surface model, dx %.3f: RMSE to reference %.4f; surface term (vs no model) RMSE %.4f max %.3f, "
+        "%.1f%% of pixels > 0.05; its error vs the reference's term RMSE %.4f max %.3f\n",
+        dx, toRef.back(), c.rmse, c.maxError, 100.0 * c.fractionOver, t.rmse, t.maxError);
     termError.push_back(t.rmse);
   }
   const double d1 = test::compareImages(images[0], images[1], 0.1).rmse;

@@ -12,8 +12,7 @@ namespace {
 
 std::vector<ClipShape> allShapes() {
   const glm::dmat3 rot(glm::dvec3(0.8, 0.6, 0), glm::dvec3(-0.48, 0.64, 0.6), glm::dvec3(0.36, -0.48, 0.8));
-  return {ClipShape::sphere({1, 2, 3}, 12.0),
-          ClipShape::box({-2, 1, 0}, {8, 5, 11}, rot),
+  return {ClipShape::sphere({1, 2, 3}, 12.0), ClipShape::box({-2, 1, 0}, {8, 5, 11}, rot),
           ClipShape::cylinder({0, -1, 2}, 7.0, 10.0, rot),
           ClipShape::halfSpace({0, 0, 1}, glm::normalize(glm::dvec3(0.2, -0.3, 1.0))),
           ClipShape::torus({1, 0, -1}, 12.0, 4.0, rot)};

@@ -118,8 +118,7 @@ TEST(DistanceTransform, SphereAndBoxAgainstAnalytic) {
     std::vector<uint8_t> mask(g.voxelCount());
     for (int k = 0; k < 64; ++k)
       for (int j = 0; j < 64; ++j)
-        for (int i = 0; i < 64; ++i)
-          mask[g.linearIndex(i, j, k)] = shape.sdf(g.toWorld(glm::dvec3(i, j, k))) < 0.0;
+        for (int i = 0; i < 64; ++i) mask[g.linearIndex(i, j, k)] = shape.sdf(g.toWorld(glm::dvec3(i, j, k))) < 0.0;
     const SignedDistanceVolume s = signedDistanceFromMask(mask, g, 2);
     // A box's edges and corners are ambiguous in a binary mask by up to half a voxel
     // diagonal (the corner can sit anywhere in the cell between the last inside and the
@@ -131,15 +130,15 @@ TEST(DistanceTransform, SphereAndBoxAgainstAnalytic) {
       for (int a = 0; a < 3; ++a) axes += l[a] > shape.halfExtents[a] - 2.0 * h;
       return axes >= 2;
     };
-    const Comparison c =
-        compareToAnalytic(s, mask, [&](const glm::dvec3& p) { return shape.sdf(p); }, 2.0 * h, nearEdge);
+    const Comparison c = compareToAnalytic(
+        s, mask, [&](const glm::dvec3& p) { return shape.sdf(p); }, 2.0 * h, nearEdge);
     EXPECT_EQ(c.signErrors, 0u) << shapeKindName(shape.kind);
     EXPECT_GT(c.nearCount, 1000u);
     EXPECT_LT(c.maxNear, 0.5 * h) << shapeKindName(shape.kind);
     EXPECT_LT(c.maxFar, 0.5 * h) << shapeKindName(shape.kind);
     EXPECT_LT(c.maxEdge, 1.2 * h) << shapeKindName(shape.kind);
-    std::printf("%s: max error near surface %.3f voxel, edges/corners %.3f, far %.3f\n",
-                shapeKindName(shape.kind), c.maxNear / h, c.maxEdge / h, c.maxFar / h);
+    std::printf("%s: max error near surface %.3f voxel, edges/corners %.3f, far %.3f\n", shapeKindName(shape.kind),
+                c.maxNear / h, c.maxEdge / h, c.maxFar / h);
   }
 }
 
@@ -180,8 +179,10 @@ TEST(DistanceTransform, TargetGridFinerAndCoarser) {
         for (int i = 0; i < g.dims.x; ++i) {
           const glm::dvec3 w = g.toWorld(glm::dvec3(i, j, k));
           const double t = liver.sdf(w), d = s.at(i, j, k);
-          if (std::abs(t) < 2 * hl) maxNear = std::max(maxNear, std::abs(d - t));
-          else if ((d < 0) != (t < 0)) ++farSignErrors;
+          if (std::abs(t) < 2 * hl)
+            maxNear = std::max(maxNear, std::abs(d - t));
+          else if ((d < 0) != (t < 0))
+            ++farSignErrors;
         }
     EXPECT_EQ(farSignErrors, 0u) << target;
     // Label-grid and target-grid half voxels both contribute.

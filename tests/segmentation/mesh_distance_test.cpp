@@ -7,7 +7,7 @@
 #include <random>
 
 #include "io/load.h"
-#include "mesh_test_util.h"
+#include "tests/support/mesh_test_util.h"
 #include "segmentation/clip_shapes.h"
 #include "segmentation/distance_transform.h"
 #include "segmentation/label_to_mesh.h"
@@ -33,8 +33,10 @@ TEST(MeshDistance, SphereMeshAgainstAnalytic) {
       for (int i = 0; i < g.dims.x; ++i) {
         const double t = s.sdf(g.toWorld(glm::dvec3(i, j, k))), d = sdf.at(i, j, k);
         if (std::abs(t) > 0.05 && (d < 0) != (t < 0)) ++signErrors;
-        if (std::abs(t) < sdf.band - 0.1) worst = std::max(worst, std::abs(d - t));
-        else EXPECT_NEAR(std::abs(d), std::min(std::abs(t), sdf.band), 0.1);
+        if (std::abs(t) < sdf.band - 0.1)
+          worst = std::max(worst, std::abs(d - t));
+        else
+          EXPECT_NEAR(std::abs(d), std::min(std::abs(t), sdf.band), 0.1);
       }
   EXPECT_EQ(signErrors, 0u);
   EXPECT_LT(worst, 0.05);  // the tessellation's chord error only
@@ -42,7 +44,7 @@ TEST(MeshDistance, SphereMeshAgainstAnalytic) {
 
 TEST(MeshDistance, LabelEdtAgreesWithItsExtractedMesh) {
   const Phantom p = makePhantom("segmentation", 80);  // 2 mm
-  for (int32_t label : {2, 4}) {  // liver, bowel (torus)
+  for (int32_t label : {2, 4}) {                      // liver, bowel (torus)
     const TriangleMesh mesh = labelToMesh(*p.labels, {label});
     const SignedDistanceVolume edt = signedDistanceFromLabels(*p.labels, {label});
     MeshDistanceOptions o;
@@ -59,7 +61,7 @@ TEST(MeshDistance, LabelEdtAgreesWithItsExtractedMesh) {
       ++n;
     }
     ASSERT_GT(n, 100u);
-    EXPECT_LT(worst, 1.0 * g.spacing.x) << label;   // both within half a voxel of the truth
+    EXPECT_LT(worst, 1.0 * g.spacing.x) << label;  // both within half a voxel of the truth
     EXPECT_LT(sum / n, 0.25 * g.spacing.x) << label;
   }
 }
@@ -153,8 +155,7 @@ TEST(MeshDistance, FullBandIsExactEverywhere) {
   EXPECT_TRUE(std::isinf(sdf.band));
   for (int k = 0; k < g.dims.z; k += 3)
     for (int j = 0; j < g.dims.y; j += 3)
-      for (int i = 0; i < g.dims.x; i += 3)
-        ASSERT_NEAR(sdf.at(i, j, k), b.sdf(g.toWorld(glm::dvec3(i, j, k))), 1e-4);
+      for (int i = 0; i < g.dims.x; i += 3) ASSERT_NEAR(sdf.at(i, j, k), b.sdf(g.toWorld(glm::dvec3(i, j, k))), 1e-4);
 }
 
 }  // namespace

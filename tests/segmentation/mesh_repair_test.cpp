@@ -18,10 +18,10 @@ const char* kBrain = "meshes/niivue-simplify-brain/simplify_brain.obj";
 TriangleMesh punched(const TriangleMesh& closed, const std::vector<uint32_t>& centres) {
   TriangleMesh m = closed;
   std::set<uint32_t> gone(centres.begin(), centres.end());
-  m.triangles.erase(std::remove_if(m.triangles.begin(), m.triangles.end(), [&](const auto& t) {
-                      return gone.count(t[0]) || gone.count(t[1]) || gone.count(t[2]);
-                    }),
-                    m.triangles.end());
+  m.triangles.erase(
+      std::remove_if(m.triangles.begin(), m.triangles.end(),
+                     [&](const auto& t) { return gone.count(t[0]) || gone.count(t[1]) || gone.count(t[2]); }),
+      m.triangles.end());
   return m;
 }
 

@@ -26,8 +26,8 @@ void checkEverySegment(const std::string& rel) {
     ASSERT_EQ(rep.voxels, voxels);
     ASSERT_GT(mesh.triangleCount(), 0u) << label;
     const RepairedMesh r = repairMesh(mesh);
-    EXPECT_TRUE(r.report.usableForDepthClipping) << rel << " label " << label << " (" << lm.nameOf(label)
-                                                 << "): " << r.report.message;
+    EXPECT_TRUE(r.report.usableForDepthClipping)
+        << rel << " label " << label << " (" << lm.nameOf(label) << "): " << r.report.message;
     EXPECT_TRUE(r.report.after.closed()) << label;
     EXPECT_GT(r.report.after.signedVolume, 0.0) << label;
     usable += r.report.usableForDepthClipping;

@@ -57,9 +57,9 @@ TEST(SdfVolume, GpuPackingMapsTheSurfaceToOneHalf) {
   const double range = 4.0;
   const PackedSdf u8 = packForGpu(v, SdfStorage::Unorm8, range);
   ASSERT_EQ(u8.texels.size(), 5u);
-  EXPECT_EQ(u8.texels[0], 0);     // saturated at -range
-  EXPECT_EQ(u8.texels[4], 255);   // saturated at +range
-  EXPECT_EQ(u8.texels[2], 128);   // 0.5 * 255 rounded
+  EXPECT_EQ(u8.texels[0], 0);    // saturated at -range
+  EXPECT_EQ(u8.texels[4], 255);  // saturated at +range
+  EXPECT_EQ(u8.texels[2], 128);  // 0.5 * 255 rounded
   EXPECT_NEAR(unpackTexel(u8, 3), 1.0, range / 255.0);
   const PackedSdf u16 = packForGpu(v, SdfStorage::Unorm16, range);
   EXPECT_NEAR(unpackTexel(u16, 1), -1.0, range / 65535.0);

@@ -113,8 +113,8 @@ study::Row row(double ms, double rmse, bool look = true) {
 }
 
 TEST(StudyPareto, KeepsOnlyRowsNoFasterRowBeats) {
-  std::vector<study::Row> rows = {row(10, 0.02), row(5, 0.05), row(20, 0.01), row(7, 0.06), row(30, 0.015),
-                                  row(1, 0.001, false), row(40, 0.005)};
+  std::vector<study::Row> rows = {row(10, 0.02),  row(5, 0.05),         row(20, 0.01), row(7, 0.06),
+                                  row(30, 0.015), row(1, 0.001, false), row(40, 0.005)};
   rows.push_back(row(2, 0.1));
   rows.back().drawn = false;  // refused rows are never on the front
   const std::vector<size_t> front = study::paretoFront(rows);
@@ -234,8 +234,8 @@ CommandResult* StudyCommand::result_ = nullptr;
 TEST_F(StudyCommand, QuickRunWritesEveryOutput) {
   ASSERT_EQ(result_->code, 0) << result_->output;
   const fs::path out = *dir_ / "out";
-  for (const char* f : {"study.csv", "study.md", "recommendation.txt", "error-vs-time.png", "error-vs-time.svg",
-                        "front-strip.png"})
+  for (const char* f :
+       {"study.csv", "study.md", "recommendation.txt", "error-vs-time.png", "error-vs-time.svg", "front-strip.png"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   for (const char* png : {"error-vs-time.png", "front-strip.png"}) {
     const ImageRGBA im = readPng(out / png);
@@ -249,7 +249,8 @@ TEST_F(StudyCommand, QuickRunWritesEveryOutput) {
   EXPECT_NE(md.find("## Pareto front"), std::string::npos);
   EXPECT_NE(md.find("## What each effect costs"), std::string::npos);
   // No partial files left behind by the atomic writes.
-  for (const auto& e : fs::directory_iterator(out)) EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
 }
 
 TEST_F(StudyCommand, CsvParsesFrontIsMonotoneAndErrorsAgree) {
@@ -339,7 +340,8 @@ TEST_F(StudyCommand, RecommendationNamesASettingOfTheCsv) {
 
 TEST(StudyCommandErrors, MissingSceneFileIsNamedAndNothingIsWritten) {
   const fs::path d = tempDir("missing");
-  const CommandResult r = incise("study --quick --scene " + (d / "nope.json").string() + " --out " + (d / "out").string());
+  const CommandResult r =
+      incise("study --quick --scene " + (d / "nope.json").string() + " --out " + (d / "out").string());
   EXPECT_EQ(r.code, 1) << r.output;
   EXPECT_NE(r.output.find("nope.json"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d / "out"));

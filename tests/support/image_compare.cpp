@@ -38,11 +38,11 @@ static std::filesystem::path outDir() {
   return d;
 }
 
-std::string reportImages(const std::string& name, const ImageRGBA& a, const ImageRGBA& e,
-                         const ImageError& err, bool failed) {
+std::string reportImages(const std::string& name, const ImageRGBA& a, const ImageRGBA& e, const ImageError& err,
+                         bool failed) {
   std::ostringstream s;
-  s << name << ": RMSE " << err.rmse << ", max " << err.maxError << ", over-threshold fraction "
-    << err.fractionOver << (err.hasNonFinite ? ", NON-FINITE PIXELS" : "");
+  s << name << ": RMSE " << err.rmse << ", max " << err.maxError << ", over-threshold fraction " << err.fractionOver
+    << (err.hasNonFinite ? ", NON-FINITE PIXELS" : "");
   if (failed && a.width == e.width && a.height == e.height) {
     const auto d = outDir();
     ImageRGBA diff = a;

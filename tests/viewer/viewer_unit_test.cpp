@@ -49,8 +49,9 @@ TEST(ViewerUnitEvents, BadInputNamesTheField) {
   EXPECT_EQ(message(R"({"format":"x","version":1,"events":[]})"), "ev.json: format: expected \"incise-events\"");
   EXPECT_EQ(message(R"({"format":"incise-events","version":1,"events":[{"type":"key","key":"NOPE"}]})"),
             "ev.json: events[0].key: expected a GLFW key name (\"A\", \"F1\", \"ESCAPE\", ...) or code");
-  EXPECT_EQ(message(R"({"format":"incise-events","version":1,"events":[{"t":2,"type":"cursor"},{"t":1,"type":"cursor"}]})"),
-            "ev.json: events[1].t: expected times in increasing order");
+  EXPECT_EQ(
+      message(R"({"format":"incise-events","version":1,"events":[{"t":2,"type":"cursor"},{"t":1,"type":"cursor"}]})"),
+      "ev.json: events[1].t: expected times in increasing order");
   EXPECT_EQ(message(R"({"format":"incise-events","version":1,"events":[{"type":"jump"}]})"),
             "ev.json: events[0].type: expected key, button, cursor, scroll or wait_idle, got 'jump'");
 }
@@ -121,7 +122,8 @@ TEST(ViewerUnitFraming, TheVolumeFillsTheViewToTheMargin) {
       const int h = 400, w = int(h * aspect);
       double maxX = 0, maxY = 0;
       for (int k = 0; k < 8; ++k) {
-        const glm::dvec3 idx((k & 1) ? g.dims.x - 0.5 : -0.5, (k & 2) ? g.dims.y - 0.5 : -0.5, (k & 4) ? g.dims.z - 0.5 : -0.5);
+        const glm::dvec3 idx((k & 1) ? g.dims.x - 0.5 : -0.5, (k & 2) ? g.dims.y - 0.5 : -0.5,
+                             (k & 4) ? g.dims.z - 0.5 : -0.5);
         glm::dvec2 px;
         ASSERT_TRUE(projectToPixel(c, g.toWorld(idx), w, h, px));
         maxX = std::max(maxX, std::abs(px.x + 0.5 - w / 2.0) / (w / 2.0));

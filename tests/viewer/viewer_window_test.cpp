@@ -44,8 +44,8 @@ std::string readText(const fs::path& p) {
 }
 
 int run(const std::string& args, const fs::path& out) {
-  const std::string cmd = std::string(INCISE_EXE) + " " + args + " > " + (out.string() + ".stdout") + " 2> " +
-                          (out.string() + ".stderr");
+  const std::string cmd =
+      std::string(INCISE_EXE) + " " + args + " > " + (out.string() + ".stdout") + " 2> " + (out.string() + ".stderr");
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
@@ -102,9 +102,7 @@ class Events {
   }
 
  private:
-  static std::string at(double x, double y) {
-    return "\"x\":" + std::to_string(x) + ",\"y\":" + std::to_string(y);
-  }
+  static std::string at(double x, double y) { return "\"x\":" + std::to_string(x) + ",\"y\":" + std::to_string(y); }
   static std::string modsOf(const std::string& m) { return m.empty() ? "" : ",\"mods\":[\"" + m + "\"]"; }
   Events& add(const std::string& e) {
     t_ += 0.05;
@@ -163,15 +161,15 @@ TEST(ViewerWindow, ScenarioCutRotateImpregnationUndoSave) {
       .waitIdle()
       .key("I")  // impregnation
       .waitIdle()
-      .key("Z", "ctrl")                        // undo it
+      .key("Z", "ctrl")                          // undo it
       .cursor(10, p.layout.y + p.layout.h + 10)  // off the volume: no hover highlight
       .waitIdle()
       .key("S", "ctrl");
   ev.write(dir / "scenario.json");
   const fs::path saved = dir / "saved.scene.json";
-  ASSERT_EQ(run(std::string("view --phantom segmentation --no-cache --no-restore --state-dir ") + (dir / "state").string() +
-                    " " + kWindow + " --replay " + (dir / "scenario.json").string() + " --screenshot-dir " +
-                    (dir / "out").string() + " --save-scene " + saved.string(),
+  ASSERT_EQ(run(std::string("view --phantom segmentation --no-cache --no-restore --state-dir ") +
+                    (dir / "state").string() + " " + kWindow + " --replay " + (dir / "scenario.json").string() +
+                    " --screenshot-dir " + (dir / "out").string() + " --save-scene " + saved.string(),
                 dir / "scenario"),
             0)
       << readText(dir / "scenario.stderr");
@@ -197,9 +195,9 @@ TEST(ViewerWindow, ScenarioCutRotateImpregnationUndoSave) {
   // renderer on the saved scene. Both are 8-bit: the window quantizes the float image
   // when it draws it, the PNG writer when it writes it, so a pixel may differ by 1/255
   // (2/255 where the two roundings fall on different sides).
-  ASSERT_EQ(run("render --no-cache --scene " + saved.string() + " --out " + (dir / "offscreen.png").string(),
-                dir / "render"),
-            0)
+  ASSERT_EQ(
+      run("render --no-cache --scene " + saved.string() + " --out " + (dir / "offscreen.png").string(), dir / "render"),
+      0)
       << readText(dir / "render.stderr");
   const ImageRGBA window = readPng(dir / "out" / "final.png");
   const ImageRGBA offscreen = readPng(dir / "offscreen.png");
@@ -232,9 +230,20 @@ TEST(ViewerWindow, KilledMidCutRestoresTheCut) {
   ev.write(dir / "kill.json");
   const fs::path state = dir / "state";
   const std::string exe = INCISE_EXE;
-  std::vector<std::string> args = {exe, "view", "--phantom", "segmentation", "--no-cache", "--size", "640x420",
-                                   "--state-dir", state.string(), "--no-restore", "--replay", (dir / "kill.json").string(),
-                                   "--screenshot-dir", (dir / "out").string()};
+  std::vector<std::string> args = {exe,
+                                   "view",
+                                   "--phantom",
+                                   "segmentation",
+                                   "--no-cache",
+                                   "--size",
+                                   "640x420",
+                                   "--state-dir",
+                                   state.string(),
+                                   "--no-restore",
+                                   "--replay",
+                                   (dir / "kill.json").string(),
+                                   "--screenshot-dir",
+                                   (dir / "out").string()};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -290,7 +299,8 @@ TEST(ViewerWindow, KilledMidCutRestoresTheCut) {
   EXPECT_EQ(r.clip.objects[0].labels, std::vector<int>{2});
   EXPECT_EQ(r.clip.mode, ClipMode::Cut);
   for (int c = 0; c < 4; ++c)
-    for (int k = 0; k < 4; ++k) EXPECT_NEAR(r.clip.objects[0].transform[c][k], autosaved->clip.objects[0].transform[c][k], 1e-9);
+    for (int k = 0; k < 4; ++k)
+      EXPECT_NEAR(r.clip.objects[0].transform[c][k], autosaved->clip.objects[0].transform[c][k], 1e-9);
   // The drag moved the object along the view's right axis by 30 pixels' worth of mm.
   EXPECT_GT(glm::length(glm::dvec3(r.clip.objects[0].transform[3])), 5.0);
   ASSERT_EQ(r.segments.size(), 1u);
@@ -325,12 +335,10 @@ TEST(ViewerWindow, PickReportsTheSegmentAtKnownPixels) {
     glm::dvec2 px;
     bool bodyCutAway;
   };
-  std::vector<Case> cases = {{windowPixel(p, glm::dvec3(0.0)), false},
-                             {glm::dvec2(p.layout.x + 3.5, p.layout.y + 3.5), false},
-                             {windowPixel(p, kLiver), true},
-                             {windowPixel(p, kKidney), true},
-                             {windowPixel(p, kCapsule), true},
-                             {windowPixel(p, kLiver + glm::dvec3(0, 0, 20)), true}};
+  std::vector<Case> cases = {
+      {windowPixel(p, glm::dvec3(0.0)), false}, {glm::dvec2(p.layout.x + 3.5, p.layout.y + 3.5), false},
+      {windowPixel(p, kLiver), true},           {windowPixel(p, kKidney), true},
+      {windowPixel(p, kCapsule), true},         {windowPixel(p, kLiver + glm::dvec3(0, 0, 20)), true}};
   Events ev;
   ev.waitIdle();
   for (size_t i = 0; i < cases.size(); ++i) {
@@ -391,8 +399,10 @@ TEST(ViewerWindow, BadInputIsReportedWithoutCrashing) {
       << readText(dir / "missing.stderr");
   EXPECT_FALSE(fs::exists(dir / "out" / "final.scene.json"));
   // A malformed event file names the file and the field.
-  std::ofstream(dir / "bad.json") << R"({"format":"incise-events","version":1,"events":[{"type":"button","button":"thumb"}]})";
-  EXPECT_EQ(run("view --phantom segmentation --no-autosave " + std::string(kWindow) + " --replay " + (dir / "bad.json").string(),
+  std::ofstream(dir / "bad.json")
+      << R"({"format":"incise-events","version":1,"events":[{"type":"button","button":"thumb"}]})";
+  EXPECT_EQ(run("view --phantom segmentation --no-autosave " + std::string(kWindow) + " --replay " +
+                    (dir / "bad.json").string(),
                 dir / "badevents"),
             1);
   EXPECT_NE(readText(dir / "badevents.stderr")
@@ -415,7 +425,8 @@ TEST(ViewerWindow, ShapeIsPlacedByASliceClickAndTechniqueSwitchesUndo) {
   const Probe p = probe(dir);
   std::smatch m;
   const std::string text = readText(dir / "probe.stdout");
-  ASSERT_TRUE(std::regex_search(text, m, std::regex(R"(slice-image (\d+) (\d+) (\d+) (\d+) of (\d+)x(\d+) slice (\d+))")))
+  ASSERT_TRUE(
+      std::regex_search(text, m, std::regex(R"(slice-image (\d+) (\d+) (\d+) (\d+) of (\d+)x(\d+) slice (\d+))")))
       << text;
   const double rx = std::stod(m[1]), ry = std::stod(m[2]), rw = std::stod(m[3]), rh = std::stod(m[4]);
   const int cols = std::stoi(m[5]), rows = std::stoi(m[6]), slice = std::stoi(m[7]);
