@@ -41,6 +41,16 @@ void printNotes(std::ostream& out, const std::vector<std::string>& notes) {
   for (const auto& n : notes) out << "  note: " << n << "\n";
 }
 
+void printLabels(std::ostream& out, const std::string& path, const LoadOptions& options) {
+  const LabelMap lm = loadLabelMap(path, options);
+  out << path << ": label map\n";
+  printGrid(out, lm.grid);
+  const auto counts = lm.voxelCounts();
+  out << "  labels:      " << counts.size() << " present, " << lm.table.size() << " in the table\n";
+  for (const auto& [value, count] : counts)
+    out << "    " << value << "\t" << lm.nameOf(value) << "\t" << count << " voxels\n";
+}
+
 int runInfo(InfoArgs a) {
   const std::string& path = a.path;
   LoadOptions& options = a.options;
@@ -59,13 +69,7 @@ int runInfo(InfoArgs a) {
           << "  bounds:      (" << lo.x << ", " << lo.y << ", " << lo.z << ") to (" << hi.x << ", " << hi.y << ", "
           << hi.z << ") mm\n";
     } else if (asLabels || looksLikeLabelMap(path)) {
-      const LabelMap lm = loadLabelMap(path, options);
-      out << path << ": label map\n";
-      printGrid(out, lm.grid);
-      const auto counts = lm.voxelCounts();
-      out << "  labels:      " << counts.size() << " present, " << lm.table.size() << " in the table\n";
-      for (const auto& [value, count] : counts)
-        out << "    " << value << "\t" << lm.nameOf(value) << "\t" << count << " voxels\n";
+      printLabels(out, path, options);
     } else {
       if (std::filesystem::is_directory(path)) {
         const auto series = listDicomSeries(path, options);
@@ -77,6 +81,12 @@ int runInfo(InfoArgs a) {
         if (series.size() > 1 && options.series.empty()) {
           printNotes(out, notes);
           std::cout << out.str() << "choose one with --series N for details\n";
+          return 0;
+        }
+        if (series.size() == 1 && series[0].modality == "SEG") {  // a folder holding a DICOM SEG
+          printLabels(out, path, options);
+          printNotes(out, notes);
+          std::cout << out.str();
           return 0;
         }
       }

@@ -9,7 +9,7 @@ target_include_directories(incise_fuzz_targets PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(incise_fuzz_targets PUBLIC incise_render_core incise_io PRIVATE incise_warnings
   nlohmann_json::nlohmann_json)
 
-set(INCISE_FUZZ_TARGETS nifti nrrd nhdr seg_nrrd dicom_file dicom_series mesh label_table scene transfer_function)
+set(INCISE_FUZZ_TARGETS nifti nrrd nhdr seg_nrrd dicom_file dicom_series dicom_frames mesh label_table scene transfer_function)
 
 if(INCISE_FUZZ)
   add_custom_target(incise_fuzzers)

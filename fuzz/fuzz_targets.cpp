@@ -86,6 +86,7 @@ void segNrrd(const uint8_t* data, size_t size) {
 void dicomFile(const uint8_t* data, size_t size) {
   const auto path = write("dicom/input.dcm", data, size);
   refusedCleanly([&] { loadVolume(path, quietOptions()); });
+  refusedCleanly([&] { loadLabelMap(path, quietOptions()); });  // DICOM SEG
 }
 
 // Reads bytes off the front of the input.
@@ -163,6 +164,53 @@ void dicomSeries(const uint8_t* data, size_t size) {
   });
 }
 
+// Multi-frame assembly without GDCM: the input describes a decoded multi-frame file (up to
+// 16 frames of at most 8x8 pixels, their functional-group geometry, up to 4 segments) as an
+// enhanced image (stacked as a series) or a SEG (placed on a label grid).
+void dicomFrames(const uint8_t* data, size_t size) {
+  Bytes in(data, size);
+  LoadOptions options = quietOptions();
+  const uint8_t flags = in.byte();
+  options.allowResample = flags & 1;
+  const bool seg = flags & 2;
+  dicom::MultiFrame m;
+  m.modality = seg ? "SEG" : "CT";
+  m.segmentationType = (flags & 4) ? "FRACTIONAL" : (flags & 8) ? in.field() : "BINARY";
+  m.maxFractional = double(in.byte());
+  m.spacingBetweenSlices = (flags & 16) ? in.number() : 0.0;
+  m.perFrameGroups = !(flags & 32);
+  const unsigned cols = 1 + in.byte() % 8, rows = 1 + in.byte() % 8, frames = 1 + in.byte() % 16;
+  const glm::dvec3 row(1, 0, 0), column(0, 1, 0);
+  for (unsigned f = 0; f < frames && !in.empty(); ++f) {
+    dicom::FrameGeometry g;
+    const uint8_t b = in.byte();
+    g.hasPosition = !(b & 1);
+    g.hasOrientation = !(b & 2);
+    g.position =
+        (b & 4) ? glm::dvec3(in.number(), in.number(), in.number()) : glm::dvec3(0, 0, double(int8_t(in.byte())) * 0.5);
+    g.row = (b & 8) ? glm::dvec3(in.number(), in.number(), in.number()) : row;
+    g.column = (b & 16) ? glm::dvec3(in.number(), in.number(), in.number()) : column;
+    g.pixelSpacing = (b & 32) ? glm::dvec2(in.number(), in.number()) : glm::dvec2(0.5, 0.5);
+    g.slope = (b & 64) ? in.number() : 1.0;
+    g.segment = in.byte() % 6;
+    m.frames.push_back(g);
+  }
+  const int segments = in.byte() % 5;
+  for (int s = 0; s < segments; ++s) m.segments.push_back({in.byte() % 6, in.field(), {1, 2, 3}});
+  m.pixels.dims[0] = cols;
+  m.pixels.dims[1] = rows;
+  m.pixels.dims[2] = unsigned(m.frames.size());
+  std::vector<uint8_t> px(size_t(cols) * rows * m.frames.size());
+  for (auto& p : px) p = in.byte();
+  m.pixels.voxels = std::move(px);
+  refusedCleanly([&] {
+    if (seg)
+      dicom::segmentationLabels(m, "input.dcm", options);
+    else
+      dicom::multiFrameVolume(m, "input.dcm", "", options);
+  });
+}
+
 void mesh(const uint8_t* data, size_t size) {
   static const char* kExt[] = {".stl", ".obj", ".off", ".ply", ".vtk", ".vtp"};
   if (size == 0) return;
@@ -202,8 +250,9 @@ const std::vector<Target>& targets() {
       {"nrrd", "NRRD attached header and data (raw, gzip, ascii)", nrrd},
       {"nhdr", "NRRD detached header (.nhdr) with its data file", nhdr},
       {"seg_nrrd", "3D Slicer .seg.nrrd segmentation (Segment<N>_ keys, layers)", segNrrd},
-      {"dicom_file", "one DICOM file through the isolated GDCM scan and decode", dicomFile},
+      {"dicom_file", "one DICOM file through the isolated GDCM scan and decode (volume, SEG)", dicomFile},
       {"dicom_series", "DICOM series grouping, sorting, spacing, tilt and resampling", dicomSeries},
+      {"dicom_frames", "enhanced multi-frame stacking and DICOM SEG label grids (functional groups)", dicomFrames},
       {"mesh", "STL, OBJ, OFF (ours), PLY, VTK, VTP (VTK) meshes", mesh},
       {"label_table", "CaretExtension XML, TSV and Slicer colour-table label tables", labelTable},
       {"scene", "scene JSON (app/scene_file.cpp parseScene)", scene},

@@ -108,6 +108,20 @@ put('dicom_series', 'uneven', series_seed([tags(z) for z in (0, 2, 6, 8)], flags
 put('dicom_series', 'tilted', series_seed([tags(z, x=0.3 * z) for z in (0, 2, 4, 6)], flags=1))
 put('dicom_series', 'two_series', series_seed([tags(0), tags(2), tags(0, uid='9'), tags(3, uid='9')], flags=2))
 
+# Multi-frame assembly (fuzz_targets.cpp dicomFrames): flags, MaximumFractionalValue, 4x4
+# pixels, 4 frames (plain geometry byte, z in half millimetres, segment), 2 segments, pixels.
+def frames_seed(flags, zs, segs):
+    b = bytes([flags, 255, 3, 3, len(zs) - 1])
+    for z, sg in zip(zs, segs):
+        b += bytes([0, z & 0xff, sg])
+    b += bytes([2, 1]) + b'liver|' + bytes([2]) + b'tumour|'
+    return b + bytes((i * 7) % 2 for i in range(16 * len(zs)))
+
+
+put('dicom_frames', 'seg_binary', frames_seed(2, [0, 6, 6, 12], [1, 1, 2, 1]))
+put('dicom_frames', 'seg_fractional', frames_seed(2 | 4, [0, 6, 12, 18], [1, 2, 2, 1]))
+put('dicom_frames', 'enhanced', frames_seed(0, [12, 0, 18, 6], [0, 0, 0, 0]))
+
 # Meshes: the bunny's OBJ cut to 300 triangles, and that part in every other format.
 obj = read('meshes/stanford-bunny-npm/bunny_from_npm.obj')
 if obj:

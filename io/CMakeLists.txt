@@ -14,9 +14,11 @@ add_library(incise_io
   nifti_header.cpp
   nifti.cpp
   nrrd.cpp
+  segments.cpp
   mesh_files.cpp
   dicom_series.cpp
   dicom_assembly.cpp
+  dicom_multiframe.cpp
   dicom_gdcm.cpp
   isolated.cpp
   hounsfield.cpp

@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "io/dicom_bytes.h"
 #include "io/dicom_internal.h"
 #include "io/error.h"
 #include "io/hounsfield.h"
@@ -13,58 +14,6 @@
 
 namespace incise::dicom {
 namespace {
-
-// ---- byte form --------------------------------------------------------------------------
-
-class Writer {
- public:
-  template <typename T>
-  void put(const T& v) {
-    bytes.append(reinterpret_cast<const char*>(&v), sizeof v);
-  }
-  void put(const std::string& s) {
-    put(uint64_t(s.size()));
-    bytes += s;
-  }
-  void put(const glm::dvec3& v) {
-    put(v.x);
-    put(v.y);
-    put(v.z);
-  }
-  std::string bytes;
-};
-
-class Reader {
- public:
-  Reader(const std::string& bytes, std::string file) : bytes_(bytes), file_(std::move(file)) {}
-  template <typename T>
-  T get() {
-    need(sizeof(T));
-    T v;
-    std::memcpy(&v, bytes_.data() + at_, sizeof v);
-    at_ += sizeof v;
-    return v;
-  }
-  std::string string() {
-    const uint64_t n = get<uint64_t>();
-    need(n);
-    std::string s = bytes_.substr(at_, n);
-    at_ += n;
-    return s;
-  }
-  glm::dvec3 vec3() {
-    const double x = get<double>(), y = get<double>(), z = get<double>();
-    return {x, y, z};
-  }
-  void need(uint64_t n) const {
-    if (n > bytes_.size() - at_) throw InputError(file_, "DICOM", "the decoder process sent a truncated result");
-  }
-
- private:
-  const std::string& bytes_;
-  std::string file_;
-  size_t at_ = 0;
-};
 
 // ---- grouping -----------------------------------------------------------------------------
 
@@ -434,7 +383,8 @@ Volume stackSeries(const Series& series, const std::string& where, const LoadOpt
                    const DecodeSlices& decode) {
   std::vector<Slice> slices = series.slices;
   if (slices.size() < 2) throw InputError(where, "slices", "the series has one slice: a volume needs at least two");
-  std::sort(slices.begin(), slices.end(), [](const Slice& a, const Slice& b) { return a.along < b.along; });
+  // Stable: of two slices at one position, the error names the later file (or frame).
+  std::stable_sort(slices.begin(), slices.end(), [](const Slice& a, const Slice& b) { return a.along < b.along; });
   const StackGeometry geo = measureStack(slices);
   const bool regular = !geo.uneven && !geo.tilted;
   if (!regular && !options.allowResample) refuseIrregular(geo, where);

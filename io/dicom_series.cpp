@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <mutex>
 
 #include "io/dicom_internal.h"
 #include "io/error.h"
@@ -54,8 +55,40 @@ struct ScanResult {
   std::vector<BadFile> bad;
 };
 
+// What the files under a folder were when scanned: names, sizes and modification times.
+std::string fingerprint(const std::vector<std::string>& files) {
+  std::string f;
+  for (const auto& file : files) {
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(file, ec);
+    const auto time = std::filesystem::last_write_time(file, ec).time_since_epoch().count();
+    f += file + '\0' + std::to_string(size) + '\0' + std::to_string(time) + '\n';
+  }
+  return f;
+}
+
+ScanResult scanFiles(const std::vector<std::string>& files);
+
+// The last folder scanned, kept while its files are unchanged: listing a folder and then
+// loading its series (`incise info`, the viewer's series chooser) scans it once.
 ScanResult scan(const std::filesystem::path& folder) {
+  static std::mutex mutex;
+  static std::string lastKey;
+  static ScanResult last;
   const std::vector<std::string> files = filesUnder(folder);
+  const std::string key = fingerprint(files);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!files.empty() && key == lastKey) return last;
+  }
+  ScanResult result = scanFiles(files);
+  std::lock_guard<std::mutex> lock(mutex);
+  lastKey = key;
+  last = result;
+  return result;
+}
+
+ScanResult scanFiles(const std::vector<std::string>& files) {
   const auto results =
       runIsolated(files.size(), [&](size_t i) { return dicom::serialize(dicom::scanFile(files[i])); }, {kScanSeconds});
   std::vector<FileHeader> headers;
@@ -97,6 +130,24 @@ Volume loadMultiSlice(const Slice& slice, const std::string& modality, const Loa
   return dicom::mosaicVolume(slice, std::move(decodeIsolated({slice}, true, options)[0]), modality);
 }
 
+// A multi-frame file (enhanced image or SEG), decoded with its functional groups in the
+// decoder process.
+dicom::MultiFrame decodeMultiFrameIsolated(const std::string& file) {
+  const auto results =
+      runIsolated(1, [&](size_t) { return dicom::serialize(dicom::decodeMultiFrame(file)); }, {kDecodeSeconds});
+  if (!results[0].ok) throw InputError(file, results[0].field, results[0].problem);
+  return dicom::deserializeMultiFrame(results[0].data, file);
+}
+
+constexpr const char* kSegAsVolume = "is a DICOM segmentation (SEG): read it as a label map (--labels)";
+
+Volume loadMultiFrame(const Slice& slice, const Series& series, const LoadOptions& options) {
+  if (series.summary.modality == "SEG") throw InputError(slice.file, "Modality", kSegAsVolume);
+  dicom::MultiFrame m = decodeMultiFrameIsolated(slice.file);
+  if (m.modality == "SEG") throw InputError(slice.file, "Modality", kSegAsVolume);
+  return dicom::multiFrameVolume(std::move(m), slice.file, series.summary.description, options);
+}
+
 // `path` is one file: the series it belongs to in its folder (a mosaic is a volume alone).
 Volume readSingleFile(const std::filesystem::path& path, const LoadOptions& options) {
   // "5.dcm" has an empty parent path: its folder is the working directory.
@@ -108,8 +159,7 @@ Volume readSingleFile(const std::filesystem::path& path, const LoadOptions& opti
     for (const auto& sl : s.slices) {
       if (!std::filesystem::equivalent(sl.file, path)) continue;
       if (sl.mosaic) return loadMultiSlice(sl, s.summary.modality, options);
-      if (sl.frames > 1 && s.slices.size() == 1)
-        throw InputError(sl.file, "NumberOfFrames", "multi-frame DICOM objects are not supported yet");
+      if (sl.frames > 1) return loadMultiFrame(sl, s, options);
       noteBadFiles(scanned, options);
       return dicom::stackSeries(s, path.string(), options,
                                 [&](const std::vector<Slice>& v) { return decodeIsolated(v, false, options); });
@@ -130,7 +180,12 @@ Volume readFolder(const std::filesystem::path& folder, const LoadOptions& option
   if (chosen.slices.size() == 1 && chosen.slices[0].mosaic)
     return loadMultiSlice(chosen.slices[0], chosen.summary.modality, options);
   if (chosen.slices.size() == 1 && chosen.slices[0].frames > 1)
-    throw InputError(chosen.slices[0].file, "NumberOfFrames", "multi-frame DICOM objects are not supported yet");
+    return loadMultiFrame(chosen.slices[0], chosen, options);
+  for (const auto& sl : chosen.slices)
+    if (sl.frames > 1)
+      throw InputError(
+          sl.file, "NumberOfFrames",
+          "a multi-frame file in a series of " + std::to_string(chosen.slices.size()) + " files; read the file alone");
   return dicom::stackSeries(chosen, folder.string(), options,
                             [&](const std::vector<Slice>& v) { return decodeIsolated(v, false, options); });
 }
@@ -148,6 +203,36 @@ std::vector<SeriesSummary> listDicomSeries(const std::filesystem::path& folder, 
   std::vector<SeriesSummary> out;
   for (const auto& s : scanned.series) out.push_back(s.summary);
   return out;
+}
+
+LabelMap readDicomSegmentation(const std::filesystem::path& path, const LoadOptions& options) {
+  if (!std::filesystem::exists(path)) throw InputError(path.string(), "file", "does not exist");
+  std::string file = path.string();
+  if (std::filesystem::is_directory(path)) {
+    const ScanResult scanned = scan(path);
+    noteBadFiles(scanned, options);
+    std::vector<Series> segs;
+    for (const auto& s : scanned.series)
+      if (s.summary.modality == "SEG") segs.push_back(s);
+    if (segs.empty()) throw InputError(path.string(), "Modality", "no DICOM segmentation (SEG) in this folder");
+    const Series& chosen = dicom::chooseSeries(segs, path.string(), options);
+    if (chosen.slices.size() != 1)
+      throw InputError(path.string(), "series",
+                       "the SEG series has " + std::to_string(chosen.slices.size()) + " files; name one");
+    file = chosen.slices[0].file;
+  }
+  const dicom::MultiFrame m = decodeMultiFrameIsolated(file);
+  if (m.modality != "SEG")
+    throw InputError(file, "Modality",
+                     "'" + m.modality + "' is not a DICOM segmentation (SEG); DICOM label maps must be SEG objects");
+  return dicom::segmentationLabels(m, file, options);
+}
+
+bool dicomLooksLikeLabels(const std::filesystem::path& path) {
+  if (std::filesystem::is_directory(path) || !hasDicomMagic(path.string())) return false;
+  const std::string file = path.string();
+  const auto r = runIsolated(1, [&](size_t) { return dicom::serialize(dicom::scanFile(file)); }, {kScanSeconds});
+  return r[0].ok && dicom::deserializeHeader(r[0].data).tags[dicom::kModality] == "SEG";
 }
 
 Volume readDicomSeries(const std::filesystem::path& path, const LoadOptions& options) {

@@ -19,6 +19,10 @@ namespace incise {
 // `path`: a folder (choose with LoadOptions::series when it holds several series) or one
 // DICOM file (a mosaic, or the series it belongs to in its folder).
 Volume readDicomSeries(const std::filesystem::path& path, const LoadOptions& options);
+// A DICOM SEG object (a file, or a folder holding one) as a label map.
+LabelMap readDicomSegmentation(const std::filesystem::path& path, const LoadOptions& options);
+// True for a DICOM file whose Modality is SEG.
+bool dicomLooksLikeLabels(const std::filesystem::path& path);
 // True for a folder or for a file with the DICOM 'DICM' magic at byte 128.
 bool isDicomFile(const std::filesystem::path& path);
 

@@ -59,11 +59,12 @@ LabelMap loadLabelMap(const std::filesystem::path& path, const LoadOptions& opti
     case Format::Nrrd:
       return readNrrdLabels(path, options);
     case Format::Dicom:
-      throw InputError(path.string(), "format", "DICOM segmentations are not supported; use NIfTI or .seg.nrrd");
+      return readDicomSegmentation(path, options);
     default:
       break;
   }
-  throw InputError(path.string(), "format", "unknown label map format (expected .nii, .nii.gz, .nrrd, .seg.nrrd)");
+  throw InputError(path.string(), "format",
+                   "unknown label map format (expected .nii, .nii.gz, .nrrd, .seg.nrrd, DICOM SEG)");
 }
 
 bool looksLikeLabelMap(const std::filesystem::path& path) {
@@ -72,6 +73,8 @@ bool looksLikeLabelMap(const std::filesystem::path& path) {
       return niftiLooksLikeLabels(path);
     case Format::Nrrd:
       return nrrdLooksLikeLabels(path);
+    case Format::Dicom:
+      return dicomLooksLikeLabels(path);
     default:
       return false;
   }

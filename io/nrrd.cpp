@@ -15,6 +15,7 @@
 #include "io/hounsfield.h"
 #include "io/label_table.h"
 #include "io/load_support.h"
+#include "io/segments.h"
 
 namespace incise {
 namespace {
@@ -220,6 +221,11 @@ struct NrrdImage {
   Grid grid;
   VoxelBuffer voxels;
   NrrdHeader header;
+  // A non-spatial axis with several entries (Slicer's segmentation layers), read only when
+  // the caller allows it: voxel v of layer l is element low + stride * (l + layers * high),
+  // with low = v % stride and high = v / stride.
+  int64_t layers = 1;
+  size_t layerStride = 1;
 };
 
 VoxelBuffer decodeVoxels(const std::string& file, Raw type, const std::string& bytes, size_t n, bool swap) {
@@ -306,7 +312,7 @@ std::string asciiToBytes(const std::string& file, const std::string& text, Raw t
   return out;
 }
 
-NrrdImage readNrrd(const std::filesystem::path& path, const LoadOptions& options) {
+NrrdImage readNrrd(const std::filesystem::path& path, const LoadOptions& options, bool allowLayers = false) {
   const std::string file = path.string();
   const std::string bytes = readAll(file);
   NrrdImage img;
@@ -344,12 +350,19 @@ NrrdImage readNrrd(const std::filesystem::path& path, const LoadOptions& options
   }
   std::vector<int> spatial;
   for (size_t a = 0; a < sizes.size(); ++a)
-    if (dirs[a])
+    if (dirs[a]) {
       spatial.push_back(int(a));
-    else if (sizes[a] != 1)
-      throw InputError(file, "sizes",
-                       "non-spatial axis " + std::to_string(a) + " has " + std::to_string(sizes[a]) +
-                           " entries (a multi-layer or vector image); expected one scalar per voxel");
+    } else if (sizes[a] != 1) {
+      if (!allowLayers || img.layers != 1)
+        throw InputError(file, "sizes",
+                         "non-spatial axis " + std::to_string(a) + " has " + std::to_string(sizes[a]) +
+                             (allowLayers ? " entries, and another non-spatial axis has several too; expected at most "
+                                            "one layer axis"
+                                          : " entries (a multi-layer or vector image); expected one scalar per voxel"));
+      img.layers = sizes[a];
+      img.layerStride = 1;
+      for (size_t b = 0; b < a; ++b) img.layerStride *= size_t(sizes[b]);
+    }
   if (spatial.size() == 2) spatial.push_back(-1);
   if (spatial.size() != 3) throw InputError(file, "space directions", "expected three spatial axes");
 
@@ -430,12 +443,56 @@ Volume readNrrdVolume(const std::filesystem::path& path, const LoadOptions& opti
   return v;
 }
 
-LabelMap readNrrdLabels(const std::filesystem::path& path, const LoadOptions& options) {
-  const std::string file = path.string();
-  NrrdImage img = readNrrd(path, options);
-  LabelMap lm;
-  lm.grid = img.grid;
-  lm.labels = std::visit(
+namespace {
+
+// Slicer's Segment<N>_* keys (N = 0, 1, ... without gaps).
+struct SlicerSegment {
+  std::string prefix;  // "Segment<N>_"
+  int64_t layer = 0;
+  int32_t value = 0;
+  LabelInfo info;
+};
+
+int64_t integerKey(const std::string& file, const std::string& key, const std::string& text) {
+  char* end = nullptr;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || v < std::numeric_limits<int32_t>::min() ||
+      v > std::numeric_limits<int32_t>::max())
+    throw InputError(file, key, "expected an integer, got '" + text + "'");
+  return v;
+}
+
+std::vector<SlicerSegment> slicerSegments(const NrrdHeader& h, const std::string& file) {
+  std::vector<SlicerSegment> out;
+  const auto& kv = h.keyValues;
+  for (int s = 0; kv.count("Segment" + std::to_string(s) + "_ID") || kv.count("Segment" + std::to_string(s) + "_Name");
+       ++s) {
+    SlicerSegment seg;
+    seg.prefix = "Segment" + std::to_string(s) + "_";
+    auto get = [&](const std::string& k) {
+      auto it = kv.find(seg.prefix + k);
+      return it == kv.end() ? std::string() : trim(it->second);
+    };
+    // Slicer: _LabelValue defaults to N + 1, _Layer to 0, _Color is "r g b" in 0..1.
+    const std::string layer = get("Layer"), value = get("LabelValue");
+    seg.layer = layer.empty() ? 0 : integerKey(file, seg.prefix + "Layer", layer);
+    seg.value = value.empty() ? s + 1 : int32_t(integerKey(file, seg.prefix + "LabelValue", value));
+    if (seg.value <= 0)
+      throw InputError(file, seg.prefix + "LabelValue", "expected a label value above 0, got '" + value + "'");
+    seg.info.name = get("Name");
+    std::istringstream c(get("Color"));
+    double r, gr, b;
+    if (c >> r >> gr >> b)
+      seg.info.rgb = {uint8_t(std::lround(std::clamp(r, 0.0, 1.0) * 255)),
+                      uint8_t(std::lround(std::clamp(gr, 0.0, 1.0) * 255)),
+                      uint8_t(std::lround(std::clamp(b, 0.0, 1.0) * 255))};
+    out.push_back(seg);
+  }
+  return out;
+}
+
+std::vector<int32_t> integerLabels(const VoxelBuffer& voxels, const std::string& file) {
+  return std::visit(
       [&](const auto& v) {
         std::vector<int32_t> out(v.size());
         for (size_t i = 0; i < v.size(); ++i) {
@@ -446,30 +503,59 @@ LabelMap readNrrdLabels(const std::filesystem::path& path, const LoadOptions& op
         }
         return out;
       },
-      img.voxels);
-  // Slicer: Segment<N>_Name, _LabelValue (default N + 1), _Color "r g b" in 0..1.
-  const auto& kv = img.header.keyValues;
-  for (int s = 0; kv.count("Segment" + std::to_string(s) + "_ID") || kv.count("Segment" + std::to_string(s) + "_Name");
-       ++s) {
-    const std::string prefix = "Segment" + std::to_string(s) + "_";
-    auto get = [&](const std::string& k) {
-      auto it = kv.find(prefix + k);
-      return it == kv.end() ? std::string() : it->second;
-    };
-    const std::string layer = get("Layer");
-    if (!layer.empty() && std::atoi(layer.c_str()) != 0)
-      throw InputError(file, prefix + "Layer", "segments in several layers (overlapping) are not supported");
-    const std::string value = get("LabelValue");
-    const int32_t label = value.empty() ? s + 1 : int32_t(std::atol(value.c_str()));
-    LabelInfo info;
-    info.name = get("Name");
-    std::istringstream c(get("Color"));
-    double r, gr, b;
-    if (c >> r >> gr >> b)
-      info.rgb = {uint8_t(std::lround(std::clamp(r, 0.0, 1.0) * 255)),
-                  uint8_t(std::lround(std::clamp(gr, 0.0, 1.0) * 255)),
-                  uint8_t(std::lround(std::clamp(b, 0.0, 1.0) * 255))};
-    lm.table[label] = info;
+      voxels);
+}
+
+// Several layers (Slicer's overlapping segments): each segment is the voxels of its layer
+// holding its label value; flattened with the later segment winning (noted).
+void flattenLayers(LabelMap& lm, const NrrdImage& img, const std::vector<int32_t>& all, std::vector<SlicerSegment> segs,
+                   const std::string& file, const LoadOptions& options) {
+  const std::string layers = std::to_string(img.layers);
+  if (segs.empty())
+    throw InputError(file, "sizes",
+                     layers + " layers but no Segment<N>_Layer/_LabelValue keys saying which segment each holds");
+  std::map<int32_t, int> uses;
+  for (const auto& s : segs) {
+    if (s.layer < 0 || s.layer >= img.layers)
+      throw InputError(file, s.prefix + "Layer",
+                       "layer " + std::to_string(s.layer) + " is outside the " + layers + " layers of 'sizes'");
+    ++uses[s.value];
+  }
+  const bool renumber = uses.size() != segs.size();
+  if (renumber)
+    addNote(options, file,
+            "label values repeat across the " + layers + " layers; segments numbered 1 to " +
+                std::to_string(segs.size()) + " in file order");
+  std::vector<SegmentLabel> labels;
+  for (size_t s = 0; s < segs.size(); ++s) labels.push_back({renumber ? int32_t(s + 1) : segs[s].value, segs[s].info});
+  const size_t stride = img.layerStride, count = size_t(img.layers);
+  flattenSegments(
+      lm, labels,
+      [&](size_t s, size_t v) {
+        const size_t element = v % stride + stride * (size_t(segs[s].layer) + count * (v / stride));
+        return all[element] == segs[s].value;
+      },
+      file, options);
+}
+
+}  // namespace
+
+LabelMap readNrrdLabels(const std::filesystem::path& path, const LoadOptions& options) {
+  const std::string file = path.string();
+  NrrdImage img = readNrrd(path, options, true);
+  LabelMap lm;
+  lm.grid = img.grid;
+  const std::vector<SlicerSegment> segs = slicerSegments(img.header, file);
+  if (img.layers > 1) {
+    flattenLayers(lm, img, integerLabels(img.voxels, file), segs, file, options);
+  } else {
+    lm.labels = integerLabels(img.voxels, file);
+    for (const auto& s : segs) {
+      if (s.layer != 0)
+        throw InputError(file, s.prefix + "Layer",
+                         "layer " + std::to_string(s.layer) + " is outside the 1 layer of 'sizes'");
+      lm.table[s.value] = s.info;
+    }
   }
   if (auto sidecar = findSidecarLabelTable(path))
     for (auto& [value, info] : readLabelTableFile(*sidecar)) lm.table[value] = info;

@@ -5,7 +5,9 @@
 # with a message) is fine. Fixed seeds, so runs before and after a change see the same mutants.
 #   scripts/dicom-mutation-test.sh [INCISE_BINARY] [KEEP_DIR]
 # KEEP_DIR (optional) receives a copy of every mutant that died, named SOURCE-SEED.dcm.
-# JOBS=N runs N mutants at a time (default: the number of cores).
+# JOBS=N runs N mutants at a time (default: the number of cores). RESULTS=FILE keeps the
+# outcome of every mutant ("FILE SEED read|refused|signal|hung [reason]", refusals with their
+# message), to compare two builds on the same mutants (diff the files).
 set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 incise="$(realpath "${1:-$here/build/app/incise}")"
@@ -35,6 +37,8 @@ PY
   if [ "$status" = hung ] || [ "$status" = signal ]; then
     echo "$file $seed $status exit $rc: $(grep -v '^$' "$dir/err" | tail -n 1 | cut -c1-200)"
     [ -n "$keep" ] && cp "$dir/$file" "$keep/${file%.dcm}-$seed.dcm"
+  elif [ "$status" = refused ]; then
+    echo "$file $seed $status: $(grep -v '^$' "$dir/err" | tail -n 1 | sed "s#$dir/##" | cut -c1-300)"
   else
     echo "$file $seed $status"
   fi
@@ -46,6 +50,7 @@ export -f one
   for i in $(seq 0 99); do echo "1.dcm $((1000 + i))"; done; } |
   xargs -P "${JOBS:-$(nproc)}" -n 2 bash -c 'one "$@"' _ > "$work/results"
 
+[ -n "${RESULTS:-}" ] && sort -k1,1 -k2,2n "$work/results" > "$RESULTS"
 total_bad=0
 for file in 5.dcm 1.dcm; do
   count() { grep -c "^$file [0-9]* $1" "$work/results"; }

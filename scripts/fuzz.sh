@@ -13,7 +13,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-60}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(nifti nrrd nhdr seg_nrrd dicom_file dicom_series mesh label_table scene transfer_function)
+[ ${#targets[@]} -eq 0 ] && targets=(nifti nrrd nhdr seg_nrrd dicom_file dicom_series dicom_frames mesh label_table scene transfer_function)
 build="$here/build-fuzz"
 shared="${INCISE_SHARED_DATA:-$here/../shared/data}"
 

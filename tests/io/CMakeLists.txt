@@ -9,6 +9,9 @@ add_executable(incise_io_tests
   real_data_test.cpp
   isolation_test.cpp
   dicom_assembly_test.cpp
+  dicom_multiframe_test.cpp
+  segmentation_nrrd_test.cpp
+  gantry_tilt_test.cpp
 )
 target_include_directories(incise_io_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(incise_io_tests PRIVATE incise_io incise_test_support GTest::gtest_main ZLIB::ZLIB
