@@ -191,14 +191,6 @@ void parseImageSize(const std::string& flag, const std::string& text, int& width
   height = b;
 }
 
-void addPassThroughCommand(CLI::App& root, const std::string& name, const std::string& description,
-                           std::function<int(const std::vector<std::string>&)> run) {
-  CLI::App* cmd = root.add_subcommand(name, description);
-  cmd->prefix_command();  // everything after the name goes to `run`
-  cmd->set_help_flag();   // --help too: the command answers it
-  cmd->callback([cmd, run] { exitCode() = run(cmd->remaining()); });
-}
-
 int runIncise(const std::vector<std::string>& args) {
   return runIncise(args, std::vector<AddCommand>(std::begin(kCommands), std::end(kCommands)));
 }

@@ -56,11 +56,6 @@ std::vector<double> parseNumbers(const std::string& flag, const std::string& tex
 std::vector<int> parseLabels(const std::string& flag, const std::string& text);
 void parseImageSize(const std::string& flag, const std::string& text, int& width, int& height);
 
-// A command that parses its own arguments (`incise view`, `incise study` for now): every
-// argument after its name, --help included, is handed to `run`, which returns the exit code.
-void addPassThroughCommand(CLI::App& root, const std::string& name, const std::string& description,
-                           std::function<int(const std::vector<std::string>&)> run);
-
 // Builds the command tree from `commands` (app/commands.h) and runs `args` (without the
 // program name) through it; returns the exit code.
 using AddCommand = void (*)(CLI::App& root);

@@ -21,9 +21,8 @@ void addMeshCommand(CLI::App& root);     // app/cmd_mesh.cpp
 void addSdfCommand(CLI::App& root);      // app/cmd_sdf.cpp
 
 // The commands of incise_cli. Commands in libraries linked only into the executable
-// (`incise view`, app/viewer/; `incise study`, app/study/) are added in app/main.cpp;
-// they parse their own arguments for now (addPassThroughCommand in app/cli.h) and can
-// move onto CLI11 with an addXxxCommand like these.
+// (`incise view`, app/viewer/view_command.cpp; `incise study`, app/study/cmd_study.cpp)
+// are written the same way and added in app/main.cpp.
 inline constexpr AddCommand kCommands[] = {
     addRenderCommand, addPhantomCommand, addInfoCommand, addMeshCommand, addSdfCommand,
 };

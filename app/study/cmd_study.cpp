@@ -1,13 +1,14 @@
-// incise study: what accuracy costs in time on a scene (issue 16). One entry point,
-// runStudy(args), with its own argument handling so any CLI parser can register it.
+// incise study: what accuracy costs in time on a scene (issue 16), a CLI11 command like
+// the others (app/commands.h), registered from app/main.cpp because incise_study is
+// linked only into the executable.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
-#include <set>
+#include <memory>
 #include <sstream>
 
+#include "app/cli.h"
 #include "app/scene_data.h"
 #include "app/scene_file.h"
 #include "app/study/study.h"
@@ -18,84 +19,13 @@ namespace incise::app {
 
 namespace {
 
-constexpr const char* kUsage = R"(usage: incise study --scene S.json --out DIR [options]
-       incise study --suite phantoms --out DIR [options]
-
-Renders the scene with every renderer, clip technique and setting that applies to it
-(step length, clip-texture spacing, peel-layer cap, gradient mode, clip-surface model,
-image size), times each (median of repeated frames after a warm-up, glFinish + CPU
-clock) and measures its error against the CPU reference: the implementation error (same
-representation, same step) and the total error (exact geometry, fine step). Writes
-DIR/study.csv, study.md, error-vs-time.png/.svg (Pareto front), front-strip.png and
-recommendation.txt.
-
-  --scene FILE.json     the scene (incise render --save-scene writes one)
-  --suite phantoms      the built-in phantom scenes instead, one folder each, plus DIR/suite.md
-  --out DIR             output folder (created)
-  --quick               a coarse sweep: two steps, the scene's other settings, 3 frames
-  --target-error E      RMSE for the recommendation (default 0.01)
-  --budget-ms T         frame budget for the recommendation (default: the scene's own setting's time)
-  --frames N            timed frames per combination (default 5, quick 3)
-  --size WxH            override the scene's image size
-  --convergence         instead of the sweep: the clip-surface models as dx -> 0 (the scene's
-                        step x 4, 2, 1, 1/2 and 1/4; quick: to 1/2), GL ray caster and CPU
-                        reference against the reference at the finest dx / 4
-                        (DIR/convergence.csv, convergence.png/.svg)
-  --context osmesa|egl  offscreen GL context (default osmesa)
-  --cache DIR           segment-mesh cache (default $XDG_CACHE_HOME/incise); --no-cache to bypass
-)";
-
-struct StudyUsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+// What a study run was asked for (the options of `incise study`).
+struct StudyArgs {
+  std::string scene, suite, out, size, context = "osmesa", cache;
+  double targetError = -1.0, budgetMs = -1.0;
+  int frames = 0;
+  bool quick = false, convergence = false, noCache = false;
 };
-
-struct ParsedArgs {
-  std::map<std::string, std::string> values;
-  std::set<std::string> switches;
-  bool has(const std::string& f) const { return values.count(f) || switches.count(f); }
-};
-
-ParsedArgs parse(const std::vector<std::string>& args) {
-  static const std::set<std::string> valued = {"scene",  "suite", "out",     "target-error", "budget-ms",
-                                               "frames", "size",  "context", "cache"};
-  static const std::set<std::string> switches = {"quick", "convergence", "no-cache", "help"};
-  ParsedArgs a;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& s = args[i];
-    if (s == "-h") {
-      a.switches.insert("help");
-      continue;
-    }
-    if (s.rfind("--", 0) != 0) throw StudyUsageError("unexpected argument '" + s + "'");
-    const std::string f = s.substr(2);
-    if (switches.count(f)) {
-      a.switches.insert(f);
-    } else if (valued.count(f)) {
-      if (i + 1 >= args.size()) throw StudyUsageError("--" + f + ": expected a value");
-      a.values[f] = args[++i];
-    } else {
-      throw StudyUsageError("unknown option '" + s + "'");
-    }
-  }
-  return a;
-}
-
-double number(const ParsedArgs& a, const std::string& f, double lo, double hi) {
-  const std::string& v = a.values.at(f);
-  size_t used = 0;
-  double d = 0;
-  try {
-    d = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != v.size() || !std::isfinite(d) || d < lo || d > hi) {
-    std::ostringstream o;
-    o << "--" << f << ": expected a number in [" << lo << ", " << hi << "], got '" << v << "'";
-    throw StudyUsageError(o.str());
-  }
-  return d;
-}
 
 // The built-in phantom scenes: convex (sphere), concave (torus) and segment clipping.
 std::vector<std::pair<std::string, Scene>> phantomSuite() {
@@ -143,21 +73,12 @@ std::vector<std::pair<std::string, Scene>> phantomSuite() {
   return out;
 }
 
-void studyOne(Scene scene, const std::string& name, const ParsedArgs& a, const study::StudyOptions& opt,
+void studyOne(Scene scene, const std::string& name, const StudyArgs& a, const study::StudyOptions& opt,
               const std::filesystem::path& out) {
-  if (a.values.count("size")) {
-    const std::string& v = a.values.at("size");
-    int w = 0, h = 0;
-    char x = 0, extra = 0;
-    std::istringstream in(v);
-    if (!(in >> w >> x >> h) || x != 'x' || in >> extra || w < 1 || h < 1 || w > 8192 || h > 8192)
-      throw StudyUsageError("--size: expected WxH (1..8192), got '" + v + "'");
-    scene.render.width = w;
-    scene.render.height = h;
-  }
+  if (!a.size.empty()) parseImageSize("--size", a.size, scene.render.width, scene.render.height);
   LoadedScene loaded = loadSceneData(scene);
   for (const auto& n : loaded.notes) std::cerr << "incise study: " << n << "\n";
-  if (a.has("convergence")) {
+  if (a.convergence) {
     std::vector<double> steps = {4.0, 2.0, 1.0, 0.5};
     if (!opt.quick) steps.push_back(0.25);
     for (double& dx : steps) dx *= scene.render.stepMm;
@@ -176,59 +97,78 @@ void studyOne(Scene scene, const std::string& name, const ParsedArgs& a, const s
             << r.recommendation << "\n";
 }
 
+int runStudy(const StudyArgs& a) {
+  if (a.out.empty()) throw UsageError("--out: required (the output folder)");
+  if (a.scene.empty() == a.suite.empty()) throw UsageError("give either --scene FILE.json or --suite phantoms");
+  study::StudyOptions opt;
+  opt.quick = a.quick;
+  if (a.targetError >= 0.0) opt.targetError = a.targetError;
+  if (a.budgetMs >= 0.0) opt.budgetMs = a.budgetMs;
+  if (a.frames > 0) opt.frames = a.frames;
+  opt.context = a.context;
+  if (!a.noCache) opt.cacheDir = !a.cache.empty() ? std::filesystem::path(a.cache) : GeometryCache::defaultDirectory();
+  opt.progress = true;
+  const std::filesystem::path out = a.out;
+
+  if (!a.suite.empty()) {
+    std::ostringstream md;
+    md << "# Accuracy study: the phantom suite\n\n| scene | recommendation |\n|---|---|\n";
+    for (auto& [name, scene] : phantomSuite()) {
+      studyOne(scene, name, a, opt, out / name);
+      std::ifstream rec(out / name / "recommendation.txt");
+      std::string line;
+      std::getline(rec, line);
+      md << "| [" << name << "](" << name << "/study.md) | " << line << " |\n";
+    }
+    const std::string text = md.str();
+    writeFileAtomically(out / "suite.md", std::vector<uint8_t>(text.begin(), text.end()));
+    return 0;
+  }
+  Scene scene = readSceneFile(a.scene);  // InputError names the file and field
+  studyOne(scene, std::filesystem::path(a.scene).stem().string(), a, opt, out);
+  return 0;
+}
+
 }  // namespace
 
-int runStudy(const std::vector<std::string>& args) {
-  try {
-    const ParsedArgs a = parse(args);
-    if (a.has("help")) {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (!a.values.count("out")) throw StudyUsageError("--out: required (the output folder)");
-    if (a.values.count("scene") == a.values.count("suite"))
-      throw StudyUsageError("give either --scene FILE.json or --suite phantoms");
-    study::StudyOptions opt;
-    opt.quick = a.has("quick");
-    if (a.values.count("target-error")) opt.targetError = number(a, "target-error", 0.0, 1.0);
-    if (a.values.count("budget-ms")) opt.budgetMs = number(a, "budget-ms", 0.0, 1e9);
-    if (a.values.count("frames")) opt.frames = int(number(a, "frames", 1, 1000));
-    if (a.values.count("context")) opt.context = a.values.at("context");
-    if (opt.context != "osmesa" && opt.context != "egl")
-      throw StudyUsageError("--context: expected osmesa or egl, got '" + opt.context + "'");
-    if (!a.has("no-cache"))
-      opt.cacheDir =
-          a.values.count("cache") ? std::filesystem::path(a.values.at("cache")) : GeometryCache::defaultDirectory();
-    opt.progress = true;
-    const std::filesystem::path out = a.values.at("out");
-
-    if (a.values.count("suite")) {
-      if (a.values.at("suite") != "phantoms")
-        throw StudyUsageError("--suite: expected 'phantoms', got '" + a.values.at("suite") + "'");
-      std::ostringstream md;
-      md << "# Accuracy study: the phantom suite\n\n| scene | recommendation |\n|---|---|\n";
-      for (auto& [name, scene] : phantomSuite()) {
-        studyOne(scene, name, a, opt, out / name);
-        std::ifstream rec(out / name / "recommendation.txt");
-        std::string line;
-        std::getline(rec, line);
-        md << "| [" << name << "](" << name << "/study.md) | " << line << " |\n";
-      }
-      const std::string text = md.str();
-      writeFileAtomically(out / "suite.md", std::vector<uint8_t>(text.begin(), text.end()));
-      return 0;
-    }
-    const std::string scenePath = a.values.at("scene");
-    Scene scene = readSceneFile(scenePath);  // InputError names the file and field
-    studyOne(scene, std::filesystem::path(scenePath).stem().string(), a, opt, out);
-    return 0;
-  } catch (const StudyUsageError& e) {
-    std::cerr << "incise study: " << e.what() << "\n(see incise study --help)\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "incise study: " << e.what() << "\n";
-    return 1;
-  }
+void addStudyCommand(CLI::App& root) {
+  auto a = std::make_shared<StudyArgs>();
+  CLI::App& cmd = addCommand(root, "study",
+                             "what accuracy costs in time: every technique and setting on a scene, timed and judged");
+  cmd.footer(
+      "Renders the scene with every renderer, clip technique and setting that applies to it (step length,\n"
+      "clip-texture spacing, peel-layer cap, gradient mode, clip-surface model, image size), times each\n"
+      "(median of repeated frames after a warm-up, glFinish + CPU clock) and measures its error against the\n"
+      "CPU reference: the implementation error (same representation, same step) and the total error (exact\n"
+      "geometry, fine step). Writes DIR/study.csv, study.md, error-vs-time.png/.svg (Pareto front),\n"
+      "front-strip.png and recommendation.txt.");
+  cmd.add_option("--scene", a->scene, "the scene (incise render --save-scene writes one)")->type_name("FILE.json");
+  cmd.add_option("--suite", a->suite, "the built-in phantom scenes instead, one folder each, plus DIR/suite.md")
+      ->type_name("phantoms")
+      ->check(oneOf({"phantoms"}));
+  cmd.add_option("--out", a->out, "output folder (created); required")->type_name("DIR");
+  cmd.add_flag("--quick", a->quick, "a coarse sweep: two steps, the scene's other settings, 3 frames");
+  cmd.add_option("--target-error", a->targetError, "RMSE for the recommendation (default 0.01)")
+      ->type_name("E")
+      ->check(numberIn(0.0, 1.0));
+  cmd.add_option("--budget-ms", a->budgetMs,
+                 "frame budget for the recommendation (default: the time of the scene's own setting)")
+      ->type_name("T")
+      ->check(numberIn(0.0, 1e9));
+  cmd.add_option("--frames", a->frames, "timed frames per combination (default 5, quick 3)")
+      ->type_name("N")
+      ->check(integerIn(1, 1000));
+  cmd.add_option("--size", a->size, "override the scene's image size")->type_name("WxH")->check(imageSizeValue());
+  cmd.add_flag("--convergence", a->convergence,
+               "instead of the sweep: the clip-surface models as dx -> 0 (the scene's step x 4, 2, 1, 1/2 and "
+               "1/4; quick: to 1/2), GL ray caster and CPU reference against the reference at the finest dx / 4 "
+               "(DIR/convergence.csv, convergence.png/.svg)");
+  cmd.add_option("--context", a->context, "offscreen GL context (default osmesa)")
+      ->type_name("osmesa|egl")
+      ->check(oneOf({"osmesa", "egl"}));
+  cmd.add_option("--cache", a->cache, "segment-mesh cache (default $XDG_CACHE_HOME/incise)")->type_name("DIR");
+  cmd.add_flag("--no-cache", a->noCache, "bypass the segment-mesh cache");
+  onRun(cmd, [a] { return runStudy(*a); });
 }
 
 }  // namespace incise::app

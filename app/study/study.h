@@ -152,6 +152,9 @@ void plotConvergence(const std::vector<ConvergencePoint>& points, const std::str
 // Entry point (app/commands.h): incise study ...
 }  // namespace incise::study
 
+namespace CLI {
+class App;
+}
 namespace incise::app {
-int runStudy(const std::vector<std::string>& args);
+void addStudyCommand(CLI::App& root);  // app/study/cmd_study.cpp
 }

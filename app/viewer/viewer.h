@@ -1,11 +1,12 @@
 #pragma once
-// `incise view`: the interactive workstation window (app/viewer/viewer_app.h). The CLI
-// registers this one function; it parses its own arguments and returns the exit code.
-#include <string>
-#include <vector>
+// `incise view`: the interactive workstation window (app/viewer/viewer_app.h), registered
+// as a CLI11 subcommand (app/cli.h) from app/main.cpp.
+namespace CLI {
+class App;
+}
 
 namespace incise::viewer {
 
-int runView(const std::vector<std::string>& args);
+void addViewCommand(CLI::App& root);  // app/viewer/view_command.cpp
 
 }  // namespace incise::viewer

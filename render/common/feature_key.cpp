@@ -3,27 +3,61 @@
 namespace incise {
 
 namespace {
+
+ClipTechnique clipTechnique(const Scene& s) { return s.clip.enabled() ? s.clip.technique : ClipTechnique::None; }
+bool clips(const Scene& s) { return clipTechnique(s) != ClipTechnique::None; }
+bool shadedClip(const Scene& s, ClipSurfaceModel m) {
+  return s.shading.enabled && clips(s) && s.shading.clipSurface == m;
+}
+
+// Each feature once: its name in variant names, its GLSL #define and when a scene calls
+// for it. variantKeyFor is the OR of the rows whose predicate holds; a renderer that cannot
+// draw a bit refuses the scene (render/ray/techniques.cpp, render/slice/techniques.cpp).
 struct FeatureInfo {
   Feature feature;
   const char* name;    // in variant names
   const char* define;  // in GLSL
+  bool (*calledFor)(const Scene&);
 };
 constexpr FeatureInfo kFeatures[] = {
-    {Feature::Orthographic, "ortho", "INCISE_ORTHOGRAPHIC"},
-    {Feature::Clip, "clip", "INCISE_CLIP"},
-    {Feature::ClipAnalytic, "clip-analytic", "INCISE_CLIP_ANALYTIC"},
-    {Feature::Shading, "shading", "INCISE_SHADING"},
-    {Feature::ClipTorus, "clip-torus", "INCISE_CLIP_TORUS"},
-    {Feature::ClipDepth, "clip-depth", "INCISE_CLIP_DEPTH"},
-    {Feature::ClipVoxelBinary, "clip-voxel-binary", "INCISE_CLIP_VOXEL_BINARY"},
-    {Feature::ClipVoxelDistance, "clip-voxel-distance", "INCISE_CLIP_VOXEL_DISTANCE"},
-    {Feature::GradientTexture, "gradient-texture", "INCISE_GRADIENT_TEXTURE"},
-    {Feature::ClipSkin, "skin", "INCISE_CLIP_SKIN"},
-    {Feature::ClipImpregnation, "impregnation", "INCISE_CLIP_IMPREGNATION"},
-    {Feature::ClipSurface, "clip-surface", "INCISE_CLIP_SURFACE"},
-    {Feature::Tagging, "tagging", "INCISE_TAGGING"},
-    {Feature::SmoothSegments, "smooth-segments", "INCISE_SMOOTH_SEGMENTS"},
-    {Feature::GradientOpacity, "gradient-opacity", "INCISE_GRADIENT_OPACITY"},
+    {Feature::Orthographic, "ortho", "INCISE_ORTHOGRAPHIC",
+     [](const Scene& s) { return s.camera.projection == Projection::Orthographic; }},
+    {Feature::Clip, "clip", "INCISE_CLIP", clips},
+    {Feature::ClipAnalytic, "clip-analytic", "INCISE_CLIP_ANALYTIC",
+     [](const Scene& s) { return clipTechnique(s) == ClipTechnique::Analytic; }},
+    {Feature::Shading, "shading", "INCISE_SHADING", [](const Scene& s) { return s.shading.enabled; }},
+    {Feature::ClipTorus, "clip-torus", "INCISE_CLIP_TORUS",
+     [](const Scene& s) {
+       if (clipTechnique(s) != ClipTechnique::Analytic) return false;
+       for (const auto& o : s.clip.objects)
+         if (o.shape && o.shape->kind == ShapeKind::Torus) return true;
+       return false;
+     }},
+    {Feature::ClipDepth, "clip-depth", "INCISE_CLIP_DEPTH",
+     [](const Scene& s) { return clipTechnique(s) == ClipTechnique::RayDepth; }},
+    {Feature::ClipVoxelBinary, "clip-voxel-binary", "INCISE_CLIP_VOXEL_BINARY",
+     [](const Scene& s) { return clipTechnique(s) == ClipTechnique::VoxelBinary; }},
+    {Feature::ClipVoxelDistance, "clip-voxel-distance", "INCISE_CLIP_VOXEL_DISTANCE",
+     [](const Scene& s) { return clipTechnique(s) == ClipTechnique::VoxelDistance; }},
+    {Feature::GradientTexture, "gradient-texture", "INCISE_GRADIENT_TEXTURE",
+     [](const Scene& s) { return s.shading.enabled && s.shading.precomputedGradients; }},
+    {Feature::ClipSkin, "skin", "INCISE_CLIP_SKIN",
+     [](const Scene& s) { return shadedClip(s, ClipSurfaceModel::Skin); }},
+    // The layer needs a distance field: the shapes' combined SDF or the clip volume (the
+    // reference has none for meshes either, so there the layer is empty).
+    {Feature::ClipImpregnation, "impregnation", "INCISE_CLIP_IMPREGNATION",
+     [](const Scene& s) {
+       const ClipTechnique t = clipTechnique(s);
+       return shadedClip(s, ClipSurfaceModel::Impregnation) &&
+              (t == ClipTechnique::Analytic || t == ClipTechnique::VoxelDistance);
+     }},
+    {Feature::ClipSurface, "clip-surface", "INCISE_CLIP_SURFACE",
+     [](const Scene& s) { return shadedClip(s, ClipSurfaceModel::Surface); }},
+    {Feature::Tagging, "tagging", "INCISE_TAGGING", [](const Scene& s) { return !s.segments.empty(); }},
+    {Feature::SmoothSegments, "smooth-segments", "INCISE_SMOOTH_SEGMENTS",
+     [](const Scene& s) { return !s.segments.empty() && s.smoothSegmentBoundaries; }},
+    {Feature::GradientOpacity, "gradient-opacity", "INCISE_GRADIENT_OPACITY",
+     [](const Scene& s) { return s.shading.enabled && s.shading.gradientOpacityModulation; }},
 };
 }  // namespace
 
@@ -54,37 +88,8 @@ std::string VariantKey::name() const {
 
 VariantKey variantKeyFor(const Scene& scene) {
   VariantKey k;
-  if (scene.camera.projection == Projection::Orthographic) k = k.with(Feature::Orthographic);
-  const ClipTechnique t = scene.clip.enabled() ? scene.clip.technique : ClipTechnique::None;
-  if (t != ClipTechnique::None) {
-    k = k.with(Feature::Clip);
-    if (t == ClipTechnique::Analytic) {
-      k = k.with(Feature::ClipAnalytic);
-      for (const auto& o : scene.clip.objects)
-        if (o.shape && o.shape->kind == ShapeKind::Torus) k = k.with(Feature::ClipTorus);
-    }
-    if (t == ClipTechnique::RayDepth) k = k.with(Feature::ClipDepth);
-    if (t == ClipTechnique::VoxelBinary) k = k.with(Feature::ClipVoxelBinary);
-    if (t == ClipTechnique::VoxelDistance) k = k.with(Feature::ClipVoxelDistance);
-  }
-  const Shading& sh = scene.shading;
-  if (sh.enabled) {
-    k = k.with(Feature::Shading);
-    if (sh.precomputedGradients) k = k.with(Feature::GradientTexture);
-    if (sh.gradientOpacityModulation) k = k.with(Feature::GradientOpacity);
-    if (t != ClipTechnique::None) {
-      if (sh.clipSurface == ClipSurfaceModel::Skin) k = k.with(Feature::ClipSkin);
-      if (sh.clipSurface == ClipSurfaceModel::Surface) k = k.with(Feature::ClipSurface);
-      // The layer needs a distance field: the shapes' combined SDF or the clip volume
-      // (the reference has none for meshes either, so there the layer is empty).
-      const bool hasDistance = t == ClipTechnique::Analytic || t == ClipTechnique::VoxelDistance;
-      if (sh.clipSurface == ClipSurfaceModel::Impregnation && hasDistance) k = k.with(Feature::ClipImpregnation);
-    }
-  }
-  if (!scene.segments.empty()) {
-    k = k.with(Feature::Tagging);
-    if (scene.smoothSegmentBoundaries) k = k.with(Feature::SmoothSegments);
-  }
+  for (const auto& i : kFeatures)
+    if (i.calledFor(scene)) k = k.with(i.feature);
   return k;
 }
 

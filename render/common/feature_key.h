@@ -1,7 +1,8 @@
 #pragma once
-// The shader variant key: which features a scene calls for, as an OR of bits. One
-// function (variantKeyFor) computes it from the Scene, one (variantDefines) turns it into
-// the #define block every variant's GLSL starts with, and renderers cache programs per key.
+// The shader variant key: which features a scene calls for, as an OR of bits. One table
+// (kFeatures in feature_key.cpp) names each bit, its #define and when a scene calls for it;
+// variantKeyFor evaluates it, variantDefines turns a key into the #define block every
+// variant's GLSL starts with, and renderers cache programs per key.
 // No GL here: the key is plain data, testable without a context.
 #include <cstdint>
 #include <string>
@@ -25,9 +26,8 @@ enum class Feature : uint32_t {
   ClipImpregnation = 1u << 10,  // Shading: impregnation layer (5.2-5.4)
   ClipSurface = 1u << 11,       // Shading: the clip surface as a lit layer (5.5)
   Tagging = 1u << 12,           // volume tagging: per-label style (scene.segments)
-  SmoothSegments = 1u << 13,
-  GradientOpacity = 1u << 14,  // extinction scaled by the gradient magnitude (shading)    // ... with boundaries from
-                               // the segments' distance fields
+  SmoothSegments = 1u << 13,    // Tagging with boundaries from the segments' distance fields
+  GradientOpacity = 1u << 14,   // extinction scaled by the gradient magnitude (shading)
 };
 
 // Compile-time limits shared by the GLSL (#define block) and the C++ parameter blocks.

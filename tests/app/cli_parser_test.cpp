@@ -16,9 +16,11 @@ using test::runIncise;
 TEST(CliParser, EveryCommandHasGeneratedHelp) {
   const std::pair<const char*, const char*> commands[] = {
       {"render", "--save-scene"}, {"phantom", "--phantom-size"}, {"info", "--series"}, {"mesh", "--triangles"},
-      {"sdf", "--band"},
+      {"sdf", "--band"},          {"study", "--convergence"},    {"view", "--replay"},
   };
+  const bool withViewer = runIncise("--help").output.find("\n  view ") != std::string::npos;  // INCISE_WITH_GLFW
   for (const auto& [name, option] : commands) {
+    if (std::string(name) == "view" && !withViewer) continue;
     for (const char* flag : {"--help", "-h"}) {
       const auto r = runIncise(std::string(name) + " " + flag);
       EXPECT_EQ(r.code, 0) << name << " " << flag << "\n" << r.output;
@@ -28,7 +30,10 @@ TEST(CliParser, EveryCommandHasGeneratedHelp) {
   }
   const auto top = runIncise("--help");
   EXPECT_EQ(top.code, 0);
-  for (const auto& [name, option] : commands) EXPECT_NE(top.output.find(name), std::string::npos) << top.output;
+  for (const auto& [name, option] : commands) {
+    if (std::string(name) == "view" && !withViewer) continue;
+    EXPECT_NE(top.output.find(name), std::string::npos) << top.output;
+  }
   EXPECT_EQ(runIncise("").code, 2);
 }
 

@@ -108,6 +108,45 @@ TEST(GlVariants, KeyFollowsTheScene) {
   EXPECT_NE(defs.find("#define INCISE_CLIP_ANALYTIC 1"), std::string::npos) << defs;
 }
 
+// The feature table names every bit once: bits 0..N-1, each with its own name and #define,
+// so a new Feature cannot be added without its row (and its predicate) in feature_key.cpp.
+TEST(GlVariants, EveryFeatureBitHasOneRow) {
+  const auto& all = allFeatures();
+  std::set<std::string> names, defines;
+  uint32_t seen = 0;
+  for (Feature f : all) {
+    EXPECT_EQ(seen & uint32_t(f), 0u) << featureName(f) << " listed twice";
+    seen |= uint32_t(f);
+    names.insert(featureName(f));
+    const std::string d = variantDefines(VariantKey{uint32_t(f)});
+    defines.insert(d.substr(d.rfind("#define ")));
+  }
+  EXPECT_EQ(seen, (1u << all.size()) - 1u) << "feature bits are not contiguous";
+  EXPECT_EQ(names.size(), all.size());
+  EXPECT_EQ(defines.size(), all.size());
+  EXPECT_EQ(names.count("?"), 0u);
+}
+
+TEST(GlVariants, KeyBitsFollowTheirSceneFields) {
+  Scene s = sceneWith(true, Projection::Perspective);
+  s.shading.enabled = true;
+  s.shading.precomputedGradients = true;
+  s.shading.clipSurface = ClipSurfaceModel::Impregnation;
+  EXPECT_EQ(variantKeyFor(s).name(), "clip+clip-analytic+shading+gradient-texture+impregnation");
+  s.clip.technique = ClipTechnique::RayDepth;  // no distance to the clip surface: no layer
+  EXPECT_EQ(variantKeyFor(s).name(), "clip+shading+clip-depth+gradient-texture");
+  s.shading.clipSurface = ClipSurfaceModel::Surface;
+  s.clip.objects.front().shape = ClipShape::torus(glm::dvec3(0.0), 20.0, 5.0);
+  s.clip.technique = ClipTechnique::Analytic;
+  EXPECT_EQ(variantKeyFor(s).name(), "clip+clip-analytic+shading+clip-torus+gradient-texture+clip-surface");
+  s.shading.enabled = false;  // the clip-surface model is part of shading
+  SegmentStyle st;
+  st.label = 2;
+  s.segments = {st};
+  s.smoothSegmentBoundaries = true;
+  EXPECT_EQ(variantKeyFor(s).name(), "clip+clip-analytic+clip-torus+tagging+smooth-segments");
+}
+
 TEST(GlVariants, SceneWithoutClippingCompilesNoClipCode) {
   const auto plain = RayRenderer::sources(RayRenderer::variantFor(sceneWith(false, Projection::Perspective)));
   const auto clipped = RayRenderer::sources(RayRenderer::variantFor(sceneWith(true, Projection::Perspective)));

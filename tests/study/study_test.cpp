@@ -353,13 +353,13 @@ TEST(StudyCommandErrors, BadArgumentsAreUsageErrors) {
   EXPECT_NE(r.output.find("give either --scene FILE.json or --suite phantoms"), std::string::npos) << r.output;
   r = incise("study --suite animals --out x");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("--suite: expected 'phantoms', got 'animals'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--suite: expected phantoms, got 'animals'"), std::string::npos) << r.output;
   r = incise("study --scene s.json --out x --target-error lots");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("--target-error: expected a number in [0, 1], got 'lots'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--target-error: expected a number, got 'lots'"), std::string::npos) << r.output;
   r = incise("study --scene s.json --out x --fast");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("unknown option '--fast'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("unknown option --fast"), std::string::npos) << r.output;
 }
 
 }  // namespace
