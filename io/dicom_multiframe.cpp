@@ -24,13 +24,13 @@ std::string mm(double v) {
 
 // Every frame has a position and an orientation, all orientations agree: the frames' normal.
 glm::dvec3 checkFrames(const MultiFrame& m, const std::string& file) {
+  if (m.frames.empty()) throw InputError(file, "NumberOfFrames", "no frames");  // found by the dicom_frames fuzzer
   if (!m.perFrameGroups)
     throw InputError(file, "PerFrameFunctionalGroupsSequence",
                      "missing: a multi-frame image needs per-frame positions (PlanePositionSequence)");
   for (size_t i = 0; i < m.frames.size(); ++i) {
     const FrameGeometry& f = m.frames[i];
-    if (!f.hasPosition)
-      throw InputError(file, "PlanePositionSequence", frameName(i) + " has no ImagePositionPatient");
+    if (!f.hasPosition) throw InputError(file, "PlanePositionSequence", frameName(i) + " has no ImagePositionPatient");
     if (!f.hasOrientation)
       throw InputError(file, "PlaneOrientationSequence", frameName(i) + " has no ImageOrientationPatient");
     if (!(f.pixelSpacing.x > 0) || !(f.pixelSpacing.y > 0) || !std::isfinite(f.pixelSpacing.x) ||

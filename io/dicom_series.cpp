@@ -22,7 +22,11 @@ using dicom::FileHeader;
 using dicom::Series;
 using dicom::Slice;
 
-constexpr double kScanSeconds = 30.0;     // header of one file
+constexpr double kScanSeconds = 30.0;  // header of one file
+// Address space a header scan may add: a header is kilobytes. A corrupt length field makes
+// GDCM allocate and zero gigabytes (mutants of dcm_qa_ts 5.dcm spend minutes in memset under
+// load); with this bound they fail at once with bad_alloc, whatever the machine's load.
+constexpr uint64_t kScanBytes = uint64_t(1) << 30;
 constexpr double kDecodeSeconds = 120.0;  // pixel data of one file (JPEG 2000 on a slow machine)
 
 std::vector<std::string> filesUnder(const std::filesystem::path& folder) {
@@ -89,8 +93,8 @@ ScanResult scan(const std::filesystem::path& folder) {
 }
 
 ScanResult scanFiles(const std::vector<std::string>& files) {
-  const auto results =
-      runIsolated(files.size(), [&](size_t i) { return dicom::serialize(dicom::scanFile(files[i])); }, {kScanSeconds});
+  const auto results = runIsolated(files.size(), [&](size_t i) { return dicom::serialize(dicom::scanFile(files[i])); },
+                                   {kScanSeconds, kScanBytes});
   std::vector<FileHeader> headers;
   ScanResult out;
   for (size_t i = 0; i < files.size(); ++i) {
@@ -231,7 +235,8 @@ LabelMap readDicomSegmentation(const std::filesystem::path& path, const LoadOpti
 bool dicomLooksLikeLabels(const std::filesystem::path& path) {
   if (std::filesystem::is_directory(path) || !hasDicomMagic(path.string())) return false;
   const std::string file = path.string();
-  const auto r = runIsolated(1, [&](size_t) { return dicom::serialize(dicom::scanFile(file)); }, {kScanSeconds});
+  const auto r =
+      runIsolated(1, [&](size_t) { return dicom::serialize(dicom::scanFile(file)); }, {kScanSeconds, kScanBytes});
   return r[0].ok && dicom::deserializeHeader(r[0].data).tags[dicom::kModality] == "SEG";
 }
 

@@ -23,9 +23,7 @@ void flattenSegments(LabelMap& lm, const std::vector<SegmentLabel>& segments,
   for (size_t v = 0; v < n; ++v)
     if (owner[v] >= 0) lm.labels[v] = segments[size_t(owner[v])].label;
   for (const auto& s : segments) lm.table[s.label] = s.info;
-  auto named = [&](size_t s) {
-    return "'" + segments[s].info.name + "' (" + std::to_string(segments[s].label) + ")";
-  };
+  auto named = [&](size_t s) { return "'" + segments[s].info.name + "' (" + std::to_string(segments[s].label) + ")"; };
   for (const auto& [pair, count] : overlaps)
     addNote(options, file,
             "segments " + named(pair.first) + " and " + named(pair.second) + " overlap in " + std::to_string(count) +

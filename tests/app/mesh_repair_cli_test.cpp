@@ -57,7 +57,8 @@ Obj openTube(int n) {
 TEST(MeshRepairCli, OpenInwardBoxIsClosedAndTurnedOutward) {
   const auto dir = test::scratchDir("mesh-repair-box");
   openInwardBox().write(dir / "box.obj");
-  const auto r = test::runIncise("mesh --repair " + (dir / "box.obj").string() + " --out " + (dir / "closed.stl").string());
+  const auto r =
+      test::runIncise("mesh --repair " + (dir / "box.obj").string() + " --out " + (dir / "closed.stl").string());
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find((dir / "box.obj").string() +
                           ": before: 8 vertices, 10 triangles, 1 component(s), open, manifold, oriented inward; "

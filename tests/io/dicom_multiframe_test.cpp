@@ -145,7 +145,8 @@ TEST(DicomMultiFrame, MalformedEnhancedImagesAreRefusedByName) {
                                          ": PlaneOrientationSequence: frame 2 is oriented differently from frame 1 "
                                          "(several stacks in one file)");
   // Frame 2 is placed where frame 4 is (8 mm above kOrigin): the later of the two is named.
-  EXPECT_EQ(load("dup", {-1, -1, 3}), file("dup") + " frame 4: ImagePositionPatient: two slices at the same position (" +
+  EXPECT_EQ(load("dup", {-1, -1, 3}), file("dup") +
+                                          " frame 4: ImagePositionPatient: two slices at the same position (" +
                                           std::to_string(glm::dot(kOrigin, normal()) + 8.0) +
                                           " mm along the normal): the series mixes acquisitions (time points, echoes)");
   EXPECT_EQ(load("items", {-1, -1, -1, true}),
@@ -178,9 +179,13 @@ std::filesystem::path writeSeg(const std::filesystem::path& path, const std::vec
   if (!o.type.empty()) d.text(0x0062, 0x0001, "CS", o.type);
   if (!binary) d.us(0x0062, 0x000e, {255});
   d.sequence(0x0008, 0x1115, {item().text(0x0020, 0x000e, "UI", "1.2.826.0.1.3680043.9.7777.4.CT")});
-  d.sequence(0x0062, 0x0002,
-             {item().us(0x0062, 0x0004, {1}).text(0x0062, 0x0005, "LO", "liver").us(0x0062, 0x000d, lab(53.24, 80.09, 67.20)),
-              item().us(0x0062, 0x0004, {2}).text(0x0062, 0x0005, "LO", "tumour").us(0x0062, 0x000d, lab(32.30, 79.19, -107.86))});
+  d.sequence(
+      0x0062, 0x0002,
+      {item().us(0x0062, 0x0004, {1}).text(0x0062, 0x0005, "LO", "liver").us(0x0062, 0x000d, lab(53.24, 80.09, 67.20)),
+       item()
+           .us(0x0062, 0x0004, {2})
+           .text(0x0062, 0x0005, "LO", "tumour")
+           .us(0x0062, 0x000d, lab(32.30, 79.19, -107.86))});
   DataSet shared;
   orient(shared, kRow, kCol);
   DataSet measures = item().text(0x0028, 0x0030, "DS", ds({0.7, 0.5}));
@@ -192,10 +197,11 @@ std::filesystem::path writeSeg(const std::filesystem::path& path, const std::vec
   for (size_t f = 0; f < frames.size(); ++f) {
     DataSet fg = planePosition(kOrigin + frames[f].along * normal());
     fg.sequence(0x0062, 0x000a, {item().us(0x0062, 0x000b, {uint16_t(frames[f].segment)})});
-    fg.sequence(0x0008, 0x9124, {item().sequence(0x0008, 0x2112,
-                                                 {item().text(0x0008, 0x1155, "UI",
-                                                              "1.2.826.0.1.3680043.9.7777.6." +
-                                                                  std::to_string(int(frames[f].along)))})});
+    fg.sequence(
+        0x0008, 0x9124,
+        {item().sequence(0x0008, 0x2112,
+                         {item().text(0x0008, 0x1155, "UI",
+                                      "1.2.826.0.1.3680043.9.7777.6." + std::to_string(int(frames[f].along)))})});
     perFrame.push_back(fg);
     px.insert(px.end(), frames[f].mask.begin(), frames[f].mask.end());
   }
@@ -285,8 +291,9 @@ TEST(DicomSeg, MalformedSegmentationsAreRefusedByName) {
                                                "the SegmentSequence does not describe");
   frames = twoSegments();
   frames[3].along = 9.5;
-  EXPECT_EQ(labels("offgrid.dcm", frames),
-            (dir / "offgrid.dcm").string() + ": PlanePositionSequence: frame 4 lies between the slices of the 3 mm grid");
+  EXPECT_EQ(
+      labels("offgrid.dcm", frames),
+      (dir / "offgrid.dcm").string() + ": PlanePositionSequence: frame 4 lies between the slices of the 3 mm grid");
   frames = twoSegments();
   frames[3].along = 5.0;
   frames[3].segment = 2;

@@ -65,7 +65,8 @@ void writeSlice(const std::filesystem::path& path, const Volume& v, int k, const
 
 // Slice k of `v` sampled bilinearly at pixel (x, y), inside the slice.
 double bilinear(const Volume& v, int k, double x, double y) {
-  const int x0 = std::min(int(std::floor(x)), v.grid().dims.x - 2), y0 = std::min(int(std::floor(y)), v.grid().dims.y - 2);
+  const int x0 = std::min(int(std::floor(x)), v.grid().dims.x - 2),
+            y0 = std::min(int(std::floor(y)), v.grid().dims.y - 2);
   const double fx = x - x0, fy = y - y0;
   return (v.value(x0, y0, k) * (1 - fx) + v.value(x0 + 1, y0, k) * fx) * (1 - fy) +
          (v.value(x0, y0 + 1, k) * (1 - fx) + v.value(x0 + 1, y0 + 1, k) * fx) * fy;

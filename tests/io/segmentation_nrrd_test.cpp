@@ -71,7 +71,8 @@ TEST(SegNrrdLayers, OverlappingSegmentsFlattenWithTheLaterWinning) {
         EXPECT_EQ(lm.at(3, j, k), 3);
       }
     ASSERT_EQ(notes.size(), 2u);
-    EXPECT_EQ(notes[0], path.string() + ": label values repeat across the 2 layers; segments numbered 1 to 3 in file order");
+    EXPECT_EQ(notes[0],
+              path.string() + ": label values repeat across the 2 layers; segments numbered 1 to 3 in file order");
     EXPECT_EQ(notes[1], path.string() +
                             ": segments 'skin' (1) and 'bone' (2) overlap in 6 voxels, labelled 'bone' (2) there (the "
                             "later segment wins)");
