@@ -75,7 +75,11 @@ inline double layerWeight(WeightFunction f, double d, double thickness) {
   return 0.0;
 }
 
+// Opacity of a step of length ds: 1 - exp(-tau ds), computed as -expm1 so a very
+// transparent transfer function (tau ds ~ 1e-12) keeps every digit (issue 11).
+inline double stepAlpha(double tau, double ds) { return -std::expm1(-tau * ds); }
+
 // Alpha of the surface model's virtual layer.
-inline double surfaceAlpha(double tau, double dxSurface) { return 1.0 - std::exp(-tau * dxSurface); }
+inline double surfaceAlpha(double tau, double dxSurface) { return stepAlpha(tau, dxSurface); }
 
 }  // namespace incise::optics

@@ -95,6 +95,8 @@ EOF
   tail -n +2 "$tmp/convergence/convergence.csv" | awk -F, '{printf "| %s | %s | %s | %s |\n", $1, $2, $3, $4}'
   echo
   echo "Regenerated on $(date -u +%Y-%m-%d) in ${seconds} s, device: $(grep -m1 -o 'Device: [^;]*' "$tmp/engine-sphere-cut/study.md" | cut -c9-)."
+  # The hand-written "Hard cases" section (the tests of issue 11) is kept as it is.
+  if [ -f "$docs/accuracy.md" ]; then awk '/^## Hard cases/ { keep = 1; print "" } keep' "$docs/accuracy.md"; fi
 } > "$tmp/accuracy.md"
 
 rm -rf "$out"

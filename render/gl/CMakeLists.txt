@@ -9,6 +9,7 @@ set(INCISE_SHADER_FILES
   ${INCISE_SHADER_DIR}/common/units.glsl
   ${INCISE_SHADER_DIR}/common/fullscreen.vert
   ${INCISE_SHADER_DIR}/common/optical_model.glsl
+  ${INCISE_SHADER_DIR}/common/step_alpha.glsl
   ${INCISE_SHADER_DIR}/common/classify_tf.glsl
   ${INCISE_SHADER_DIR}/common/gradient_none.glsl
   ${INCISE_SHADER_DIR}/common/gradient_central.glsl

@@ -1,6 +1,7 @@
 // ClipTechnique::RayDepth in the ray caster (shaders/ray/clip_depth_layers.glsl): clip
 // meshes uploaded once per geometry id, peeled every frame at the image resolution (with
 // face normals when a clip surface is lit); the ray integrates between the layers.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -29,6 +30,24 @@ class DepthClip final : public RayPart {
   uint64_t uploadedId_ = 0;
 };
 
+// The camera the clip meshes are peeled with: the scene's, with the far plane moved behind
+// the volume when it cuts it. Rays march the whole volume whatever the far plane (as the
+// reference does), so a clip face beyond it must keep its depth: clamped to the far plane,
+// a box reaching past it would end there and flip the rest of the ray (issue 11).
+Camera peelCamera(const Frame& f) {
+  Camera c = f.scene.camera;
+  const Camera::Frame fr = c.frame();
+  const Grid& g = f.data.grid;
+  double zMax = 0.0;
+  for (int k = 0; k < 8; ++k) {
+    const glm::dvec3 idx((k & 1) ? g.dims.x - 0.5 : -0.5, (k & 2) ? g.dims.y - 0.5 : -0.5,
+                         (k & 4) ? g.dims.z - 0.5 : -0.5);
+    zMax = std::max(zMax, glm::dot(g.toWorld(idx) - fr.eye, fr.forward));
+  }
+  if (zMax >= c.farMm) c.farMm = 1.01 * zMax + 1.0;
+  return c;
+}
+
 }  // namespace
 
 void checkDepthClip(const Scene& scene, const ClipResources& res) {
@@ -55,7 +74,7 @@ void DepthClip::prepare(const Frame& f) {
   std::vector<ClipMeshInstance> instances;
   for (size_t i = 0; i < meshes_.size(); ++i) instances.push_back({meshes_[i].get(), f.clip.gl.poses[i]});
   const bool normals = f.key.has(Feature::ClipSurface) || f.key.has(Feature::ClipSkin);
-  layers_->build(instances, f.scene.camera, f.width, f.height, f.scene.clip.maxPeelLayers, normals);
+  layers_->build(instances, peelCamera(f), f.width, f.height, f.scene.clip.maxPeelLayers, normals);
 }
 
 void DepthClip::bind(const Frame& f) {
@@ -64,7 +83,8 @@ void DepthClip::bind(const Frame& f) {
   bindTexture(unit::RayClipNormals, GL_TEXTURE_2D_ARRAY, layers_->normals());
   g.glUniform4i(f.program.uniform("uDepthClip"), layers_->layerCount(), int(meshes_.size()),
                 clipCombineCode(f.scene.clip.combine), clipModeCode(f.scene.clip.mode));
-  g.glUniform2f(f.program.uniform("uDepthRange"), float(f.scene.camera.nearMm), float(f.scene.camera.farMm));
+  const Camera peel = peelCamera(f);
+  g.glUniform2f(f.program.uniform("uDepthRange"), float(peel.nearMm), float(peel.farMm));
 }
 
 void DepthClip::report(const Frame& f, RenderReport& r) const {

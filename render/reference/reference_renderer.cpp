@@ -161,7 +161,7 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceRay(const Scene& scene, con
         glm::dvec3 c = volumeColour(p, idx, s.colour, skin ? &iv.n0 : nullptr);
         if (skin && sh.markClipSurface) c += glm::dvec3(0.25) * sh.ambient;
         firstStep = false;
-        const double alpha = 1.0 - std::exp(-s.tau * ds);
+        const double alpha = optics::stepAlpha(s.tau, ds);
         r.colour += r.transmittance * alpha * c;
         r.transmittance *= 1.0 - alpha;
         go = r.transmittance > stopT;
@@ -269,7 +269,7 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceFadedOrExploded(const Scene
         weighted += smp.tau * c;
       }
       if (tau > 0.0) {
-        const double alpha = 1.0 - std::exp(-tau * ds);
+        const double alpha = optics::stepAlpha(tau, ds);
         r.colour += r.transmittance * alpha * (weighted / tau);
         r.transmittance *= 1.0 - alpha;
       }

@@ -1,5 +1,6 @@
 # --- CPU reference and render core (lead) ---
-add_executable(incise_render_core_tests reference_test.cpp mesh_intervals_test.cpp optical_model_test.cpp)
+add_executable(incise_render_core_tests reference_test.cpp mesh_intervals_test.cpp optical_model_test.cpp
+  hard_cases_reference_test.cpp)
 target_link_libraries(incise_render_core_tests PRIVATE incise_render_core incise_test_support GTest::gtest_main incise_warnings)
 gtest_discover_tests(incise_render_core_tests DISCOVERY_TIMEOUT 60)
 
@@ -25,6 +26,12 @@ gtest_discover_tests(incise_render_gl_tests DISCOVERY_TIMEOUT 120 PROPERTIES LAB
 add_executable(incise_slice_tests slice_clipping_test.cpp)
 target_link_libraries(incise_slice_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main incise_warnings)
 gtest_discover_tests(incise_slice_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
+
+# --- hard cases of issue 11 (numerical stability): GL vs the reference, no NaN, repeatable ---
+add_executable(incise_hard_cases_tests hard_cases_test.cpp)
+target_link_libraries(incise_hard_cases_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
+  incise_warnings)
+gtest_discover_tests(incise_hard_cases_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
 
 # --- bit-identical renders (issue 10): the sample scenes and one scene per technique, byte for byte
 # against tests/data/identical-render/manifest.sha256 (re-record with --record only for an intended change).

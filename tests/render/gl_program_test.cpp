@@ -2,6 +2,7 @@
 // sources, and every generated variant checked by glslangValidator.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -141,6 +142,14 @@ TEST(GlVariants, EveryVariantPassesGlslangValidator) {
   programs.emplace_back("slice-clip-surface", gl::composeProgram(SliceRenderer::surfaceProgramDesc(surfaceKey)));
   for (const gl::ProgramDesc& d : slicePassPrograms()) programs.emplace_back("pass+" + d.label, gl::composeProgram(d));
   EXPECT_GT(programs.size(), 40u);
+  // Issue 11: the list once held 19 hand-picked ray variants and no slice program. Both
+  // renderers' programs are generated now; the slice ones (variants, surface layer, passes)
+  // must be among them, and every embedded shader file is checked to be in one (below).
+  size_t slicePrograms = 0;
+  for (const auto& p : programs) slicePrograms += p.first.rfind("slice", 0) == 0 || p.first.rfind("pass+", 0) == 0;
+  std::printf("[ measure  ] glslangValidator: %zu programs, %zu of the slice renderer\n", programs.size(),
+              slicePrograms);
+  EXPECT_GT(slicePrograms, SliceRenderer::supportedVariants().size());
   std::set<std::string> used;
   int n = 0;
   for (const auto& [name, src] : programs) {

@@ -289,11 +289,13 @@ TEST(GlRayDepth, StanfordBunnyOverTheFig9Phantom) {
       glm::rotate(glm::dmat4(1.0), 1.5707963, glm::dvec3(1, 0, 0)) * glm::scale(glm::dmat4(1.0), glm::dvec3(scale)) *
       glm::translate(glm::dmat4(1.0), -0.5 * (lo + hi));
   scene.clip.objects = {o};
+  // The bunny from the shared data repairs into a closed mesh (mesh_repair_test checks that
+  // too): an exception from resolving it is a failure of the repair, not a reason to skip.
   ClipResources clip;
   try {
     clip = resolveClipResources(scene, data);
   } catch (const std::exception& e) {
-    GTEST_SKIP() << "the bunny is not usable for depth clipping here: " << e.what();
+    FAIL() << "the bunny is not usable for depth clipping: " << e.what();
   }
   for (ClipMode mode : {ClipMode::Cut, ClipMode::Probe}) {
     scene.clip.mode = mode;

@@ -96,7 +96,10 @@ TEST_P(GlVsReference, MatchesTheCpuReference) {
   EXPECT_LT(err.maxError, kMaxTolerance) << what;
   EXPECT_EQ(report.backend, "gl-ray");
   EXPECT_EQ(report.variant, RayRenderer::variantFor(scene).name());
-  EXPECT_NE(report.device.find("llvmpipe"), std::string::npos);
+  // The device is the context's own GL_RENDERER string, whatever the driver (llvmpipe here,
+  // a GPU's name on a device machine): not a name the test assumes.
+  EXPECT_FALSE(report.device.empty());
+  EXPECT_EQ(report.device, ctx->renderer());
   EXPECT_GT(report.frameMs, 0.0);
 }
 

@@ -17,8 +17,12 @@
 namespace incise {
 namespace {
 
-test::ImageError compareWithReference(const std::string& name, const Scene& scene, const VolumeData& data,
-                                      double rmseTol, double maxTol) {
+struct Compared : test::ImageError {
+  ImageRGBA actual;
+};
+
+Compared compareWithReference(const std::string& name, const Scene& scene, const VolumeData& data, double rmseTol,
+                              double maxTol) {
   auto ctx = test::makeTestContext();
   const ClipResources clip = resolveClipResources(scene, data);
   RayRenderer gl;
@@ -37,7 +41,10 @@ test::ImageError compareWithReference(const std::string& name, const Scene& scen
   EXPECT_EQ(report.nonFinitePixels, 0) << name;
   EXPECT_LT(err.rmse, rmseTol) << what;
   EXPECT_LT(err.maxError, maxTol) << what;
-  return err;
+  Compared c;
+  static_cast<test::ImageError&>(c) = err;
+  c.actual = actual;
+  return c;
 }
 
 Scene litScene(const VolumeData& data, const std::string& clip, ClipSurfaceModel model, bool precomputed) {
@@ -262,7 +269,23 @@ TEST(GlRayTagging, StylesMatchTheReference) {
   s.shading.enabled = true;  // with shading and a clip
   s.shading.lights = {Light{}};
   s.shading.precomputedGradients = false;
-  compareWithReference("gl-ray-tagging-lit", s, data, 2e-5, 2e-3);
+  const ImageRGBA litUnclipped = compareWithReference("gl-ray-tagging-lit", s, data, 2e-5, 2e-3).actual;
+  // The clip: an analytic sphere cutting into the liver from the camera's side, with the
+  // surface model, so tagging, shading and clipping meet in one ray.
+  s.clip.technique = ClipTechnique::Analytic;
+  s.clip.mode = ClipMode::Cut;
+  ClipObject sphere;
+  sphere.shape = ClipShape::sphere(glm::dvec3(-10, -30, 30), 40.0);
+  s.clip.objects = {sphere};
+  s.shading.clipSurface = ClipSurfaceModel::Surface;
+  EXPECT_TRUE(RayRenderer::variantFor(s, &data).has(Feature::Tagging));
+  EXPECT_TRUE(RayRenderer::variantFor(s, &data).has(Feature::Clip));
+  const ImageRGBA litClipped = compareWithReference("gl-ray-tagging-lit-clipped", s, data, 2e-5, 2e-3).actual;
+  // A clip that draws nothing would pass the comparison only where the reference ignores
+  // it too: the clip must change the image (measured RMSE 0.1 between the two).
+  const double change = test::compareImages(litClipped, litUnclipped).rmse;
+  std::printf("[ measure  ] tagging lit: change by the clip RMSE %.4f\n", change);
+  EXPECT_GT(change, 0.03);
 }
 
 }  // namespace

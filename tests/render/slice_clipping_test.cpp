@@ -44,6 +44,8 @@ class SliceClipping : public ::testing::Test {
     std::printf("%-34s RMSE %.4f  max %.3f  pixels > 0.1: %.2f%%  layers %d  (%.1f ms)\n", name.c_str(), e.rmse,
                 e.maxError, 100.0 * e.fractionOver, r.peelLayers, r.frameMs);
     lastReport_ = test::reportImages(name, gl, ref, e, e.rmse > 0.03 || std::getenv("INCISE_KEEP_IMAGES"));
+    lastGl_ = gl;
+    lastRef_ = ref;
     if (report) *report = r;
     return e;
   }
@@ -55,6 +57,7 @@ class SliceClipping : public ::testing::Test {
   VolumeData data_;
   Scene scene_;
   std::string lastReport_;
+  ImageRGBA lastGl_, lastRef_;  // the images of the last compare()
 };
 std::unique_ptr<gl::GlContext> SliceClipping::ctx_;
 
@@ -78,7 +81,24 @@ TEST_F(SliceClipping, UnclippedMatchesReference) {
   expectAccurate(compare("slice unclipped"), lastReport_);
 }
 
+// Matching the reference says nothing if the clip leaves the image as it was (a technique
+// that clips nothing would pass wherever the clip changes few pixels): the clipped GL image
+// must also differ from the unclipped one, by as much as the reference says (the sphere cut
+// changes RMSE 0.1, the probe 0.2, measured), and the reference must see that change too.
+void expectClipChangedTheImage(const ImageRGBA& gl, const ImageRGBA& ref, const ImageRGBA& unclipped,
+                               const std::string& report) {
+  const double glChange = test::compareImages(gl, unclipped).rmse;
+  const double refChange = test::compareImages(ref, unclipped).rmse;
+  std::printf("  change by the clip: GL RMSE %.4f, reference %.4f\n", glChange, refChange);
+  EXPECT_GT(refChange, 0.05) << "the clip does not change the reference image; " << report;
+  EXPECT_GT(glChange, 0.7 * refChange) << report;
+  EXPECT_LT(glChange, 1.3 * refChange) << report;
+}
+
 TEST_F(SliceClipping, ConvexCuttingTechniquesMatchReference) {
+  scene_.clip = ClipSettings{};
+  compare("slice unclipped");
+  const ImageRGBA unclipped = lastGl_;
   for (ClipTechnique t :
        {ClipTechnique::TwoPass, ClipTechnique::InverseZ, ClipTechnique::ShadowTest, ClipTechnique::Multipass}) {
     clipWith(t, ClipMode::Cut, kSphere);
@@ -86,16 +106,21 @@ TEST_F(SliceClipping, ConvexCuttingTechniquesMatchReference) {
     const auto e = compare(std::string("sphere cut, ") + clipTechniqueName(t));
     SCOPED_TRACE(clipTechniqueName(t));
     expectAccurate(e, lastReport_);
+    expectClipChangedTheImage(lastGl_, lastRef_, unclipped, lastReport_);
   }
 }
 
 TEST_F(SliceClipping, ConvexProbingTechniquesMatchReference) {
+  scene_.clip = ClipSettings{};
+  compare("slice unclipped");
+  const ImageRGBA unclipped = lastGl_;
   for (ClipTechnique t : {ClipTechnique::DepthShift, ClipTechnique::ShadowTest, ClipTechnique::Multipass}) {
     clipWith(t, ClipMode::Probe, kSphere);
     renderer_.reset();
     const auto e = compare(std::string("sphere probe, ") + clipTechniqueName(t));
     SCOPED_TRACE(clipTechniqueName(t));
     expectAccurate(e, lastReport_);
+    expectClipChangedTheImage(lastGl_, lastRef_, unclipped, lastReport_);
   }
 }
 

@@ -7,6 +7,7 @@ add_executable(incise_segmentation_tests
   sdf_volume_test.cpp
   real_data_test.cpp
   mesh_repair_test.cpp
+  hard_cases_test.cpp
 )
 target_link_libraries(incise_segmentation_tests PRIVATE incise_segmentation incise_test_support
   GTest::gtest_main incise_warnings)

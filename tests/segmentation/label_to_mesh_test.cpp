@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "segmentation/label_to_mesh.h"
 #include "segmentation/mesh_repair.h"
@@ -23,11 +24,15 @@ TEST(LabelToMesh, PhantomSegmentsClosedOutwardWithVoxelVolume) {
     EXPECT_TRUE(r.report.after.closed()) << seg.name;
     EXPECT_GT(r.report.after.signedVolume, 0.0) << seg.name;
     EXPECT_EQ(rep.voxelComponents, 1u) << seg.name;
-    // The one-voxel nodule's surface cuts its corners (an octahedron, 1/6 of the voxel);
-    // the 3 mm shell and the 6 mm bowel tube at 2 mm voxels lose more to smoothing than
-    // a solid organ.
-    const double tol = seg.name == "nodule" ? 0.9 : seg.name == "capsule" || seg.name == "bowel" ? 0.10 : 0.03;
-    EXPECT_NEAR(rep.meshVolume / rep.voxelVolume, 1.0, tol) << seg.name << ": " << rep.describe();
+    // The one-voxel nodule's surface cuts its corners: an octahedron through the face
+    // centres, 1/6 of the voxel (measured 0.1667; a tolerance of 0.9 around 1 could not
+    // fail); the 3 mm shell and the 6 mm bowel tube at 2 mm voxels lose more to smoothing
+    // than a solid organ.
+    const bool nodule = seg.name == "nodule";
+    const double expected = nodule ? 1.0 / 6.0 : 1.0;
+    const double tol = nodule ? 0.01 : seg.name == "capsule" || seg.name == "bowel" ? 0.10 : 0.03;
+    std::printf("[ measure  ] %s: mesh / voxel volume %.4f\n", seg.name.c_str(), rep.meshVolume / rep.voxelVolume);
+    EXPECT_NEAR(rep.meshVolume / rep.voxelVolume, expected, tol) << seg.name << ": " << rep.describe();
   }
 }
 

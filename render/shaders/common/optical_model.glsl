@@ -1,6 +1,7 @@
 // Mirror of render/optical_model.h (paper section 5) and the shading block of
 // render/ray_renderer: std140 ShadingParams (ShadingParamsGpu, asserted there).
 #include "common/units.glsl"
+#include "common/step_alpha.glsl"
 layout(std140, binding = BLOCK_SHADING) uniform ShadingParams {
   mat4 indexGradToWorld;  // grid direction * diag(1 / spacing): index-space derivative -> per mm
   vec4 texel;             // xyz: 1 / dims (one voxel in texture space), w: gradient epsilon (1e-3 window)
@@ -46,7 +47,7 @@ float layerWeight(float d, float thickness) {
 }
 
 // optics::surfaceAlpha
-float surfaceAlpha(float tau, float dxSurface) { return 1.0 - exp(-tau * dxSurface); }
+float surfaceAlpha(float tau, float dxSurface) { return stepAlpha(tau * dxSurface); }
 
 // The extra ambient term on the clip surface (Fig. 13b), 0 unless marked.
 vec3 clipSurfaceMark() { return vec3(0.25 * shading.material.x * shading.layer.w); }

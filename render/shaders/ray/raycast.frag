@@ -3,6 +3,7 @@
 // differ only in the #define block (render/common/feature_key.cpp) and in the snippets filling the
 // hooks below; program.cpp refuses to build with a hook left unfilled.
 #include "common/units.glsl"
+#include "common/step_alpha.glsl"
 #include "ray/ray_params.glsl"
 
 layout(binding = UNIT_VOLUME) uniform sampler3D uVolume;    // texel values: physical = texel * scale + offset (folded into ray.transfer)
@@ -146,7 +147,7 @@ void main() {
           probe = ray.bricks.w > 0.5 && !(cs.a > 0.0);
           if (!(cs.a > 0.0)) continue;  // no extinction, no emission: nothing to light or add
           const vec3 c = shadeSample(o + t * d, tex, cs.rgb, d, onSurface && s == 0, startNormal.xyz);
-          const float alpha = 1.0 - exp(-cs.a * ds);
+          const float alpha = stepAlpha(cs.a * ds);
           colour += T * alpha * c;
           T *= 1.0 - alpha;
           if (!(T > ray.viewport.w)) {  // early ray termination, as the reference tests it

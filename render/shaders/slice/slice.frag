@@ -6,6 +6,7 @@
 // gradient / clip_surface / shade snippets); unlit variants fill those hooks with the
 // *_none snippets and fetch no gradient.
 #include "slice/slice_params.glsl"
+#include "common/step_alpha.glsl"
 in vec3 worldPos;
 layout(location = 0) out vec4 outColour;
 
@@ -49,6 +50,6 @@ void main() {
   // The slice distance along this ray: dx / cos(angle to the view axis).
   const float dx = slice.forward.w;
   const float ds = sliceOrthographic() ? dx : dx / dot(d, slice.forward.xyz);
-  const float alpha = 1.0 - exp(-tau * ds);
+  const float alpha = stepAlpha(tau * ds);
   outColour = vec4(colour * alpha, alpha);
 }
