@@ -139,7 +139,8 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceRay(const Scene& scene, con
       // The clip surface as a lit 2D surface with virtual thickness dx_srf (5.5).
       const glm::dvec3 p = o + iv.t0 * d;
       const glm::dvec3 idx = data.grid.toIndex(p);
-      const auto s = scene.tf.at(data.sample(idx));
+      auto s = scene.tf.at(data.sample(idx));
+      if (tagged) applySegmentStyle(scene, data, idx, s);  // the segment's material, as the volume steps
       glm::dvec3 c = optics::blinnPhong(sh, s.colour, iv.n0, toEye, forward, 1.0);
       if (sh.markClipSurface) c += glm::dvec3(0.25) * sh.ambient;
       const double alpha = optics::surfaceAlpha(s.tau, sh.layerThicknessMm);

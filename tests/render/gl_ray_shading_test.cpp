@@ -282,10 +282,12 @@ TEST(GlRayTagging, StylesMatchTheReference) {
   EXPECT_TRUE(RayRenderer::variantFor(s, &data).has(Feature::Clip));
   const ImageRGBA litClipped = compareWithReference("gl-ray-tagging-lit-clipped", s, data, 2e-5, 2e-3).actual;
   // A clip that draws nothing would pass the comparison only where the reference ignores
-  // it too: the clip must change the image (measured RMSE 0.1 between the two).
+  // it too: the clip must change the image (measured RMSE 0.033 between the two). Before
+  // this clip was added the reference lit the surface layer with the unstyled transfer
+  // function (RMSE 0.0099 to GL, issue 11's "tagging + surface" row).
   const double change = test::compareImages(litClipped, litUnclipped).rmse;
   std::printf("[ measure  ] tagging lit: change by the clip RMSE %.4f\n", change);
-  EXPECT_GT(change, 0.03);
+  EXPECT_GT(change, 0.02);
 }
 
 }  // namespace

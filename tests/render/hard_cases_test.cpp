@@ -202,8 +202,8 @@ TEST(HardCases, ClipSurfaceCoincidentWithAVolumeFace) {
     for (ClipMode mode : {ClipMode::Probe, ClipMode::Cut}) {
       s.clip.technique = t;
       s.clip.mode = mode;
-      const std::string name = std::string("box-on-volume-face-") + clipTechniqueName(t) +
-                               (mode == ClipMode::Probe ? "-probe" : "-cut");
+      const std::string name =
+          std::string("box-on-volume-face-") + clipTechniqueName(t) + (mode == ClipMode::Probe ? "-probe" : "-cut");
       judge(name, s, data, t == ClipTechnique::RayDepth ? sameMeshes(s, data) : resolveClipResources(s, data),
             t == ClipTechnique::Analytic ? 1e-5 : kRayRmse, t == ClipTechnique::Analytic ? 1e-3 : kRayMax);
     }
@@ -233,8 +233,8 @@ TEST(HardCases, ClipSurfaceCoincidentWithAnotherClipSurface) {
     Scene one = s;
     one.clip.objects = {shapeObject(whole)};
     const Judged single = judge(std::string("the-one-box-") + clipTechniqueName(t), one, data,
-                                mesh ? sameMeshes(one, data) : resolveClipResources(one, data),
-                                mesh ? kRayRmse : 1e-5, mesh ? kRayMax : 1e-3);
+                                mesh ? sameMeshes(one, data) : resolveClipResources(one, data), mesh ? kRayRmse : 1e-5,
+                                mesh ? kRayMax : 1e-3);
     const test::ImageError seam = test::compareImages(two.gl, single.gl);
     std::printf("[ measure  ] %s: two abutting boxes vs one box: RMSE %.3g, max %.3g\n", clipTechniqueName(t),
                 seam.rmse, seam.maxError);
@@ -268,9 +268,10 @@ TEST(HardCases, CameraInsideTheClipObjectAndInsideTheVolume) {
       s.clip.technique = t;
       s.clip.mode = mode;
       const bool mesh = t == ClipTechnique::RayDepth;
-      judge(std::string("eye-inside-the-sphere-") + clipTechniqueName(t) + (mode == ClipMode::Probe ? "-probe" : "-cut"),
-            s, data, mesh ? sameMeshes(s, data) : resolveClipResources(s, data), mesh ? kRayRmse : 1e-5,
-            mesh ? kRayMax : 1e-3);
+      judge(
+          std::string("eye-inside-the-sphere-") + clipTechniqueName(t) + (mode == ClipMode::Probe ? "-probe" : "-cut"),
+          s, data, mesh ? sameMeshes(s, data) : resolveClipResources(s, data), mesh ? kRayRmse : 1e-5,
+          mesh ? kRayMax : 1e-3);
     }
 }
 
@@ -535,8 +536,7 @@ TEST(HardCases, OneVoxelSegmentAndASegmentThinnerThanTheStep) {
       drawn += j.gl.rgba[i] + j.gl.rgba[i + 1] + j.gl.rgba[i + 2] > 0.01f;
       drawnRef += j.ref.rgba[i] + j.ref.rgba[i + 1] + j.ref.rgba[i + 2] > 0.01f;
     }
-    std::printf("[ measure  ] %s: nodule drawn at %ld pixels (reference %ld)\n", clipTechniqueName(t), drawn,
-                drawnRef);
+    std::printf("[ measure  ] %s: nodule drawn at %ld pixels (reference %ld)\n", clipTechniqueName(t), drawn, drawnRef);
     EXPECT_GT(drawnRef, 4) << "the reference must show the nodule";
     EXPECT_GT(drawn, drawnRef / 2) << clipTechniqueName(t) << " lost the one-voxel segment";
   }

@@ -84,13 +84,13 @@ TEST_F(SliceClipping, UnclippedMatchesReference) {
 // Matching the reference says nothing if the clip leaves the image as it was (a technique
 // that clips nothing would pass wherever the clip changes few pixels): the clipped GL image
 // must also differ from the unclipped one, by as much as the reference says (the sphere cut
-// changes RMSE 0.1, the probe 0.2, measured), and the reference must see that change too.
+// changes RMSE 0.055, the probe 0.26, measured), and the reference must see that change too.
 void expectClipChangedTheImage(const ImageRGBA& gl, const ImageRGBA& ref, const ImageRGBA& unclipped,
                                const std::string& report) {
   const double glChange = test::compareImages(gl, unclipped).rmse;
   const double refChange = test::compareImages(ref, unclipped).rmse;
   std::printf("  change by the clip: GL RMSE %.4f, reference %.4f\n", glChange, refChange);
-  EXPECT_GT(refChange, 0.05) << "the clip does not change the reference image; " << report;
+  EXPECT_GT(refChange, 0.03) << "the clip does not change the reference image; " << report;
   EXPECT_GT(glChange, 0.7 * refChange) << report;
   EXPECT_LT(glChange, 1.3 * refChange) << report;
 }

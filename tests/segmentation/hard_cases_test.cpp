@@ -89,7 +89,8 @@ LabelMap emptyLabels(glm::ivec3 dims, glm::dvec3 spacing) {
 }
 
 // One labelled voxel: marching cubes at the 0.5 level of the voxel indicator gives an
-// octahedron through the six face centres, 1/6 of the voxel. It must be closed, outward and non-empty, not lost for being small.
+// octahedron through the six face centres, 1/6 of the voxel. It must be closed, outward and non-empty, not lost for
+// being small.
 TEST(SegmentationHardCases, OneVoxelSegmentGivesAClosedOctahedron) {
   LabelMap lm = emptyLabels(glm::ivec3(9), glm::dvec3(2.0));
   lm.labels[lm.grid.linearIndex(4, 4, 4)] = 7;
