@@ -28,9 +28,9 @@ ImageRGBA renderScene(const Scene& scene, const VolumeData& data, const std::str
   auto ctx = gl::createContext(b, 16, 16);
   const ClipTechnique t = scene.clip.enabled() ? scene.clip.technique : ClipTechnique::None;
   // The ray caster (production) renders none, analytic, ray-depth and the voxel techniques;
-  // the paper's slice techniques, fading and exploded views run in the slice renderer.
-  const bool sliceOnly = scene.clip.enabled() && (scene.clip.fadeWidthMm > 0.0 || scene.clip.exploded());
-  bool ray = RayRenderer::rendersTechnique(t) && !sliceOnly;
+  // the paper's slice techniques run in the slice renderer.
+  // Fading and exploded views too: the ray caster draws them wherever the slice renderer does.
+  bool ray = RayRenderer::rendersTechnique(t);
   if (scene.render.renderer == RendererChoice::Ray) ray = true;
   if (scene.render.renderer == RendererChoice::Slice) ray = false;
   if (ray) {

@@ -108,7 +108,9 @@ LoadedScene loadSceneData(Scene& scene) {
     labels = std::move(lm);
   }
   out.data = VolumeData::fromVolume(volume, std::move(labels));
-
+  // Styled segments without a colour: their label-table colour (the viewer resolves its
+  // segments the same way when it draws, ViewerApp::renderScene).
+  colourSegmentsFromTable(scene, out.data, out.notes);
   if (scene.smoothSegmentBoundaries && !scene.segments.empty()) {
     if (!out.data.labels) throw InputError("", "smooth_segment_boundaries", "the scene has no label map");
     std::vector<int> styled;

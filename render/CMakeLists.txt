@@ -9,6 +9,7 @@ add_library(incise_render_core
   volume_data.cpp
   reference/reference_renderer.cpp
   reference/mesh_intervals.cpp
+  reference/layer_distance.cpp
   clip/clip_volume.cpp
   clip/clip_resources.cpp
 )
@@ -34,6 +35,7 @@ add_library(incise_render_gl
   ray/voxel_clip.cpp
   ray/tagging.cpp
   ray/shading.cpp
+  ray/clip_parts.cpp
   slice/slice_renderer.cpp
   slice/slice_params.cpp
   slice/techniques.cpp

@@ -35,13 +35,14 @@ def read(p):
     return w, h, ch, struct.unpack(('<' if scale < 0 else '>') + 'f' * (w * h * ch), data)
 wa, ha, ca, a = read(sys.argv[1]); wb, hb, cb, b = read(sys.argv[2])
 if (wa, ha, ca) != (wb, hb, cb): sys.exit(f"rmse: {sys.argv[1]} is {wa}x{ha}x{ca}, {sys.argv[2]} is {wb}x{hb}x{cb}")
-print(f"{math.sqrt(sum((x - y) ** 2 for x, y in zip(a, b)) / len(a)):.4f}")
+print(f"{math.sqrt(sum((x - y) ** 2 for x, y in zip(a, b)) / len(a)):.5f}")
 PY
 }
 frame_ms() { python3 -c 'import json,sys; print(f"{json.load(open(sys.argv[1]))[sys.argv[2]]:.0f}")' "$1" "$2"; }
 field() { python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])' "$1" "$2"; }
 
 wanted=("$@")
+done_names=(); declare -A done_groups=() done_figures=()
 start=$(date +%s)
 {
   echo "# Gallery: the paper's figures rebuilt"
@@ -74,6 +75,18 @@ while IFS=$'\t' read -r name figure caption; do
   "$incise" render --scene "$scene" --size "$error_size" --float --out "$work/$name.gl.png" >/dev/null 2>"$work/log" || { cat "$work/log" >&2; exit 1; }
   "$incise" render --scene "$scene" --size "$error_size" --float --backend cpu --out "$work/$name.cpu.png" >/dev/null 2>"$work/log" || { cat "$work/log" >&2; exit 1; }
   err="$(rmse "$work/$name.gl.pfm" "$work/$name.cpu.pfm")"
+  # Rows of one figure (9c, 9c (3.5), ...) drawn by techniques that are exact per pixel give
+  # the same image, hence the same error: say so, with the RMSE between the two GL images.
+  group="${figure%% *}"
+  for prev in "${done_names[@]}"; do
+    [ "${done_groups[$prev]}" = "$group" ] || continue
+    between="$(rmse "$work/$name.gl.pfm" "$work/$prev.gl.pfm")"
+    if python3 -c 'import sys; sys.exit(0 if float(sys.argv[1]) < 1e-3 else 1)' "$between"; then
+      err="$err (image = ${done_figures[$prev]}'s to RMSE $between)"
+      break
+    fi
+  done
+  done_names+=("$name"); done_groups[$name]="$group"; done_figures[$name]="$figure"
   ms="$(frame_ms "$work/$name.report.json" frame_ms)"
   tech="$(field "$work/$name.report.json" technique)"
   backend="$(field "$work/$name.report.json" backend)"
@@ -100,6 +113,25 @@ done < "$scenes/gallery.tsv"
   echo "techniques print the same RMSE to four digits (e.g. 0.0330 for 9b, 9c and its 3.5/3.6 versions): the"
   echo "error at 128x128 is dominated by something common to the group, not by the clip; this is not yet explained."
 } >> "$work/gallery.md"
-[ ${#wanted[@]} -gt 0 ] && { echo "make-gallery: a partial run; docs/gallery.md left as it was, the table is in $doc.partial" >&2; cp "$work/gallery.md" "$doc.partial"; exit 0; }
+if [ ${#wanted[@]} -gt 0 ]; then
+  # A partial run replaces the rows of the scenes it rendered in docs/gallery.md (matched by
+  # their image), leaving the others and the notes as they were.
+  python3 - "$work/gallery.md" "$doc" <<'PY'
+import re, sys
+new = {m.group(1): line for line in open(sys.argv[1]) for m in [re.search(r'\(images/gallery/([^)]+)\.png\)', line)] if m}
+out, seen = [], set()
+for line in open(sys.argv[2]):
+    m = re.search(r'\(images/gallery/([^)]+)\.png\)', line)
+    if m and m.group(1) in new:
+        line = new[m.group(1)]
+        seen.add(m.group(1))
+    out.append(line)
+open(sys.argv[2], 'w').writelines(out)
+missing = set(new) - seen
+if missing: sys.exit("make-gallery: no row for " + ", ".join(sorted(missing)) + " in " + sys.argv[2] + ": run the whole gallery")
+PY
+  echo "make-gallery: a partial run; replaced the rows of ${wanted[*]} in $doc" >&2
+  exit 0
+fi
 mv "$work/gallery.md" "$doc"
 echo "make-gallery: wrote $doc" >&2

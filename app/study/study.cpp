@@ -166,6 +166,9 @@ const std::vector<FeatureEdit>& featureEdits() {
       {Feature::ClipDepth, "clip.technique: none", [](Scene& s) { s.clip.technique = ClipTechnique::None; }},
       {Feature::ClipVoxelBinary, "clip.technique: none", [](Scene& s) { s.clip.technique = ClipTechnique::None; }},
       {Feature::ClipVoxelDistance, "clip.technique: none", [](Scene& s) { s.clip.technique = ClipTechnique::None; }},
+      {Feature::ClipFade, "clip.fade_width_mm: 0", [](Scene& s) { s.clip.fadeWidthMm = 0.0; }},
+      {Feature::ClipExplode, "clip.explode_offset_mm: [0, 0, 0]",
+       [](Scene& s) { s.clip.explodeOffsetMm = glm::dvec3(0.0); }},
       {Feature::Shading, "shading.enabled: false", [](Scene& s) { s.shading.enabled = false; }},
       {Feature::GradientTexture, "shading.precomputed_gradients: false (on the fly)",
        [](Scene& s) { s.shading.precomputedGradients = false; }},
@@ -238,8 +241,8 @@ Scene applySetting(const Scene& base, const Setting& st) {
 Setting sceneSetting(const Scene& scene, const VolumeData& data) {
   Setting st;
   st.technique = scene.clip.enabled() ? scene.clip.technique : ClipTechnique::None;
-  const bool sliceOnly = scene.clip.enabled() && (scene.clip.fadeWidthMm > 0.0 || scene.clip.exploded());
-  bool ray = RayRenderer::rendersTechnique(st.technique) && !sliceOnly;
+  // Fading and exploded views too: the ray caster draws them wherever the slice renderer does.
+  bool ray = RayRenderer::rendersTechnique(st.technique);
   if (scene.render.renderer == RendererChoice::Ray) ray = true;
   if (scene.render.renderer == RendererChoice::Slice) ray = false;
   st.renderer = ray ? RendererChoice::Ray : RendererChoice::Slice;

@@ -465,13 +465,19 @@ Scene ViewerApp::renderScene() const {
       st->colour = c;
     }
   }
+  // Segments styled without a colour take their label-table colour, as `incise render`
+  // resolves them on load (app/scene_data.h): the saved scene renders like the window.
+  if (data_) {
+    std::vector<std::string> notes;
+    colourSegmentsFromTable(s, *data_, notes);
+  }
   return s;
 }
 
 bool chooseRay(const Scene& s) {
   const ClipTechnique t = s.clip.enabled() ? s.clip.technique : ClipTechnique::None;
-  const bool sliceOnly = s.clip.enabled() && (s.clip.fadeWidthMm > 0.0 || s.clip.exploded());
-  bool ray = RayRenderer::rendersTechnique(t) && !sliceOnly;
+  // Fading and exploded views too: the ray caster draws them wherever the slice renderer does.
+  bool ray = RayRenderer::rendersTechnique(t);
   if (s.render.renderer == RendererChoice::Ray) ray = true;
   if (s.render.renderer == RendererChoice::Slice) ray = false;
   return ray;
@@ -1111,7 +1117,7 @@ void ViewerApp::newShape() {
 }
 
 void ViewerApp::needVoxelTechnique(const char* what) {
-  // Fading and exploded views are drawn by the slice renderer from the clip volume.
+  // Fading and exploded views are drawn from the clip volume (or analytic shapes).
   auto& t = doc_.cut().clip.technique;
   if (doc_.scene().clip.objects.empty() || isVoxelTechnique(t)) return;
   t = ClipTechnique::VoxelDistance;

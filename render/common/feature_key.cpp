@@ -24,6 +24,8 @@ constexpr FeatureInfo kFeatures[] = {
     {Feature::Tagging, "tagging", "INCISE_TAGGING"},
     {Feature::SmoothSegments, "smooth-segments", "INCISE_SMOOTH_SEGMENTS"},
     {Feature::GradientOpacity, "gradient-opacity", "INCISE_GRADIENT_OPACITY"},
+    {Feature::ClipFade, "clip-fade", "INCISE_CLIP_FADE"},
+    {Feature::ClipExplode, "clip-explode", "INCISE_CLIP_EXPLODE"},
 };
 }  // namespace
 
@@ -66,6 +68,8 @@ VariantKey variantKeyFor(const Scene& scene) {
     if (t == ClipTechnique::RayDepth) k = k.with(Feature::ClipDepth);
     if (t == ClipTechnique::VoxelBinary) k = k.with(Feature::ClipVoxelBinary);
     if (t == ClipTechnique::VoxelDistance) k = k.with(Feature::ClipVoxelDistance);
+    if (scene.clip.fadeWidthMm > 0.0) k = k.with(Feature::ClipFade);
+    if (scene.clip.exploded()) k = k.with(Feature::ClipExplode);
   }
   const Shading& sh = scene.shading;
   if (sh.enabled) {
@@ -75,9 +79,11 @@ VariantKey variantKeyFor(const Scene& scene) {
     if (t != ClipTechnique::None) {
       if (sh.clipSurface == ClipSurfaceModel::Skin) k = k.with(Feature::ClipSkin);
       if (sh.clipSurface == ClipSurfaceModel::Surface) k = k.with(Feature::ClipSurface);
-      // The layer needs a distance field: the shapes' combined SDF or the clip volume
-      // (the reference has none for meshes either, so there the layer is empty).
-      const bool hasDistance = t == ClipTechnique::Analytic || t == ClipTechnique::VoxelDistance;
+      // The layer needs a distance: the shapes' combined SDF, the clip volume, or for clip
+      // meshes (ray-depth) the distance along the ray from the peeled boundary the ray enters
+      // through (render/reference/layer_distance.h); a binary mask has none.
+      const bool hasDistance =
+          t == ClipTechnique::Analytic || t == ClipTechnique::VoxelDistance || t == ClipTechnique::RayDepth;
       if (sh.clipSurface == ClipSurfaceModel::Impregnation && hasDistance) k = k.with(Feature::ClipImpregnation);
     }
   }

@@ -28,6 +28,8 @@ enum class Feature : uint32_t {
   SmoothSegments = 1u << 13,
   GradientOpacity = 1u << 14,  // extinction scaled by the gradient magnitude (shading)    // ... with boundaries from
                                // the segments' distance fields
+  ClipFade = 1u << 15,         // clip.fade_width_mm: smoothstep of the clip distance instead of a hard clip
+  ClipExplode = 1u << 16,      // clip.explode_offset_mm: the clipped-away part drawn displaced
 };
 
 // Compile-time limits shared by the GLSL (#define block) and the C++ parameter blocks.

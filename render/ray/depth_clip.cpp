@@ -1,6 +1,6 @@
 // ClipTechnique::RayDepth in the ray caster (shaders/ray/clip_depth_layers.glsl): clip
 // meshes uploaded once per geometry id, peeled every frame at the image resolution (with
-// face normals when a clip surface is lit); the ray integrates between the layers.
+// face normals when a clip surface is lit or has an impregnation layer); the ray integrates between the layers.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -54,7 +54,9 @@ void DepthClip::prepare(const Frame& f) {
   }
   std::vector<ClipMeshInstance> instances;
   for (size_t i = 0; i < meshes_.size(); ++i) instances.push_back({meshes_[i].get(), f.clip.gl.poses[i]});
-  const bool normals = f.key.has(Feature::ClipSurface) || f.key.has(Feature::ClipSkin);
+  // Face normals light the clip surface (skin, surface) and orient the impregnation layer.
+  const bool normals =
+      f.key.has(Feature::ClipSurface) || f.key.has(Feature::ClipSkin) || f.key.has(Feature::ClipImpregnation);
   layers_->build(instances, f.scene.camera, f.width, f.height, f.scene.clip.maxPeelLayers, normals);
 }
 

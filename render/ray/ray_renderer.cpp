@@ -70,10 +70,11 @@ void checkSupported(const Scene& scene, const VolumeData& data, const ClipResour
     if (!t->clips && t->check) t->check(scene, clip);
   if (!scene.clip.enabled()) return;
   const ClipTechnique t = scene.clip.technique;
-  if (scene.clip.fadeWidthMm > 0.0 || scene.clip.exploded())
+  if ((scene.clip.fadeWidthMm > 0.0 || scene.clip.exploded()) && t == ClipTechnique::RayDepth)
     throw std::invalid_argument(
-        "clip.fade_width_mm / clip.explode_offset_mm: not in the GL ray caster yet "
-        "(the CPU reference and the slice renderer's voxel techniques have them)");
+        "clip.fade_width_mm / clip.explode_offset_mm: ray-depth clipping peels the clip meshes for this pixel's ray "
+        "only, which gives neither a distance to fade over nor the displaced rays of the exploded part; use "
+        "analytic (procedural shapes) or voxel-distance / voxel-binary (any clip object)");
   if (!RayRenderer::rendersTechnique(t)) {
     std::string names = "none";
     std::vector<std::string> clipNames;
@@ -165,6 +166,8 @@ VariantKey RayRenderer::variantFor(const Scene& scene, const VolumeData* data) {
   VariantKey k = variantKeyFor(scene);
   if (data && !data->labels) k = k.without(Feature::Tagging).without(Feature::SmoothSegments);
   if (data && data->distanceLabels.empty()) k = k.without(Feature::SmoothSegments);
+  // A binary mask has no distance to fade over: a hard clip, as in the slice renderer.
+  if (k.has(Feature::ClipVoxelBinary)) k = k.without(Feature::ClipFade);
   return k;
 }
 
@@ -307,11 +310,10 @@ ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, const 
     for (ray::RayPart* p : parts) p->report(frame, *report);
     if (!scene.segments.empty() && !data.labels)
       report->warnings.push_back("scene.segments: the volume has no label map, so volume tagging changes nothing");
-    if (scene.shading.enabled && scene.shading.clipSurface == ClipSurfaceModel::Impregnation && scene.clip.enabled() &&
-        !key.has(Feature::ClipImpregnation))
+    if (scene.clip.enabled() && scene.clip.fadeWidthMm > 0.0 && !key.has(Feature::ClipFade))
       report->warnings.push_back(
-          "shading: the impregnation layer needs a clip distance (analytic shapes or a distance "
-          "volume); this technique has none, so the layer is empty (as in the reference)");
+          "clip.fade_width_mm: a binary clip mask has no distance to fade over; the clip is hard (use "
+          "voxel-distance to fade)");
     if (scene.shading.enabled && scene.clip.technique == ClipTechnique::VoxelBinary &&
         scene.shading.clipSurface != ClipSurfaceModel::None)
       report->warnings.push_back("shading: a binary clip mask has no surface normal; clip surface models are off");

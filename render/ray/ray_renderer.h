@@ -12,10 +12,15 @@
 // - clipping: ClipTechnique::None, Analytic (up to kMaxClipShapes posed shapes, torus
 //   included), RayDepth (clip meshes peeled into depth layers each frame, winding counts
 //   per object, up to kMaxDepthObjects), VoxelBinary / VoxelDistance (the clip volume,
-//   boundary bisected along the ray); probe or cut, union or intersection. The paper's
-//   slice techniques belong to SliceRenderer and throw std::invalid_argument here.
+//   boundary bisected along the ray); probe or cut, union or intersection. Fading
+//   (clip.fade_width_mm) and exploded views (clip.explode_offset_mm) with analytic shapes
+//   and the voxel techniques, as the reference's traceFadedOrExploded (render/ray/clip_parts.cpp;
+//   not with ray-depth). The paper's slice techniques belong to SliceRenderer and throw
+//   std::invalid_argument here.
 // - shading (paper 5.1-5.5): Blinn-Phong with on-the-fly or precomputed gradients, the
-//   skin, impregnation and surface clip-surface models, the clip-surface mark.
+//   skin, impregnation and surface clip-surface models, the clip-surface mark; with clip
+//   meshes (ray-depth) the impregnation layer's distance is measured along the ray from the
+//   peeled boundary (render/reference/layer_distance.h).
 // - volume tagging (scene.segments, up to kMaxSegmentStyles styled labels).
 // Speed (docs/performance.md): native-type volume textures (R16_SNORM / R16 for integer
 // data, render/common/volume_textures.h), empty-space skipping over a brick occupancy grid

@@ -3,6 +3,7 @@
 // Adding a technique is one entry here plus its file (render/ray/techniques.h).
 #include "render/ray/techniques.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace incise::ray {
@@ -13,6 +14,9 @@ constexpr uint32_t bit(Feature f) { return uint32_t(f); }
 constexpr uint32_t kAnyClip = bit(Feature::ClipAnalytic) | bit(Feature::ClipDepth) | bit(Feature::ClipVoxelBinary) |
                               bit(Feature::ClipVoxelDistance);
 constexpr uint32_t kAnyDistance = bit(Feature::ClipAnalytic) | bit(Feature::ClipVoxelDistance);
+// Clip techniques that give the intervals of any ray (not only this pixel's primary ray).
+constexpr uint32_t kAnyVolumeClip =
+    bit(Feature::ClipAnalytic) | bit(Feature::ClipVoxelBinary) | bit(Feature::ClipVoxelDistance);
 
 std::vector<RayTechnique> makeRegistry() {
   std::vector<RayTechnique> t;
@@ -109,10 +113,12 @@ std::vector<RayTechnique> makeRegistry() {
                ClipTechnique::None,
                nullptr,
                nullptr});
+  // Impregnation: the clip distance of the shapes or the clip volume, or for ray-depth the
+  // distance from the peeled boundary along the ray (ray/clip_depth_layers.glsl).
   t.push_back({"impregnation",
                Feature::ClipImpregnation,
                bit(Feature::Shading) | bit(Feature::Clip),
-               kAnyDistance,
+               kAnyDistance | bit(Feature::ClipDepth),
                {{"clip_surface", "common/clip_surface_impregnation.glsl"}},
                false,
                ClipTechnique::None,
@@ -136,6 +142,27 @@ std::vector<RayTechnique> makeRegistry() {
                ClipTechnique::None,
                nullptr,
                nullptr});
+  // Fading and the exploded view: the whole ray in marchParts (one snippet, shared by both).
+  // Fading needs the clip technique's distance (a binary mask has none: variantFor drops
+  // the bit and the report says so); neither draws with ray-depth (refused in checkSupported).
+  t.push_back({"clip-fade",
+               Feature::ClipFade,
+               bit(Feature::Clip),
+               kAnyDistance,
+               {{"clip_parts", "ray/clip_parts.glsl"}},
+               false,
+               ClipTechnique::None,
+               checkClipParts,
+               makeClipParts});
+  t.push_back({"clip-explode",
+               Feature::ClipExplode,
+               bit(Feature::Clip),
+               kAnyVolumeClip,
+               {{"clip_parts", "ray/clip_parts.glsl"}},
+               false,
+               ClipTechnique::None,
+               checkClipParts,
+               makeClipParts});
   t.push_back({"ortho", Feature::Orthographic, 0, 0, {}, false, ClipTechnique::None, nullptr, nullptr});
   return t;
 }
@@ -148,6 +175,7 @@ const char* defaultSnippet(const std::string& hook, VariantKey key) {
     return key.has(Feature::Shading) ? "common/gradient_central.glsl" : "common/gradient_none.glsl";
   if (hook == "shade") return "common/shade_none.glsl";
   if (hook == "clip_surface") return "common/clip_surface_none.glsl";
+  if (hook == "clip_parts") return "ray/clip_parts_none.glsl";
   throw std::logic_error("ray caster: no default snippet for hook '" + hook + "'");
 }
 
@@ -169,7 +197,12 @@ std::vector<const RayTechnique*> activeTechniques(VariantKey key) {
     if (!t.activeIn(key)) continue;
     for (const auto& [hook, snippet] : t.hooks) {
       auto [it, fresh] = filled.emplace(hook, &t);
-      if (!fresh)
+      // Two techniques may share one snippet (fading and the exploded view: clip_parts).
+      const bool sameSnippet =
+          !fresh && std::any_of(it->second->hooks.begin(), it->second->hooks.end(), [&](const auto& other) {
+            return std::string(other.first) == hook && std::string(other.second) == snippet;
+          });
+      if (!fresh && !sameSnippet)
         throw std::invalid_argument(std::string("variant ") + key.name() + ": features '" + it->second->name +
                                     "' and '" + t.name + "' both fill hook '" + hook +
                                     "' of the ray caster; a scene has one of them");
@@ -183,7 +216,7 @@ gl::HookMap hooksFor(VariantKey key) {
   gl::HookMap h;
   for (const RayTechnique* t : activeTechniques(key))
     for (const auto& [hook, snippet] : t->hooks) h[hook] = snippet;
-  for (const char* hook : {"classify", "clip_intervals", "gradient", "shade", "clip_surface"})
+  for (const char* hook : {"classify", "clip_intervals", "gradient", "shade", "clip_surface", "clip_parts"})
     if (!h.count(hook)) h[hook] = defaultSnippet(hook, key);
   return h;
 }

@@ -7,6 +7,7 @@
 //   depth_clip.cpp     ClipTechnique::RayDepth  -> shaders/ray/clip_depth_layers.glsl
 //   voxel_clip.cpp     ClipTechnique::Voxel*    -> shaders/ray/clip_voxel.glsl
 //   tagging.cpp        volume tagging           -> shaders/ray/classify_tagged.glsl
+//   clip_parts.cpp     fading, exploded views   -> shaders/ray/clip_parts.glsl
 //   shading.cpp        the optical model (5.1-5.5) -> shaders/common/{shade,gradient,clip_surface}_*.glsl
 // Texture units and block bindings are the named ones of render/common/units.h.
 #include <map>
@@ -80,5 +81,7 @@ std::unique_ptr<RayPart> makeVoxelClip();
 void checkTagging(const Scene& scene, const ClipResources& res);
 std::unique_ptr<RayPart> makeTagging();
 std::unique_ptr<RayPart> makeShading();
+void checkClipParts(const Scene& scene, const ClipResources& res);
+std::unique_ptr<RayPart> makeClipParts();
 
 }  // namespace incise::ray

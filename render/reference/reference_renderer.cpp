@@ -10,6 +10,7 @@
 
 #include "render/optical_model.h"
 #include "render/step_scheme.h"
+#include "render/reference/layer_distance.h"
 #include "render/reference/mesh_intervals.h"
 
 namespace incise {
@@ -111,7 +112,12 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceRay(const Scene& scene, con
   const double gradEps = 1e-3 * scene.tf.window;
   // Visible-side distance to the clip surface (>= 0 in the visible region).
   const double side = scene.clip.mode == ClipMode::Cut ? 1.0 : -1.0;
-  const bool impregnation = lit && sh.clipSurface == ClipSurfaceModel::Impregnation && clip.distance;
+  // The impregnation layer's distance: the clip geometry's distance field, or where it has
+  // none (clip meshes) and for ray-depth clipping, the distance along the ray from the
+  // boundary the visible interval starts on (render/reference/layer_distance.h).
+  const bool layerAlongRay = clip && (!clip.distance || scene.clip.technique == ClipTechnique::RayDepth);
+  const bool impregnation = lit && sh.clipSurface == ClipSurfaceModel::Impregnation && clip;
+  const ClipInterval* current = nullptr;  // the visible interval being integrated
 
   auto volumeColour = [&](const glm::dvec3& p, const glm::dvec3& idx, const glm::dvec3& c,
                           const glm::dvec3* clipNormal) -> glm::dvec3 {
@@ -121,7 +127,11 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceRay(const Scene& scene, con
     const glm::dvec3 n = gl > 0.0 ? g / gl : glm::dvec3(0, 0, 1);
     const glm::dvec3 vol = optics::blinnPhong(sh, c, n, toEye, forward, optics::gradientConfidence(gl, gradEps));
     if (clipNormal) return optics::blinnPhong(sh, c, *clipNormal, toEye, forward, 1.0);
-    if (impregnation) {
+    if (impregnation && layerAlongRay) {
+      const auto layer = layerDistanceAlongRay(*current, d, glm::dot(p - o, d));
+      const double w = layer ? optics::layerWeight(sh.weight, layer->distance, sh.layerThicknessMm) : 0.0;
+      if (w > 0.0) return w * optics::blinnPhong(sh, c, layer->normal, toEye, forward, 1.0) + (1.0 - w) * vol;
+    } else if (impregnation) {
       const double dist = side * clip.distance(p);
       const double w = optics::layerWeight(sh.weight, std::max(0.0, dist), sh.layerThicknessMm);
       if (w > 0.0) {
@@ -134,6 +144,7 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceRay(const Scene& scene, con
 
   const bool tagged = !scene.segments.empty() && data.labels.has_value();
   for (const auto& iv : visible) {
+    current = &iv;
     const bool onSurface = clip && iv.startsOnSurface();
     if (lit && onSurface && sh.clipSurface == ClipSurfaceModel::Surface) {
       // The clip surface as a lit 2D surface with virtual thickness dx_srf (5.5).

@@ -12,6 +12,7 @@ add_executable(incise_render_gl_tests
   gl_ray_shading_test.cpp
   gl_ray_voxel_test.cpp
   gl_ray_speed_test.cpp
+  gl_ray_effects_test.cpp
 )
 target_link_libraries(incise_render_gl_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
   incise_warnings)

@@ -205,10 +205,10 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
     n = clip.info.y == 0 ? clipSpanUnion(inside, n, s, ns, next) : clipSpanIntersection(inside, n, s, ns, next);
     inside = next;
   }
-  return clipSpansToVisible(inside, n, clip.info.z != 0, a, b, iv, n0);
+  return clipSpansToVisible(inside, n, (clip.info.z != 0) != gClipInvert, a, b, iv, n0);
 }
 
-#ifdef INCISE_CLIP_IMPREGNATION
+#if defined(INCISE_CLIP_IMPREGNATION) || defined(INCISE_CLIP_FADE)
 // The combined signed distance (world mm): union min, intersection max of the shapes'
 // exact distances, as exactClipGeometry's `distance`.
 float clipDistance(vec3 p) {

@@ -75,3 +75,18 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
   }
   return m;
 }
+
+#ifdef INCISE_CLIP_IMPREGNATION
+// Clip meshes have no distance field here: the impregnation layer's distance is measured
+// from the peeled boundary the ray entered the visible interval through (main sets
+// gClipEntry per interval), along the ray and projected on that boundary's normal,
+// |(p - entry) . n|: exact for a planar clip surface, the layer the ray sees beneath the
+// surface facing it. The CPU reference computes the same (render/reference/layer_distance.h).
+// Samples of an interval that starts at the volume's face or the near plane lie in no layer.
+float clipDistance(vec3 p) {
+  const float side = uDepthClip.w != 0 ? 1.0 : -1.0;  // the visible side's sign: outside for cut
+  if (!(gClipEntry.w > 0.5)) return side * 3.0e38;
+  return side * abs(dot(p - gClipEntry.xyz, gClipEntryNormal));
+}
+vec3 clipDistanceNormal(vec3 p) { return gClipEntryNormal; }
+#endif

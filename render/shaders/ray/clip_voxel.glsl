@@ -27,7 +27,7 @@ vec3 clipFieldNormal(vec3 p) {
 }
 
 int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS], out vec4 n0[MAX_INTERVALS]) {
-  const bool cut = uClipCut != 0;
+  const bool cut = (uClipCut != 0) != gClipInvert;  // the exploded view's removed part swaps them
   const float dx = ray.viewport.z;
   // The map is affine: march in clip texture space (one multiply-add per probe).
   const vec3 tcO = (uClipWorldToTex * vec4(o, 1.0)).xyz, tcD = mat3(uClipWorldToTex) * d;
@@ -82,7 +82,7 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
   return m;
 }
 
-#ifdef INCISE_CLIP_IMPREGNATION
+#if defined(INCISE_CLIP_IMPREGNATION) || defined(INCISE_CLIP_FADE)
 float clipDistance(vec3 p) { return clipField(p); }
 vec3 clipDistanceNormal(vec3 p) { return clipFieldNormal(p); }
 #endif

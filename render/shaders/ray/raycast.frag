@@ -30,6 +30,15 @@ layout(binding = ATOMIC_RAY_INTERVAL_OVERFLOW, offset = 0) uniform atomic_uint u
 bool gIntervalsDropped = false;
 void intervalsDropped() { gIntervalsDropped = true; }
 
+// Set by the exploded view (hook clip_parts) while it asks for the clipped-away part: clip
+// snippets that draw it (analytic, voxel) swap probe and cut while it is true.
+bool gClipInvert = false;
+// The start of the interval being integrated (xyz, world) when it lies on a clip surface (w
+// 1, else 0) and the surface normal there: clip snippets whose impregnation distance is
+// measured along the ray from that boundary (ray-depth) read them.
+vec4 gClipEntry = vec4(0.0);
+vec3 gClipEntryNormal = vec3(0.0, 0.0, 1.0);
+
 // HOOK: clip_intervals - defines `int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS], out vec4 n0[MAX_INTERVALS])`: the sorted, disjoint, non-empty parts of [a, b] to integrate along the world ray o + t d (|d| = 1, t in mm), in iv[0 .. count-1]; returns count (0 .. MAX_INTERVALS), calling intervalsDropped() when it had to drop one. n0[i].xyz is the unit clip-surface normal at iv[i].x and n0[i].w 1 when that start lies on a clip surface (0 where it is the volume's entry or the near plane). Probe/cut and union/intersection are the snippet's business. With INCISE_CLIP_IMPREGNATION it also defines `float clipDistance(vec3 p)` (signed mm, < 0 inside the combined clip object) and `vec3 clipDistanceNormal(vec3 p)` (its unit gradient).
 
 // HOOK: gradient - defines `vec3 volumeGradient(vec3 tex)`: the data gradient in world units (value per mm) at texture coordinate tex, as VolumeData::gradient (central differences of one voxel in index space, or the precomputed texture). Only shading variants call it.
@@ -92,10 +101,22 @@ float brickExit(vec3 oTex, vec3 dTex, vec3 tex) {
   return t;
 }
 
+// HOOK: clip_parts - fading and exploded views (INCISE_CLIP_FADE / INCISE_CLIP_EXPLODE): defines `void marchParts(vec3 o, vec3 d, float tStart, inout vec3 colour, inout float T)`, the whole ray as the reference's traceFadedOrExploded integrates it (the clipped volume weighted by the fade, the clipped-away part displaced by the explode offset); the default defines nothing.
+
 void main() {
   vec3 o, d;
   float tStart;
   primaryRay(o, d, tStart);
+#if defined(INCISE_CLIP_FADE) || defined(INCISE_CLIP_EXPLODE)
+  {
+    vec3 colourParts = vec3(0.0);
+    float tParts = 1.0;
+    marchParts(o, d, tStart, colourParts, tParts);
+    if (gIntervalsDropped) atomicCounterIncrement(uIntervalOverflow);
+    outColour = vec4(colourParts + tParts * ray.background.rgb, 1.0);
+    return;
+  }
+#endif
   const vec3 oTex = (ray.worldToTex * vec4(o, 1.0)).xyz;
   const vec3 dTex = mat3(ray.worldToTex) * d;
   const float dx = ray.viewport.z;
@@ -115,6 +136,8 @@ void main() {
         const float ta = iv[i].x, tb = iv[i].y;
         const vec4 startNormal = n0[i];
         const bool onSurface = startNormal.w > 0.5;
+        gClipEntry = vec4(o + ta * d, startNormal.w);
+        gClipEntryNormal = startNormal.xyz;
         if (onSurface) {  // the surface model's lit 2D layer, before the volume steps
           const vec4 srf = clipSurfaceLayer(oTex + ta * dTex, d, startNormal.xyz);
           colour += T * srf.rgb;
