@@ -244,8 +244,14 @@ TEST(Illustration, SegmentsTakeTheirLabelTableColourAndTheLegendShowsThem) {
   const auto r = runIncise("render --scene " + (d / "scene.json").string() + " --out " + (d / "a.png").string() +
                            " --save-scene " + (d / "used.json").string() + " --legend " + (d / "legend.png").string());
   ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("segments 2, 3: coloured from the label table"), std::string::npos) << r.output;
   const LabelMap lm = loadLabelMap(phantom().labels);
   const auto liver = lm.table.at(2).rgb;
+  const Scene used = readSceneFile(d / "used.json");
+  ASSERT_EQ(used.segments.size(), 3u);
+  ASSERT_TRUE(used.segments[0].colour.has_value());
+  EXPECT_EQ(*used.segments[0].colour, glm::dvec3(liver[0], liver[1], liver[2]) / 255.0);
+  EXPECT_EQ(*used.segments[2].colour, glm::dvec3(0, 0, 1));  // given: kept
   // The legend: one swatch per styled segment in its colour, and the names drawn beside them.
   const ImageRGBA legend = readPng(d / "legend.png");
   auto hasColour = [&](glm::dvec3 c) {
