@@ -50,8 +50,7 @@ constexpr FeatureInfo kFeatures[] = {
      [](const Scene& s) {
        const ClipTechnique t = clipTechnique(s);
        return shadedClip(s, ClipSurfaceModel::Impregnation) &&
-              (t == ClipTechnique::Analytic || t == ClipTechnique::VoxelDistance ||
-                t == ClipTechnique::RayDepth);
+              (t == ClipTechnique::Analytic || t == ClipTechnique::VoxelDistance || t == ClipTechnique::RayDepth);
      }},
     {Feature::ClipSurface, "clip-surface", "INCISE_CLIP_SURFACE",
      [](const Scene& s) { return shadedClip(s, ClipSurfaceModel::Surface); }},
@@ -60,7 +59,8 @@ constexpr FeatureInfo kFeatures[] = {
      [](const Scene& s) { return !s.segments.empty() && s.smoothSegmentBoundaries; }},
     {Feature::GradientOpacity, "gradient-opacity", "INCISE_GRADIENT_OPACITY",
      [](const Scene& s) { return s.shading.enabled && s.shading.gradientOpacityModulation; }},
-    {Feature::ClipFade, "clip-fade", "INCISE_CLIP_FADE", [](const Scene& s) { return clips(s) && s.clip.fadeWidthMm > 0.0; }},
+    {Feature::ClipFade, "clip-fade", "INCISE_CLIP_FADE",
+     [](const Scene& s) { return clips(s) && s.clip.fadeWidthMm > 0.0; }},
     {Feature::ClipExplode, "clip-explode", "INCISE_CLIP_EXPLODE",
      [](const Scene& s) { return clips(s) && s.clip.exploded(); }},
 };
