@@ -43,13 +43,14 @@ constexpr FeatureInfo kFeatures[] = {
      [](const Scene& s) { return s.shading.enabled && s.shading.precomputedGradients; }},
     {Feature::ClipSkin, "skin", "INCISE_CLIP_SKIN",
      [](const Scene& s) { return shadedClip(s, ClipSurfaceModel::Skin); }},
-    // The layer needs a distance field: the shapes' combined SDF or the clip volume (the
-    // reference has none for meshes either, so there the layer is empty).
+    // The layer needs a distance: the shapes' combined SDF, the clip volume, or for clip
+    // meshes (ray-depth) the distance along the ray from the peeled boundary the ray enters
+    // through (render/reference/layer_distance.h); a binary mask has none.
     {Feature::ClipImpregnation, "impregnation", "INCISE_CLIP_IMPREGNATION",
      [](const Scene& s) {
        const ClipTechnique t = clipTechnique(s);
        return shadedClip(s, ClipSurfaceModel::Impregnation) &&
-              (t == ClipTechnique::Analytic || t == ClipTechnique::VoxelDistance);
+              (t == ClipTechnique::Analytic || t == ClipTechnique::VoxelDistance || t == ClipTechnique::RayDepth);
      }},
     {Feature::ClipSurface, "clip-surface", "INCISE_CLIP_SURFACE",
      [](const Scene& s) { return shadedClip(s, ClipSurfaceModel::Surface); }},
@@ -58,6 +59,10 @@ constexpr FeatureInfo kFeatures[] = {
      [](const Scene& s) { return !s.segments.empty() && s.smoothSegmentBoundaries; }},
     {Feature::GradientOpacity, "gradient-opacity", "INCISE_GRADIENT_OPACITY",
      [](const Scene& s) { return s.shading.enabled && s.shading.gradientOpacityModulation; }},
+    {Feature::ClipFade, "clip-fade", "INCISE_CLIP_FADE",
+     [](const Scene& s) { return clips(s) && s.clip.fadeWidthMm > 0.0; }},
+    {Feature::ClipExplode, "clip-explode", "INCISE_CLIP_EXPLODE",
+     [](const Scene& s) { return clips(s) && s.clip.exploded(); }},
 };
 }  // namespace
 

@@ -134,8 +134,16 @@ TEST(GlVariants, KeyBitsFollowTheirSceneFields) {
   s.shading.precomputedGradients = true;
   s.shading.clipSurface = ClipSurfaceModel::Impregnation;
   EXPECT_EQ(variantKeyFor(s).name(), "clip+clip-analytic+shading+gradient-texture+impregnation");
-  s.clip.technique = ClipTechnique::RayDepth;  // no distance to the clip surface: no layer
-  EXPECT_EQ(variantKeyFor(s).name(), "clip+shading+clip-depth+gradient-texture");
+  s.clip.technique = ClipTechnique::RayDepth;  // the layer measured along the ray from the peeled boundary
+  EXPECT_EQ(variantKeyFor(s).name(), "clip+shading+clip-depth+gradient-texture+impregnation");
+  s.clip.technique = ClipTechnique::VoxelBinary;  // a mask has no distance: no layer
+  EXPECT_EQ(variantKeyFor(s).name(), "clip+shading+clip-voxel-binary+gradient-texture");
+  s.clip.fadeWidthMm = 4.0;
+  s.clip.explodeOffsetMm = glm::dvec3(10, 0, 0);
+  EXPECT_EQ(variantKeyFor(s).name(), "clip+shading+clip-voxel-binary+gradient-texture+clip-fade+clip-explode");
+  EXPECT_EQ(RayRenderer::variantFor(s).name(), "clip+shading+clip-voxel-binary+gradient-texture+clip-explode");
+  s.clip.fadeWidthMm = 0.0;
+  s.clip.explodeOffsetMm = glm::dvec3(0.0);
   s.shading.clipSurface = ClipSurfaceModel::Surface;
   s.clip.objects.front().shape = ClipShape::torus(glm::dvec3(0.0), 20.0, 5.0);
   s.clip.technique = ClipTechnique::Analytic;
