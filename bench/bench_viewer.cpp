@@ -1,13 +1,18 @@
-// Interaction frame time of the viewer (`incise view`): the TotalSegmentator CT of
-// ../shared/data with a concave segment (the colon) as the cut and shading on, rendered
-// as the viewer renders while the user drags the clip object (only its pose changes per
-// frame; data, textures, meshes and programs stay resident) and once the mouse stops:
-//   preview  256x256 (the viewer's preview scale 0.5 of a 512x512 pane), step x 2
-//   full     512x512, the scene's step
-//   preview_128 / preview_64: the smaller previews the viewer falls back to when the
-//            256x256 one takes more than about 50 ms
-// Figures per frame: wall_ms (render + readback, what the window waits for, plus the
-// texture upload it does next is not included) and gpu_ms (RenderReport::frameMs).
+// Interaction frame times of the viewer (`incise view`) in a 512x512 3D pane, rendered as
+// the viewer renders (one long-lived RayRenderer: data, textures, meshes and programs stay
+// resident; a drag changes only the clip object's pose):
+//   ct        the TotalSegmentator CT of ../shared/data, the colon (label 20, concave) cut
+//             by ray-depth clipping, light and the skin clip-surface model
+//   phantom   the segmentation phantom, the liver (label 2) cut the same way
+// Benchmarks (wall time per frame, readback included):
+//   preview_<size>  the drag preview at size x size, step x 2 (the viewer upscales it),
+//                   with the pose moved 1 mm per frame; counters: peel_ms (beginFrame:
+//                   setup and depth peeling), cast_ms (ray casting and readback)
+//   full            the full-quality 512x512 frame as one call (what the viewer did before)
+//   refine          the viewer's progressive refinement: beginFrame, then 40 ms bands
+//                   (app/viewer/refine.h) with an input poll between two; to_full_ms is the
+//                   time from the mouse stopping to the last band (the viewer's 0.15 s
+//                   settling delay included), max_band_ms the longest the input waits.
 // The first render of each configuration (uploads, program builds) is done before timing.
 // Run: build/bench/incise_bench_viewer (OSMesa llvmpipe here; the window uses GLX on the
 // same llvmpipe, so the figures carry over).
@@ -22,6 +27,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "app/scene_data.h"
+#include "app/viewer/refine.h"
 #include "app/viewer/view_math.h"
 #include "render/clip/clip_resources.h"
 #include "render/gl/context.h"
@@ -30,44 +36,65 @@
 namespace incise {
 namespace {
 
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
 const std::string kCt = std::string(INCISE_SHARED_DATA) + "/totalsegmentator-ct-mr-examples/ct/example_ct.nii.gz";
 const std::string kSeg = std::string(INCISE_SHARED_DATA) + "/totalsegmentator-ct-mr-examples/ct/example_seg.nii.gz";
-constexpr int kColon = 20;
+constexpr int kColon = 20, kLiver = 2;
+constexpr int kPane = 512;
+constexpr double kSettleMs = 150.0;  // the viewer refines 0.15 s after the last input
+constexpr double kBandMs = 40.0;     // the viewer's band budget
+
+struct Case {
+  Scene scene;
+  VolumeData data;
+  ClipResources clip;
+  bool ok = false;
+};
 
 struct Fixture {
   std::unique_ptr<gl::GlContext> ctx = gl::createContext(gl::Backend::OSMesa, 16, 16);
-  Scene scene;
-  VolumeData data;
   RayRenderer renderer;
-  std::map<ClipTechnique, ClipResources> clip;
-  bool ok = false;
-  Fixture() {
-    if (!std::filesystem::exists(kCt) || !std::filesystem::exists(kSeg)) return;
-    scene.volume.path = kCt;
-    scene.volume.labelsPath = kSeg;
-    const auto t0 = std::chrono::steady_clock::now();
-    data = std::move(loadSceneData(scene).data);
-    scene.camera =
-        viewer::fitCamera(Camera::framing(data.grid.centre(), data.grid.diagonal(), 30.0, 20.0), data.grid, 1.0);
-    scene.render.width = scene.render.height = 512;
-    scene.shading.enabled = true;
-    scene.shading.lights = {Light{}};
-    scene.shading.clipSurface = ClipSurfaceModel::Skin;
-    ClipObject colon;
-    colon.labels = {kColon};
-    scene.clip.objects = {colon};
-    scene.clip.mode = ClipMode::Cut;
-    for (ClipTechnique t : {ClipTechnique::RayDepth, ClipTechnique::VoxelDistance}) {
-      Scene s = scene;
-      s.clip.technique = t;
-      const auto r0 = std::chrono::steady_clock::now();
-      clip[t] = resolveClipResources(s, data);
-      std::cout << "clip preparation (" << clipTechniqueName(t) << ", the viewer's worker thread): "
-                << std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - r0).count() << " ms\n";
+  std::map<std::string, Case> cases;
+
+  Case& get(const std::string& name) {
+    auto it = cases.find(name);
+    if (it != cases.end()) return it->second;
+    Case& c = cases[name];
+    Scene& s = c.scene;
+    int label = kLiver;
+    if (name == "ct") {
+      if (!std::filesystem::exists(kCt) || !std::filesystem::exists(kSeg)) return c;
+      s.volume.path = kCt;
+      s.volume.labelsPath = kSeg;
+      label = kColon;
+    } else {
+      s.volume.phantom = "segmentation";
     }
-    std::cout << "load: " << std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()
-              << " ms total, " << data.grid.dims.x << "x" << data.grid.dims.y << "x" << data.grid.dims.z << " voxels\n";
-    ok = true;
+    const auto t0 = Clock::now();
+    LoadedScene loaded = loadSceneData(s);
+    c.data = std::move(loaded.data);
+    s.camera =
+        viewer::fitCamera(Camera::framing(c.data.grid.centre(), c.data.grid.diagonal(), 30.0, 20.0), c.data.grid, 1.0);
+    s.render.width = s.render.height = kPane;
+    s.shading.enabled = true;
+    s.shading.lights = {Light{}};
+    s.shading.clipSurface = ClipSurfaceModel::Skin;
+    ClipObject o;
+    o.labels = {label};
+    s.clip.objects = {o};
+    s.clip.mode = ClipMode::Cut;
+    s.clip.technique = ClipTechnique::RayDepth;
+    const auto r0 = Clock::now();
+    c.clip = resolveClipResources(s, c.data, 96);
+    size_t triangles = 0;
+    for (const auto& m : c.clip.gl.meshes) triangles += m.triangles.size();
+    std::cout << name << ": " << c.data.grid.dims.x << "x" << c.data.grid.dims.y << "x" << c.data.grid.dims.z
+              << " voxels, loaded in " << msSince(t0) << " ms; clip mesh " << triangles << " triangles in "
+              << msSince(r0) << " ms (the viewer's worker thread)\n";
+    c.ok = true;
+    return c;
   }
 };
 
@@ -76,65 +103,123 @@ Fixture& fixture() {
   return f;
 }
 
-void interaction(benchmark::State& state, ClipTechnique t, bool preview, int previewSize = 256) {
+// A drag step: the clip object moves 1 mm; only its pose changes.
+void movePose(Case& c, Scene& s, int frame) {
+  const double dx = (frame % 20) - 10.0;
+  s.clip.objects[0].transform = glm::translate(glm::dmat4(1.0), glm::dvec3(dx, 0.0, 0.0));
+  c.clip.gl.poses[0] = s.clip.objects[0].transform;
+}
+
+void preview(benchmark::State& state, const std::string& name, int size) {
   Fixture& f = fixture();
-  if (!f.ok) {
+  Case& c = f.get(name);
+  if (!c.ok) {
     state.SkipWithError("the TotalSegmentator CT is not in ../shared/data");
     return;
   }
-  Scene s = f.scene;
-  s.clip.technique = t;
-  if (preview) {
-    s.render.width = s.render.height = previewSize;
-    s.render.stepMm *= 2.0;
-  }
-  ClipResources& clip = f.clip[t];
+  Scene s = c.scene;
+  s.render.width = s.render.height = size;
+  s.render.stepMm *= 2.0;
   RenderReport warm;
-  f.renderer.render(s, f.data, clip, &warm);  // uploads and the program build: before timing
-  double wall = 0.0, gpu = 0.0;
+  f.renderer.render(s, c.data, c.clip, &warm);  // uploads and the program build: before timing
+  double wall = 0.0, peel = 0.0, cast = 0.0;
   int frames = 0, layers = 0;
   for (auto _ : state) {
-    // A drag step: the clip object moves 1 mm; only its pose changes.
-    const double dx = (frames % 20) - 10.0;
-    s.clip.objects[0].transform = glm::translate(glm::dmat4(1.0), glm::dvec3(dx, 0.0, 0.0));
-    clip.gl.poses[0] = s.clip.objects[0].transform;
-    if (clip.gl.volume) clip.gl.volume->pose = s.clip.objects[0].transform;
+    movePose(c, s, frames);
     RenderReport rep;
-    const auto t0 = std::chrono::steady_clock::now();
-    const ImageRGBA img = f.renderer.render(s, f.data, clip, &rep);
+    const auto t0 = Clock::now();
+    f.renderer.beginFrame(s, c.data, c.clip);
+    const double p = msSince(t0);
+    const ImageRGBA img = f.renderer.castTile(0, 0, size, size);
+    f.renderer.endFrame(&rep);
     benchmark::DoNotOptimize(img.rgba.data());
-    wall += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    gpu += rep.frameMs;
+    const double w = msSince(t0);
+    wall += w;
+    peel += p;
+    cast += w - p;
     layers = std::max(layers, rep.peelLayers);
     ++frames;
   }
   state.counters["wall_ms"] = wall / std::max(1, frames);
-  state.counters["gpu_ms"] = gpu / std::max(1, frames);
-  state.counters["setup_ms"] = warm.setupMs;
+  state.counters["peel_ms"] = peel / std::max(1, frames);
+  state.counters["cast_ms"] = cast / std::max(1, frames);
   state.counters["peel_layers"] = layers;
-  state.counters["size"] = s.render.width;
 }
 
-BENCHMARK_CAPTURE(interaction, ray_depth_preview, ClipTechnique::RayDepth, true)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(10);
-BENCHMARK_CAPTURE(interaction, ray_depth_full, ClipTechnique::RayDepth, false)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(3);
-// The viewer lowers the preview's resolution until a preview frame takes about 50 ms
-// (down to 1/8 of the pane): what the smaller previews cost.
-BENCHMARK_CAPTURE(interaction, ray_depth_preview_128, ClipTechnique::RayDepth, true, 128)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(10);
-BENCHMARK_CAPTURE(interaction, ray_depth_preview_64, ClipTechnique::RayDepth, true, 64)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(10);
-BENCHMARK_CAPTURE(interaction, voxel_distance_preview, ClipTechnique::VoxelDistance, true)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(10);
-BENCHMARK_CAPTURE(interaction, voxel_distance_full, ClipTechnique::VoxelDistance, false)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(3);
+void full(benchmark::State& state, const std::string& name) {
+  Fixture& f = fixture();
+  Case& c = f.get(name);
+  if (!c.ok) {
+    state.SkipWithError("the TotalSegmentator CT is not in ../shared/data");
+    return;
+  }
+  Scene s = c.scene;
+  RenderReport warm;
+  f.renderer.render(s, c.data, c.clip, &warm);
+  double wall = 0.0;
+  int frames = 0, layers = 0;
+  for (auto _ : state) {
+    movePose(c, s, frames);
+    RenderReport rep;
+    const auto t0 = Clock::now();
+    const ImageRGBA img = f.renderer.render(s, c.data, c.clip, &rep);
+    benchmark::DoNotOptimize(img.rgba.data());
+    wall += msSince(t0);
+    layers = std::max(layers, rep.peelLayers);
+    ++frames;
+  }
+  state.counters["wall_ms"] = wall / std::max(1, frames);
+  state.counters["peel_layers"] = layers;
+}
+
+void refine(benchmark::State& state, const std::string& name) {
+  Fixture& f = fixture();
+  Case& c = f.get(name);
+  if (!c.ok) {
+    state.SkipWithError("the TotalSegmentator CT is not in ../shared/data");
+    return;
+  }
+  Scene s = c.scene;
+  f.renderer.render(s, c.data, c.clip);
+  double toFull = 0.0, begin = 0.0, maxBand = 0.0;
+  int frames = 0, bands = 0;
+  for (auto _ : state) {
+    movePose(c, s, frames);
+    const auto t0 = Clock::now();
+    f.renderer.beginFrame(s, c.data, c.clip);
+    begin += msSince(t0);
+    maxBand = std::max(maxBand, msSince(t0));
+    viewer::BandSchedule schedule(kPane, kBandMs);
+    while (!schedule.done()) {
+      const viewer::Band b = schedule.next();
+      const auto b0 = Clock::now();
+      const ImageRGBA tile = f.renderer.castTile(0, b.row, kPane, b.rows);
+      benchmark::DoNotOptimize(tile.rgba.data());
+      const double ms = msSince(b0);
+      schedule.finished(b, ms);
+      maxBand = std::max(maxBand, ms);
+    }
+    f.renderer.endFrame();
+    toFull += kSettleMs + msSince(t0);
+    bands += schedule.bands();
+    ++frames;
+  }
+  state.counters["to_full_ms"] = toFull / std::max(1, frames);
+  state.counters["begin_ms"] = begin / std::max(1, frames);
+  state.counters["max_band_ms"] = maxBand;
+  state.counters["bands"] = double(bands) / std::max(1, frames);
+}
+
+BENCHMARK_CAPTURE(preview, ct_64, std::string("ct"), 64)->Unit(benchmark::kMillisecond)->Iterations(10);
+BENCHMARK_CAPTURE(preview, ct_128, std::string("ct"), 128)->Unit(benchmark::kMillisecond)->Iterations(10);
+BENCHMARK_CAPTURE(preview, ct_256, std::string("ct"), 256)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK_CAPTURE(full, ct, std::string("ct"))->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK_CAPTURE(refine, ct, std::string("ct"))->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK_CAPTURE(preview, phantom_64, std::string("phantom"), 64)->Unit(benchmark::kMillisecond)->Iterations(10);
+BENCHMARK_CAPTURE(preview, phantom_128, std::string("phantom"), 128)->Unit(benchmark::kMillisecond)->Iterations(10);
+BENCHMARK_CAPTURE(preview, phantom_256, std::string("phantom"), 256)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK_CAPTURE(full, phantom, std::string("phantom"))->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK_CAPTURE(refine, phantom, std::string("phantom"))->Unit(benchmark::kMillisecond)->Iterations(2);
 
 }  // namespace
 }  // namespace incise

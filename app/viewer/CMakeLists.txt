@@ -8,6 +8,7 @@ add_library(incise_viewer
   picking.cpp
   slice_view.cpp
   view_math.cpp
+  refine.cpp
   glyph_atlas.cpp
   canvas.cpp
   window.cpp

@@ -104,12 +104,15 @@ void Canvas::draw(const std::vector<Vertex>& verts, GLenum mode, int programMode
   g.glBindVertexArray(0);
 }
 
-void Canvas::image(GLuint tex, double x, double y, double w, double h, bool topRowFirst, bool nearest) {
+void Canvas::image(GLuint tex, double x, double y, double w, double h, bool topRowFirst, bool nearest, double rowFrom,
+                   double rowTo) {
   const auto& g = gl::fn();
   g.glBindTexture(GL_TEXTURE_2D, tex);
   g.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, nearest ? GL_NEAREST : GL_LINEAR);
   g.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, nearest ? GL_NEAREST : GL_LINEAR);
-  const float v0 = topRowFirst ? 0.f : 1.f, v1 = topRowFirst ? 1.f : 0.f;
+  // Rows rowFrom..rowTo (fractions of the image from its top) fill the rectangle.
+  const float t0 = float(rowFrom), t1 = float(rowTo);
+  const float v0 = topRowFirst ? t0 : 1.f - t0, v1 = topRowFirst ? t1 : 1.f - t1;
   const float X0 = float(x), Y0 = float(y), X1 = float(x + w), Y1 = float(y + h);
   const std::vector<Vertex> q = {{X0, Y0, 0, v0, 1, 1, 1, 1}, {X1, Y0, 1, v0, 1, 1, 1, 1}, {X1, Y1, 1, v1, 1, 1, 1, 1},
                                  {X0, Y0, 0, v0, 1, 1, 1, 1}, {X1, Y1, 1, v1, 1, 1, 1, 1}, {X0, Y1, 0, v1, 1, 1, 1, 1}};

@@ -23,8 +23,10 @@ class Canvas {
   // Starts a frame on a window of width x height pixels.
   void begin(int width, int height);
   // Draws texture `tex` (RGBA) into the rectangle now; row 0 of the texture is the top
-  // of the image when `topRowFirst`. `nearest`: texel-exact when the sizes match.
-  void image(GLuint tex, double x, double y, double w, double h, bool topRowFirst, bool nearest);
+  // of the image when `topRowFirst`. `nearest`: texel-exact when the sizes match. Only the
+  // rows from `rowFrom` to `rowTo` (fractions of the image's height from its top) when given.
+  void image(GLuint tex, double x, double y, double w, double h, bool topRowFirst, bool nearest, double rowFrom = 0.0,
+             double rowTo = 1.0);
   void rect(double x, double y, double w, double h, const glm::vec4& rgba);
   void line(glm::dvec2 a, glm::dvec2 b, const glm::vec4& rgba);
   void circle(glm::dvec2 centre, double radius, const glm::vec4& rgba, int segments = 48);

@@ -5,9 +5,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include <unistd.h>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "app/scene_file.h"
+#include "io/mesh_files.h"
 
 namespace incise::viewer {
 
@@ -18,7 +21,8 @@ std::string cutJson(const CutState& c) {
   s.clip = c.clip;
   s.segments = c.segments;
   s.shading = c.shading;
-  return sceneToJson(s) + (c.keyhole ? "|keyhole " : "|") + std::to_string(c.keyholeRadiusMm);
+  return sceneToJson(s) + (c.keyhole ? "|keyhole " : "|") + (c.keyholeCone ? "cone " : "") +
+         std::to_string(c.keyholeRadiusMm);
 }
 
 uint64_t fnv1a(const std::string& s) {
@@ -94,14 +98,21 @@ Scene Document::effectiveScene() const {
   Scene s = scene_;
   if (!keyholeActive() || !keyholeProblem().empty()) return s;
   const glm::dvec3 dir = glm::normalize(*keyholeHit_ - *keyholeEye_);
-  constexpr double kHalfLength = 2000.0;  // reaches past the eye; shape fixed, only the pose moves
   ClipObject o;
-  o.shape = ClipShape::cylinder(glm::dvec3(0.0), keyholeRadius_, kHalfLength);
-  glm::dmat4 m(frameWithZ(-dir));
-  m[3] = glm::dvec4(*keyholeHit_ - dir * kHalfLength, 1.0);
-  o.transform = m;
+  ClipTechnique technique = ClipTechnique::Analytic;
+  if (keyholeCone_) {
+    o.meshPath = coneMesh_.string();
+    o.transform = keyholeConePose(*keyholeEye_, *keyholeHit_, keyholeRadius_);
+    technique = ClipTechnique::RayDepth;
+  } else {
+    constexpr double kHalfLength = 2000.0;  // reaches past the eye; shape fixed, only the pose moves
+    o.shape = ClipShape::cylinder(glm::dvec3(0.0), keyholeRadius_, kHalfLength);
+    glm::dmat4 m(frameWithZ(-dir));
+    m[3] = glm::dvec4(*keyholeHit_ - dir * kHalfLength, 1.0);
+    o.transform = m;
+  }
   if (s.clip.objects.empty()) {
-    s.clip.technique = ClipTechnique::Analytic;
+    s.clip.technique = technique;
     s.clip.mode = ClipMode::Cut;
   }
   s.clip.objects.push_back(o);
@@ -110,13 +121,58 @@ Scene Document::effectiveScene() const {
 
 std::string Document::keyholeProblem() const {
   if (!keyhole_) return "";
+  if (keyholeCone_ && coneMesh_.empty()) return "the keyhole cone has no mesh file (it could not be written)";
   const ClipSettings& c = scene_.clip;
   if (c.objects.empty()) return "";
   if (c.mode != ClipMode::Cut || c.combine != ClipCombine::Union)
     return "the keyhole cuts: switch the clip object to cut (V) to combine them";
-  if (c.technique == ClipTechnique::Analytic || c.technique == ClipTechnique::RayDepth) return "";
-  return std::string("the keyhole needs analytic or ray-depth clipping, not ") + clipTechniqueName(c.technique) +
-         " (T switches)";
+  if (c.technique == ClipTechnique::RayDepth || (!keyholeCone_ && c.technique == ClipTechnique::Analytic)) return "";
+  return std::string(keyholeCone_ ? "the keyhole cone needs ray-depth clipping, not "
+                                  : "the keyhole needs analytic or ray-depth clipping, not ") +
+         clipTechniqueName(c.technique) + " (T switches)";
+}
+
+TriangleMesh keyholeConeMesh(int segments) {
+  segments = std::max(8, segments);
+  TriangleMesh m;
+  m.vertices.push_back({0.0, 0.0, 0.0});  // apex
+  m.vertices.push_back({0.0, 0.0, 1.0});  // base centre
+  for (int i = 0; i < segments; ++i) {
+    const double a = 2.0 * 3.14159265358979323846 * i / segments;
+    m.vertices.push_back({std::cos(a), std::sin(a), 1.0});
+  }
+  for (int i = 0; i < segments; ++i) {
+    const uint32_t p = uint32_t(2 + i), q = uint32_t(2 + (i + 1) % segments);
+    m.triangles.push_back({0, q, p});  // side: normal away from the axis
+    m.triangles.push_back({1, p, q});  // base: normal +z
+  }
+  return m;
+}
+
+std::filesystem::path writeKeyholeConeMesh(const std::filesystem::path& directory) {
+  const std::filesystem::path path = directory / "keyhole-cone.obj";
+  if (std::filesystem::exists(path)) return path;
+  std::filesystem::create_directories(directory);
+  const std::filesystem::path tmp = directory / ("keyhole-cone.tmp" + std::to_string(::getpid()) + ".obj");
+  writeMeshFile(tmp, keyholeConeMesh());
+  std::filesystem::rename(tmp, path);
+  return path;
+}
+
+glm::dmat4 keyholeConePose(const glm::dvec3& eye, const glm::dvec3& hit, double radiusMm) {
+  const glm::dvec3 axis = hit - eye;
+  const double toHit = std::max(1e-6, glm::length(axis));
+  const glm::dvec3 dir = axis / toHit;
+  // The apex sits a twentieth of the way behind the eye, so the eye is strictly inside the
+  // cone (seen from the apex itself every side face would be edge-on).
+  const double back = 0.05 * toHit, length = toHit + back;
+  const glm::dmat3 f = frameWithZ(dir);
+  glm::dmat4 m(1.0);
+  m[0] = glm::dvec4(f[0] * radiusMm, 0.0);
+  m[1] = glm::dvec4(f[1] * radiusMm, 0.0);
+  m[2] = glm::dvec4(f[2] * length, 0.0);
+  m[3] = glm::dvec4(eye - back * dir, 1.0);
+  return m;
 }
 
 void Document::setKeyholeRay(const glm::dvec3& eye, const glm::dvec3& hit) {
@@ -132,6 +188,7 @@ CutState Document::cutState() const {
   c.shading = scene_.shading;
   c.keyhole = keyhole_;
   c.keyholeRadiusMm = keyholeRadius_;
+  c.keyholeCone = keyholeCone_;
   return c;
 }
 
@@ -141,6 +198,7 @@ void Document::setCutState(const CutState& c) {
   scene_.shading = c.shading;
   keyhole_ = c.keyhole;
   keyholeRadius_ = c.keyholeRadiusMm;
+  keyholeCone_ = c.keyholeCone;
   ++revision_;
 }
 

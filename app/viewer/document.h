@@ -4,13 +4,14 @@
 // the per-case autosave that restores placed cuts when the case is opened again.
 //
 // What the user edits is `scene()`; what is rendered and saved is `effectiveScene()`:
-// the same scene plus the keyhole cylinder while the keyhole is on.
+// the same scene plus the keyhole (a cylinder, or a cone from the eye) while it is on.
 #include <filesystem>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "io/triangle_mesh.h"
 #include "render/scene.h"
 #include "render/volume_data.h"
 
@@ -23,6 +24,7 @@ struct CutState {
   Shading shading;
   bool keyhole = false;
   double keyholeRadiusMm = 15.0;
+  bool keyholeCone = false;  // a cone from the eye (else a view-aligned cylinder)
 };
 // Same content (compared through the scene file's JSON form).
 bool sameCut(const CutState& a, const CutState& b);
@@ -62,13 +64,18 @@ class Document {
   // Cut edits (clip, segments, shading, keyhole) between beginEdit and commitEdit.
   Scene& cut() { return scene_; }
   Scene effectiveScene() const;
-  // The keyhole's clip object for a view ray through world point `hit`, or nothing.
+  // The keyhole's clip object for a view ray from `eye` to world point `hit`, where it ends.
+  // The cylinder (analytic or ray-depth clipping) has the keyhole radius along its length;
+  // the cone (ray-depth clipping: a mesh, the file setKeyholeConeMesh names) has its apex
+  // at the eye and the keyhole radius at `hit`. Either one moves by its pose alone.
   void setKeyholeRay(const glm::dvec3& eye, const glm::dvec3& hit);
+  void setKeyholeConeMesh(const std::filesystem::path& path) { coneMesh_ = path; }
   bool keyholeActive() const { return keyhole_ && keyholeHit_.has_value(); }
   std::string keyholeProblem() const;  // why the keyhole is not drawn ("" when it is)
 
   CutState cutState() const;
   bool& keyhole() { return keyhole_; }
+  bool& keyholeCone() { return keyholeCone_; }
   double& keyholeRadiusMm() { return keyholeRadius_; }
   // One undoable edit: beginEdit() before changing cut(), commitEdit() after; a drag
   // begins at press and commits at release (intermediate poses bump the revision).
@@ -112,14 +119,24 @@ class Document {
  private:
   void setCutState(const CutState& s);
   Scene scene_;
-  bool keyhole_ = false;
+  bool keyhole_ = false, keyholeCone_ = false;
   double keyholeRadius_ = 15.0;
+  std::filesystem::path coneMesh_;
   std::optional<glm::dvec3> keyholeEye_, keyholeHit_;
   std::optional<CutState> before_;
   EditHistory history_;
   uint64_t revision_ = 0;
   mutable std::map<std::vector<int>, glm::dvec3> centroidCache_;
 };
+
+// The keyhole cone in its own frame: apex at the origin, axis +z, radius 1 at z = 1, closed
+// by its base, outward-oriented (counter-clockwise seen from outside), `segments` around.
+TriangleMesh keyholeConeMesh(int segments = 64);
+// Writes it (OBJ, atomically) to <directory>/keyhole-cone.obj unless that file is there;
+// returns the path. Throws on a file that cannot be written.
+std::filesystem::path writeKeyholeConeMesh(const std::filesystem::path& directory);
+// The cone's pose for a keyhole from `eye` to `hit` with `radiusMm` at `hit`.
+glm::dmat4 keyholeConePose(const glm::dvec3& eye, const glm::dvec3& hit, double radiusMm);
 
 // Centroid (world mm) of the voxels with one of `labels`; the grid centre when none.
 glm::dvec3 segmentCentroid(const VolumeData& data, const std::vector<int>& labels);

@@ -81,6 +81,8 @@ const char* typeName(EventType t) {
       return "scroll";
     case EventType::WaitIdle:
       return "wait_idle";
+    case EventType::WaitRefining:
+      return "wait_refining";
   }
   return "?";
 }
@@ -150,8 +152,11 @@ EventLog parseEventLog(const std::string& text, const std::string& fileName) {
       ev.type = EventType::Scroll;
     else if (type == "wait_idle")
       ev.type = EventType::WaitIdle;
+    else if (type == "wait_refining")
+      ev.type = EventType::WaitRefining;
     else
-      throw InputError(fileName, at + ".type", "expected key, button, cursor, scroll or wait_idle, got '" + type + "'");
+      throw InputError(fileName, at + ".type",
+                       "expected key, button, cursor, scroll, wait_idle or wait_refining, got '" + type + "'");
     ev.x = number("x", 0.0);
     ev.y = number("y", 0.0);
     ev.dx = number("dx", 0.0);

@@ -15,14 +15,15 @@
 // x, y: window pixels, y = 0 at the top; key: a GLFW key name ("A".."Z", "0".."9",
 // "F1".."F12", "ESCAPE", "TAB", "SPACE", "DELETE", "LEFT_BRACKET", ...) or its GLFW code;
 // "wait_idle": the replay waits until clip geometry is ready and a full-quality frame is
-// on screen before the next event.
+// on screen before the next event; "wait_refining": until a full-quality frame is partly
+// drawn (some of its bands cast, not all), so the next events arrive during refinement.
 #include <filesystem>
 #include <string>
 #include <vector>
 
 namespace incise::viewer {
 
-enum class EventType { Key, Button, Cursor, Scroll, WaitIdle };
+enum class EventType { Key, Button, Cursor, Scroll, WaitIdle, WaitRefining };
 
 struct InputEvent {
   double t = 0.0;

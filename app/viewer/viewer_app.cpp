@@ -23,6 +23,7 @@
 #include "app/viewer/document.h"
 #include "app/viewer/events.h"
 #include "app/viewer/picking.h"
+#include "app/viewer/refine.h"
 #include "app/viewer/slice_view.h"
 #include "app/viewer/view_math.h"
 #include "app/viewer/window.h"
@@ -80,7 +81,7 @@ const char* kHelp[] = {
     "   G ghost / show the selection   H cut away / show the selection",
     "Clip objects   C selection cuts   V probe / cut   N new shape (sphere, box, plane, cylinder)",
     "   M the --mesh file   Delete remove   Space next object   T / shift+T technique",
-    "   K keyhole (follows the mouse)   - / = keyhole radius",
+    "   K keyhole: cylinder, cone, off (follows the mouse)   - / = keyhole radius",
     "   E exploded offset   D fade width",
     "Shading   L light   clip surface: J skin, I impregnation, U surface (again: none)",
     "   [ / ] layer thickness   A surface mark",
@@ -118,7 +119,10 @@ class ViewerApp final : public InputSink {
   void layout();
   Scene renderScene() const;  // the effective scene plus the hover highlight
   void render3d(Quality q);
-  void renderWarmup();
+  Scene posedScene(bool& ready);  // renderScene() with the clip geometry it can draw now
+  bool refineStep();              // one band of the full-quality frame; false: not refinable
+  void cancelRefinement();
+  void prepareVariants();
   void drawFrame();
   void drawOverlay();
   void drawHandles();
@@ -178,9 +182,22 @@ class ViewerApp final : public InputSink {
   RenderReport report_;
   double renderMs_ = 0.0, frameMs_ = 0.0;
   std::string renderError_;
-  std::set<VariantKey> warmed_;
   std::vector<Scene> warmQueue_;
   bool warmPlanned_ = false;
+  // The full-quality frame being refined band by band (RayRenderer::beginFrame .. endFrame),
+  // drawn over the upscaled preview; any edit abandons it.
+  struct Refinement {
+    std::optional<BandSchedule> bands;
+    uint64_t revision = 0;
+    std::shared_ptr<ClipResources> clip;  // alive until the frame ends
+    std::shared_ptr<const VolumeData> data;
+    int width = 0, height = 0;
+    double castMs = 0.0;
+  } refine_;
+  gl::Texture fullTex_;  // the bands cast so far
+  Clock::time_point lastEdit_ = Clock::now();
+  uint64_t seenRevision_ = ~0ull;
+  int refinementsCancelled_ = 0;
 
   Rect pane3d_, paneSlice_, paneList_, status_;
   int fbW_ = 0, fbH_ = 0;
@@ -212,7 +229,7 @@ class ViewerApp final : public InputSink {
   EventLog replay_;
   size_t replayNext_ = 0;
   double replayClock_ = 0.0;
-  bool replayWaiting_ = false, replayDone_ = false, ready_ = false;
+  bool replayWaiting_ = false, replayWaitingRefine_ = false, replayDone_ = false, ready_ = false;
   Clock::time_point readyAt_;
   int screenshotsPending_ = 0, screenshotCount_ = 0;
   std::vector<std::string> pendingNames_;
@@ -228,6 +245,7 @@ ViewerApp::~ViewerApp() {
   clipJob_.join();
   if (window_) {
     window_->makeCurrent();
+    refine_ = Refinement{};
     ray_.reset();
     slice_.reset();
     viewTex_.reset();
@@ -477,21 +495,27 @@ bool chooseRay(const Scene& s) {
   return ray;
 }
 
-void ViewerApp::render3d(Quality q) {
+Scene ViewerApp::posedScene(bool& ready) {
   Scene s = renderScene();
   requestClip(s);
-  const bool ready = clipReady(s);
+  ready = clipReady(s);
   if (!ready) {
     // Until the new geometry is ready, draw the last resolved clip (moved to the new poses
     // where the objects still match).
-    if (!clip_) return;
-    ClipSettings c = clipResolvedFor_;
-    s.clip = c;
+    if (clip_) s.clip = clipResolvedFor_;
   } else {
+    // Moving a clip object changes only its pose: the uploaded meshes / volume stay.
     for (size_t i = 0; i < clip_->gl.poses.size() && i < s.clip.objects.size(); ++i)
       clip_->gl.poses[i] = s.clip.objects[i].transform;
     if (clip_->gl.volume && s.clip.objects.size() == 1) clip_->gl.volume->pose = s.clip.objects[0].transform;
   }
+  return s;
+}
+
+void ViewerApp::render3d(Quality q) {
+  bool ready = false;
+  Scene s = posedScene(ready);
+  if (!clip_) return;
   if (q == Quality::Preview) {
     s.render.width = std::max(8, int(std::lround(s.render.width * previewScale_)));
     s.render.height = std::max(8, int(std::lround(s.render.height * previewScale_)));
@@ -513,7 +537,10 @@ void ViewerApp::render3d(Quality q) {
     g.glBindFramebuffer(GL_FRAMEBUFFER, 0);
     if (!viewTex_) viewTex_ = gl::Texture::create();
     g.glBindTexture(GL_TEXTURE_2D, viewTex_.id());
-    g.glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, img.width, img.height, 0, GL_RGBA, GL_FLOAT, img.rgba.data());
+    if (viewW_ == img.width && viewH_ == img.height)
+      g.glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, img.width, img.height, GL_RGBA, GL_FLOAT, img.rgba.data());
+    else
+      g.glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, img.width, img.height, 0, GL_RGBA, GL_FLOAT, img.rgba.data());
     g.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     g.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     viewW_ = img.width;
@@ -535,13 +562,98 @@ void ViewerApp::render3d(Quality q) {
     else if (renderMs_ < 30.0)
       previewScale_ = std::min(opt_.previewScale, previewScale_ * 1.15);
   }
-  shownQuality_ = ready ? q : Quality::Preview;  // a stale clip is never "full quality"
+  // A stale clip is never "full quality"; a refused scene shows its error, nothing to refine.
+  shownQuality_ = !renderError_.empty() ? Quality::Full : ready ? q : Quality::Preview;
   shownRevision_ = doc_.revision();
 }
 
-void ViewerApp::renderWarmup() {
-  // Shader variants the scene can switch to with one key, compiled at an idle moment with
-  // an 8x8 image (Mesa compiles a new variant in tens of milliseconds: not mid-drag).
+void ViewerApp::cancelRefinement() {
+  if (!refine_.bands) return;
+  ++refinementsCancelled_;
+  std::cout << "refinement cancelled at row " << refine_.bands->rowsDone() << " of " << refine_.height << " by an edit"
+            << std::endl;
+  refine_ = Refinement{};
+}
+
+bool ViewerApp::refineStep() {
+  const auto t0 = Clock::now();
+  const auto& g = gl::fn();
+  if (!refine_.bands) {
+    bool ready = false;
+    const Scene s = posedScene(ready);
+    if (!ready || !clip_) return true;  // the clip geometry is being prepared: the preview stays
+    if (!chooseRay(s)) return false;    // the slice renderer draws in one call
+    if (!ray_) ray_ = std::make_unique<RayRenderer>();
+    try {
+      ray_->beginFrame(s, *data_, *clip_);  // uploads and depth peeling at full size
+    } catch (const std::exception& e) {
+      window_->makeCurrent();
+      g.glBindFramebuffer(GL_FRAMEBUFFER, 0);
+      if (renderError_ != e.what()) message(std::string("cannot render this scene: ") + e.what(), true);
+      renderError_ = e.what();
+      shownQuality_ = Quality::Full;
+      shownRevision_ = doc_.revision();
+      return true;
+    }
+    refine_.bands.emplace(s.render.height, 40.0);
+    refine_.revision = doc_.revision();
+    refine_.clip = clip_;
+    refine_.data = data_;
+    refine_.width = s.render.width;
+    refine_.height = s.render.height;
+    refine_.castMs = seconds(t0, Clock::now()) * 1000.0;
+    window_->makeCurrent();
+    g.glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    if (!fullTex_) fullTex_ = gl::Texture::create();
+    g.glBindTexture(GL_TEXTURE_2D, fullTex_.id());
+    g.glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, refine_.width, refine_.height, 0, GL_RGBA, GL_FLOAT, nullptr);
+    g.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    g.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    return true;  // input is polled before the first band
+  }
+  const Band b = refine_.bands->next();
+  ImageRGBA band;
+  try {
+    band = ray_->castTile(0, b.row, refine_.width, b.rows);
+  } catch (const std::exception& e) {
+    window_->makeCurrent();
+    message(std::string("cannot render this scene: ") + e.what(), true);
+    renderError_ = e.what();
+    refine_ = Refinement{};
+    shownQuality_ = Quality::Full;
+    return true;
+  }
+  const double ms = seconds(t0, Clock::now()) * 1000.0;
+  refine_.bands->finished(b, ms);
+  refine_.castMs += ms;
+  window_->makeCurrent();
+  g.glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  g.glBindTexture(GL_TEXTURE_2D, fullTex_.id());
+  g.glTexSubImage2D(GL_TEXTURE_2D, 0, 0, b.row, band.width, band.height, GL_RGBA, GL_FLOAT, band.rgba.data());
+  if (!refine_.bands->done()) return true;
+  RenderReport rep;
+  ray_->endFrame(&rep);
+  window_->makeCurrent();
+  g.glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  std::swap(viewTex_, fullTex_);
+  viewW_ = refine_.width;
+  viewH_ = refine_.height;
+  report_ = rep;
+  renderError_.clear();
+  renderMs_ = refine_.castMs;
+  shownQuality_ = Quality::Full;
+  shownRevision_ = refine_.revision;
+  std::cout << "full quality " << refine_.width << "x" << refine_.height << " in " << refine_.bands->bands()
+            << " bands, " << std::lround(refine_.castMs) << " ms of rendering, "
+            << std::lround(seconds(lastInput_, Clock::now()) * 1000.0) << " ms after the last input" << std::endl;
+  refine_ = Refinement{};
+  return true;
+}
+
+void ViewerApp::prepareVariants() {
+  // The shader variants the scene can switch to with one key (light, each clip-surface
+  // model, the mark, the tagging variant, the other clip techniques), compiled ahead at idle
+  // moments, one per moment (RayRenderer::prepare), so no key or drag waits for a compile.
   if (!ray_ || !clip_) return;
   if (!warmPlanned_) {
     warmPlanned_ = true;
@@ -549,8 +661,10 @@ void ViewerApp::renderWarmup() {
     const Scene base = renderScene();
     if (!chooseRay(base) || !clipReady(base)) return;
     auto add = [&](Scene s) {
-      s.render.width = s.render.height = 8;
-      warmQueue_.push_back(std::move(s));
+      // At the preview's size: the depth peel of the draw is cheap there.
+      s.render.width = std::max(8, int(std::lround(s.render.width * previewScale_)));
+      s.render.height = std::max(8, int(std::lround(s.render.height * previewScale_)));
+      if (!ray_->prepared(s, *data_)) warmQueue_.push_back(std::move(s));
     };
     for (bool light : {true, false})
       for (ClipSurfaceModel m : {ClipSurfaceModel::None, ClipSurfaceModel::Skin, ClipSurfaceModel::Impregnation,
@@ -574,22 +688,25 @@ void ViewerApp::renderWarmup() {
       tagged.segments.push_back(st);
       add(tagged);
     }
-  }
-  while (!warmQueue_.empty()) {
-    Scene s = std::move(warmQueue_.back());
-    warmQueue_.pop_back();
-    const VariantKey key = RayRenderer::variantFor(s, data_.get());
-    if (warmed_.count(key)) continue;
-    warmed_.insert(key);
-    try {
-      ray_->render(s, *data_, *clip_, nullptr);
-    } catch (const std::exception&) {
-      // a combination the renderer refuses: the warning comes when the user picks it
+    // The technique switch (T): its program is linked ahead; the driver's draw-time compile
+    // follows once that technique's clip geometry is prepared.
+    for (ClipTechnique t : doc_.techniquesFor()) {
+      if (t == base.clip.technique || !RayRenderer::rendersTechnique(t)) continue;
+      Scene s = base;
+      s.clip.technique = t;
+      add(s);
     }
-    window_->makeCurrent();
-    gl::fn().glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    return;  // one per idle moment
   }
+  if (warmQueue_.empty()) return;
+  Scene s = std::move(warmQueue_.back());
+  warmQueue_.pop_back();
+  try {
+    ray_->prepare({s}, *data_, *clip_);
+  } catch (const std::exception& e) {
+    message(std::string("shader variant not prepared: ") + e.what(), true);
+  }
+  window_->makeCurrent();
+  gl::fn().glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
 Rect sliceRect(const Rect& pane, const SliceImage& img);
@@ -648,6 +765,12 @@ void ViewerApp::drawFrame() {
   if (viewTex_) {
     const bool exact = viewW_ == pane3d_.w && viewH_ == pane3d_.h;
     canvas_->image(viewTex_.id(), pane3d_.x, pane3d_.y, pane3d_.w, pane3d_.h, true, exact);
+  }
+  if (refine_.bands && refine_.bands->rowsDone() > 0 && refine_.width == pane3d_.w && refine_.height == pane3d_.h) {
+    // The full-quality rows cast so far, over the upscaled preview.
+    const int rows = refine_.bands->rowsDone();
+    canvas_->image(fullTex_.id(), pane3d_.x, pane3d_.y, pane3d_.w, rows, true, true, 0.0,
+                   double(rows) / refine_.height);
   }
   capturePending();
   if (sliceTex_) {
@@ -890,7 +1013,7 @@ void ViewerApp::drawOverlay() {
     st << ", " << m[int(s.shading.clipSurface)] << " " << s.shading.layerThicknessMm << " mm";
   }
   if (s.shading.markClipSurface) st << ", mark";
-  if (doc_.keyhole()) st << "  |  keyhole " << doc_.keyholeRadiusMm() << " mm";
+  if (doc_.keyhole()) st << "  |  keyhole " << (doc_.keyholeCone() ? "cone " : "") << doc_.keyholeRadiusMm() << " mm";
   if (s.clip.exploded()) st << "  |  exploded";
   if (s.clip.fadeWidthMm > 0) st << "  |  fade " << s.clip.fadeWidthMm << " mm";
   const double y1 = status_.y + c.ascender() + 3, y2 = y1 + c.lineHeight() + 2;
@@ -964,6 +1087,13 @@ void ViewerApp::feedReplay(double dt) {
     if (!idle() || screenshotsPending_ > 0) return;
     replayWaiting_ = false;
   }
+  if (replayWaitingRefine_) {
+    // Some bands of a full-quality frame cast, not all: the next events land mid-frame.
+    const bool midFrame = refine_.bands && refine_.bands->rowsDone() > 0 && !refine_.bands->done();
+    if (!midFrame && !idle()) return;
+    if (!midFrame) message("wait_refining: the full-quality frame was not seen in progress", true);
+    replayWaitingRefine_ = false;
+  }
   replayClock_ += dt;
   while (replayNext_ < replay_.events.size() && replay_.events[replayNext_].t <= replayClock_) {
     const InputEvent& e = replay_.events[replayNext_++];
@@ -985,6 +1115,10 @@ void ViewerApp::feedReplay(double dt) {
         break;
       case EventType::WaitIdle:
         replayWaiting_ = true;
+        replayClock_ = std::max(replayClock_, e.t);
+        return;
+      case EventType::WaitRefining:
+        replayWaitingRefine_ = true;
         replayClock_ = std::max(replayClock_, e.t);
         return;
     }
@@ -1275,8 +1409,29 @@ void ViewerApp::onKey(int key, int action, int mods) {
         cycleTechnique(shift ? -1 : 1);
         break;
       case GLFW_KEY_K:
-        doc_.edit([&] { doc_.keyhole() = !doc_.keyhole(); });
-        message(doc_.keyhole() ? "keyhole on: it follows the mouse" : "keyhole off");
+        // off -> cylinder -> cone -> off
+        if (doc_.keyhole() && !doc_.keyholeCone()) {
+          try {
+            // The cone is a mesh (ray-depth clipping): a file, so saved scenes render it too.
+            doc_.setKeyholeConeMesh(writeKeyholeConeMesh(opt_.stateDir.empty() ? autosaveDirectory() : opt_.stateDir));
+          } catch (const std::exception& e) {
+            message(std::string("keyhole cone: ") + e.what(), true);
+          }
+        }
+        doc_.edit([&] {
+          if (!doc_.keyhole()) {
+            doc_.keyhole() = true;
+            doc_.keyholeCone() = false;
+          } else if (!doc_.keyholeCone()) {
+            doc_.keyholeCone() = true;
+          } else {
+            doc_.keyhole() = false;
+            doc_.keyholeCone() = false;
+          }
+        });
+        message(!doc_.keyhole()      ? "keyhole off"
+                : doc_.keyholeCone() ? "keyhole: a cone from the eye, it follows the mouse (ray-depth clipping)"
+                                     : "keyhole: a view-aligned cylinder, it follows the mouse");
         break;
       case GLFW_KEY_EQUAL:
       case GLFW_KEY_KP_ADD:
@@ -1580,12 +1735,22 @@ int ViewerApp::run() {
       pollClip();
       layout();
       if (data_) {
-        const double sinceInput = seconds(lastInput_, Clock::now());
-        const bool interacting = drag_ != Drag::None || sinceInput < 0.15;
-        if (shownRevision_ != doc_.revision() || (shownQuality_ != Quality::Full && !interacting)) {
-          render3d(interacting ? Quality::Preview : Quality::Full);
-        } else if (!interacting && sinceInput > 0.3 && !clipJob_.running()) {
-          renderWarmup();
+        const auto now = Clock::now();
+        if (doc_.revision() != seenRevision_) {
+          seenRevision_ = doc_.revision();
+          lastEdit_ = now;
+        }
+        // An edit abandons the full-quality frame in progress and is drawn as a preview; the
+        // refinement starts 0.15 s after the last edit (hovering alone does not hold it up)
+        // and casts one band per pass of this loop, so input is handled between two bands.
+        const bool settling = drag_ != Drag::None || seconds(lastEdit_, now) < 0.15;
+        if (refine_.bands && refine_.revision != doc_.revision()) cancelRefinement();
+        if (shownRevision_ != doc_.revision()) {
+          render3d(Quality::Preview);
+        } else if (shownQuality_ != Quality::Full && !settling) {
+          if (!refineStep()) render3d(Quality::Full);
+        } else if (!settling && seconds(lastInput_, now) > 0.3 && !clipJob_.running()) {
+          prepareVariants();
         }
         if (!ready_ && shownQuality_ == Quality::Full && !clipJob_.running()) {
           ready_ = true;

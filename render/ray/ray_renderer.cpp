@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -137,6 +139,19 @@ struct RayRenderer::Impl {
   bool skipEmpty = true;
   int compact = -1;  // -1: automatic (large volumes only), 0 off, 1 on
 
+  // The frame being drawn (beginFrame .. endFrame).
+  struct Pending {
+    Scene scene;
+    const VolumeData* data = nullptr;
+    const ClipResources* clip = nullptr;
+    VariantKey key;
+    const gl::Program* program = nullptr;
+    std::vector<ray::RayPart*> parts;
+    double setupMs = 0.0, frameMs = 0.0;
+    long nonFinite = 0;
+  };
+  std::optional<Pending> pending;
+
   ray::RayPart* part(const ray::RayTechnique* t) {
     if (!t->make) return nullptr;
     auto& slot = parts[t];
@@ -148,6 +163,49 @@ struct RayRenderer::Impl {
     auto it = programs.find(key);
     if (it == programs.end()) it = programs.emplace(key, gl::Program::build(programDesc(key))).first;
     return it->second;
+  }
+
+  // Uploads what `scene` needs (volume, transfer function, labels, occupancy) and returns
+  // the active parts of `key`.
+  std::vector<ray::RayPart*> setUp(const Scene& scene, const VolumeData& data, VariantKey key) {
+    textures.update(data, scene.tf, key.has(Feature::Tagging),
+                    compact == 1 || (compact < 0 && data.grid.voxelCount() >= kNativeTexturesFromVoxels));
+    if (skipEmpty) {
+      // Empty-space skipping for every transfer function the frame classifies with.
+      std::vector<const TransferFunction*> tfs = {&scene.tf};
+      if (key.has(Feature::Tagging))
+        for (const auto& st : scene.segments)
+          if (st.tf) tfs.push_back(&*st.tf);
+      textures.updateOccupancy(data, tfs);
+    }
+    uploadBlock(rayUbo, block::RayParams, rayParams(scene, data, textures, skipEmpty));
+    std::vector<ray::RayPart*> active;
+    for (const ray::RayTechnique* t : ray::activeTechniques(key))
+      if (ray::RayPart* p = part(t)) active.push_back(p);
+    return active;
+  }
+
+  // Everything bound, then one draw over the target's `scissor` (x, y, w, h in GL's
+  // bottom-up pixels); the depth layers are built by prepare() first.
+  void draw(const gl::Program& prog, const std::vector<ray::RayPart*>& active, const ray::Frame& frame,
+            const int scissor[4]) {
+    const auto& g = gl::fn();
+    prog.use();
+    for (ray::RayPart* p : active) p->bind(frame);
+    bindTexture(unit::Volume, GL_TEXTURE_3D, textures.volume());
+    bindTexture(unit::Transfer, GL_TEXTURE_1D, textures.transfer());
+    bindTexture(unit::Occupancy, GL_TEXTURE_3D, textures.occupancy());
+    gl::ScopedFramebuffer bindTarget(target.fbo.id());
+    gl::ScopedViewport viewport(0, 0, target.width, target.height);
+    gl::ScopedEnable noDepth(GL_DEPTH_TEST, false);
+    gl::ScopedEnable noBlend(GL_BLEND, false);
+    gl::ScopedEnable noCull(GL_CULL_FACE, false);
+    gl::ScopedEnable scissorTest(GL_SCISSOR_TEST, true);
+    g.glScissor(scissor[0], scissor[1], scissor[2], scissor[3]);
+    g.glBindVertexArray(emptyVao.id());
+    g.glDrawArrays(GL_TRIANGLES, 0, 3);
+    g.glBindVertexArray(0);
+    g.glUseProgram(0);
   }
 };
 
@@ -217,57 +275,37 @@ ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, Render
 
 ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, const ClipResources& clip,
                               RenderReport* report) {
+  beginFrame(scene, data, clip);
+  ImageRGBA img = castTile(0, 0, scene.render.width, scene.render.height);
+  endFrame(report);
+  return img;
+}
+
+bool RayRenderer::frameInProgress() const { return impl_->pending.has_value(); }
+
+void RayRenderer::beginFrame(const Scene& scene, const VolumeData& data, const ClipResources& clip) {
+  Impl& im = *impl_;
+  im.pending.reset();
   const auto setupStart = Clock::now();
   checkSupported(scene, data, clip);
   const VariantKey key = variantFor(scene, &data);
-  Impl& im = *impl_;
   const auto& g = gl::fn();
   const gl::Program& prog = im.program(key);
-  im.textures.update(data, scene.tf, key.has(Feature::Tagging),
-                     im.compact == 1 || (im.compact < 0 && data.grid.voxelCount() >= kNativeTexturesFromVoxels));
-  if (im.skipEmpty) {
-    // Empty-space skipping for every transfer function the frame classifies with.
-    std::vector<const TransferFunction*> tfs = {&scene.tf};
-    if (key.has(Feature::Tagging))
-      for (const auto& st : scene.segments)
-        if (st.tf) tfs.push_back(&*st.tf);
-    im.textures.updateOccupancy(data, tfs);
-  }
+  const std::vector<ray::RayPart*> parts = im.setUp(scene, data, key);
   const int w = scene.render.width, h = scene.render.height;
   if (!im.target.fbo || im.target.width != w || im.target.height != h) im.target = gl::makeColorTarget(w, h);
-  uploadBlock(im.rayUbo, block::RayParams, rayParams(scene, data, im.textures, im.skipEmpty));
   const ray::Frame frame{scene, data, clip, key, prog, w, h, im.textures};
-  std::vector<ray::RayPart*> parts;
-  for (const ray::RayTechnique* t : ray::activeTechniques(key))
-    if (ray::RayPart* p = im.part(t)) parts.push_back(p);
   gl::checkGlError("ray caster setup (variant " + key.name() + ")");
-
-  // Everything bound, then one draw; `vw` x `vh` is the viewport. Depth layers are built
-  // by the caller first (they need the full viewport).
-  auto draw = [&](int vw, int vh) {
-    prog.use();
-    for (ray::RayPart* p : parts) p->bind(frame);
-    bindTexture(unit::Volume, GL_TEXTURE_3D, im.textures.volume());
-    bindTexture(unit::Transfer, GL_TEXTURE_1D, im.textures.transfer());
-    bindTexture(unit::Occupancy, GL_TEXTURE_3D, im.textures.occupancy());
-    gl::ScopedFramebuffer bindTarget(im.target.fbo.id());
-    gl::ScopedViewport viewport(0, 0, vw, vh);
-    gl::ScopedEnable noDepth(GL_DEPTH_TEST, false);
-    gl::ScopedEnable noBlend(GL_BLEND, false);
-    gl::ScopedEnable noCull(GL_CULL_FACE, false);
-    g.glBindVertexArray(im.emptyVao.id());
-    g.glDrawArrays(GL_TRIANGLES, 0, 3);
-    g.glBindVertexArray(0);
-    g.glUseProgram(0);
-  };
   if (im.warmed.insert(key).second) {
     // Drivers (llvmpipe) compile a program's machine code at its first draw, which can
     // take seconds: a one-pixel draw moves that into the setup time.
     for (ray::RayPart* p : parts) p->prepare(frame);
-    draw(1, 1);
+    const int onePixel[4] = {0, 0, 1, 1};
+    im.draw(prog, parts, frame, onePixel);
     g.glFinish();
   }
-  const double setupMs = msSince(setupStart);
+  Impl::Pending pend;
+  pend.setupMs = msSince(setupStart);
 
   g.glFinish();  // GL_TIME_ELAPSED reads far too low on llvmpipe: time with the CPU clock
   const auto frameStart = Clock::now();
@@ -275,48 +313,144 @@ ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, const 
   const GLuint zero = 0;
   g.glBindBuffer(GL_ATOMIC_COUNTER_BUFFER, im.overflowCounter.id());
   g.glBufferData(GL_ATOMIC_COUNTER_BUFFER, sizeof(GLuint), &zero, GL_DYNAMIC_READ);
-  g.glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, block::RayIntervalOverflow, im.overflowCounter.id());
-  draw(w, h);
+  g.glBindBuffer(GL_ATOMIC_COUNTER_BUFFER, 0);
   g.glFinish();
-  const double frameMs = msSince(frameStart);
-  gl::checkGlError("ray casting " + std::to_string(w) + "x" + std::to_string(h) + " (variant " + key.name() + ")");
-  ImageRGBA img = gl::readColor(im.target);
+  pend.frameMs = msSince(frameStart);
+  pend.scene = scene;
+  pend.data = &data;
+  pend.clip = &clip;
+  pend.key = key;
+  pend.program = &prog;
+  pend.parts = parts;
+  im.pending = std::move(pend);
+}
+
+ImageRGBA RayRenderer::castTile(int x, int y, int width, int height) {
+  Impl& im = *impl_;
+  if (!im.pending) throw std::logic_error("RayRenderer::castTile: no frame begun (beginFrame)");
+  Impl::Pending& pend = *im.pending;
+  const int w = pend.scene.render.width, h = pend.scene.render.height;
+  const int x0 = std::clamp(x, 0, w), y0 = std::clamp(y, 0, h);
+  const int x1 = std::clamp(x + std::max(0, width), x0, w), y1 = std::clamp(y + std::max(0, height), y0, h);
+  ImageRGBA img;
+  img.width = x1 - x0;
+  img.height = y1 - y0;
+  if (img.width == 0 || img.height == 0) return img;
+  const auto& g = gl::fn();
+  // Whatever the caller drew on this context between tiles (the viewer's window) may have
+  // rebound the uniform block: upload it again (the parts bind theirs in draw).
+  uploadBlock(im.rayUbo, block::RayParams, rayParams(pend.scene, *pend.data, im.textures, im.skipEmpty));
+  const ray::Frame frame{pend.scene, *pend.data, *pend.clip, pend.key, *pend.program, w, h, im.textures};
+  const auto start = Clock::now();
+  g.glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, block::RayIntervalOverflow, im.overflowCounter.id());
+  const int scissor[4] = {x0, h - y1, img.width, img.height};  // GL rows are bottom-up
+  im.draw(*pend.program, pend.parts, frame, scissor);
+  g.glFinish();
+  pend.frameMs += msSince(start);
+  gl::checkGlError("ray casting " + std::to_string(img.width) + "x" + std::to_string(img.height) + " of " +
+                   std::to_string(w) + "x" + std::to_string(h) + " (variant " + pend.key.name() + ")");
+  std::vector<float> rows(size_t(img.width) * img.height * 4);
+  GLint prevRead = 0;
+  g.glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &prevRead);
+  g.glBindFramebuffer(GL_READ_FRAMEBUFFER, im.target.fbo.id());
+  g.glReadBuffer(GL_COLOR_ATTACHMENT0);
+  g.glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  g.glReadPixels(x0, h - y1, img.width, img.height, GL_RGBA, GL_FLOAT, rows.data());
+  g.glBindFramebuffer(GL_READ_FRAMEBUFFER, GLuint(prevRead));
+  gl::checkGlError("reading back a " + std::to_string(img.width) + "x" + std::to_string(img.height) + " tile");
+  img.rgba.resize(rows.size());
+  const size_t rowFloats = size_t(img.width) * 4;
+  for (int r = 0; r < img.height; ++r)  // GL row 0 is the bottom
+    std::memcpy(&img.rgba[size_t(r) * rowFloats], &rows[size_t(img.height - 1 - r) * rowFloats],
+                rowFloats * sizeof(float));
+  for (size_t i = 0; i < img.rgba.size(); ++i)
+    if (i % 4 != 3 && !std::isfinite(img.rgba[i])) ++pend.nonFinite;
+  return img;
+}
+
+void RayRenderer::endFrame(RenderReport* report) {
+  Impl& im = *impl_;
+  if (!im.pending) throw std::logic_error("RayRenderer::endFrame: no frame begun (beginFrame)");
+  const Impl::Pending pend = std::move(*im.pending);
+  im.pending.reset();
+  const auto& g = gl::fn();
   GLuint overflow = 0;
   g.glBindBuffer(GL_ATOMIC_COUNTER_BUFFER, im.overflowCounter.id());
   g.glGetBufferSubData(GL_ATOMIC_COUNTER_BUFFER, 0, sizeof(GLuint), &overflow);
   g.glBindBuffer(GL_ATOMIC_COUNTER_BUFFER, 0);
+  if (!report) return;
+  const Scene& scene = pend.scene;
+  const VolumeData& data = *pend.data;
+  const VariantKey key = pend.key;
+  const int w = scene.render.width, h = scene.render.height;
+  const ray::Frame frame{scene, data, *pend.clip, key, *pend.program, w, h, im.textures};
+  report->backend = "gl-ray";
+  report->device = reinterpret_cast<const char*>(g.glGetString(GL_RENDERER));
+  report->technique = scene.clip.enabled() ? clipTechniqueName(scene.clip.technique) : "none";
+  report->variant = key.name();
+  report->setupMs = pend.setupMs;
+  report->frameMs = pend.frameMs;
+  report->nonFinitePixels = pend.nonFinite;
+  report->textureBytes = im.textures.bytes();
+  report->volumeFormat = im.textures.volumeFormat();
+  report->intervalOverflowPixels = long(overflow);
+  if (overflow > 0)
+    report->warnings.push_back("clip: " + std::to_string(overflow) + " pixels have more visible clip intervals than " +
+                               "the ray caster keeps (" + std::to_string(maxIntervals(key)) +
+                               "); the intervals past it are not drawn there");
+  for (ray::RayPart* p : pend.parts) p->report(frame, *report);
+  if (!scene.segments.empty() && !data.labels)
+    report->warnings.push_back("scene.segments: the volume has no label map, so volume tagging changes nothing");
+  if (scene.shading.enabled && scene.shading.clipSurface == ClipSurfaceModel::Impregnation && scene.clip.enabled() &&
+      !key.has(Feature::ClipImpregnation))
+    report->warnings.push_back(
+        "shading: the impregnation layer needs a clip distance (analytic shapes or a distance "
+        "volume); this technique has none, so the layer is empty (as in the reference)");
+  if (scene.shading.enabled && scene.clip.technique == ClipTechnique::VoxelBinary &&
+      scene.shading.clipSurface != ClipSurfaceModel::None)
+    report->warnings.push_back("shading: a binary clip mask has no surface normal; clip surface models are off");
+}
 
-  if (report) {
-    long nonFinite = 0;
-    for (size_t i = 0; i < img.rgba.size(); ++i)
-      if (i % 4 != 3 && !std::isfinite(img.rgba[i])) ++nonFinite;
-    report->backend = "gl-ray";
-    report->device = reinterpret_cast<const char*>(g.glGetString(GL_RENDERER));
-    report->technique = scene.clip.enabled() ? clipTechniqueName(scene.clip.technique) : "none";
-    report->variant = key.name();
-    report->setupMs = setupMs;
-    report->frameMs = frameMs;
-    report->nonFinitePixels = nonFinite;
-    report->textureBytes = im.textures.bytes();
-    report->volumeFormat = im.textures.volumeFormat();
-    report->intervalOverflowPixels = long(overflow);
-    if (overflow > 0)
-      report->warnings.push_back("clip: " + std::to_string(overflow) +
-                                 " pixels have more visible clip intervals than " + "the ray caster keeps (" +
-                                 std::to_string(maxIntervals(key)) + "); the intervals past it are not drawn there");
-    for (ray::RayPart* p : parts) p->report(frame, *report);
-    if (!scene.segments.empty() && !data.labels)
-      report->warnings.push_back("scene.segments: the volume has no label map, so volume tagging changes nothing");
-    if (scene.shading.enabled && scene.shading.clipSurface == ClipSurfaceModel::Impregnation && scene.clip.enabled() &&
-        !key.has(Feature::ClipImpregnation))
-      report->warnings.push_back(
-          "shading: the impregnation layer needs a clip distance (analytic shapes or a distance "
-          "volume); this technique has none, so the layer is empty (as in the reference)");
-    if (scene.shading.enabled && scene.clip.technique == ClipTechnique::VoxelBinary &&
-        scene.shading.clipSurface != ClipSurfaceModel::None)
-      report->warnings.push_back("shading: a binary clip mask has no surface normal; clip surface models are off");
+bool RayRenderer::prepared(const Scene& scene, const VolumeData& data) const {
+  return impl_->warmed.count(variantFor(scene, &data)) > 0;
+}
+
+int RayRenderer::prepare(const std::vector<Scene>& scenes, const VolumeData& data, const ClipResources& clip) {
+  Impl& im = *impl_;
+  im.pending.reset();
+  const auto& g = gl::fn();
+  int compiled = 0;
+  for (const Scene& scene : scenes) {
+    const VariantKey key = variantFor(scene, &data);
+    if (im.warmed.count(key)) continue;
+    try {
+      checkSupported(scene, data, clip);
+    } catch (const std::invalid_argument&) {
+      // Not drawable with this clip geometry (another technique's, not resolved yet): its
+      // program is still compiled and linked now; the driver's draw-time compile waits.
+      try {
+        ray::activeTechniques(key);
+        if (!im.programs.count(key)) {
+          im.program(key);
+          ++compiled;
+        }
+      } catch (const std::invalid_argument&) {}
+      continue;
+    }
+    const gl::Program& prog = im.program(key);
+    const std::vector<ray::RayPart*> parts = im.setUp(scene, data, key);
+    const int w = scene.render.width, h = scene.render.height;
+    if (!im.target.fbo || im.target.width != w || im.target.height != h) im.target = gl::makeColorTarget(w, h);
+    const ray::Frame frame{scene, data, clip, key, prog, w, h, im.textures};
+    for (ray::RayPart* p : parts) p->prepare(frame);
+    const int onePixel[4] = {0, 0, 1, 1};
+    im.draw(prog, parts, frame, onePixel);
+    g.glFinish();
+    gl::checkGlError("preparing variant " + key.name());
+    im.warmed.insert(key);
+    ++compiled;
   }
-  return img;
+  return compiled;
 }
 
 }  // namespace incise

@@ -26,6 +26,7 @@
 // kept between frames and re-made only when their input changes.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "io/image_write.h"
 #include "render/clip/clip_resources.h"
@@ -51,6 +52,28 @@ class RayRenderer {
                    RenderReport* report = nullptr);
   // Resolves the clip objects itself (every frame: meant for procedural shapes and tests).
   ImageRGBA render(const Scene& scene, const VolumeData& data, RenderReport* report = nullptr);
+
+  // Progressive frames (the viewer refines a full-quality frame in tiles between input
+  // polls): beginFrame does what render() does before the ray casting (checks, uploads,
+  // depth peeling at the whole image's size); each castTile ray-casts one rectangle of the
+  // image (x, y from its top-left, clamped to it) and returns that rectangle, row 0 at its
+  // top; endFrame fills the report (frame time summed over the tiles). The tiles of a frame
+  // together give render()'s image bit for bit. `scene` is copied; `data` and `clip` must
+  // outlive the frame. A new beginFrame abandons an unfinished frame (cancellation).
+  void beginFrame(const Scene& scene, const VolumeData& data, const ClipResources& clip);
+  ImageRGBA castTile(int x, int y, int width, int height);
+  void endFrame(RenderReport* report = nullptr);
+  bool frameInProgress() const;
+
+  // Compiles ahead the programs of the variants `scenes` ask for (one per variant key, each
+  // drawn once at the scene's image size with its textures and clip bound, so that the
+  // driver's machine-code compile is done too): switching a scene to one of them later costs
+  // no compile. A scene `clip` cannot draw (another clip technique's geometry) gets its
+  // program compiled and linked only. Abandons an unfinished progressive frame. Returns the
+  // number of variants compiled now (those already prepared are skipped).
+  int prepare(const std::vector<Scene>& scenes, const VolumeData& data, const ClipResources& clip);
+  // Whether the variant of `scene` has been compiled and drawn once.
+  bool prepared(const Scene& scene, const VolumeData& data) const;
 
   // The features of `scene` this renderer builds a program for: variantKeyFor(scene),
   // less Tagging when `data` has no label map (the report says so).

@@ -9,7 +9,8 @@ gtest_discover_tests(incise_viewer_tests TEST_FILTER "ViewerUnit*" TEST_PREFIX "
 
 find_program(XVFB_RUN xvfb-run)
 set(_window_tests ScenarioCutRotateImpregnationUndoSave KilledMidCutRestoresTheCut PickReportsTheSegmentAtKnownPixels
-  BadInputIsReportedWithoutCrashing ShapeIsPlacedByASliceClickAndTechniqueSwitchesUndo)
+  BadInputIsReportedWithoutCrashing ShapeIsPlacedByASliceClickAndTechniqueSwitchesUndo
+  InputIsHandledWhileAFullQualityFrameRefines)
 foreach(t ${_window_tests})
   if(XVFB_RUN)
     add_test(NAME viewer.window.${t}

@@ -2,11 +2,15 @@
 // picking against the phantom's analytic anatomy.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <map>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "app/viewer/document.h"
 #include "app/viewer/events.h"
 #include "app/viewer/picking.h"
+#include "app/viewer/refine.h"
 #include "app/viewer/slice_view.h"
 #include "app/viewer/view_math.h"
 #include "io/error.h"
@@ -23,8 +27,9 @@ TEST(ViewerUnitEvents, RoundTripKeepsEveryField) {
   log.events.push_back({0.75, EventType::Button, 0, 2, 0, 0, 10.5, 20.0});
   log.events.push_back({1.0, EventType::Scroll, 0, 0, 1, 1, 3, 4, 0.0, -1.0});
   log.events.push_back({1.5, EventType::WaitIdle});
+  log.events.push_back({1.6, EventType::WaitRefining});
   const EventLog back = parseEventLog(eventLogToJson(log), "x.json");
-  ASSERT_EQ(back.events.size(), 4u);
+  ASSERT_EQ(back.events.size(), 5u);
   EXPECT_EQ(back.width, 640);
   EXPECT_EQ(back.events[0].key, keyFromName("C"));
   EXPECT_EQ(back.events[0].mods, 2);
@@ -33,6 +38,7 @@ TEST(ViewerUnitEvents, RoundTripKeepsEveryField) {
   EXPECT_DOUBLE_EQ(back.events[1].x, 10.5);
   EXPECT_DOUBLE_EQ(back.events[2].dy, -1.0);
   EXPECT_EQ(back.events[3].type, EventType::WaitIdle);
+  EXPECT_EQ(back.events[4].type, EventType::WaitRefining);
   EXPECT_EQ(keyName(keyFromName("F1")), "F1");
 }
 
@@ -53,7 +59,7 @@ TEST(ViewerUnitEvents, BadInputNamesTheField) {
       message(R"({"format":"incise-events","version":1,"events":[{"t":2,"type":"cursor"},{"t":1,"type":"cursor"}]})"),
       "ev.json: events[1].t: expected times in increasing order");
   EXPECT_EQ(message(R"({"format":"incise-events","version":1,"events":[{"type":"jump"}]})"),
-            "ev.json: events[0].type: expected key, button, cursor, scroll or wait_idle, got 'jump'");
+            "ev.json: events[0].type: expected key, button, cursor, scroll, wait_idle or wait_refining, got 'jump'");
 }
 
 TEST(ViewerUnitDocument, UndoRedoRestoreEveryCutEdit) {
@@ -263,6 +269,112 @@ TEST(ViewerUnitKeyhole, CylinderAlongTheViewRayEndingAtTheHitPoint) {
   // The saved scene of the document without the keyhole has no cylinder.
   doc.keyhole() = false;
   EXPECT_EQ(doc.effectiveScene().clip.objects.size(), 1u);
+}
+
+}  // namespace
+}  // namespace incise::viewer
+
+namespace incise::viewer {
+namespace {
+
+// Inside the posed keyhole cone (its frame: apex at 0, radius z for 0 < z < 1).
+bool insideCone(const glm::dmat4& pose, const glm::dvec3& p) {
+  const glm::dvec3 q(glm::inverse(pose) * glm::dvec4(p, 1.0));
+  return q.z > 0.0 && q.z < 1.0 && std::hypot(q.x, q.y) < q.z;
+}
+
+TEST(ViewerUnitKeyhole, ConeFromTheEyeWithTheRadiusAtTheHitPoint) {
+  // The mesh: closed, outward (positive volume), about a cone's volume pi/3.
+  const TriangleMesh cone = keyholeConeMesh(64);
+  EXPECT_EQ(cone.triangleCount(), 128u);
+  const double polygonArea = 0.5 * 64 * std::sin(2.0 * 3.14159265358979323846 / 64);
+  EXPECT_NEAR(cone.signedVolume(), polygonArea / 3.0, 1e-9);
+  // Every edge is shared by exactly two triangles, once in each direction.
+  std::map<std::pair<uint32_t, uint32_t>, int> edges;
+  for (const auto& t : cone.triangles)
+    for (int k = 0; k < 3; ++k) ++edges[{t[k], t[(k + 1) % 3]}];
+  for (const auto& [e, n] : edges) {
+    EXPECT_EQ(n, 1);
+    EXPECT_EQ(edges.count({e.second, e.first}), 1u);
+  }
+
+  const glm::dvec3 eye(0, -400, 0), hit(10, 0, 5);
+  const double r = 12.0;
+  const glm::dmat4 pose = keyholeConePose(eye, hit, r);
+  const glm::dvec3 dir = glm::normalize(hit - eye);
+  const glm::dvec3 side = glm::normalize(glm::cross(dir, glm::dvec3(0, 0, 1)));
+  EXPECT_TRUE(insideCone(pose, eye));  // the eye is inside (the apex is behind it)
+  EXPECT_TRUE(insideCone(pose, 0.5 * (eye + hit)));
+  EXPECT_TRUE(insideCone(pose, hit - 1.0 * dir));
+  EXPECT_FALSE(insideCone(pose, hit + 1.0 * dir));
+  // The radius is r at the hit point and shrinks linearly towards the apex.
+  EXPECT_TRUE(insideCone(pose, hit - 1e-6 * dir + 0.999 * r * side));
+  EXPECT_FALSE(insideCone(pose, hit - 1e-6 * dir + 1.001 * r * side));
+  const double len = glm::length(hit - eye), back = 0.05 * len;
+  const double half = r * (0.5 * len + back) / (len + back);
+  EXPECT_TRUE(insideCone(pose, 0.5 * (eye + hit) + 0.99 * half * side));
+  EXPECT_FALSE(insideCone(pose, 0.5 * (eye + hit) + 1.01 * half * side));
+
+  // In the effective scene: a ray-depth mesh object alone, or added to a ray-depth cut;
+  // analytic and voxel clipping refuse it with the reason.
+  Document doc;
+  doc.keyhole() = true;
+  doc.keyholeCone() = true;
+  doc.keyholeRadiusMm() = r;
+  EXPECT_EQ(doc.keyholeProblem(), "the keyhole cone has no mesh file (it could not be written)");
+  doc.setKeyholeConeMesh("/state/keyhole-cone.obj");
+  doc.setKeyholeRay(eye, hit);
+  Scene s = doc.effectiveScene();
+  ASSERT_EQ(s.clip.objects.size(), 1u);
+  EXPECT_EQ(s.clip.technique, ClipTechnique::RayDepth);
+  EXPECT_EQ(s.clip.mode, ClipMode::Cut);
+  EXPECT_EQ(s.clip.objects[0].meshPath, "/state/keyhole-cone.obj");
+  EXPECT_EQ(s.clip.objects[0].transform, pose);
+  doc.edit([&] { doc.clipWithSegments({2}, ClipMode::Cut, ClipTechnique::RayDepth); });
+  EXPECT_EQ(doc.effectiveScene().clip.objects.size(), 2u);
+  doc.edit([&] { doc.cut().clip.technique = ClipTechnique::Analytic; });
+  EXPECT_EQ(doc.keyholeProblem(), "the keyhole cone needs ray-depth clipping, not analytic (T switches)");
+  EXPECT_EQ(doc.effectiveScene().clip.objects.size(), 1u);
+  // Undo restores the shape of the keyhole with the rest of the cut.
+  doc.edit([&] { doc.keyholeCone() = false; });
+  EXPECT_EQ(doc.keyholeProblem(), "");
+  ASSERT_TRUE(doc.undo());
+  EXPECT_TRUE(doc.keyholeCone());
+}
+
+}  // namespace
+}  // namespace incise::viewer
+
+namespace incise::viewer {
+namespace {
+
+TEST(ViewerUnitRefine, BandsCoverTheFrameOnceAndFollowTheirCost) {
+  BandSchedule b(100, 40.0, 8);
+  Band first = b.next();
+  EXPECT_EQ(first.row, 0);
+  EXPECT_EQ(first.rows, 8);
+  b.finished(first, 10.0);  // 1.25 ms a row: 32 rows fit 40 ms (and 4 x 8 is the cap)
+  EXPECT_EQ(b.next().row, 8);
+  EXPECT_EQ(b.next().rows, 32);
+  b.finished(b.next(), 320.0);  // 10 ms a row: 4 rows
+  EXPECT_EQ(b.next().row, 40);
+  EXPECT_EQ(b.next().rows, 4);
+  b.finished(b.next(), 1000.0);  // slower than the budget for one row: still one row
+  EXPECT_EQ(b.next().rows, 1);
+  // The rest (from row 44), cheaply: rows grow by at most 4x a band and stop at the last row.
+  int covered = 44, bands = 3;
+  while (!b.done()) {
+    const Band n = b.next();
+    EXPECT_EQ(n.row, covered);
+    EXPECT_GE(n.rows, 1);
+    covered += n.rows;
+    b.finished(n, 0.01);
+    ++bands;
+  }
+  EXPECT_EQ(covered, 100);
+  EXPECT_EQ(b.bands(), bands);
+  EXPECT_EQ(b.rowsDone(), 100);
+  EXPECT_EQ(b.next().rows, 0);
 }
 
 }  // namespace

@@ -93,6 +93,7 @@ class Events {
     return add("\"type\":\"button\",\"button\":\"left\",\"action\":\"release\"," + at(x, y));
   }
   Events& waitIdle() { return add("\"type\":\"wait_idle\""); }
+  Events& waitRefining() { return add("\"type\":\"wait_refining\""); }
   Events& at(double t) {
     t_ = t;
     return *this;
@@ -458,6 +459,96 @@ TEST(ViewerWindow, ShapeIsPlacedByASliceClickAndTechniqueSwitchesUndo) {
   const glm::dvec3 want = ph.volume.grid().toWorld(glm::dvec3(col, row, slice));  // axial: i = col, j = row
   const glm::dvec3 got(s.clip.objects[0].transform * glm::dvec4(s.clip.objects[0].shape->centre, 1.0));
   EXPECT_NEAR(glm::length(got - want), 0.0, 1e-6) << got.x << "," << got.y << "," << got.z;
+}
+
+}  // namespace
+}  // namespace incise::viewer
+
+namespace incise::viewer {
+namespace {
+
+// Responsiveness: the full-quality frame is cast in bands between input polls, so a drag
+// that starts while it refines is handled then (the refinement is abandoned, not finished
+// first); the frame drawn at the end is still exactly `incise render --scene` of the saved
+// scene. The keyhole is the cone from the eye (a mesh, ray-depth clipping) over the liver.
+TEST(ViewerWindow, InputIsHandledWhileAFullQualityFrameRefines) {
+  const fs::path dir = testDir("refine");
+  const Probe p = probe(dir);
+  ASSERT_GT(p.layout.w, 0) << "no layout line in " << readText(dir / "probe.stdout");
+  const glm::dvec2 liver = windowPixel(p, kLiver);
+  const double y = p.layout.y + 12;
+  Events ev;
+  ev.waitIdle()
+      .key("K")  // keyhole: cylinder
+      .key("K")  // ... cone
+      .cursor(liver.x, liver.y)
+      .cursor(liver.x + 1, liver.y)  // hovering places the cone's ray
+      .waitIdle()
+      .key("L")  // light on: a new full-quality frame to refine
+      .waitRefining()
+      .press(p.layout.x + 12, y)  // orbit by 16 degrees while it refines
+      .cursor(p.layout.x + 22, y)
+      .cursor(p.layout.x + 32, y)
+      .cursor(p.layout.x + 42, y)
+      .cursor(p.layout.x + 52, y)
+      .release(p.layout.x + 52, y)
+      .cursor(10, p.layout.y + p.layout.h + 10)  // off the 3D view: no hover highlight
+      .waitIdle();
+  ev.write(dir / "refine.json");
+  const fs::path saved = dir / "saved.scene.json";
+  ASSERT_EQ(run(std::string("view --phantom segmentation --no-cache --no-restore --no-autosave --state-dir ") +
+                    (dir / "state").string() + " " + kWindow + " --replay " + (dir / "refine.json").string() +
+                    " --screenshot-dir " + (dir / "out").string() + " --save-scene " + saved.string(),
+                dir / "refine"),
+            0)
+      << readText(dir / "refine.stderr");
+  const std::string out = readText(dir / "refine.stdout");
+  const std::string err = readText(dir / "refine.stderr");
+  EXPECT_EQ(err.find("error"), std::string::npos) << err;
+  // The drag arrived mid-frame: the refinement was abandoned part of the way down.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(refinement cancelled at row (\d+) of (\d+) by an edit)"))) << out;
+  EXPECT_GT(std::stoi(m[1]), 0) << out;
+  EXPECT_LT(std::stoi(m[1]), std::stoi(m[2])) << out;
+  EXPECT_EQ(std::stoi(m[2]), p.layout.h);
+  EXPECT_NE(out.find("full quality " + std::to_string(p.layout.w) + "x" + std::to_string(p.layout.h)),
+            std::string::npos)
+      << out;
+
+  // The scene reflects the drag and the cone.
+  const Scene s = readSceneFile(saved);
+  EXPECT_NEAR(s.camera.azimuthDeg, p.scene.camera.azimuthDeg - 0.4 * 40.0, 1e-9);
+  EXPECT_TRUE(s.shading.enabled);
+  EXPECT_EQ(s.clip.technique, ClipTechnique::RayDepth);
+  EXPECT_EQ(s.clip.mode, ClipMode::Cut);
+  ASSERT_EQ(s.clip.objects.size(), 1u);
+  EXPECT_EQ(fs::path(s.clip.objects[0].meshPath).filename(), "keyhole-cone.obj");
+
+  ASSERT_EQ(
+      run("render --no-cache --scene " + saved.string() + " --out " + (dir / "offscreen.png").string(), dir / "render"),
+      0)
+      << readText(dir / "render.stderr");
+  const ImageRGBA window = readPng(dir / "out" / "final.png");
+  const ImageRGBA offscreen = readPng(dir / "offscreen.png");
+  ASSERT_EQ(window.width, offscreen.width);
+  ASSERT_EQ(window.height, offscreen.height);
+  const test::ImageError e = test::compareImages(window, offscreen, 2.5 / 255.0);
+  const bool failed = e.maxError > 2.5 / 255.0 || e.rmse > 1.0 / 255.0;
+  std::cout << "window vs offscreen: max " << e.maxError * 255.0 << "/255, rmse " << e.rmse * 255.0 << "/255\n";
+  EXPECT_FALSE(failed) << test::reportImages("viewer-refine", window, offscreen, e, failed);
+  // The cone really cut: the offscreen image of the same scene without it differs.
+  Scene noCone = s;
+  noCone.clip.objects.clear();
+  noCone.clip.technique = ClipTechnique::None;
+  writeSceneFile(dir / "nocone.scene.json", noCone);
+  ASSERT_EQ(run("render --no-cache --scene " + (dir / "nocone.scene.json").string() + " --out " +
+                    (dir / "nocone.png").string(),
+                dir / "render-nocone"),
+            0)
+      << readText(dir / "render-nocone.stderr");
+  const test::ImageError cut = test::compareImages(readPng(dir / "nocone.png"), offscreen, 2.5 / 255.0);
+  EXPECT_GT(cut.maxError, 0.1) << "the cone keyhole cut nothing";
+  test::keepArtifact("viewer-refine-window", readPng(dir / "out" / "final-window.png"));
 }
 
 }  // namespace
