@@ -519,7 +519,9 @@ void ViewerApp::render3d(Quality q) {
   if (q == Quality::Preview) {
     s.render.width = std::max(8, int(std::lround(s.render.width * previewScale_)));
     s.render.height = std::max(8, int(std::lround(s.render.height * previewScale_)));
-    s.render.stepMm *= opt_.previewStepFactor;
+    // A coarser image takes a longer step too: x 2 (--preview-step) at half size, growing
+    // with the pixel's footprint to x 4 at an eighth.
+    s.render.stepMm *= std::max(opt_.previewStepFactor, std::min(4.0, 1.0 / (2.0 * previewScale_)));
   }
   const auto t0 = Clock::now();
   RenderReport rep;
@@ -1458,7 +1460,11 @@ void ViewerApp::onKey(int key, int action, int mods) {
         });
         break;
       case GLFW_KEY_L:
-        doc_.edit([&] { doc_.cut().shading.enabled = !doc_.scene().shading.enabled; });
+        doc_.edit([&] {
+          auto& sh = doc_.cut().shading;
+          sh.enabled = !sh.enabled;
+          if (sh.enabled && sh.lights.empty()) sh.lights.push_back(Light{});  // as the scene file reads it
+        });
         break;
       case GLFW_KEY_I:
       case GLFW_KEY_J:
@@ -1471,6 +1477,7 @@ void ViewerApp::onKey(int key, int action, int mods) {
           auto& sh = doc_.cut().shading;
           sh.clipSurface = sh.clipSurface == m ? ClipSurfaceModel::None : m;
           if (sh.clipSurface != ClipSurfaceModel::None) sh.enabled = true;
+          if (sh.enabled && sh.lights.empty()) sh.lights.push_back(Light{});
         });
         break;
       }

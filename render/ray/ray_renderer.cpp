@@ -314,7 +314,8 @@ void RayRenderer::beginFrame(const Scene& scene, const VolumeData& data, const C
   g.glBindBuffer(GL_ATOMIC_COUNTER_BUFFER, im.overflowCounter.id());
   g.glBufferData(GL_ATOMIC_COUNTER_BUFFER, sizeof(GLuint), &zero, GL_DYNAMIC_READ);
   g.glBindBuffer(GL_ATOMIC_COUNTER_BUFFER, 0);
-  g.glFinish();
+  // No glFinish here (each one waits for the driver's threads): the first tile's glFinish
+  // waits for the peel too, and its time counts there.
   pend.frameMs = msSince(frameStart);
   pend.scene = scene;
   pend.data = &data;
