@@ -197,6 +197,7 @@ class ViewerApp final : public InputSink {
   gl::Texture fullTex_;  // the bands cast so far
   Clock::time_point lastEdit_ = Clock::now();
   uint64_t seenRevision_ = ~0ull;
+  Clock::time_point lastDraw_;
   int refinementsCancelled_ = 0;
 
   Rect pane3d_, paneSlice_, paneList_, status_;
@@ -997,9 +998,10 @@ void ViewerApp::drawOverlay() {
   c.rect(status_.x, status_.y, status_.w, status_.h, {0.1f, 0.1f, 0.12f, 1});
   const Scene& s = doc_.scene();
   std::ostringstream st;
-  const std::string tech = s.clip.enabled() ? clipTechniqueName(s.clip.technique) : "no clip";
+  const Scene drawn = doc_.effectiveScene();  // with the keyhole
+  const std::string tech = drawn.clip.enabled() ? clipTechniqueName(drawn.clip.technique) : "no clip";
   st << tech;
-  if (s.clip.enabled()) st << " (" << (s.clip.mode == ClipMode::Cut ? "cut" : "probe") << ")";
+  if (drawn.clip.enabled()) st << " (" << (drawn.clip.mode == ClipMode::Cut ? "cut" : "probe") << ")";
   st << "  |  "
      << (shownQuality_ == Quality::Full      ? "full"
          : shownQuality_ == Quality::Preview ? "preview"
@@ -1766,7 +1768,13 @@ int ViewerApp::run() {
         updateSlice();
       }
       if (active_ >= doc_.scene().clip.objects.size()) active_ = 0;
-      drawFrame();
+      // While bands are cast the window is redrawn every 0.1 s (and at once after input),
+      // not after every band: a redraw of the whole window costs as much as a band here.
+      const auto drawNow = Clock::now();
+      if (!refine_.bands || lastInput_ > lastDraw_ || seconds(lastDraw_, drawNow) > 0.1) {
+        drawFrame();
+        lastDraw_ = drawNow;
+      }
       feedReplay(dt);
     } catch (const std::exception& e) {
       // Never crash: report and go on with the next frame.
