@@ -5,7 +5,8 @@
 //             by ray-depth clipping, light and the skin clip-surface model
 //   phantom   the segmentation phantom, the liver (label 2) cut the same way
 // Benchmarks (wall time per frame, readback included):
-//   preview_<size>  the drag preview at size x size, step x 2 (the viewer upscales it),
+//   preview_<size>  the drag preview at size x size, step x 2 (x 4 at 64: the viewer's
+//                   preview step; the viewer upscales the image),
 //                   with the pose moved 1 mm per frame; counters: peel_ms (beginFrame:
 //                   setup and depth peeling), cast_ms (ray casting and readback)
 //   full            the full-quality 512x512 frame as one call (what the viewer did before)
@@ -13,10 +14,12 @@
 //                   (app/viewer/refine.h) with an input poll between two; to_full_ms is the
 //                   time from the mouse stopping to the last band (the viewer's 0.15 s
 //                   settling delay included), max_band_ms the longest the input waits.
+// cpu_ms: the process's CPU time per frame, every thread (the work, whatever the load).
 // The first render of each configuration (uploads, program builds) is done before timing.
 // Run: build/bench/incise_bench_viewer (OSMesa llvmpipe here; the window uses GLX on the
 // same llvmpipe, so the figures carry over).
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <chrono>
 #include <filesystem>
@@ -38,6 +41,14 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+// CPU time of the whole process (every thread: llvmpipe's rasterizer threads too), ms. On a
+// loaded machine the wall time is mostly waiting; this is the work itself, which two idle
+// cores would do in about half the time.
+double processCpuMs() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-3;
+}
 
 const std::string kCt = std::string(INCISE_SHARED_DATA) + "/totalsegmentator-ct-mr-examples/ct/example_ct.nii.gz";
 const std::string kSeg = std::string(INCISE_SHARED_DATA) + "/totalsegmentator-ct-mr-examples/ct/example_seg.nii.gz";
@@ -119,11 +130,13 @@ void preview(benchmark::State& state, const std::string& name, int size) {
   }
   Scene s = c.scene;
   s.render.width = s.render.height = size;
-  s.render.stepMm *= 2.0;
+  // The viewer's preview step: x 2, growing to x 4 at an eighth of the pane.
+  s.render.stepMm *= std::max(2.0, std::min(4.0, 0.5 * kPane / size));
   RenderReport warm;
   f.renderer.render(s, c.data, c.clip, &warm);  // uploads and the program build: before timing
   double wall = 0.0, peel = 0.0, cast = 0.0;
   int frames = 0, layers = 0;
+  const double cpu0 = processCpuMs();
   for (auto _ : state) {
     movePose(c, s, frames);
     RenderReport rep;
@@ -143,6 +156,7 @@ void preview(benchmark::State& state, const std::string& name, int size) {
   state.counters["wall_ms"] = wall / std::max(1, frames);
   state.counters["peel_ms"] = peel / std::max(1, frames);
   state.counters["cast_ms"] = cast / std::max(1, frames);
+  state.counters["cpu_ms"] = (processCpuMs() - cpu0) / std::max(1, frames);
   state.counters["peel_layers"] = layers;
 }
 
@@ -158,6 +172,7 @@ void full(benchmark::State& state, const std::string& name) {
   f.renderer.render(s, c.data, c.clip, &warm);
   double wall = 0.0;
   int frames = 0, layers = 0;
+  const double cpu0 = processCpuMs();
   for (auto _ : state) {
     movePose(c, s, frames);
     RenderReport rep;
@@ -169,6 +184,7 @@ void full(benchmark::State& state, const std::string& name) {
     ++frames;
   }
   state.counters["wall_ms"] = wall / std::max(1, frames);
+  state.counters["cpu_ms"] = (processCpuMs() - cpu0) / std::max(1, frames);
   state.counters["peel_layers"] = layers;
 }
 
@@ -183,6 +199,7 @@ void refine(benchmark::State& state, const std::string& name) {
   f.renderer.render(s, c.data, c.clip);
   double toFull = 0.0, begin = 0.0, maxBand = 0.0;
   int frames = 0, bands = 0;
+  const double cpu0 = processCpuMs();
   for (auto _ : state) {
     movePose(c, s, frames);
     const auto t0 = Clock::now();
@@ -208,6 +225,7 @@ void refine(benchmark::State& state, const std::string& name) {
   state.counters["begin_ms"] = begin / std::max(1, frames);
   state.counters["max_band_ms"] = maxBand;
   state.counters["bands"] = double(bands) / std::max(1, frames);
+  state.counters["cpu_ms"] = (processCpuMs() - cpu0) / std::max(1, frames);
 }
 
 BENCHMARK_CAPTURE(preview, ct_64, std::string("ct"), 64)->Unit(benchmark::kMillisecond)->Iterations(10);

@@ -6,7 +6,9 @@
 namespace incise::viewer {
 
 BandSchedule::BandSchedule(int height, double budgetMs, int firstRows)
-    : height_(std::max(0, height)), rows_(std::max(1, firstRows)), budgetMs_(budgetMs > 0.0 ? budgetMs : 40.0) {}
+    : height_(std::max(0, height)),
+      rows_(std::max(kRowBlock, firstRows / kRowBlock * kRowBlock)),
+      budgetMs_(budgetMs > 0.0 ? budgetMs : 40.0) {}
 
 Band BandSchedule::next() const {
   if (done()) return {height_, 0};
@@ -18,8 +20,9 @@ void BandSchedule::finished(const Band& b, double ms) {
   row_ = std::max(row_, std::min(height_, b.row + b.rows));
   ++bands_;
   const double perRow = std::max(1e-3, ms) / b.rows;
-  const double want = std::floor(budgetMs_ / perRow);
-  rows_ = int(std::clamp(want, 1.0, 4.0 * b.rows));
+  // Whole 4-row blocks: llvmpipe shades 4x4 pixel blocks, so a thinner band costs as much.
+  const double want = std::floor(budgetMs_ / perRow / kRowBlock) * kRowBlock;
+  rows_ = int(std::clamp(want, double(kRowBlock), 4.0 * b.rows));
 }
 
 }  // namespace incise::viewer

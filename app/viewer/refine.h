@@ -29,8 +29,10 @@ class BandSchedule {
   // The next band (rows 0 when done).
   Band next() const;
   // Band `b` (the one next() gave) took `ms`; the next band's height is `budgetMs` over
-  // the last band's cost per row, at least one row and at most four times the last.
+  // the last band's cost per row, in whole blocks of kRowBlock rows (at least one block)
+  // and at most four times the last.
   void finished(const Band& b, double ms);
+  static constexpr int kRowBlock = 4;
 
  private:
   int height_ = 0, row_ = 0, rows_ = 8, bands_ = 0;

@@ -356,16 +356,20 @@ TEST(ViewerUnitRefine, BandsCoverTheFrameOnceAndFollowTheirCost) {
   b.finished(first, 10.0);  // 1.25 ms a row: 32 rows fit 40 ms (and 4 x 8 is the cap)
   EXPECT_EQ(b.next().row, 8);
   EXPECT_EQ(b.next().rows, 32);
-  b.finished(b.next(), 320.0);  // 10 ms a row: 4 rows
+  b.finished(b.next(), 160.0);  // 5 ms a row: 8 rows
   EXPECT_EQ(b.next().row, 40);
+  EXPECT_EQ(b.next().rows, 8);
+  b.finished(b.next(), 56.0);  // 7 ms a row: 5.7 rows fit, whole 4-row blocks: 4
   EXPECT_EQ(b.next().rows, 4);
-  b.finished(b.next(), 1000.0);  // slower than the budget for one row: still one row
-  EXPECT_EQ(b.next().rows, 1);
-  // The rest (from row 44), cheaply: rows grow by at most 4x a band and stop at the last row.
-  int covered = 44, bands = 3;
+  b.finished(b.next(), 1000.0);  // slower than the budget for one block: still one block
+  EXPECT_EQ(b.next().row, 52);
+  EXPECT_EQ(b.next().rows, 4);
+  // The rest (from row 52), cheaply: rows grow by at most 4x a band and stop at the last row.
+  int covered = 52, bands = 4;
   while (!b.done()) {
     const Band n = b.next();
     EXPECT_EQ(n.row, covered);
+    EXPECT_EQ(n.row % 4, 0);
     EXPECT_GE(n.rows, 1);
     covered += n.rows;
     b.finished(n, 0.01);
