@@ -16,6 +16,7 @@ add_library(incise_cli
   cmd_info.cpp
   cmd_mesh.cpp
   cmd_sdf.cpp
+  cmd_features.cpp
 )
 target_link_libraries(incise_cli PUBLIC incise_render_gl incise_render_core incise_segmentation incise_io
   PRIVATE incise_warnings nlohmann_json::nlohmann_json)

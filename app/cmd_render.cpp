@@ -24,7 +24,7 @@ namespace {
 // The options as given (empty: not given, so the scene file's value stays).
 struct RenderArgs {
   std::string volume, phantom, labels, series, scene, out, size, camera, projection, tf, window, level, step,
-      referenceStep, backend = "gl", renderer, context = "osmesa", cache, report, saveScene, phantomSize;
+      referenceStep, reference, backend = "gl", renderer, context = "osmesa", cache, report, saveScene, phantomSize;
   bool floatOutput = false, noCache = false;
   // Output for illustrations.
   std::string frame, background, bitDepth, samples, views, turntable, legend;
@@ -75,6 +75,7 @@ Scene sceneFromArgs(const RenderArgs& a) {
   if (!a.size.empty()) parseImageSize("--size", a.size, scene.render.width, scene.render.height);
   if (!a.step.empty()) scene.render.stepMm = std::stod(a.step);
   if (!a.referenceStep.empty()) scene.render.referenceStepMm = std::stod(a.referenceStep);
+  if (!a.reference.empty()) scene.render.reference = enumFromName<ReferenceMode>(a.reference);
   scene.render.floatOutput = scene.render.floatOutput || a.floatOutput;
   if (!a.renderer.empty()) scene.render.renderer = enumFromName<RendererChoice>(a.renderer);
   if (!a.projection.empty()) scene.camera.projection = enumFromName<Projection>(a.projection);
@@ -252,6 +253,12 @@ void addRenderCommand(CLI::App& root) {
   cmd.add_option("--reference-step", a->referenceStep, "the CPU reference's step (default dx / 4)")
       ->type_name("MM")
       ->check(numberIn(1e-3, 100.0));
+  cmd.add_option("--reference", a->reference,
+                 "with --backend cpu: judge with the exact geometry (default), or evaluate what the GL technique "
+                 "evaluates (its clip texture, tessellated mesh, transfer table, gradient texture, at its step): GL "
+                 "against that is the implementation error")
+      ->type_name(enumChoices<ReferenceMode>("|"))
+      ->check(enumValue<ReferenceMode>());
   cmd.add_option("--backend", a->backend, "GL (default) or the CPU reference")
       ->type_name("gl|cpu")
       ->check(oneOf({"gl", "cpu"}));

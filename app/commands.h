@@ -14,18 +14,19 @@
 
 namespace incise::app {
 
-void addRenderCommand(CLI::App& root);   // app/cmd_render.cpp
-void addPhantomCommand(CLI::App& root);  // app/cmd_phantom.cpp
-void addInfoCommand(CLI::App& root);     // app/cmd_info.cpp
-void addMeshCommand(CLI::App& root);     // app/cmd_mesh.cpp
-void addSdfCommand(CLI::App& root);      // app/cmd_sdf.cpp
+void addRenderCommand(CLI::App& root);    // app/cmd_render.cpp
+void addPhantomCommand(CLI::App& root);   // app/cmd_phantom.cpp
+void addInfoCommand(CLI::App& root);      // app/cmd_info.cpp
+void addMeshCommand(CLI::App& root);      // app/cmd_mesh.cpp
+void addSdfCommand(CLI::App& root);       // app/cmd_sdf.cpp
+void addFeaturesCommand(CLI::App& root);  // app/cmd_features.cpp
 
 // The commands of incise_cli. Commands in libraries linked only into the executable
 // (`incise view`, app/viewer/; `incise study`, app/study/) are added in app/main.cpp;
 // they parse their own arguments for now (addPassThroughCommand in app/cli.h) and can
 // move onto CLI11 with an addXxxCommand like these.
 inline constexpr AddCommand kCommands[] = {
-    addRenderCommand, addPhantomCommand, addInfoCommand, addMeshCommand, addSdfCommand,
+    addRenderCommand, addPhantomCommand, addInfoCommand, addMeshCommand, addSdfCommand, addFeaturesCommand,
 };
 
 }  // namespace incise::app

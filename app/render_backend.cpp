@@ -4,9 +4,10 @@
 
 #include "app/cli.h"
 #include "render/clip/clip_resources.h"
+#include "render/feature_matrix.h"
 #include "render/gl/context.h"
 #include "render/ray/ray_renderer.h"
-#include "render/reference/reference_renderer.h"
+#include "render/reference/same_representation.h"
 #include "render/slice/slice_renderer.h"
 
 namespace incise::app {
@@ -16,7 +17,8 @@ ImageRGBA renderScene(const Scene& scene, const VolumeData& data, const std::str
   if (backend != "cpu" && backend != "gl") throw UsageError("--backend: expected gl or cpu, got '" + backend + "'");
   const ClipResources clip = resolveClipResources(scene, data, 96, cacheDir);
   for (const auto& n : clip.notes) report.notes.push_back(n);
-  if (backend == "cpu") return ReferenceRenderer().render(scene, data, &report, clip.exact);
+  // Same-representation refuses what the GL renderer refuses, with the same message.
+  if (backend == "cpu") return renderReference(scene, data, clip, scene.render.reference, &report);
 
   gl::Backend b;
   try {
@@ -26,14 +28,9 @@ ImageRGBA renderScene(const Scene& scene, const VolumeData& data, const std::str
   }
   if (b == gl::Backend::Glfw) throw UsageError("--context: offscreen rendering takes osmesa or egl");
   auto ctx = gl::createContext(b, 16, 16);
-  const ClipTechnique t = scene.clip.enabled() ? scene.clip.technique : ClipTechnique::None;
   // The ray caster (production) renders none, analytic, ray-depth and the voxel techniques;
   // the paper's slice techniques, fading and exploded views run in the slice renderer.
-  const bool sliceOnly = scene.clip.enabled() && (scene.clip.fadeWidthMm > 0.0 || scene.clip.exploded());
-  bool ray = RayRenderer::rendersTechnique(t) && !sliceOnly;
-  if (scene.render.renderer == RendererChoice::Ray) ray = true;
-  if (scene.render.renderer == RendererChoice::Slice) ray = false;
-  if (ray) {
+  if (featureRendererFor(scene) == FeatureRenderer::Ray) {
     RayRenderer renderer;
     return renderer.render(scene, data, clip, &report);
   }

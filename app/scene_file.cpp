@@ -262,6 +262,7 @@ void readRender(Reader r, RenderSettings& rs) {
   rs.earlyTermination = r.number("early_termination", rs.earlyTermination, 0.0, 1.0);
   rs.floatOutput = r.boolean("float_output", rs.floatOutput);
   rs.referenceStepMm = r.number("reference_step_mm", rs.referenceStepMm, 0.0, 100.0);
+  rs.reference = r.choice("reference", ReferenceMode::Exact);
   rs.transparentBackground = r.boolean("transparent_background", rs.transparentBackground);
   rs.bitDepth = r.integer("bit_depth", rs.bitDepth, 8, 16);
   if (rs.bitDepth != 8 && rs.bitDepth != 16)
@@ -450,6 +451,7 @@ json renderJson(const RenderSettings& r) {
   if (r.transparentBackground) j["transparent_background"] = true;
   if (r.bitDepth != 8) j["bit_depth"] = r.bitDepth;
   if (r.samples != 1) j["samples"] = r.samples;
+  if (r.reference != ReferenceMode::Exact) j["reference"] = enumName(r.reference);
   return j;
 }
 

@@ -41,3 +41,8 @@ target_link_libraries(incise_bench_scaling PRIVATE incise_bench_scenes incise_re
 # The VTK peer (vtkGPUVolumeRayCastMapper, vtkFixedPointVolumeRayCastMapper): only where
 # VTK's rendering modules are present; never linked into the product.
 add_subdirectory(vtk_peer)
+
+# Issue 11's combination table with both numbers (implementation and representation error);
+# a plain program, prints Markdown (docs/feature-matrix.md).
+add_executable(incise_bench_combinations bench_combinations.cpp)
+target_link_libraries(incise_bench_combinations PRIVATE incise_render_gl incise_warnings)

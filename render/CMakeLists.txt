@@ -9,6 +9,8 @@ add_library(incise_render_core
   volume_data.cpp
   reference/reference_renderer.cpp
   reference/mesh_intervals.cpp
+  reference/same_representation.cpp
+  feature_matrix.cpp
   clip/clip_volume.cpp
   clip/clip_resources.cpp
 )

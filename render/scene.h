@@ -214,13 +214,25 @@ struct EnumNames<RendererChoice> {
       {RendererChoice::Auto, "auto"}, {RendererChoice::Ray, "ray"}, {RendererChoice::Slice, "slice"}};
 };
 
+// What the CPU reference (--backend cpu) judges with (render/reference/reference_renderer.h):
+// the exact geometry, or what the GL technique evaluates (its clip texture, tessellated
+// mesh, transfer table and gradient texture) - GL against that is the implementation error.
+enum class ReferenceMode { Exact, SameRepresentation };
+template <>
+struct EnumNames<ReferenceMode> {
+  static constexpr const char* what = "reference mode";
+  static constexpr EnumName<ReferenceMode> table[] = {{ReferenceMode::Exact, "exact"},
+                                                      {ReferenceMode::SameRepresentation, "same-representation"}};
+};
+
 struct RenderSettings {
   RendererChoice renderer = RendererChoice::Auto;
   int width = 512, height = 512;
   double stepMm = 0.5;  // dx along the ray / between slices
   glm::dvec3 background{0.0};
-  double earlyTermination = 1.0 / 512;  // stop a ray when transmittance falls below this
-  double referenceStepMm = 0.0;         // CPU reference step; 0: a quarter of stepMm
+  double earlyTermination = 1.0 / 512;             // stop a ray when transmittance falls below this
+  double referenceStepMm = 0.0;                    // CPU reference step; 0: a quarter of stepMm
+  ReferenceMode reference = ReferenceMode::Exact;  // the CPU reference's mode (same-representation: GL's step)
   bool floatOutput = false;
   // Output for illustrations (app/image_output: the renderers draw one opaque image each):
   bool transparentBackground = false;  // RGBA PNG, alpha = 1 - transmittance

@@ -60,10 +60,12 @@ How to read it:
   segment meshes intersected exactly: for a segment, the exact geometry is its extracted mesh, not the label
   map's voxel boundary) at a fine step (the finest swept dx / 4), at the scene's image size. This is what the
   approximation costs the picture.
-- **Implementation error**: against the CPU reference evaluating the same representation (the same shapes, the
-  same peeled meshes) at the same dx. It is float rounding (about 1e-7 to 1e-5) wherever it exists. It is n/a
-  where the reference has no same-representation mode yet: clip textures (voxel techniques), slice sampling
-  (slice renderer) and precomputed gradient textures.
+- **Implementation error**: against the CPU reference in same-representation mode (`--reference
+  same-representation`: the same shapes, the same peeled meshes, the same clip texture sampled as GL samples it,
+  the same transfer table and gradient texture) at the same dx. It is float rounding (bound 1e-3, typically 1e-7
+  to 1e-5). It is n/a for the slice renderer (the reference does not mirror its slice sampling). Studies
+  generated before that mode existed show n/a for voxel techniques and precomputed gradients too. Issue 11's
+  combination table with both numbers is in [feature-matrix.md](feature-matrix.md).
 - The Pareto front and the recommendation only take rows with the scene's own clip-surface model; rows with
   another model (grey in the plots) have their error measured against the exact rendering with that model.
 - Texture memory is an estimate from the textures each variant allocates.

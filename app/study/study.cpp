@@ -17,7 +17,9 @@
 #include "render/common/volume_textures.h"
 #include "render/gl/context.h"
 #include "render/ray/ray_renderer.h"
+#include "render/feature_matrix.h"
 #include "render/reference/reference_renderer.h"
+#include "render/reference/same_representation.h"
 #include "render/slice/slice_renderer.h"
 
 namespace incise::study {
@@ -260,41 +262,17 @@ Setting sceneSetting(const Scene& scene, const VolumeData& data) {
 ImplementationReference sameRepresentationReference(const Scene& scene, const VolumeData& data,
                                                     const ClipResources& clip) {
   ImplementationReference r;
-  const ClipTechnique t = scene.clip.enabled() ? scene.clip.technique : ClipTechnique::None;
-  if (scene.render.renderer == RendererChoice::Slice) {
-    r.unavailable = "n/a (reference has no same-representation mode yet: no slice sampling)";
+  if (featureRendererFor(scene) == FeatureRenderer::Slice) {
+    r.unavailable = "n/a (the same-representation reference has no slice sampling)";
     return r;
   }
-  if (isVoxelTechnique(t)) {
-    r.unavailable = "n/a (reference has no same-representation mode yet: no clip-texture sampling)";
-    return r;
+  try {
+    // The clip texture, tessellated meshes, transfer table and gradient texture GL drew
+    // with, at its step and early termination (render/reference/same_representation.h).
+    r.image = renderReference(scene, data, clip, ReferenceMode::SameRepresentation);
+  } catch (const std::invalid_argument& e) {
+    r.unavailable = std::string("n/a (") + e.what() + ")";
   }
-  if (scene.shading.enabled && scene.shading.precomputedGradients) {
-    r.unavailable = "n/a (reference has no same-representation mode yet: no gradient texture)";
-    return r;
-  }
-  ClipGeometry geometry;
-  if (t == ClipTechnique::Analytic) {
-    geometry = clip.exact;  // the shapes in closed form: what clip_analytic.glsl evaluates
-  } else if (t == ClipTechnique::RayDepth) {
-    // The meshes the GL renderer peels (tessellated shapes included), posed, intersected exactly.
-    std::vector<TriangleMesh> world;
-    for (size_t i = 0; i < clip.gl.meshes.size(); ++i) {
-      TriangleMesh m = clip.gl.meshes[i];
-      m.transform(clip.gl.poses[i]);
-      world.push_back(std::move(m));
-    }
-    ClipSettings meshesOnly = scene.clip;
-    meshesOnly.objects.clear();
-    geometry = exactClipGeometry(meshesOnly, world);
-  } else if (t != ClipTechnique::None) {
-    r.unavailable = std::string("n/a (reference has no same-representation mode yet for ") + clipTechniqueName(t) + ")";
-    return r;
-  }
-  ReferenceOptions opt;
-  opt.stepMm = scene.render.stepMm;
-  opt.earlyTermination = scene.render.earlyTermination;
-  r.image = ReferenceRenderer(opt).render(scene, data, nullptr, geometry);
   return r;
 }
 

@@ -47,15 +47,16 @@ Setting sceneSetting(const Scene& scene, const VolumeData& data);
 
 struct ImplementationReference {
   std::optional<ImageRGBA> image;
-  std::string unavailable;  // why there is no image: "n/a (reference has no ... mode yet)"
+  std::string unavailable;  // why there is no image: "n/a (...)"
 };
 // The reference evaluating what the GL renderer evaluates for `scene` (a scene from
 // applySetting), with `clip` the resources the GL renderer drew with.
 using ImplementationReferenceFn =
     std::function<ImplementationReference(const Scene& scene, const VolumeData& data, const ClipResources& clip)>;
-// Today's: the reference at the same step and early termination, with the same clip
-// representation where it has one (analytic shapes; the same peeled meshes for ray-depth).
-// Slice sampling, clip textures and gradient textures it cannot evaluate yet: n/a.
+// ReferenceMode::SameRepresentation (render/reference/same_representation.h) at the same
+// step and early termination: the same clip representation (analytic shapes, the peeled
+// meshes, the clip texture sampled as GL samples it), transfer table and gradient texture.
+// The slice renderer's slice sampling it does not mirror: n/a.
 ImplementationReference sameRepresentationReference(const Scene& scene, const VolumeData& data,
                                                     const ClipResources& clip);
 

@@ -11,6 +11,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "render/feature_matrix.h"
 #include "render/gl/gl_util.h"
 #include "render/gl/program.h"
 #include "render/ray/techniques.h"
@@ -68,21 +69,9 @@ void checkSupported(const Scene& scene, const VolumeData& data, const ClipResour
   const std::vector<const ray::RayTechnique*> active = ray::activeTechniques(key);  // throws on conflicting bits
   for (const ray::RayTechnique* t : active)
     if (!t->clips && t->check) t->check(scene, clip);
+  // The combinations the ray caster does not draw: one table (render/feature_matrix.h).
+  refuseUnsupported(scene, FeatureRenderer::Ray);
   if (!scene.clip.enabled()) return;
-  const ClipTechnique t = scene.clip.technique;
-  if (scene.clip.fadeWidthMm > 0.0 || scene.clip.exploded())
-    throw std::invalid_argument(
-        "clip.fade_width_mm / clip.explode_offset_mm: not in the GL ray caster yet "
-        "(the CPU reference and the slice renderer's voxel techniques have them)");
-  if (!RayRenderer::rendersTechnique(t)) {
-    std::string names = "none";
-    std::vector<std::string> clipNames;
-    for (const auto& tech : ray::rayTechniques())
-      if (tech.clips) clipNames.push_back(tech.name);
-    for (size_t i = 0; i < clipNames.size(); ++i) names += (i + 1 == clipNames.size() ? " and " : ", ") + clipNames[i];
-    throw std::invalid_argument(std::string("clip.technique: '") + clipTechniqueName(t) +
-                                "' is a slice technique (SliceRenderer); the GL ray caster renders " + names);
-  }
   for (const ray::RayTechnique* tech : active)
     if (tech->clips && tech->check) tech->check(scene, clip);
 }
@@ -307,14 +296,7 @@ ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, const 
     for (ray::RayPart* p : parts) p->report(frame, *report);
     if (!scene.segments.empty() && !data.labels)
       report->warnings.push_back("scene.segments: the volume has no label map, so volume tagging changes nothing");
-    if (scene.shading.enabled && scene.shading.clipSurface == ClipSurfaceModel::Impregnation && scene.clip.enabled() &&
-        !key.has(Feature::ClipImpregnation))
-      report->warnings.push_back(
-          "shading: the impregnation layer needs a clip distance (analytic shapes or a distance "
-          "volume); this technique has none, so the layer is empty (as in the reference)");
-    if (scene.shading.enabled && scene.clip.technique == ClipTechnique::VoxelBinary &&
-        scene.shading.clipSurface != ClipSurfaceModel::None)
-      report->warnings.push_back("shading: a binary clip mask has no surface normal; clip surface models are off");
+    for (const std::string& w : featureWarnings(scene, FeatureRenderer::Ray)) report->warnings.push_back(w);
   }
   return img;
 }

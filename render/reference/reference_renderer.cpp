@@ -69,12 +69,63 @@ glm::dvec3 distanceGradient(const std::function<double(const glm::dvec3&)>& f, c
   return len > 0.0 ? g / len : glm::dvec3(0.0, 0.0, 1.0);
 }
 
+}  // namespace
+
+struct ReferenceRenderer::Samplers {
+  // SameRepresentation: the transfer tables GL uploads (one per transfer function of the
+  // scene) and the precomputed gradient texture (world gradients at the voxel centres, as
+  // float, trilinear); empty: the closed forms.
+  std::vector<std::pair<const TransferFunction*, std::vector<float>>> tables;
+  std::vector<float> gradient[3];
+
+  Samplers() = default;
+  Samplers(const Scene& scene, const VolumeData& data, ReferenceMode mode) {
+    if (mode != ReferenceMode::SameRepresentation) return;
+    tables.emplace_back(&scene.tf, scene.tf.table(kReferenceTransferTableSize));
+    for (const auto& st : scene.segments)
+      if (st.tf) tables.emplace_back(&*st.tf, st.tf->table(kReferenceTransferTableSize));
+    if (scene.shading.enabled && scene.shading.precomputedGradients) {
+      const glm::ivec3 n = data.grid.dims;
+      for (auto& g : gradient) g.resize(data.grid.voxelCount());
+      for (int k = 0; k < n.z; ++k)
+        for (int j = 0; j < n.y; ++j)
+          for (int i = 0; i < n.x; ++i) {
+            const glm::dvec3 g = data.gradient(glm::dvec3(i, j, k));
+            const size_t at = data.grid.linearIndex(i, j, k);
+            for (int a = 0; a < 3; ++a) gradient[a][at] = float(g[a]);
+          }
+    }
+  }
+
+  TransferFunction::Sample tf(const TransferFunction& f, double v) const {
+    for (const auto& [fn, t] : tables) {
+      if (fn != &f) continue;
+      // GL: u = clamp((v - low) / window), texture coordinate (u (n - 1) + 0.5) / n, linear.
+      const int n = kReferenceTransferTableSize;
+      const double u = std::clamp((v - (f.level - 0.5 * f.window)) / f.window, 0.0, 1.0);
+      const double x = u * (n - 1);
+      const int i0 = std::min(int(std::floor(x)), n - 1), i1 = std::min(i0 + 1, n - 1);
+      const double w = x - i0;
+      auto at = [&](int c) { return double(t[size_t(i0) * 4 + c]) * (1.0 - w) + double(t[size_t(i1) * 4 + c]) * w; };
+      return {glm::dvec3(at(0), at(1), at(2)), at(3)};
+    }
+    return f.at(v);
+  }
+  glm::dvec3 grad(const VolumeData& data, const glm::dvec3& idx) const {
+    if (gradient[0].empty()) return data.gradient(idx);
+    return {data.sampleArray(gradient[0], idx), data.sampleArray(gradient[1], idx), data.sampleArray(gradient[2], idx)};
+  }
+};
+
+namespace {
+
 // Volume tagging: the nearest label's style changes the material or hides the sample.
-void applySegmentStyle(const Scene& scene, const VolumeData& data, const glm::dvec3& idx, TransferFunction::Sample& s) {
+void applySegmentStyle(const Scene& scene, const VolumeData& data, const glm::dvec3& idx, TransferFunction::Sample& s,
+                       const ReferenceRenderer::Samplers& smp) {
   const bool smooth = scene.smoothSegmentBoundaries && !data.distanceLabels.empty();
   const SegmentStyle* st = scene.styleOf(smooth ? data.smoothLabelAt(idx) : data.labelAt(idx));
   if (!st) return;
-  if (st->tf) s = st->tf->at(data.sample(idx));
+  if (st->tf) s = smp.tf(*st->tf, data.sample(idx));
   if (st->colour) s.colour = *st->colour;
   if (st->visibility == SegmentVisibility::Clipped)
     s.tau = 0.0;
@@ -87,8 +138,14 @@ void applySegmentStyle(const Scene& scene, const VolumeData& data, const glm::dv
 ReferenceRenderer::RayResult ReferenceRenderer::traceRay(const Scene& scene, const VolumeData& data,
                                                          const glm::dvec3& o, const glm::dvec3& d, double tStart,
                                                          const ClipGeometry& clip) const {
+  return trace(scene, data, o, d, tStart, clip, Samplers(scene, data, options_.mode));
+}
+
+ReferenceRenderer::RayResult ReferenceRenderer::trace(const Scene& scene, const VolumeData& data, const glm::dvec3& o,
+                                                      const glm::dvec3& d, double tStart, const ClipGeometry& clip,
+                                                      const Samplers& smp) const {
   if (clip && (scene.clip.fadeWidthMm > 0.0 || scene.clip.exploded()))
-    return traceFadedOrExploded(scene, data, o, d, tStart, clip);
+    return traceFadedOrExploded(scene, data, o, d, tStart, clip, smp);
   RayResult r;
   double a, b;
   if (!intersectVolume(data.grid, o, d, a, b)) return r;
@@ -116,7 +173,7 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceRay(const Scene& scene, con
   auto volumeColour = [&](const glm::dvec3& p, const glm::dvec3& idx, const glm::dvec3& c,
                           const glm::dvec3* clipNormal) -> glm::dvec3 {
     if (!lit) return c;
-    const glm::dvec3 g = data.gradient(idx);
+    const glm::dvec3 g = smp.grad(data, idx);
     const double gl = glm::length(g);
     const glm::dvec3 n = gl > 0.0 ? g / gl : glm::dvec3(0, 0, 1);
     const glm::dvec3 vol = optics::blinnPhong(sh, c, n, toEye, forward, optics::gradientConfidence(gl, gradEps));
@@ -125,7 +182,8 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceRay(const Scene& scene, con
       const double dist = side * clip.distance(p);
       const double w = optics::layerWeight(sh.weight, std::max(0.0, dist), sh.layerThicknessMm);
       if (w > 0.0) {
-        const glm::dvec3 srf = optics::blinnPhong(sh, c, distanceGradient(clip.distance, p), toEye, forward, 1.0);
+        const glm::dvec3 cn = clip.distanceNormal ? clip.distanceNormal(p) : distanceGradient(clip.distance, p);
+        const glm::dvec3 srf = optics::blinnPhong(sh, c, cn, toEye, forward, 1.0);
         return w * srf + (1.0 - w) * vol;
       }
     }
@@ -139,7 +197,8 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceRay(const Scene& scene, con
       // The clip surface as a lit 2D surface with virtual thickness dx_srf (5.5).
       const glm::dvec3 p = o + iv.t0 * d;
       const glm::dvec3 idx = data.grid.toIndex(p);
-      const auto s = scene.tf.at(data.sample(idx));
+      auto s = smp.tf(scene.tf, data.sample(idx));
+      if (tagged) applySegmentStyle(scene, data, idx, s, smp);  // the layer is classified as the volume is
       glm::dvec3 c = optics::blinnPhong(sh, s.colour, iv.n0, toEye, forward, 1.0);
       if (sh.markClipSurface) c += glm::dvec3(0.25) * sh.ambient;
       const double alpha = optics::surfaceAlpha(s.tau, sh.layerThicknessMm);
@@ -152,10 +211,10 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceRay(const Scene& scene, con
       forEachStep(iv.t0, iv.t1, dx, [&](double t, double ds) {
         const glm::dvec3 p = o + t * d;
         const glm::dvec3 idx = data.grid.toIndex(p);
-        auto s = scene.tf.at(data.sample(idx));
-        if (tagged) applySegmentStyle(scene, data, idx, s);
+        auto s = smp.tf(scene.tf, data.sample(idx));
+        if (tagged) applySegmentStyle(scene, data, idx, s, smp);
         if (lit && sh.gradientOpacityModulation)
-          s.tau *= optics::gradientOpacityWeight(glm::length(data.gradient(idx)), scene.tf.window,
+          s.tau *= optics::gradientOpacityWeight(glm::length(smp.grad(data, idx)), scene.tf.window,
                                                  sh.gradientOpacityScaleMm);
         const bool skin = lit && firstStep && onSurface && sh.clipSurface == ClipSurfaceModel::Skin;
         glm::dvec3 c = volumeColour(p, idx, s.colour, skin ? &iv.n0 : nullptr);
@@ -181,7 +240,8 @@ double smoothstep(double e0, double e1, double x) {
 
 ReferenceRenderer::RayResult ReferenceRenderer::traceFadedOrExploded(const Scene& scene, const VolumeData& data,
                                                                      const glm::dvec3& o, const glm::dvec3& d,
-                                                                     double tStart, const ClipGeometry& clip) const {
+                                                                     double tStart, const ClipGeometry& clip,
+                                                                     const Samplers& smp) const {
   // Two parts along the ray: A, the volume as clipped (weight 1 inside its visible
   // intervals, or the fade weight v), and B, the clipped-away part displaced by the
   // explode offset (weight 1 - v, sampled at p - offset). Where both overlap their media
@@ -252,21 +312,21 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceFadedOrExploded(const Scene
         if (!in[k]) continue;
         const glm::dvec3 p = o + t * d - parts[k].shift;
         const glm::dvec3 idx = data.grid.toIndex(p);
-        auto smp = scene.tf.at(data.sample(idx));
-        if (tagged) applySegmentStyle(scene, data, idx, smp);
-        if (fade > 0.0) smp.tau *= parts[k].removed ? 1.0 - visibleWeight(p) : visibleWeight(p);
+        auto sample = smp.tf(scene.tf, data.sample(idx));
+        if (tagged) applySegmentStyle(scene, data, idx, sample, smp);
+        if (fade > 0.0) sample.tau *= parts[k].removed ? 1.0 - visibleWeight(p) : visibleWeight(p);
         if (sh.enabled && sh.gradientOpacityModulation)
-          smp.tau *= optics::gradientOpacityWeight(glm::length(data.gradient(idx)), scene.tf.window,
-                                                   sh.gradientOpacityScaleMm);
-        glm::dvec3 c = smp.colour;
+          sample.tau *= optics::gradientOpacityWeight(glm::length(smp.grad(data, idx)), scene.tf.window,
+                                                      sh.gradientOpacityScaleMm);
+        glm::dvec3 c = sample.colour;
         if (sh.enabled) {
-          const glm::dvec3 g = data.gradient(idx);
+          const glm::dvec3 g = smp.grad(data, idx);
           const double gl = glm::length(g);
           c = optics::blinnPhong(sh, c, gl > 0.0 ? g / gl : glm::dvec3(0, 0, 1), -d, forward,
                                  optics::gradientConfidence(gl, 1e-3 * scene.tf.window));
         }
-        tau += smp.tau;
-        weighted += smp.tau * c;
+        tau += sample.tau;
+        weighted += sample.tau * c;
       }
       if (tau > 0.0) {
         const double alpha = 1.0 - std::exp(-tau * ds);
@@ -289,6 +349,7 @@ ImageRGBA ReferenceRenderer::render(const Scene& scene, const VolumeData& data, 
   img.width = w;
   img.height = h;
   img.rgba.assign(size_t(w) * h * 4, 0.0f);
+  const Samplers smp(scene, data, options_.mode);
   std::atomic<int> nextRow{0};
   std::atomic<long> nonFinite{0};
   auto worker = [&] {
@@ -297,7 +358,7 @@ ImageRGBA ReferenceRenderer::render(const Scene& scene, const VolumeData& data, 
         glm::dvec3 o, d;
         scene.camera.ray(x, y, w, h, o, d);
         const double tNear = scene.camera.nearT(d);  // the near plane, either projection
-        const RayResult r = traceRay(scene, data, o, d, tNear, clip);
+        const RayResult r = trace(scene, data, o, d, tNear, clip, smp);
         const glm::dvec3 c = r.colour + r.transmittance * scene.render.background;
         float* px = img.at(x, y);
         for (int k = 0; k < 3; ++k) {
@@ -315,7 +376,9 @@ ImageRGBA ReferenceRenderer::render(const Scene& scene, const VolumeData& data, 
   if (report) {
     report->backend = "cpu-reference";
     report->device = "cpu (" + std::to_string(n) + " threads)";
-    report->technique = scene.clip.enabled() ? "exact clip geometry" : "none";
+    report->technique = !scene.clip.enabled()                                ? "none"
+                        : options_.mode == ReferenceMode::SameRepresentation ? "same representation as GL"
+                                                                             : "exact clip geometry";
     report->frameMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     report->nonFinitePixels = nonFinite;
   }

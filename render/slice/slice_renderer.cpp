@@ -8,6 +8,7 @@
 
 #include "render/common/gl_binding.h"
 #include "render/common/units.h"
+#include "render/feature_matrix.h"
 #include "render/slice/slice_params.h"
 
 namespace incise {
@@ -83,42 +84,6 @@ gl::ProgramDesc sliceProgramDesc(const SliceVariant& v) {
   return d;
 }
 
-// What the lit slice renderer can draw: every clip surface model reduces to the lit
-// volume without a clip; with one, the surface model needs the multipass technique's
-// separated depth pairs and the impregnation layer the voxel-distance technique's distance.
-void checkShading(const Scene& scene, ClipTechnique tech) {
-  const Shading& sh = scene.shading;
-  if (!sh.enabled || tech == ClipTechnique::None || sh.clipSurface == ClipSurfaceModel::None) return;
-  if (scene.clip.exploded() || scene.clip.fadeWidthMm > 0.0)
-    throw std::invalid_argument(
-        "shading.clip_surface: fading and exploded views light the volume only; set the clip surface model to none");
-  const std::string name = clipTechniqueName(tech);
-  switch (sh.clipSurface) {
-    case ClipSurfaceModel::Surface:
-      if (tech != ClipTechnique::Multipass)
-        throw std::invalid_argument(
-            "shading.clip_surface: the surface model (paper 5.5) needs the multipass technique in the slice renderer; "
-            "'" +
-            name +
-            "' clips in one pass and cannot separate the clip surface from the volume (use multipass or the ray "
-            "caster)");
-      break;
-    case ClipSurfaceModel::Impregnation:
-      if (tech != ClipTechnique::VoxelDistance)
-        throw std::invalid_argument(
-            "shading.clip_surface: the impregnation layer needs a clip distance; in the slice renderer only "
-            "voxel-distance has one, not '" +
-            name + "' (use voxel-distance or the ray caster)");
-      break;
-    case ClipSurfaceModel::Skin:
-      throw std::invalid_argument(
-          "shading.clip_surface: the skin model is not implemented in the slice renderer; use surface (multipass), "
-          "impregnation (voxel-distance) or the ray caster");
-    case ClipSurfaceModel::None:
-      break;
-  }
-}
-
 }  // namespace
 
 std::string SliceVariant::name() const {
@@ -129,16 +94,8 @@ std::string SliceVariant::name() const {
 
 SliceVariant SliceRenderer::variantFor(const Scene& scene) {
   const ClipTechnique tech = scene.clip.enabled() ? scene.clip.technique : ClipTechnique::None;
-  if (tech == ClipTechnique::RayDepth || tech == ClipTechnique::Analytic)
-    throw std::invalid_argument(std::string("clip: technique '") + clipTechniqueName(tech) +
-                                "' belongs to the ray caster, not the slice renderer");
-  if ((scene.clip.exploded() || scene.clip.fadeWidthMm > 0.0) && !isVoxelTechnique(tech))
-    throw std::invalid_argument(
-        "clip: fading and exploded views need a voxel clip technique (voxel-distance or voxel-binary) in the slice "
-        "renderer");
-  if (!scene.segments.empty())
-    throw std::invalid_argument("segments: volume tagging runs in the ray caster, not the slice renderer");
-  checkShading(scene, tech);
+  // The combinations the slice renderer does not draw: one table (render/feature_matrix.h).
+  refuseUnsupported(scene, FeatureRenderer::Slice);
   SliceVariant v;
   if (tech != ClipTechnique::None) {
     const char* snippet = sliceClipSnippet(tech);

@@ -31,3 +31,11 @@ gtest_discover_tests(incise_slice_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS 
 add_test(NAME identical_render
   COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-identical-render.sh $<TARGET_FILE:incise> ${CMAKE_BINARY_DIR}/identical-render)
 set_tests_properties(identical_render PROPERTIES LABELS "gl;identical" TIMEOUT 900)
+
+# --- the feature matrix (issue 11): a strength-3 covering array of the ray caster's scene
+# features, GL against the same-representation reference (bound) and the exact one (printed).
+add_executable(incise_feature_matrix_tests feature_matrix_test.cpp)
+target_link_libraries(incise_feature_matrix_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
+  incise_warnings)
+target_compile_definitions(incise_feature_matrix_tests PRIVATE INCISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(incise_feature_matrix_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "gl;matrix" TIMEOUT 900)

@@ -293,18 +293,20 @@ TEST_F(StudyCommand, CsvParsesFrontIsMonotoneAndErrorsAgree) {
     }
     const std::string& impl = v[col["impl_rmse"]];
     if (impl.rfind("n/a", 0) == 0) {
-      EXPECT_NE(impl.find("reference has no same-representation mode yet"), std::string::npos) << impl;
+      // Only the slice renderer's slice sampling has no same-representation reference.
+      EXPECT_EQ(v[col["renderer"]], "slice") << v[col["label"]];
+      EXPECT_NE(impl.find("the same-representation reference has no slice sampling"), std::string::npos) << impl;
     } else {
       ++implNumbers;
-      // The ray caster against the reference evaluating the same mesh at the same dx:
-      // float rounding (issue 11's bound), far below the representation error.
+      // The ray caster against the reference evaluating the same mesh / clip texture /
+      // gradient texture at the same dx: float rounding (issue 11's bound).
       EXPECT_LT(toNumber(impl), 1e-3) << v[col["label"]];
     }
     if (v[col["pareto"]] == "1") front.push_back({ms, rmse});
   }
   EXPECT_GE(drawn, 6);
   EXPECT_EQ(sceneRows, 1);
-  EXPECT_GE(implNumbers, 2);  // ray-depth at both steps
+  EXPECT_GE(implNumbers, 4);  // ray-depth at both steps, voxel-binary, voxel-distance
   // Both renderers, depth and voxel techniques, asked of the renderers.
   for (const char* t : {"ray ray-depth", "ray voxel-binary", "ray voxel-distance", "slice multipass"})
     EXPECT_TRUE(techniques.count(t)) << t;

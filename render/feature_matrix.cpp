@@ -1,0 +1,232 @@
+#include "render/feature_matrix.h"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "render/clip/clip_resources.h"
+
+namespace incise {
+
+bool rayCasterDrawsTechnique(ClipTechnique t) {
+  return t == ClipTechnique::None || t == ClipTechnique::Analytic || t == ClipTechnique::RayDepth ||
+         isVoxelTechnique(t);
+}
+
+FeatureRenderer featureRendererFor(const Scene& scene) {
+  if (scene.render.renderer == RendererChoice::Ray) return FeatureRenderer::Ray;
+  if (scene.render.renderer == RendererChoice::Slice) return FeatureRenderer::Slice;
+  const ClipTechnique t = scene.clip.enabled() ? scene.clip.technique : ClipTechnique::None;
+  const bool sliceOnly = scene.clip.enabled() && (scene.clip.fadeWidthMm > 0.0 || scene.clip.exploded());
+  return rayCasterDrawsTechnique(t) && !sliceOnly ? FeatureRenderer::Ray : FeatureRenderer::Slice;
+}
+
+const std::vector<SceneFeature>& sceneFeatures() {
+  static const std::vector<SceneFeature> f = {
+      {"renderer", "render.renderer", "auto, ray, slice"},
+      {"clip technique", "clip.technique",
+       "none, analytic, ray-depth, voxel-binary, voxel-distance (ray caster); "
+       "single-boundary, two-pass, depth-shift, inverse-z, shadow-test, multipass, "
+       "voxel-binary, voxel-distance (slice renderer)"},
+      {"clip object kind", "clip.objects[].shape / .mesh / .labels",
+       "sphere, box, cylinder, half-space, torus, a mesh "
+       "file, segments of the label map"},
+      {"probe / cut", "clip.mode", "probe, cut"},
+      {"union / intersection", "clip.combine", "union, intersection (of several clip objects)"},
+      {"volume tagging", "segments[].visibility", "none, shown, clipped, ghosted (per segment)"},
+      {"segment material", "segments[].colour / .transfer_function", "colour override, own transfer function"},
+      {"smooth boundaries", "smooth_segment_boundaries", "off, on"},
+      {"shading", "shading.enabled", "off, on"},
+      {"gradients", "shading.precomputed_gradients", "precomputed texture, central differences"},
+      {"gradient opacity", "shading.gradient_opacity_modulation", "off, on"},
+      {"clip-surface model", "shading.clip_surface", "none, skin, impregnation, surface"},
+      {"layer weight", "shading.weight", "step, linear, smooth"},
+      {"fade", "clip.fade_width_mm", "0 (hard clip), > 0"},
+      {"explode", "clip.explode_offset_mm", "zero, an offset"},
+      {"projection", "camera.projection", "perspective, orthographic"},
+  };
+  return f;
+}
+
+namespace {
+
+ClipTechnique activeTechnique(const Scene& s) { return s.clip.enabled() ? s.clip.technique : ClipTechnique::None; }
+bool fadesOrExplodes(const Scene& s) { return s.clip.fadeWidthMm > 0.0 || s.clip.exploded(); }
+bool litClipSurface(const Scene& s) {
+  return s.shading.enabled && activeTechnique(s) != ClipTechnique::None &&
+         s.shading.clipSurface != ClipSurfaceModel::None;
+}
+std::string tech(const Scene& s) { return clipTechniqueName(activeTechnique(s)); }
+
+std::vector<FeatureRule> makeRules() {
+  using K = FeatureRule::Kind;
+  using R = FeatureRenderer;
+  std::vector<FeatureRule> r;
+  // --- the GL ray caster (render/ray/ray_renderer.cpp asks before drawing)
+  r.push_back({K::Refusal, R::Ray, "clip.fade_width_mm, clip.explode_offset_mm", "fading or an exploded view",
+               "not in the GL ray caster yet (issue 15); the reference and the slice renderer's voxel techniques draw "
+               "them, and render.renderer auto picks the slice renderer for them",
+               [](const Scene& s) { return s.clip.enabled() && fadesOrExplodes(s); },
+               [](const Scene&) {
+                 return std::string(
+                     "clip.fade_width_mm / clip.explode_offset_mm: not in the GL ray caster yet "
+                     "(the CPU reference and the slice renderer's voxel techniques have them)");
+               }});
+  r.push_back({K::Refusal, R::Ray, "clip.technique, render.renderer", "a slice technique forced into the ray caster",
+               "the paper's slice techniques (3.1-3.6) are slice-renderer passes",
+               [](const Scene& s) { return !rayCasterDrawsTechnique(activeTechnique(s)); },
+               [](const Scene& s) {
+                 return "clip.technique: '" + tech(s) +
+                        "' is a slice technique (SliceRenderer); the GL ray caster renders none, analytic, ray-depth, "
+                        "voxel-binary and voxel-distance";
+               }});
+  r.push_back({K::Refusal, R::Ray, "clip.technique, clip.objects[]", "analytic clipping of a mesh or segment object",
+               "analytic intervals exist for procedural shapes only (use ray-depth or a voxel technique)",
+               [](const Scene& s) {
+                 if (activeTechnique(s) != ClipTechnique::Analytic) return false;
+                 for (const auto& o : s.clip.objects)
+                   if (!o.shape) return true;
+                 return false;
+               },
+               [](const Scene& s) {
+                 size_t i = 0;
+                 while (i < s.clip.objects.size() && s.clip.objects[i].shape) ++i;
+                 return "clip.objects[" + std::to_string(i) + "]: analytic clipping needs a procedural shape";
+               }});
+  r.push_back({K::Warning, R::Ray, "clip.technique, shading.clip_surface", "voxel-binary with a clip-surface model",
+               "a binary mask sampled nearest has no usable normal: the model is off (GL and the same-representation "
+               "reference draw the volume lit without it; the exact reference draws the model, so the difference is "
+               "representation error)",
+               [](const Scene& s) { return litClipSurface(s) && activeTechnique(s) == ClipTechnique::VoxelBinary; },
+               [](const Scene&) {
+                 return std::string("shading: a binary clip mask has no surface normal; clip surface models are off");
+               }});
+  r.push_back({K::Warning, R::Ray, "clip.technique, shading.clip_surface", "ray-depth with the impregnation layer",
+               "depth layers carry no clip distance, so the layer is empty in GL and in the same-representation "
+               "reference; the exact reference has the shapes' distance and draws it (representation error)",
+               [](const Scene& s) {
+                 return litClipSurface(s) && s.shading.clipSurface == ClipSurfaceModel::Impregnation &&
+                        activeTechnique(s) == ClipTechnique::RayDepth;
+               },
+               [](const Scene&) {
+                 return std::string(
+                     "shading: the impregnation layer needs a clip distance (analytic shapes or a distance "
+                     "volume); this technique has none, so the layer is empty (as in the reference)");
+               }});
+  // --- the slice renderer (render/slice/slice_renderer.cpp asks before drawing)
+  r.push_back({K::Refusal, R::Slice, "clip.technique, render.renderer", "analytic or ray-depth in the slice renderer",
+               "both are ray-caster techniques (intervals per ray, not per slice)",
+               [](const Scene& s) {
+                 const ClipTechnique t = activeTechnique(s);
+                 return t == ClipTechnique::RayDepth || t == ClipTechnique::Analytic;
+               },
+               [](const Scene& s) {
+                 return "clip: technique '" + tech(s) + "' belongs to the ray caster, not the slice renderer";
+               }});
+  r.push_back({K::Refusal, R::Slice, "clip.fade_width_mm, clip.explode_offset_mm, clip.technique",
+               "fading or an exploded view with a depth technique",
+               "a depth test sees one fragment's own depth: no distance to fade over, no second part to displace",
+               [](const Scene& s) { return fadesOrExplodes(s) && !isVoxelTechnique(activeTechnique(s)); },
+               [](const Scene&) {
+                 return std::string(
+                     "clip: fading and exploded views need a voxel clip technique (voxel-distance or voxel-binary) in "
+                     "the slice renderer");
+               }});
+  r.push_back({K::Refusal, R::Slice, "segments", "volume tagging in the slice renderer",
+               "not implemented in the slice renderer (the ray caster draws it)",
+               [](const Scene& s) { return !s.segments.empty(); },
+               [](const Scene&) {
+                 return std::string("segments: volume tagging runs in the ray caster, not the slice renderer");
+               }});
+  r.push_back({K::Refusal, R::Slice, "shading.clip_surface, clip.fade_width_mm, clip.explode_offset_mm",
+               "a clip-surface model with fading or an exploded view",
+               "not implemented: those views light the volume only",
+               [](const Scene& s) { return litClipSurface(s) && fadesOrExplodes(s); },
+               [](const Scene&) {
+                 return std::string(
+                     "shading.clip_surface: fading and exploded views light the volume only; set the clip surface "
+                     "model to none");
+               }});
+  r.push_back(
+      {K::Refusal, R::Slice, "shading.clip_surface, clip.technique", "the surface model without multipass",
+       "the surface layer needs multipass's separated depth pairs (the start layer of each pair and its normal)",
+       [](const Scene& s) {
+         return litClipSurface(s) && s.shading.clipSurface == ClipSurfaceModel::Surface &&
+                activeTechnique(s) != ClipTechnique::Multipass;
+       },
+       [](const Scene& s) {
+         return "shading.clip_surface: the surface model (paper 5.5) needs the multipass technique in the "
+                "slice renderer; '" +
+                tech(s) +
+                "' clips in one pass and cannot separate the clip surface from the volume (use multipass or "
+                "the ray caster)";
+       }});
+  r.push_back({K::Refusal, R::Slice, "shading.clip_surface, clip.technique",
+               "the impregnation layer without voxel-distance",
+               "the layer needs a clip distance; depth images and a binary mask have none",
+               [](const Scene& s) {
+                 return litClipSurface(s) && s.shading.clipSurface == ClipSurfaceModel::Impregnation &&
+                        activeTechnique(s) != ClipTechnique::VoxelDistance;
+               },
+               [](const Scene& s) {
+                 return "shading.clip_surface: the impregnation layer needs a clip distance; in the slice renderer "
+                        "only voxel-distance has one, not '" +
+                        tech(s) + "' (use voxel-distance or the ray caster)";
+               }});
+  r.push_back({K::Refusal, R::Slice, "shading.clip_surface", "the skin model in the slice renderer",
+               "not implemented in the slice renderer",
+               [](const Scene& s) { return litClipSurface(s) && s.shading.clipSurface == ClipSurfaceModel::Skin; },
+               [](const Scene&) {
+                 return std::string(
+                     "shading.clip_surface: the skin model is not implemented in the slice renderer; use surface "
+                     "(multipass), impregnation (voxel-distance) or the ray caster");
+               }});
+  return r;
+}
+
+}  // namespace
+
+const std::vector<FeatureRule>& featureRules() {
+  static const std::vector<FeatureRule> rules = makeRules();
+  return rules;
+}
+
+std::optional<FeatureRefusal> featureRefusal(const Scene& scene, FeatureRenderer renderer) {
+  for (const auto& rule : featureRules())
+    if (rule.kind == FeatureRule::Kind::Refusal && rule.renderer == renderer && rule.applies(scene))
+      return FeatureRefusal{rule.fields, rule.message(scene)};
+  return std::nullopt;
+}
+
+void refuseUnsupported(const Scene& scene, FeatureRenderer renderer) {
+  if (const auto r = featureRefusal(scene, renderer)) throw std::invalid_argument(r->message);
+}
+
+std::vector<std::string> featureWarnings(const Scene& scene, FeatureRenderer renderer) {
+  std::vector<std::string> w;
+  for (const auto& rule : featureRules())
+    if (rule.kind == FeatureRule::Kind::Warning && rule.renderer == renderer && rule.applies(scene))
+      w.push_back(rule.message(scene));
+  return w;
+}
+
+std::string featureMatrixMarkdown() {
+  std::ostringstream o;
+  o << "### Scene features\n\n| feature | scene field | values |\n|---|---|---|\n";
+  for (const auto& f : sceneFeatures()) o << "| " << f.name << " | `" << f.field << "` | " << f.values << " |\n";
+  o << "\nEvery combination of these is drawn by the renderer `render.renderer` picks, consistently with the CPU "
+       "reference in same-representation mode, except the rows below (render/feature_matrix.cpp, in the order "
+       "they are checked; the first that applies gives the message).\n";
+  for (const FeatureRule::Kind kind : {FeatureRule::Kind::Refusal, FeatureRule::Kind::Warning}) {
+    o << (kind == FeatureRule::Kind::Refusal
+              ? "\n### Refused (no image, non-zero exit, the message names the fields)\n\n"
+              : "\n### Drawn with a warning (GL and the same-representation reference agree; only the exact "
+                "reference differs)\n\n");
+    o << "| renderer | combination | fields | reason |\n|---|---|---|---|\n";
+    for (const auto& r : featureRules())
+      if (r.kind == kind)
+        o << "| " << enumName(r.renderer) << " | " << r.summary << " | `" << r.fields << "` | " << r.reason << " |\n";
+  }
+  return o.str();
+}
+
+}  // namespace incise

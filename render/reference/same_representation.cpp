@@ -1,0 +1,170 @@
+#include "render/reference/same_representation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+#include "render/feature_matrix.h"
+
+namespace incise {
+
+namespace {
+
+// The clip texture as GL samples it: texture coordinate tc = worldToTexture p, texel space
+// tc dims - 0.5, GL_CLAMP_TO_EDGE; trilinear (distance) or nearest (binary mask).
+struct ClipTexture {
+  glm::ivec3 dims;
+  std::vector<float> distance;
+  glm::dmat4 worldToTex;
+  glm::dmat3 worldToTexLinear;
+  double poseScale;
+  bool binary;
+
+  size_t at(int i, int j, int k) const { return size_t(i) + size_t(dims.x) * (size_t(j) + size_t(dims.y) * size_t(k)); }
+  double trilinear(const glm::dvec3& tc) const {
+    int i0[3], i1[3];
+    double f[3];
+    for (int a = 0; a < 3; ++a) {
+      const double c = std::clamp(tc[a] * dims[a] - 0.5, 0.0, double(dims[a] - 1));
+      const double fl = std::floor(c);
+      i0[a] = int(fl);
+      i1[a] = std::min(i0[a] + 1, dims[a] - 1);
+      f[a] = c - fl;
+    }
+    auto v = [&](int i, int j, int k) { return double(distance[at(i, j, k)]); };
+    const double c00 = v(i0[0], i0[1], i0[2]) * (1 - f[0]) + v(i1[0], i0[1], i0[2]) * f[0];
+    const double c10 = v(i0[0], i1[1], i0[2]) * (1 - f[0]) + v(i1[0], i1[1], i0[2]) * f[0];
+    const double c01 = v(i0[0], i0[1], i1[2]) * (1 - f[0]) + v(i1[0], i0[1], i1[2]) * f[0];
+    const double c11 = v(i0[0], i1[1], i1[2]) * (1 - f[0]) + v(i1[0], i1[1], i1[2]) * f[0];
+    return (c00 * (1 - f[1]) + c10 * f[1]) * (1 - f[2]) + (c01 * (1 - f[1]) + c11 * f[1]) * f[2];
+  }
+  bool maskInside(const glm::dvec3& tc) const {
+    int i[3];
+    for (int a = 0; a < 3; ++a) i[a] = std::clamp(int(std::floor(tc[a] * dims[a])), 0, dims[a] - 1);
+    return distance[at(i[0], i[1], i[2])] < 0.0f;  // ClipVolume::binary(): 1 inside
+  }
+  // < 0 inside, as clipFieldAt.
+  double field(const glm::dvec3& tc) const {
+    return binary ? (maskInside(tc) ? -0.5 : 0.5) : poseScale * trilinear(tc);
+  }
+  glm::dvec3 tex(const glm::dvec3& p) const { return glm::dvec3(worldToTex * glm::dvec4(p, 1.0)); }
+  // clipVolumeNormal: central differences of one clip voxel in texture space, chain rule to world.
+  glm::dvec3 normal(const glm::dvec3& p) const {
+    const glm::dvec3 tc = tex(p);
+    glm::dvec3 gt;
+    for (int a = 0; a < 3; ++a) {
+      glm::dvec3 h(0.0);
+      h[a] = 1.0 / dims[a];
+      gt[a] = (trilinear(tc + h) - trilinear(tc - h)) / (2.0 * h[a]);
+    }
+    const glm::dvec3 g = glm::transpose(worldToTexLinear) * gt;
+    const double len = glm::length(g);
+    return len > 0.0 ? g / len : glm::dvec3(0.0, 0.0, 1.0);
+  }
+};
+
+// The inside intervals clip_voxel.glsl finds on [a, b]: probes every min(dx, half a clip
+// voxel along the ray), each change bisected (here to double precision).
+std::vector<ClipInterval> voxelInside(const ClipTexture& ct, double dx, const glm::dvec3& o, const glm::dvec3& d,
+                                      double a, double b) {
+  std::vector<ClipInterval> out;
+  if (!(b > a)) return out;
+  const glm::dvec3 tcO = ct.tex(o), tcD = ct.worldToTexLinear * d;
+  auto inside = [&](double t) { return ct.field(tcO + t * tcD) < 0.0; };
+  const glm::dvec3 perAxis = glm::abs(tcD) * glm::dvec3(ct.dims);
+  const double h = std::min(dx, 0.5 / std::max({perAxis.x, perAxis.y, perAxis.z, 1.0e-6}));
+  const long n = std::max(1L, long(std::ceil((b - a) / h - 1.0e-5)));
+  auto normalAt = [&](double t) { return ct.binary ? glm::dvec3(0.0) : ct.normal(o + t * d); };
+  bool state = inside(a);
+  double tPrev = a, start = a;
+  glm::dvec3 startNormal(0.0);
+  for (long s = 1; s <= n; ++s) {
+    const double t = s == n ? b : a + double(s) * h;
+    const bool now = inside(t);
+    if (now != state) {
+      double t0 = tPrev, t1 = t;
+      for (int k = 0; k < 40; ++k) {
+        const double tm = 0.5 * (t0 + t1);
+        if (inside(tm) == state)
+          t0 = tm;
+        else
+          t1 = tm;
+      }
+      const double tc = 0.5 * (t0 + t1);
+      if (now) {
+        start = tc;
+        startNormal = normalAt(tc);
+      } else if (tc > start) {
+        out.push_back({start, tc, startNormal, normalAt(tc)});
+      }
+      state = now;
+    }
+    tPrev = t;
+  }
+  if (state && b > start) out.push_back({start, b, startNormal, glm::dvec3(0.0)});
+  return out;
+}
+
+}  // namespace
+
+ClipGeometry sameRepresentationClipGeometry(const Scene& scene, const ClipResources& res) {
+  if (!scene.clip.enabled()) return {};
+  const ClipTechnique t = scene.clip.technique;
+  if (t == ClipTechnique::Analytic) return res.exact;  // closed form in GL too
+  if (isDepthTechnique(t)) {
+    // The meshes GL peels (tessellated shapes included), posed, intersected exactly; no
+    // distance (GL has none for meshes either).
+    std::vector<TriangleMesh> world;
+    for (size_t i = 0; i < res.gl.meshes.size(); ++i) {
+      TriangleMesh m = res.gl.meshes[i];
+      m.transform(res.gl.poses.at(i));
+      world.push_back(std::move(m));
+    }
+    ClipSettings meshesOnly = scene.clip;
+    meshesOnly.objects.clear();
+    return exactClipGeometry(meshesOnly, world);
+  }
+  if (isVoxelTechnique(t)) {
+    if (!res.gl.volume) throw std::invalid_argument("clip: voxel clipping needs a clip volume (none was resolved)");
+    const ClipVolume& v = *res.gl.volume;
+    auto ct = std::make_shared<ClipTexture>();
+    ct->dims = v.grid.dims;
+    ct->distance = v.distance;
+    ct->worldToTex = v.worldToTexture();
+    ct->worldToTexLinear = glm::dmat3(ct->worldToTex);
+    ct->poseScale = std::cbrt(std::abs(glm::determinant(glm::dmat3(v.pose))));
+    ct->binary = t == ClipTechnique::VoxelBinary;
+    const double dx = scene.render.stepMm;
+    ClipGeometry g;
+    g.inside = [ct, dx](const glm::dvec3& o, const glm::dvec3& d, double a, double b) {
+      return voxelInside(*ct, dx, o, d, a, b);
+    };
+    if (!ct->binary) {
+      g.distance = [ct](const glm::dvec3& p) { return ct->field(ct->tex(p)); };
+      g.distanceNormal = [ct](const glm::dvec3& p) { return ct->normal(p); };
+    }
+    return g;
+  }
+  throw std::invalid_argument(std::string("clip.technique: '") + clipTechniqueName(t) +
+                              "' has no same-representation reference");
+}
+
+ImageRGBA renderReference(const Scene& scene, const VolumeData& data, const ClipResources& res, ReferenceMode mode,
+                          RenderReport* report, ReferenceOptions options) {
+  options.mode = mode;
+  if (mode == ReferenceMode::Exact) return ReferenceRenderer(options).render(scene, data, report, res.exact);
+  const FeatureRenderer r = featureRendererFor(scene);
+  if (const auto refusal = featureRefusal(scene, r)) throw std::invalid_argument(refusal->message);
+  if (r == FeatureRenderer::Slice)
+    throw std::invalid_argument(
+        "--reference same-representation: the slice renderer's slice sampling has no same-representation reference "
+        "yet (use --reference exact, or render.renderer ray)");
+  // GL's step and early termination: the same samples, not a finer judge.
+  options.stepMm = scene.render.stepMm;
+  options.earlyTermination = scene.render.earlyTermination;
+  ImageRGBA img = ReferenceRenderer(options).render(scene, data, report, sameRepresentationClipGeometry(scene, res));
+  return img;
+}
+
+}  // namespace incise

@@ -1,0 +1,410 @@
+// The feature matrix over the GL ray caster (issue 11): a strength-3 covering array of the
+// scene features (every pair and every triple of feature values appears in at least one
+// scene), each scene drawn by GL and by the CPU reference twice:
+// - against ReferenceMode::SameRepresentation (the same clip texture / tessellated mesh,
+//   transfer table and gradient texture, the same step, in double) the difference is the
+//   implementation error, asserted: RMSE <= 1e-3 over RGB (typically 1e-6 .. 1e-5);
+// - against ReferenceMode::Exact (analytic shapes, the segment mesh, closed forms) it is the
+//   representation error, printed, not asserted.
+// A refused combination must be refused by GL and by the same-representation reference with
+// the same message (both ask render/feature_matrix.h).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "render/clip/clip_resources.h"
+#include "render/common/volume_textures.h"
+#include "render/feature_matrix.h"
+#include "render/ray/ray_renderer.h"
+#include "render/reference/same_representation.h"
+#include "render/slice/slice_renderer.h"
+#include "tests/support/gl_test_env.h"
+#include "tests/support/image_compare.h"
+
+namespace incise {
+namespace {
+
+static_assert(kReferenceTransferTableSize == kTransferTableSize,
+              "the same-representation reference samples the GL transfer table size");
+
+// The implementation bound (issue 11): GL against the same representation is float rounding.
+constexpr double kImplementationRmse = 1e-3;
+
+// ---- a covering array: every t-tuple of factor levels in at least one row (greedy, AETG-like)
+struct Factor {
+  const char* name;
+  std::vector<const char*> levels;
+};
+
+std::vector<std::vector<int>> coveringArray(const std::vector<Factor>& factors, int strength, unsigned seed) {
+  const int k = int(factors.size());
+  std::vector<std::vector<int>> combos;  // factor index tuples
+  std::vector<int> c(size_t(strength));
+  auto rec = [&](auto&& self, int start, int depth) -> void {
+    if (depth == strength) {
+      combos.push_back(c);
+      return;
+    }
+    for (int f = start; f < k; ++f) {
+      c[size_t(depth)] = f;
+      self(self, f + 1, depth + 1);
+    }
+  };
+  rec(rec, 0, 0);
+  // Uncovered level tuples per factor tuple, as a set of encoded keys.
+  std::set<std::pair<size_t, long>> uncovered;
+  auto encode = [&](const std::vector<int>& fs, const std::vector<int>& row) {
+    long key = 0;
+    for (int f : fs) key = key * 16 + row[size_t(f)];
+    return key;
+  };
+  for (size_t ci = 0; ci < combos.size(); ++ci) {
+    const auto& fs = combos[ci];
+    std::vector<int> lv(fs.size(), 0);
+    while (true) {
+      long key = 0;
+      for (size_t i = 0; i < fs.size(); ++i) key = key * 16 + lv[i];
+      uncovered.insert({ci, key});
+      size_t i = 0;
+      while (i < fs.size() && ++lv[i] == int(factors[size_t(fs[i])].levels.size())) lv[i++] = 0;
+      if (i == fs.size()) break;
+    }
+  }
+  auto gain = [&](const std::vector<int>& row) {
+    int g = 0;
+    for (size_t ci = 0; ci < combos.size(); ++ci) g += int(uncovered.count({ci, encode(combos[ci], row)}));
+    return g;
+  };
+  std::mt19937 rng(seed);
+  std::vector<std::vector<int>> rows;
+  while (!uncovered.empty()) {
+    // Seed each candidate with an uncovered tuple, fill the other factors greedily in random order.
+    const auto first = *uncovered.begin();
+    std::vector<int> best;
+    int bestGain = -1;
+    for (int cand = 0; cand < 20; ++cand) {
+      std::vector<int> row(size_t(k), -1);
+      auto it = uncovered.begin();
+      std::advance(it, long(rng() % std::min<size_t>(uncovered.size(), 64)));
+      const auto target = cand == 0 ? first : *it;
+      long key = target.second;
+      const auto& fs = combos[target.first];
+      for (size_t i = fs.size(); i-- > 0;) {
+        row[size_t(fs[i])] = int(key % 16);
+        key /= 16;
+      }
+      std::vector<int> order(size_t(k));
+      for (int f = 0; f < k; ++f) order[size_t(f)] = f;
+      std::shuffle(order.begin(), order.end(), rng);
+      for (int f : order) {
+        if (row[size_t(f)] >= 0) continue;
+        int bestLevel = 0, bestLevelGain = -1;
+        for (int l = 0; l < int(factors[size_t(f)].levels.size()); ++l) {
+          std::vector<int> trial = row;
+          trial[size_t(f)] = l;
+          for (int& v : trial)
+            if (v < 0) v = 0;  // unset factors count as level 0 for the estimate
+          const int g = gain(trial);
+          if (g > bestLevelGain) {
+            bestLevelGain = g;
+            bestLevel = l;
+          }
+        }
+        row[size_t(f)] = bestLevel;
+      }
+      const int g = gain(row);
+      if (g > bestGain) {
+        bestGain = g;
+        best = row;
+      }
+    }
+    for (size_t ci = 0; ci < combos.size(); ++ci) uncovered.erase({ci, encode(combos[ci], best)});
+    rows.push_back(best);
+  }
+  return rows;
+}
+
+// ---- the features of a ray-caster scene
+enum F {
+  kTechnique,
+  kObject,
+  kObjects,
+  kMode,
+  kTagging,
+  kMaterial,
+  kSmooth,
+  kShading,
+  kClipSurface,
+  kWeight,
+  kFade,
+  kExplode,
+  kProjection,
+  kGradientOpacity
+};
+const std::vector<Factor>& factors() {
+  static const std::vector<Factor> f = {
+      {"technique", {"none", "analytic", "ray-depth", "voxel-binary", "voxel-distance"}},
+      {"object", {"sphere", "box", "segment"}},
+      {"objects", {"one", "union", "intersection"}},
+      {"mode", {"probe", "cut"}},
+      {"tagging", {"off", "shown", "clipped", "ghosted"}},
+      {"material", {"colour", "tf"}},
+      {"smooth", {"off", "on"}},
+      {"shading", {"off", "precomputed", "central"}},
+      {"clip_surface", {"none", "skin", "impregnation", "surface"}},
+      {"weight", {"step", "linear", "smooth"}},
+      {"fade", {"off", "on"}},
+      {"explode", {"off", "on"}},
+      {"projection", {"perspective", "orthographic"}},
+      {"gradient_opacity", {"off", "on"}},
+  };
+  return f;
+}
+
+std::string rowLabel(const std::vector<int>& row) {
+  std::string s;
+  for (size_t f = 0; f < row.size(); ++f) {
+    const Factor& fa = factors()[f];
+    s += (s.empty() ? "" : " ") + std::string(fa.name) + "=" + fa.levels[size_t(row[f])];
+  }
+  return s;
+}
+
+Scene sceneFor(const VolumeData& data, const std::vector<int>& row, int pixels) {
+  Scene s = test::phantomScene(data, "ct-soft-tissue",
+                               row[kProjection] ? Projection::Orthographic : Projection::Perspective, 2.0, pixels);
+  s.camera = Camera::framing(data.grid.centre(), data.grid.diagonal(), 30.0, 20.0);
+  s.camera.projection = row[kProjection] ? Projection::Orthographic : Projection::Perspective;
+  s.render.earlyTermination = 1.0 / 512;
+  s.render.renderer = RendererChoice::Ray;  // the matrix of the ray caster
+  ClipSettings& c = s.clip;
+  c.technique = enumFromName<ClipTechnique>(factors()[kTechnique].levels[size_t(row[kTechnique])]);
+  c.mode = row[kMode] ? ClipMode::Cut : ClipMode::Probe;
+  ClipObject o;
+  o.sdfSpacingMm = 4.0;
+  if (row[kObject] == 0) o.shape = ClipShape::sphere({0, -40, 20}, 45);
+  if (row[kObject] == 1) o.shape = ClipShape::box({10, 0, 10}, {40, 50, 30});
+  if (row[kObject] == 2) o.labels = {2, 3};
+  c.objects.push_back(o);
+  if (row[kObjects] > 0) {
+    ClipObject second;
+    second.sdfSpacingMm = 4.0;
+    second.shape = ClipShape::sphere({20, 10, -10}, 40);
+    c.objects.push_back(second);
+    c.combine = row[kObjects] == 1 ? ClipCombine::Union : ClipCombine::Intersection;
+  }
+  if (row[kFade]) c.fadeWidthMm = 8.0;
+  if (row[kExplode]) c.explodeOffsetMm = glm::dvec3(0, 0, 30);
+  if (row[kTagging]) {
+    SegmentStyle liver;
+    liver.label = 2;
+    if (row[kMaterial] == 0)
+      liver.colour = glm::dvec3(0.9, 0.2, 0.2);
+    else
+      liver.tf = TransferFunction::preset("ct-bone");
+    s.segments.push_back(liver);
+    SegmentStyle kidney;
+    kidney.label = 3;
+    kidney.colour = glm::dvec3(0.2, 0.4, 0.9);
+    s.segments.push_back(kidney);
+    SegmentStyle bowel;
+    bowel.label = 4;
+    bowel.visibility = row[kTagging] == 1   ? SegmentVisibility::Shown
+                       : row[kTagging] == 2 ? SegmentVisibility::Clipped
+                                            : SegmentVisibility::Ghosted;
+    s.segments.push_back(bowel);
+    s.smoothSegmentBoundaries = row[kSmooth] == 1;
+  }
+  Shading& sh = s.shading;
+  sh.enabled = row[kShading] > 0;
+  sh.precomputedGradients = row[kShading] == 1;
+  sh.gradientOpacityModulation = row[kGradientOpacity] == 1;
+  sh.clipSurface = ClipSurfaceModel(row[kClipSurface]);
+  sh.weight = WeightFunction(row[kWeight]);
+  sh.layerThicknessMm = 6.0;
+  return s;
+}
+
+struct Outcome {
+  std::optional<ImageRGBA> image;
+  std::string refusal;
+};
+
+TEST(FeatureMatrix, EveryTripleOfFeaturesIsDrawnWithinTheImplementationBoundOrRefusedByBoth) {
+  auto ctx = test::makeTestContext();
+  VolumeData data = test::phantomData("segmentation", 32);
+  data.computeSegmentDistances({2, 3, 4});
+  const int pixels = 40;
+  const auto rows = coveringArray(factors(), 3, 11);
+  std::printf("feature matrix: %zu scenes cover every triple of %zu features (phantom 32^3, %dx%d, dx 2 mm)\n",
+              rows.size(), factors().size(), pixels, pixels);
+  RayRenderer gl;
+  std::map<std::string, std::shared_ptr<ClipResources>> cache;  // resolved clip geometry by clip setting
+  int drawn = 0, refused = 0;
+  double worstImpl = 0.0;
+  std::map<std::string, int> refusals;
+  for (const auto& row : rows) {
+    const std::string label = rowLabel(row);
+    SCOPED_TRACE(label);
+    const Scene scene = sceneFor(data, row, pixels);
+    std::shared_ptr<ClipResources> res = std::make_shared<ClipResources>();
+    if (scene.clip.enabled()) {
+      const std::string key =
+          std::to_string(row[kTechnique]) + "/" + std::to_string(row[kObject]) + "/" + std::to_string(row[kObjects]);
+      auto& slot = cache[key];
+      if (!slot) slot = std::make_shared<ClipResources>(resolveClipResources(scene, data, 48));
+      res = slot;
+    }
+    Outcome g, same;
+    RenderReport report;
+    try {
+      g.image = gl.render(scene, data, *res, &report);
+    } catch (const std::invalid_argument& e) {
+      g.refusal = e.what();
+    }
+    try {
+      same.image = renderReference(scene, data, *res, ReferenceMode::SameRepresentation);
+    } catch (const std::invalid_argument& e) {
+      same.refusal = e.what();
+    }
+    if (!g.image || !same.image) {
+      ++refused;
+      EXPECT_EQ(g.refusal, same.refusal) << "GL and the same-representation reference refuse alike";
+      EXPECT_FALSE(g.refusal.empty());
+      const auto fr = featureRefusal(scene, FeatureRenderer::Ray);
+      ASSERT_TRUE(fr.has_value()) << "refused outside the feature matrix: " << g.refusal << " / " << same.refusal;
+      EXPECT_EQ(fr->message, g.refusal);
+      ++refusals[fr->message.substr(0, 60)];
+      std::printf("  refused  %s\n           %s\n", label.c_str(), g.refusal.c_str());
+      continue;
+    }
+    ++drawn;
+    EXPECT_EQ(report.intervalOverflowPixels, 0);
+    EXPECT_EQ(report.capHitPixels, 0);
+    const ImageRGBA exact = renderReference(scene, data, *res, ReferenceMode::Exact, nullptr, {});
+    const test::ImageError impl = test::compareImages(*g.image, *same.image);
+    const test::ImageError repr = test::compareImages(*g.image, exact);
+    worstImpl = std::max(worstImpl, impl.rmse);
+    EXPECT_FALSE(impl.hasNonFinite);
+    EXPECT_LE(impl.rmse, kImplementationRmse)
+        << test::reportImages("feature-matrix", *g.image, *same.image, impl, impl.rmse > kImplementationRmse);
+    std::printf("  drawn    impl %.1e (max %.1e)  repr %.1e  %s\n", impl.rmse, impl.maxError, repr.rmse, label.c_str());
+  }
+  std::printf("feature matrix: %d drawn (worst implementation RMSE %.2e, bound %.0e), %d refused\n", drawn, worstImpl,
+              kImplementationRmse, refused);
+  EXPECT_GT(drawn, int(rows.size()) / 3);
+}
+
+// The covering array really covers: every triple of levels of any three features is in a row.
+TEST(FeatureMatrix, CoveringArrayHoldsEveryTriple) {
+  const std::vector<Factor> f = {{"a", {"0", "1", "2"}},
+                                 {"b", {"0", "1"}},
+                                 {"c", {"0", "1", "2", "3"}},
+                                 {"d", {"0", "1"}},
+                                 {"e", {"0", "1", "2"}}};
+  const auto rows = coveringArray(f, 3, 5);
+  for (int x = 0; x < 5; ++x)
+    for (int y = x + 1; y < 5; ++y)
+      for (int z = y + 1; z < 5; ++z)
+        for (size_t lx = 0; lx < f[size_t(x)].levels.size(); ++lx)
+          for (size_t ly = 0; ly < f[size_t(y)].levels.size(); ++ly)
+            for (size_t lz = 0; lz < f[size_t(z)].levels.size(); ++lz) {
+              bool found = false;
+              for (const auto& r : rows)
+                found = found || (r[size_t(x)] == int(lx) && r[size_t(y)] == int(ly) && r[size_t(z)] == int(lz));
+              EXPECT_TRUE(found) << x << y << z << " " << lx << ly << lz;
+            }
+  EXPECT_LT(rows.size(), size_t(3 * 4 * 3 * 2));  // smaller than the product of the three largest... times two
+}
+
+// The surface model's layer is classified as the volume is (volume tagging included): the
+// reference drew it with the untagged transfer function (issue 11 measured RMSE 0.0096 for
+// any technique + tagging + surface) - a reference bug, fixed in reference_renderer.cpp.
+TEST(FeatureMatrix, SurfaceLayerIsClassifiedWithTheSegmentStyles) {
+  auto ctx = test::makeTestContext();
+  VolumeData data = test::phantomData("segmentation", 32);
+  std::vector<int> row(factors().size(), 0);
+  row[kTechnique] = 1;  // analytic
+  row[kMode] = 1;       // cut
+  row[kTagging] = 2;    // bowel clipped, liver and kidney recoloured
+  row[kShading] = 2;    // central differences: the exact reference is the same representation here
+  row[kClipSurface] = 3;
+  const Scene scene = sceneFor(data, row, 48);
+  const ClipResources res = resolveClipResources(scene, data, 48);
+  RayRenderer gl;
+  const ImageRGBA g = gl.render(scene, data, res, nullptr);
+  const ImageRGBA exact = renderReference(scene, data, res, ReferenceMode::Exact, nullptr,
+                                          ReferenceOptions{scene.render.stepMm, scene.render.earlyTermination, 0});
+  const test::ImageError e = test::compareImages(g, exact);
+  EXPECT_LT(e.rmse, kImplementationRmse) << test::reportImages("tagging-surface", g, exact, e, e.rmse > 1e-3);
+}
+
+// The slice renderer refuses from the same table, with the table's message.
+TEST(FeatureMatrix, SliceRendererRefusesFromTheMatrix) {
+  int checked = 0;
+  for (const auto& rule : featureRules()) {
+    if (rule.renderer != FeatureRenderer::Slice || rule.kind != FeatureRule::Kind::Refusal) continue;
+    // Find a scene the rule applies to among a few candidates.
+    std::vector<Scene> candidates;
+    for (ClipTechnique t : {ClipTechnique::Analytic, ClipTechnique::Multipass, ClipTechnique::SingleBoundary,
+                            ClipTechnique::VoxelBinary, ClipTechnique::VoxelDistance})
+      for (ClipSurfaceModel m :
+           {ClipSurfaceModel::None, ClipSurfaceModel::Skin, ClipSurfaceModel::Impregnation, ClipSurfaceModel::Surface})
+        for (int extra = 0; extra < 3; ++extra) {
+          Scene s;
+          s.render.renderer = RendererChoice::Slice;
+          s.clip.technique = t;
+          ClipObject o;
+          o.shape = ClipShape::sphere({0, 0, 0}, 20);
+          s.clip.objects.push_back(o);
+          s.shading.enabled = true;
+          s.shading.clipSurface = m;
+          if (extra == 1) s.clip.fadeWidthMm = 4.0;
+          if (extra == 2) s.segments.push_back(SegmentStyle{});
+          candidates.push_back(s);
+        }
+    bool found = false;
+    for (const Scene& s : candidates) {
+      if (!rule.applies(s)) continue;
+      const auto fr = featureRefusal(s, FeatureRenderer::Slice);
+      ASSERT_TRUE(fr.has_value());
+      try {
+        SliceRenderer::variantFor(s);
+        ADD_FAILURE() << "the slice renderer drew " << rule.summary;
+      } catch (const std::invalid_argument& e) {
+        EXPECT_EQ(std::string(e.what()), fr->message);
+      }
+      found = true;
+      break;
+    }
+    EXPECT_TRUE(found) << "no candidate scene for " << rule.summary;
+    ++checked;
+  }
+  EXPECT_GE(checked, 6);
+}
+
+// docs/feature-matrix.md holds the generated table (`incise features --markdown`) verbatim.
+TEST(FeatureMatrix, DocumentationIsCurrent) {
+  std::ifstream in(std::string(INCISE_SOURCE_DIR) + "/docs/feature-matrix.md");
+  ASSERT_TRUE(in) << "docs/feature-matrix.md";
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string doc = ss.str();
+  const std::string begin = "<!-- generated by `incise features --markdown`: begin -->\n";
+  const std::string end = "<!-- generated: end -->";
+  const size_t a = doc.find(begin), b = doc.find(end);
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  EXPECT_EQ(doc.substr(a + begin.size(), b - a - begin.size()), featureMatrixMarkdown())
+      << "regenerate the section with `incise features --markdown`";
+}
+
+}  // namespace
+}  // namespace incise
