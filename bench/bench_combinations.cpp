@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
             const ImageRGBA g = gl.render(s, data, res, nullptr);
             const double impl = rmse(g, renderReference(s, data, res, ReferenceMode::SameRepresentation));
             const double repr = rmse(g, renderReference(s, data, res, ReferenceMode::Exact));
-            std::printf("%s%.1e | %.4f |\n", label.c_str(), impl, repr);
+            std::printf("%s%.1e | %.1e |\n", label.c_str(), impl, repr);
             implOver += impl > 1e-3;
             reprOver += repr > 0.005;
             ++rows;

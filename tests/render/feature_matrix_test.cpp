@@ -46,7 +46,7 @@ struct Factor {
 std::vector<std::vector<int>> coveringArray(const std::vector<Factor>& factors, int strength, unsigned seed) {
   const int k = int(factors.size());
   std::vector<std::vector<int>> combos;  // factor index tuples
-  std::vector<int> c(size_t(strength));
+  std::vector<int> c(static_cast<size_t>(strength));
   auto rec = [&](auto&& self, int start, int depth) -> void {
     if (depth == strength) {
       combos.push_back(c);
@@ -100,7 +100,7 @@ std::vector<std::vector<int>> coveringArray(const std::vector<Factor>& factors, 
         row[size_t(fs[i])] = int(key % 16);
         key /= 16;
       }
-      std::vector<int> order(size_t(k));
+      std::vector<int> order(static_cast<size_t>(k));
       for (int f = 0; f < k; ++f) order[size_t(f)] = f;
       std::shuffle(order.begin(), order.end(), rng);
       for (int f : order) {
@@ -143,10 +143,10 @@ enum F {
   kShading,
   kClipSurface,
   kWeight,
-  kFade,
-  kExplode,
   kProjection,
-  kGradientOpacity
+  kGradientOpacity,
+  kFade,  // the last two: refused by the ray caster today (issue 15), covered pairwise
+  kExplode
 };
 const std::vector<Factor>& factors() {
   static const std::vector<Factor> f = {
@@ -160,21 +160,19 @@ const std::vector<Factor>& factors() {
       {"shading", {"off", "precomputed", "central"}},
       {"clip_surface", {"none", "skin", "impregnation", "surface"}},
       {"weight", {"step", "linear", "smooth"}},
-      {"fade", {"off", "on"}},
-      {"explode", {"off", "on"}},
       {"projection", {"perspective", "orthographic"}},
       {"gradient_opacity", {"off", "on"}},
+      {"fade", {"off", "on"}},
+      {"explode", {"off", "on"}},
   };
   return f;
 }
 
 std::string rowLabel(const std::vector<int>& row) {
-  std::string s;
-  for (size_t f = 0; f < row.size(); ++f) {
-    const Factor& fa = factors()[f];
-    s += (s.empty() ? "" : " ") + std::string(fa.name) + "=" + fa.levels[size_t(row[f])];
-  }
-  return s;
+  std::ostringstream o;
+  for (size_t f = 0; f < row.size(); ++f)
+    o << (f ? " " : "") << factors()[f].name << "=" << factors()[f].levels[size_t(row[f])];
+  return o.str();
 }
 
 Scene sceneFor(const VolumeData& data, const std::vector<int>& row, int pixels) {
@@ -237,19 +235,19 @@ struct Outcome {
   std::string refusal;
 };
 
-TEST(FeatureMatrix, EveryTripleOfFeaturesIsDrawnWithinTheImplementationBoundOrRefusedByBoth) {
+// Every row of a covering array: GL and the same-representation reference agree within the
+// bound, or both refuse with the matrix's message. Prints both errors per row.
+int checkRows(const std::vector<std::vector<int>>& rows, const char* what) {
   auto ctx = test::makeTestContext();
   VolumeData data = test::phantomData("segmentation", 32);
   data.computeSegmentDistances({2, 3, 4});
   const int pixels = 40;
-  const auto rows = coveringArray(factors(), 3, 11);
-  std::printf("feature matrix: %zu scenes cover every triple of %zu features (phantom 32^3, %dx%d, dx 2 mm)\n",
-              rows.size(), factors().size(), pixels, pixels);
+  std::printf("feature matrix: %zu scenes cover %s (phantom 32^3, %dx%d, dx 2 mm)\n", rows.size(), what, pixels,
+              pixels);
   RayRenderer gl;
   std::map<std::string, std::shared_ptr<ClipResources>> cache;  // resolved clip geometry by clip setting
   int drawn = 0, refused = 0;
   double worstImpl = 0.0;
-  std::map<std::string, int> refusals;
   for (const auto& row : rows) {
     const std::string label = rowLabel(row);
     SCOPED_TRACE(label);
@@ -279,9 +277,10 @@ TEST(FeatureMatrix, EveryTripleOfFeaturesIsDrawnWithinTheImplementationBoundOrRe
       EXPECT_EQ(g.refusal, same.refusal) << "GL and the same-representation reference refuse alike";
       EXPECT_FALSE(g.refusal.empty());
       const auto fr = featureRefusal(scene, FeatureRenderer::Ray);
-      ASSERT_TRUE(fr.has_value()) << "refused outside the feature matrix: " << g.refusal << " / " << same.refusal;
-      EXPECT_EQ(fr->message, g.refusal);
-      ++refusals[fr->message.substr(0, 60)];
+      EXPECT_TRUE(fr.has_value()) << "refused outside the feature matrix: " << g.refusal << " / " << same.refusal;
+      if (fr) {
+        EXPECT_EQ(fr->message, g.refusal);
+      }
       std::printf("  refused  %s\n           %s\n", label.c_str(), g.refusal.c_str());
       continue;
     }
@@ -299,7 +298,23 @@ TEST(FeatureMatrix, EveryTripleOfFeaturesIsDrawnWithinTheImplementationBoundOrRe
   }
   std::printf("feature matrix: %d drawn (worst implementation RMSE %.2e, bound %.0e), %d refused\n", drawn, worstImpl,
               kImplementationRmse, refused);
-  EXPECT_GT(drawn, int(rows.size()) / 3);
+  return drawn;
+}
+
+// Every triple of values of the 12 features the ray caster draws (all but fade and explode).
+TEST(FeatureMatrix, EveryTripleOfFeaturesIsDrawnWithinTheImplementationBoundOrRefusedByBoth) {
+  std::vector<Factor> drawable = factors();
+  drawable.resize(kFade);
+  auto rows = coveringArray(drawable, 3, 11);
+  for (auto& r : rows) r.resize(factors().size(), 0);  // fade and explode off
+  const int drawn = checkRows(rows, "every triple of the 12 features the ray caster draws");
+  EXPECT_GE(drawn, int(rows.size()) * 3 / 4);  // only analytic clipping of a segment is refused
+}
+
+// Every pair of values of all 14 features, fade and explode included.
+TEST(FeatureMatrix, EveryPairOfFeaturesWithFadeAndExplodeIsDrawnWithinTheBoundOrRefusedByBoth) {
+  const auto rows = coveringArray(factors(), 2, 13);
+  EXPECT_GT(checkRows(rows, "every pair of the 14 features"), 0);
 }
 
 // The covering array really covers: every triple of levels of any three features is in a row.
