@@ -16,7 +16,7 @@ using test::runIncise;
 TEST(CliParser, EveryCommandHasGeneratedHelp) {
   const std::pair<const char*, const char*> commands[] = {
       {"render", "--save-scene"}, {"phantom", "--phantom-size"}, {"info", "--series"}, {"mesh", "--triangles"},
-      {"sdf", "--band"},          {"study", "--convergence"},    {"view", "--replay"},
+      {"sdf", "--band"},          {"study", "--convergence"},    {"view", "--replay"}, {"features", "--markdown"},
   };
   const bool withViewer = runIncise("--help").output.find("\n  view ") != std::string::npos;  // INCISE_WITH_GLFW
   for (const auto& [name, option] : commands) {

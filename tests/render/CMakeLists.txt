@@ -37,5 +37,7 @@ set_tests_properties(identical_render PROPERTIES LABELS "gl;identical" TIMEOUT 9
 add_executable(incise_feature_matrix_tests feature_matrix_test.cpp)
 target_link_libraries(incise_feature_matrix_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
   incise_warnings)
-target_compile_definitions(incise_feature_matrix_tests PRIVATE INCISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(incise_feature_matrix_tests PRIVATE INCISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  INCISE_EXE="$<TARGET_FILE:incise>")
+add_dependencies(incise_feature_matrix_tests incise)
 gtest_discover_tests(incise_feature_matrix_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "gl;matrix" TIMEOUT 900)

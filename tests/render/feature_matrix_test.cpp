@@ -25,6 +25,7 @@
 #include "render/ray/ray_renderer.h"
 #include "render/reference/same_representation.h"
 #include "render/slice/slice_renderer.h"
+#include "tests/support/cli_support.h"
 #include "tests/support/gl_test_env.h"
 #include "tests/support/image_compare.h"
 
@@ -419,6 +420,42 @@ TEST(FeatureMatrix, DocumentationIsCurrent) {
   ASSERT_NE(b, std::string::npos);
   EXPECT_EQ(doc.substr(a + begin.size(), b - a - begin.size()), featureMatrixMarkdown())
       << "regenerate the section with `incise features --markdown`";
+}
+
+// The command line: --reference picks the mode and is saved with the scene; a scene the ray
+// caster refuses is refused by the same-representation reference with the same message.
+TEST(FeatureMatrix, CommandLineReferenceModeIsSavedAndRefusesLikeGl) {
+  const auto dir = test::scratchDir("feature-matrix");
+  const std::string scene = (dir / "fade.json").string();
+  std::ofstream(scene) << R"({"incise_scene": 1, "volume": {"phantom": "segmentation", "phantom_size": 24},
+    "render": {"width": 24, "height": 24, "step_mm": 2.0, "renderer": "ray"},
+    "clip": {"technique": "voxel-distance", "fade_width_mm": 4.0,
+             "objects": [{"shape": "sphere", "centre": [0, 0, 0], "radius": 30, "sdf_spacing_mm": 4.0}]}})";
+  const auto gl = test::runIncise("render --scene " + scene + " --out " + (dir / "gl.png").string());
+  const auto cpu = test::runIncise("render --scene " + scene + " --backend cpu --reference same-representation --out " +
+                                   (dir / "cpu.png").string());
+  const std::string message = "clip.fade_width_mm / clip.explode_offset_mm: not in the GL ray caster yet";
+  EXPECT_NE(gl.code, 0);
+  EXPECT_NE(cpu.code, 0);
+  EXPECT_NE(gl.output.find(message), std::string::npos) << gl.output;
+  EXPECT_NE(cpu.output.find(message), std::string::npos) << cpu.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "cpu.png"));
+  // Without the fade the same-representation reference draws, and the mode is saved.
+  const auto drawn = test::runIncise(
+      "render --phantom segmentation --phantom-size 24 --size 24x24 --backend cpu "
+      "--reference same-representation --out " +
+      (dir / "same.png").string() + " --save-scene " + (dir / "same.json").string());
+  ASSERT_EQ(drawn.code, 0) << drawn.output;
+  std::stringstream saved;
+  saved << std::ifstream(dir / "same.json").rdbuf();
+  EXPECT_NE(saved.str().find("\"reference\": \"same-representation\""), std::string::npos) << saved.str();
+  const auto bad = test::runIncise("render --phantom segmentation --backend cpu --reference approximate --out " +
+                                   (dir / "bad.png").string());
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--reference"), std::string::npos) << bad.output;
+  const auto md = test::runIncise("features --markdown");
+  EXPECT_EQ(md.code, 0);
+  EXPECT_EQ(md.output, featureMatrixMarkdown());
 }
 
 }  // namespace
