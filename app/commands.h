@@ -14,17 +14,18 @@
 
 namespace incise::app {
 
-void addRenderCommand(CLI::App& root);   // app/cmd_render.cpp
-void addPhantomCommand(CLI::App& root);  // app/cmd_phantom.cpp
-void addInfoCommand(CLI::App& root);     // app/cmd_info.cpp
-void addMeshCommand(CLI::App& root);     // app/cmd_mesh.cpp
-void addSdfCommand(CLI::App& root);      // app/cmd_sdf.cpp
+void addRenderCommand(CLI::App& root);    // app/cmd_render.cpp
+void addPhantomCommand(CLI::App& root);   // app/cmd_phantom.cpp
+void addInfoCommand(CLI::App& root);      // app/cmd_info.cpp
+void addMeshCommand(CLI::App& root);      // app/cmd_mesh.cpp
+void addSdfCommand(CLI::App& root);       // app/cmd_sdf.cpp
+void addFeaturesCommand(CLI::App& root);  // app/cmd_features.cpp
 
 // The commands of incise_cli. Commands in libraries linked only into the executable
 // (`incise view`, app/viewer/view_command.cpp; `incise study`, app/study/cmd_study.cpp)
 // are written the same way and added in app/main.cpp.
 inline constexpr AddCommand kCommands[] = {
-    addRenderCommand, addPhantomCommand, addInfoCommand, addMeshCommand, addSdfCommand,
+    addRenderCommand, addPhantomCommand, addInfoCommand, addMeshCommand, addSdfCommand, addFeaturesCommand,
 };
 
 }  // namespace incise::app

@@ -10,6 +10,8 @@ add_library(incise_render_core
   reference/reference_renderer.cpp
   reference/mesh_intervals.cpp
   reference/layer_distance.cpp
+  reference/same_representation.cpp
+  feature_matrix.cpp
   clip/clip_volume.cpp
   clip/clip_resources.cpp
 )
