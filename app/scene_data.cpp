@@ -11,30 +11,6 @@
 
 namespace incise {
 
-TransferFunction defaultTransferFunction(const Volume& volume, const VolumeData& data) {
-  // CT (Hounsfield units): the soft-tissue preset. Anything else: the MR preset over the
-  // 1st to 99.5th percentile of the non-background values.
-  const ValueRange r = data.range;
-  if (volume.unit == "HU" || (r.min <= -900.0 && r.max >= 300.0)) return TransferFunction::preset("ct-soft-tissue");
-  std::vector<float> sample;
-  const size_t stride = std::max<size_t>(1, data.values.size() / 200000);
-  for (size_t i = 0; i < data.values.size(); i += stride)
-    if (data.values[i] > r.min) sample.push_back(data.values[i]);
-  TransferFunction tf = TransferFunction::preset("mr-default");
-  if (sample.size() < 2) return tf;
-  auto pct = [&](double q) {
-    auto it = sample.begin() + std::ptrdiff_t(q * double(sample.size() - 1));
-    std::nth_element(sample.begin(), it, sample.end());
-    return double(*it);
-  };
-  const double lo = pct(0.01), hi = pct(0.995);
-  if (hi > lo) {
-    tf.window = hi - lo;
-    tf.level = 0.5 * (hi + lo);
-  }
-  return tf;
-}
-
 void colourSegmentsFromTable(Scene& scene, const VolumeData& data, std::vector<std::string>& notes) {
   if (!data.labels) return;
   std::string coloured;
@@ -116,8 +92,9 @@ LoadedScene loadSceneData(Scene& scene) {
     out.data.computeSegmentDistances(styled);
   }
   if (!scene.tfSet) {
-    scene.tf =
-        scene.volume.phantom == "fig9" ? TransferFunction::preset("fig9") : defaultTransferFunction(volume, out.data);
+    scene.tf = scene.volume.phantom == "fig9" ? TransferFunction::preset("fig9")
+                                              : defaultTransferFunction(out.data.values, out.data.range.min,
+                                                                        out.data.range.max, volume.unit == "HU");
     scene.tfSet = true;
     std::ostringstream note;
     note << "transfer function: " << scene.tf.presetName << ", window " << scene.tf.window << " level "

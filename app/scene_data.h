@@ -16,9 +16,8 @@ struct LoadedScene {
 
 // Loads the scene's data; a scene without a camera (or with a partial one) gets one framing
 // the volume, and one
-// without a transfer function gets defaultTransferFunction (both reported in notes).
+// without a transfer function gets defaultTransferFunction (render/transfer_function.h; both reported in notes).
 LoadedScene loadSceneData(Scene& scene);
-TransferFunction defaultTransferFunction(const Volume& volume, const VolumeData& data);
 // Segments styled without a colour (or a transfer function of their own) take their
 // label-table colour, when the table has one (reported in `notes`).
 void colourSegmentsFromTable(Scene& scene, const VolumeData& data, std::vector<std::string>& notes);

@@ -1,58 +1,32 @@
 #pragma once
-// Helpers shared by the table and scaling benchmarks (GL side): the GPU texture memory of
-// the current context and medians. Frame times are RenderReport::frameMs (glFinish + CPU
-// clock): llvmpipe's GL_TIME_ELAPSED queries read 20-30x low.
+// Helpers shared by the benchmark programs (bench_table1, bench_scaling, the VTK peer), all
+// GL-free: number formatting for the printed tables, comma lists on the command line, medians
+// and elapsed milliseconds. Frame times are RenderReport::frameMs (glFinish + CPU clock):
+// llvmpipe's GL_TIME_ELAPSED queries read 20-30x low. The GL side (texture memory) is
+// bench/texture_memory.h.
 #include <algorithm>
-#include <cstdint>
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+#include <string>
 #include <vector>
-
-#include "render/gl/context.h"
 
 namespace incise::bench {
 
-struct TextureMemory {
-  uint64_t bytes3d = 0;     // 3D textures (volume, gradients, labels, clip volumes, ...)
-  uint64_t bytesOther = 0;  // 1D / 2D textures (transfer tables, render targets, depth layers)
-  int count3d = 0;
-};
+// `v` with `prec` digits after the point, for the Markdown tables.
+inline std::string fmt(double v, int prec = 1) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", prec, v);
+  return b;
+}
 
-// Sums level 0 of every texture name of the current context (names 1..maxName): the bytes
-// per texel from the component sizes GL reports (red..alpha, depth, stencil bits).
-inline TextureMemory textureMemory(const gl::GlContext& ctx, unsigned maxName = 4096) {
-  using IsTexture = unsigned char (*)(unsigned);
-  using LevelParam = void (*)(unsigned, int, unsigned, int*);
-  auto isTexture = reinterpret_cast<IsTexture>(ctx.getProcAddress("glIsTexture"));
-  auto param = reinterpret_cast<LevelParam>(ctx.getProcAddress("glGetTextureLevelParameteriv"));
-  TextureMemory m;
-  if (!isTexture || !param) return m;
-  const unsigned kSizes[] = {0x805C /*RED*/,   0x805D /*GREEN*/, 0x805E /*BLUE*/,
-                             0x805F /*ALPHA*/, 0x884A /*DEPTH*/, 0x88F1 /*STENCIL*/};
-  for (unsigned name = 1; name <= maxName; ++name) {
-    if (!isTexture(name)) continue;
-    int w = 0, h = 0, d = 0;
-    param(name, 0, 0x1000 /*GL_TEXTURE_WIDTH*/, &w);
-    param(name, 0, 0x1001 /*GL_TEXTURE_HEIGHT*/, &h);
-    param(name, 0, 0x8071 /*GL_TEXTURE_DEPTH*/, &d);
-    if (w <= 0) continue;
-    int bits = 0;
-    for (unsigned q : kSizes) {
-      int b = 0;
-      param(name, 0, q, &b);
-      bits += b;
-    }
-    const uint64_t bytes = uint64_t(w) * uint64_t(std::max(h, 1)) * uint64_t(std::max(d, 1)) * uint64_t(bits) / 8;
-    if (d > 1) {
-      m.bytes3d += bytes;
-      ++m.count3d;
-    } else {
-      m.bytesOther += bytes;
-    }
-  }
-  // Clear any error the probes left (a name that is not a texture of a supported target).
-  using GetError = unsigned (*)();
-  if (auto ge = reinterpret_cast<GetError>(ctx.getProcAddress("glGetError")))
-    while (ge() != 0) {}
-  return m;
+// "a,b,,c" -> {"a", "b", "c"} (command-line lists).
+inline std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
 }
 
 inline double median(std::vector<double> v) {
@@ -60,6 +34,10 @@ inline double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+inline double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace incise::bench

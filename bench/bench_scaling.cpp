@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "bench/bench_common.h"
+#include "bench/texture_memory.h"
 #include "bench/table1_scenes.h"
 #include "io/load.h"
 #include "render/clip/clip_resources.h"
@@ -37,14 +38,6 @@ struct Options {
   std::string context = "osmesa";
 };
 
-std::string fmt(double v, int prec = 1) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", prec, v);
-  return b;
-}
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 double slope(double x0, double y0, double x1, double y1) { return std::log(y1 / y0) / std::log(x1 / x0); }
 
 struct Timed {

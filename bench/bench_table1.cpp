@@ -10,8 +10,9 @@
 //
 //   build/bench/incise_bench_table1 [--quick] [--data engine,bonsai,ct] [--sizes 512,1024]
 //       [--frames 5] [--rows SUBSTRING] [--context osmesa|egl] [--data-root ../shared/data]
-//       [--save DIR] [--tsv FILE] [--ab] (ray rows also without the levers, frames alternating) [--no-levers] (ray
-//       caster without native-type textures and empty-space skipping: the before of docs/performance.md, in the same
+//       [--save DIR] [--tsv FILE] [--ab] (ray rows also without the levers, frames alternating) [--ab-fast] (ray rows
+//       also without the fast paths, RayRenderer::setFastPaths, frames alternating) [--no-levers] (ray caster without
+//       native-type textures, empty-space skipping and the fast paths: the before of docs/performance.md, in the same
 //       build) [--slow-frame-ms 15000] (rows whose warm-up frame is slower: one timed frame)
 #include <chrono>
 #include <cmath>
@@ -26,6 +27,7 @@
 #include <vector>
 
 #include "bench/bench_common.h"
+#include "bench/texture_memory.h"
 #include "bench/table1_scenes.h"
 #include "io/image_write.h"
 #include "render/clip/clip_resources.h"
@@ -46,18 +48,10 @@ struct Options {
   std::string tsv;
   std::string save;  // folder: the last frame of each row and size as PNG
   double slowFrameMs = 15000.0;
-  bool levers = true;  // false: the ray caster without native textures and empty-space skipping
-  bool ab = false;  // ray rows also without the levers, frames alternating, in the same run  // a warm-up frame slower
-                    // than this: one timed frame only
+  bool levers = true;   // false: the ray caster without native textures, empty-space skipping and fast paths
+  bool ab = false;      // ray rows also without the levers (or only without the fast paths), frames alternating
+  bool abFast = false;  // --ab-fast: the second renderer differs only in the fast paths
 };
-
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
 
 Options parse(int argc, char** argv) {
   Options o;
@@ -87,6 +81,8 @@ Options parse(int argc, char** argv) {
       o.slowFrameMs = std::stod(value());
     } else if (a == "--ab") {
       o.ab = true;
+    } else if (a == "--ab-fast") {
+      o.ab = o.abFast = true;
     } else if (a == "--no-levers") {
       o.levers = false;
     } else if (a == "--save") {
@@ -117,12 +113,6 @@ struct Result {
   int layers = 0;
 };
 
-std::string fmt(double v, int prec = 1) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", prec, v);
-  return b;
-}
-
 std::string clipKey(const Row& r) {
   if (r.object == RowObject::None) return "none";
   const bool voxel = isVoxelTechnique(r.technique), depth = isDepthTechnique(r.technique);
@@ -149,12 +139,14 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
         ray = std::make_unique<RayRenderer>();
         ray->setEmptySpaceSkipping(o.levers);
         ray->setNativeTextures(o.levers);  // forced: automatic only from 2^26 voxels
+        ray->setFastPaths(o.levers);
       }
       std::unique_ptr<RayRenderer> rayOff;
       if (o.ab && ray) {
         rayOff = std::make_unique<RayRenderer>();
-        rayOff->setEmptySpaceSkipping(false);
-        rayOff->setNativeTextures(false);
+        rayOff->setEmptySpaceSkipping(o.abFast);
+        rayOff->setNativeTextures(o.abFast);
+        rayOff->setFastPaths(false);
       } else
         slice = std::make_unique<SliceRenderer>();
       bool firstFrame = true;
@@ -231,9 +223,10 @@ void printTable(const Dataset& d, const std::vector<Result>& results, const Opti
       << fmt(d.stepMm, 2) << " mm, TF " << d.tf.presetName << " (window " << fmt(d.tf.window) << ", level "
       << fmt(d.tf.level) << "), load " << fmt(d.loadMs, 0) << " ms\n\n";
   out << "| renderer | technique | clip | shading |";
-  for (int s : o.sizes) out << " " << s << "^2 ms | fps | x none |" << (o.ab ? " no levers ms | speed-up |" : "");
+  const char* offName = o.abFast ? " no fast paths ms | x none | speed-up |" : " no levers ms | x none | speed-up |";
+  for (int s : o.sizes) out << " " << s << "^2 ms | fps | x none |" << (o.ab ? offName : "");
   out << " GPU 3D textures | B/voxel | first frame ms |\n|---|---|---|---|";
-  for (size_t i = 0; i < o.sizes.size(); ++i) out << "---:|---:|---:|" << (o.ab ? "---:|---:|" : "");
+  for (size_t i = 0; i < o.sizes.size(); ++i) out << "---:|---:|---:|" << (o.ab ? "---:|---:|---:|" : "");
   out << "---:|---:|---:|\n";
   const double voxels = double(g.voxelCount());
   for (const auto& r : results) {
@@ -248,7 +241,7 @@ void printTable(const Dataset& d, const std::vector<Result>& results, const Opti
       for (char& c : msg)
         if (c == '|') c = '/';
       out << " refused: " << msg;
-      for (size_t i = 0; i < o.sizes.size() * (o.ab ? 5 : 3) + 2; ++i) out << " |";
+      for (size_t i = 0; i < o.sizes.size() * (o.ab ? 6 : 3) + 2; ++i) out << " |";
       out << "\n";
       continue;
     }
@@ -260,7 +253,14 @@ void printTable(const Dataset& d, const std::vector<Result>& results, const Opti
           << " | ";
       if (base && base->bySize.count(s)) out << fmt(c.ms / base->bySize.at(s).ms, 2) << "x";
       out << " |";
-      if (o.ab) out << " " << (c.msOff > 0 ? fmt(c.msOff) + " | " + fmt(c.msOff / c.ms, 2) + "x" : " - | -") << " |";
+      if (o.ab) {
+        std::string offRatio;
+        if (base && base->bySize.count(s) && base->bySize.at(s).msOff > 0 && c.msOff > 0)
+          offRatio = fmt(c.msOff / base->bySize.at(s).msOff, 2) + "x";
+        out << " "
+            << (c.msOff > 0 ? fmt(c.msOff) + " | " + offRatio + " | " + fmt(c.msOff / c.ms, 2) + "x" : " - | | -")
+            << " |";
+      }
     }
     out << " " << fmt(double(r.memory.bytes3d) / (1024.0 * 1024.0)) << " MiB (" << r.memory.count3d << ") | "
         << fmt(double(r.memory.bytes3d) / voxels, 1) << " | " << fmt(r.firstFrameMs, 0) << " |\n";

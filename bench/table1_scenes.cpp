@@ -15,28 +15,6 @@ const std::vector<std::string>& datasetNames() {
   return n;
 }
 
-TransferFunction automaticTransferFunction(const VolumeData& data, bool ct) {
-  if (ct) return TransferFunction::preset("ct-soft-tissue");
-  const ValueRange r = data.range;
-  std::vector<float> sample;
-  const size_t stride = std::max<size_t>(1, data.values.size() / 200000);
-  for (size_t i = 0; i < data.values.size(); i += stride)
-    if (data.values[i] > r.min) sample.push_back(data.values[i]);
-  TransferFunction tf = TransferFunction::preset("mr-default");
-  if (sample.size() < 2) return tf;
-  auto pct = [&](double q) {
-    auto it = sample.begin() + std::ptrdiff_t(q * double(sample.size() - 1));
-    std::nth_element(sample.begin(), it, sample.end());
-    return double(*it);
-  };
-  const double lo = pct(0.01), hi = pct(0.995);
-  if (hi > lo) {
-    tf.window = hi - lo;
-    tf.level = 0.5 * (hi + lo);
-  }
-  return tf;
-}
-
 Dataset loadDataset(const std::string& name, const std::string& dataRoot) {
   Dataset d;
   d.name = name;
@@ -59,7 +37,7 @@ Dataset loadDataset(const std::string& name, const std::string& dataRoot) {
   if (!d.labelsPath.empty()) labels = loadLabelMap(d.labelsPath, opt);
   d.data = VolumeData::fromVolume(v, std::move(labels));
   d.loadMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  d.tf = automaticTransferFunction(d.data, name == "ct");
+  d.tf = defaultTransferFunction(d.data.values, d.data.range.min, d.data.range.max, name == "ct");
   d.camera = Camera::framing(d.data.grid.centre(), d.data.grid.diagonal(), 30.0, 20.0);
   const glm::dvec3 sp = d.data.grid.spacing;
   d.stepMm = std::min({sp.x, sp.y, sp.z});

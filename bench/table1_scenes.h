@@ -31,10 +31,6 @@ struct Dataset {
 Dataset loadDataset(const std::string& name, const std::string& dataRoot);
 const std::vector<std::string>& datasetNames();  // engine, bonsai, ct
 
-// The transfer function `incise render` picks for data without one: ct-soft-tissue for CT,
-// mr-default over the 1st..99.5th percentile of the non-background values otherwise.
-TransferFunction automaticTransferFunction(const VolumeData& data, bool ct);
-
 enum class RowRenderer { Ray, Slice };
 // What cuts the volume in a row: nothing, a half-space through the centre (normal +x of the
 // view's right, removing half the volume), a sphere (convex), the concave object (a torus

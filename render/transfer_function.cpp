@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 
 namespace incise {
@@ -103,6 +104,28 @@ TransferFunction TransferFunction::preset(const std::string& name) {
     std::string known;
     for (const auto& k : presetNames()) known += (known.empty() ? "" : ", ") + k;
     throw std::invalid_argument("unknown transfer-function preset '" + name + "'; expected one of: " + known);
+  }
+  return tf;
+}
+
+TransferFunction defaultTransferFunction(const std::vector<float>& values, double minValue, double maxValue,
+                                         bool hounsfield) {
+  if (hounsfield || (minValue <= -900.0 && maxValue >= 300.0)) return TransferFunction::preset("ct-soft-tissue");
+  std::vector<float> sample;
+  const size_t stride = std::max<size_t>(1, values.size() / 200000);
+  for (size_t i = 0; i < values.size(); i += stride)
+    if (values[i] > minValue) sample.push_back(values[i]);
+  TransferFunction tf = TransferFunction::preset("mr-default");
+  if (sample.size() < 2) return tf;
+  auto pct = [&](double q) {
+    auto it = sample.begin() + std::ptrdiff_t(q * double(sample.size() - 1));
+    std::nth_element(sample.begin(), it, sample.end());
+    return double(*it);
+  };
+  const double lo = pct(0.01), hi = pct(0.995);
+  if (hi > lo) {
+    tf.window = hi - lo;
+    tf.level = 0.5 * (hi + lo);
   }
   return tf;
 }

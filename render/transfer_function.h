@@ -45,4 +45,11 @@ struct TransferFunction {
 // Extinction from a 1 mm opacity, clamped so opacity 1 stays finite.
 double extinctionFromOpacity(double opacity);
 
+// The transfer function for data that comes without one (`incise render`, the benchmarks):
+// CT (`hounsfield`, or values spanning -900 .. 300 and beyond) gets the ct-soft-tissue
+// preset; anything else the mr-default preset over the 1st to 99.5th percentile of the
+// values above `minValue` (the background), sampled at most 200000 times.
+TransferFunction defaultTransferFunction(const std::vector<float>& values, double minValue, double maxValue,
+                                         bool hounsfield);
+
 }  // namespace incise

@@ -41,19 +41,12 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_common.h"
 #include "bench/table1_scenes.h"
 #include "io/load.h"
 
 namespace incise::bench {
 namespace {
-
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
 
 // Our grid as a vtkImageData on world axes: axes whose direction is -e flipped in memory
 // (VTK 9.1's volume mappers take an axis-aligned image). Other orientations are refused.
@@ -180,8 +173,7 @@ double renderMs(vtkRenderWindow* win, int frames) {
     if (gl) gl->WaitForCompletion();
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
-  std::sort(ms.begin(), ms.end());
-  return ms.size() % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);
+  return median(ms);
 }
 
 int run(int argc, char** argv) {

@@ -32,6 +32,8 @@ set(INCISE_SHADER_FILES
   ${INCISE_SHADER_DIR}/ray/clip_analytic_spans.glsl
   ${INCISE_SHADER_DIR}/ray/clip_depth_layers.glsl
   ${INCISE_SHADER_DIR}/ray/clip_voxel.glsl
+  ${INCISE_SHADER_DIR}/ray/gradient_packed.glsl
+  ${INCISE_SHADER_DIR}/ray/shade_phong.glsl
   # slice/: the slice renderer: slice.frag, the paper's slice techniques (3.1-3.6, 4) and their passes
   ${INCISE_SHADER_DIR}/slice/slice.vert
   ${INCISE_SHADER_DIR}/slice/slice.frag

@@ -43,13 +43,22 @@ void put3(float* dst, const glm::dvec3& v, double w = 0.0) {
   dst[3] = float(w);
 }
 
-gl::ProgramDesc programDesc(VariantKey key) {
+// `fast`: the fast paths (RayRenderer::setFastPaths): INCISE_FAST_PATHS for the snippets
+// that have one, and the packed value + gradient texture for precomputed gradients.
+gl::ProgramDesc programDesc(VariantKey key, bool fast) {
   gl::ProgramDesc d;
   d.vertex = "common/fullscreen.vert";
   d.fragment = "ray/raycast.frag";
   d.defines = variantDefines(key);
   d.hooks = ray::hooksFor(key);
   d.label = key.name();
+  if (fast) {
+    d.defines += "#define INCISE_FAST_PATHS 1\n";
+    if (key.has(Feature::GradientTexture)) d.hooks["gradient"] = "ray/gradient_packed.glsl";
+    if (key.has(Feature::Shading)) d.hooks["shade"] = "ray/shade_phong.glsl";
+  } else {
+    d.label += " (no fast paths)";
+  }
   return d;
 }
 
@@ -126,8 +135,9 @@ RayParamsGpu rayParams(const Scene& scene, const VolumeData& data, const VolumeT
 constexpr size_t kNativeTexturesFromVoxels = size_t(1) << 26;
 
 struct RayRenderer::Impl {
-  std::map<VariantKey, gl::Program> programs;
-  std::set<VariantKey> warmed;  // programs drawn once (driver compile done)
+  using ProgramKey = std::pair<VariantKey, bool>;  // the variant, the fast paths
+  std::map<ProgramKey, gl::Program> programs;
+  std::set<ProgramKey> warmed;  // programs drawn once (driver compile done)
   gl::VertexArray emptyVao = gl::VertexArray::create();
   gl::Buffer rayUbo = gl::Buffer::create();
   gl::Buffer overflowCounter = gl::Buffer::create();  // ATOMIC_RAY_INTERVAL_OVERFLOW
@@ -135,6 +145,7 @@ struct RayRenderer::Impl {
   gl::ColorTarget target;
   std::map<const ray::RayTechnique*, std::unique_ptr<ray::RayPart>> parts;  // made on first use
   bool skipEmpty = true;
+  bool fastPaths = true;
   int compact = -1;  // -1: automatic (large volumes only), 0 off, 1 on
 
   ray::RayPart* part(const ray::RayTechnique* t) {
@@ -145,8 +156,9 @@ struct RayRenderer::Impl {
   }
 
   const gl::Program& program(VariantKey key) {
-    auto it = programs.find(key);
-    if (it == programs.end()) it = programs.emplace(key, gl::Program::build(programDesc(key))).first;
+    const ProgramKey pk{key, fastPaths};
+    auto it = programs.find(pk);
+    if (it == programs.end()) it = programs.emplace(pk, gl::Program::build(programDesc(key, fastPaths))).first;
     return it->second;
   }
 };
@@ -168,8 +180,8 @@ VariantKey RayRenderer::variantFor(const Scene& scene, const VolumeData* data) {
   return k;
 }
 
-RayRenderer::Sources RayRenderer::sources(VariantKey key) {
-  const gl::ProgramSources p = gl::composeProgram(programDesc(key));
+RayRenderer::Sources RayRenderer::sources(VariantKey key, bool fastPaths) {
+  const gl::ProgramSources p = gl::composeProgram(programDesc(key, fastPaths));
   return {p.vertex.text, p.fragment.text};
 }
 
@@ -208,6 +220,7 @@ std::vector<VariantKey> RayRenderer::supportedVariants() {
 int RayRenderer::cachedPrograms() const { return int(impl_->programs.size()); }
 
 void RayRenderer::setEmptySpaceSkipping(bool on) { impl_->skipEmpty = on; }
+void RayRenderer::setFastPaths(bool on) { impl_->fastPaths = on; }
 void RayRenderer::setNativeTextures(bool on) { impl_->compact = on ? 1 : 0; }
 
 ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, RenderReport* report) {
@@ -236,7 +249,7 @@ ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, const 
   const int w = scene.render.width, h = scene.render.height;
   if (!im.target.fbo || im.target.width != w || im.target.height != h) im.target = gl::makeColorTarget(w, h);
   uploadBlock(im.rayUbo, block::RayParams, rayParams(scene, data, im.textures, im.skipEmpty));
-  const ray::Frame frame{scene, data, clip, key, prog, w, h, im.textures};
+  const ray::Frame frame{scene, data, clip, key, prog, w, h, im.textures, im.fastPaths};
   std::vector<ray::RayPart*> parts;
   for (const ray::RayTechnique* t : ray::activeTechniques(key))
     if (ray::RayPart* p = im.part(t)) parts.push_back(p);
@@ -246,10 +259,10 @@ ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, const 
   // by the caller first (they need the full viewport).
   auto draw = [&](int vw, int vh) {
     prog.use();
-    for (ray::RayPart* p : parts) p->bind(frame);
-    bindTexture(unit::Volume, GL_TEXTURE_3D, im.textures.volume());
+    bindTexture(unit::Volume, GL_TEXTURE_3D, im.textures.volume());  // a part may bind its own (packed gradients)
     bindTexture(unit::Transfer, GL_TEXTURE_1D, im.textures.transfer());
     bindTexture(unit::Occupancy, GL_TEXTURE_3D, im.textures.occupancy());
+    for (ray::RayPart* p : parts) p->bind(frame);
     gl::ScopedFramebuffer bindTarget(im.target.fbo.id());
     gl::ScopedViewport viewport(0, 0, vw, vh);
     gl::ScopedEnable noDepth(GL_DEPTH_TEST, false);
@@ -260,7 +273,7 @@ ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, const 
     g.glBindVertexArray(0);
     g.glUseProgram(0);
   };
-  if (im.warmed.insert(key).second) {
+  if (im.warmed.insert({key, im.fastPaths}).second) {
     // Drivers (llvmpipe) compile a program's machine code at its first draw, which can
     // take seconds: a one-pixel draw moves that into the setup time.
     for (ray::RayPart* p : parts) p->prepare(frame);

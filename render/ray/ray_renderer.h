@@ -62,7 +62,8 @@ class RayRenderer {
   struct Sources {
     std::string vertex, fragment;
   };
-  static Sources sources(VariantKey key);
+  // `fastPaths`: as setFastPaths (what the renderer draws by default: on).
+  static Sources sources(VariantKey key, bool fastPaths = true);
   // Variants that together use every snippet and #ifdef branch (tests validate them all).
   static std::vector<VariantKey> supportedVariants();
 
@@ -72,6 +73,13 @@ class RayRenderer {
   // Empty-space skipping (on by default; the image is the same either way, only the time
   // differs): off for tests and benchmarks that compare.
   void setEmptySpaceSkipping(bool on);
+  // The fast paths (on by default; docs/performance.md): precomputed gradients packed with the
+  // value into one RGBA texture (one 3D fetch per lit sample), voxel distance clipping
+  // stepping by the distance field (sphere tracing) between its probes, analytic clip
+  // intervals found without the general span algebra where one shape clips. Each leaves the
+  // image within float rounding of the path without it; off draws exactly as before them, for
+  // before / after benchmarks in one run (bench_table1 --ab-fast).
+  void setFastPaths(bool on);
   // Native-type textures for integer data (render/common/volume_textures.h). By default only
   // for volumes of 2^26 voxels and more, where R32F would not fit (a whole-body CT); smaller
   // ones keep R32F / R32I / RGBA32F, whose images match the reference to float rounding bit

@@ -35,6 +35,7 @@ struct Frame {
   const gl::Program& program;
   int width, height;
   VolumeTextures& textures;
+  bool fastPaths = true;  // RayRenderer::setFastPaths
 };
 
 // The GL side of one technique: state kept across frames (buffers, uploaded textures).

@@ -25,6 +25,32 @@ class VoxelClip final : public RayPart {
   bool binary_ = false;
 };
 
+// Sphere tracing's bound (shaders/ray/clip_voxel.glsl): the distance volume (an EDT, an
+// exact SDF sampled, or their min / max) changes by at most one voxel spacing per voxel along
+// each axis, so its trilinear interpolant has |d field / d object mm| <= sqrt(3) along any
+// unit direction; in world mm the field is scaled by the pose's scale (uClipVoxel.w) and the
+// object point moves by at most |pose^-1| per world mm. The factor is the inverse of the
+// product: along a unit ray no sign change lies closer than |field| x factor.
+double safeStepFactor(const glm::dmat4& pose) {
+  const glm::dmat3 a(pose);
+  const double scale = std::cbrt(std::abs(glm::determinant(a)));
+  const glm::dmat3 inv = glm::inverse(a);
+  // Spectral norm of inv: power iteration on inv^T inv (a few steps converge for the
+  // similarity and near-similarity poses met here; 1.01 covers what is left).
+  const glm::dmat3 m = glm::transpose(inv) * inv;
+  glm::dvec3 x(0.577, 0.579, 0.575);
+  double lambda = 0.0;
+  for (int i = 0; i < 64; ++i) {
+    const glm::dvec3 y = m * x;
+    lambda = glm::length(y);
+    if (!(lambda > 0.0)) return 0.0;
+    x = y / lambda;
+  }
+  const double norm = std::sqrt(lambda) * 1.01;
+  if (!(scale > 0.0) || !std::isfinite(norm)) return 0.0;
+  return 1.0 / (std::sqrt(3.0) * scale * norm);
+}
+
 }  // namespace
 
 void checkVoxelClip(const Scene&, const ClipResources& res) {
@@ -64,6 +90,7 @@ void VoxelClip::bind(const Frame& f) {
   g.glUniform4f(f.program.uniform("uClipVoxel"), float(1.0 / v.grid.dims.x), float(1.0 / v.grid.dims.y),
                 float(1.0 / v.grid.dims.z), float(scale));
   g.glUniform1i(f.program.uniform("uClipCut"), clipModeCode(f.scene.clip.mode));
+  if (f.fastPaths && !binary) g.glUniform1f(f.program.uniform("uClipSafeStep"), float(safeStepFactor(v.pose)));
 }
 
 std::unique_ptr<RayPart> makeVoxelClip() { return std::make_unique<VoxelClip>(); }

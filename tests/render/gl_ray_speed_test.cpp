@@ -6,6 +6,7 @@
 // a voxel lit, 24 tagged, and ran out of memory). No timings are asserted (bench/ has them).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <thread>
@@ -194,6 +195,112 @@ TEST(GlRaySpeed, WholeBodyCtRendersLitAndSegmentClipped) {
   EXPECT_EQ(plain.nonFinitePixels, 0);
   EXPECT_EQ(cut.nonFinitePixels, 0);
   EXPECT_GT(diff, 0.05);  // the body is clipped away around the liver
+}
+
+// The fast paths (RayRenderer::setFastPaths) against the renderer without them, scene by
+// scene: the packed value + gradient texture of precomputed shading (R32F data: RGBA32F, the
+// same values), the per-ray light constants, one and two lights, and voxel distance clipping
+// stepping by its distance field (the same probes decide every crossing): every pixel as it was.
+TEST(GlRaySpeed, FastPathsLeaveEveryPixelAsItWas) {
+  auto ctx = test::makeTestContext();
+  const VolumeData data = test::phantomData("segmentation", 64);
+  struct Variant {
+    const char* name;
+    void (*apply)(Scene&, const VolumeData&);
+  };
+  static void (*const litStatic)(Scene&) = [](Scene& s) {
+    s.shading.enabled = true;
+    s.shading.lights = {Light{}};
+    s.shading.precomputedGradients = true;
+  };
+  const Variant variants[] = {
+      {"lit, precomputed gradients", [](Scene& s, const VolumeData&) { litStatic(s); }},
+      {"lit, precomputed, two lights, gradient opacity",
+       [](Scene& s, const VolumeData&) {
+         litStatic(s);
+         Light side;
+         side.headlight = false;
+         side.direction = glm::normalize(glm::dvec3(1.0, -0.5, -0.3));
+         side.colour = glm::dvec3(0.6, 0.5, 0.4);
+         s.shading.lights.push_back(side);
+         s.shading.gradientOpacityModulation = true;
+         s.shading.gradientOpacityScaleMm = 20.0;
+       }},
+      {"lit on the fly, skin on a sphere cut",
+       [](Scene& s, const VolumeData& d) {
+         litStatic(s);
+         s.shading.precomputedGradients = false;
+         s.shading.clipSurface = ClipSurfaceModel::Skin;
+         s.clip.technique = ClipTechnique::Analytic;
+         ClipObject o;
+         o.shape = ClipShape::sphere(d.grid.centre() + glm::dvec3(20, -20, 10), 30.0);
+         s.clip.objects = {o};
+       }},
+      {"voxel distance, sphere cut",
+       [](Scene& s, const VolumeData& d) {
+         s.clip.technique = ClipTechnique::VoxelDistance;
+         ClipObject o;
+         o.shape = ClipShape::sphere(d.grid.centre() + glm::dvec3(10, -10, 5), 25.0);
+         s.clip.objects = {o};
+       }},
+      {"voxel distance, segment probe, lit, impregnation",
+       [](Scene& s, const VolumeData&) {
+         litStatic(s);
+         s.shading.clipSurface = ClipSurfaceModel::Impregnation;
+         s.clip.technique = ClipTechnique::VoxelDistance;
+         s.clip.mode = ClipMode::Probe;
+         ClipObject o;
+         o.labels = {3};
+         s.clip.objects = {o};
+       }},
+  };
+  for (const Variant& v : variants) {
+    Scene s = test::phantomScene(data, "ct-soft-tissue", Projection::Perspective, 1.0, 64);
+    v.apply(s, data);
+    const ClipResources clip = resolveClipResources(s, data);
+    RayRenderer fast, before;
+    before.setFastPaths(false);
+    RenderReport onReport, offReport;
+    const ImageRGBA on = fast.render(s, data, clip, &onReport);
+    const ImageRGBA off = before.render(s, data, clip, &offReport);
+    const double diff = maxDifference(on, off);
+    std::printf("[ measure  ] %s: max difference with / without the fast paths %.3g\n", v.name, diff);
+    EXPECT_EQ(diff, 0.0) << v.name;
+    EXPECT_EQ(onReport.nonFinitePixels, 0) << v.name;
+    ImageRGBA black = on;
+    std::fill(black.rgba.begin(), black.rgba.end(), 0.0f);
+    EXPECT_GT(maxDifference(on, black), 0.05) << v.name;  // something is drawn
+  }
+}
+
+// Packed gradients in 16-bit normalized channels (native textures: int16 HU -> RGBA16_SNORM,
+// uint8-range data -> RGBA16), lit with precomputed gradients: within the reference bounds of
+// the R32F path, and the texture says what it holds.
+TEST(GlRaySpeed, PackedNativeGradientsMatchTheReference) {
+  auto ctx = test::makeTestContext();
+  for (const char* tfName : {"ct-soft-tissue", "ct-bone"}) {
+    const VolumeData data = test::phantomData("segmentation", 48);
+    Scene s = test::phantomScene(data, tfName, Projection::Perspective, 1.0, 48);
+    s.shading.enabled = true;
+    s.shading.lights = {Light{}};
+    s.shading.precomputedGradients = true;
+    RayRenderer gl;
+    gl.setNativeTextures(true);
+    RenderReport report;
+    const ImageRGBA actual = gl.render(s, data, &report);
+    RayRenderer r32;
+    r32.setFastPaths(false);
+    const ImageRGBA unpacked = r32.render(s, data);  // R32F volume + RGBA32F gradients
+    const auto err = test::compareImages(actual, unpacked);
+    const std::string what =
+        test::reportImages(std::string("gl-ray-packed-native-") + tfName, actual, unpacked, err, err.rmse >= 5e-5);
+    std::printf("[ measure  ] %s (volume %s, %.2f B/voxel)\n", what.c_str(), report.volumeFormat.c_str(),
+                double(report.textureBytes) / double(data.grid.voxelCount()));
+    EXPECT_EQ(report.volumeFormat, "R16_SNORM");
+    EXPECT_FALSE(err.hasNonFinite);
+    EXPECT_LT(err.rmse, 5e-5) << what;
+    EXPECT_LT(err.maxError, 5e-3) << what;
+  }
 }
 
 }  // namespace

@@ -65,20 +65,28 @@ vec3 shapeNormalLocal(int kind, ClipShapeGpu s, vec3 p) {
   return normalize(vec3(p.xy / max(r, 1.0e-30) * q.x, q.y));
 }
 
+// The local interval [t0, t1] clipped to [lo, hi] as a world span with its end normals;
+// false when nothing is left.
+bool shapeSpan(int kind, ClipShapeGpu s, vec3 o, vec3 d, float t0, float t1, float lo, float hi, out ClipSpan sp) {
+  const float c0 = max(t0, lo), c1 = min(t1, hi);
+  if (!(c1 > c0)) return false;
+  const mat3 toWorld = transpose(mat3(s.worldToLocal));  // R / scale: normalized below
+  sp.t = vec2(c0, c1) * s.params.z;
+  sp.n0 = t0 > lo ? vec4(normalize(toWorld * shapeNormalLocal(kind, s, o + c0 * d)), 1.0) : vec4(0.0);
+  sp.n1 = t1 < hi ? vec4(normalize(toWorld * shapeNormalLocal(kind, s, o + c1 * d)), 1.0) : vec4(0.0);
+  return true;
+}
+
 // Appends the local interval [t0, t1] clipped to [lo, hi] with its end normals (world).
 void pushShapeSpan(int kind, ClipShapeGpu s, vec3 o, vec3 d, float t0, float t1, float lo, float hi,
                    inout ClipSpan out_[MAX_INTERVALS], inout int n) {
-  const float c0 = max(t0, lo), c1 = min(t1, hi);
-  if (!(c1 > c0)) return;
+  ClipSpan sp;
+  if (!shapeSpan(kind, s, o, d, t0, t1, lo, hi, sp)) return;
   if (n >= MAX_INTERVALS) {
     intervalsDropped();
     return;
   }
-  const mat3 toWorld = transpose(mat3(s.worldToLocal));  // R / scale: normalized below
-  out_[n].t = vec2(c0, c1) * s.params.z;
-  out_[n].n0 = t0 > lo ? vec4(normalize(toWorld * shapeNormalLocal(kind, s, o + c0 * d)), 1.0) : vec4(0.0);
-  out_[n].n1 = t1 < hi ? vec4(normalize(toWorld * shapeNormalLocal(kind, s, o + c1 * d)), 1.0) : vec4(0.0);
-  ++n;
+  out_[n++] = sp;
 }
 
 #ifdef INCISE_CLIP_TORUS
@@ -117,15 +125,15 @@ void torusSpans(ClipShapeGpu s, vec3 o, vec3 d, float lo, float hi, inout ClipSp
 }
 #endif
 
-// The inside spans of shape k along o + t d within [tMin, tMax] (world t).
-int clipShapeSpans(int k, vec3 ow, vec3 dw, float tMin, float tMax, out ClipSpan sp[MAX_INTERVALS]) {
+// The inside span of convex shape k (sphere, box, cylinder, half-space) along o + t d within
+// [tMin, tMax] (world t); false where the ray misses it there.
+bool convexShapeSpan(int k, vec3 ow, vec3 dw, float tMin, float tMax, out ClipSpan sp) {
   const ClipShapeGpu s = clip.shapes[k];
   const float scale = s.params.z;
   const vec3 o = (s.worldToLocal * vec4(ow, 1.0)).xyz;
   const vec3 d = mat3(s.worldToLocal) * dw * scale;  // R^T dw: unit length
   const float lo = tMin / scale, hi = tMax / scale;
   const int kind = int(s.params.w + 0.5);
-  int n = 0;
   if (kind == kShapeSphere) {
     const float r = s.params.x;
     const float b = dot(o, d);
@@ -135,7 +143,7 @@ int clipShapeSpans(int k, vec3 ow, vec3 dw, float tMin, float tMax, out ClipSpan
       const float c = dot(o, o) - r * r;
       const float q = -b - sign(b) * sqrt(disc);
       const vec2 iv = q == 0.0 ? vec2(-sqrt(disc), sqrt(disc)) : vec2(min(q, c / q), max(q, c / q));
-      pushShapeSpan(kind, s, o, d, iv.x, iv.y, lo, hi, sp, n);
+      return shapeSpan(kind, s, o, d, iv.x, iv.y, lo, hi, sp);
     }
   } else if (kind == kShapeBox) {
     const vec3 h = s.halfExtents.xyz;
@@ -150,7 +158,7 @@ int clipShapeSpans(int k, vec3 ow, vec3 dw, float tMin, float tMax, out ClipSpan
       t0 = max(t0, min(ta, tb));
       t1 = min(t1, max(ta, tb));
     }
-    if (!miss && t1 > t0) pushShapeSpan(kind, s, o, d, t0, t1, lo, hi, sp, n);
+    if (!miss && t1 > t0) return shapeSpan(kind, s, o, d, t0, t1, lo, hi, sp);
   } else if (kind == kShapeCylinder) {
     const float r = s.params.x, hh = s.params.y;
     vec2 c = vec2(-3.0e38, 3.0e38);
@@ -172,25 +180,74 @@ int clipShapeSpans(int k, vec3 ow, vec3 dw, float tMin, float tMax, out ClipSpan
       const float za = (-hh - o.z) / d.z, zb = (hh - o.z) / d.z;
       z = vec2(min(za, zb), max(za, zb));
     }
-    if (!miss) pushShapeSpan(kind, s, o, d, max(c.x, z.x), min(c.y, z.y), lo, hi, sp, n);
+    if (!miss) return shapeSpan(kind, s, o, d, max(c.x, z.x), min(c.y, z.y), lo, hi, sp);
   } else if (kind == kShapeHalfSpace) {  // inside: local z < 0
     if (d.z == 0.0) {
-      if (o.z < 0.0) pushShapeSpan(kind, s, o, d, lo - 1.0, hi + 1.0, lo, hi, sp, n);
+      if (o.z < 0.0) return shapeSpan(kind, s, o, d, lo - 1.0, hi + 1.0, lo, hi, sp);
     } else {
       const float t = -o.z / d.z;
-      if (d.z > 0.0) pushShapeSpan(kind, s, o, d, lo - 1.0, t, lo, hi, sp, n);
-      else pushShapeSpan(kind, s, o, d, t, hi + 1.0, lo, hi, sp, n);
+      if (d.z > 0.0) return shapeSpan(kind, s, o, d, lo - 1.0, t, lo, hi, sp);
+      return shapeSpan(kind, s, o, d, t, hi + 1.0, lo, hi, sp);
     }
   }
+  return false;
+}
+
+// The inside spans of shape k along o + t d within [tMin, tMax] (world t).
+int clipShapeSpans(int k, vec3 ow, vec3 dw, float tMin, float tMax, out ClipSpan sp[MAX_INTERVALS]) {
+  int n = 0;
 #ifdef INCISE_CLIP_TORUS
-  else if (kind == kShapeTorus) {
-    torusSpans(s, o, d, lo, hi, sp, n);
+  const ClipShapeGpu s = clip.shapes[k];
+  if (int(s.params.w + 0.5) == kShapeTorus) {
+    const float scale = s.params.z;
+    const vec3 o = (s.worldToLocal * vec4(ow, 1.0)).xyz;
+    const vec3 d = mat3(s.worldToLocal) * dw * scale;
+    torusSpans(s, o, d, tMin / scale, tMax / scale, sp, n);
+    return n;
   }
 #endif
+  ClipSpan one;
+  if (convexShapeSpan(k, ow, dw, tMin, tMax, one)) sp[n++] = one;
   return n;
 }
 
 int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS], out vec4 n0[MAX_INTERVALS]) {
+#if defined(INCISE_FAST_PATHS) && !defined(INCISE_CLIP_TORUS)
+  // One convex shape: its one span straight to the visible intervals, without the span lists
+  // (what clipSpansToVisible makes of a list of one), the common case of a plane, box or sphere.
+  if (clip.info.x == 1) {
+    ClipSpan sp;
+    const bool hit = convexShapeSpan(0, o, d, a, b, sp);
+    if (clip.info.z == 0) {  // probe: the inside
+      iv[0] = sp.t;
+      n0[0] = sp.n0;
+      return hit ? 1 : 0;
+    }
+    if (!hit) {
+      iv[0] = vec2(a, b);
+      n0[0] = vec4(0.0);
+      return 1;
+    }
+    int m = 0;
+    if (sp.t.x > a) {
+      iv[0] = vec2(a, min(sp.t.x, b));
+      n0[0] = vec4(0.0);
+      m = 1;
+    }
+    float t = a;
+    vec4 nt = vec4(0.0);
+    if (sp.t.y > a) {
+      t = sp.t.y;
+      nt = sp.n1;
+    }
+    if (t < b) {
+      iv[m] = vec2(t, b);
+      n0[m] = nt;
+      ++m;
+    }
+    return m;
+  }
+#endif
   ClipSpan inside[MAX_INTERVALS];
   int n = 0;
   for (int k = 0; k < clip.info.x; ++k) {

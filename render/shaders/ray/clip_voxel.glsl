@@ -10,6 +10,13 @@ layout(binding = UNIT_RAY_CLIP_VOLUME) uniform sampler3D uClipVolume;  // R32F: 
 uniform mat4 uClipWorldToTex;  // ClipVolume::worldToTexture (pose included)
 uniform vec4 uClipVoxel;       // xyz: one clip voxel in texture space (1 / dims), w: pose scale (object mm -> world mm)
 uniform int uClipCut;
+#if defined(INCISE_FAST_PATHS) && !defined(INCISE_CLIP_VOXEL_BINARY)
+// Sphere tracing between the probes: along a unit ray the trilinear field changes by at most
+// this factor times its value's distance in mm (render/ray/voxel_clip.cpp: 1 / (sqrt(3) x the
+// pose's largest stretch), the distance volume changing by at most one voxel spacing per voxel
+// along each axis), so no probe closer than |field| x this can see another sign.
+uniform float uClipSafeStep;
+#endif
 
 float clipFieldAt(vec3 tc) {  // < 0 inside; tc: clip texture coordinates
 #ifdef INCISE_CLIP_VOXEL_BINARY
@@ -44,7 +51,8 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
   const int n = max(1, int(ceil((b - a) / h - 1.0e-5)));
   for (int s = 1; s <= n; ++s) {
     const float t = s == n ? b : a + float(s) * h;
-    const bool now = (clipFieldAt(tcO + t * tcD) < 0.0) != cut;
+    const float field = clipFieldAt(tcO + t * tcD);
+    const bool now = (field < 0.0) != cut;
     if (now != visible) {
       float t0 = tPrev, t1 = t;  // bisection: t0 keeps the old state, t1 the new one
       for (int k = 0; k < 16; ++k) {
@@ -70,6 +78,16 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
       visible = now;
     }
     tPrev = t;
+#if defined(INCISE_FAST_PATHS) && !defined(INCISE_CLIP_VOXEL_BINARY)
+    // Skip the probes that cannot see another sign (clipped-away and visible space far from
+    // the clip surface): the same probes at the same t decide every crossing, so the
+    // intervals are those of probing each one.
+    const int skip = min(int(abs(field) * uClipSafeStep / h), n - 1 - s);
+    if (skip > 0) {
+      s += skip;
+      tPrev = a + float(s) * h;
+    }
+#endif
   }
   if (visible && b > start) {
     if (m < MAX_INTERVALS) {

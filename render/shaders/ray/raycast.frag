@@ -96,6 +96,9 @@ void main() {
   vec3 o, d;
   float tStart;
   primaryRay(o, d, tStart);
+#ifdef INCISE_SHADE_PER_RAY
+  shadeBeginRay(d);
+#endif
   const vec3 oTex = (ray.worldToTex * vec4(o, 1.0)).xyz;
   const vec3 dTex = mat3(ray.worldToTex) * d;
   const float dx = ray.viewport.z;
