@@ -112,6 +112,58 @@ void main() {
       vec4 n0[MAX_INTERVALS];
       const int count = visibleIntervals(o, d, a, b, iv, n0);
       if (gIntervalsDropped) atomicCounterIncrement(uIntervalOverflow);
+#ifdef INCISE_FAST_PATHS
+      // One loop over the steps of every interval, the next interval taken when one ends:
+      // the same steps at the same t as the nest below (#else), which llvmpipe runs about
+      // twice as slowly (a loop in a loop keeps two execution masks per lane).
+      int i = -1, s = 0, n = 0;
+      float ta = 0.0, tb = 0.0;
+      vec4 startNormal = vec4(0.0);
+      bool onSurface = false, probe = false;
+      while (true) {
+        if (s >= n) {
+          if (++i >= count) break;
+          ta = iv[i].x;
+          tb = iv[i].y;
+          startNormal = n0[i];
+          onSurface = startNormal.w > 0.5;
+          if (onSurface) {  // the surface model's lit 2D layer, before the volume steps
+            const vec4 srf = clipSurfaceLayer(oTex + ta * dTex, d, startNormal.xyz);
+            colour += T * srf.rgb;
+            T *= 1.0 - srf.a;
+          }
+          if (!(T > ray.viewport.w)) break;
+          const float len = tb - ta;
+          // ceil(len / dx) steps, the last one shortened (see below).
+          n = len > 0.0 ? max(1, int(ceil(len / dx - 1.0e-5))) : 0;
+          s = 0;
+          probe = ray.bricks.w > 0.5;
+          continue;
+        }
+        const float t0 = ta + float(s) * dx;
+        const float ds = (s == n - 1) ? (tb - t0) : dx;
+        const float t = t0 + 0.5 * ds;
+        const vec3 tex = oTex + t * dTex;
+        if (probe && brickEmpty(tex)) {
+          const int next = int(ceil((brickExit(oTex, dTex, tex) - ta) / dx - 0.5));
+          s = max(s, next - 1) + 1;
+          continue;
+        }
+        vec4 cs = classify(tex);
+#ifdef INCISE_GRADIENT_OPACITY
+        cs.a *= clamp(length(volumeGradient(tex)) * uOpacityPerGradient, 0.0, 1.0);
+#endif
+        probe = ray.bricks.w > 0.5 && !(cs.a > 0.0);
+        if (cs.a > 0.0) {
+          const vec3 c = shadeSample(o + t * d, tex, cs.rgb, d, onSurface && s == 0, startNormal.xyz);
+          const float alpha = 1.0 - exp(-cs.a * ds);
+          colour += T * alpha * c;
+          T *= 1.0 - alpha;
+          if (!(T > ray.viewport.w)) break;  // early ray termination, as the reference tests it
+        }
+        ++s;
+      }
+#else
       bool go = true;
       for (int i = 0; i < count && go; ++i) {
         // Copied out of the array: indexing it per step is slow on SIMD rasterizers (llvmpipe).
@@ -158,6 +210,7 @@ void main() {
           }
         }
       }
+#endif
     }
   }
   outColour = vec4(colour + T * ray.background.rgb, 1.0);
