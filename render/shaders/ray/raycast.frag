@@ -112,10 +112,11 @@ void main() {
       vec4 n0[MAX_INTERVALS];
       const int count = visibleIntervals(o, d, a, b, iv, n0);
       if (gIntervalsDropped) atomicCounterIncrement(uIntervalOverflow);
-#ifdef INCISE_FAST_PATHS
-      // One loop over the steps of every interval, the next interval taken when one ends:
-      // the same steps at the same t as the nest below (#else), which llvmpipe runs about
-      // twice as slowly (a loop in a loop keeps two execution masks per lane).
+#if defined(INCISE_FAST_PATHS) && defined(INCISE_CLIP)
+      // One loop over the steps of every clip interval, the next interval taken when one
+      // ends: the same steps at the same t as the nest below (#else), which llvmpipe ran
+      // 1.1-1.3x slower in clip variants (docs/performance.md). Without clipping the one
+      // interval's loop is the nest's inner loop already.
       int i = -1, s = 0, n = 0;
       float ta = 0.0, tb = 0.0;
       vec4 startNormal = vec4(0.0);
