@@ -17,7 +17,9 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 rows="ray.none.off,ray.none.volume,ray.analytic.half-space-cut.off,ray.voxel-binary.concave-probe.off"
 "$ours" --rows "$rows" --tsv "$tmp/ours.tsv" "${args[@]}" > "$tmp/ours.md"
-xvfb-run -a -n $((200 + $$ % 500)) -s '-screen 0 2100x2100x24' "$peer" "${args[@]}" > "$tmp/peer.tsv"
+# -noreset: the peer opens a window per row, and Xvfb resetting when the last one closes broke
+# the next one's connection ("bad X server connection").
+xvfb-run -a -n $((200 + $$ % 500)) -s '-screen 0 2100x2100x24 -noreset' "$peer" "${args[@]}" > "$tmp/peer.tsv"
 echo "| data | size | VTK row | our row | ours ms | VTK ms | ours / VTK |"
 echo "|---|---:|---|---|---:|---:|---:|"
 awk -F'\t' 'NR == FNR { if (FNR > 1) ms[$1 "\t" $2 "\t" $3] = $4; next }
