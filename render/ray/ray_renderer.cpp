@@ -46,13 +46,22 @@ void put3(float* dst, const glm::dvec3& v, double w = 0.0) {
   dst[3] = float(w);
 }
 
-gl::ProgramDesc programDesc(VariantKey key) {
+// `fast`: the fast paths (RayRenderer::setFastPaths): INCISE_FAST_PATHS for the snippets
+// that have one, and the packed value + gradient texture for precomputed gradients.
+gl::ProgramDesc programDesc(VariantKey key, bool fast) {
   gl::ProgramDesc d;
   d.vertex = "common/fullscreen.vert";
   d.fragment = "ray/raycast.frag";
   d.defines = variantDefines(key);
   d.hooks = ray::hooksFor(key);
   d.label = key.name();
+  if (fast) {
+    d.defines += "#define INCISE_FAST_PATHS 1\n";
+    if (key.has(Feature::GradientTexture)) d.hooks["gradient"] = "ray/gradient_packed.glsl";
+    if (key.has(Feature::Shading)) d.hooks["shade"] = "ray/shade_phong.glsl";
+  } else {
+    d.label += " (no fast paths)";
+  }
   return d;
 }
 
@@ -117,8 +126,9 @@ RayParamsGpu rayParams(const Scene& scene, const VolumeData& data, const VolumeT
 constexpr size_t kNativeTexturesFromVoxels = size_t(1) << 26;
 
 struct RayRenderer::Impl {
-  std::map<VariantKey, gl::Program> programs;
-  std::set<VariantKey> warmed;  // programs drawn once (driver compile done)
+  using ProgramKey = std::pair<VariantKey, bool>;  // the variant, the fast paths
+  std::map<ProgramKey, gl::Program> programs;
+  std::set<ProgramKey> warmed;  // programs drawn once (driver compile done)
   gl::VertexArray emptyVao = gl::VertexArray::create();
   gl::Buffer rayUbo = gl::Buffer::create();
   gl::Buffer overflowCounter = gl::Buffer::create();  // ATOMIC_RAY_INTERVAL_OVERFLOW
@@ -126,6 +136,7 @@ struct RayRenderer::Impl {
   gl::ColorTarget target;
   std::map<const ray::RayTechnique*, std::unique_ptr<ray::RayPart>> parts;  // made on first use
   bool skipEmpty = true;
+  bool fastPaths = true;
   int compact = -1;  // -1: automatic (large volumes only), 0 off, 1 on
 
   // The frame being drawn (beginFrame .. endFrame).
@@ -149,8 +160,9 @@ struct RayRenderer::Impl {
   }
 
   const gl::Program& program(VariantKey key) {
-    auto it = programs.find(key);
-    if (it == programs.end()) it = programs.emplace(key, gl::Program::build(programDesc(key))).first;
+    const ProgramKey pk{key, fastPaths};
+    auto it = programs.find(pk);
+    if (it == programs.end()) it = programs.emplace(pk, gl::Program::build(programDesc(key, fastPaths))).first;
     return it->second;
   }
 
@@ -180,10 +192,10 @@ struct RayRenderer::Impl {
             const int scissor[4]) {
     const auto& g = gl::fn();
     prog.use();
-    for (ray::RayPart* p : active) p->bind(frame);
-    bindTexture(unit::Volume, GL_TEXTURE_3D, textures.volume());
+    bindTexture(unit::Volume, GL_TEXTURE_3D, textures.volume());  // a part may bind its own (packed gradients)
     bindTexture(unit::Transfer, GL_TEXTURE_1D, textures.transfer());
     bindTexture(unit::Occupancy, GL_TEXTURE_3D, textures.occupancy());
+    for (ray::RayPart* p : active) p->bind(frame);
     gl::ScopedFramebuffer bindTarget(target.fbo.id());
     gl::ScopedViewport viewport(0, 0, target.width, target.height);
     gl::ScopedEnable noDepth(GL_DEPTH_TEST, false);
@@ -217,8 +229,8 @@ VariantKey RayRenderer::variantFor(const Scene& scene, const VolumeData* data) {
   return k;
 }
 
-RayRenderer::Sources RayRenderer::sources(VariantKey key) {
-  const gl::ProgramSources p = gl::composeProgram(programDesc(key));
+RayRenderer::Sources RayRenderer::sources(VariantKey key, bool fastPaths) {
+  const gl::ProgramSources p = gl::composeProgram(programDesc(key, fastPaths));
   return {p.vertex.text, p.fragment.text};
 }
 
@@ -257,6 +269,7 @@ std::vector<VariantKey> RayRenderer::supportedVariants() {
 int RayRenderer::cachedPrograms() const { return int(impl_->programs.size()); }
 
 void RayRenderer::setEmptySpaceSkipping(bool on) { impl_->skipEmpty = on; }
+void RayRenderer::setFastPaths(bool on) { impl_->fastPaths = on; }
 void RayRenderer::setNativeTextures(bool on) { impl_->compact = on ? 1 : 0; }
 
 ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, RenderReport* report) {
@@ -285,9 +298,9 @@ void RayRenderer::beginFrame(const Scene& scene, const VolumeData& data, const C
   const std::vector<ray::RayPart*> parts = im.setUp(scene, data, key);
   const int w = scene.render.width, h = scene.render.height;
   if (!im.target.fbo || im.target.width != w || im.target.height != h) im.target = gl::makeColorTarget(w, h);
-  const ray::Frame frame{scene, data, clip, key, prog, w, h, im.textures};
+  const ray::Frame frame{scene, data, clip, key, prog, w, h, im.textures, im.fastPaths};
   gl::checkGlError("ray caster setup (variant " + key.name() + ")");
-  if (im.warmed.insert(key).second) {
+  if (im.warmed.insert({key, im.fastPaths}).second) {
     // Drivers (llvmpipe) compile a program's machine code at its first draw, which can
     // take seconds: a one-pixel draw moves that into the setup time.
     for (ray::RayPart* p : parts) p->prepare(frame);
@@ -332,7 +345,7 @@ ImageRGBA RayRenderer::castTile(int x, int y, int width, int height) {
   // Whatever the caller drew on this context between tiles (the viewer's window) may have
   // rebound the uniform block: upload it again (the parts bind theirs in draw).
   uploadBlock(im.rayUbo, block::RayParams, rayParams(pend.scene, *pend.data, im.textures, im.skipEmpty));
-  const ray::Frame frame{pend.scene, *pend.data, *pend.clip, pend.key, *pend.program, w, h, im.textures};
+  const ray::Frame frame{pend.scene, *pend.data, *pend.clip, pend.key, *pend.program, w, h, im.textures, im.fastPaths};
   const auto start = Clock::now();
   g.glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, block::RayIntervalOverflow, im.overflowCounter.id());
   const int scissor[4] = {x0, h - y1, img.width, img.height};  // GL rows are bottom-up
@@ -375,7 +388,7 @@ void RayRenderer::endFrame(RenderReport* report) {
   const VolumeData& data = *pend.data;
   const VariantKey key = pend.key;
   const int w = scene.render.width, h = scene.render.height;
-  const ray::Frame frame{scene, data, *pend.clip, key, *pend.program, w, h, im.textures};
+  const ray::Frame frame{scene, data, *pend.clip, key, *pend.program, w, h, im.textures, im.fastPaths};
   report->backend = "gl-ray";
   report->device = reinterpret_cast<const char*>(g.glGetString(GL_RENDERER));
   report->technique = scene.clip.enabled() ? clipTechniqueName(scene.clip.technique) : "none";
@@ -397,7 +410,7 @@ void RayRenderer::endFrame(RenderReport* report) {
 }
 
 bool RayRenderer::prepared(const Scene& scene, const VolumeData& data) const {
-  return impl_->warmed.count(variantFor(scene, &data)) > 0;
+  return impl_->warmed.count({variantFor(scene, &data), impl_->fastPaths}) > 0;
 }
 
 int RayRenderer::prepare(const std::vector<Scene>& scenes, const VolumeData& data, const ClipResources& clip) {
@@ -407,7 +420,7 @@ int RayRenderer::prepare(const std::vector<Scene>& scenes, const VolumeData& dat
   int compiled = 0;
   for (const Scene& scene : scenes) {
     const VariantKey key = variantFor(scene, &data);
-    if (im.warmed.count(key)) continue;
+    if (im.warmed.count({key, im.fastPaths})) continue;
     try {
       checkSupported(scene, data, clip);
     } catch (const std::invalid_argument&) {
@@ -415,7 +428,7 @@ int RayRenderer::prepare(const std::vector<Scene>& scenes, const VolumeData& dat
       // program is still compiled and linked now; the driver's draw-time compile waits.
       try {
         ray::activeTechniques(key);
-        if (!im.programs.count(key)) {
+        if (!im.programs.count({key, im.fastPaths})) {
           im.program(key);
           ++compiled;
         }
@@ -426,13 +439,13 @@ int RayRenderer::prepare(const std::vector<Scene>& scenes, const VolumeData& dat
     const std::vector<ray::RayPart*> parts = im.setUp(scene, data, key);
     const int w = scene.render.width, h = scene.render.height;
     if (!im.target.fbo || im.target.width != w || im.target.height != h) im.target = gl::makeColorTarget(w, h);
-    const ray::Frame frame{scene, data, clip, key, prog, w, h, im.textures};
+    const ray::Frame frame{scene, data, clip, key, prog, w, h, im.textures, im.fastPaths};
     for (ray::RayPart* p : parts) p->prepare(frame);
     const int onePixel[4] = {0, 0, 1, 1};
     im.draw(prog, parts, frame, onePixel);
     g.glFinish();
     gl::checkGlError("preparing variant " + key.name());
-    im.warmed.insert(key);
+    im.warmed.insert({key, im.fastPaths});
     ++compiled;
   }
   return compiled;

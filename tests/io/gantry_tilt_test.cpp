@@ -154,7 +154,9 @@ TEST(GantryTilt, ShearedSeriesIsRefusedThenResampledToItsPositions) {
   for (int k = 0; k < g.dims.z; k += 3) {
     const glm::dvec3 d = tags[size_t(k)] - tags.front();
     const glm::dvec2 offset(glm::dot(d, g.direction[0]) / g.spacing.x, glm::dot(d, g.direction[1]) / g.spacing.y);
-    if (k == 57) EXPECT_NEAR(glm::length(offset) * g.spacing.y, drift, 1e-4);
+    if (k == 57) {
+      EXPECT_NEAR(glm::length(offset) * g.spacing.y, drift, 1e-4);
+    }
     for (int j = 0; j < g.dims.y; j += 5)
       for (int i = 0; i < g.dims.x; i += 7) {
         const double x = i - offset.x, y = j - offset.y;
