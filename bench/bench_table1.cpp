@@ -10,7 +10,7 @@
 //
 //   build/bench/incise_bench_table1 [--quick] [--data engine,bonsai,ct] [--sizes 512,1024]
 //       [--frames 5] [--rows SUBSTRING] [--context osmesa|egl] [--data-root ../shared/data]
-//       [--save DIR] [--tsv FILE] [--ab] (ray rows also without the levers, frames alternating) [--no-levers] (ray
+//       [--save DIR] [--tsv FILE] [--ab] (rows also without the levers, frames alternating) [--no-levers] (ray
 //       caster without native-type textures and empty-space skipping: the before of docs/performance.md, in the same
 //       build) [--slow-frame-ms 15000] (rows whose warm-up frame is slower: one timed frame)
 #include <chrono>
@@ -151,12 +151,19 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
         ray->setNativeTextures(o.levers);  // forced: automatic only from 2^26 voxels
       }
       std::unique_ptr<RayRenderer> rayOff;
+      std::unique_ptr<SliceRenderer> sliceOff;
       if (o.ab && ray) {
         rayOff = std::make_unique<RayRenderer>();
         rayOff->setEmptySpaceSkipping(false);
         rayOff->setNativeTextures(false);
-      } else
+      } else if (!ray) {
         slice = std::make_unique<SliceRenderer>();
+        slice->setLevers(o.levers);
+        if (o.ab) {
+          sliceOff = std::make_unique<SliceRenderer>();
+          sliceOff->setLevers(false);
+        }
+      }
       bool firstFrame = true;
       for (int size : o.sizes) {
         const Scene s = sceneFor(d, row, size);
@@ -176,9 +183,13 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
         }
         std::vector<double> ms, msOff;
         Cell cell;
-        if (rayOff) {
+        auto drawOff = [&](RenderReport& rep) {
+          if (rayOff) rayOff->render(s, d.data, clip, &rep);
+          if (sliceOff) sliceOff->render(s, d.data, clip.gl, &rep);
+        };
+        if (rayOff || sliceOff) {
           RenderReport w2;
-          rayOff->render(s, d.data, clip, &w2);
+          drawOff(w2);
         }
         const int frames = warm.frameMs > o.slowFrameMs ? 1 : o.frames;
         cell.frames = frames;
@@ -186,9 +197,9 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
           RenderReport rep;
           draw(rep);
           ms.push_back(rep.frameMs);
-          if (rayOff) {
+          if (rayOff || sliceOff) {
             RenderReport r2;
-            rayOff->render(s, d.data, clip, &r2);
+            drawOff(r2);
             msOff.push_back(r2.frameMs);
           }
           cell.nonFinite = std::max(cell.nonFinite, rep.nonFinitePixels);
@@ -200,6 +211,7 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
         res.bySize[size] = cell;
       }
       rayOff.reset();  // only the row's own renderer counts
+      sliceOff.reset();
       res.memory = textureMemory(ctx);
     } catch (const std::exception& e) {
       res.refused = e.what();

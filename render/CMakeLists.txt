@@ -27,6 +27,7 @@ add_library(incise_render_gl
   common/shading_block.cpp
   common/gpu_mesh.cpp
   common/depth_layers.cpp
+  common/tagging_block.cpp
   ray/ray_renderer.cpp
   ray/techniques.cpp
   ray/analytic_clip.cpp

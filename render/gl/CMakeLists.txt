@@ -10,6 +10,7 @@ set(INCISE_SHADER_FILES
   ${INCISE_SHADER_DIR}/common/fullscreen.vert
   ${INCISE_SHADER_DIR}/common/optical_model.glsl
   ${INCISE_SHADER_DIR}/common/classify_tf.glsl
+  ${INCISE_SHADER_DIR}/common/classify_tagged.glsl
   ${INCISE_SHADER_DIR}/common/gradient_none.glsl
   ${INCISE_SHADER_DIR}/common/gradient_central.glsl
   ${INCISE_SHADER_DIR}/common/gradient_texture.glsl
@@ -46,6 +47,8 @@ set(INCISE_SHADER_FILES
   ${INCISE_SHADER_DIR}/slice/multipass_pairs.frag
   ${INCISE_SHADER_DIR}/slice/clip_voxel.glsl
   ${INCISE_SHADER_DIR}/slice/clip_faces.frag
+  ${INCISE_SHADER_DIR}/slice/clip_skin_faces.glsl
+  ${INCISE_SHADER_DIR}/slice/clip_face_normals.frag
   ${INCISE_SHADER_DIR}/slice/clip_faces_shifted.frag
   ${INCISE_SHADER_DIR}/slice/close_near_plane.frag
   ${INCISE_SHADER_DIR}/slice/inverse_z_mid_scale.frag

@@ -13,7 +13,13 @@ class DepthShift final : public SliceClipTechnique {
   int prepare(const SliceClipFrame& f) override {
     faces_.frontAndBack(f);
     faces_.draw(f, f.compositeFbo, true, faces_.closedFront());  // z_back - z_front into the depth buffer
+    surface_ = f.clipSurfaceNormals;
+    if (surface_) faces_.surface(f, false);  // the probe starts on the front faces
     return 1;
+  }
+  bool bindClipSurface(int, const gl::Program& p) override {
+    if (surface_) faces_.bindSurface(p);
+    return surface_;
   }
   void beginSweep(int, const gl::Program& p, const SliceClipFrame&) override {
     const auto& g = gl::fn();
@@ -26,6 +32,7 @@ class DepthShift final : public SliceClipTechnique {
 
  private:
   FacePass faces_;
+  bool surface_ = false;
 };
 
 }  // namespace

@@ -28,7 +28,13 @@ class InverseZ final : public SliceClipTechnique {
     bindPassTexture(GL_TEXTURE_2D, unit::SliceClip1, faces_.back(), midScale_.program(), "uZBack");
     midScale_.run(ms_.id(), -1, f.width, f.height);
     g.glBindFramebuffer(GL_FRAMEBUFFER, f.compositeFbo);
+    surface_ = f.clipSurfaceNormals;        // the skin model (variantFor refuses the surface model)
+    if (surface_) faces_.surface(f, true);  // the cut's far part starts on the back faces
     return 1;
+  }
+  bool bindClipSurface(int, const gl::Program& p) override {
+    if (surface_) faces_.bindSurface(p);
+    return surface_;
   }
   void beginSweep(int, const gl::Program& p, const SliceClipFrame&) override {
     p.use();
@@ -41,6 +47,7 @@ class InverseZ final : public SliceClipTechnique {
   FullscreenPass midScale_;
   gl::Texture ms_;
   int msW_ = 0, msH_ = 0;
+  bool surface_ = false;
 };
 
 }  // namespace

@@ -56,12 +56,18 @@ class Multipass final : public SliceClipTechnique {
       intervals_.run(pairTex_.id(), k, f.width, f.height);
     }
     g.glBindFramebuffer(GL_FRAMEBUFFER, f.compositeFbo);
-    return pairs_;
+    // One sweep tests every pair: a pixel's pairs are disjoint and front to back, so its
+    // fragments blend in the same order as in one sweep per pair (the paper's passes),
+    // at a 1/pairs of the fragments. The surface model draws a layer before each pair's
+    // slices and keeps the sweep per pair.
+    merged_ = f.mergeSweeps && !normals_;
+    return merged_ ? 1 : pairs_;
   }
   void beginSweep(int sweep, const gl::Program& p, const SliceClipFrame&) override {
     p.use();
     bindPassTexture(GL_TEXTURE_2D_ARRAY, unit::SliceClip0, pairTex_.id(), p, "uIntervals");
-    gl::fn().glUniform1i(p.uniform("uInterval"), sweep);
+    gl::fn().glUniform1i(p.uniform("uInterval"), merged_ ? -1 : sweep);
+    gl::fn().glUniform1i(p.uniform("uPairCount"), pairs_);
     gl::fn().glDisable(GL_DEPTH_TEST);
   }
   bool bindClipSurface(int sweep, const gl::Program& p) override {
@@ -81,6 +87,7 @@ class Multipass final : public SliceClipTechnique {
   gl::Texture pairTex_;  // RGBA32F per pair: z_start, z_end, start layer (-1: near plane)
   int pairs_ = 0, pairCap_ = 0, pw_ = 0, ph_ = 0;
   bool normals_ = false;
+  bool merged_ = false;  // every pair in one sweep
 };
 
 }  // namespace

@@ -23,6 +23,7 @@ class FacePass {
     plain_ = gl::Program::build(slicePassProgram("clip-faces"));
     shifted_ = gl::Program::build(slicePassProgram("clip-faces-shifted"));
     close_ = gl::Program::build(slicePassProgram("close-near-plane"));
+    normals_ = gl::Program::build(slicePassProgram("clip-face-normals"));
     fbo_ = gl::Framebuffer::create();
     closeFbo_ = gl::Framebuffer::create();
     vao_ = gl::VertexArray::create();
@@ -43,15 +44,46 @@ class FacePass {
     if (intoFbo) closeInto(f, intoFbo);
     g.glBindFramebuffer(GL_FRAMEBUFFER, f.compositeFbo);
   }
+  // The surface model (5.5): the nearest front or back faces' depth and unit normals (world)
+  // into surfaceDepth() and an RGBA32F texture, for slice/clip_surface_layer.frag.
+  void surface(const SliceClipFrame& f, bool backFaces) {
+    const auto& g = gl::fn();
+    ensureDepthTexture(surfDepth_, sw_, sh_, f.width, f.height);
+    if (!surfNormals_ || nw_ != f.width || nh_ != f.height) {
+      surfNormals_ = gl::Texture::create();
+      g.glBindTexture(GL_TEXTURE_2D, surfNormals_.id());
+      g.glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, f.width, f.height);
+      g.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      g.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+      nw_ = f.width;
+      nh_ = f.height;
+    }
+    g.glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
+    g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, surfNormals_.id(), 0);
+    g.glFramebufferTexture(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, surfDepth_.id(), 0);
+    g.glDrawBuffer(GL_COLOR_ATTACHMENT0);
+    gl::checkFramebuffer("clip surface normals");
+    const float zero[4] = {0, 0, 1, 0};
+    g.glClearBufferfv(GL_COLOR, 0, zero);
+    draw(f, fbo_.id(), backFaces, 0, true);
+    g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, 0, 0);
+    g.glBindFramebuffer(GL_FRAMEBUFFER, f.compositeFbo);
+  }
+  // Binds surface()'s textures as uFaceDepth and uFaceNormals of `p` (INCISE_SLICE_FACE_SURFACE).
+  void bindSurface(const gl::Program& p) const {
+    bindPassTexture(GL_TEXTURE_2D, unit::SlicePass0, surfDepth_.id(), p, "uFaceDepth");
+    bindPassTexture(GL_TEXTURE_2D, unit::SlicePass1, surfNormals_.id(), p, "uFaceNormals");
+  }
   GLuint closedFront() const { return closed_.id(); }
   GLuint back() const { return back_.id(); }
   // Into the depth attachment of `fbo` (cleared to 1 first). `shiftBy`: a z_front
   // texture for the shifted pass of 3.3, or 0.
-  void draw(const SliceClipFrame& f, GLuint fbo, bool backFaces, GLuint shiftBy = 0) {
+  // `withNormals`: also the faces' normals into colour attachment 0 (slice/clip_face_normals.frag).
+  void draw(const SliceClipFrame& f, GLuint fbo, bool backFaces, GLuint shiftBy = 0, bool withNormals = false) {
     const auto& g = gl::fn();
     g.glBindFramebuffer(GL_FRAMEBUFFER, fbo);
     gl::ScopedViewport vp(0, 0, f.width, f.height);
-    g.glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    if (!withNormals) g.glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     g.glDepthMask(GL_TRUE);
     const float one = 1.0f;
     g.glClearBufferfv(GL_DEPTH, 0, &one);
@@ -61,7 +93,7 @@ class FacePass {
     gl::ScopedEnable depthClamp(GL_DEPTH_CLAMP, true);  // faces beyond far / before near still count
     g.glDepthFunc(GL_LESS);
     g.glCullFace(backFaces ? GL_FRONT : GL_BACK);
-    const gl::Program& p = shiftBy ? shifted_ : plain_;
+    const gl::Program& p = withNormals ? normals_ : shiftBy ? shifted_ : plain_;
     p.use();
     if (shiftBy) {
       g.glActiveTexture(GL_TEXTURE0 + unit::SliceClip0);
@@ -72,6 +104,10 @@ class FacePass {
     for (const auto& m : *f.meshes) {
       const glm::mat4 mvp(vp2 * m.model);
       g.glUniformMatrix4fv(p.uniform("modelViewProjection"), 1, GL_FALSE, glm::value_ptr(mvp));
+      if (withNormals) {
+        const glm::mat4 model(m.model);
+        g.glUniformMatrix4fv(p.uniform("model"), 1, GL_FALSE, glm::value_ptr(model));
+      }
       g.glFrontFace(glm::determinant(glm::dmat3(m.model)) < 0.0 ? GL_CW : GL_CCW);
       m.mesh->draw();
     }
@@ -126,11 +162,11 @@ class FacePass {
     g.glDepthFunc(GL_LESS);
     gl::checkGlError("closing z_front at the near plane");
   }
-  gl::Program plain_, shifted_, close_;
+  gl::Program plain_, shifted_, close_, normals_;
   gl::Framebuffer fbo_, closeFbo_;
   gl::VertexArray vao_;
-  gl::Texture front_, back_, closed_;
-  int fw_ = 0, fh_ = 0, bw_ = 0, bh_ = 0;
+  gl::Texture front_, back_, closed_, surfDepth_, surfNormals_;
+  int fw_ = 0, fh_ = 0, bw_ = 0, bh_ = 0, sw_ = 0, sh_ = 0, nw_ = 0, nh_ = 0;
 };
 
 // A fullscreen pass into a float colour texture (slice/inverse_z_mid_scale.frag, slice/multipass_pairs.frag).

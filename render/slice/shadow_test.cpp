@@ -26,7 +26,15 @@ class ShadowTest final : public SliceClipTechnique {
   const char* snippet() const override { return sliceClipSnippet(ClipTechnique::ShadowTest); }
   int prepare(const SliceClipFrame& f) override {
     faces_.frontAndBack(f);
+    // Probing starts on the front faces, cutting (skin only: variantFor refuses its surface
+    // model) on the back faces.
+    surface_ = f.clipSurfaceNormals;
+    if (surface_) faces_.surface(f, mode_ == ClipMode::Cut);
     return 1;
+  }
+  bool bindClipSurface(int, const gl::Program& p) override {
+    if (surface_) faces_.bindSurface(p);
+    return surface_;
   }
   void beginSweep(int, const gl::Program& p, const SliceClipFrame&) override {
     p.use();
@@ -42,6 +50,7 @@ class ShadowTest final : public SliceClipTechnique {
   ClipMode mode_;
   FacePass faces_;
   gl::Sampler shadow_;
+  bool surface_ = false;
 };
 
 }  // namespace

@@ -13,7 +13,13 @@ class SingleBoundary final : public SliceClipTechnique {
   const char* snippet() const override { return sliceClipSnippet(ClipTechnique::SingleBoundary); }
   int prepare(const SliceClipFrame& f) override {
     faces_.draw(f, f.compositeFbo, false);
+    surface_ = f.clipSurfaceNormals && mode_ == ClipMode::Probe;  // a cut ends on the faces, no interval starts there
+    if (surface_) faces_.surface(f, false);
     return 1;
+  }
+  bool bindClipSurface(int, const gl::Program& p) override {
+    if (surface_) faces_.bindSurface(p);
+    return surface_;
   }
   void beginSweep(int, const gl::Program&, const SliceClipFrame&) override {
     const auto& g = gl::fn();
@@ -25,6 +31,7 @@ class SingleBoundary final : public SliceClipTechnique {
  private:
   ClipMode mode_;
   FacePass faces_;
+  bool surface_ = false;
 };
 
 }  // namespace

@@ -1,12 +1,15 @@
 #include "render/slice/slice_renderer.h"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include <glm/gtc/type_ptr.hpp>
 
 #include "render/common/gl_binding.h"
+#include "render/common/tagging_block.h"
 #include "render/common/units.h"
 #include "render/slice/slice_params.h"
 
@@ -49,6 +52,108 @@ slice::SliceStack sliceStack(const Scene& scene, const VolumeData& data, const C
   return r;
 }
 
+// The pixels slice k can touch: the slice plane's intersection with the volume's box (and
+// the exploded part's) in window coordinates, covered by up to kScissorBands scissor boxes,
+// one per band of rows (disjoint: no pixel is drawn twice), each the polygon's extent in its
+// rows with one pixel of margin. Fragments outside sample outside the volume and are
+// discarded, so the boxes change no pixel: they only spare llvmpipe their shading (the slice
+// quad covers the viewport; an oblique slice through a flat CT is a thin diagonal band).
+constexpr int kScissorBands = 8;
+}  // namespace
+
+struct SliceScissors {
+  std::vector<glm::ivec4> rects;            // x, y, w, h
+  std::vector<std::pair<int, int>> ranges;  // per slice: first rect, count (0: the slice misses the volume)
+};
+
+namespace {
+
+SliceScissors sliceScissors(const Scene& scene, const VolumeData& data, const slice::SliceStack& stack) {
+  const int w = scene.render.width, h = scene.render.height;
+  const glm::dmat4 view = scene.camera.view();
+  const glm::dmat4 proj = scene.camera.projectionMatrix(double(w) / h);
+  std::vector<std::array<glm::dvec3, 8>> boxes;  // eye-space corners
+  auto addBox = [&](const glm::dvec3& offset) {
+    std::array<glm::dvec3, 8> c;
+    for (int i = 0; i < 8; ++i) {
+      const glm::dvec3 idx((i & 1) ? data.grid.dims.x - 0.5 : -0.5, (i & 2) ? data.grid.dims.y - 0.5 : -0.5,
+                           (i & 4) ? data.grid.dims.z - 0.5 : -0.5);
+      c[size_t(i)] = glm::dvec3(view * glm::dvec4(data.grid.toWorld(idx) + offset, 1.0));
+    }
+    boxes.push_back(c);
+  };
+  addBox(glm::dvec3(0.0));
+  if (scene.clip.exploded()) addBox(scene.clip.explodeOffsetMm);
+  static constexpr int kEdges[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3},
+                                        {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+  SliceScissors out;
+  out.ranges.assign(size_t(stack.slices), {0, 0});
+  std::vector<std::vector<glm::dvec2>> polygons;  // window-space vertices of each box's cross-section
+  for (int k = 0; k < stack.slices; ++k) {
+    const double ze = -(stack.zMin + (k + 0.5) * stack.dx);  // eye z of the slice plane
+    polygons.clear();
+    double y0 = 1e300, y1 = -1e300;
+    for (const auto& c : boxes) {
+      std::vector<glm::dvec2> poly;
+      auto addPoint = [&](const glm::dvec3& e) {
+        const glm::dvec4 q = proj * glm::dvec4(e, 1.0);
+        if (!(q.w > 0.0)) return;
+        poly.emplace_back((q.x / q.w * 0.5 + 0.5) * w, (q.y / q.w * 0.5 + 0.5) * h);
+        y0 = std::min(y0, poly.back().y);
+        y1 = std::max(y1, poly.back().y);
+      };
+      for (const auto& e : kEdges) {
+        const glm::dvec3 a = c[size_t(e[0])], b = c[size_t(e[1])];
+        if ((a.z - ze) * (b.z - ze) > 0.0) continue;  // the edge does not cross the plane
+        if (a.z == b.z) {
+          addPoint(a);
+          addPoint(b);
+        } else {
+          addPoint(a + (ze - a.z) / (b.z - a.z) * (b - a));
+        }
+      }
+      if (!poly.empty()) polygons.push_back(std::move(poly));
+    }
+    if (polygons.empty()) continue;
+    const int r0 = std::max(0, int(std::floor(y0)) - 1), r1 = std::min(h, int(std::ceil(y1)) + 1);
+    if (r1 <= r0) continue;
+    // The polygons' x extent over rows [ya, yb]: their vertices there and, as every chord of
+    // a convex polygon lies inside it and its edges are among the chords, the chords' crossings
+    // of ya and yb.
+    auto extent = [&](double ya, double yb, double& xa, double& xb) {
+      xa = 1e300;
+      xb = -1e300;
+      for (const auto& poly : polygons)
+        for (size_t i = 0; i < poly.size(); ++i) {
+          if (poly[i].y >= ya && poly[i].y <= yb) {
+            xa = std::min(xa, poly[i].x);
+            xb = std::max(xb, poly[i].x);
+          }
+          for (size_t j = i + 1; j < poly.size(); ++j)
+            for (double yc : {ya, yb}) {
+              const glm::dvec2 p = poly[i], q = poly[j];
+              if ((p.y - yc) * (q.y - yc) > 0.0 || p.y == q.y) continue;
+              const double x = p.x + (yc - p.y) / (q.y - p.y) * (q.x - p.x);
+              xa = std::min(xa, x);
+              xb = std::max(xb, x);
+            }
+        }
+    };
+    const int first = int(out.rects.size());
+    const int bands = std::min(kScissorBands, r1 - r0);
+    for (int b = 0; b < bands; ++b) {
+      const int ra = r0 + (r1 - r0) * b / bands, rb = r0 + (r1 - r0) * (b + 1) / bands;
+      double xa, xb;
+      extent(ra - 1.0, rb + 1.0, xa, xb);
+      if (!(xb >= xa)) continue;
+      const int ix0 = std::max(0, int(std::floor(xa)) - 1), ix1 = std::min(w, int(std::ceil(xb)) + 1);
+      if (ix1 > ix0 && rb > ra) out.rects.emplace_back(ix0, ra, ix1 - ix0, rb - ra);
+    }
+    out.ranges[size_t(k)] = {first, int(out.rects.size()) - first};
+  }
+  return out;
+}
+
 // The composited slices (premultiplied, transmittance in 1 - alpha) over the background;
 // returns the number of non-finite colour values.
 long compositeBackground(ImageRGBA& img, const glm::dvec3& background) {
@@ -76,8 +181,9 @@ gl::ProgramDesc sliceProgramDesc(const SliceVariant& v) {
   d.hooks["gradient"] = !lit                              ? "common/gradient_none.glsl"
                         : k.has(Feature::GradientTexture) ? "common/gradient_texture.glsl"
                                                           : "common/gradient_central.glsl";
-  d.hooks["clip_surface"] =
-      k.has(Feature::ClipImpregnation) ? "common/clip_surface_impregnation.glsl" : "common/clip_surface_none.glsl";
+  d.hooks["clip_surface"] = k.has(Feature::ClipImpregnation) ? "common/clip_surface_impregnation.glsl"
+                            : k.has(Feature::ClipSkin)       ? "common/clip_surface_skin.glsl"
+                                                             : "common/clip_surface_none.glsl";
   d.hooks["shade"] = lit ? "common/shade_phong.glsl" : "common/shade_none.glsl";
   d.label = v.name();
   return d;
@@ -95,13 +201,22 @@ void checkShading(const Scene& scene, ClipTechnique tech) {
   const std::string name = clipTechniqueName(tech);
   switch (sh.clipSurface) {
     case ClipSurfaceModel::Surface:
-      if (tech != ClipTechnique::Multipass)
+      // The surface is a lit layer composited between the slices in front of the interval it
+      // starts and the interval's own: a technique must draw those in separate sweeps.
+      if (tech == ClipTechnique::InverseZ || (tech == ClipTechnique::ShadowTest && scene.clip.mode == ClipMode::Cut))
         throw std::invalid_argument(
-            "shading.clip_surface: the surface model (paper 5.5) needs the multipass technique in the slice renderer; "
-            "'" +
+            "shading.clip_surface: the surface model (paper 5.5) draws the clip surface as a layer between the slices "
+            "in front of it and behind it; '" +
             name +
-            "' clips in one pass and cannot separate the clip surface from the volume (use multipass or the ray "
-            "caster)");
+            "' cuts in one sweep of slices, so the surface a cut shows (the back faces) lies inside that sweep (use "
+            "two-pass, multipass or the ray caster)");
+      if (isVoxelTechnique(tech))
+        throw std::invalid_argument(
+            "shading.clip_surface: the surface model (paper 5.5) draws the clip surface as a layer between the slices "
+            "in front of it and behind it; voxel clipping ('" +
+            name +
+            "') decides per fragment in one sweep and has no surface geometry to draw it from (use impregnation, a "
+            "depth technique or the ray caster)");
       break;
     case ClipSurfaceModel::Impregnation:
       if (tech != ClipTechnique::VoxelDistance)
@@ -111,9 +226,9 @@ void checkShading(const Scene& scene, ClipTechnique tech) {
             name + "' (use voxel-distance or the ray caster)");
       break;
     case ClipSurfaceModel::Skin:
-      throw std::invalid_argument(
-          "shading.clip_surface: the skin model is not implemented in the slice renderer; use surface (multipass), "
-          "impregnation (voxel-distance) or the ray caster");
+      // Per fragment: the first slice of an interval that starts on a clip surface. Every
+      // technique draws it; single-boundary cutting and binary masks have no such surface.
+      break;
     case ClipSurfaceModel::None:
       break;
   }
@@ -136,8 +251,13 @@ SliceVariant SliceRenderer::variantFor(const Scene& scene) {
     throw std::invalid_argument(
         "clip: fading and exploded views need a voxel clip technique (voxel-distance or voxel-binary) in the slice "
         "renderer");
-  if (!scene.segments.empty())
-    throw std::invalid_argument("segments: volume tagging runs in the ray caster, not the slice renderer");
+  if (scene.smoothSegmentBoundaries && int(scene.segments.size()) > kMaxSmoothSegments)
+    throw std::invalid_argument("smooth_segment_boundaries: the slice renderer places the boundaries of at most " +
+                                std::to_string(kMaxSmoothSegments) + " styled segments, got " +
+                                std::to_string(scene.segments.size()));
+  if (int(scene.segments.size()) > kMaxSegmentStyles)
+    throw std::invalid_argument("segments: the slice renderer takes at most " + std::to_string(kMaxSegmentStyles) +
+                                " styled labels, got " + std::to_string(scene.segments.size()));
   checkShading(scene, tech);
   SliceVariant v;
   if (tech != ClipTechnique::None) {
@@ -150,16 +270,16 @@ SliceVariant SliceRenderer::variantFor(const Scene& scene) {
   // The shading bits of the scene's key; the clip bits are the snippet's business.
   const VariantKey all = variantKeyFor(scene);
   for (Feature f : {Feature::Shading, Feature::GradientTexture, Feature::GradientOpacity, Feature::ClipImpregnation,
-                    Feature::ClipSurface})
+                    Feature::ClipSurface, Feature::ClipSkin, Feature::Tagging, Feature::SmoothSegments})
     if (all.has(f)) v.key = v.key.with(f);
   return v;
 }
 
-gl::ProgramDesc SliceRenderer::surfaceProgramDesc(VariantKey key) {
+gl::ProgramDesc SliceRenderer::surfaceProgramDesc(VariantKey key, bool faces) {
   gl::ProgramDesc d;
   d.fragment = "slice/clip_surface_layer.frag";
-  d.defines = variantDefines(key);
-  d.label = "slice-clip-surface";
+  d.defines = variantDefines(key) + (faces ? "#define INCISE_SLICE_FACE_SURFACE\n" : "");
+  d.label = faces ? "slice-clip-surface-faces" : "slice-clip-surface";
   return d;
 }
 
@@ -179,8 +299,16 @@ std::vector<SliceVariant> SliceRenderer::supportedVariants() {
       if (t == ClipTechnique::None || k == VariantKey{} || k.has(Feature::GradientTexture))
         v.push_back({snippet, k});  // every lighting once without a clip, unlit and lit with one
     if (t == ClipTechnique::VoxelDistance) v.push_back({snippet, lit.with(Feature::ClipImpregnation)});
-    if (t == ClipTechnique::Multipass) v.push_back({snippet, lit.with(Feature::ClipSurface)});
+    if (t == ClipTechnique::Multipass || t == ClipTechnique::TwoPass || t == ClipTechnique::DepthShift ||
+        t == ClipTechnique::SingleBoundary || t == ClipTechnique::ShadowTest)
+      v.push_back({snippet, lit.with(Feature::ClipSurface)});
+    v.push_back({snippet, lit.with(Feature::ClipSkin)});
   }
+  // Volume tagging (plain, smooth boundaries, lit) without a clip and with a voxel clip.
+  const VariantKey tagged = VariantKey{}.with(Feature::Tagging);
+  for (const char* snippet : {"slice/clip_none.glsl", "slice/clip_voxel.glsl"})
+    for (VariantKey k : {tagged, tagged.with(Feature::SmoothSegments), tagged.with(Feature::Shading)})
+      v.push_back({snippet, k});
   // Keep one entry per program.
   std::vector<SliceVariant> unique;
   for (const auto& s : v) {
@@ -278,26 +406,45 @@ void SliceRenderer::bindUnder() {
   g.glBindVertexArray(vao_.id());
 }
 
-void SliceRenderer::drawClipSurface(SliceClipTechnique& technique, int sweep, VariantKey key) {
-  if (!surface_) surface_ = gl::Program::build(surfaceProgramDesc(key));
-  if (!technique.bindClipSurface(sweep, surface_))
-    throw std::logic_error(std::string("clip: '") + technique.snippet() + "' cannot separate the clip surface");
+void SliceRenderer::drawClipSurface(SliceClipTechnique& technique, int sweep, VariantKey key, const Scene& scene,
+                                    const VolumeData& data) {
+  const bool faces = scene.clip.technique != ClipTechnique::Multipass;
+  const uint64_t id = uint64_t(key.bits) * 2 + (faces ? 1 : 0);
+  auto it = surfaces_.find(id);
+  if (it == surfaces_.end()) it = surfaces_.emplace(id, gl::Program::build(surfaceProgramDesc(key, faces))).first;
+  const gl::Program& surface = it->second;
+  surface.use();
+  if (key.has(Feature::SmoothSegments)) tagging_.bind(scene, data, key, surface, textures_);  // its uniforms
+  if (!technique.bindClipSurface(sweep, surface)) return;  // no interval of this sweep starts on a clip surface
   bindVolumeAndTransfer(textures_);
   bindUnder();
   gl::fn().glDisable(GL_DEPTH_TEST);
   gl::fn().glDrawArrays(GL_TRIANGLES, 0, 3);
 }
 
-void SliceRenderer::drawSlices(const gl::Program& prog, const slice::SliceStack& stack) {
+void SliceRenderer::drawSlices(const gl::Program& prog, const slice::SliceStack& stack, const SliceScissors* scissors) {
   const auto& g = gl::fn();
   bindUnder();
   prog.use();
   bindVolumeAndTransfer(textures_);
+  bindTexture(unit::Occupancy, GL_TEXTURE_3D, textures_.occupancy());
   const GLint zLoc = prog.uniform("zEye");
+  if (scissors) g.glEnable(GL_SCISSOR_TEST);
   for (int k = 0; k < stack.slices; ++k) {
+    if (scissors && scissors->ranges[size_t(k)].second == 0) continue;  // the slice misses the volume
     g.glUniform1f(zLoc, float(stack.zMin + (k + 0.5) * stack.dx));
-    g.glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    if (!scissors) {
+      g.glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+      continue;
+    }
+    const auto [first, count] = scissors->ranges[size_t(k)];
+    for (int r = first; r < first + count; ++r) {
+      const glm::ivec4& b = scissors->rects[size_t(r)];
+      g.glScissor(b.x, b.y, b.z, b.w);
+      g.glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    }
   }
+  if (scissors) g.glDisable(GL_SCISSOR_TEST);
 }
 
 void SliceRenderer::resetState() {
@@ -315,9 +462,15 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
                                 RenderReport* report) {
   const auto setupStart = Clock::now();
   const int w = scene.render.width, h = scene.render.height;
-  textures_.update(data, scene.tf, false);
+  SliceVariant variant = variantFor(scene);  // throws for what this renderer cannot draw
+  // As the ray caster: without a label map tagging changes nothing (a warning says so), and
+  // smooth boundaries need the segments' distance fields.
+  if (!data.labels) variant.key = variant.key.without(Feature::Tagging).without(Feature::SmoothSegments);
+  if (data.distanceLabels.empty()) variant.key = variant.key.without(Feature::SmoothSegments);
+  const bool tagging = variant.key.has(Feature::Tagging);
+  textures_.update(data, scene.tf, tagging);
+  if (levers_) textures_.updateOccupancy(data, TaggingBlock::transferFunctions(scene));
   ensureTarget(w, h);
-  const SliceVariant variant = variantFor(scene);  // throws for what this renderer cannot draw
   SliceClipTechnique* tech = technique(scene);
   std::vector<ClipMeshInstance> instances = clipInstances(scene, clip);
   const gl::Program& prog = program(variant);
@@ -328,24 +481,43 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
   gl::ScopedViewport viewport(0, 0, w, h);
   clearTarget(w, h);
   const bool surfaceModel = variant.key.has(Feature::ClipSurface);
-  SliceClipFrame frame{&scene.clip, &instances,  clip.volume ? &*clip.volume : nullptr, &scene.camera, w, h,
-                       fbo_.id(),   surfaceModel};
+  const bool skinModel = variant.key.has(Feature::ClipSkin);
+  SliceClipFrame frame{&scene.clip,
+                       &instances,
+                       clip.volume ? &*clip.volume : nullptr,
+                       &scene.camera,
+                       w,
+                       h,
+                       fbo_.id(),
+                       surfaceModel || skinModel,
+                       levers_};
   const int sweeps = tech ? tech->prepare(frame) : 1;
   uploadBlock(params_, block::SliceParams, slice::sliceParams(scene, data, stack.dx));
-  if (variant.key.has(Feature::Shading)) {
-    prog.use();
-    shading_.bind(scene, data, variant.key, prog, textures_);  // block::Shading and the gradient texture
-  }
+  prog.use();
+  if (variant.key.has(Feature::Shading))
+    shading_.bind(scene, data, variant.key, prog, textures_);             // block::Shading and the gradient texture
+  if (tagging) tagging_.bind(scene, data, variant.key, prog, textures_);  // block::SegmentStyles, labels, tables
+  const glm::vec3 bricks(glm::dvec3(data.grid.dims) / double(kBrickSize));
+  gl::fn().glUniform4f(prog.uniform("uBricks"), bricks.x, bricks.y, bricks.z,
+                       levers_ && textures_.occupancy() ? 1.0f : 0.0f);
+  const SliceScissors scissors = levers_ ? sliceScissors(scene, data, stack) : SliceScissors{};
   for (int s = 0; s < sweeps; ++s) {
+    // The surface model (5.5): the clip surface the intervals of sweep s start on, a lit
+    // layer composited "under" what is in front of it and before that sweep's slices.
+    if (surfaceModel) drawClipSurface(*tech, s, variant.key, scene, data);
     // A technique may draw its clip faces here, so the slices' state is set after it.
     if (tech)
       tech->beginSweep(s, prog, frame);
     else
       gl::fn().glDisable(GL_DEPTH_TEST);
-    // The surface model (5.5): the clip surface at the start of pair s, a lit layer
-    // composited "under" what is in front of it and before that pair's slices.
-    if (surfaceModel) drawClipSurface(*tech, s, variant.key);
-    drawSlices(prog, stack);
+    // The skin model (5.2): the slices light the first fragment after the surface that sweep
+    // s's intervals start on (the voxel techniques find it themselves).
+    if (skinModel) {
+      prog.use();
+      const bool on = tech->bindClipSurface(s, prog);
+      gl::fn().glUniform1i(prog.uniform("uSkin"), on ? 1 : 0);
+    }
+    drawSlices(prog, stack, levers_ ? &scissors : nullptr);
   }
   resetState();
   ImageRGBA img = gl::readColor(fbo_.id(), w, h);  // glReadPixels waits for the GPU
@@ -365,6 +537,8 @@ void SliceRenderer::fillReport(RenderReport& report, const Scene& scene, const S
   report.peelLayers = tech ? tech->peelLayers() : 0;
   report.capHitPixels = tech ? tech->capHitPixels() : 0;
   report.nonFinitePixels = nonFinite;
+  if (!scene.segments.empty() && !variant.key.has(Feature::Tagging))
+    report.warnings.push_back("scene.segments: the volume has no label map, so volume tagging changes nothing");
   if (report.capHitPixels > 0)
     report.warnings.push_back("depth peeling hit its cap of " + std::to_string(scene.clip.maxPeelLayers) +
                               " layers at " + std::to_string(report.capHitPixels) +

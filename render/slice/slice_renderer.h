@@ -10,8 +10,13 @@
 // its gradient / shade / clip_surface snippets, the same Shading block): Blinn-Phong with
 // the central-difference data gradient on every slice fragment; the surface model (5.5)
 // with multipass clipping, the clip surface drawn as a lit layer before each depth pair's
-// slices (slice/clip_surface_layer.frag, volume and surface parts interleaved in depth order); the
-// impregnation layer with the voxel-distance technique. Other combinations throw.
+// slices (slice/clip_surface_layer.frag, volume and surface parts interleaved in depth order),
+// and with the convex techniques that draw the interval a clip surface starts in its own
+// sweep (single boundary and the shadow test probing, two-pass's second sweep, depth shift);
+// the impregnation layer with the voxel-distance technique. Volume tagging (segments: their
+// visibility, colour and transfer function, smooth boundaries) classifies every slice
+// fragment as the ray caster does (common/classify_tagged.glsl, common/tagging_block.h).
+// Other combinations throw with the paper's reason.
 //
 // The ray caster (render/ray/ray_renderer.h) is the production path; this renderer is the
 // reproduction and the comparison. Both are judged by the CPU reference.
@@ -26,6 +31,7 @@
 #include "render/slice/techniques.h"
 #include "render/common/feature_key.h"
 #include "render/common/shading_block.h"
+#include "render/common/tagging_block.h"
 #include "render/gl/gl_util.h"
 #include "render/render_report.h"
 #include "render/scene.h"
@@ -48,6 +54,8 @@ struct SliceVariant {
   std::string name() const;  // "slice+slice/clip_multipass.glsl+shading+clip-surface"
 };
 
+struct SliceScissors;  // slice_renderer.cpp: per slice the scissor boxes around its cross-section
+
 class SliceRenderer {
  public:
   // The variant `scene` calls for; throws std::invalid_argument for what the slice
@@ -58,8 +66,9 @@ class SliceRenderer {
   // Every slice program variant, generated from the slice technique list (glslang
   // validation covers these, the surface program and slicePassPrograms()).
   static std::vector<SliceVariant> supportedVariants();
-  // The surface model's clip-surface program (slice/clip_surface_layer.frag) for `key`.
-  static gl::ProgramDesc surfaceProgramDesc(VariantKey key);
+  // The surface model's clip-surface program (slice/clip_surface_layer.frag) for `key`:
+  // multipass's depth pairs, or (`faces`) the convex techniques' nearest faces.
+  static gl::ProgramDesc surfaceProgramDesc(VariantKey key, bool faces = false);
 
   SliceRenderer();  // needs a current GL 4.5 context
   ~SliceRenderer();
@@ -68,6 +77,11 @@ class SliceRenderer {
 
   ImageRGBA render(const Scene& scene, const VolumeData& data, const GlClipGeometry& clip,
                    RenderReport* report = nullptr);
+  // The speed levers (default on), none of which changes a pixel: per-slice scissor boxes
+  // around the volume's cross-section, empty-space skipping (brick occupancy, zero
+  // extinction) before classification and shading, and multipass in one sweep. Off: the
+  // renderer as the paper draws it, the "before" of bench_table1 --ab.
+  void setLevers(bool on) { levers_ = on; }
 
  private:
   const gl::Program& program(const SliceVariant& variant);
@@ -77,21 +91,25 @@ class SliceRenderer {
   // The depth techniques' clip meshes (uploaded once per geometry) with this frame's poses.
   std::vector<ClipMeshInstance> clipInstances(const Scene& scene, const GlClipGeometry& clip);
   void bindUnder();  // the compositing target with front-to-back "under" blending
-  void drawClipSurface(SliceClipTechnique& technique, int sweep, VariantKey key);
-  void drawSlices(const gl::Program& prog, const slice::SliceStack& stack);
+  void drawClipSurface(SliceClipTechnique& technique, int sweep, VariantKey key, const Scene& scene,
+                       const VolumeData& data);
+  // `scissors`: per slice the boxes to draw it in (nullptr: the whole viewport).
+  void drawSlices(const gl::Program& prog, const slice::SliceStack& stack, const SliceScissors* scissors);
   void resetState();
   void fillReport(RenderReport& report, const Scene& scene, const SliceVariant& variant, const SliceClipTechnique* tech,
                   double setupMs, double frameMs, long nonFinite);
   VolumeTextures textures_;
   std::map<std::string, gl::Program> programs_;
-  gl::Program surface_;  // slice/clip_surface_layer.frag, built on first use
+  std::map<uint64_t, gl::Program> surfaces_;  // slice/clip_surface_layer.frag per variant key, built on first use
   ShadingBlock shading_;
+  TaggingBlock tagging_;
   std::map<ClipTechnique, std::unique_ptr<SliceClipTechnique>> techniques_;
   std::vector<std::unique_ptr<GpuMesh>> meshes_;
   uint64_t uploadedId_ = 0;
   gl::Framebuffer fbo_;
   gl::Texture colour_, depth_;
   int width_ = 0, height_ = 0;
+  bool levers_ = true;
   gl::VertexArray vao_;
   gl::Buffer params_ = gl::Buffer::create();  // block::SliceParams
 };

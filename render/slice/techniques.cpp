@@ -89,6 +89,7 @@ std::vector<gl::ProgramDesc> slicePassPrograms() {
     return d;
   };
   return {desc("common/depth_peel.vert", "slice/clip_faces.frag", "clip-faces"),
+          desc("common/depth_peel.vert", "slice/clip_face_normals.frag", "clip-face-normals"),
           desc("common/depth_peel.vert", "slice/clip_faces_shifted.frag", "clip-faces-shifted"),
           desc("common/fullscreen.vert", "slice/close_near_plane.frag", "close-near-plane"),
           desc("common/fullscreen.vert", "slice/inverse_z_mid_scale.frag", "slice/inverse_z_mid_scale.frag"),

@@ -25,6 +25,7 @@ struct SliceClipFrame {
   int width = 0, height = 0;
   GLuint compositeFbo = 0;          // the slices' target; its depth attachment is the depth buffer
   bool clipSurfaceNormals = false;  // the surface model (5.5) lights each pair's start: peel normals too
+  bool mergeSweeps = true;          // a technique may draw in one sweep what the paper draws in several
 };
 
 class SliceClipTechnique {
@@ -37,11 +38,16 @@ class SliceClipTechnique {
   // Sets state and uniforms for sweep `sweep` (the slice program is bound; texture units
   // from 4 up are the technique's).
   virtual void beginSweep(int sweep, const gl::Program& program, const SliceClipFrame& frame) = 0;
-  // The surface model (paper 5.5): binds, for sweep `sweep`, the sweep's pair starts as
-  // `uIntervals` (RGBA32F array: z_start, z_end, start layer or -1) and the peeled layers'
-  // normals as `uLayerNormals` on units 4 and 5 of `program` (slice/clip_surface_layer.frag), sets
-  // `uInterval`; returns false where the technique cannot separate the clip surface
-  // (every single-pass technique; multipass without clipSurfaceNormals).
+  // The surface model (paper 5.5), drawn before sweep `sweep`'s slices: binds the clip
+  // surface that sweep's intervals start on for slice/clip_surface_layer.frag (`program`):
+  // multipass the sweep's pair starts as `uIntervals` (RGBA32F array: z_start, z_end, start
+  // layer or -1) and the peeled layers' normals as `uLayerNormals` (units SliceClip0/1), and
+  // `uInterval`; the convex techniques the nearest front (probe) or back (cut, two-pass's
+  // second sweep) faces' depth and normals as `uFaceDepth` and `uFaceNormals` (units
+  // SlicePass0/1, INCISE_SLICE_FACE_SURFACE). Returns false where no interval of the sweep
+  // starts on a clip surface (a cut's front part, single-boundary cutting), or without
+  // clipSurfaceNormals. Techniques that clip a cut in one sweep (1/z, the shadow test's cut,
+  // voxels) are refused before (SliceRenderer::variantFor).
   virtual bool bindClipSurface(int /*sweep*/, const gl::Program& /*program*/) { return false; }
   virtual int peelLayers() const { return 0; }
   virtual long capHitPixels() const { return 0; }

@@ -10,7 +10,16 @@ namespace {
 class TwoPass final : public SliceClipTechnique {
  public:
   const char* snippet() const override { return sliceClipSnippet(ClipTechnique::TwoPass); }
-  int prepare(const SliceClipFrame&) override { return 2; }
+  int prepare(const SliceClipFrame& f) override {
+    surface_ = f.clipSurfaceNormals;
+    if (surface_) faces_.surface(f, true);  // the second sweep starts on the back faces
+    return 2;
+  }
+  bool bindClipSurface(int sweep, const gl::Program& p) override {
+    if (!surface_ || sweep != 1) return false;
+    faces_.bindSurface(p);
+    return true;
+  }
   void beginSweep(int sweep, const gl::Program& p, const SliceClipFrame& f) override {
     if (sweep == 0)
       faces_.frontAndBack(f, f.compositeFbo);  // z_front, closed by the near plane
@@ -25,6 +34,7 @@ class TwoPass final : public SliceClipTechnique {
 
  private:
   FacePass faces_;
+  bool surface_ = false;
 };
 
 }  // namespace

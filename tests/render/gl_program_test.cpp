@@ -139,6 +139,10 @@ TEST(GlVariants, EveryVariantPassesGlslangValidator) {
     programs.emplace_back(v.name(), SliceRenderer::sources(v));
   const VariantKey surfaceKey = VariantKey{}.with(Feature::Shading).with(Feature::ClipSurface);
   programs.emplace_back("slice-clip-surface", gl::composeProgram(SliceRenderer::surfaceProgramDesc(surfaceKey)));
+  programs.emplace_back("slice-clip-surface-faces",
+                        gl::composeProgram(SliceRenderer::surfaceProgramDesc(surfaceKey, true)));
+  programs.emplace_back("slice-clip-surface-tagged",
+                        gl::composeProgram(SliceRenderer::surfaceProgramDesc(surfaceKey.with(Feature::Tagging), true)));
   for (const gl::ProgramDesc& d : slicePassPrograms()) programs.emplace_back("pass+" + d.label, gl::composeProgram(d));
   EXPECT_GT(programs.size(), 40u);
   std::set<std::string> used;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -476,9 +477,13 @@ TEST_F(SliceClipping, LitVariantsCompileOnlyWhatTheSceneCallsFor) {
   clipWith(ClipTechnique::Multipass, ClipMode::Cut, kSphere);
   light(scene_, ClipSurfaceModel::Surface);
   EXPECT_TRUE(SliceRenderer::variantFor(scene_).key.has(Feature::ClipSurface));
-  // What the slice renderer cannot separate it refuses, never rendering it unlit.
-  for (ClipTechnique t : {ClipTechnique::TwoPass, ClipTechnique::InverseZ, ClipTechnique::ShadowTest,
-                          ClipTechnique::SingleBoundary, ClipTechnique::VoxelDistance}) {
+  // The convex techniques that draw the interval a clip surface starts in its own sweep
+  // draw the surface model too (issue 15); the one-sweep cuts and voxels are refused.
+  for (ClipTechnique t : {ClipTechnique::TwoPass, ClipTechnique::SingleBoundary}) {
+    clipWith(t, ClipMode::Cut, kSphere);
+    EXPECT_TRUE(SliceRenderer::variantFor(scene_).key.has(Feature::ClipSurface)) << clipTechniqueName(t);
+  }
+  for (ClipTechnique t : {ClipTechnique::InverseZ, ClipTechnique::ShadowTest, ClipTechnique::VoxelDistance}) {
     clipWith(t, ClipMode::Cut, kSphere);
     EXPECT_THROW(SliceRenderer::variantFor(scene_), std::invalid_argument) << clipTechniqueName(t);
   }
@@ -489,6 +494,9 @@ TEST_F(SliceClipping, LitVariantsCompileOnlyWhatTheSceneCallsFor) {
   }
   clipWith(ClipTechnique::Multipass, ClipMode::Cut, kSphere);
   light(scene_, ClipSurfaceModel::Skin);
+  EXPECT_TRUE(compiles(SliceRenderer::sources(SliceRenderer::variantFor(scene_)), "common/clip_surface_skin.glsl"));
+  clipWith(ClipTechnique::VoxelDistance, ClipMode::Cut, kSphere);
+  scene_.clip.fadeWidthMm = 2.0;  // fading lights the volume only
   EXPECT_THROW(SliceRenderer::variantFor(scene_), std::invalid_argument);
   ensureRenderer();
   EXPECT_THROW(renderer_->render(scene_, data_, proceduralClipGeometry(scene_, data_)), std::invalid_argument);
@@ -616,6 +624,223 @@ TEST_F(SliceClipping, SurfaceModelConvergesAsTheSliceDistanceShrinks) {
   for (double s : surface) EXPECT_GT(s, 0.9 * surface[0]);  // the surface term does not vanish
   EXPECT_GT(surface[2], 0.008);
   for (double t : termError) EXPECT_LT(t, 0.003);
+}
+
+// Issue 13: the slice renderer's speed levers (scissor boxes around the volume's
+// cross-section per slice, empty-space skipping, multipass in one sweep) change no value:
+// the float images with and without them are equal bit for bit.
+TEST_F(SliceClipping, SpeedLeversChangeNoPixel) {
+  SliceRenderer off;
+  off.setLevers(false);
+  ensureRenderer();
+  auto expectSame = [&](const std::string& name) {
+    const GlClipGeometry geo = proceduralClipGeometry(scene_, data_, 96);
+    RenderReport on, without;
+    const ImageRGBA a = renderer_->render(scene_, data_, geo, &on);
+    const ImageRGBA b = off.render(scene_, data_, geo, &without);
+    ASSERT_EQ(a.rgba.size(), b.rgba.size());
+    size_t differ = 0;
+    for (size_t i = 0; i < a.rgba.size(); ++i) differ += a.rgba[i] != b.rgba[i] ? 1 : 0;
+    std::printf("%-40s %zu values differ; %.1f ms with the levers, %.1f ms without\n", name.c_str(), differ, on.frameMs,
+                without.frameMs);
+    EXPECT_EQ(differ, 0u) << name;
+  };
+  scene_.clip = ClipSettings{};
+  expectSame("unclipped");
+  scene_.camera = Camera::framing(data_.grid.centre(), data_.grid.diagonal(), 0.0, 0.0);
+  clipWith(ClipTechnique::Multipass, ClipMode::Cut, ClipShape::torus(glm::dvec3(0), 14.0, 5.0));
+  expectSame("torus edge-on cut, multipass");
+  clipWith(ClipTechnique::Multipass, ClipMode::Probe, ClipShape::torus(glm::dvec3(0), 14.0, 5.0));
+  expectSame("torus edge-on probe, multipass");
+  SetUp();
+  clipWith(ClipTechnique::DepthShift, ClipMode::Probe, kSphere);
+  light(scene_, ClipSurfaceModel::None);
+  expectSame("lit sphere probe, depth-shift");
+  clipWith(ClipTechnique::VoxelDistance, ClipMode::Cut, kSphere);
+  scene_.shading = Shading{};
+  scene_.clip.explodeOffsetMm = glm::dvec3(0.0, 0.0, 12.0);
+  expectSame("exploded sphere cut, voxel-distance");
+  data_ = test::phantomData("segmentation", 48);
+  scene_ = test::phantomScene(data_, "ct-soft-tissue", Projection::Orthographic, 0.5, 64);
+  expectSame("segmentation, orthographic");
+}
+
+// Issue 15: volume tagging in the slice renderer, classified per slice fragment as the ray
+// caster does (common/classify_tagged.glsl), against the reference.
+class SliceTagging : public SliceClipping {
+ protected:
+  void SetUp() override {
+    data_ = test::phantomData("segmentation", 48);
+    scene_ = test::phantomScene(data_, "ct-soft-tissue", Projection::Perspective, 0.5, 64);
+    // The body ghosted, so that the organs inside show: the liver recoloured, the kidney
+    // with its own transfer function.
+    SegmentStyle body, liver, kidney;
+    body.label = 1;
+    body.visibility = SegmentVisibility::Ghosted;
+    liver.label = 2;
+    liver.colour = glm::dvec3(0.2, 1.0, 0.2);
+    kidney.label = 3;
+    kidney.tf = TransferFunction::preset("ct-bone");
+    scene_.segments = {body, liver, kidney};
+  }
+};
+
+TEST_F(SliceTagging, StylesMatchReference) {
+  Scene untagged = scene_;
+  untagged.segments.clear();
+  ensureRenderer();
+  const ImageRGBA plain = renderer_->render(untagged, data_, proceduralClipGeometry(untagged, data_));
+  const auto e = compare("tagged segmentation (ghost, colour, tf)");
+  expectAccurate(e, lastReport_);
+  // The styles are visible: the tagged image is not the untagged one.
+  const ImageRGBA tagged = renderer_->render(scene_, data_, proceduralClipGeometry(scene_, data_));
+  EXPECT_GT(test::compareImages(tagged, plain, 0.1).rmse, 0.02);
+  // A clipped segment (volume clipping by label: the body) and a lit view.
+  scene_.segments[0].visibility = SegmentVisibility::Clipped;
+  expectAccurate(compare("tagged, body clipped"), lastReport_);
+  light(scene_, ClipSurfaceModel::None);
+  expectLitAccurate(compare("tagged, lit"), lastReport_, kLitRmse, kLitMax, kLitOver);
+}
+
+TEST_F(SliceTagging, WithASliceClipTechnique) {
+  ensureRenderer();
+  const ImageRGBA unclipped = renderer_->render(scene_, data_, proceduralClipGeometry(scene_, data_));
+  // The liver's near side cut away.
+  const ClipShape sphere = ClipShape::sphere(glm::dvec3(-28, 5, 40), 24.0);
+  for (ClipTechnique t : {ClipTechnique::TwoPass, ClipTechnique::Multipass, ClipTechnique::VoxelDistance}) {
+    clipWith(t, ClipMode::Cut, sphere);
+    renderer_.reset();
+    const std::string name = std::string("tagged, sphere cut, ") + clipTechniqueName(t);
+    SCOPED_TRACE(name);
+    expectAccurate(compare(name), lastReport_);
+    const ImageRGBA cut = renderer_->render(scene_, data_, proceduralClipGeometry(scene_, data_));
+    EXPECT_GT(test::compareImages(cut, unclipped, 0.1).rmse, 0.005);  // the cut shows
+  }
+}
+
+TEST_F(SliceTagging, WithoutALabelMapWarns) {
+  data_ = test::phantomData("fig9", 32);
+  RenderReport r;
+  ensureRenderer();
+  renderer_->render(scene_, data_, proceduralClipGeometry(scene_, data_), &r);
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_EQ(r.warnings[0], "scene.segments: the volume has no label map, so volume tagging changes nothing");
+}
+
+// Issue 15: the surface model (5.5) with the convex techniques that draw the interval a clip
+// surface starts in its own sweep: single boundary probing, two-pass's second sweep, depth
+// shift, the shadow test probing.
+TEST_F(SliceClipping, LitConvexSurfaceModelMatchesReference) {
+  struct Case {
+    ClipTechnique technique;
+    ClipMode mode;
+  };
+  for (Case c : {Case{ClipTechnique::TwoPass, ClipMode::Cut}, Case{ClipTechnique::DepthShift, ClipMode::Probe},
+                 Case{ClipTechnique::ShadowTest, ClipMode::Probe}}) {
+    clipWith(c.technique, c.mode, kSphere);
+    light(scene_, ClipSurfaceModel::Surface);
+    renderer_.reset();
+    const std::string name = std::string("lit sphere ") + (c.mode == ClipMode::Cut ? "cut" : "probe") +
+                             ", surface model, " + clipTechniqueName(c.technique);
+    SCOPED_TRACE(name);
+    const auto e = compare(name);
+    expectLitAccurate(e, lastReport_, kLitRmse, kLitMax, kLitOver);
+    // The surface term is there: the image differs from the volume-lit one.
+    Scene none = scene_;
+    none.shading.clipSurface = ClipSurfaceModel::None;
+    const GlClipGeometry geo = proceduralClipGeometry(scene_, data_, 128);
+    const double term =
+        test::compareImages(renderer_->render(scene_, data_, geo), renderer_->render(none, data_, geo), 0.05).rmse;
+    std::printf("  surface term RMSE %.4f\n", term);
+    EXPECT_GT(term, 0.008);
+  }
+  // Single boundary probing a half-space (exact for it).
+  clipWith(ClipTechnique::SingleBoundary, ClipMode::Probe,
+           ClipShape::halfSpace(glm::dvec3(0, -5, 0), glm::dvec3(0, -1, 0)));
+  light(scene_, ClipSurfaceModel::Surface);
+  renderer_.reset();
+  expectLitAccurate(compare("lit half-space probe, surface model, single-boundary"), lastReport_, kLitRmse, kLitMax,
+                    kLitOver);
+}
+
+TEST_F(SliceClipping, SurfaceModelRefusalsGiveThePapersReason) {
+  light(scene_, ClipSurfaceModel::Surface);
+  for (ClipTechnique t : {ClipTechnique::InverseZ, ClipTechnique::ShadowTest}) {
+    clipWith(t, ClipMode::Cut, kSphere);
+    try {
+      SliceRenderer::variantFor(scene_);
+      ADD_FAILURE() << clipTechniqueName(t) << " was not refused";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()),
+                "shading.clip_surface: the surface model (paper 5.5) draws the clip surface as a layer between the "
+                "slices in front of it and behind it; '" +
+                    std::string(clipTechniqueName(t)) +
+                    "' cuts in one sweep of slices, so the surface a cut shows (the back faces) lies inside that "
+                    "sweep (use two-pass, multipass or the ray caster)");
+    }
+  }
+  clipWith(ClipTechnique::VoxelBinary, ClipMode::Cut, kSphere);
+  try {
+    SliceRenderer::variantFor(scene_);
+    ADD_FAILURE() << "voxel-binary was not refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(
+        std::string(e.what()),
+        "shading.clip_surface: the surface model (paper 5.5) draws the clip surface as a layer between the slices "
+        "in front of it and behind it; voxel clipping ('voxel-binary') decides per fragment in one sweep and has "
+        "no surface geometry to draw it from (use impregnation, a depth technique or the ray caster)");
+  }
+}
+
+// Issue 15: the skin model (5.2): the first slice of an interval that starts on a clip
+// surface is lit with the clip normal; its weight is one slice, so the reference runs at
+// the slice distance here (at 0.1 mm its skin would be a fifth as thick).
+TEST_F(SliceClipping, LitSkinModelMatchesReference) {
+  struct Case {
+    ClipTechnique technique;
+    ClipMode mode;
+  };
+  for (Case c : {Case{ClipTechnique::Multipass, ClipMode::Cut}, Case{ClipTechnique::TwoPass, ClipMode::Cut},
+                 Case{ClipTechnique::DepthShift, ClipMode::Probe}, Case{ClipTechnique::ShadowTest, ClipMode::Cut},
+                 Case{ClipTechnique::InverseZ, ClipMode::Cut}, Case{ClipTechnique::VoxelDistance, ClipMode::Cut}}) {
+    clipWith(c.technique, c.mode, kSphere);
+    if (c.technique == ClipTechnique::VoxelDistance) scene_.clip.objects[0].sdfSpacingMm = 1.0;
+    light(scene_, ClipSurfaceModel::Skin);
+    renderer_.reset();
+    ensureRenderer();
+    const std::string name = std::string("lit sphere ") + (c.mode == ClipMode::Cut ? "cut" : "probe") + ", skin, " +
+                             clipTechniqueName(c.technique);
+    SCOPED_TRACE(name);
+    const GlClipGeometry geo = proceduralClipGeometry(scene_, data_, 128);
+    Scene none = scene_;
+    none.shading.clipSurface = ClipSurfaceModel::None;
+    const ImageRGBA gl = renderer_->render(scene_, data_, geo);
+    const ImageRGBA glNone = renderer_->render(none, data_, geo);
+    const ReferenceRenderer ref({scene_.render.stepMm, 0.0, 0});
+    const ImageRGBA rf = ref.render(scene_, data_);
+    const auto e = test::compareImages(gl, rf, 0.1);
+    // The skin's own term (with - without it), GL against the reference.
+    const ImageRGBA glTerm = difference(gl, glNone), refTerm = difference(rf, ref.render(none, data_));
+    const auto size = test::compareImages(refTerm, difference(glTerm, glTerm), 0.05);
+    const auto t = test::compareImages(glTerm, refTerm, 0.05);
+    // The mean brightening by the skin (the term's mean over the colour channels).
+    auto mean = [](const ImageRGBA& term) {
+      double sum = 0.0;
+      for (size_t i = 0; i < term.rgba.size(); ++i)
+        if (i % 4 != 3) sum += term.rgba[i] - 0.5;
+      return sum / double(term.rgba.size() / 4 * 3);
+    };
+    const double glMean = mean(glTerm), refMean = mean(refTerm);
+    std::printf(
+        "%-40s RMSE %.4f max %.3f over %.2f%%; skin term RMSE %.4f mean %.5f (GL's mean %.5f), its error RMSE "
+        "%.4f max %.3f\n",
+        name.c_str(), e.rmse, e.maxError, 100.0 * e.fractionOver, size.rmse, refMean, glMean, t.rmse, t.maxError);
+    const std::string report = test::reportImages(name, gl, rf, e, e.rmse > 0.03 || std::getenv("INCISE_KEEP_IMAGES"));
+    expectLitAccurate(e, report, kLitRmse, kLitMax, kLitOver);
+    EXPECT_GT(size.rmse, 0.001);  // the skin is visible
+    EXPECT_LT(t.rmse, size.rmse);
+    EXPECT_NEAR(glMean, refMean, 0.35 * std::abs(refMean));
+  }
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
-// The surface model (paper 5.5) in the slice renderer's multipass technique: before the
-// slices of depth pair k, the clip surface at the pair's start is drawn as a lit 2D layer
+// The surface model (paper 5.5) in the slice renderer: with multipass, before the slices of
+// depth pair k (with the convex techniques, before the sweep whose interval starts on the
+// clip object's nearest front or back face: INCISE_SLICE_FACE_SURFACE), the clip surface at the pair's start is drawn as a lit 2D layer
 // of virtual thickness dx_srf (clipSurfaceLayer of common/clip_surface_layer.glsl: material from
 // the volume and the transfer function there, Blinn-Phong with the mesh's face normal,
 // alpha = 1 - exp(-tau dx_srf), the optional mark), blended with the same front-to-back
@@ -10,14 +11,25 @@
 #include "slice/slice_params.glsl"
 #include "common/optical_model.glsl"
 #include "common/clip_surface_layer.glsl"
+#ifdef INCISE_SLICE_FACE_SURFACE
+// The convex techniques (3.1-3.3, 3.5 probing): the interval starts on the nearest front
+// (probe) or back (cut) face: its window depth and unit normal (slice/clip_face_normals.frag).
+layout(binding = UNIT_SLICE_PASS0) uniform sampler2D uFaceDepth;    // DEPTH32F: window depth, 1 where no face
+layout(binding = UNIT_SLICE_PASS1) uniform sampler2D uFaceNormals;  // RGBA32F: unit face normal (world)
+#else
 layout(binding = UNIT_SLICE_CLIP0) uniform sampler2DArray uIntervals;     // RGBA32F: (z_start, z_end, start layer or -1, 0) per pair
 layout(binding = UNIT_SLICE_CLIP1) uniform sampler2DArray uLayerNormals;  // RGBA32F: unit face normal (world) per peeled layer
 uniform int uInterval;                 // k
+#endif
 layout(location = 0) out vec4 outColour;
 
 void main() {
   const ivec2 px = ivec2(gl_FragCoord.xy);
+#ifdef INCISE_SLICE_FACE_SURFACE
+  const vec4 iv = vec4(texelFetch(uFaceDepth, px, 0).r, 1.0, 0.0, 0.0);
+#else
   const vec4 iv = texelFetch(uIntervals, ivec3(px, uInterval), 0);
+#endif
   if (iv.z < 0.0 || !(iv.x > 0.0) || !(iv.x < 1.0)) discard;
   const vec4 ndc = vec4(gl_FragCoord.xy / slice.viewport.xy * 2.0 - 1.0, iv.x * 2.0 - 1.0, 1.0);
   const vec4 h = slice.windowToWorld * ndc;
@@ -25,6 +37,10 @@ void main() {
   const vec3 tex = (slice.worldToTex * vec4(world, 1.0)).xyz;
   if (!insideVolume(tex)) discard;
   const vec3 d = sliceOrthographic() ? slice.forward.xyz : normalize(world - slice.eye.xyz);
+#ifdef INCISE_SLICE_FACE_SURFACE
+  const vec3 n = texelFetch(uFaceNormals, px, 0).xyz;
+#else
   const vec3 n = texelFetch(uLayerNormals, ivec3(px, int(iv.z + 0.5)), 0).xyz;
+#endif
   outColour = clipSurfaceLayer(tex, d, n);
 }

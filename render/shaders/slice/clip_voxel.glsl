@@ -22,7 +22,7 @@ float voxelWeight(vec3 world, bool removed) {
 }
 float clipWeight(vec3 world) { return voxelWeight(world, false); }
 float removedWeight(vec3 world) { return voxelWeight(world, true); }
-#ifdef INCISE_CLIP_IMPREGNATION
+#if defined(INCISE_CLIP_IMPREGNATION) || defined(INCISE_CLIP_SKIN)
 // The impregnation layer (5.2-5.4) of a distance clip volume: the signed distance (mm,
 // < 0 inside) and its unit gradient, central differences of one clip voxel in texture
 // space, then to world (grad_world = W^T grad_tex for tex = W world), as ray/clip_voxel.glsl.
@@ -31,5 +31,19 @@ float clipDistance(vec3 p) { return uClipTexel.w * texture(uClipVolume, (uWorldT
 #include "common/clip_volume_normal.glsl"
 vec3 clipDistanceNormal(vec3 p) {
   return clipVolumeNormal(uClipVolume, (uWorldToClipTex * vec4(p, 1.0)).xyz, uClipTexel.xyz, mat3(uWorldToClipTex));
+}
+#endif
+#ifdef INCISE_CLIP_SKIN
+// The skin model (5.2): the first slice fragment of an interval that starts on the clip
+// surface - kept here, clipped at the previous slice's point of this pixel's ray, both in the
+// volume - lit with the distance field's normal. A binary mask has no usable normal: no skin,
+// as in the ray caster.
+bool clipSkin(vec3 world, vec3 previousWorld, float previousDepth, out vec3 n) {
+  n = vec3(0.0);
+  if (uBinary != 0 || !(voxelWeight(previousWorld, false) < 0.5) || !(voxelWeight(world, false) >= 0.5)) return false;
+  const vec3 tp = (slice.worldToTex * vec4(previousWorld, 1.0)).xyz;
+  if (!insideVolume(tp)) return false;  // the interval starts at the volume's face
+  n = clipDistanceNormal(world);
+  return true;
 }
 #endif

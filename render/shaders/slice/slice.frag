@@ -9,6 +9,30 @@
 in vec3 worldPos;
 layout(location = 0) out vec4 outColour;
 
+// Empty-space skipping: xyz bricks per unit of texture space (volume dims / brick size), w
+// 1 to skip. A fragment whose samples lie in bricks that no transfer function of the frame
+// makes visible, or whose extinction is zero, adds exactly nothing under "under" blending
+// (dst += (1 - dst.a) 0): it is discarded before classification or shading.
+layout(binding = UNIT_OCCUPANCY) uniform sampler3D uOccupancy;
+uniform vec4 uBricks;
+bool brickEmpty(vec3 tex) {
+  const ivec3 n = textureSize(uOccupancy, 0);
+  const ivec3 b = clamp(ivec3(floor(tex * uBricks.xyz)), ivec3(0), n - 1);
+  return texelFetch(uOccupancy, b, 0).r == 0.0;
+}
+
+#ifdef INCISE_CLIP_SKIN
+// The skin model (5.2): the clip_test snippet defines `bool clipSkin(vec3 world, vec3
+// previousWorld, float previousDepth, out vec3 n)`: whether this fragment is the first of an
+// interval that starts on a clip surface (previousWorld / previousDepth: the previous
+// slice's point of this pixel's ray and its window depth), and that surface's unit normal.
+uniform float zEye;
+float sliceWindowDepth(float ze) {
+  const vec4 c = slice.projection * vec4(0.0, 0.0, -ze, 1.0);
+  return 0.5 * c.z / c.w + 0.5;
+}
+#endif
+
 #ifdef INCISE_GRADIENT_OPACITY
 uniform float uOpacityPerGradient;  // scale / window: extinction x clamp(|grad| x this, 0, 1)
 #endif
@@ -33,22 +57,30 @@ void main() {
     if (insideVolume(texRemoved)) wRemoved = removedWeight(source);
   }
   if (!(w > 0.0) && !(wRemoved > 0.0)) discard;
+  const bool skip = uBricks.w != 0.0;
+  if (skip && (!(w > 0.0) || brickEmpty(tex)) && (!(wRemoved > 0.0) || brickEmpty(texRemoved))) discard;
   // This pixel's ray direction: toward the slice point (perspective) or the view axis.
   const vec3 d = sliceOrthographic() ? slice.forward.xyz : normalize(worldPos - slice.eye.xyz);
+  // The slice distance along this ray: dx / cos(angle to the view axis).
+  const float dx = slice.forward.w;
+  const float ds = sliceOrthographic() ? dx : dx / dot(d, slice.forward.xyz);
   vec4 a = w > 0.0 ? classify(tex) : vec4(0.0);
   vec4 b = wRemoved > 0.0 ? classify(texRemoved) : vec4(0.0);
 #ifdef INCISE_GRADIENT_OPACITY
   if (w > 0.0) a.a *= clamp(length(volumeGradient(tex)) * uOpacityPerGradient, 0.0, 1.0);
   if (wRemoved > 0.0) b.a *= clamp(length(volumeGradient(texRemoved)) * uOpacityPerGradient, 0.0, 1.0);
 #endif
-  const vec3 ca = w > 0.0 ? shadeSample(worldPos, tex, a.rgb, d, false, vec3(0.0)) : vec3(0.0);
+  if (skip && !(a.a * w + b.a * wRemoved > 0.0)) discard;
+  bool skin = false;
+  vec3 skinNormal = vec3(0.0);
+#ifdef INCISE_CLIP_SKIN
+  if (w > 0.0) skin = clipSkin(worldPos, worldPos - d * ds, sliceWindowDepth(zEye - dx), skinNormal);
+#endif
+  const vec3 ca = w > 0.0 ? shadeSample(worldPos, tex, a.rgb, d, skin, skinNormal) : vec3(0.0);
   const vec3 cb = wRemoved > 0.0 ? shadeSample(source, texRemoved, b.rgb, d, false, vec3(0.0)) : vec3(0.0);
   // Overlapping media add their extinctions; the colour is weighted by extinction.
   const float tau = a.a * w + b.a * wRemoved;
   const vec3 colour = tau > 0.0 ? (ca * a.a * w + cb * b.a * wRemoved) / tau : vec3(0.0);
-  // The slice distance along this ray: dx / cos(angle to the view axis).
-  const float dx = slice.forward.w;
-  const float ds = sliceOrthographic() ? dx : dx / dot(d, slice.forward.xyz);
   const float alpha = 1.0 - exp(-tau * ds);
   outColour = vec4(colour * alpha, alpha);
 }

@@ -26,5 +26,9 @@ layout(binding = UNIT_TRANSFER) uniform sampler1D uTransfer;   // rgb: colour, a
 bool insideVolume(vec3 tex) { return all(greaterThanEqual(tex, vec3(0.0))) && all(lessThanEqual(tex, vec3(1.0))); }
 
 #define INCISE_TRANSFER_MAP slice.transfer
+#ifdef INCISE_TAGGING
+#include "common/classify_tagged.glsl"
+#else
 #include "common/classify_tf.glsl"
+#endif
 #endif
