@@ -1,8 +1,9 @@
 // The surface model (paper 5.5) in the slice renderer: with multipass, before the slices of
 // depth pair k (with the convex techniques, before the sweep whose interval starts on the
-// clip object's nearest front or back face: INCISE_SLICE_FACE_SURFACE), the clip surface at the pair's start is drawn as a lit 2D layer
-// of virtual thickness dx_srf (clipSurfaceLayer of common/clip_surface_layer.glsl: material from
-// the volume and the transfer function there, Blinn-Phong with the mesh's face normal,
+// clip object's nearest front or back face: INCISE_SLICE_FACE_SURFACE), the clip surface at
+// the pair's start is drawn as a lit 2D layer of virtual thickness dx_srf (clipSurfaceLayer
+// of common/clip_surface_layer.glsl: material from the volume and the transfer function
+// there, Blinn-Phong with the mesh's face normal,
 // alpha = 1 - exp(-tau dx_srf), the optional mark), blended with the same front-to-back
 // "under" operator: volume and surface parts interleave in depth order. One fullscreen
 // triangle; pixels whose pair starts at the near plane, is empty, or starts outside the

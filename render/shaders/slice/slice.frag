@@ -37,7 +37,7 @@ float sliceWindowDepth(float ze) {
 uniform float uOpacityPerGradient;  // scale / window: extinction x clamp(|grad| x this, 0, 1)
 #endif
 
-// HOOK: clip_test - defines `float clipWeight(vec3 world)`: 0 clips this fragment away, 1 keeps it, values between fade its extinction (continuous clip volumes); and `float removedWeight(vec3 world)`: the weight of the clipped-away part at world, for exploded views (0 where a technique cannot tell). A technique that shifts or maps the fragment depth writes gl_FragDepth in clipWeight, on every path that returns a non-zero weight. With INCISE_CLIP_IMPREGNATION it also defines `float clipDistance(vec3 p)` (signed mm, < 0 inside) and `vec3 clipDistanceNormal(vec3 p)` (its unit gradient).
+// HOOK: clip_test - defines `float clipWeight(vec3 world)`: 0 clips this fragment away, 1 keeps it, values between fade its extinction (continuous clip volumes); and `float removedWeight(vec3 world)`: the weight of the clipped-away part at world, for exploded views (0 where a technique cannot tell). A technique that shifts or maps the fragment depth writes gl_FragDepth in clipWeight, on every path that returns a non-zero weight. With INCISE_CLIP_IMPREGNATION it also defines `float clipDistance(vec3 p)` (signed mm, < 0 inside) and `vec3 clipDistanceNormal(vec3 p)` (its unit gradient); with INCISE_CLIP_SKIN `bool clipSkin(vec3 world, vec3 previousWorld, float previousDepth, out vec3 n)` (below).
 
 // HOOK: gradient - defines `vec3 volumeGradient(vec3 tex)`: the data gradient in world units (value per mm) at texture coordinate tex, as VolumeData::gradient. Only lit variants call it.
 
