@@ -302,7 +302,7 @@ std::vector<SliceVariant> SliceRenderer::supportedVariants() {
     if (t == ClipTechnique::Multipass || t == ClipTechnique::TwoPass || t == ClipTechnique::DepthShift ||
         t == ClipTechnique::SingleBoundary || t == ClipTechnique::ShadowTest)
       v.push_back({snippet, lit.with(Feature::ClipSurface)});
-    v.push_back({snippet, lit.with(Feature::ClipSkin)});
+    if (t != ClipTechnique::None) v.push_back({snippet, lit.with(Feature::ClipSkin)});  // skin needs a clip
   }
   // Volume tagging (plain, smooth boundaries, lit) without a clip and with a voxel clip.
   const VariantKey tagged = VariantKey{}.with(Feature::Tagging);
