@@ -10,9 +10,10 @@
 //
 //   build/bench/incise_bench_table1 [--quick] [--data engine,bonsai,ct] [--sizes 512,1024]
 //       [--frames 5] [--rows SUBSTRING] [--context osmesa|egl] [--data-root ../shared/data]
-//       [--save DIR] [--tsv FILE] [--ab] (ray rows also without the levers, frames alternating) [--ab-fast] (ray rows
-//       also without the fast paths, RayRenderer::setFastPaths, frames alternating) [--no-levers] (ray caster without
-//       native-type textures, empty-space skipping and the fast paths: the before of docs/performance.md, in the same
+//       [--save DIR] [--tsv FILE] [--ab] (rows also without the levers, frames alternating; slice rows too) [--ab-fast]
+//       (ray rows also without the fast paths, RayRenderer::setFastPaths, frames alternating) [--no-levers] (ray caster
+//       without native-type textures, empty-space skipping and the fast paths, slice renderer without its levers: the
+//       before of docs/performance.md, in the same
 //       build) [--slow-frame-ms 15000] (rows whose warm-up frame is slower: one timed frame)
 #include <chrono>
 #include <cmath>
@@ -142,13 +143,20 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
         ray->setFastPaths(o.levers);
       }
       std::unique_ptr<RayRenderer> rayOff;
+      std::unique_ptr<SliceRenderer> sliceOff;
       if (o.ab && ray) {
         rayOff = std::make_unique<RayRenderer>();
         rayOff->setEmptySpaceSkipping(o.abFast);
         rayOff->setNativeTextures(o.abFast);
         rayOff->setFastPaths(false);
-      } else
+      } else if (!ray) {
         slice = std::make_unique<SliceRenderer>();
+        slice->setLevers(o.levers);
+        if (o.ab) {
+          sliceOff = std::make_unique<SliceRenderer>();
+          sliceOff->setLevers(false);
+        }
+      }
       bool firstFrame = true;
       for (int size : o.sizes) {
         const Scene s = sceneFor(d, row, size);
@@ -168,9 +176,13 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
         }
         std::vector<double> ms, msOff;
         Cell cell;
-        if (rayOff) {
+        auto drawOff = [&](RenderReport& rep) {
+          if (rayOff) rayOff->render(s, d.data, clip, &rep);
+          if (sliceOff) sliceOff->render(s, d.data, clip.gl, &rep);
+        };
+        if (rayOff || sliceOff) {
           RenderReport w2;
-          rayOff->render(s, d.data, clip, &w2);
+          drawOff(w2);
         }
         const int frames = warm.frameMs > o.slowFrameMs ? 1 : o.frames;
         cell.frames = frames;
@@ -178,9 +190,9 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
           RenderReport rep;
           draw(rep);
           ms.push_back(rep.frameMs);
-          if (rayOff) {
+          if (rayOff || sliceOff) {
             RenderReport r2;
-            rayOff->render(s, d.data, clip, &r2);
+            drawOff(r2);
             msOff.push_back(r2.frameMs);
           }
           cell.nonFinite = std::max(cell.nonFinite, rep.nonFinitePixels);
@@ -192,6 +204,7 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
         res.bySize[size] = cell;
       }
       rayOff.reset();  // only the row's own renderer counts
+      sliceOff.reset();
       res.memory = textureMemory(ctx);
     } catch (const std::exception& e) {
       res.refused = e.what();

@@ -168,12 +168,6 @@ std::vector<FeatureRule> makeRules() {
                      "clip: fading and exploded views need a voxel clip technique (voxel-distance or voxel-binary) in "
                      "the slice renderer");
                }});
-  r.push_back({K::Refusal, R::Slice, "segments", "volume tagging in the slice renderer",
-               "not implemented in the slice renderer (the ray caster draws it)",
-               [](const Scene& s) { return !s.segments.empty(); },
-               [](const Scene&) {
-                 return std::string("segments: volume tagging runs in the ray caster, not the slice renderer");
-               }});
   r.push_back({K::Refusal, R::Slice, "shading.clip_surface, clip.fade_width_mm, clip.explode_offset_mm",
                "a clip-surface model with fading or an exploded view",
                "not implemented: those views light the volume only",
@@ -183,20 +177,36 @@ std::vector<FeatureRule> makeRules() {
                      "shading.clip_surface: fading and exploded views light the volume only; set the clip surface "
                      "model to none");
                }});
-  r.push_back(
-      {K::Refusal, R::Slice, "shading.clip_surface, clip.technique", "the surface model without multipass",
-       "the surface layer needs multipass's separated depth pairs (the start layer of each pair and its normal)",
-       [](const Scene& s) {
-         return litClipSurface(s) && s.shading.clipSurface == ClipSurfaceModel::Surface &&
-                activeTechnique(s) != ClipTechnique::Multipass;
-       },
-       [](const Scene& s) {
-         return "shading.clip_surface: the surface model (paper 5.5) needs the multipass technique in the "
-                "slice renderer; '" +
-                tech(s) +
-                "' clips in one pass and cannot separate the clip surface from the volume (use multipass or "
-                "the ray caster)";
-       }});
+  r.push_back({K::Refusal, R::Slice, "shading.clip_surface, clip.technique, clip.mode",
+               "the surface model with inverse-z, or with shadow-test cutting",
+               "the surface layer (5.5) is composited between the slices in front of the clip surface and behind "
+               "it; these techniques cut in one sweep, so the surface a cut shows (the back faces) lies inside it",
+               [](const Scene& s) {
+                 const ClipTechnique t = activeTechnique(s);
+                 return litClipSurface(s) && s.shading.clipSurface == ClipSurfaceModel::Surface &&
+                        (t == ClipTechnique::InverseZ ||
+                         (t == ClipTechnique::ShadowTest && s.clip.mode == ClipMode::Cut));
+               },
+               [](const Scene& s) {
+                 return "shading.clip_surface: the surface model (paper 5.5) draws the clip surface as a layer between "
+                        "the slices in front of it and behind it; '" +
+                        tech(s) +
+                        "' cuts in one sweep of slices, so the surface a cut shows (the back faces) lies inside that "
+                        "sweep (use two-pass, multipass or the ray caster)";
+               }});
+  r.push_back({K::Refusal, R::Slice, "shading.clip_surface, clip.technique", "the surface model with voxel clipping",
+               "voxel clipping decides per fragment in one sweep and has no surface geometry to draw the layer from",
+               [](const Scene& s) {
+                 return litClipSurface(s) && s.shading.clipSurface == ClipSurfaceModel::Surface &&
+                        isVoxelTechnique(activeTechnique(s));
+               },
+               [](const Scene& s) {
+                 return "shading.clip_surface: the surface model (paper 5.5) draws the clip surface as a layer between "
+                        "the slices in front of it and behind it; voxel clipping ('" +
+                        tech(s) +
+                        "') decides per fragment in one sweep and has no surface geometry to draw it from (use "
+                        "impregnation, a depth technique or the ray caster)";
+               }});
   r.push_back({K::Refusal, R::Slice, "shading.clip_surface, clip.technique",
                "the impregnation layer without voxel-distance",
                "the layer needs a clip distance; depth images and a binary mask have none",
@@ -208,14 +218,6 @@ std::vector<FeatureRule> makeRules() {
                  return "shading.clip_surface: the impregnation layer needs a clip distance; in the slice renderer "
                         "only voxel-distance has one, not '" +
                         tech(s) + "' (use voxel-distance or the ray caster)";
-               }});
-  r.push_back({K::Refusal, R::Slice, "shading.clip_surface", "the skin model in the slice renderer",
-               "not implemented in the slice renderer",
-               [](const Scene& s) { return litClipSurface(s) && s.shading.clipSurface == ClipSurfaceModel::Skin; },
-               [](const Scene&) {
-                 return std::string(
-                     "shading.clip_surface: the skin model is not implemented in the slice renderer; use surface "
-                     "(multipass), impregnation (voxel-distance) or the ray caster");
                }});
   return r;
 }

@@ -11,6 +11,7 @@ set(INCISE_SHADER_FILES
   ${INCISE_SHADER_DIR}/common/optical_model.glsl
   ${INCISE_SHADER_DIR}/common/step_alpha.glsl
   ${INCISE_SHADER_DIR}/common/classify_tf.glsl
+  ${INCISE_SHADER_DIR}/common/classify_tagged.glsl
   ${INCISE_SHADER_DIR}/common/gradient_none.glsl
   ${INCISE_SHADER_DIR}/common/gradient_central.glsl
   ${INCISE_SHADER_DIR}/common/gradient_texture.glsl
@@ -51,6 +52,8 @@ set(INCISE_SHADER_FILES
   ${INCISE_SHADER_DIR}/slice/multipass_pairs.frag
   ${INCISE_SHADER_DIR}/slice/clip_voxel.glsl
   ${INCISE_SHADER_DIR}/slice/clip_faces.frag
+  ${INCISE_SHADER_DIR}/slice/clip_skin_faces.glsl
+  ${INCISE_SHADER_DIR}/slice/clip_face_normals.frag
   ${INCISE_SHADER_DIR}/slice/clip_faces_shifted.frag
   ${INCISE_SHADER_DIR}/slice/close_near_plane.frag
   ${INCISE_SHADER_DIR}/slice/inverse_z_mid_scale.frag
