@@ -11,4 +11,4 @@ add_executable(incise_segmentation_tests
 )
 target_link_libraries(incise_segmentation_tests PRIVATE incise_segmentation incise_test_support
   GTest::gtest_main incise_warnings)
-gtest_discover_tests(incise_segmentation_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(incise_segmentation_tests TEST_PREFIX "segmentation." DISCOVERY_TIMEOUT 60)
