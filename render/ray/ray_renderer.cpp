@@ -124,6 +124,7 @@ RayParamsGpu rayParams(const Scene& scene, const VolumeData& data, const VolumeT
 // Automatic native-type textures from this many voxels (a 406^3 volume, 256 MiB as R32F, 1.25 GiB
 // lit): smaller volumes keep the R32F path, bit for bit the images of before.
 constexpr size_t kNativeTexturesFromVoxels = size_t(1) << 26;
+constexpr int kUploadUnit = 15;  // above every unit of shaders/common/units.glsl
 
 struct RayRenderer::Impl {
   using ProgramKey = std::pair<VariantKey, bool>;  // the variant, the fast paths
@@ -195,6 +196,9 @@ struct RayRenderer::Impl {
     bindTexture(unit::Volume, GL_TEXTURE_3D, textures.volume());  // a part may bind its own (packed gradients)
     bindTexture(unit::Transfer, GL_TEXTURE_1D, textures.transfer());
     bindTexture(unit::Occupancy, GL_TEXTURE_3D, textures.occupancy());
+    // A part that uploads a texture (VoxelClip on a new clip volume) binds it on the active
+    // unit to fill it: make that a unit no program samples, so the bindings above stay.
+    g.glActiveTexture(GL_TEXTURE0 + kUploadUnit);
     for (ray::RayPart* p : active) p->bind(frame);
     gl::ScopedFramebuffer bindTarget(target.fbo.id());
     gl::ScopedViewport viewport(0, 0, target.width, target.height);

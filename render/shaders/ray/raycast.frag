@@ -150,6 +150,8 @@ void main() {
           tb = iv[i].y;
           startNormal = n0[i];
           onSurface = startNormal.w > 0.5;
+          gClipEntry = vec4(o + ta * d, startNormal.w);
+          gClipEntryNormal = startNormal.xyz;
           if (onSurface) {  // the surface model's lit 2D layer, before the volume steps
             const vec4 srf = clipSurfaceLayer(oTex + ta * dTex, d, startNormal.xyz);
             colour += T * srf.rgb;
@@ -179,7 +181,7 @@ void main() {
         probe = ray.bricks.w > 0.5 && !(cs.a > 0.0);
         if (cs.a > 0.0) {
           const vec3 c = shadeSample(o + t * d, tex, cs.rgb, d, onSurface && s == 0, startNormal.xyz);
-          const float alpha = 1.0 - exp(-cs.a * ds);
+          const float alpha = stepAlpha(cs.a * ds);
           colour += T * alpha * c;
           T *= 1.0 - alpha;
           if (!(T > ray.viewport.w)) break;  // early ray termination, as the reference tests it
