@@ -370,7 +370,7 @@ TEST(FeatureMatrix, SliceRendererRefusesFromTheMatrix) {
     // Find a scene the rule applies to among a few candidates.
     std::vector<Scene> candidates;
     for (ClipTechnique t : {ClipTechnique::Analytic, ClipTechnique::Multipass, ClipTechnique::SingleBoundary,
-                            ClipTechnique::VoxelBinary, ClipTechnique::VoxelDistance})
+                            ClipTechnique::InverseZ, ClipTechnique::VoxelBinary, ClipTechnique::VoxelDistance})
       for (ClipSurfaceModel m :
            {ClipSurfaceModel::None, ClipSurfaceModel::Skin, ClipSurfaceModel::Impregnation, ClipSurfaceModel::Surface})
         for (int extra = 0; extra < 3; ++extra) {

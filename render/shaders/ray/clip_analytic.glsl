@@ -218,7 +218,7 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
   if (clip.info.x == 1) {
     ClipSpan sp;
     const bool hit = convexShapeSpan(0, o, d, a, b, sp);
-    if (clip.info.z == 0) {  // probe: the inside
+    if ((clip.info.z != 0) == gClipInvert) {  // probe (or the exploded part of a cut): the inside
       iv[0] = sp.t;
       n0[0] = sp.n0;
       return hit ? 1 : 0;
