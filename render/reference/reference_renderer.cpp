@@ -145,8 +145,10 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceRay(const Scene& scene, con
 ReferenceRenderer::RayResult ReferenceRenderer::trace(const Scene& scene, const VolumeData& data, const glm::dvec3& o,
                                                       const glm::dvec3& d, double tStart, const ClipGeometry& clip,
                                                       const Samplers& smp) const {
-  if (clip && (scene.clip.fadeWidthMm > 0.0 || scene.clip.exploded()))
-    return traceFadedOrExploded(scene, data, o, d, tStart, clip, smp);
+  // A clip without a distance (a binary mask) cannot fade: the clip is hard, as in GL (the
+  // feature matrix warns).
+  const bool fades = scene.clip.fadeWidthMm > 0.0 && bool(clip.distance);
+  if (clip && (fades || scene.clip.exploded())) return traceFadedOrExploded(scene, data, o, d, tStart, clip, smp);
   RayResult r;
   double a, b;
   if (!intersectVolume(data.grid, o, d, a, b)) return r;
@@ -259,10 +261,7 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceFadedOrExploded(const Scene
   // add: tau = tau_A + tau_B, colour weighted by extinction. Elementary intervals between
   // all interval ends keep the partial steps exact.
   const ClipSettings& cs = scene.clip;
-  const double fade = cs.fadeWidthMm;
-  if (fade > 0.0 && !clip.distance)
-    throw std::invalid_argument(
-        "clip.fade_width_mm: fading needs a clip distance (procedural shapes or a clip volume)");
+  const double fade = clip.distance ? cs.fadeWidthMm : 0.0;  // no distance: a hard clip
   const double side = cs.mode == ClipMode::Cut ? 1.0 : -1.0;
   auto visibleWeight = [&](const glm::dvec3& p) {
     return smoothstep(-0.5 * fade, 0.5 * fade, side * clip.distance(p));
