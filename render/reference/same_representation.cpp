@@ -108,23 +108,23 @@ std::vector<ClipInterval> voxelInside(const ClipTexture& ct, double dx, const gl
 
 }  // namespace
 
+ClipGeometry peeledMeshClipGeometry(const Scene& scene, const ClipResources& res) {
+  std::vector<TriangleMesh> world;
+  for (size_t i = 0; i < res.gl.meshes.size(); ++i) {
+    TriangleMesh m = res.gl.meshes[i];
+    m.transform(res.gl.poses.at(i));
+    world.push_back(std::move(m));
+  }
+  ClipSettings meshesOnly = scene.clip;
+  meshesOnly.objects.clear();
+  return exactClipGeometry(meshesOnly, world);
+}
+
 ClipGeometry sameRepresentationClipGeometry(const Scene& scene, const ClipResources& res) {
   if (!scene.clip.enabled()) return {};
   const ClipTechnique t = scene.clip.technique;
   if (t == ClipTechnique::Analytic) return res.exact;  // closed form in GL too
-  if (isDepthTechnique(t)) {
-    // The meshes GL peels (tessellated shapes included), posed, intersected exactly; no
-    // distance (GL has none for meshes either).
-    std::vector<TriangleMesh> world;
-    for (size_t i = 0; i < res.gl.meshes.size(); ++i) {
-      TriangleMesh m = res.gl.meshes[i];
-      m.transform(res.gl.poses.at(i));
-      world.push_back(std::move(m));
-    }
-    ClipSettings meshesOnly = scene.clip;
-    meshesOnly.objects.clear();
-    return exactClipGeometry(meshesOnly, world);
-  }
+  if (isDepthTechnique(t)) return peeledMeshClipGeometry(scene, res);
   if (isVoxelTechnique(t)) {
     if (!res.gl.volume) throw std::invalid_argument("clip: voxel clipping needs a clip volume (none was resolved)");
     const ClipVolume& v = *res.gl.volume;

@@ -15,6 +15,10 @@
 
 namespace incise {
 
+// The meshes GL peels (procedural shapes tessellated), posed, intersected exactly; no
+// distance (GL has none for meshes either). What the depth techniques evaluate.
+ClipGeometry peeledMeshClipGeometry(const Scene& scene, const ClipResources& res);
+
 // `stepMm`: the GL ray caster's dx (the voxel probe spacing depends on it).
 ClipGeometry sameRepresentationClipGeometry(const Scene& scene, const ClipResources& res);
 

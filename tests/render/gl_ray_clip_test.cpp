@@ -12,6 +12,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "io/load.h"
+#include "render/reference/same_representation.h"
 #include "render/clip/clip_resources.h"
 #include "render/common/feature_key.h"
 #include "render/ray/ray_renderer.h"
@@ -110,15 +111,7 @@ ClipObject shapeObject(const ClipShape& shape, const glm::dmat4& transform = glm
 // so the reference here gets the tessellated meshes explicitly).
 ClipResources meshResources(const Scene& scene, const VolumeData& data) {
   ClipResources res = resolveClipResources(scene, data);
-  std::vector<TriangleMesh> world;
-  for (size_t i = 0; i < res.gl.meshes.size(); ++i) {
-    TriangleMesh m = res.gl.meshes[i];
-    m.transform(res.gl.poses[i]);
-    world.push_back(std::move(m));
-  }
-  ClipSettings meshesOnly = scene.clip;
-  meshesOnly.objects.clear();
-  res.exact = exactClipGeometry(meshesOnly, world);
+  res.exact = peeledMeshClipGeometry(scene, res);
   return res;
 }
 

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <string>
 
+#include "render/reference/same_representation.h"
 #include "render/clip/clip_resources.h"
 #include "render/common/feature_key.h"
 #include "render/ray/ray_renderer.h"
@@ -215,15 +216,7 @@ TEST(GlRayEffects, NoSceneTheSliceRendererFadesOrExplodesIsRefused) {
 // the same mesh, whose geometry has no distance field, so the layer is measured along the ray.
 ClipResources meshResources(const Scene& scene, const VolumeData& data) {
   ClipResources res = resolveClipResources(scene, data);
-  std::vector<TriangleMesh> world;
-  for (size_t i = 0; i < res.gl.meshes.size(); ++i) {
-    TriangleMesh m = res.gl.meshes[i];
-    m.transform(res.gl.poses[i]);
-    world.push_back(std::move(m));
-  }
-  ClipSettings meshesOnly = scene.clip;
-  meshesOnly.objects.clear();
-  res.exact = exactClipGeometry(meshesOnly, world);
+  res.exact = peeledMeshClipGeometry(scene, res);
   return res;
 }
 

@@ -15,6 +15,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "render/reference/same_representation.h"
 #include "render/clip/clip_resources.h"
 #include "render/common/feature_key.h"
 #include "render/ray/ray_renderer.h"
@@ -91,15 +92,7 @@ Judged judge(const std::string& name, const Scene& scene, const VolumeData& data
 // same tessellated meshes (depth techniques) instead of the exact shapes.
 ClipResources sameMeshes(const Scene& scene, const VolumeData& data) {
   ClipResources res = resolveClipResources(scene, data);
-  std::vector<TriangleMesh> world;
-  for (size_t i = 0; i < res.gl.meshes.size(); ++i) {
-    TriangleMesh m = res.gl.meshes[i];
-    m.transform(res.gl.poses[i]);
-    world.push_back(std::move(m));
-  }
-  ClipSettings meshesOnly = scene.clip;
-  meshesOnly.objects.clear();
-  res.exact = exactClipGeometry(meshesOnly, world);
+  res.exact = peeledMeshClipGeometry(scene, res);
   return res;
 }
 
