@@ -99,8 +99,9 @@ struct ReferenceRenderer::Samplers {
   }
 
   TransferFunction::Sample tf(const TransferFunction& f, double v) const {
-    for (const auto& [fn, t] : tables) {
-      if (fn != &f) continue;
+    for (const auto& entry : tables) {
+      if (entry.first != &f) continue;
+      const auto& t = entry.second;  // a named reference: clang 14 cannot capture a structured binding
       // GL: u = clamp((v - low) / window), texture coordinate (u (n - 1) + 0.5) / n, linear.
       const int n = kReferenceTransferTableSize;
       const double u = std::clamp((v - (f.level - 0.5 * f.window)) / f.window, 0.0, 1.0);
