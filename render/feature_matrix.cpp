@@ -207,17 +207,20 @@ std::vector<FeatureRule> makeRules() {
                         "') decides per fragment in one sweep and has no surface geometry to draw it from (use "
                         "impregnation, a depth technique or the ray caster)";
                }});
-  r.push_back({K::Refusal, R::Slice, "shading.clip_surface, clip.technique",
-               "the impregnation layer without voxel-distance",
-               "the layer needs a clip distance; depth images and a binary mask have none",
+  // The impregnation layer with the depth techniques measures its distance along the ray from
+  // the clip surface each interval starts on (slice/clip_layer_distance.glsl), as the ray
+  // caster does for clip meshes; a binary mask has neither a distance nor a surface.
+  r.push_back({K::Refusal, R::Slice, "shading.clip_surface, clip.technique", "the impregnation layer with voxel-binary",
+               "the layer needs a distance to the clip surface; a binary mask sampled nearest has none (voxel-distance "
+               "and the depth techniques draw it)",
                [](const Scene& s) {
                  return litClipSurface(s) && s.shading.clipSurface == ClipSurfaceModel::Impregnation &&
-                        activeTechnique(s) != ClipTechnique::VoxelDistance;
+                        activeTechnique(s) == ClipTechnique::VoxelBinary;
                },
-               [](const Scene& s) {
-                 return "shading.clip_surface: the impregnation layer needs a clip distance; in the slice renderer "
-                        "only voxel-distance has one, not '" +
-                        tech(s) + "' (use voxel-distance or the ray caster)";
+               [](const Scene&) {
+                 return std::string(
+                     "shading.clip_surface: the impregnation layer needs a distance to the clip surface; a binary clip "
+                     "mask has none (use voxel-distance, a depth technique or the ray caster)");
                }});
   return r;
 }

@@ -44,13 +44,12 @@ constexpr FeatureInfo kFeatures[] = {
     {Feature::ClipSkin, "skin", "INCISE_CLIP_SKIN",
      [](const Scene& s) { return shadedClip(s, ClipSurfaceModel::Skin); }},
     // The layer needs a distance: the shapes' combined SDF, the clip volume, or for clip
-    // meshes (ray-depth) the distance along the ray from the peeled boundary the ray enters
-    // through (render/reference/layer_distance.h); a binary mask has none.
+    // meshes (ray-depth and the slice renderer's depth techniques) the distance along the ray
+    // from the clip surface the ray enters through (render/reference/layer_distance.h); a
+    // binary mask has none.
     {Feature::ClipImpregnation, "impregnation", "INCISE_CLIP_IMPREGNATION",
      [](const Scene& s) {
-       const ClipTechnique t = clipTechnique(s);
-       return shadedClip(s, ClipSurfaceModel::Impregnation) &&
-              (t == ClipTechnique::Analytic || t == ClipTechnique::VoxelDistance || t == ClipTechnique::RayDepth);
+       return shadedClip(s, ClipSurfaceModel::Impregnation) && clipTechnique(s) != ClipTechnique::VoxelBinary;
      }},
     {Feature::ClipSurface, "clip-surface", "INCISE_CLIP_SURFACE",
      [](const Scene& s) { return shadedClip(s, ClipSurfaceModel::Surface); }},

@@ -52,7 +52,8 @@ set(INCISE_SHADER_FILES
   ${INCISE_SHADER_DIR}/slice/multipass_pairs.frag
   ${INCISE_SHADER_DIR}/slice/clip_voxel.glsl
   ${INCISE_SHADER_DIR}/slice/clip_faces.frag
-  ${INCISE_SHADER_DIR}/slice/clip_skin_faces.glsl
+  ${INCISE_SHADER_DIR}/slice/clip_entry_faces.glsl
+  ${INCISE_SHADER_DIR}/slice/clip_layer_distance.glsl
   ${INCISE_SHADER_DIR}/slice/clip_face_normals.frag
   ${INCISE_SHADER_DIR}/slice/clip_faces_shifted.frag
   ${INCISE_SHADER_DIR}/slice/close_near_plane.frag

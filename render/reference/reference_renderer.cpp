@@ -173,9 +173,13 @@ ReferenceRenderer::RayResult ReferenceRenderer::trace(const Scene& scene, const 
   // Visible-side distance to the clip surface (>= 0 in the visible region).
   const double side = scene.clip.mode == ClipMode::Cut ? 1.0 : -1.0;
   // The impregnation layer's distance: the clip geometry's distance field, or where it has
-  // none (clip meshes) and for ray-depth clipping, the distance along the ray from the
+  // none (clip meshes) and for the depth techniques (ray-depth and the slice renderer's
+  // 3.1-3.6, which see the clip surface as depth images), the distance along the ray from the
   // boundary the visible interval starts on (render/reference/layer_distance.h).
-  const bool layerAlongRay = clip && (!clip.distance || scene.clip.technique == ClipTechnique::RayDepth);
+  const ClipTechnique tech = scene.clip.technique;
+  const bool depthTechnique = tech != ClipTechnique::None && tech != ClipTechnique::Analytic &&
+                              tech != ClipTechnique::VoxelDistance && tech != ClipTechnique::VoxelBinary;
+  const bool layerAlongRay = clip && (!clip.distance || depthTechnique);
   const bool impregnation = lit && sh.clipSurface == ClipSurfaceModel::Impregnation && clip;
   const ClipInterval* current = nullptr;  // the visible interval being integrated
 

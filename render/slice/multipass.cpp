@@ -59,8 +59,9 @@ class Multipass final : public SliceClipTechnique {
     // One sweep tests every pair: a pixel's pairs are disjoint and front to back, so its
     // fragments blend in the same order as in one sweep per pair (the paper's passes),
     // at a 1/pairs of the fragments. The surface model draws a layer before each pair's
-    // slices and keeps the sweep per pair.
-    merged_ = f.mergeSweeps && !normals_;
+    // slices and the skin lights each pair's first slice: the renderer keeps the sweep per
+    // pair for them (mergeSweeps false); the impregnation layer finds each fragment's pair.
+    merged_ = f.mergeSweeps;
     return merged_ ? 1 : pairs_;
   }
   void beginSweep(int sweep, const gl::Program& p, const SliceClipFrame&) override {
@@ -75,7 +76,7 @@ class Multipass final : public SliceClipTechnique {
     p.use();
     bindPassTexture(GL_TEXTURE_2D_ARRAY, unit::SliceClip0, pairTex_.id(), p, "uIntervals");
     bindPassTexture(GL_TEXTURE_2D_ARRAY, unit::SliceClip1, layers_.normals(), p, "uLayerNormals");
-    gl::fn().glUniform1i(p.uniform("uInterval"), sweep);
+    gl::fn().glUniform1i(p.uniform("uInterval"), merged_ ? -1 : sweep);
     return true;
   }
   int peelLayers() const override { return layers_.layerCount(); }

@@ -236,7 +236,8 @@ gl::ProgramDesc SliceRenderer::surfaceProgramDesc(VariantKey key, bool faces) {
 std::vector<SliceVariant> SliceRenderer::supportedVariants() {
   // Generated from the slice technique list: no clip with every lighting (central or
   // precomputed gradients, gradient opacity), every technique unlit and lit, plus the clip surface models
-  // that the slice renderer draws (impregnation with voxel-distance, surface with multipass).
+  // that the slice renderer draws (impregnation but with voxel-binary, the surface model with the techniques
+  // that sweep the interval a clip surface starts in on its own, skin with every technique).
   const VariantKey lit = VariantKey{}.with(Feature::Shading);
   const VariantKey lightings[] = {VariantKey{}, lit, lit.with(Feature::GradientTexture),
                                   lit.with(Feature::GradientOpacity)};
@@ -248,7 +249,8 @@ std::vector<SliceVariant> SliceRenderer::supportedVariants() {
     for (VariantKey k : lightings)
       if (t == ClipTechnique::None || k == VariantKey{} || k.has(Feature::GradientTexture))
         v.push_back({snippet, k});  // every lighting once without a clip, unlit and lit with one
-    if (t == ClipTechnique::VoxelDistance) v.push_back({snippet, lit.with(Feature::ClipImpregnation)});
+    if (t != ClipTechnique::None && t != ClipTechnique::VoxelBinary)  // a binary mask has no distance
+      v.push_back({snippet, lit.with(Feature::ClipImpregnation)});
     if (t == ClipTechnique::Multipass || t == ClipTechnique::TwoPass || t == ClipTechnique::DepthShift ||
         t == ClipTechnique::SingleBoundary || t == ClipTechnique::ShadowTest)
       v.push_back({snippet, lit.with(Feature::ClipSurface)});
@@ -432,6 +434,9 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
   clearTarget(w, h);
   const bool surfaceModel = variant.key.has(Feature::ClipSurface);
   const bool skinModel = variant.key.has(Feature::ClipSkin);
+  // The impregnation layer of clip meshes: the clip surface each interval starts on, like
+  // the skin's, but every fragment of the layer reads it, so multipass may merge its sweeps.
+  const bool meshLayer = variant.key.has(Feature::ClipImpregnation) && !instances.empty();
   SliceClipFrame frame{&scene.clip,
                        &instances,
                        clip.volume ? &*clip.volume : nullptr,
@@ -439,8 +444,8 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
                        w,
                        h,
                        fbo_.id(),
-                       surfaceModel || skinModel,
-                       levers_};
+                       surfaceModel || skinModel || meshLayer,
+                       levers_ && !surfaceModel && !skinModel};
   const int sweeps = tech ? tech->prepare(frame) : 1;
   uploadBlock(params_, block::SliceParams, slice::sliceParams(scene, data, stack.dx));
   prog.use();
@@ -461,11 +466,13 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
     else
       gl::fn().glDisable(GL_DEPTH_TEST);
     // The skin model (5.2): the slices light the first fragment after the surface that sweep
-    // s's intervals start on (the voxel techniques find it themselves).
-    if (skinModel) {
+    // s's intervals start on (the voxel techniques find it themselves). The impregnation
+    // layer of clip meshes (5.2-5.4) measures its distance from that surface.
+    if (skinModel || meshLayer) {
       prog.use();
       const bool on = tech->bindClipSurface(s, prog);
-      gl::fn().glUniform1i(prog.uniform("uSkin"), on ? 1 : 0);
+      gl::fn().glUniform1i(prog.uniform("uEntrySurface"), on ? 1 : 0);  // location -1 (voxels): ignored
+      gl::fn().glUniform1f(prog.uniform("uLayerSide"), scene.clip.mode == ClipMode::Cut ? 1.0f : -1.0f);
     }
     drawSlices(prog, stack, levers_ ? &scissors : nullptr);
   }

@@ -23,9 +23,13 @@ struct SliceClipFrame {
   const ClipVolume* volume = nullptr;                     // voxel techniques
   const Camera* camera = nullptr;
   int width = 0, height = 0;
-  GLuint compositeFbo = 0;          // the slices' target; its depth attachment is the depth buffer
-  bool clipSurfaceNormals = false;  // the surface model (5.5) lights each pair's start: peel normals too
-  bool mergeSweeps = true;          // a technique may draw in one sweep what the paper draws in several
+  GLuint compositeFbo = 0;  // the slices' target; its depth attachment is the depth buffer
+  // A clip surface model (skin, impregnation of clip meshes, surface) reads the clip surface
+  // each interval starts on: draw or peel the faces' normals too (bindClipSurface).
+  bool clipSurfaceNormals = false;
+  // A technique may draw in one sweep what the paper draws in several (not with the skin or
+  // surface model, which act per sweep).
+  bool mergeSweeps = true;
 };
 
 class SliceClipTechnique {
@@ -47,7 +51,10 @@ class SliceClipTechnique {
   // SlicePass0/1, INCISE_SLICE_FACE_SURFACE). Returns false where no interval of the sweep
   // starts on a clip surface (a cut's front part, single-boundary cutting), or without
   // clipSurfaceNormals. Techniques that clip a cut in one sweep (1/z, the shadow test's cut,
-  // voxels) are refused before (SliceRenderer::variantFor).
+  // voxels) are refused before (SliceRenderer::variantFor). The skin model and the
+  // impregnation layer of clip meshes bind the same into the slice program (its
+  // uEntrySurface: slice/clip_entry_faces.glsl, slice/clip_multipass.glsl); with multipass in
+  // one sweep `uInterval` is -1 and each fragment finds its pair.
   virtual bool bindClipSurface(int /*sweep*/, const gl::Program& /*program*/) { return false; }
   virtual int peelLayers() const { return 0; }
   virtual long capHitPixels() const { return 0; }

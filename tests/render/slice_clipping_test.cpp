@@ -512,11 +512,18 @@ TEST_F(SliceClipping, LitVariantsCompileOnlyWhatTheSceneCallsFor) {
     clipWith(t, ClipMode::Cut, kSphere);
     EXPECT_THROW(SliceRenderer::variantFor(scene_), std::invalid_argument) << clipTechniqueName(t);
   }
+  // The impregnation layer: every technique with a distance or a clip surface to measure it
+  // from (issue 15: the depth techniques measure it along the ray); a binary mask has neither.
   light(scene_, ClipSurfaceModel::Impregnation);
-  for (ClipTechnique t : {ClipTechnique::Multipass, ClipTechnique::VoxelBinary, ClipTechnique::ShadowTest}) {
-    clipWith(t, ClipMode::Cut, kSphere);
-    EXPECT_THROW(SliceRenderer::variantFor(scene_), std::invalid_argument) << clipTechniqueName(t);
+  for (ClipTechnique t : {ClipTechnique::Multipass, ClipTechnique::ShadowTest, ClipTechnique::InverseZ,
+                          ClipTechnique::TwoPass, ClipTechnique::DepthShift, ClipTechnique::SingleBoundary}) {
+    clipWith(t, t == ClipTechnique::DepthShift ? ClipMode::Probe : ClipMode::Cut, kSphere);
+    const auto src = SliceRenderer::sources(SliceRenderer::variantFor(scene_));
+    EXPECT_TRUE(compiles(src, "common/clip_surface_impregnation.glsl")) << clipTechniqueName(t);
+    EXPECT_TRUE(compiles(src, "slice/clip_layer_distance.glsl")) << clipTechniqueName(t);
   }
+  clipWith(ClipTechnique::VoxelBinary, ClipMode::Cut, kSphere);
+  EXPECT_THROW(SliceRenderer::variantFor(scene_), std::invalid_argument);
   clipWith(ClipTechnique::Multipass, ClipMode::Cut, kSphere);
   light(scene_, ClipSurfaceModel::Skin);
   EXPECT_TRUE(compiles(SliceRenderer::sources(SliceRenderer::variantFor(scene_)), "common/clip_surface_skin.glsl"));
@@ -681,6 +688,10 @@ TEST_F(SliceClipping, SpeedLeversChangeNoPixel) {
   clipWith(ClipTechnique::DepthShift, ClipMode::Probe, kSphere);
   light(scene_, ClipSurfaceModel::None);
   expectSame("lit sphere probe, depth-shift");
+  // The impregnation layer of clip meshes finds each fragment's pair in the merged sweep.
+  clipWith(ClipTechnique::Multipass, ClipMode::Cut, kSphere);
+  light(scene_, ClipSurfaceModel::Impregnation);
+  expectSame("lit sphere cut, impregnation, multipass");
   clipWith(ClipTechnique::VoxelDistance, ClipMode::Cut, kSphere);
   scene_.shading = Shading{};
   scene_.clip.explodeOffsetMm = glm::dvec3(0.0, 0.0, 12.0);
@@ -865,6 +876,85 @@ TEST_F(SliceClipping, LitSkinModelMatchesReference) {
     EXPECT_GT(size.rmse, 0.001);  // the skin is visible
     EXPECT_LT(t.rmse, size.rmse);
     EXPECT_NEAR(glMean, refMean, 0.35 * std::abs(refMean));
+  }
+}
+
+// Issue 15: the impregnation layer (5.2-5.4) with the depth techniques. Depth images carry no
+// distance, so the layer is measured from the clip surface each interval starts on, along the
+// ray and projected on its face normal (slice/clip_layer_distance.glsl), as the ray caster
+// measures it for clip meshes and the CPU reference for the depth techniques
+// (render/reference/layer_distance.h). Against the exact reference (the sphere itself, not its
+// tessellation), at the lit bounds of the other slice tests; the layer's own term (with -
+// without it) within the bound of the voxel-distance layer's.
+TEST_F(SliceClipping, LitMeshImpregnationMatchesReference) {
+  struct Case {
+    ClipTechnique technique;
+    ClipMode mode;
+  };
+  for (Case c : {Case{ClipTechnique::Multipass, ClipMode::Cut}, Case{ClipTechnique::Multipass, ClipMode::Probe},
+                 Case{ClipTechnique::TwoPass, ClipMode::Cut}, Case{ClipTechnique::DepthShift, ClipMode::Probe},
+                 Case{ClipTechnique::InverseZ, ClipMode::Cut}, Case{ClipTechnique::ShadowTest, ClipMode::Cut},
+                 Case{ClipTechnique::ShadowTest, ClipMode::Probe}}) {
+    clipWith(c.technique, c.mode, kSphere);
+    light(scene_, ClipSurfaceModel::Impregnation);
+    renderer_.reset();
+    const std::string name = std::string("lit sphere ") + (c.mode == ClipMode::Cut ? "cut" : "probe") +
+                             ", impregnation 3 mm, " + clipTechniqueName(c.technique);
+    SCOPED_TRACE(name);
+    RenderReport r;
+    const auto e = compare(name, &r);
+    EXPECT_NE(r.variant.find("impregnation"), std::string::npos) << r.variant;
+    expectLitAccurate(e, lastReport_, kLitRmse, kLitMax, kLitOver);
+    const GlClipGeometry geo = proceduralClipGeometry(scene_, data_, 128);
+    Scene none = scene_;
+    none.shading.clipSurface = ClipSurfaceModel::None;
+    const ReferenceRenderer ref({0.1, 0.0, 0});
+    const ImageRGBA glTerm = difference(lastGl_, renderer_->render(none, data_, geo));
+    const ImageRGBA refTerm = difference(lastRef_, ref.render(none, data_));
+    const auto size = test::compareImages(refTerm, difference(glTerm, glTerm), 0.05);  // against a zero term
+    const auto t = test::compareImages(glTerm, refTerm, 0.05);
+    std::printf("  impregnation term: reference's RMSE %.4f max %.3f; GL's error RMSE %.4f max %.3f\n", size.rmse,
+                size.maxError, t.rmse, t.maxError);
+    // Measured on llvmpipe: images RMSE 0.0145 (cut) and 0.0083 (probe), the same for every
+    // technique of a mode; the reference's term RMSE 0.0063 (cut, max 0.13) and 0.0104 (probe,
+    // max 0.29), GL's error on it RMSE 0.0009 and 0.0030 (the tessellation's face normals and one
+    // slice at the clip surface). Stated: the term visible, GL's error on it under half its size
+    // and under the voxel-distance layer's bound.
+    EXPECT_GT(size.rmse, 0.004);  // the layer is visible (before issue 15 the scene was refused)
+    EXPECT_LT(t.rmse, 0.5 * size.rmse);
+    EXPECT_LT(t.rmse, 0.01);
+  }
+  // Single boundary probing a half-space (exact for it): the layer is planar, its distance exact.
+  clipWith(ClipTechnique::SingleBoundary, ClipMode::Probe,
+           ClipShape::halfSpace(glm::dvec3(0, -5, 0), glm::dvec3(0, -1, 0)));
+  light(scene_, ClipSurfaceModel::Impregnation);
+  renderer_.reset();
+  expectLitAccurate(compare("lit half-space probe, impregnation, single-boundary"), lastReport_, kLitRmse, kLitMax,
+                    kLitOver);
+}
+
+// As the ray caster's GlRayEffects.MeshImpregnationConvergesAsDxShrinks: the slices at dx 2,
+// 1, 0.5, 0.25 mm against the reference at 0.0625 mm; the error falls with dx.
+TEST_F(SliceClipping, MeshImpregnationConvergesAsTheSliceDistanceShrinks) {
+  for (ClipTechnique t : {ClipTechnique::Multipass, ClipTechnique::TwoPass}) {
+    SetUp();
+    clipWith(t, ClipMode::Cut, kSphere);
+    light(scene_, ClipSurfaceModel::Impregnation);
+    scene_.render.width = scene_.render.height = 48;
+    ensureRenderer();
+    const GlClipGeometry geo = proceduralClipGeometry(scene_, data_, 128);
+    const ImageRGBA fine = ReferenceRenderer({0.0625, 0.0, 0}).render(scene_, data_);
+    double prev = 1e9;
+    for (double dx : {2.0, 1.0, 0.5, 0.25}) {
+      scene_.render.stepMm = dx;
+      const auto e = test::compareImages(renderer_->render(scene_, data_, geo), fine);
+      std::printf("[ measure  ] slice %s impregnation at dx %g vs the reference at 0.0625: RMSE %.5f max %.4f\n",
+                  clipTechniqueName(t), dx, e.rmse, e.maxError);
+      EXPECT_LT(e.rmse, 0.8 * prev) << clipTechniqueName(t) << " dx " << dx;
+      prev = e.rmse;
+    }
+    // Measured on llvmpipe (both techniques): RMSE 0.0729, 0.0297, 0.0126, 0.0062.
+    EXPECT_LT(prev, 0.01) << clipTechniqueName(t);
   }
 }
 

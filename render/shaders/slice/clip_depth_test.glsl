@@ -4,6 +4,6 @@
 float clipWeight(vec3 world) { return 1.0; }
 // Depth-based tests see only this fragment's own pixel and depth: no exploded view.
 float removedWeight(vec3 world) { return 0.0; }
-#ifdef INCISE_CLIP_SKIN
-#include "slice/clip_skin_faces.glsl"
+#if defined(INCISE_CLIP_SKIN) || defined(INCISE_CLIP_IMPREGNATION)
+#include "slice/clip_entry_faces.glsl"
 #endif

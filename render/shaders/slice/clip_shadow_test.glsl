@@ -15,6 +15,6 @@ float clipWeight(vec3 world) {
 }
 // Depth-based tests see only this fragment's own pixel and depth: no exploded view.
 float removedWeight(vec3 world) { return 0.0; }
-#ifdef INCISE_CLIP_SKIN
-#include "slice/clip_skin_faces.glsl"
+#if defined(INCISE_CLIP_SKIN) || defined(INCISE_CLIP_IMPREGNATION)
+#include "slice/clip_entry_faces.glsl"
 #endif
