@@ -168,6 +168,7 @@ int runRender(const RenderArgs& a) {
   applyOutputOptions(a, scene);
   viewsFromArgs(a, scene);  // bad --views fail before loading
   LoadedScene loaded = loadSceneData(scene);
+  if (!a.legend.empty()) styleSegmentsForLegend(scene, loaded.data, notes);  // the image in the legend's colours
   // Window/level adjust whatever transfer function the scene ended up with.
   if (!a.window.empty()) scene.tf.window = std::stod(a.window);
   if (!a.level.empty()) scene.tf.level = std::stod(a.level);
@@ -310,7 +311,9 @@ void addRenderCommand(CLI::App& root) {
       ->type_name("N")
       ->check(integerIn(1, 360))
       ->group(out);
-  cmd.add_option("--legend", a->legend, "also write a legend image: the segments' names and colours")
+  cmd.add_option("--legend", a->legend,
+                 "also write a legend image: the segments' names and colours (a scene that styles no segment is "
+                 "drawn in the label table's colours)")
       ->type_name("FILE.png")
       ->group(out);
   addClipOptions(cmd, a->clip);

@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
+
+#include "io/load.h"
+#include "render/reference/mesh_intervals.h"
 
 namespace incise {
 
@@ -14,25 +18,55 @@ std::vector<glm::dvec3> boxCorners(const glm::dvec3& lo, const glm::dvec3& hi) {
   return c;
 }
 
-// Is `world` inside clip object `o`? A mesh file is answered conservatively (inside for
-// a probe, outside for a cut): it never shrinks the visible bounds.
-bool insideObject(const ClipObject& o, const glm::dvec3& world, const VolumeData& data, bool cut) {
+// A mesh-file clip object's inside on the lattice of shownPoints: one ray per lattice row
+// (along the grid's i axis), its exact winding intervals (MeshIntervals, as the CPU reference
+// judges meshes), each lattice point inside when a non-zero-winding interval holds it.
+class MeshLattice {
+ public:
+  MeshLattice(const ClipObject& o, const Grid& g, const glm::ivec3& stride, const glm::ivec3& n) : n_(n) {
+    TriangleMesh mesh = loadMesh(o.meshPath);
+    mesh.transform(o.transform);
+    const MeshIntervals mi(mesh);
+    inside_.assign(size_t(n.x) * n.y * n.z, 0);
+    for (int k = 0; k < n.z; ++k)
+      for (int j = 0; j < n.y; ++j) {
+        const glm::dvec3 a = g.toWorld(glm::dvec3(0, j * stride.y, k * stride.z));
+        const glm::dvec3 step = g.toWorld(glm::dvec3(stride.x, j * stride.y, k * stride.z)) - a;
+        const double len = glm::length(step);  // mm per lattice point along the row
+        const glm::dvec3 d = step / len;
+        for (const auto& iv : mi.intervals(a, d, -len, (n.x + 1) * len))
+          for (int i = std::max(0, int(std::ceil(iv.t0 / len))); i < n.x && i * len <= iv.t1; ++i)
+            inside_[(size_t(k) * n.y + j) * n.x + i] = 1;
+      }
+  }
+  bool inside(const glm::ivec3& l) const { return inside_[(size_t(l.z) * n_.y + l.y) * n_.x + l.x] != 0; }
+
+ private:
+  glm::ivec3 n_;
+  std::vector<char> inside_;
+};
+
+// Is `world` (lattice point `l`) inside clip object `o`? Mesh files by their lattice (`mesh`).
+bool insideObject(const ClipObject& o, const glm::dvec3& world, const glm::ivec3& l, const MeshLattice* mesh,
+                  const VolumeData& data) {
   if (o.shape) return o.shape->inside(world);
+  if (mesh) return mesh->inside(l);
   const glm::dvec3 local = glm::dvec3(glm::inverse(o.transform) * glm::dvec4(world, 1.0));
   if (!o.labels.empty()) {
     if (!data.labels) return false;
-    const int l = data.labelAt(data.grid.toIndex(local));
-    return std::find(o.labels.begin(), o.labels.end(), l) != o.labels.end();
+    const int label = data.labelAt(data.grid.toIndex(local));
+    return std::find(o.labels.begin(), o.labels.end(), label) != o.labels.end();
   }
-  return !cut;
+  return false;
 }
 
-bool keptByClip(const ClipSettings& clip, const glm::dvec3& world, const VolumeData& data) {
+bool keptByClip(const ClipSettings& clip, const glm::dvec3& world, const glm::ivec3& l,
+                const std::vector<std::optional<MeshLattice>>& meshes, const VolumeData& data) {
   if (!clip.enabled()) return true;
   const bool cut = clip.mode == ClipMode::Cut;
   bool any = false, all = true;
-  for (const auto& o : clip.objects) {
-    const bool in = insideObject(o, world, data, cut);
+  for (size_t i = 0; i < clip.objects.size(); ++i) {
+    const bool in = insideObject(clip.objects[i], world, l, meshes[i] ? &*meshes[i] : nullptr, data);
     any = any || in;
     all = all && in;
   }
@@ -66,12 +100,18 @@ std::vector<glm::dvec3> shownPoints(const Scene& scene, const VolumeData& data, 
   const glm::ivec3 n = (g.dims + stride - 1) / stride;  // lattice size
   std::vector<char> shown(size_t(n.x) * n.y * n.z, 0);
   auto at = [&](int i, int j, int k) -> char& { return shown[(size_t(k) * n.y + j) * n.x + i]; };
+  std::vector<std::optional<MeshLattice>> meshes(scene.clip.objects.size());
+  if (clipped && scene.clip.enabled())
+    for (size_t m = 0; m < meshes.size(); ++m) {
+      const ClipObject& o = scene.clip.objects[m];
+      if (!o.shape && o.labels.empty() && !o.meshPath.empty()) meshes[m].emplace(o, g, stride, n);
+    }
   for (int k = 0; k < n.z; ++k)
     for (int j = 0; j < n.y; ++j)
       for (int i = 0; i < n.x; ++i) {
         const glm::ivec3 v = glm::ivec3(i, j, k) * stride;
         if (!visibleValue(scene, data, g.linearIndex(v.x, v.y, v.z))) continue;
-        if (clipped && !keptByClip(scene.clip, g.toWorld(glm::dvec3(v)), data)) continue;
+        if (clipped && !keptByClip(scene.clip, g.toWorld(glm::dvec3(v)), glm::ivec3(i, j, k), meshes, data)) continue;
         at(i, j, k) = 1;
       }
   // The first and last shown sample of every lattice row along each axis hold every

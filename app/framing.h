@@ -28,7 +28,7 @@ std::vector<glm::dvec3> gridCorners(const Grid& grid);
 // Points (world, mm) of what the scene shows, sampled on a lattice of at most ~96 points a
 // side: voxels with a non-zero extinction in the transfer function and not hidden by segment
 // styles; with `clipped`, also kept by the clip (shapes by their signed distance, segments by
-// the label map; mesh files do not shrink it). Framing the points themselves, not their
+// the label map, mesh files by their exact winding along the lattice's rows). Framing the points themselves, not their
 // bounding box, fills the image with a rounded body. Empty when nothing is shown.
 std::vector<glm::dvec3> shownPoints(const Scene& scene, const VolumeData& data, bool clipped);
 // What `mode` frames: the grid's corners (volume), what the transfer function shows

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <set>
 
+#include "app/scene_data.h"
 #include "app/text/glyph_raster.h"
+#include "render/common/feature_key.h"
 
 namespace incise::app {
 
@@ -15,6 +17,27 @@ glm::dvec3 tableColour(const LabelMap& lm, int label) {
 }
 }  // namespace
 
+namespace {
+std::set<int> presentLabels(const LabelMap& lm) {
+  std::set<int> present(lm.labels.begin(), lm.labels.end());
+  present.erase(0);
+  return present;
+}
+
+// " (cut away)" / " (clipped away)" for a label that a clip of segments alone removes (a
+// union of segment clip objects: --cut-labels, --probe-labels); "" otherwise.
+std::string clippedNote(const ClipSettings& clip, int label) {
+  if (!clip.enabled() || clip.objects.empty() || clip.combine != ClipCombine::Union) return "";
+  bool listed = false;
+  for (const auto& o : clip.objects) {
+    if (o.labels.empty()) return "";  // a shape or mesh: which part of a segment stays is geometry
+    listed = listed || std::find(o.labels.begin(), o.labels.end(), label) != o.labels.end();
+  }
+  if (clip.mode == ClipMode::Cut) return listed ? " (cut away)" : "";
+  return listed ? "" : " (clipped away)";
+}
+}  // namespace
+
 std::vector<LegendEntry> legendEntries(const Scene& scene, const VolumeData& data) {
   std::vector<LegendEntry> out;
   if (!data.labels) return out;
@@ -23,14 +46,30 @@ std::vector<LegendEntry> legendEntries(const Scene& scene, const VolumeData& dat
     for (const auto& st : scene.segments) {
       LegendEntry e{st.label, lm.nameOf(st.label), st.colour.value_or(tableColour(lm, st.label))};
       if (st.visibility != SegmentVisibility::Shown) e.name += std::string(" (") + enumName(st.visibility) + ")";
+      e.name += clippedNote(scene.clip, st.label);
       out.push_back(e);
     }
     return out;
   }
-  std::set<int> present(lm.labels.begin(), lm.labels.end());
-  for (int l : present)
-    if (l != 0) out.push_back({l, lm.nameOf(l), tableColour(lm, l)});
+  for (int l : presentLabels(lm)) out.push_back({l, lm.nameOf(l) + clippedNote(scene.clip, l), tableColour(lm, l)});
   return out;
+}
+
+void styleSegmentsForLegend(Scene& scene, const VolumeData& data, std::vector<std::string>& notes) {
+  if (!data.labels || !scene.segments.empty()) return;
+  const std::set<int> present = presentLabels(*data.labels);
+  if (present.empty()) return;
+  if (int(present.size()) > kMaxSegmentStyles) {
+    notes.push_back("--legend: " + std::to_string(present.size()) + " segments, more than the " +
+                    std::to_string(kMaxSegmentStyles) +
+                    " a renderer styles: the image keeps the transfer function's colours; the legend shows the label "
+                    "table's (style the segments to draw in them: scene segments)");
+    return;
+  }
+  for (int l : present) scene.segments.push_back(SegmentStyle{l});
+  colourSegmentsFromTable(scene, data, notes);
+  notes.push_back("--legend: no segment was styled, so the " + std::to_string(present.size()) +
+                  " segments present are drawn in their label-table colours, the colours the legend shows");
 }
 
 ImageRGBA legendImage(const std::vector<LegendEntry>& entries, int pixelHeight) {

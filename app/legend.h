@@ -20,7 +20,14 @@ struct LegendEntry {
 
 // The styled segments (their colour; ghosted and clipped ones say so), or, when the scene
 // styles none, every segment present in the label map with its table colour. Empty without labels.
+// A segment a clip of segments alone removes says so: " (cut away)" (--cut-labels) or
+// " (clipped away)" (not among --probe-labels).
 std::vector<LegendEntry> legendEntries(const Scene& scene, const VolumeData& data);
+// `--legend` on a scene that styles no segment: the legend's colours are the label table's,
+// so the segments present are styled (shown, their table colour) and the image is drawn in
+// them; with more segments than a renderer styles (kMaxSegmentStyles) the scene is left as it
+// is and a note says the colours differ.
+void styleSegmentsForLegend(Scene& scene, const VolumeData& data, std::vector<std::string>& notes);
 ImageRGBA legendImage(const std::vector<LegendEntry>& entries, int pixelHeight = 16);
 
 }  // namespace incise::app

@@ -15,6 +15,8 @@
 #include "app/scene_file.h"
 #include "io/image_write.h"
 #include "io/load.h"
+#include "io/mesh_files.h"
+#include "segmentation/clip_shapes.h"
 #include "tests/support/cli_support.h"
 
 namespace incise {
@@ -206,6 +208,43 @@ TEST(Illustration, FrameVisibleFillsTheImageWithWhatTheClipKeeps) {
   EXPECT_GT(visibleFill, 0.5);  // a sphere inside its framed bounding box (the box's projection is larger)
 }
 
+// A mesh file as the clip object (a scene file's clip.objects[].mesh): --frame visible frames
+// what its exact inside keeps. Before, mesh files were answered conservatively (never
+// shrinking the bounds), so a bunny probing a chest was drawn at the size of the chest.
+TEST(Illustration, FrameVisibleFramesWhatAMeshFileKeeps) {
+  const fs::path d = test::scratchDir("illustration-frame-mesh");
+  const Grid g = loadVolume(phantom().volume).grid();
+  const glm::dvec3 c = g.centre() + glm::dvec3(6, -6, 4);
+  writeMeshFile(d / "ball.obj", ClipShape::sphere(c, 7.0).mesh(24));
+  std::ofstream(d / "tf.json")
+      << R"({"window": 100000, "level": 0, "points": [[0, 0.9, 0.8, 0.7, 0.3], [1, 0.9, 0.8, 0.7, 0.3]]})";
+  std::ofstream(d / "scene.json") << R"({"volume": {"path": ")" << phantom().volume.string()
+                                  << R"("}, "clip": {"technique": "ray-depth", "mode": "probe", "objects": [{"mesh": ")"
+                                  << (d / "ball.obj").string() << R"("}]}})";
+  auto fill = [&](const std::string& frame) {
+    const fs::path p = d / (frame + ".png");
+    const auto r =
+        runIncise("render --scene " + (d / "scene.json").string() + " --step 1 --size 48x48 --tf " +
+                  (d / "tf.json").string() + " --background transparent --frame " + frame + " --out " + p.string());
+    EXPECT_EQ(r.code, 0) << r.output;
+    const ImageRGBA img = readPng(p);
+    int x0 = 99, x1 = -1, y0 = 99, y1 = -1;
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 48; ++x)
+        if (img.at(x, y)[3] > 0.05f)
+          x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    EXPECT_GE(x1, 0) << frame;
+    EXPECT_NEAR(0.5 * (x0 + x1), 23.5, 4.0) << frame;  // centred
+    EXPECT_NEAR(0.5 * (y0 + y1), 23.5, 4.0) << frame;
+    return std::max(x1 - x0 + 1, y1 - y0 + 1) / 48.0;
+  };
+  const double volumeFill = fill("volume"), visibleFill = fill("visible");
+  std::printf("probe by a mesh file: fills %.2f of the image framed on the volume, %.2f on the visible part\n",
+              volumeFill, visibleFill);
+  EXPECT_GT(visibleFill, 1.6 * volumeFill);
+  EXPECT_GT(visibleFill, 0.5);
+}
+
 TEST(Illustration, ViewsAndTurntableWriteNumberedFramesAndAContactSheet) {
   const fs::path d = test::scratchDir("illustration-views");
   auto r = runIncise(base("32x24") + "--views \"0,0;90,0;45,60\" --out " + (d / "v.png").string() + " --save-scene " +
@@ -278,6 +317,42 @@ TEST(Illustration, SegmentsTakeTheirLabelTableColourAndTheLegendShowsThem) {
   ASSERT_EQ(entries.size(), 2u);
   EXPECT_EQ(entries[0].name, lm.nameOf(2));
   EXPECT_EQ(entries[1].name, lm.nameOf(3) + " (ghosted)");
+}
+
+// --legend on a scene that styles no segment (a command line with --cut-labels): before, the
+// image kept the transfer function's colours while the legend showed the label table's, and
+// listed the body that --cut-labels 1 had cut away as if it were drawn.
+TEST(Illustration, TheLegendOfAnUnstyledSceneMatchesTheImage) {
+  const fs::path d = test::scratchDir("illustration-legend-unstyled");
+  const auto r = runIncise(base("32x32") + "--cut-labels 1 --out " + (d / "a.png").string() + " --save-scene " +
+                           (d / "used.json").string() + " --legend " + (d / "legend.png").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("--legend: no segment was styled, so the 6 segments present are drawn in their label-table "
+                          "colours, the colours the legend shows"),
+            std::string::npos)
+      << r.output;
+  const LabelMap lm = loadLabelMap(phantom().labels);
+  Scene used = readSceneFile(d / "used.json");
+  ASSERT_EQ(used.segments.size(), 6u);
+  for (const auto& st : used.segments) {
+    ASSERT_TRUE(st.colour.has_value()) << st.label;
+    const auto rgb = lm.table.at(st.label).rgb;
+    EXPECT_EQ(*st.colour, glm::dvec3(rgb[0], rgb[1], rgb[2]) / 255.0) << st.label;
+  }
+  // Drawn in them: the styled render differs from the transfer function's.
+  ASSERT_EQ(runIncise(base("32x32") + "--cut-labels 1 --out " + (d / "tf.png").string()).code, 0);
+  EXPECT_GT(rmse(readPng(d / "a.png"), readPng(d / "tf.png")), 0.02);
+  // The cut segment says so; with --probe-labels the others do.
+  const LoadedScene loaded = loadSceneData(used);
+  const auto entries = app::legendEntries(used, loaded.data);
+  ASSERT_EQ(entries.size(), 6u);
+  EXPECT_EQ(entries[0].name, lm.nameOf(1) + " (cut away)");
+  EXPECT_EQ(entries[1].name, lm.nameOf(2));
+  Scene probe = used;
+  probe.clip.mode = ClipMode::Probe;
+  const auto probed = app::legendEntries(probe, loaded.data);
+  EXPECT_EQ(probed[0].name, lm.nameOf(1));
+  EXPECT_EQ(probed[1].name, lm.nameOf(2) + " (clipped away)");
 }
 
 TEST(Illustration, BadOutputAndClipValuesAreNamedExactly) {
