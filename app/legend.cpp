@@ -57,19 +57,25 @@ std::vector<LegendEntry> legendEntries(const Scene& scene, const VolumeData& dat
 
 void styleSegmentsForLegend(Scene& scene, const VolumeData& data, std::vector<std::string>& notes) {
   if (!data.labels || !scene.segments.empty()) return;
+  std::vector<int> kept;  // present and not removed by a clip of segments
   const std::set<int> present = presentLabels(*data.labels);
-  if (present.empty()) return;
-  if (int(present.size()) > kMaxSegmentStyles) {
-    notes.push_back("--legend: " + std::to_string(present.size()) + " segments, more than the " +
+  for (int l : present)
+    if (clippedNote(scene.clip, l).empty()) kept.push_back(l);
+  if (kept.empty()) return;
+  const std::string removed = kept.size() < present.size() ? " (" + std::to_string(present.size() - kept.size()) +
+                                                                 " more are clipped away and not listed)"
+                                                           : std::string();
+  if (int(kept.size()) > kMaxSegmentStyles) {
+    notes.push_back("--legend: " + std::to_string(kept.size()) + " segments, more than the " +
                     std::to_string(kMaxSegmentStyles) +
                     " a renderer styles: the image keeps the transfer function's colours; the legend shows the label "
-                    "table's (style the segments to draw in them: scene segments)");
+                    "table's (style the segments to draw in them: scene segments, or fewer with --probe-labels)");
     return;
   }
-  for (int l : present) scene.segments.push_back(SegmentStyle{l});
+  for (int l : kept) scene.segments.push_back(SegmentStyle{l});
   colourSegmentsFromTable(scene, data, notes);
-  notes.push_back("--legend: no segment was styled, so the " + std::to_string(present.size()) +
-                  " segments present are drawn in their label-table colours, the colours the legend shows");
+  notes.push_back("--legend: no segment was styled, so the " + std::to_string(kept.size()) +
+                  " segments drawn are in their label-table colours, the colours the legend shows" + removed);
 }
 
 ImageRGBA legendImage(const std::vector<LegendEntry>& entries, int pixelHeight) {

@@ -24,9 +24,9 @@ struct LegendEntry {
 // " (clipped away)" (not among --probe-labels).
 std::vector<LegendEntry> legendEntries(const Scene& scene, const VolumeData& data);
 // `--legend` on a scene that styles no segment: the legend's colours are the label table's,
-// so the segments present are styled (shown, their table colour) and the image is drawn in
-// them; with more segments than a renderer styles (kMaxSegmentStyles) the scene is left as it
-// is and a note says the colours differ.
+// so the segments present that a clip of segments does not remove are styled (shown, their
+// table colour) and the image is drawn in them; with more of them than a renderer styles
+// (kMaxSegmentStyles) the scene is left as it is and a note says the colours differ.
 void styleSegmentsForLegend(Scene& scene, const VolumeData& data, std::vector<std::string>& notes);
 ImageRGBA legendImage(const std::vector<LegendEntry>& entries, int pixelHeight = 16);
 

@@ -321,20 +321,22 @@ TEST(Illustration, SegmentsTakeTheirLabelTableColourAndTheLegendShowsThem) {
 
 // --legend on a scene that styles no segment (a command line with --cut-labels): before, the
 // image kept the transfer function's colours while the legend showed the label table's, and
-// listed the body that --cut-labels 1 had cut away as if it were drawn.
+// listed the body that --cut-labels 1 had cut away as if it were drawn. Now the segments drawn
+// are styled in their table colours and the cut one is left out.
 TEST(Illustration, TheLegendOfAnUnstyledSceneMatchesTheImage) {
   const fs::path d = test::scratchDir("illustration-legend-unstyled");
   const auto r = runIncise(base("32x32") + "--cut-labels 1 --out " + (d / "a.png").string() + " --save-scene " +
                            (d / "used.json").string() + " --legend " + (d / "legend.png").string());
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("--legend: no segment was styled, so the 6 segments present are drawn in their label-table "
-                          "colours, the colours the legend shows"),
+  EXPECT_NE(r.output.find("--legend: no segment was styled, so the 5 segments drawn are in their label-table "
+                          "colours, the colours the legend shows (1 more are clipped away and not listed)"),
             std::string::npos)
       << r.output;
   const LabelMap lm = loadLabelMap(phantom().labels);
   Scene used = readSceneFile(d / "used.json");
-  ASSERT_EQ(used.segments.size(), 6u);
+  ASSERT_EQ(used.segments.size(), 5u);  // labels 2 .. 6; the body is cut away
   for (const auto& st : used.segments) {
+    EXPECT_NE(st.label, 1);
     ASSERT_TRUE(st.colour.has_value()) << st.label;
     const auto rgb = lm.table.at(st.label).rgb;
     EXPECT_EQ(*st.colour, glm::dvec3(rgb[0], rgb[1], rgb[2]) / 255.0) << st.label;
@@ -342,7 +344,8 @@ TEST(Illustration, TheLegendOfAnUnstyledSceneMatchesTheImage) {
   // Drawn in them: the styled render differs from the transfer function's.
   ASSERT_EQ(runIncise(base("32x32") + "--cut-labels 1 --out " + (d / "tf.png").string()).code, 0);
   EXPECT_GT(rmse(readPng(d / "a.png"), readPng(d / "tf.png")), 0.02);
-  // The cut segment says so; with --probe-labels the others do.
+  // A styled segment that the clip removes says so: cut away, or not among the probed.
+  used.segments.insert(used.segments.begin(), SegmentStyle{1});
   const LoadedScene loaded = loadSceneData(used);
   const auto entries = app::legendEntries(used, loaded.data);
   ASSERT_EQ(entries.size(), 6u);
