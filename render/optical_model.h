@@ -82,4 +82,16 @@ inline double stepAlpha(double tau, double ds) { return -std::expm1(-tau * ds); 
 // Alpha of the surface model's virtual layer.
 inline double surfaceAlpha(double tau, double dxSurface) { return stepAlpha(tau, dxSurface); }
 
+// The surface mark (Fig. 13b, shading.mark_clip_surface): "an additional ambient lighting
+// term makes the clipping object visible as a dark-gray surface" - the whole clip surface,
+// also where the volume there is transparent. A dark-gray surface of this colour and alpha
+// lies under the surface model's lit layer (premultiplied "over": the layer in front of it).
+inline constexpr double kMarkGrey = 0.3, kMarkAlpha = 0.5;
+// The surface model's layer with the mark: premultiplied colour `c` (alpha * lit colour) and
+// `alpha` become the layer over the mark.
+inline void addSurfaceMark(glm::dvec3& c, double& alpha) {
+  c += (1.0 - alpha) * kMarkAlpha * glm::dvec3(kMarkGrey);
+  alpha += (1.0 - alpha) * kMarkAlpha;
+}
+
 }  // namespace incise::optics

@@ -217,10 +217,10 @@ ReferenceRenderer::RayResult ReferenceRenderer::trace(const Scene& scene, const 
       const glm::dvec3 idx = data.grid.toIndex(p);
       auto s = smp.tf(scene.tf, data.sample(idx));
       if (tagged) applySegmentStyle(scene, data, idx, s, smp);  // the layer is classified as the volume is
-      glm::dvec3 c = optics::blinnPhong(sh, s.colour, iv.n0, toEye, forward, 1.0);
-      if (sh.markClipSurface) c += glm::dvec3(0.25) * sh.ambient;
-      const double alpha = optics::surfaceAlpha(s.tau, sh.layerThicknessMm);
-      r.colour += r.transmittance * alpha * c;
+      double alpha = optics::surfaceAlpha(s.tau, sh.layerThicknessMm);
+      glm::dvec3 c = alpha * optics::blinnPhong(sh, s.colour, iv.n0, toEye, forward, 1.0);  // premultiplied
+      if (sh.markClipSurface) optics::addSurfaceMark(c, alpha);
+      r.colour += r.transmittance * c;
       r.transmittance *= 1.0 - alpha;
     }
     bool go = r.transmittance > stopT;

@@ -4,9 +4,15 @@
 // for voxel clipping), composited in depth order before the interval's volume steps.
 #include "common/optical_model.glsl"
 vec3 clipSurfaceShade(vec3 p, vec3 colour, vec3 toEye, bool skin, vec3 clipNormal, vec3 volumeLit) { return volumeLit; }
+// With the surface mark (Fig. 13b, optics::addSurfaceMark) a dark-gray surface lies under the
+// layer: the whole clip surface shows, also where the volume there is transparent.
 vec4 clipSurfaceLayer(vec3 tex, vec3 d, vec3 n) {
   const vec4 s = classify(tex);
-  const vec3 c = blinnPhong(s.rgb, n, -d, 1.0) + clipSurfaceMark();
   const float alpha = surfaceAlpha(s.a, shading.layer.x);
-  return vec4(alpha * c, alpha);
+  vec4 layer = vec4(alpha * blinnPhong(s.rgb, n, -d, 1.0), alpha);
+  if (shading.layer.w != 0.0) {
+    const float markAlpha = 0.5, markGrey = 0.3;  // optics::kMarkAlpha, kMarkGrey
+    layer += (1.0 - alpha) * markAlpha * vec4(vec3(markGrey), 1.0);
+  }
+  return layer;
 }
