@@ -27,6 +27,7 @@ add_library(incise_render_gl
   common/feature_key.cpp
   common/gl_binding.cpp
   common/volume_textures.cpp
+  common/bricks.cpp
   common/shading_block.cpp
   common/gpu_mesh.cpp
   common/depth_layers.cpp

@@ -240,6 +240,23 @@ void refuseUnsupported(const Scene& scene, FeatureRenderer renderer) {
   if (const auto r = featureRefusal(scene, renderer)) throw std::invalid_argument(r->message);
 }
 
+std::optional<std::string> textureLimitRefusal(const Scene& scene, FeatureRenderer renderer, glm::ivec3 dims,
+                                               int limit) {
+  if (dims.x <= limit && dims.y <= limit && dims.z <= limit) return std::nullopt;
+  const std::string size = "volume: " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
+                           std::to_string(dims.z) + " voxels exceed the GL 3D texture limit of " +
+                           std::to_string(limit) + " per axis (GL_MAX_3D_TEXTURE_SIZE)";
+  if (renderer == FeatureRenderer::Slice)
+    return size + "; the slice renderer draws the volume as one 3D texture (render.renderer: ray draws it in bricks)";
+  if (!scene.segments.empty() && scene.smoothSegmentBoundaries)
+    return size +
+           "; the ray caster draws it in bricks, but not with smooth_segment_boundaries (their distance "
+           "textures are one texture each): turn smooth_segment_boundaries off";
+  if (scene.clip.enabled() && (scene.clip.fadeWidthMm > 0.0 || scene.clip.exploded()))
+    return size + "; the ray caster draws it in bricks, but not with clip.fade_width_mm or clip.explode_offset_mm";
+  return std::nullopt;
+}
+
 std::vector<std::string> featureWarnings(const Scene& scene, FeatureRenderer renderer) {
   std::vector<std::string> w;
   for (const auto& rule : featureRules())

@@ -65,6 +65,14 @@ void refuseUnsupported(const Scene& scene, FeatureRenderer renderer);
 // The warnings of the Warning rules that apply.
 std::vector<std::string> featureWarnings(const Scene& scene, FeatureRenderer renderer);
 
+// Volumes with a dimension beyond the driver's 3D texture limit (GL_MAX_3D_TEXTURE_SIZE,
+// issue 13): the ray caster draws them in bricks (render/common/bricks.h), except smooth
+// segment boundaries (their distance textures are not bricked) and fading / exploded views
+// (their own march); the slice renderer draws the volume as one 3D texture and refuses them.
+// The message names the volume's size, the limit and the field; nullopt where it is drawn.
+std::optional<std::string> textureLimitRefusal(const Scene& scene, FeatureRenderer renderer, glm::ivec3 dims,
+                                               int limit);
+
 // docs/feature-matrix.md's generated section: the features and every rule with its reason.
 std::string featureMatrixMarkdown();
 

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 #include <thread>
 
+#include "render/feature_matrix.h"
 #include "render/gl/gl_util.h"
 
 namespace incise {
@@ -34,25 +36,35 @@ void parallelSlices(int n, Body body) {
   other.join();
 }
 
-// A new 3D texture of `internalFormat`, filled slab by slab: fill(z0, nz, T* out) writes
-// `components` values per voxel of slices z0 .. z0+nz-1. No full-size staging copy.
-template <typename T, typename Fill>
-gl::Texture uploadSlabs(glm::ivec3 d, GLenum internalFormat, GLenum format, GLenum type, int components, GLint filter,
-                        const std::string& what, Fill fill) {
+// A new 3D texture of `internalFormat` holding the voxels [origin, origin + size) of a volume
+// of `dims`, filled slab by slab: texel(i, j, k, T* out) writes `components` values for voxel
+// (i, j, k) of the volume. No full-size staging copy.
+template <typename T, typename Texel>
+gl::Texture uploadBox(glm::ivec3 origin, glm::ivec3 size, GLenum internalFormat, GLenum format, GLenum type,
+                      int components, GLint filter, const std::string& what, bool parallel, Texel texel) {
   const auto& g = gl::fn();
   gl::Texture tex = gl::Texture::create();
   g.glBindTexture(GL_TEXTURE_3D, tex.id());
-  g.glTexImage3D(GL_TEXTURE_3D, 0, GLint(internalFormat), d.x, d.y, d.z, 0, format, type, nullptr);
+  g.glTexImage3D(GL_TEXTURE_3D, 0, GLint(internalFormat), size.x, size.y, size.z, 0, format, type, nullptr);
   gl::checkGlError(what);
   g.glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  const size_t slice = size_t(d.x) * size_t(d.y) * size_t(components);
+  const size_t slice = size_t(size.x) * size_t(size.y) * size_t(components);
   const int slab = int(std::max<size_t>(1, (size_t(32) << 20) / (slice * sizeof(T))));
   std::vector<T> buf;
-  for (int z0 = 0; z0 < d.z; z0 += slab) {
-    const int nz = std::min(slab, d.z - z0);
+  for (int z0 = 0; z0 < size.z; z0 += slab) {
+    const int nz = std::min(slab, size.z - z0);
     buf.resize(slice * size_t(nz));
-    fill(z0, nz, buf.data());
-    g.glTexSubImage3D(GL_TEXTURE_3D, 0, 0, 0, z0, d.x, d.y, nz, format, type, buf.data());
+    auto fillSlice = [&](int kk) {
+      T* out = buf.data() + size_t(kk) * slice;
+      const int k = origin.z + z0 + kk;
+      for (int j = 0; j < size.y; ++j)
+        for (int i = 0; i < size.x; ++i, out += components) texel(origin.x + i, origin.y + j, k, out);
+    };
+    if (parallel)
+      parallelSlices(nz, fillSlice);
+    else
+      for (int kk = 0; kk < nz; ++kk) fillSlice(kk);
+    g.glTexSubImage3D(GL_TEXTURE_3D, 0, 0, 0, z0, size.x, size.y, nz, format, type, buf.data());
   }
   g.glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   linearClampParams(filter);
@@ -74,64 +86,100 @@ bool integerRange(const std::vector<float>& v, double& lo, double& hi) {
   return !v.empty();
 }
 
+std::string brickSuffix(const BrickLayout& l, size_t b) {
+  if (!l.bricked()) return "";
+  const Brick& k = l.bricks[b];
+  return ", brick " + std::to_string(b + 1) + " of " + std::to_string(l.bricks.size()) + " (" +
+         std::to_string(k.size.x) + "x" + std::to_string(k.size.y) + "x" + std::to_string(k.size.z) + ")";
+}
+
 }  // namespace
 
-void VolumeTextures::update(const VolumeData& data, const TransferFunction& tf, bool needLabels, bool compact) {
+int VolumeTextures::maxTextureSize() const {
+  if (maxTextureSizeOverride_ > 0) return maxTextureSizeOverride_;
+  return driverMaxTextureSize();
+}
+
+int VolumeTextures::driverMaxTextureSize() const {
+  if (driverMaxTextureSize_ == 0) {
+    GLint n = 0;
+    gl::fn().glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &n);
+    driverMaxTextureSize_ = n > 0 ? int(n) : 256;  // 256: the least GL 4.5 guarantees
+  }
+  return driverMaxTextureSize_;
+}
+
+void VolumeTextures::update(const VolumeData& data, const TransferFunction& tf, bool needLabels, bool compact,
+                            bool bricks) {
   const auto start = Clock::now();
   const auto& g = gl::fn();
   bool uploaded = false;
   const glm::ivec3 d = data.grid.dims;
-  if (!volume_ || volumeData_ != data.values.data() || dims_ != d || compact_ != compact) {
-    volume_.reset();
-    gradients_.reset();
+  const int limit = maxTextureSize();
+  if (!bricks) {
+    if (const auto refusal = textureLimitRefusal(Scene{}, FeatureRenderer::Slice, d, limit))
+      throw std::invalid_argument(*refusal);
+  }
+  BrickLayout layout = BrickLayout::make(d, limit);
+  if (volume_.empty() || volumeData_ != data.values.data() || dims_ != d || compact_ != compact ||
+      layout.core != layout_.core || layout.count != layout_.count) {
+    volume_.clear();
+    gradients_.clear();
+    labels_.clear();
+    layout_ = std::move(layout);
     double lo = 0.0, hi = 0.0;
     const bool integers = compact && integerRange(data.values, lo, hi);
     const float* src = data.values.data();
-    const size_t slice = size_t(d.x) * size_t(d.y);
-    if (integers && lo >= 0.0 && hi <= 255.0) {
-      // uint8 data in R16 (v * 257 / 65535 = v / 255): llvmpipe filters 8-bit formats with
-      // 8-bit weights (RMSE 4e-3 against the reference on the engine), 16-bit ones in float.
-      volume_ = uploadSlabs<uint16_t>(d, GL_R16, GL_RED, GL_UNSIGNED_SHORT, 1, GL_LINEAR,
-                                      "uploading the volume (R16 3D)", [&](int z0, int nz, uint16_t* out) {
-                                        const float* in = src + size_t(z0) * slice;
-                                        for (size_t i = 0; i < size_t(nz) * slice; ++i)
-                                          out[i] = uint16_t(in[i] * 257.0f);
-                                      });
-      valueScale_ = 255.0;
-      volumeFormat_ = "R16 (8-bit data)";
-    } else if (integers && lo >= -32767.0 && hi <= 32767.0) {
-      volume_ = uploadSlabs<int16_t>(d, GL_R16_SNORM, GL_RED, GL_SHORT, 1, GL_LINEAR,
-                                     "uploading the volume (R16_SNORM 3D)", [&](int z0, int nz, int16_t* out) {
-                                       const float* in = src + size_t(z0) * slice;
-                                       for (size_t i = 0; i < size_t(nz) * slice; ++i) out[i] = int16_t(in[i]);
-                                     });
-      valueScale_ = 32767.0;
-      volumeFormat_ = "R16_SNORM";
-    } else if (integers && lo >= 0.0 && hi <= 65535.0) {
-      volume_ = uploadSlabs<uint16_t>(d, GL_R16, GL_RED, GL_UNSIGNED_SHORT, 1, GL_LINEAR,
-                                      "uploading the volume (R16 3D)", [&](int z0, int nz, uint16_t* out) {
-                                        const float* in = src + size_t(z0) * slice;
-                                        for (size_t i = 0; i < size_t(nz) * slice; ++i) out[i] = uint16_t(in[i]);
-                                      });
-      valueScale_ = 65535.0;
-      volumeFormat_ = "R16";
-    } else {
-      volume_ = gl::Texture::create();
-      g.glBindTexture(GL_TEXTURE_3D, volume_.id());
-      g.glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-      g.glTexImage3D(GL_TEXTURE_3D, 0, GL_R32F, d.x, d.y, d.z, 0, GL_RED, GL_FLOAT, data.values.data());
-      linearClampParams(GL_LINEAR);
-      gl::checkGlError("uploading the volume (R32F 3D)");
-      valueScale_ = 1.0;
-      volumeFormat_ = "R32F";
+    auto at = [&](int i, int j, int k) { return src[data.grid.linearIndex(i, j, k)]; };
+    for (size_t b = 0; b < layout_.bricks.size(); ++b) {
+      const Brick& br = layout_.bricks[b];
+      const std::string suffix = brickSuffix(layout_, b);
+      if (integers && lo >= 0.0 && hi <= 255.0) {
+        // uint8 data in R16 (v * 257 / 65535 = v / 255): llvmpipe filters 8-bit formats with
+        // 8-bit weights (RMSE 4e-3 against the reference on the engine), 16-bit ones in float.
+        volume_.push_back(
+            uploadBox<uint16_t>(br.origin, br.size, GL_R16, GL_RED, GL_UNSIGNED_SHORT, 1, GL_LINEAR,
+                                "uploading the volume (R16 3D" + suffix + ")", true,
+                                [&](int i, int j, int k, uint16_t* out) { *out = uint16_t(at(i, j, k) * 257.0f); }));
+        valueScale_ = 255.0;
+        volumeFormat_ = "R16 (8-bit data)";
+      } else if (integers && lo >= -32767.0 && hi <= 32767.0) {
+        volume_.push_back(uploadBox<int16_t>(br.origin, br.size, GL_R16_SNORM, GL_RED, GL_SHORT, 1, GL_LINEAR,
+                                             "uploading the volume (R16_SNORM 3D" + suffix + ")", true,
+                                             [&](int i, int j, int k, int16_t* out) { *out = int16_t(at(i, j, k)); }));
+        valueScale_ = 32767.0;
+        volumeFormat_ = "R16_SNORM";
+      } else if (integers && lo >= 0.0 && hi <= 65535.0) {
+        volume_.push_back(
+            uploadBox<uint16_t>(br.origin, br.size, GL_R16, GL_RED, GL_UNSIGNED_SHORT, 1, GL_LINEAR,
+                                "uploading the volume (R16 3D" + suffix + ")", true,
+                                [&](int i, int j, int k, uint16_t* out) { *out = uint16_t(at(i, j, k)); }));
+        valueScale_ = 65535.0;
+        volumeFormat_ = "R16";
+      } else if (!layout_.bricked()) {
+        gl::Texture t = gl::Texture::create();
+        g.glBindTexture(GL_TEXTURE_3D, t.id());
+        g.glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+        g.glTexImage3D(GL_TEXTURE_3D, 0, GL_R32F, d.x, d.y, d.z, 0, GL_RED, GL_FLOAT, data.values.data());
+        linearClampParams(GL_LINEAR);
+        gl::checkGlError("uploading the volume (R32F 3D)");
+        volume_.push_back(std::move(t));
+        valueScale_ = 1.0;
+        volumeFormat_ = "R32F";
+      } else {
+        volume_.push_back(uploadBox<float>(br.origin, br.size, GL_R32F, GL_RED, GL_FLOAT, 1, GL_LINEAR,
+                                           "uploading the volume (R32F 3D" + suffix + ")", true,
+                                           [&](int i, int j, int k, float* out) { *out = at(i, j, k); }));
+        valueScale_ = 1.0;
+        volumeFormat_ = "R32F";
+      }
     }
     valueOffset_ = 0.0;
-    volumeBytes_ = data.grid.voxelCount() * (volumeFormat_ == "R32F" ? 4 : 2);
+    volumeBytes_ = layout_.voxels() * (volumeFormat_ == "R32F" ? 4 : 2);
     labelBytes_ = gradientBytes_ = 0;
     volumeData_ = data.values.data();
     dims_ = d;
     compact_ = compact;
-    labels_.reset();
     labelData_ = nullptr;
     gradientData_ = nullptr;
     uploaded = true;
@@ -156,29 +204,36 @@ void VolumeTextures::update(const VolumeData& data, const TransferFunction& tf, 
       lo = *mn;
       hi = *mx;
     }
-    const size_t slice = size_t(d.x) * size_t(d.y);
-    if (compact && lo >= -128 && hi <= 127) {
-      labels_ = uploadSlabs<int8_t>(d, GL_R8I, GL_RED_INTEGER, GL_BYTE, 1, GL_NEAREST,
-                                    "uploading the label map (R8I 3D)", [&](int z0, int nz, int8_t* out) {
-                                      for (size_t i = 0; i < size_t(nz) * slice; ++i)
-                                        out[i] = int8_t(lab[size_t(z0) * slice + i]);
-                                    });
-      labelBytes_ = data.grid.voxelCount();
-    } else if (compact && lo >= -32768 && hi <= 32767) {
-      labels_ = uploadSlabs<int16_t>(d, GL_R16I, GL_RED_INTEGER, GL_SHORT, 1, GL_NEAREST,
-                                     "uploading the label map (R16I 3D)", [&](int z0, int nz, int16_t* out) {
-                                       for (size_t i = 0; i < size_t(nz) * slice; ++i)
-                                         out[i] = int16_t(lab[size_t(z0) * slice + i]);
-                                     });
-      labelBytes_ = data.grid.voxelCount() * 2;
-    } else {
-      labels_ = gl::Texture::create();
-      g.glBindTexture(GL_TEXTURE_3D, labels_.id());
-      g.glTexImage3D(GL_TEXTURE_3D, 0, GL_R32I, d.x, d.y, d.z, 0, GL_RED_INTEGER, GL_INT, lab.data());
-      linearClampParams(GL_NEAREST);
-      gl::checkGlError("uploading the label map (R32I 3D)");
-      labelBytes_ = data.grid.voxelCount() * 4;
+    auto at = [&](int i, int j, int k) { return lab[data.grid.linearIndex(i, j, k)]; };
+    labels_.clear();
+    int bytesPerLabel = 4;
+    for (size_t b = 0; b < layout_.bricks.size(); ++b) {
+      const Brick& br = layout_.bricks[b];
+      const std::string suffix = brickSuffix(layout_, b);
+      if (compact && lo >= -128 && hi <= 127) {
+        labels_.push_back(uploadBox<int8_t>(br.origin, br.size, GL_R8I, GL_RED_INTEGER, GL_BYTE, 1, GL_NEAREST,
+                                            "uploading the label map (R8I 3D" + suffix + ")", true,
+                                            [&](int i, int j, int k, int8_t* out) { *out = int8_t(at(i, j, k)); }));
+        bytesPerLabel = 1;
+      } else if (compact && lo >= -32768 && hi <= 32767) {
+        labels_.push_back(uploadBox<int16_t>(br.origin, br.size, GL_R16I, GL_RED_INTEGER, GL_SHORT, 1, GL_NEAREST,
+                                             "uploading the label map (R16I 3D" + suffix + ")", true,
+                                             [&](int i, int j, int k, int16_t* out) { *out = int16_t(at(i, j, k)); }));
+        bytesPerLabel = 2;
+      } else if (!layout_.bricked()) {
+        gl::Texture t = gl::Texture::create();
+        g.glBindTexture(GL_TEXTURE_3D, t.id());
+        g.glTexImage3D(GL_TEXTURE_3D, 0, GL_R32I, d.x, d.y, d.z, 0, GL_RED_INTEGER, GL_INT, lab.data());
+        linearClampParams(GL_NEAREST);
+        gl::checkGlError("uploading the label map (R32I 3D)");
+        labels_.push_back(std::move(t));
+      } else {
+        labels_.push_back(uploadBox<int32_t>(br.origin, br.size, GL_R32I, GL_RED_INTEGER, GL_INT, 1, GL_NEAREST,
+                                             "uploading the label map (R32I 3D" + suffix + ")", true,
+                                             [&](int i, int j, int k, int32_t* out) { *out = at(i, j, k); }));
+      }
     }
+    labelBytes_ = layout_.voxels() * size_t(bytesPerLabel);
     labelData_ = lab.data();
     uploaded = true;
   }
@@ -186,30 +241,26 @@ void VolumeTextures::update(const VolumeData& data, const TransferFunction& tf, 
 }
 
 void VolumeTextures::updateGradients(const VolumeData& data) {
-  if (gradients_ && gradientData_ == data.values.data()) return;
+  if (!gradients_.empty() && gradientData_ == data.values.data()) return;
   const auto start = Clock::now();
-  const glm::ivec3 d = data.grid.dims;
   const GLenum format = compact_ ? GL_RGBA16F : GL_RGBA32F;
-  gradients_.reset();
-  gradients_ = uploadSlabs<float>(
-      d, format, GL_RGBA, GL_FLOAT, 4, GL_LINEAR,
-      compact_ ? "uploading the gradient texture (RGBA16F 3D)" : "uploading the gradient texture (RGBA32F 3D)",
-      [&](int z0, int nz, float* out) {
-        parallelSlices(nz, [&](int kk) {
-          const int k = z0 + kk;
-          float* px = out + size_t(kk) * size_t(d.x) * size_t(d.y) * 4;
-          for (int j = 0; j < d.y; ++j)
-            for (int i = 0; i < d.x; ++i, px += 4) {
-              const glm::dvec3 gw = data.gradient(glm::dvec3(i, j, k));
-              px[0] = float(gw.x);
-              px[1] = float(gw.y);
-              px[2] = float(gw.z);
-              px[3] = 0.0f;
-            }
-        });
-      });
+  const std::string what =
+      compact_ ? "uploading the gradient texture (RGBA16F 3D" : "uploading the gradient texture (RGBA32F 3D";
+  gradients_.clear();
+  for (size_t b = 0; b < layout_.bricks.size(); ++b) {
+    const Brick& br = layout_.bricks[b];
+    gradients_.push_back(uploadBox<float>(br.origin, br.size, format, GL_RGBA, GL_FLOAT, 4, GL_LINEAR,
+                                          what + brickSuffix(layout_, b) + ")", true,
+                                          [&](int i, int j, int k, float* px) {
+                                            const glm::dvec3 gw = data.gradient(glm::dvec3(i, j, k));
+                                            px[0] = float(gw.x);
+                                            px[1] = float(gw.y);
+                                            px[2] = float(gw.z);
+                                            px[3] = 0.0f;
+                                          }));
+  }
   gradientData_ = data.values.data();
-  gradientBytes_ = data.grid.voxelCount() * (compact_ ? 8 : 16);
+  gradientBytes_ = layout_.voxels() * (compact_ ? 8 : 16);
   uploadMs_ = msSince(start);
 }
 
@@ -292,6 +343,12 @@ void VolumeTextures::updateOccupancy(const VolumeData& data, const std::vector<c
     key.push_back(float(tf->window));
   }
   if (occupancy_ && key == occupancyTables_) return;
+  const int limit = driverMaxTextureSize();
+  if (nb.x > limit || nb.y > limit || nb.z > limit) {  // beyond 8 times the limit: no skipping
+    occupancy_.reset();
+    occupancyBytes_ = 0;
+    return;
+  }
   std::vector<uint8_t> occ(brickMin_.size(), 0);
   const int n = kTransferTableSize;
   for (size_t b = 0; b < occ.size(); ++b) {

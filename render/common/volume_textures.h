@@ -19,10 +19,21 @@
 // occupancy() is an R8 3D texture, one texel a brick, 1 where some transfer function of
 // the frame gives a non-zero extinction anywhere in the brick's value range (one table
 // entry of margin each side), rebuilt when those tables change.
+//
+// Bricks (issue 13, render/common/bricks.h): a volume with a dimension beyond the 3D texture
+// limit (GL_MAX_3D_TEXTURE_SIZE, or setMaxTextureSize for tests) is uploaded as bricks that
+// each fit, with kBrickMargin voxels of overlap, where the caller allows it (the ray caster);
+// the volume, the labels and the precomputed gradients follow the same layout, each brick
+// texture holding exactly the values the one texture would hold there. The occupancy grid
+// stays one texture (a texel per kBrickSize^3 voxels: it fits while the volume fits 8 times
+// the limit; beyond that updateOccupancy makes none and the ray caster does not skip).
+// Without bricks allowed (the slice renderer) update() refuses such a volume with the
+// message of textureLimitRefusal (render/feature_matrix.h).
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "render/common/bricks.h"
 #include "render/gl/handles.h"
 #include "render/transfer_function.h"
 #include "render/volume_data.h"
@@ -34,17 +45,32 @@ inline constexpr int kBrickSize = 8;
 
 class VolumeTextures {
  public:
-  // `compact`: native-type textures where the data allows (see above).
-  void update(const VolumeData& data, const TransferFunction& tf, bool needLabels, bool compact = false);
+  // `compact`: native-type textures where the data allows (see above). `bricks`: the caller
+  // draws bricks (bricks()), else a volume beyond the limit throws std::invalid_argument with
+  // the slice renderer's message (textureLimitRefusal).
+  void update(const VolumeData& data, const TransferFunction& tf, bool needLabels, bool compact = false,
+              bool bricks = false);
+  // The 3D texture limit per axis: GL_MAX_3D_TEXTURE_SIZE, or `n` (> 0; 0: the driver's again)
+  // to force bricks in tests. The next update re-uploads when the layout changes.
+  void setMaxTextureSize(int n) { maxTextureSizeOverride_ = n; }
+  int maxTextureSize() const;
+  int driverMaxTextureSize() const;  // GL_MAX_3D_TEXTURE_SIZE
+  // The layout of the volume's textures: one brick when it fits.
+  const BrickLayout& bricks() const { return layout_; }
+  // Brick b's textures (b < bricks().bricks.size()); with one brick, volume(), labels(), gradients().
+  GLuint brickVolume(size_t b) const { return b < volume_.size() ? volume_[b].id() : 0; }
+  GLuint brickLabels(size_t b) const { return b < labels_.size() ? labels_[b].id() : 0; }
+  GLuint brickGradients(size_t b) const { return b < gradients_.size() ? gradients_[b].id() : 0; }
   // The data gradient (world, value per mm, VolumeData::gradient) at every voxel centre as
   // an RGBA32F (compact: RGBA16F) 3D texture (GL_LINEAR, clamp to edge), computed once per volume.
   void updateGradients(const VolumeData& data);
   // The occupancy of the bricks for these transfer functions (the scene's and its segments').
   void updateOccupancy(const VolumeData& data, const std::vector<const TransferFunction*>& tfs);
-  GLuint gradients() const { return gradients_.id(); }
-  GLuint volume() const { return volume_.id(); }
+  // The one texture of each (0 when the volume is bricked: brickVolume() and so on).
+  GLuint gradients() const { return layout_.bricked() ? 0 : brickGradients(0); }
+  GLuint volume() const { return layout_.bricked() ? 0 : brickVolume(0); }
   GLuint transfer() const { return transfer_.id(); }
-  GLuint labels() const { return labels_.id(); }
+  GLuint labels() const { return layout_.bricked() ? 0 : brickLabels(0); }
   GLuint occupancy() const { return occupancy_.id(); }
   glm::ivec3 brickDims() const { return brickDims_; }
   // physical value = texel value * valueScale() + valueOffset()
@@ -52,11 +78,16 @@ class VolumeTextures {
   double valueOffset() const { return valueOffset_; }
   const std::string& volumeFormat() const { return volumeFormat_; }  // "R32F", "R16_SNORM", ...
   double uploadMs() const { return uploadMs_; }                      // time of the last update that uploaded
-  // GPU bytes of the 3D textures held (volume, labels, gradients, occupancy).
+  // GPU bytes of the 3D textures held (volume, labels, gradients, occupancy), every brick
+  // with its margins.
   uint64_t bytes() const { return volumeBytes_ + labelBytes_ + gradientBytes_ + occupancyBytes_; }
 
  private:
-  gl::Texture volume_, transfer_, labels_, gradients_, occupancy_;
+  std::vector<gl::Texture> volume_, labels_, gradients_;  // one per brick
+  gl::Texture transfer_, occupancy_;
+  BrickLayout layout_;
+  int maxTextureSizeOverride_ = 0;
+  mutable int driverMaxTextureSize_ = 0;
   const float* gradientData_ = nullptr;
   const float* volumeData_ = nullptr;
   const void* labelData_ = nullptr;

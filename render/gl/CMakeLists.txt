@@ -27,6 +27,7 @@ set(INCISE_SHADER_FILES
   # ray/: the ray caster: raycast.frag and its techniques' snippets
   ${INCISE_SHADER_DIR}/ray/raycast.frag
   ${INCISE_SHADER_DIR}/ray/ray_params.glsl
+  ${INCISE_SHADER_DIR}/ray/bricks.glsl
   ${INCISE_SHADER_DIR}/ray/classify_tf.glsl
   ${INCISE_SHADER_DIR}/ray/classify_tagged.glsl
   ${INCISE_SHADER_DIR}/ray/clip_none.glsl

@@ -9,6 +9,7 @@
 #include <optional>
 #include <set>
 #include <stdexcept>
+#include <tuple>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -47,17 +48,23 @@ void put3(float* dst, const glm::dvec3& v, double w = 0.0) {
 }
 
 // `fast`: the fast paths (RayRenderer::setFastPaths): INCISE_FAST_PATHS for the snippets
-// that have one, and the packed value + gradient texture for precomputed gradients.
-gl::ProgramDesc programDesc(VariantKey key, bool fast) {
+// that have one, and the packed value + gradient texture for precomputed gradients (not with
+// `bricked`: INCISE_BRICKS, one draw per brick of a volume beyond the 3D texture limit,
+// shaders/ray/bricks.glsl, whose gradients are the bricked gradient texture).
+gl::ProgramDesc programDesc(VariantKey key, bool fast, bool bricked = false) {
   gl::ProgramDesc d;
   d.vertex = "common/fullscreen.vert";
   d.fragment = "ray/raycast.frag";
   d.defines = variantDefines(key);
   d.hooks = ray::hooksFor(key);
   d.label = key.name();
+  if (bricked) {
+    d.defines += "#define INCISE_BRICKS 1\n";
+    d.label += " (bricks)";
+  }
   if (fast) {
     d.defines += "#define INCISE_FAST_PATHS 1\n";
-    if (key.has(Feature::GradientTexture)) d.hooks["gradient"] = "ray/gradient_packed.glsl";
+    if (key.has(Feature::GradientTexture) && !bricked) d.hooks["gradient"] = "ray/gradient_packed.glsl";
     if (key.has(Feature::Shading)) d.hooks["shade"] = "ray/shade_phong.glsl";
   } else {
     d.label += " (no fast paths)";
@@ -66,7 +73,8 @@ gl::ProgramDesc programDesc(VariantKey key, bool fast) {
 }
 
 // Throws std::invalid_argument for what the GL ray caster cannot render faithfully.
-void checkSupported(const Scene& scene, const VolumeData& data, const ClipResources& clip) {
+// `textureLimit`: the 3D texture limit per axis (VolumeTextures::maxTextureSize).
+void checkSupported(const Scene& scene, const VolumeData& data, const ClipResources& clip, int textureLimit) {
   const auto& r = scene.render;
   if (r.width <= 0 || r.height <= 0)
     throw std::invalid_argument("render.width/height: expected > 0, got " + std::to_string(r.width) + "x" +
@@ -82,6 +90,18 @@ void checkSupported(const Scene& scene, const VolumeData& data, const ClipResour
     if (!t->clips && t->check) t->check(scene, clip);
   // The combinations the ray caster does not draw: one table (render/feature_matrix.h).
   refuseUnsupported(scene, FeatureRenderer::Ray);
+  if (const auto refusal = textureLimitRefusal(scene, FeatureRenderer::Ray, data.grid.dims, textureLimit))
+    throw std::invalid_argument(*refusal);
+  // The clip volume stays one texture (on its own grid, usually coarser than the volume's).
+  if (scene.clip.enabled() && clip.gl.volume) {
+    const glm::ivec3 c = clip.gl.volume->grid.dims;
+    if (c.x > textureLimit || c.y > textureLimit || c.z > textureLimit)
+      throw std::invalid_argument("clip volume: " + std::to_string(c.x) + "x" + std::to_string(c.y) + "x" +
+                                  std::to_string(c.z) + " voxels exceed the GL 3D texture limit of " +
+                                  std::to_string(textureLimit) +
+                                  " per axis (GL_MAX_3D_TEXTURE_SIZE); the clip volume is one texture: give the "
+                                  "clip objects a coarser clip grid (clip.objects[].sdf_spacing_mm)");
+  }
   if (!scene.clip.enabled()) return;
   for (const ray::RayTechnique* tech : active)
     if (tech->clips && tech->check) tech->check(scene, clip);
@@ -127,7 +147,7 @@ constexpr size_t kNativeTexturesFromVoxels = size_t(1) << 26;
 constexpr int kUploadUnit = 15;  // above every unit of shaders/common/units.glsl
 
 struct RayRenderer::Impl {
-  using ProgramKey = std::pair<VariantKey, bool>;  // the variant, the fast paths
+  using ProgramKey = std::tuple<VariantKey, bool, bool>;  // the variant, the fast paths, bricks
   std::map<ProgramKey, gl::Program> programs;
   std::set<ProgramKey> warmed;  // programs drawn once (driver compile done)
   gl::VertexArray emptyVao = gl::VertexArray::create();
@@ -138,7 +158,16 @@ struct RayRenderer::Impl {
   std::map<const ray::RayTechnique*, std::unique_ptr<ray::RayPart>> parts;  // made on first use
   bool skipEmpty = true;
   bool fastPaths = true;
-  int compact = -1;  // -1: automatic (large volumes only), 0 off, 1 on
+  int compact = -1;        // -1: automatic (large volumes only), 0 off, 1 on
+  gl::Texture brickAccum;  // bricks: colour and transmittance between the draws (RGBA32F)
+  int brickAccumW = 0, brickAccumH = 0;
+
+  // Whether `data` is drawn in bricks (a dimension beyond the 3D texture limit).
+  bool bricked(const VolumeData& data) const {
+    const int limit = textures.maxTextureSize();
+    const glm::ivec3 d = data.grid.dims;
+    return d.x > limit || d.y > limit || d.z > limit;
+  }
 
   // The frame being drawn (beginFrame .. endFrame).
   struct Pending {
@@ -160,10 +189,10 @@ struct RayRenderer::Impl {
     return slot.get();
   }
 
-  const gl::Program& program(VariantKey key) {
-    const ProgramKey pk{key, fastPaths};
+  const gl::Program& program(VariantKey key, bool bricks) {
+    const ProgramKey pk{key, fastPaths, bricks};
     auto it = programs.find(pk);
-    if (it == programs.end()) it = programs.emplace(pk, gl::Program::build(programDesc(key, fastPaths))).first;
+    if (it == programs.end()) it = programs.emplace(pk, gl::Program::build(programDesc(key, fastPaths, bricks))).first;
     return it->second;
   }
 
@@ -171,7 +200,7 @@ struct RayRenderer::Impl {
   // the active parts of `key`.
   std::vector<ray::RayPart*> setUp(const Scene& scene, const VolumeData& data, VariantKey key) {
     textures.update(data, scene.tf, key.has(Feature::Tagging),
-                    compact == 1 || (compact < 0 && data.grid.voxelCount() >= kNativeTexturesFromVoxels));
+                    compact == 1 || (compact < 0 && data.grid.voxelCount() >= kNativeTexturesFromVoxels), true);
     if (skipEmpty) {
       // Empty-space skipping for every transfer function the frame classifies with.
       std::vector<const TransferFunction*> tfs = {&scene.tf};
@@ -208,9 +237,66 @@ struct RayRenderer::Impl {
     gl::ScopedEnable scissorTest(GL_SCISSOR_TEST, true);
     g.glScissor(scissor[0], scissor[1], scissor[2], scissor[3]);
     g.glBindVertexArray(emptyVao.id());
-    g.glDrawArrays(GL_TRIANGLES, 0, 3);
+    if (textures.bricks().bricked())
+      drawBricks(prog, frame);
+    else
+      g.glDrawArrays(GL_TRIANGLES, 0, 3);
     g.glBindVertexArray(0);
     g.glUseProgram(0);
+  }
+
+  // The bricks front to back (BrickLayout::visibilityOrder), one full-target draw each with
+  // the brick's textures where the one texture would be (shaders/ray/bricks.glsl); colour and
+  // transmittance carry between the draws in brickAccum.
+  void drawBricks(const gl::Program& prog, const ray::Frame& frame) {
+    const auto& g = gl::fn();
+    const BrickLayout& layout = textures.bricks();
+    if (!brickAccum || brickAccumW != target.width || brickAccumH != target.height) {
+      brickAccum = gl::Texture::create();
+      g.glBindTexture(GL_TEXTURE_2D, brickAccum.id());
+      g.glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, target.width, target.height);
+      g.glBindTexture(GL_TEXTURE_2D, 0);
+      brickAccumW = target.width;
+      brickAccumH = target.height;
+    }
+    g.glBindImageTexture(IMAGE_BRICK_ACCUM, brickAccum.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_RGBA32F);
+    const Grid& grid = frame.data.grid;
+    const glm::dvec3 dims(grid.dims);
+    const Camera::Frame cam = frame.scene.camera.frame();
+    const glm::dmat4 w2i = grid.worldToIndex();
+    const glm::dvec3 eyeCell = glm::dvec3(w2i * glm::dvec4(cam.eye, 1.0)) + 0.5;
+    const glm::dvec3 dirCell = glm::dmat3(w2i) * cam.forward;
+    const std::vector<int> order =
+        layout.visibilityOrder(eyeCell, dirCell, frame.scene.camera.projection == Projection::Orthographic);
+    g.glUniform3i(prog.uniform("uBrickCount"), layout.count.x, layout.count.y, layout.count.z);
+    g.glUniform3f(prog.uniform("uBrickCells"), float(dims.x / layout.core.x), float(dims.y / layout.core.y),
+                  float(dims.z / layout.core.z));
+    const bool labels = frame.key.has(Feature::Tagging), gradients = frame.key.has(Feature::GradientTexture);
+    for (size_t n = 0; n < order.size(); ++n) {
+      const size_t b = size_t(order[n]);
+      const Brick& br = layout.bricks[b];
+      bindTexture(unit::Volume, GL_TEXTURE_3D, textures.brickVolume(b));
+      if (labels) bindTexture(unit::Labels, GL_TEXTURE_3D, textures.brickLabels(b));
+      if (gradients) bindTexture(unit::Gradient, GL_TEXTURE_3D, textures.brickGradients(b));
+      const glm::dvec3 size(br.size), origin(br.origin);
+      glm::dvec3 lo = glm::dvec3(br.coreLo) / dims, hi = glm::dvec3(br.coreHi) / dims;
+      for (int k = 0; k < 3; ++k) {  // the outer faces are open: a sample rounded past them is still owned
+        if (br.index[k] == 0) lo[k] = -1.0e30;
+        if (br.index[k] == layout.count[k] - 1) hi[k] = 1.0e30;
+      }
+      g.glUniform1i(prog.uniform("uBrickFirst"), n == 0 ? 1 : 0);
+      g.glUniform3i(prog.uniform("uBrickIndex"), br.index.x, br.index.y, br.index.z);
+      g.glUniform3f(prog.uniform("uBrickScale"), float(dims.x / size.x), float(dims.y / size.y),
+                    float(dims.z / size.z));
+      g.glUniform3f(prog.uniform("uBrickOffset"), float(-origin.x / size.x), float(-origin.y / size.y),
+                    float(-origin.z / size.z));
+      g.glUniform3f(prog.uniform("uBrickTexel"), float(1.0 / size.x), float(1.0 / size.y), float(1.0 / size.z));
+      g.glUniform3f(prog.uniform("uBrickLo"), float(lo.x), float(lo.y), float(lo.z));
+      g.glUniform3f(prog.uniform("uBrickHi"), float(hi.x), float(hi.y), float(hi.z));
+      g.glDrawArrays(GL_TRIANGLES, 0, 3);
+      g.glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+    }
+    g.glBindImageTexture(IMAGE_BRICK_ACCUM, 0, 0, GL_FALSE, 0, GL_READ_WRITE, GL_RGBA32F);
   }
 };
 
@@ -275,6 +361,9 @@ int RayRenderer::cachedPrograms() const { return int(impl_->programs.size()); }
 void RayRenderer::setEmptySpaceSkipping(bool on) { impl_->skipEmpty = on; }
 void RayRenderer::setFastPaths(bool on) { impl_->fastPaths = on; }
 void RayRenderer::setNativeTextures(bool on) { impl_->compact = on ? 1 : 0; }
+void RayRenderer::setMax3DTextureSize(int n) { impl_->textures.setMaxTextureSize(n); }
+int RayRenderer::max3DTextureSize() const { return impl_->textures.maxTextureSize(); }
+int RayRenderer::brickCount() const { return int(impl_->textures.bricks().bricks.size()); }
 
 ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, RenderReport* report) {
   const ClipResources clip = scene.clip.enabled() ? resolveClipResources(scene, data) : ClipResources{};
@@ -295,16 +384,17 @@ void RayRenderer::beginFrame(const Scene& scene, const VolumeData& data, const C
   Impl& im = *impl_;
   im.pending.reset();
   const auto setupStart = Clock::now();
-  checkSupported(scene, data, clip);
+  checkSupported(scene, data, clip, im.textures.maxTextureSize());
   const VariantKey key = variantFor(scene, &data);
   const auto& g = gl::fn();
-  const gl::Program& prog = im.program(key);
+  const bool bricks = im.bricked(data);
+  const gl::Program& prog = im.program(key, bricks);
   const std::vector<ray::RayPart*> parts = im.setUp(scene, data, key);
   const int w = scene.render.width, h = scene.render.height;
   if (!im.target.fbo || im.target.width != w || im.target.height != h) im.target = gl::makeColorTarget(w, h);
   const ray::Frame frame{scene, data, clip, key, prog, w, h, im.textures, im.fastPaths};
   gl::checkGlError("ray caster setup (variant " + key.name() + ")");
-  if (im.warmed.insert({key, im.fastPaths}).second) {
+  if (im.warmed.insert({key, im.fastPaths, bricks}).second) {
     // Drivers (llvmpipe) compile a program's machine code at its first draw, which can
     // take seconds: a one-pixel draw moves that into the setup time.
     for (ray::RayPart* p : parts) p->prepare(frame);
@@ -414,7 +504,7 @@ void RayRenderer::endFrame(RenderReport* report) {
 }
 
 bool RayRenderer::prepared(const Scene& scene, const VolumeData& data) const {
-  return impl_->warmed.count({variantFor(scene, &data), impl_->fastPaths}) > 0;
+  return impl_->warmed.count({variantFor(scene, &data), impl_->fastPaths, impl_->bricked(data)}) > 0;
 }
 
 int RayRenderer::prepare(const std::vector<Scene>& scenes, const VolumeData& data, const ClipResources& clip) {
@@ -424,22 +514,23 @@ int RayRenderer::prepare(const std::vector<Scene>& scenes, const VolumeData& dat
   int compiled = 0;
   for (const Scene& scene : scenes) {
     const VariantKey key = variantFor(scene, &data);
-    if (im.warmed.count({key, im.fastPaths})) continue;
+    const bool bricks = im.bricked(data);
+    if (im.warmed.count({key, im.fastPaths, bricks})) continue;
     try {
-      checkSupported(scene, data, clip);
+      checkSupported(scene, data, clip, im.textures.maxTextureSize());
     } catch (const std::invalid_argument&) {
       // Not drawable with this clip geometry (another technique's, not resolved yet): its
       // program is still compiled and linked now; the driver's draw-time compile waits.
       try {
         ray::activeTechniques(key);
-        if (!im.programs.count({key, im.fastPaths})) {
-          im.program(key);
+        if (!im.programs.count({key, im.fastPaths, bricks})) {
+          im.program(key, bricks);
           ++compiled;
         }
       } catch (const std::invalid_argument&) {}
       continue;
     }
-    const gl::Program& prog = im.program(key);
+    const gl::Program& prog = im.program(key, bricks);
     const std::vector<ray::RayPart*> parts = im.setUp(scene, data, key);
     const int w = scene.render.width, h = scene.render.height;
     if (!im.target.fbo || im.target.width != w || im.target.height != h) im.target = gl::makeColorTarget(w, h);
@@ -449,7 +540,7 @@ int RayRenderer::prepare(const std::vector<Scene>& scenes, const VolumeData& dat
     im.draw(prog, parts, frame, onePixel);
     g.glFinish();
     gl::checkGlError("preparing variant " + key.name());
-    im.warmed.insert({key, im.fastPaths});
+    im.warmed.insert({key, im.fastPaths, bricks});
     ++compiled;
   }
   return compiled;

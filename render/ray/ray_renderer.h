@@ -113,6 +113,17 @@ class RayRenderer {
   // ones keep R32F / R32I / RGBA32F, whose images match the reference to float rounding bit
   // for bit as before. Setting it forces it on or off (tests, benchmarks).
   void setNativeTextures(bool on);
+  // Bricks (issue 13, render/common/bricks.h): a volume with a dimension beyond the 3D texture
+  // limit is uploaded in bricks that each fit (with the overlap filtering and gradients read)
+  // and drawn brick by brick, front to back, marching the unbricked ray's steps: the same
+  // image up to float rounding. The limit is GL_MAX_3D_TEXTURE_SIZE; `n` > 0 forces a smaller
+  // one (tests, benchmarks), 0 gives the driver's back. Not drawn in bricks (refused, naming
+  // the volume's size and the limit): smooth segment boundaries, fading and exploded views, a
+  // clip volume (voxel clipping) itself beyond the limit.
+  void setMax3DTextureSize(int n);
+  int max3DTextureSize() const;
+  // Bricks of the volume last uploaded (1: one texture each).
+  int brickCount() const;
 
  private:
   struct Impl;

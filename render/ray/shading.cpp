@@ -147,7 +147,7 @@ void PackedGradients::update(const VolumeData& data, const VolumeTextures& textu
 class ShadingPart final : public RayPart {
  public:
   void bind(const Frame& f) override {
-    const bool packed = f.fastPaths && f.key.has(Feature::GradientTexture);
+    const bool packed = f.fastPaths && !f.textures.bricks().bricked() && f.key.has(Feature::GradientTexture);
     block_.bind(f.scene, f.data, packed ? f.key.without(Feature::GradientTexture) : f.key, f.program, f.textures);
     if (!packed) return;
     packed_.update(f.data, f.textures);
@@ -155,7 +155,8 @@ class ShadingPart final : public RayPart {
     gl::fn().glUniform2f(f.program.uniform("uPackedGradient"), packed_.scale(), packed_.bias());
   }
   void report(const Frame& f, RenderReport& r) const override {
-    if (f.fastPaths && f.key.has(Feature::GradientTexture)) r.textureBytes += packed_.bytes();
+    if (f.fastPaths && !f.textures.bricks().bricked() && f.key.has(Feature::GradientTexture))
+      r.textureBytes += packed_.bytes();
   }
 
  private:

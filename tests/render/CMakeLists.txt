@@ -23,6 +23,12 @@ endif()
 gtest_discover_tests(incise_render_gl_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
 # ---- end of GL renderer tests ---------------------------------------------------------------
 
+# --- bricks beyond the 3D texture limit (issue 13): forced small limits against the unbricked image ---
+add_executable(incise_ray_bricks_tests gl_ray_bricks_test.cpp)
+target_link_libraries(incise_ray_bricks_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
+  incise_warnings)
+gtest_discover_tests(incise_ray_bricks_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
+
 # --- slice renderer and the paper's clipping techniques (lead) ---
 add_executable(incise_slice_tests slice_clipping_test.cpp)
 target_link_libraries(incise_slice_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main incise_warnings)

@@ -38,4 +38,7 @@
 // Atomic counters.
 #define ATOMIC_RAY_INTERVAL_OVERFLOW 0  // ray caster: pixels whose clip intervals exceeded MAX_INTERVALS
 
+// Image units.
+#define IMAGE_BRICK_ACCUM 0  // RGBA32F 2D: ray caster over bricks, colour and transmittance between the draws
+
 #endif

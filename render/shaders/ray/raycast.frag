@@ -14,6 +14,9 @@ layout(binding = UNIT_TRANSFER) uniform sampler1D uTransfer;  // rgb: emission c
 // bit for bit the same.
 layout(binding = UNIT_OCCUPANCY) uniform sampler3D uOccupancy;
 layout(location = 0) out vec4 outColour;
+#ifdef INCISE_BRICKS
+uniform vec3 uBrickTexel;  // one voxel of the brick being drawn (ray/bricks.glsl, common/gradient_central.glsl)
+#endif
 
 #ifndef MAX_INTERVALS
 #error "MAX_INTERVALS comes from the variant's #define block (render/common/feature_key.cpp)"
@@ -104,6 +107,10 @@ float brickExit(vec3 oTex, vec3 dTex, vec3 tex) {
 
 // HOOK: clip_parts - fading and exploded views (INCISE_CLIP_FADE / INCISE_CLIP_EXPLODE): defines `void marchParts(vec3 o, vec3 d, float tStart, inout vec3 colour, inout float T)`, the whole ray as the reference's traceFadedOrExploded integrates it (the clipped volume weighted by the fade, the clipped-away part displaced by the explode offset); the default defines nothing.
 
+#ifdef INCISE_BRICKS
+#include "ray/bricks.glsl"
+#endif
+
 void main() {
   vec3 o, d;
   float tStart;
@@ -120,6 +127,10 @@ void main() {
     outColour = vec4(colourParts + tParts * ray.background.rgb, 1.0);
     return;
   }
+#endif
+#ifdef INCISE_BRICKS
+  marchBrick(o, d, tStart);  // a volume beyond the 3D texture limit: one draw per brick
+  return;
 #endif
   const vec3 oTex = (ray.worldToTex * vec4(o, 1.0)).xyz;
   const vec3 dTex = mat3(ray.worldToTex) * d;
