@@ -2,12 +2,13 @@
 // (synthetic int16 CTs 128^3 .. 512^3 and 512x512x1000), peel layers (1..4 spheres along the
 // view: 2..8 layers), clipped segments (1..40 of the TotalSegmentator CT's 61-label map), and
 // the one-time costs (load, texture upload, gradient precomputation, distance volume, mesh,
-// shader compile per variant), each with the exponent it shows: the log-log slope
+// shader compile per variant), and the overhead of bricks (the same volume in 1, 8 and 64
+// bricks, frames alternating), each with the exponent it shows: the log-log slope
 // d ln(time) / d ln(size) between the first and the last point of a series.
 // Frame times: median of --frames frames after a warm-up (RenderReport::frameMs, glFinish +
 // CPU clock). Prints Markdown.
 //
-//   build/bench/incise_bench_scaling [--quick] [--frames 3] [--only image,volume,layers,segments,once]
+//   build/bench/incise_bench_scaling [--quick] [--frames 3] [--only image,volume,layers,segments,once,bricks]
 //       [--big] (lit renders of the >= 512^3 volumes too) [--context osmesa|egl]
 #include <chrono>
 #include <cmath>
@@ -34,7 +35,7 @@ namespace {
 struct Options {
   bool quick = false, big = false;
   int frames = 3;
-  std::string only = "image,volume,layers,segments,once";
+  std::string only = "image,volume,layers,segments,once,bricks";
   std::string context = "osmesa";
 };
 
@@ -141,6 +142,40 @@ void volumeSeries(const Options& o, std::ostream& out, gl::GlContext& ctx) {
     out << "\nExponent in edge length N (voxels^(1/3)): plain "
         << fmt(slope(n.front(), plain.front(), n.back(), plain.back()), 2)
         << " (1.0: linear in the samples per ray; memory grows as N^3).\n";
+}
+
+// Brick overhead (render/common/bricks.h): the same synthetic CT drawn as one texture and in
+// bricks (forced limits: 8 and 64 bricks), frames alternating between the renderers so that
+// the load drifts alike for all; medians of --frames frames each after a warm-up.
+void brickSeries(const Options& o, std::ostream& out) {
+  const int n = o.quick ? 128 : 256, size = 256;
+  Dataset d = syntheticDataset({n, n, n}, glm::dvec3(1.0));
+  out << "\n### Bricks (synthetic int16 CT " << n << "^3, 1 mm, ray caster, " << size
+      << "^2, step 1 mm, frames alternating)\n\n"
+      << "| row | limit | bricks | ms | x one texture | texture MiB |\n|---|---:|---:|---:|---:|---:|\n";
+  const int limits[] = {0, n / 2 + 2 * kBrickMargin, n / 4 + 2 * kBrickMargin};  // 1, 8, 64 bricks
+  for (const char* row : {"ray.none.off", "ray.none.volume"}) {
+    const Scene scene = sceneFor(d, rowOf(row), size);
+    std::vector<std::unique_ptr<RayRenderer>> rs;
+    for (int limit : limits) {
+      rs.push_back(std::make_unique<RayRenderer>());
+      rs.back()->setMax3DTextureSize(limit);
+    }
+    const ClipResources none;
+    std::vector<std::vector<double>> ms(rs.size());
+    std::vector<RenderReport> last(rs.size());
+    for (int f = 0; f <= o.frames; ++f)  // frame 0: warm-up (compile, upload)
+      for (size_t i = 0; i < rs.size(); ++i) {
+        RenderReport r;
+        rs[i]->render(scene, d.data, none, &r);
+        if (f > 0) ms[i].push_back(r.frameMs);
+        last[i] = r;
+      }
+    for (size_t i = 0; i < rs.size(); ++i)
+      out << "| " << row << " | " << (limits[i] > 0 ? std::to_string(limits[i]) : std::string("driver")) << " | "
+          << rs[i]->brickCount() << " | " << fmt(median(ms[i])) << " | " << fmt(median(ms[i]) / median(ms[0]), 2)
+          << "x | " << fmt(double(last[i].textureBytes) / 1048576.0, 1) << " |\n";
+  }
 }
 
 // k spheres along the view direction: 2k depth layers.
@@ -317,6 +352,7 @@ int run(int argc, char** argv) {
   if (want("layers")) layerSeries(o, std::cout);
   if (want("segments")) segmentSeries(o, std::cout);
   if (want("once")) oneTimeCosts(o, std::cout);
+  if (want("bricks")) brickSeries(o, std::cout);
   std::cout.flush();
   return 0;
 }

@@ -23,7 +23,7 @@ namespace incise {
 inline constexpr int kBrickMargin = 2;
 
 struct Brick {
-  glm::ivec3 index{0};             // position in the grid of bricks
+  glm::ivec3 index{0};              // position in the grid of bricks
   glm::ivec3 coreLo{0}, coreHi{0};  // the voxels it owns: [coreLo, coreHi)
   glm::ivec3 origin{0}, size{0};    // the voxels its textures hold: [origin, origin + size)
   size_t voxels() const { return size_t(size.x) * size_t(size.y) * size_t(size.z); }

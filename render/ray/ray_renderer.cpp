@@ -139,6 +139,55 @@ RayParamsGpu rayParams(const Scene& scene, const VolumeData& data, const VolumeT
   return p;
 }
 
+// The pixels (GL's bottom-up x, y, w, h within `tile`) whose rays can take a sample in the
+// core of `brick`: the bounding rectangle of its eight corners projected as raycast.frag's
+// primaryRay casts (pixel centres), one pixel wider each side; the whole tile when a corner lies
+// at or behind the eye plane (perspective). False when it misses the tile.
+bool brickFootprint(const Scene& scene, const Grid& grid, const Brick& brick, const int tile[4], int box[4]) {
+  const Camera& cam = scene.camera;
+  const Camera::Frame f = cam.frame();
+  const double w = scene.render.width, h = scene.render.height, aspect = w / h;
+  const double tanHalf = std::tan(cam.fovYDeg * 3.14159265358979323846 / 360.0);
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  bool whole = false;
+  for (int c = 0; c < 8 && !whole; ++c) {
+    const glm::dvec3 cell((c & 1) ? brick.coreHi.x : brick.coreLo.x, (c & 2) ? brick.coreHi.y : brick.coreLo.y,
+                          (c & 4) ? brick.coreHi.z : brick.coreLo.z);
+    const glm::dvec3 v = grid.toWorld(cell - 0.5) - f.eye;
+    double nx, ny;
+    if (cam.projection == Projection::Orthographic) {
+      const double half = 0.5 * cam.orthoHeight;
+      nx = glm::dot(v, f.right) / (half * aspect);
+      ny = glm::dot(v, f.up) / half;
+    } else {
+      const double z = glm::dot(v, f.forward);
+      if (!(z > 1e-9)) {
+        whole = true;
+        break;
+      }
+      nx = glm::dot(v, f.right) / (z * tanHalf * aspect);
+      ny = glm::dot(v, f.up) / (z * tanHalf);
+    }
+    x0 = std::min(x0, 0.5 * (nx + 1.0) * w);
+    x1 = std::max(x1, 0.5 * (nx + 1.0) * w);
+    y0 = std::min(y0, 0.5 * (ny + 1.0) * h);
+    y1 = std::max(y1, 0.5 * (ny + 1.0) * h);
+  }
+  int bx0 = tile[0], by0 = tile[1], bx1 = tile[0] + tile[2], by1 = tile[1] + tile[3];
+  if (!whole) {  // pixel i's centre is at i + 0.5
+    bx0 = std::max(bx0, int(std::clamp(std::floor(x0) - 1.0, -1.0, w + 1.0)));
+    by0 = std::max(by0, int(std::clamp(std::floor(y0) - 1.0, -1.0, h + 1.0)));
+    bx1 = std::min(bx1, int(std::clamp(std::ceil(x1) + 1.0, -1.0, w + 1.0)));
+    by1 = std::min(by1, int(std::clamp(std::ceil(y1) + 1.0, -1.0, h + 1.0)));
+  }
+  if (bx1 <= bx0 || by1 <= by0) return false;
+  box[0] = bx0;
+  box[1] = by0;
+  box[2] = bx1 - bx0;
+  box[3] = by1 - by0;
+  return true;
+}
+
 }  // namespace
 
 // Automatic native-type textures from this many voxels (a 406^3 volume, 256 MiB as R32F, 1.25 GiB
@@ -218,8 +267,10 @@ struct RayRenderer::Impl {
 
   // Everything bound, then one draw over the target's `scissor` (x, y, w, h in GL's
   // bottom-up pixels); the depth layers are built by prepare() first.
+  // `warm`: the draw that moves the driver's compile into the setup (every brick is drawn,
+  // whatever its footprint: llvmpipe compiles a variant per combination of texture sizes).
   void draw(const gl::Program& prog, const std::vector<ray::RayPart*>& active, const ray::Frame& frame,
-            const int scissor[4]) {
+            const int scissor[4], bool warm = false) {
     const auto& g = gl::fn();
     prog.use();
     bindTexture(unit::Volume, GL_TEXTURE_3D, textures.volume());  // a part may bind its own (packed gradients)
@@ -238,17 +289,18 @@ struct RayRenderer::Impl {
     g.glScissor(scissor[0], scissor[1], scissor[2], scissor[3]);
     g.glBindVertexArray(emptyVao.id());
     if (textures.bricks().bricked())
-      drawBricks(prog, frame);
+      drawBricks(prog, frame, scissor, warm);
     else
       g.glDrawArrays(GL_TRIANGLES, 0, 3);
     g.glBindVertexArray(0);
     g.glUseProgram(0);
   }
 
-  // The bricks front to back (BrickLayout::visibilityOrder), one full-target draw each with
-  // the brick's textures where the one texture would be (shaders/ray/bricks.glsl); colour and
-  // transmittance carry between the draws in brickAccum.
-  void drawBricks(const gl::Program& prog, const ray::Frame& frame) {
+  // The bricks front to back (BrickLayout::visibilityOrder), one draw each over its footprint
+  // in `scissor`, with the brick's textures where the one texture would be
+  // (shaders/ray/bricks.glsl); colour and transmittance carry between the draws in brickAccum,
+  // set by a start draw and composited by a finish draw over `scissor`.
+  void drawBricks(const gl::Program& prog, const ray::Frame& frame, const int scissor[4], bool warm) {
     const auto& g = gl::fn();
     const BrickLayout& layout = textures.bricks();
     if (!brickAccum || brickAccumW != target.width || brickAccumH != target.height) {
@@ -272,9 +324,21 @@ struct RayRenderer::Impl {
     g.glUniform3f(prog.uniform("uBrickCells"), float(dims.x / layout.core.x), float(dims.y / layout.core.y),
                   float(dims.z / layout.core.z));
     const bool labels = frame.key.has(Feature::Tagging), gradients = frame.key.has(Feature::GradientTexture);
+    const GLint pass = prog.uniform("uBrickPass");
+    g.glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);  // the brick draws write the image only
+    g.glUniform1i(pass, 0);
+    g.glDrawArrays(GL_TRIANGLES, 0, 3);
+    g.glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+    g.glUniform1i(pass, 1);
     for (size_t n = 0; n < order.size(); ++n) {
       const size_t b = size_t(order[n]);
       const Brick& br = layout.bricks[b];
+      int box[4];
+      if (!brickFootprint(frame.scene, grid, br, scissor, box)) {  // no pixel of it in the tile
+        if (!warm) continue;
+        std::copy(scissor, scissor + 4, box);
+      }
+      g.glScissor(box[0], box[1], box[2], box[3]);
       bindTexture(unit::Volume, GL_TEXTURE_3D, textures.brickVolume(b));
       if (labels) bindTexture(unit::Labels, GL_TEXTURE_3D, textures.brickLabels(b));
       if (gradients) bindTexture(unit::Gradient, GL_TEXTURE_3D, textures.brickGradients(b));
@@ -284,7 +348,6 @@ struct RayRenderer::Impl {
         if (br.index[k] == 0) lo[k] = -1.0e30;
         if (br.index[k] == layout.count[k] - 1) hi[k] = 1.0e30;
       }
-      g.glUniform1i(prog.uniform("uBrickFirst"), n == 0 ? 1 : 0);
       g.glUniform3i(prog.uniform("uBrickIndex"), br.index.x, br.index.y, br.index.z);
       g.glUniform3f(prog.uniform("uBrickScale"), float(dims.x / size.x), float(dims.y / size.y),
                     float(dims.z / size.z));
@@ -296,6 +359,10 @@ struct RayRenderer::Impl {
       g.glDrawArrays(GL_TRIANGLES, 0, 3);
       g.glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
     }
+    g.glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    g.glScissor(scissor[0], scissor[1], scissor[2], scissor[3]);
+    g.glUniform1i(pass, 2);
+    g.glDrawArrays(GL_TRIANGLES, 0, 3);
     g.glBindImageTexture(IMAGE_BRICK_ACCUM, 0, 0, GL_FALSE, 0, GL_READ_WRITE, GL_RGBA32F);
   }
 };
@@ -319,8 +386,8 @@ VariantKey RayRenderer::variantFor(const Scene& scene, const VolumeData* data) {
   return k;
 }
 
-RayRenderer::Sources RayRenderer::sources(VariantKey key, bool fastPaths) {
-  const gl::ProgramSources p = gl::composeProgram(programDesc(key, fastPaths));
+RayRenderer::Sources RayRenderer::sources(VariantKey key, bool fastPaths, bool bricks) {
+  const gl::ProgramSources p = gl::composeProgram(programDesc(key, fastPaths, bricks));
   return {p.vertex.text, p.fragment.text};
 }
 
@@ -399,7 +466,7 @@ void RayRenderer::beginFrame(const Scene& scene, const VolumeData& data, const C
     // take seconds: a one-pixel draw moves that into the setup time.
     for (ray::RayPart* p : parts) p->prepare(frame);
     const int onePixel[4] = {0, 0, 1, 1};
-    im.draw(prog, parts, frame, onePixel);
+    im.draw(prog, parts, frame, onePixel, true);
     g.glFinish();
   }
   Impl::Pending pend;
@@ -537,7 +604,7 @@ int RayRenderer::prepare(const std::vector<Scene>& scenes, const VolumeData& dat
     const ray::Frame frame{scene, data, clip, key, prog, w, h, im.textures, im.fastPaths};
     for (ray::RayPart* p : parts) p->prepare(frame);
     const int onePixel[4] = {0, 0, 1, 1};
-    im.draw(prog, parts, frame, onePixel);
+    im.draw(prog, parts, frame, onePixel, true);
     g.glFinish();
     gl::checkGlError("preparing variant " + key.name());
     im.warmed.insert({key, im.fastPaths, bricks});

@@ -90,8 +90,9 @@ class RayRenderer {
   struct Sources {
     std::string vertex, fragment;
   };
-  // `fastPaths`: as setFastPaths (what the renderer draws by default: on).
-  static Sources sources(VariantKey key, bool fastPaths = true);
+  // `fastPaths`: as setFastPaths (what the renderer draws by default: on); `bricks`: the
+  // program that draws a bricked volume brick by brick (setMax3DTextureSize).
+  static Sources sources(VariantKey key, bool fastPaths = true, bool bricks = false);
   // Variants that together use every snippet and #ifdef branch (tests validate them all).
   static std::vector<VariantKey> supportedVariants();
 

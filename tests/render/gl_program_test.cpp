@@ -182,6 +182,10 @@ TEST(GlVariants, EveryVariantPassesGlslangValidator) {
     p.vertex.text = src.vertex;
     p.fragment.text = src.fragment;
     programs.emplace_back("ray+" + key.name(), p);
+    const auto bricked = RayRenderer::sources(key, true, true);  // the same variant over bricks (INCISE_BRICKS)
+    p.vertex.text = bricked.vertex;
+    p.fragment.text = bricked.fragment;
+    programs.emplace_back("ray-bricks+" + key.name(), p);
   }
   for (const SliceVariant& v : SliceRenderer::supportedVariants())
     programs.emplace_back(v.name(), SliceRenderer::sources(v));

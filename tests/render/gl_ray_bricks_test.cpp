@@ -125,8 +125,7 @@ ClipObject sphereObject(const VolumeData& d, double r) {
 
 const SceneCase kCases[] = {
     {"plain", [](Scene&, const VolumeData&) {}, true},
-    {"plain, orthographic", [](Scene& s, const VolumeData&) { s.camera.projection = Projection::Orthographic; },
-     false},
+    {"plain, orthographic", [](Scene& s, const VolumeData&) { s.camera.projection = Projection::Orthographic; }, false},
     {"lit, precomputed gradients", [](Scene& s, const VolumeData&) { lit(s, true); }, true},
     {"lit on the fly, gradient opacity",
      [](Scene& s, const VolumeData&) {
@@ -369,8 +368,8 @@ TEST(GlRayBricks, BeyondTheDriversLimit) {
   opt.earlyTermination = s.render.earlyTermination;
   const ImageRGBA expected = ReferenceRenderer(opt).render(s, data);
   const test::ImageError err = test::compareImages(actual, expected);
-  const std::string what = test::reportImages("gl-ray-bricks-driver-limit", actual, expected, err,
-                                              err.rmse >= 1e-5 || err.maxError >= 1e-3);
+  const std::string what =
+      test::reportImages("gl-ray-bricks-driver-limit", actual, expected, err, err.rmse >= 1e-5 || err.maxError >= 1e-3);
   std::printf("[ measure  ] %dx6x5 in %d bricks against the reference: %s\n", limit + 37, gl.brickCount(),
               what.c_str());
   // Both slabs show: without the second brick's slab the image differs.
@@ -385,16 +384,16 @@ TEST(GlRayBricks, BeyondTheDriversLimit) {
   std::fill(black.rgba.begin(), black.rgba.end(), 0.0f);
   EXPECT_GT(maxDifference(actual, black), 0.05);  // something is drawn
 
-  const std::string size = "volume: " + std::to_string(limit + 37) +
-                           "x6x5 voxels exceed the GL 3D texture limit of " + std::to_string(limit) +
-                           " per axis (GL_MAX_3D_TEXTURE_SIZE)";
+  const std::string size = "volume: " + std::to_string(limit + 37) + "x6x5 voxels exceed the GL 3D texture limit of " +
+                           std::to_string(limit) + " per axis (GL_MAX_3D_TEXTURE_SIZE)";
   SliceRenderer slice;
   try {
     slice.render(s, data, GlClipGeometry{});
     ADD_FAILURE() << "the slice renderer drew a volume beyond the texture limit";
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), size + "; the slice renderer draws the volume as one 3D texture "
-                                            "(render.renderer: ray draws it in bricks)");
+    EXPECT_EQ(std::string(e.what()), size +
+                                         "; the slice renderer draws the volume as one 3D texture "
+                                         "(render.renderer: ray draws it in bricks)");
   }
   EXPECT_EQ(gl::fn().glGetError(), GLenum(GL_NO_ERROR));
 }
@@ -410,15 +409,17 @@ TEST(GlRayBricks, RefusesWhatItDoesNotDrawInBricks) {
   s.smoothSegmentBoundaries = true;
   RayRenderer r;
   r.setMax3DTextureSize(32);
-  const std::string size = "volume: 64x64x64 voxels exceed the GL 3D texture limit of 32 per axis "
-                           "(GL_MAX_3D_TEXTURE_SIZE)";
+  const std::string size =
+      "volume: 64x64x64 voxels exceed the GL 3D texture limit of 32 per axis "
+      "(GL_MAX_3D_TEXTURE_SIZE)";
   try {
     r.render(s, data);
     ADD_FAILURE() << "smooth boundaries drawn in bricks";
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), size + "; the ray caster draws it in bricks, but not with "
-                                            "smooth_segment_boundaries (their distance textures are one "
-                                            "texture each): turn smooth_segment_boundaries off");
+    EXPECT_EQ(std::string(e.what()), size +
+                                         "; the ray caster draws it in bricks, but not with "
+                                         "smooth_segment_boundaries (their distance textures are one "
+                                         "texture each): turn smooth_segment_boundaries off");
   }
   // A clip volume on the volume's grid beyond the limit.
   Scene v = test::phantomScene(data, "ct-soft-tissue", Projection::Perspective, 1.0, 32);

@@ -2,14 +2,15 @@
 // render/ray/ray_renderer.cpp): one draw per brick, front to back, each fragment marching only
 // the steps of its ray whose sample lies in this brick's core, with the brick's textures
 // (volume, labels, gradients) bound where the one texture would be. The clip intervals are
-// the ray's own, found over the whole volume every draw (analytic, depth layers, the clip
+// the ray's own, found over the whole volume in every brick's draw (analytic, depth layers, the clip
 // volume: textures of their own, not bricked), and the steps are those of the unbricked ray
 // (the same t grid, the same ownership test in every draw), so the image is the unbricked
 // one up to float rounding. Colour and transmittance carry from draw to draw in uBrickAccum
-// (RGBA32F, one texel per pixel); each draw also writes the composite over the background,
-// so the last draw leaves the finished image.
+// (RGBA32F, one texel per pixel): a start draw over the tile sets colour 0 and T 1, each
+// brick's draw (scissored to the brick's footprint on the screen) marches, a finish draw over
+// the tile writes the composite over the background (the brick draws write no colour).
 layout(binding = IMAGE_BRICK_ACCUM, rgba32f) uniform coherent image2D uBrickAccum;
-uniform int uBrickFirst;        // 1 in the first draw of a frame: start from colour 0, T 1
+uniform int uBrickPass;         // 0: start, 1: march this brick, 2: finish
 uniform ivec3 uBrickIndex;      // this brick in the grid of bricks
 uniform ivec3 uBrickCount;      // bricks per axis
 uniform vec3 uBrickCells;       // dims / core: sample tex -> brick coordinate (floor: the owner)
@@ -39,7 +40,16 @@ bool brickSpan(vec3 oTex, vec3 dTex, out float t0, out float t1) {
 
 void marchBrick(vec3 o, vec3 d, float tStart) {
   const ivec2 px = ivec2(gl_FragCoord.xy);
-  const vec4 acc = uBrickFirst != 0 ? vec4(0.0, 0.0, 0.0, 1.0) : imageLoad(uBrickAccum, px);
+  if (uBrickPass == 0) {
+    imageStore(uBrickAccum, px, vec4(0.0, 0.0, 0.0, 1.0));
+    outColour = vec4(0.0);  // masked off
+    return;
+  }
+  const vec4 acc = imageLoad(uBrickAccum, px);
+  if (uBrickPass == 2) {
+    outColour = vec4(acc.rgb + acc.a * ray.background.rgb, 1.0);
+    return;
+  }
   vec3 colour = acc.rgb;
   float T = acc.a;
   const vec3 oTex = (ray.worldToTex * vec4(o, 1.0)).xyz;
@@ -107,5 +117,5 @@ void marchBrick(vec3 o, vec3 d, float tStart) {
     }
   }
   imageStore(uBrickAccum, px, vec4(colour, T));
-  outColour = vec4(colour + T * ray.background.rgb, 1.0);
+  outColour = vec4(0.0);  // masked off: the finish draw writes the image
 }

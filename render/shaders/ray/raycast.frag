@@ -15,7 +15,7 @@ layout(binding = UNIT_TRANSFER) uniform sampler1D uTransfer;  // rgb: emission c
 layout(binding = UNIT_OCCUPANCY) uniform sampler3D uOccupancy;
 layout(location = 0) out vec4 outColour;
 #ifdef INCISE_BRICKS
-uniform vec3 uBrickTexel;  // one voxel of the brick being drawn (ray/bricks.glsl, common/gradient_central.glsl)
+uniform vec3 uBrickTexel;  // one voxel of the brick being drawn (ray/bricks.glsl; the on-the-fly gradient step)
 #endif
 
 #ifndef MAX_INTERVALS
