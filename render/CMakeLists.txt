@@ -11,6 +11,8 @@ add_library(incise_render_core
   reference/mesh_intervals.cpp
   reference/layer_distance.cpp
   reference/same_representation.cpp
+  reference/same_representation_slice.cpp
+  slice/slice_stack.cpp
   feature_matrix.cpp
   clip/clip_volume.cpp
   clip/clip_resources.cpp

@@ -159,6 +159,44 @@ std::vector<FeatureRule> makeRules() {
                [](const Scene& s) {
                  return "clip: technique '" + tech(s) + "' belongs to the ray caster, not the slice renderer";
                }});
+  r.push_back({K::Refusal, R::Slice, "clip.technique, clip.mode", "two-pass or inverse-z probing, depth-shift cutting",
+               "two-pass (3.2) and the 1/z mapping (3.4) are convex cutting, depth shift (3.3) convex probing: each "
+               "does the one mode its depth test can express",
+               [](const Scene& s) {
+                 const ClipTechnique t = activeTechnique(s);
+                 const bool cut = s.clip.mode == ClipMode::Cut;
+                 return ((t == ClipTechnique::TwoPass || t == ClipTechnique::InverseZ) && !cut) ||
+                        (t == ClipTechnique::DepthShift && cut);
+               },
+               [](const Scene& s) {
+                 // The same words as the slice technique registry (render/slice/techniques.cpp).
+                 const ClipTechnique t = activeTechnique(s);
+                 if (t == ClipTechnique::TwoPass)
+                   return std::string(
+                       "clip: two-pass rendering (3.2) is convex cutting; for probing use depth-shift, shadow-test or "
+                       "multipass");
+                 if (t == ClipTechnique::DepthShift)
+                   return std::string(
+                       "clip: depth-shift (3.3) is convex probing; for cutting use inverse-z, two-pass, shadow-test or "
+                       "multipass");
+                 return std::string(
+                     "clip: the 1/z mapping (3.4) is convex cutting; for probing use depth-shift, shadow-test or "
+                     "multipass");
+               }});
+  r.push_back({K::Refusal, R::Slice, "clip.technique, clip.objects[]",
+               "several clip objects with a convex depth technique, or more than 4 with multipass",
+               "the convex techniques (3.1-3.5) hold one front and one back face per pixel; multipass counts the "
+               "winding of at most 4 objects per pixel",
+               [](const Scene& s) {
+                 const ClipTechnique t = activeTechnique(s);
+                 if (!isDepthTechnique(t) || t == ClipTechnique::RayDepth) return false;
+                 return s.clip.objects.size() > (t == ClipTechnique::Multipass ? 4u : 1u);
+               },
+               [](const Scene& s) {
+                 if (activeTechnique(s) == ClipTechnique::Multipass)
+                   return std::string("clip: multipass clipping combines at most 4 meshes");
+                 return "clip: " + tech(s) + " takes one convex clip object; use multipass to combine several";
+               }});
   r.push_back({K::Refusal, R::Slice, "clip.fade_width_mm, clip.explode_offset_mm, clip.technique",
                "fading or an exploded view with a depth technique",
                "a depth test sees one fragment's own depth: no distance to fade over, no second part to displace",

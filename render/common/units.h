@@ -22,6 +22,8 @@ inline constexpr GLuint SliceClip0 = UNIT_SLICE_CLIP0;
 inline constexpr GLuint SliceClip1 = UNIT_SLICE_CLIP1;
 inline constexpr GLuint SlicePass0 = UNIT_SLICE_PASS0;
 inline constexpr GLuint SlicePass1 = UNIT_SLICE_PASS1;
+inline constexpr GLuint SliceFaceDepth = UNIT_SLICE_FACE_DEPTH;
+inline constexpr GLuint SliceFaceNormals = UNIT_SLICE_FACE_NORMALS;
 inline constexpr GLuint PeelPrevious = UNIT_PEEL_PREVIOUS;
 inline constexpr GLuint PeelNearest = UNIT_PEEL_NEAREST;
 

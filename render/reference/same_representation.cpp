@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "render/feature_matrix.h"
+#include "render/reference/same_representation_slice.h"
 
 namespace incise {
 
@@ -157,9 +158,7 @@ ImageRGBA renderReference(const Scene& scene, const VolumeData& data, const Clip
   const FeatureRenderer r = featureRendererFor(scene);
   if (const auto refusal = featureRefusal(scene, r)) throw std::invalid_argument(refusal->message);
   if (r == FeatureRenderer::Slice)
-    throw std::invalid_argument(
-        "--reference same-representation: the slice renderer's slice sampling has no same-representation reference "
-        "yet (use --reference exact, or render.renderer ray)");
+    return renderSliceSameRepresentation(scene, data, res, report, options.threads);  // same_representation_slice.h
   // GL's step and early termination: the same samples, not a finer judge.
   options.stepMm = scene.render.stepMm;
   options.earlyTermination = scene.render.earlyTermination;

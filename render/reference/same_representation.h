@@ -25,8 +25,8 @@ ClipGeometry sameRepresentationClipGeometry(const Scene& scene, const ClipResour
 // The reference in either mode for `scene` (a no-clip scene needs no resources):
 // Exact judges with res.exact, SameRepresentation with sameRepresentationClipGeometry.
 // Throws std::invalid_argument (the feature matrix's message) where the renderer GL would
-// choose refuses the scene, and for what SameRepresentation does not mirror (the slice
-// renderer's slice sampling).
+// choose refuses the scene. Slice-renderer scenes: renderSliceSameRepresentation
+// (same_representation_slice.h).
 ImageRGBA renderReference(const Scene& scene, const VolumeData& data, const ClipResources& res, ReferenceMode mode,
                           RenderReport* report = nullptr, ReferenceOptions options = {});
 

@@ -71,8 +71,8 @@ class FacePass {
   }
   // Binds surface()'s textures as uFaceDepth and uFaceNormals of `p` (INCISE_SLICE_FACE_SURFACE).
   void bindSurface(const gl::Program& p) const {
-    bindPassTexture(GL_TEXTURE_2D, unit::SlicePass0, surfDepth_.id(), p, "uFaceDepth");
-    bindPassTexture(GL_TEXTURE_2D, unit::SlicePass1, surfNormals_.id(), p, "uFaceNormals");
+    bindPassTexture(GL_TEXTURE_2D, unit::SliceFaceDepth, surfDepth_.id(), p, "uFaceDepth");
+    bindPassTexture(GL_TEXTURE_2D, unit::SliceFaceNormals, surfNormals_.id(), p, "uFaceNormals");
   }
   GLuint closedFront() const { return closed_.id(); }
   GLuint back() const { return back_.id(); }

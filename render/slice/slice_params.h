@@ -6,6 +6,7 @@
 #include <cstddef>
 
 #include "render/scene.h"
+#include "render/slice/slice_stack.h"
 #include "render/volume_data.h"
 
 namespace incise::slice {
@@ -25,12 +26,6 @@ struct SliceParamsGpu {
 static_assert(sizeof(SliceParamsGpu) == 4 * 64 + 6 * 16, "SliceParams: std140 size");
 static_assert(offsetof(SliceParamsGpu, eye) == 4 * 64 && offsetof(SliceParamsGpu, viewport) == 4 * 64 + 5 * 16,
               "SliceParams: std140 offsets");
-
-// The stack of view-aligned slices: `slices` planes at eye depths zMin + (k + 0.5) dx.
-struct SliceStack {
-  double zMin = 0.0, dx = 0.0;
-  int slices = 0;
-};
 
 // The block for `scene` on `data`'s grid with slice distance `dx` (mm).
 SliceParamsGpu sliceParams(const Scene& scene, const VolumeData& data, double dx);

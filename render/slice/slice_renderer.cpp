@@ -3,6 +3,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -13,6 +14,7 @@
 #include "render/common/units.h"
 #include "render/feature_matrix.h"
 #include "render/slice/slice_params.h"
+#include "render/slice/slice_stack.h"
 
 namespace incise {
 
@@ -26,32 +28,6 @@ void bindVolumeAndTransfer(const VolumeTextures& textures) {
   bindTexture(unit::Transfer, GL_TEXTURE_1D, textures.transfer());
 }
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
-
-// The slices span the volume's extent in eye depth (and the exploded part's), from the near
-// plane on, dx apart. Throws for a step that would need more than 100000 slices.
-slice::SliceStack sliceStack(const Scene& scene, const VolumeData& data, const Camera::Frame& fr) {
-  double zMin = 1e300, zMax = -1e300;
-  auto extend = [&](const glm::dvec3& offset) {
-    for (int c = 0; c < 8; ++c) {
-      const glm::dvec3 idx((c & 1) ? data.grid.dims.x - 0.5 : -0.5, (c & 2) ? data.grid.dims.y - 0.5 : -0.5,
-                           (c & 4) ? data.grid.dims.z - 0.5 : -0.5);
-      const double z = glm::dot(data.grid.toWorld(idx) + offset - fr.eye, fr.forward);
-      zMin = std::min(zMin, z);
-      zMax = std::max(zMax, z);
-    }
-  };
-  extend(glm::dvec3(0.0));
-  if (scene.clip.exploded()) extend(scene.clip.explodeOffsetMm);
-  zMin = std::max(zMin, scene.camera.nearMm);
-  zMax = std::min(zMax, scene.camera.farMm);
-  slice::SliceStack r;
-  r.zMin = zMin;
-  r.dx = scene.render.stepMm;
-  r.slices = zMax > zMin ? int(std::ceil((zMax - zMin) / r.dx)) : 0;
-  if (r.slices > 100000)
-    throw std::invalid_argument("render.step_mm: " + std::to_string(r.slices) + " slices; expected a coarser step");
-  return r;
-}
 
 // The pixels slice k can touch: the slice plane's intersection with the volume's box (and
 // the exploded part's) in window coordinates, covered by up to kScissorBands scissor boxes,
@@ -313,7 +289,7 @@ void SliceRenderer::ensureTarget(int w, int h) {
 SliceClipTechnique* SliceRenderer::technique(const Scene& scene) {
   const ClipTechnique tech = scene.clip.enabled() ? scene.clip.technique : ClipTechnique::None;
   if (tech == ClipTechnique::None) return nullptr;
-  auto& slot = techniques_[tech];
+  auto& slot = techniques_[{tech, scene.clip.mode}];
   if (!slot) slot = makeSliceClipTechnique(tech, scene.clip.mode);
   return slot.get();
 }
@@ -408,9 +384,16 @@ void SliceRenderer::resetState() {
   gl::checkGlError("slice rendering");
 }
 
-ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, const GlClipGeometry& clip,
+ImageRGBA SliceRenderer::render(const Scene& given, const VolumeData& data, const GlClipGeometry& clip,
                                 RenderReport* report) {
   const auto setupStart = Clock::now();
+  // The far plane bounds no ray (docs/conventions.md): drawn with it moved behind the volume.
+  std::optional<Scene> moved;
+  if (const Camera camera = slice::sliceCamera(given, data); camera.farMm != given.camera.farMm) {
+    moved = given;
+    moved->camera = camera;
+  }
+  const Scene& scene = moved ? *moved : given;
   const int w = scene.render.width, h = scene.render.height;
   SliceVariant variant = variantFor(scene);  // throws for what this renderer cannot draw
   // As the ray caster: without a label map tagging changes nothing (a warning says so), and
@@ -427,7 +410,7 @@ ImageRGBA SliceRenderer::render(const Scene& scene, const VolumeData& data, cons
   const double setupMs = msSince(setupStart);
 
   const auto frameStart = Clock::now();
-  const slice::SliceStack stack = sliceStack(scene, data, scene.camera.frame());
+  const slice::SliceStack stack = slice::sliceStack(scene, data);
   gl::ScopedViewport viewport(0, 0, w, h);
   clearTarget(w, h);
   const bool surfaceModel = variant.key.has(Feature::ClipSurface);

@@ -22,6 +22,7 @@
 // reproduction and the comparison. Both are judged by the CPU reference.
 #include <map>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "io/image_write.h"
@@ -103,7 +104,9 @@ class SliceRenderer {
   std::map<uint64_t, gl::Program> surfaces_;  // slice/clip_surface_layer.frag per variant key, built on first use
   ShadingBlock shading_;
   TaggingBlock tagging_;
-  std::map<ClipTechnique, std::unique_ptr<SliceClipTechnique>> techniques_;
+  // Per technique and mode: a technique is made for one mode (single boundary's depth test,
+  // the shadow test's and voxel clipping's inversion).
+  std::map<std::pair<ClipTechnique, ClipMode>, std::unique_ptr<SliceClipTechnique>> techniques_;
   std::vector<std::unique_ptr<GpuMesh>> meshes_;
   uint64_t uploadedId_ = 0;
   gl::Framebuffer fbo_;

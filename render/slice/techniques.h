@@ -44,7 +44,7 @@ class SliceClipTechnique {
   // layer or -1) and the peeled layers' normals as `uLayerNormals` (units SliceClip0/1), and
   // `uInterval`; the convex techniques the nearest front (probe) or back (cut, two-pass's
   // second sweep) faces' depth and normals as `uFaceDepth` and `uFaceNormals` (units
-  // SlicePass0/1, INCISE_SLICE_FACE_SURFACE). Returns false where no interval of the sweep
+  // SliceFaceDepth / SliceFaceNormals, INCISE_SLICE_FACE_SURFACE). Returns false where no interval of the sweep
   // starts on a clip surface (a cut's front part, single-boundary cutting), or without
   // clipSurfaceNormals. Techniques that clip a cut in one sweep (1/z, the shadow test's cut,
   // voxels) are refused before (SliceRenderer::variantFor).

@@ -373,7 +373,7 @@ TEST(FeatureMatrix, SliceRendererRefusesFromTheMatrix) {
                             ClipTechnique::InverseZ, ClipTechnique::VoxelBinary, ClipTechnique::VoxelDistance})
       for (ClipSurfaceModel m :
            {ClipSurfaceModel::None, ClipSurfaceModel::Skin, ClipSurfaceModel::Impregnation, ClipSurfaceModel::Surface})
-        for (int extra = 0; extra < 3; ++extra) {
+        for (int extra = 0; extra < 5; ++extra) {
           Scene s;
           s.render.renderer = RendererChoice::Slice;
           s.clip.technique = t;
@@ -384,6 +384,8 @@ TEST(FeatureMatrix, SliceRendererRefusesFromTheMatrix) {
           s.shading.clipSurface = m;
           if (extra == 1) s.clip.fadeWidthMm = 4.0;
           if (extra == 2) s.segments.push_back(SegmentStyle{});
+          if (extra == 3) s.clip.objects.push_back(o);  // two clip objects
+          if (extra == 4) s.clip.mode = s.clip.mode == ClipMode::Cut ? ClipMode::Probe : ClipMode::Cut;
           candidates.push_back(s);
         }
     bool found = false;
@@ -404,6 +406,281 @@ TEST(FeatureMatrix, SliceRendererRefusesFromTheMatrix) {
     ++checked;
   }
   EXPECT_GE(checked, 6);
+}
+
+// ---- the slice renderer (issue 11): the same covering arrays over its features, GL against
+// renderSliceSameRepresentation (render/reference/same_representation_slice.h).
+enum SF {
+  kSTechnique,
+  kSObject,
+  kSObjects,
+  kSMode,
+  kSTagging,
+  kSMaterial,
+  kSSmooth,
+  kSShading,
+  kSClipSurface,
+  kSWeight,
+  kSProjection,
+  kSGradientOpacity,
+  kSFade,  // the last two: covered pairwise
+  kSExplode
+};
+const std::vector<Factor>& sliceFactors() {
+  static const std::vector<Factor> f = {
+      {"technique",
+       {"none", "single-boundary", "two-pass", "depth-shift", "inverse-z", "shadow-test", "multipass", "voxel-binary",
+        "voxel-distance"}},
+      {"object", {"sphere", "box", "segment"}},
+      {"objects", {"one", "union", "intersection"}},
+      {"mode", {"probe", "cut"}},
+      {"tagging", {"off", "shown", "clipped", "ghosted"}},
+      {"material", {"colour", "tf"}},
+      {"smooth", {"off", "on"}},
+      {"shading", {"off", "precomputed", "central"}},
+      {"clip_surface", {"none", "skin", "impregnation", "surface"}},
+      {"weight", {"step", "linear", "smooth"}},
+      {"projection", {"perspective", "orthographic"}},
+      {"gradient_opacity", {"off", "on"}},
+      {"fade", {"off", "on"}},
+      {"explode", {"off", "on"}},
+  };
+  return f;
+}
+
+std::string sliceRowLabel(const std::vector<int>& row) {
+  std::ostringstream o;
+  for (size_t f = 0; f < row.size(); ++f)
+    o << (f ? " " : "") << sliceFactors()[f].name << "=" << sliceFactors()[f].levels[size_t(row[f])];
+  return o.str();
+}
+
+// The ray caster's scene for the same feature values (the factors line up one to one), drawn
+// by the slice renderer.
+Scene sliceSceneFor(const VolumeData& data, const std::vector<int>& row, int pixels) {
+  std::vector<int> rayRow(factors().size(), 0);
+  for (int f = kSObject; f <= kSExplode; ++f) rayRow[size_t(f)] = row[size_t(f)];
+  Scene s = sceneFor(data, rayRow, pixels);
+  s.render.renderer = RendererChoice::Slice;
+  s.render.earlyTermination = 0.0;  // the slice renderer composites every slice
+  s.clip.technique = enumFromName<ClipTechnique>(sliceFactors()[kSTechnique].levels[size_t(row[kSTechnique])]);
+  return s;
+}
+
+// The row made drawable by the slice renderer: the one mode of two-pass, depth shift and the
+// 1/z mapping, one clip object for the convex techniques, fading and exploding with voxel
+// clipping only and without a clip-surface model, and the clip-surface model a technique
+// draws (refusals: render/feature_matrix.cpp). The covering array's own rows test the
+// refusals; these, added to them, put every technique's drawable pairs in front of the judge.
+std::vector<int> drawableSliceRow(std::vector<int> row) {
+  const int t = row[kSTechnique];
+  enum { kNone, kSingle, kTwoPass, kShift, kInverse, kShadow, kMulti, kBinary, kDistance };
+  const bool convex = t >= kSingle && t <= kShadow, voxel = t == kBinary || t == kDistance;
+  if (t == kTwoPass || t == kInverse) row[kSMode] = 1;
+  if (t == kShift) row[kSMode] = 0;
+  if (convex) row[kSObjects] = 0;
+  if (!voxel) row[kSFade] = row[kSExplode] = 0;
+  const int skin = 1, impregnation = 2, surface = 3;
+  if (row[kSFade] || row[kSExplode]) row[kSClipSurface] = 0;
+  if (row[kSClipSurface] == impregnation && t != kDistance) row[kSClipSurface] = skin;
+  if (row[kSClipSurface] == surface && (voxel || t == kInverse || (t == kShadow && row[kSMode] == 1)))
+    row[kSClipSurface] = skin;
+  return row;
+}
+
+// The covering array's rows and their drawable repairs, without repeats.
+std::vector<std::vector<int>> withDrawableSliceRows(const std::vector<std::vector<int>>& rows) {
+  std::vector<std::vector<int>> out = rows;
+  std::set<std::vector<int>> seen(rows.begin(), rows.end());
+  for (const auto& r : rows)
+    if (const auto d = drawableSliceRow(r); seen.insert(d).second) out.push_back(d);
+  return out;
+}
+
+// Every row: the GL slice renderer and its same-representation reference agree within the
+// bound, or both refuse with the matrix's message. Prints both errors; returns the number
+// drawn and the worst implementation RMSE per technique.
+int checkSliceRows(const std::vector<std::vector<int>>& rows, const char* what,
+                   std::map<std::string, double>* worstPerTechnique = nullptr) {
+  auto ctx = test::makeTestContext();
+  VolumeData data = test::phantomData("segmentation", 32);
+  data.computeSegmentDistances({2, 3, 4});
+  const int pixels = 40;
+  std::printf("slice feature matrix: %zu scenes cover %s (phantom 32^3, %dx%d, dx 2 mm)\n", rows.size(), what, pixels,
+              pixels);
+  SliceRenderer gl;
+  std::map<std::string, std::shared_ptr<ClipResources>> cache;
+  std::map<std::string, double> worst;
+  int drawn = 0, refused = 0;
+  for (const auto& row : rows) {
+    const std::string label = sliceRowLabel(row);
+    SCOPED_TRACE(label);
+    const Scene scene = sliceSceneFor(data, row, pixels);
+    std::shared_ptr<ClipResources> res = std::make_shared<ClipResources>();
+    if (scene.clip.enabled()) {
+      const bool voxel = isVoxelTechnique(scene.clip.technique);
+      const std::string key = std::string(voxel ? "voxel" : "mesh") + "/" + std::to_string(row[kSObject]) + "/" +
+                              std::to_string(row[kSObjects]);
+      auto& slot = cache[key];
+      if (!slot) slot = std::make_shared<ClipResources>(resolveClipResources(scene, data, 48));
+      res = slot;
+    }
+    Outcome g, same;
+    RenderReport report;
+    try {
+      g.image = gl.render(scene, data, res->gl, &report);
+    } catch (const std::invalid_argument& e) {
+      g.refusal = e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "the GL slice renderer failed: " << e.what();
+      continue;
+    }
+    try {
+      same.image = renderReference(scene, data, *res, ReferenceMode::SameRepresentation);
+    } catch (const std::invalid_argument& e) {
+      same.refusal = e.what();
+    }
+    if (!g.image || !same.image) {
+      ++refused;
+      EXPECT_EQ(g.refusal, same.refusal) << "GL and the same-representation reference refuse alike";
+      EXPECT_FALSE(g.refusal.empty());
+      const auto fr = featureRefusal(scene, FeatureRenderer::Slice);
+      EXPECT_TRUE(fr.has_value()) << "refused outside the feature matrix: " << g.refusal << " / " << same.refusal;
+      if (fr) {
+        EXPECT_EQ(fr->message, g.refusal);
+      }
+      std::printf("  refused  %s\n           %s\n", label.c_str(), g.refusal.c_str());
+      continue;
+    }
+    ++drawn;
+    EXPECT_EQ(report.capHitPixels, 0);
+    const ImageRGBA exact = renderReference(scene, data, *res, ReferenceMode::Exact, nullptr, {});
+    const test::ImageError impl = test::compareImages(*g.image, *same.image);
+    const test::ImageError repr = test::compareImages(*g.image, exact);
+    const std::string tech = sliceFactors()[kSTechnique].levels[size_t(row[kSTechnique])];
+    worst[tech] = std::max(worst[tech], impl.rmse);
+    EXPECT_FALSE(impl.hasNonFinite);
+    EXPECT_LE(impl.rmse, kImplementationRmse)
+        << test::reportImages("slice-feature-matrix", *g.image, *same.image, impl, impl.rmse > kImplementationRmse);
+    std::printf("  drawn    impl %.1e (max %.1e)  repr %.1e  %s\n", impl.rmse, impl.maxError, repr.rmse, label.c_str());
+  }
+  double worstAll = 0.0;
+  for (const auto& [tech, e] : worst) {
+    std::printf("slice feature matrix: worst implementation RMSE %-16s %.2e\n", tech.c_str(), e);
+    worstAll = std::max(worstAll, e);
+  }
+  std::printf("slice feature matrix: %d drawn (worst implementation RMSE %.2e, bound %.0e), %d refused\n", drawn,
+              worstAll, kImplementationRmse, refused);
+  if (worstPerTechnique) *worstPerTechnique = worst;
+  return drawn;
+}
+
+// Every pair of values of all 14 slice-renderer features, fade and explode included.
+TEST(FeatureMatrix, SliceRendererEveryPairOfFeaturesIsDrawnWithinTheBoundOrRefusedByBoth) {
+  const auto rows = withDrawableSliceRows(coveringArray(sliceFactors(), 2, 17));
+  std::map<std::string, double> worst;
+  EXPECT_GT(checkSliceRows(rows, "every pair of the 14 slice-renderer features", &worst), int(rows.size()) / 3);
+  for (const char* t : {"none", "single-boundary", "two-pass", "depth-shift", "inverse-z", "shadow-test", "multipass",
+                        "voxel-binary", "voxel-distance"})
+    EXPECT_TRUE(worst.count(t)) << "no " << t << " scene was drawn";
+}
+
+// Every triple of values of the 12 slice-renderer features that are not fade and explode.
+TEST(FeatureMatrix, SliceRendererEveryTripleOfFeaturesIsDrawnWithinTheBoundOrRefusedByBoth) {
+  std::vector<Factor> drawable = sliceFactors();
+  drawable.resize(kSFade);
+  auto rows = coveringArray(drawable, 3, 19);
+  for (auto& r : rows) r.resize(sliceFactors().size(), 0);  // fade and explode off
+  rows = withDrawableSliceRows(rows);
+  EXPECT_GT(checkSliceRows(rows, "every triple of the 12 slice-renderer features (and their drawable repairs)"),
+            int(rows.size()) / 3);
+}
+
+// One slice scene of the matrix against its same-representation reference, GL drawn by `gl`.
+test::ImageError sliceAgainstSameRepresentation(SliceRenderer& gl, const Scene& scene, const VolumeData& data,
+                                                const ClipResources& res, const char* name) {
+  const ImageRGBA g = gl.render(scene, data, res.gl, nullptr);
+  const ImageRGBA same = renderReference(scene, data, res, ReferenceMode::SameRepresentation);
+  const test::ImageError e = test::compareImages(g, same);
+  std::printf("%-48s implementation RMSE %.1e (max %.1e)\n", name, e.rmse, e.maxError);
+  EXPECT_LE(e.rmse, kImplementationRmse) << test::reportImages(name, g, same, e, e.rmse > kImplementationRmse);
+  return e;
+}
+
+// Found by the slice matrix: a SliceRenderer made each technique once, for the mode of the
+// first scene it drew, so single boundary, the shadow test and voxel clipping kept that
+// mode's depth test or inversion for every later scene (RMSE 0.19 - 0.25 against the
+// reference, as large as the clip itself). Now one technique per technique and mode.
+TEST(FeatureMatrix, SliceRendererDrawsEachSceneInItsOwnClipMode) {
+  auto ctx = test::makeTestContext();
+  const VolumeData data = test::phantomData("segmentation", 32);
+  SliceRenderer gl;  // one renderer for all scenes, as the viewer and the study use it
+  for (const char* technique : {"single-boundary", "shadow-test", "voxel-binary", "voxel-distance"}) {
+    std::vector<int> row(sliceFactors().size(), 0);
+    for (size_t l = 0; l < sliceFactors()[kSTechnique].levels.size(); ++l)
+      if (std::string(sliceFactors()[kSTechnique].levels[l]) == technique) row[kSTechnique] = int(l);
+    Scene scene = sliceSceneFor(data, row, 32);
+    const ClipResources res = resolveClipResources(scene, data, 48);
+    for (ClipMode mode : {ClipMode::Probe, ClipMode::Cut}) {
+      scene.clip.mode = mode;
+      sliceAgainstSameRepresentation(gl, scene, data, res,
+                                     (std::string(technique) + (mode == ClipMode::Cut ? " cut" : " probe")).c_str());
+    }
+  }
+}
+
+// Found by the slice matrix: the skin and surface models' face depth and normal textures of
+// the convex techniques sat on the units of volume tagging's label map and segment tables
+// (UNIT_SLICE_PASS0/1 = UNIT_LABELS / UNIT_TAG_TRANSFER), so a tagged scene with skin or the
+// surface model failed with GL_INVALID_OPERATION (two sampler types on one unit). They have
+// their own units now (UNIT_SLICE_FACE_DEPTH / _NORMALS).
+TEST(FeatureMatrix, SliceRendererLightsConvexClipSurfacesOfTaggedScenes) {
+  auto ctx = test::makeTestContext();
+  VolumeData data = test::phantomData("segmentation", 32);
+  SliceRenderer gl;
+  for (int model : {1, 3}) {  // skin, surface
+    std::vector<int> row(sliceFactors().size(), 0);
+    row[kSTechnique] = 1;  // single boundary, probing the sphere
+    row[kSTagging] = 3;    // recoloured liver and kidney, ghosted bowel
+    row[kSShading] = 2;
+    row[kSClipSurface] = model;
+    const Scene scene = sliceSceneFor(data, row, 32);
+    const ClipResources res = resolveClipResources(scene, data, 48);
+    sliceAgainstSameRepresentation(gl, scene, data, res,
+                                   model == 1 ? "tagged, skin, single boundary" : "tagged, surface, single boundary");
+  }
+}
+
+// docs/conventions.md: the far plane bounds no ray. The slice renderer stopped its slices at
+// it (and clamped the clip faces behind it to it), while the ray caster and the reference
+// march through the whole volume: with the far plane through the middle of the volume the far
+// half was missing (measured RMSE 9.3e-3 unclipped, 1.9e-2 with multipass, against the same scene
+// with the far plane behind the volume). Now the slices go through it, as the rays do.
+TEST(FeatureMatrix, SliceRendererMarchesThroughTheFarPlaneAsTheRaysDo) {
+  auto ctx = test::makeTestContext();
+  const VolumeData data = test::phantomData("segmentation", 32);
+  SliceRenderer gl;
+  for (int technique : {0, 6}) {  // no clip, multipass
+    std::vector<int> row(sliceFactors().size(), 0);
+    row[kSTechnique] = technique;
+    row[kSMode] = 1;  // cut the sphere
+    row[kSShading] = 2;
+    Scene scene = sliceSceneFor(data, row, 32);
+    const ClipResources res = resolveClipResources(scene, data, 48);
+    const ImageRGBA behind = gl.render(scene, data, res.gl, nullptr);
+    scene.camera.farMm = glm::length(data.grid.centre() - scene.camera.frame().eye);  // through the middle
+    const ImageRGBA through = gl.render(scene, data, res.gl, nullptr);
+    const test::ImageError e = test::compareImages(through, behind);
+    std::printf("far plane through the volume vs behind it (%s): RMSE %.1e\n", technique ? "multipass" : "no clip",
+                e.rmse);
+    EXPECT_LE(e.rmse, kImplementationRmse) << test::reportImages("far-plane", through, behind, e, true);
+    sliceAgainstSameRepresentation(gl, scene, data, res,
+                                   technique ? "far plane in the volume, multipass" : "far plane in the volume");
+    // The ray reference marches through it too: the slice image is the exact one up to slice sampling.
+    const test::ImageError exact =
+        test::compareImages(through, renderReference(scene, data, res, ReferenceMode::Exact));
+    EXPECT_LT(exact.rmse, 0.02);
+  }
 }
 
 // docs/feature-matrix.md holds the generated table (`incise features --markdown`) verbatim.

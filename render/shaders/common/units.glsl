@@ -25,6 +25,8 @@
 #define UNIT_SLICE_CLIP1 5       // second (z_back, layer normals)
 #define UNIT_SLICE_PASS0 6       // near-plane closing pass: z_front
 #define UNIT_SLICE_PASS1 7       // near-plane closing pass: z_back
+#define UNIT_SLICE_FACE_DEPTH 11   // the convex techniques' nearest clip faces (skin, surface model): window depth
+#define UNIT_SLICE_FACE_NORMALS 12 // and their unit normals (apart from tagging's units 6 and 7)
 #define UNIT_PEEL_PREVIOUS 0     // depth peeling: the previous layer's depth and key (render/common/depth_layers.h)
 #define UNIT_PEEL_NEAREST 1      // depth peeling: this layer's depth (found by the depth pass)
 

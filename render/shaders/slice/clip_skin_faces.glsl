@@ -3,8 +3,8 @@
 // with that face's normal (slice/clip_face_normals.frag). Included by their clip_test
 // snippets with INCISE_CLIP_SKIN.
 #include "common/units.glsl"
-layout(binding = UNIT_SLICE_PASS0) uniform sampler2D uFaceDepth;    // DEPTH32F: window depth, 1 where no face
-layout(binding = UNIT_SLICE_PASS1) uniform sampler2D uFaceNormals;  // RGBA32F: unit face normal (world)
+layout(binding = UNIT_SLICE_FACE_DEPTH) uniform sampler2D uFaceDepth;    // DEPTH32F: window depth, 1 where no face
+layout(binding = UNIT_SLICE_FACE_NORMALS) uniform sampler2D uFaceNormals;  // RGBA32F: unit face normal (world)
 uniform int uSkin;  // 1: this sweep's intervals start on the faces
 bool clipSkin(vec3 world, vec3 previousWorld, float previousDepth, out vec3 n) {
   n = vec3(0.0);

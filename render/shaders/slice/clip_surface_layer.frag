@@ -15,8 +15,8 @@
 #ifdef INCISE_SLICE_FACE_SURFACE
 // The convex techniques (3.1-3.3, 3.5 probing): the interval starts on the nearest front
 // (probe) or back (cut) face: its window depth and unit normal (slice/clip_face_normals.frag).
-layout(binding = UNIT_SLICE_PASS0) uniform sampler2D uFaceDepth;    // DEPTH32F: window depth, 1 where no face
-layout(binding = UNIT_SLICE_PASS1) uniform sampler2D uFaceNormals;  // RGBA32F: unit face normal (world)
+layout(binding = UNIT_SLICE_FACE_DEPTH) uniform sampler2D uFaceDepth;    // DEPTH32F: window depth, 1 where no face
+layout(binding = UNIT_SLICE_FACE_NORMALS) uniform sampler2D uFaceNormals;  // RGBA32F: unit face normal (world)
 #else
 layout(binding = UNIT_SLICE_CLIP0) uniform sampler2DArray uIntervals;     // RGBA32F: (z_start, z_end, start layer or -1, 0) per pair
 layout(binding = UNIT_SLICE_CLIP1) uniform sampler2DArray uLayerNormals;  // RGBA32F: unit face normal (world) per peeled layer
