@@ -11,7 +11,6 @@
 
 #include "render/common/feature_key.h"
 #include "render/optical_model.h"
-#include "render/reference/mesh_intervals.h"
 #include "render/slice/slice_stack.h"
 
 namespace incise {
@@ -172,11 +171,7 @@ class SliceReference {
       voxel_ = std::move(ct);
     } else if (tech_ != ClipTechnique::None) {
       if (res.gl.meshes.empty()) throw std::invalid_argument("clip: no clip mesh given");
-      for (size_t i = 0; i < res.gl.meshes.size(); ++i) {
-        TriangleMesh m = res.gl.meshes[i];
-        m.transform(res.gl.poses.at(i));
-        meshes_.push_back(std::make_unique<MeshIntervals>(m));
-      }
+      rasterize(res.gl);
     }
   }
 
@@ -198,7 +193,7 @@ class SliceReference {
       for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
       for (auto& t : pool) t.join();
     };
-    if (!meshes_.empty()) parallelRows([&](int x, int y) { clip[size_t(y) * w + x] = pixelClip(x, y); });
+    if (!faces_.empty()) parallelRows([&](int x, int y) { clip[size_t(y) * w + x] = pixelClip(x, y); });
     // Multipass forms as many pairs per pixel as the frame's layer count allows (Multipass::prepare).
     pairSweeps_ = 1;
     if (multipass) {
@@ -225,29 +220,150 @@ class SliceReference {
   long nonFinite() const { return nonFinite_; }
 
  private:
-  void ray(int x, int y, glm::dvec3& o, glm::dvec3& d) const { cam_.ray(x, y, s_.render.width, s_.render.height, o, d); }
+  void ray(int x, int y, glm::dvec3& o, glm::dvec3& d) const {
+    cam_.ray(x, y, s_.render.width, s_.render.height, o, d);
+  }
 
-  // The depth images of pixel (x, y): every crossing of the clip meshes by the pixel-centre
-  // ray that GL rasterizes (perspective: in front of the eye; orthographic: the whole line,
-  // depth clamping keeps what lies behind the eye plane), at its clamped window depth.
-  PixelClip pixelClip(int x, int y) const {
-    glm::dvec3 o, d;
-    ray(x, y, o, d);
-    const double cosA = glm::dot(d, fr_.forward);
-    PixelClip pc;
-    std::vector<Face> all;
-    for (size_t i = 0; i < meshes_.size(); ++i)
-      for (const auto& hit : meshes_[i]->hits(o, d)) {
-        if (!ortho_ && !(hit.t > 0.0)) continue;
-        const double zEye = ortho_ ? hit.t : hit.t * cosA;
-        Face f;
-        f.z = std::clamp(cam_.windowDepth(zEye), 0.0, 1.0);
-        f.object = int(i);
-        f.sign = hit.sign;
-        f.t = hit.t;
-        f.n = hit.normal;
-        all.push_back(f);
+  // The clip meshes' fragments, as GL rasterizes them (FacePass, DepthLayers): every
+  // triangle, posed as GL poses it, in window coordinates snapped to GL's sub-pixel grid
+  // (GL_SUBPIXEL_BITS, 8 on llvmpipe and most GPUs), covering a pixel where its centre lies
+  // inside the snapped triangle (edge functions in exact integers, the top-left rule on ties),
+  // front-facing by its window-space winding (clockwise for a mirroring pose, as glFrontFace),
+  // at its window depth interpolated there and depth-clamped to [0, 1] (perspective: only
+  // what lies in front of the eye). Exact ray/triangle intersection would differ where a
+  // pixel centre is within a sub-pixel step of a silhouette: a grazing ray meets the surface
+  // twice within a hair, and GL's snapped triangles may miss it (measured: one pixel of the
+  // matrix, 0.16 off, with a 0.0002 px margin).
+  static constexpr int kSubpixelBits = 8;
+  void rasterize(const GlClipGeometry& geo) {
+    const int w = s_.render.width, h = s_.render.height;
+    faces_.assign(size_t(w) * h, {});
+    const glm::dmat4 vp = cam_.projectionMatrix(double(w) / h) * cam_.view();
+    const double one = double(1 << kSubpixelBits);
+    objects_ = int(geo.meshes.size());
+    for (size_t i = 0; i < geo.meshes.size(); ++i) {
+      const TriangleMesh& m = geo.meshes[i];
+      const glm::dmat4 pose = geo.poses.at(i);
+      const bool mirrored = glm::determinant(glm::dmat3(pose)) < 0.0;
+      for (const auto& tri : m.triangles) {
+        glm::dvec3 p[3];
+        glm::dvec4 c[3];
+        bool behind = false;
+        for (int k = 0; k < 3; ++k) {
+          p[k] = glm::dvec3(pose * glm::dvec4(glm::dvec3(m.vertices[tri[size_t(k)]]), 1.0));
+          c[k] = vp * glm::dvec4(p[k], 1.0);
+          behind = behind || !(c[k].w > 1e-9 * std::abs(c[k].z) + 1e-12);
+        }
+        glm::dvec3 n = glm::cross(p[1] - p[0], p[2] - p[0]);
+        const double nl = glm::length(n);
+        if (!(nl > 0.0)) continue;
+        n /= nl;
+        if (behind) {
+          if (!ortho_) rasterizeCrossingTheEye(p, n, mirrored, int(i));
+          continue;
+        }
+        long long X[3], Y[3];
+        double Z[3];
+        bool huge = false;
+        for (int k = 0; k < 3; ++k) {
+          const double x = (c[k].x / c[k].w * 0.5 + 0.5) * w, y = (c[k].y / c[k].w * 0.5 + 0.5) * h;
+          huge = huge || !(std::abs(x) < 1e12 && std::abs(y) < 1e12);
+          X[k] = std::llround(x * one);
+          Y[k] = std::llround(y * one);
+          Z[k] = c[k].z / c[k].w * 0.5 + 0.5;
+        }
+        if (huge) {
+          if (!ortho_) rasterizeCrossingTheEye(p, n, mirrored, int(i));
+          continue;
+        }
+        long long area = (X[1] - X[0]) * (Y[2] - Y[0]) - (Y[1] - Y[0]) * (X[2] - X[0]);
+        if (area == 0) continue;  // degenerate in the window: no fragment
+        const bool ccw = area > 0;
+        const bool front = ccw != mirrored;
+        int a0 = 0, a1 = 1, a2 = 2;  // counter-clockwise order for the edge functions
+        if (!ccw) {
+          std::swap(a1, a2);
+          area = -area;
+        }
+        const int v[3] = {a0, a1, a2};
+        const long long half = 1LL << (kSubpixelBits - 1);
+        const long long xMin = std::min({X[0], X[1], X[2]}), xMax = std::max({X[0], X[1], X[2]});
+        const long long yMin = std::min({Y[0], Y[1], Y[2]}), yMax = std::max({Y[0], Y[1], Y[2]});
+        const int px0 = int(std::max<long long>(0, (xMin - half) >> kSubpixelBits));
+        const int px1 = int(std::min<long long>(w - 1, (xMax - half) >> kSubpixelBits) + 1);
+        const int py0 = int(std::max<long long>(0, (yMin - half) >> kSubpixelBits));
+        const int py1 = int(std::min<long long>(h - 1, (yMax - half) >> kSubpixelBits) + 1);
+        for (int py = py0; py <= std::min(py1, h - 1); ++py)
+          for (int px = px0; px <= std::min(px1, w - 1); ++px) {
+            const long long cx = (static_cast<long long>(px) << kSubpixelBits) + half;
+            const long long cy = (static_cast<long long>(py) << kSubpixelBits) + half;
+            long long e[3];
+            bool in = true;
+            for (int k = 0; k < 3 && in; ++k) {
+              const int a = v[k], b = v[(k + 1) % 3];
+              const long long dx = X[b] - X[a], dy = Y[b] - Y[a];
+              e[k] = dx * (cy - Y[a]) - dy * (cx - X[a]);  // > 0: inside (left of a -> b)
+              // Ties: the left edges (going down) and the top edges (horizontal, going left) own the pixel.
+              in = e[k] > 0 || (e[k] == 0 && (dy < 0 || (dy == 0 && dx < 0)));
+            }
+            if (!in) continue;
+            // The depth: the triangle's own plane at the pixel centre (the rasterizer's depth
+            // plane comes from the unsnapped vertices); edge-on, the snapped barycentrics
+            // (e[k] is the edge opposite vertex v[(k + 2) % 3]).
+            glm::dvec3 o, d;
+            ray(px, h - 1 - py, o, d);
+            const double dn = glm::dot(d, n);
+            double z = 0.0, t = 0.0;
+            if (dn != 0.0) {
+              t = glm::dot(p[0] - o, n) / dn;
+              z = cam_.windowDepth(ortho_ ? t : t * glm::dot(d, fr_.forward));
+            } else {
+              for (int k = 0; k < 3; ++k) z += double(e[k]) / double(area) * Z[v[(k + 2) % 3]];
+            }
+            Face f;
+            f.z = std::clamp(z, 0.0, 1.0);
+            f.object = int(i);
+            f.sign = front ? 1 : -1;
+            f.t = t;
+            f.n = n;
+            faces_[size_t(h - 1 - py) * w + px].push_back(f);
+          }
       }
+    }
+  }
+  // A triangle reaching behind a perspective eye (GL clips it there): each pixel-centre ray's
+  // exact hit in front of the eye.
+  void rasterizeCrossingTheEye(const glm::dvec3 p[3], const glm::dvec3& n, bool mirrored, int object) {
+    const int w = s_.render.width, h = s_.render.height;
+    const glm::dvec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        glm::dvec3 o, d;
+        ray(x, y, o, d);
+        const glm::dvec3 q = glm::cross(d, e2);
+        const double det = glm::dot(e1, q);
+        if (det == 0.0) continue;
+        const glm::dvec3 r = o - p[0];
+        const double u = glm::dot(r, q) / det;
+        const glm::dvec3 sv = glm::cross(r, e1);
+        const double vv = glm::dot(d, sv) / det;
+        if (u < 0.0 || vv < 0.0 || u + vv > 1.0) continue;
+        const double t = glm::dot(e2, sv) / det;
+        if (!(t > 0.0)) continue;
+        Face f;
+        f.z = std::clamp(cam_.windowDepth(t * glm::dot(d, fr_.forward)), 0.0, 1.0);
+        f.object = object;
+        f.sign = (glm::dot(n, d) < 0.0) != mirrored ? 1 : -1;  // counter-clockwise as seen: front
+        f.t = t;
+        f.n = n;
+        faces_[size_t(y) * w + x].push_back(f);
+      }
+  }
+
+  // The depth images of pixel (x, y) from its fragments.
+  PixelClip pixelClip(int x, int y) const {
+    PixelClip pc;
+    std::vector<Face> all = faces_[size_t(y) * s_.render.width + x];
     std::stable_sort(all.begin(), all.end(), [](const Face& a, const Face& b) {
       return a.z != b.z ? a.z < b.z : a.object != b.object ? a.object < b.object : a.t < b.t;
     });
@@ -263,12 +379,13 @@ class SliceReference {
     pc.layers = all;
     if (int(pc.layers.size()) > s_.clip.maxPeelLayers) pc.layers.resize(size_t(std::max(0, s_.clip.maxPeelLayers)));
     // slice/multipass_pairs.frag: winding counts per object, w(near) = #back - #front.
-    const int objects = int(meshes_.size());
+    const int objects = objects_;
     const bool intersection = s_.clip.combine == ClipCombine::Intersection;
     std::vector<int> wind(size_t(objects), 0);
     auto insideOf = [&] {
       bool acc = intersection;
-      for (int k = 0; k < objects; ++k) acc = intersection ? (acc && wind[size_t(k)] != 0) : (acc || wind[size_t(k)] != 0);
+      for (int k = 0; k < objects; ++k)
+        acc = intersection ? (acc && wind[size_t(k)] != 0) : (acc || wind[size_t(k)] != 0);
       return acc;
     };
     for (const Face& f : pc.layers) wind[size_t(f.object)] += f.sign < 0 ? 1 : -1;
@@ -431,7 +548,9 @@ class SliceReference {
       T *= 1.0 - alpha;
     };
     const bool voxel = bool(voxel_);
-    const int sweeps = tech_ == ClipTechnique::TwoPass ? 2 : tech_ == ClipTechnique::Multipass && !merged_ ? pairSweeps_ : 1;
+    const int sweeps = tech_ == ClipTechnique::TwoPass                 ? 2
+                       : tech_ == ClipTechnique::Multipass && !merged_ ? pairSweeps_
+                                                                       : 1;
     for (int sweep = 0; sweep < sweeps; ++sweep) {
       // The face (or multipass pair start) this sweep's intervals start on.
       bool hasStart = false;
@@ -526,7 +645,8 @@ class SliceReference {
   std::vector<std::pair<const TransferFunction*, std::vector<float>>> tables_;
   std::vector<float> gradient_[3];
   std::unique_ptr<SliceClipTexture> voxel_;
-  std::vector<std::unique_ptr<MeshIntervals>> meshes_;
+  std::vector<std::vector<Face>> faces_;  // per pixel (row 0 at the top): the clip meshes' fragments
+  int objects_ = 0;
   int pairSweeps_ = 1;
   long nonFinite_ = 0;
 };

@@ -7,9 +7,10 @@
 //                 opacity-corrected for its length along the ray, dx / cos (slice.frag);
 //   material:     the transfer table, label, segment-distance and gradient textures as the
 //                 ray-caster reference samples them (the textures the two GL renderers share);
-//   depth techniques: the depth images GL rasterizes from the tessellated, posed meshes, as
-//                 the exact ray/mesh intersections at the pixel centre, turned into window
-//                 depth with GL's depth clamping (faces before the near plane at 0); then each
+//   depth techniques: the depth images GL rasterizes from the tessellated, posed meshes: each
+//                 triangle snapped to the sub-pixel grid and tested at the pixel centre as a
+//                 rasterizer does, at its window depth with GL's depth clamping (faces
+//                 before the near plane at 0); then each
 //                 technique's own test on window depths, line by line: single boundary's
 //                 depth test, two-pass's two sweeps against the near-plane-closed z_front and
 //                 z_back, depth shift's shifted depths, the 1/z mapping, the shadow test's two

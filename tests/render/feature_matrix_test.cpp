@@ -683,6 +683,31 @@ TEST(FeatureMatrix, SliceRendererMarchesThroughTheFarPlaneAsTheRaysDo) {
   }
 }
 
+// Found by the slice matrix (every triple): the reference took the depth images as exact
+// ray/mesh intersections at the pixel centre. At a silhouette of the segment mesh a pixel
+// centre 0.0002 px inside a triangle edge met the surface twice within 0.03 mm; GL's
+// rasterizer, on vertices snapped to 1/256 pixel, did not cover it, so single-boundary probing
+// showed the volume there in the reference only (that pixel 0.157 off, RMSE 3.0e-3). The
+// reference now covers pixels as the rasterizer does (same_representation_slice.cpp).
+TEST(FeatureMatrix, SliceReferenceCoversSilhouettePixelsAsTheRasterizerDoes) {
+  auto ctx = test::makeTestContext();
+  VolumeData data = test::phantomData("segmentation", 32);
+  data.computeSegmentDistances({2, 3, 4});
+  std::vector<int> row(sliceFactors().size(), 0);
+  row[kSTechnique] = 1;  // single boundary, probing the segment mesh
+  row[kSObject] = 2;
+  row[kSSmooth] = 1;
+  row[kSShading] = 1;
+  row[kSWeight] = 1;
+  row[kSProjection] = 1;  // orthographic
+  const Scene scene = sliceSceneFor(data, row, 40);
+  const ClipResources res = resolveClipResources(scene, data, 48);
+  SliceRenderer gl;
+  const test::ImageError e =
+      sliceAgainstSameRepresentation(gl, scene, data, res, "segment silhouette, single boundary");
+  EXPECT_LE(e.maxError, 1e-4);  // every pixel, the silhouette's included
+}
+
 // docs/feature-matrix.md holds the generated table (`incise features --markdown`) verbatim.
 TEST(FeatureMatrix, DocumentationIsCurrent) {
   std::ifstream in(std::string(INCISE_SOURCE_DIR) + "/docs/feature-matrix.md");
