@@ -269,16 +269,6 @@ ImplementationReference sameRepresentationReference(const Scene& scene, const Vo
     r.unavailable = "n/a (the same-representation reference has no slice sampling)";
     return r;
   }
-  if (scene.clip.enabled() && scene.clip.technique == ClipTechnique::VoxelBinary && clip.gl.volume) {
-    const glm::dvec3 sp = clip.gl.volume->grid.spacing;
-    if (scene.render.stepMm > 0.5 * std::min({sp.x, sp.y, sp.z})) {
-      // Measured (issue 11): RMSE ~6e-3 against GL here, not float rounding; not yet explained.
-      r.unavailable =
-          "n/a (voxel-binary with dx above half a clip voxel: the same-representation reference disagrees with GL, "
-          "open)";
-      return r;
-    }
-  }
   try {
     // The clip texture, tessellated meshes, transfer table and gradient texture GL drew
     // with, at its step and early termination (render/reference/same_representation.h).

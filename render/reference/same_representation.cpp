@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 
@@ -64,8 +65,53 @@ struct ClipTexture {
   }
 };
 
-// The inside intervals clip_voxel.glsl finds on [a, b]: probes every min(dx, half a clip
-// voxel along the ray), each change bisected (here to double precision).
+// The inside intervals of the binary mask on [a, b] as clip_voxel.glsl walks them: voxel by
+// voxel (3D DDA in voxel index space, each voxel's mask by its index, the edge voxel outside
+// the grid), a change only at a voxel face, t = a + (face - g0) / gD.
+std::vector<ClipInterval> binaryMaskInside(const ClipTexture& ct, const glm::dvec3& o, const glm::dvec3& d, double a,
+                                           double b) {
+  std::vector<ClipInterval> out;
+  if (!(b > a)) return out;
+  const glm::dvec3 dims(ct.dims);
+  const glm::dvec3 gD = (ct.worldToTexLinear * d) * dims;
+  const glm::dvec3 g0 = ct.tex(o + a * d) * dims;
+  glm::ivec3 cell(int(std::floor(g0.x)), int(std::floor(g0.y)), int(std::floor(g0.z)));
+  glm::ivec3 stepDir(0);
+  glm::dvec3 tFace(std::numeric_limits<double>::infinity());
+  auto faceT = [&](int k) { return a + (double(cell[k] + (gD[k] > 0.0 ? 1 : 0)) - g0[k]) / gD[k]; };
+  for (int k = 0; k < 3; ++k)
+    if (gD[k] != 0.0) {
+      stepDir[k] = gD[k] > 0.0 ? 1 : -1;
+      tFace[k] = faceT(k);
+    }
+  auto insideCell = [&] {
+    glm::ivec3 c;
+    for (int k = 0; k < 3; ++k) c[k] = std::clamp(cell[k], 0, ct.dims[k] - 1);
+    return ct.distance[ct.at(c.x, c.y, c.z)] < 0.0f;  // as ClipTexture::maskInside
+  };
+  const long maxSteps = long(glm::dot(glm::abs(gD), glm::dvec3(b - a))) + 4;
+  bool state = insideCell();
+  double start = a;
+  for (long s = 0; s < maxSteps; ++s) {
+    const int k = tFace.x <= tFace.y ? (tFace.x <= tFace.z ? 0 : 2) : (tFace.y <= tFace.z ? 1 : 2);
+    const double t = tFace[k];
+    if (!(t < b)) break;
+    cell[k] += stepDir[k];
+    tFace[k] = faceT(k);
+    const bool now = insideCell();
+    if (now == state) continue;
+    if (now)
+      start = t;
+    else if (t > start)
+      out.push_back({start, t, glm::dvec3(0.0), glm::dvec3(0.0)});
+    state = now;
+  }
+  if (state && b > start) out.push_back({start, b, glm::dvec3(0.0), glm::dvec3(0.0)});
+  return out;
+}
+
+// The inside intervals clip_voxel.glsl finds on [a, b] in the distance field: probes every
+// min(dx, half a clip voxel along the ray), each change bisected (here to double precision).
 std::vector<ClipInterval> voxelInside(const ClipTexture& ct, double dx, const glm::dvec3& o, const glm::dvec3& d,
                                       double a, double b) {
   std::vector<ClipInterval> out;
@@ -138,7 +184,7 @@ ClipGeometry sameRepresentationClipGeometry(const Scene& scene, const ClipResour
     const double dx = scene.render.stepMm;
     ClipGeometry g;
     g.inside = [ct, dx](const glm::dvec3& o, const glm::dvec3& d, double a, double b) {
-      return voxelInside(*ct, dx, o, d, a, b);
+      return ct->binary ? binaryMaskInside(*ct, o, d, a, b) : voxelInside(*ct, dx, o, d, a, b);
     };
     if (!ct->binary) {
       g.distance = [ct](const glm::dvec3& p) { return ct->field(ct->tex(p)); };

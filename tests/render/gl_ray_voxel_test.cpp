@@ -11,6 +11,7 @@
 #include "render/clip/clip_resources.h"
 #include "render/ray/ray_renderer.h"
 #include "render/reference/reference_renderer.h"
+#include "render/reference/same_representation.h"
 #include "tests/support/gl_test_env.h"
 #include "tests/support/image_compare.h"
 
@@ -158,6 +159,34 @@ TEST(GlRayVoxel, PosedClipVolumeRendersLikeRevoxelizing) {
     // (measured RMSE 7.6e-5 / max 2.3e-3 distance, 7.0e-4 / 0.011 binary).
     EXPECT_LT(e.rmse, t == ClipTechnique::VoxelDistance ? 1e-3 : 5e-3) << name;
   }
+}
+
+TEST(GlRayVoxel, BinaryClipAgreesWithItsSameRepresentationReferenceAtLargeSteps) {
+  // Issue 11: with a 5 mm binary clip texture and dx above half a clip voxel (4-8 mm), GL
+  // differed from the same-representation reference by RMSE 4e-3 to 7e-3 (bound 1e-3). The
+  // mask was probed at points every half clip voxel from the volume's entry, which lies on a
+  // clip voxel face, so every other probe sat exactly on a face, where which voxel a point
+  // reads is float rounding. Both now walk the voxels (clip_voxel.glsl); measured RMSE
+  // 2.3e-6 to 3.2e-6. Both fast-path settings.
+  auto ctx = test::makeTestContext();
+  const VolumeData data = test::phantomData("fig9", 64);
+  for (const bool fast : {true, false})
+    for (double dx : {4.0, 6.0, 8.0}) {
+      Scene s = voxelScene(data, ClipTechnique::VoxelBinary, 5.0);
+      s.render.stepMm = dx;
+      const ClipResources clip = resolveClipResources(s, data);
+      RayRenderer gl;
+      gl.setFastPaths(fast);
+      RenderReport rep;
+      const ImageRGBA actual = gl.render(s, data, clip, &rep);
+      const ImageRGBA expected = renderReference(s, data, clip, ReferenceMode::SameRepresentation);
+      const auto e = test::compareImages(actual, expected);
+      const std::string name = "gl-ray-voxel-binary-5mm-dx" + std::to_string(int(dx)) + (fast ? "-fast" : "-plain");
+      std::printf("[ measure  ] %s vs same-representation: %s\n", name.c_str(),
+                  test::reportImages(name, actual, expected, e, e.rmse >= 1e-3).c_str());
+      EXPECT_LT(e.rmse, 1e-3) << name;
+      EXPECT_EQ(rep.intervalOverflowPixels, 0) << name;
+    }
 }
 
 }  // namespace

@@ -293,14 +293,9 @@ TEST_F(StudyCommand, CsvParsesFrontIsMonotoneAndErrorsAgree) {
     }
     const std::string& impl = v[col["impl_rmse"]];
     if (impl.rfind("n/a", 0) == 0) {
-      // The slice renderer's slice sampling has no same-representation reference; voxel-binary
-      // with dx above half a clip voxel disagrees with it (open, issue 11).
-      const bool slice = v[col["renderer"]] == "slice";
-      EXPECT_TRUE(slice || v[col["technique"]] == "voxel-binary") << v[col["label"]];
-      EXPECT_NE(impl.find(slice ? "the same-representation reference has no slice sampling"
-                                : "voxel-binary with dx above half a clip voxel"),
-                std::string::npos)
-          << impl;
+      // The slice renderer's slice sampling has no same-representation reference.
+      EXPECT_EQ(v[col["renderer"]], "slice") << v[col["label"]];
+      EXPECT_NE(impl.find("the same-representation reference has no slice sampling"), std::string::npos) << impl;
     } else {
       ++implNumbers;
       // The ray caster against the reference evaluating the same mesh / clip texture /
