@@ -2,9 +2,9 @@
 // caster (shaders/ray/clip_parts.glsl): the whole ray integrated as the CPU reference's
 // traceFadedOrExploded does, on top of the clip technique's intervals (analytic shapes or
 // the clip volume; the exploded part's intervals with probe and cut swapped) and its
-// distance (fading). Binds the fade width and the explode offset.
-#include <stdexcept>
-
+// distance (fading). Binds the fade width and the explode offset. What these views do not
+// draw (a clip-surface model, ray-depth) is refused by the feature matrix
+// (render/feature_matrix.cpp), before any technique's check.
 #include "render/gl/gl_util.h"
 #include "render/ray/techniques.h"
 
@@ -26,13 +26,6 @@ class ClipParts final : public RayPart {
 };
 
 }  // namespace
-
-void checkClipParts(const Scene& scene, const ClipResources&) {
-  const Shading& sh = scene.shading;
-  if (sh.enabled && sh.clipSurface != ClipSurfaceModel::None)
-    throw std::invalid_argument(
-        "shading.clip_surface: fading and exploded views light the volume only; set the clip surface model to none");
-}
 
 std::unique_ptr<RayPart> makeClipParts() { return std::make_unique<ClipParts>(); }
 

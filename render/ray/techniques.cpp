@@ -152,7 +152,7 @@ std::vector<RayTechnique> makeRegistry() {
                {{"clip_parts", "ray/clip_parts.glsl"}},
                false,
                ClipTechnique::None,
-               checkClipParts,
+               nullptr,
                makeClipParts});
   t.push_back({"clip-explode",
                Feature::ClipExplode,
@@ -161,7 +161,7 @@ std::vector<RayTechnique> makeRegistry() {
                {{"clip_parts", "ray/clip_parts.glsl"}},
                false,
                ClipTechnique::None,
-               checkClipParts,
+               nullptr,
                makeClipParts});
   t.push_back({"ortho", Feature::Orthographic, 0, 0, {}, false, ClipTechnique::None, nullptr, nullptr});
   return t;

@@ -82,7 +82,6 @@ std::unique_ptr<RayPart> makeVoxelClip();
 void checkTagging(const Scene& scene, const ClipResources& res);
 std::unique_ptr<RayPart> makeTagging();
 std::unique_ptr<RayPart> makeShading();
-void checkClipParts(const Scene& scene, const ClipResources& res);
 std::unique_ptr<RayPart> makeClipParts();
 
 }  // namespace incise::ray
