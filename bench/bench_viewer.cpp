@@ -5,19 +5,29 @@
 //             by ray-depth clipping, light and the skin clip-surface model
 //   phantom   the segmentation phantom, the liver (label 2) cut the same way
 // Benchmarks (wall time per frame, readback included):
-//   preview_<size>  the drag preview at size x size, step x 2 (x 4 at 64: the viewer's
-//                   preview step; the viewer upscales the image),
-//                   with the pose moved 1 mm per frame; counters: peel_ms (beginFrame:
-//                   setup and depth peeling), cast_ms (ray casting and readback)
-//   full            the full-quality 512x512 frame as one call (what the viewer did before)
-//   refine          the viewer's progressive refinement: beginFrame, then 40 ms bands
-//                   (app/viewer/refine.h) with an input poll between two; to_full_ms is the
-//                   time from the mouse stopping to the last band (the viewer's 0.15 s
-//                   settling delay included), max_band_ms the longest the input waits.
-// cpu_ms: the process's CPU time per frame, every thread (the work, whatever the load).
+//   preview/<case>_<size>      the drag preview of a clip-object drag at size x size, step
+//                              x 2 (x 4 at 64: the viewer's preview step; the viewer upscales
+//                              the image), the pose moved 1 mm per frame, the exact mesh
+//                              peeled every frame (what the viewer did before)
+//   simplified/<case>_<size>   the same with the simplified preview mesh
+//                              (app/viewer/preview_clip.h): what the viewer peels now while
+//                              the camera or a clip object moves
+//   window_level/<case>_<size> a window / level drag (the transfer function changes every
+//                              frame, camera and pose stay): the peel is reused, no mesh pass
+//   full/<case>                the full-quality 512x512 frame as one call (exact mesh)
+//   refine/<case>_<budget>     the viewer's progressive refinement after a pose drag:
+//                              beginFrame (the exact peel at 512), then bands of about
+//                              <budget> ms (app/viewer/refine.h) aligned to llvmpipe's
+//                              64-row tiles; to_full_ms is the time from the mouse stopping
+//                              to the last band (the viewer's settling delay included),
+//                              max_band_ms the longest input waits, bands per frame.
+// Counters: peel_ms (beginFrame and a glFinish the viewer does not do, so the peel's own
+// time is separate from the cast: setup and depth peeling), cast_ms (ray casting and
+// readback), peels (depth peels per frame: DepthLayers::totalBuilds), cpu_ms (the process's
+// CPU time per frame, every thread: the work, whatever the load).
 // The first render of each configuration (uploads, program builds) is done before timing.
-// Run: build/bench/incise_bench_viewer (OSMesa llvmpipe here; the window uses GLX on the
-// same llvmpipe, so the figures carry over).
+// Run: build/bench/incise_bench_viewer --benchmark_filter=ct (OSMesa llvmpipe here; the
+// window uses GLX on the same llvmpipe, so the figures carry over).
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
@@ -26,14 +36,19 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
+#include <sstream>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "app/scene_data.h"
+#include "app/viewer/preview_clip.h"
 #include "app/viewer/refine.h"
 #include "app/viewer/view_math.h"
 #include "render/clip/clip_resources.h"
+#include "render/common/depth_layers.h"
 #include "render/gl/context.h"
+#include "render/gl/gl_util.h"
 #include "render/ray/ray_renderer.h"
 
 namespace incise {
@@ -54,13 +69,13 @@ const std::string kCt = std::string(INCISE_SHARED_DATA) + "/totalsegmentator-ct-
 const std::string kSeg = std::string(INCISE_SHARED_DATA) + "/totalsegmentator-ct-mr-examples/ct/example_seg.nii.gz";
 constexpr int kColon = 20, kLiver = 2;
 constexpr int kPane = 512;
-constexpr double kSettleMs = 150.0;  // the viewer refines 0.15 s after the last input
-constexpr double kBandMs = 40.0;     // the viewer's band budget
+constexpr double kSettleMs = viewer::kSettleSeconds * 1000.0;  // the viewer refines this long after the last input
 
 struct Case {
   Scene scene;
   VolumeData data;
   ClipResources clip;
+  std::optional<viewer::PreviewClip> preview;  // the simplified preview mesh
   bool ok = false;
 };
 
@@ -104,6 +119,11 @@ struct Fixture {
     std::cout << name << ": " << c.data.grid.dims.x << "x" << c.data.grid.dims.y << "x" << c.data.grid.dims.z
               << " voxels, loaded in " << msSince(t0) << " ms; clip mesh " << triangles << " triangles in "
               << msSince(r0) << " ms (the viewer's worker thread)\n";
+    const auto p0 = Clock::now();
+    c.preview = viewer::makePreviewClip(c.clip, viewer::kPreviewClipTriangles);
+    if (c.preview)
+      std::cout << name << ": simplified preview mesh " << c.preview->previewTriangles << " triangles in "
+                << msSince(p0) << " ms (worker thread)\n";
     c.ok = true;
     return c;
   }
@@ -115,33 +135,48 @@ Fixture& fixture() {
 }
 
 // A drag step: the clip object moves 1 mm; only its pose changes.
-void movePose(Case& c, Scene& s, int frame) {
+void movePose(ClipResources& clip, Scene& s, int frame) {
   const double dx = (frame % 20) - 10.0;
   s.clip.objects[0].transform = glm::translate(glm::dmat4(1.0), glm::dvec3(dx, 0.0, 0.0));
-  c.clip.gl.poses[0] = s.clip.objects[0].transform;
+  clip.gl.poses[0] = s.clip.objects[0].transform;
 }
 
-void preview(benchmark::State& state, const std::string& name, int size) {
+enum class Drag { Pose, PoseSimplified, WindowLevel };
+
+void preview(benchmark::State& state, const std::string& name, int size, Drag drag) {
   Fixture& f = fixture();
   Case& c = f.get(name);
   if (!c.ok) {
     state.SkipWithError("the TotalSegmentator CT is not in ../shared/data");
     return;
   }
+  if (drag == Drag::PoseSimplified && !c.preview) {
+    state.SkipWithError("the clip mesh is below the preview budget: no simplified mesh");
+    return;
+  }
+  ClipResources& clip = drag == Drag::PoseSimplified ? c.preview->resources : c.clip;
   Scene s = c.scene;
   s.render.width = s.render.height = size;
   // The viewer's preview step: x 2, growing to x 4 at an eighth of the pane.
   s.render.stepMm *= std::max(2.0, std::min(4.0, 0.5 * kPane / size));
   RenderReport warm;
-  f.renderer.render(s, c.data, c.clip, &warm);  // uploads and the program build: before timing
+  f.renderer.render(s, c.data, clip, &warm);  // uploads and the program build: before timing
+  const TransferFunction tf0 = s.tf;
   double wall = 0.0, peel = 0.0, cast = 0.0;
   int frames = 0, layers = 0;
+  const long builds0 = DepthLayers::totalBuilds();
   const double cpu0 = processCpuMs();
   for (auto _ : state) {
-    movePose(c, s, frames);
+    if (drag == Drag::WindowLevel) {
+      s.tf.window = tf0.window * (1.0 + 0.01 * (frames % 10 + 1));  // what a right drag does
+      s.tf.level = tf0.level + 0.002 * tf0.window * (frames % 10);
+    } else {
+      movePose(clip, s, frames);
+    }
     RenderReport rep;
     const auto t0 = Clock::now();
-    f.renderer.beginFrame(s, c.data, c.clip);
+    f.renderer.beginFrame(s, c.data, clip);
+    gl::fn().glFinish();
     const double p = msSince(t0);
     const ImageRGBA img = f.renderer.castTile(0, 0, size, size);
     f.renderer.endFrame(&rep);
@@ -153,11 +188,13 @@ void preview(benchmark::State& state, const std::string& name, int size) {
     layers = std::max(layers, rep.peelLayers);
     ++frames;
   }
-  state.counters["wall_ms"] = wall / std::max(1, frames);
-  state.counters["peel_ms"] = peel / std::max(1, frames);
-  state.counters["cast_ms"] = cast / std::max(1, frames);
-  state.counters["cpu_ms"] = (processCpuMs() - cpu0) / std::max(1, frames);
+  const int n = std::max(1, frames);
+  state.counters["wall_ms"] = wall / n;
+  state.counters["peel_ms"] = peel / n;
+  state.counters["cast_ms"] = cast / n;
+  state.counters["cpu_ms"] = (processCpuMs() - cpu0) / n;
   state.counters["peel_layers"] = layers;
+  state.counters["peels"] = double(DepthLayers::totalBuilds() - builds0) / n;
 }
 
 void full(benchmark::State& state, const std::string& name) {
@@ -174,7 +211,7 @@ void full(benchmark::State& state, const std::string& name) {
   int frames = 0, layers = 0;
   const double cpu0 = processCpuMs();
   for (auto _ : state) {
-    movePose(c, s, frames);
+    movePose(c.clip, s, frames);
     RenderReport rep;
     const auto t0 = Clock::now();
     const ImageRGBA img = f.renderer.render(s, c.data, c.clip, &rep);
@@ -188,7 +225,11 @@ void full(benchmark::State& state, const std::string& name) {
   state.counters["peel_layers"] = layers;
 }
 
-void refine(benchmark::State& state, const std::string& name) {
+// The viewer's refinement after a pose drag: the last preview (64x64, the simplified mesh
+// at the same pose) gives the row weights, then beginFrame and the bands. `weighted`: the
+// bands are sized by the preview's coverage (what the viewer does now) with the ms per
+// weight carried from the frame before; otherwise by the last band alone (before).
+void refine(benchmark::State& state, const std::string& name, double budgetMs, bool weighted) {
   Fixture& f = fixture();
   Case& c = f.get(name);
   if (!c.ok) {
@@ -197,16 +238,28 @@ void refine(benchmark::State& state, const std::string& name) {
   }
   Scene s = c.scene;
   f.renderer.render(s, c.data, c.clip);
-  double toFull = 0.0, begin = 0.0, maxBand = 0.0;
+  Scene p = s;
+  p.render.width = p.render.height = 64;
+  p.render.stepMm *= 4.0;
+  ClipResources& pc = c.preview ? c.preview->resources : c.clip;
+  double toFull = 0.0, begin = 0.0, maxBand = 0.0, msPerWeight = 0.0;
   int frames = 0, bands = 0;
+  std::ostringstream last;
   const double cpu0 = processCpuMs();
   for (auto _ : state) {
-    movePose(c, s, frames);
+    state.PauseTiming();
+    movePose(c.clip, s, frames);
+    movePose(pc, p, frames);
+    const ImageRGBA shown = f.renderer.render(p, c.data, pc);  // the drag's last preview (not timed)
+    state.ResumeTiming();
     const auto t0 = Clock::now();
     f.renderer.beginFrame(s, c.data, c.clip);
     begin += msSince(t0);
-    maxBand = std::max(maxBand, msSince(t0));
-    viewer::BandSchedule schedule(kPane, kBandMs);
+    viewer::BandSchedule schedule =
+        weighted ? viewer::BandSchedule(kPane, budgetMs,
+                                        viewer::rowWeightsFromPreview(shown, kPane, s.render.background), msPerWeight)
+                 : viewer::BandSchedule(kPane, budgetMs);
+    last.str("");
     while (!schedule.done()) {
       const viewer::Band b = schedule.next();
       const auto b0 = Clock::now();
@@ -215,29 +268,51 @@ void refine(benchmark::State& state, const std::string& name) {
       const double ms = msSince(b0);
       schedule.finished(b, ms);
       maxBand = std::max(maxBand, ms);
+      last << " " << b.rows << ":" << std::lround(ms);
     }
     f.renderer.endFrame();
+    msPerWeight = schedule.msPerWeight();
     toFull += kSettleMs + msSince(t0);
     bands += schedule.bands();
     ++frames;
   }
-  state.counters["to_full_ms"] = toFull / std::max(1, frames);
-  state.counters["begin_ms"] = begin / std::max(1, frames);
+  std::cout << "refine/" << name << " budget " << budgetMs << " ms" << (weighted ? " weighted" : "")
+            << ", the last frame's bands (rows:ms):" << last.str() << "\n";
+  const int n = std::max(1, frames);
+  state.counters["to_full_ms"] = toFull / n;
+  state.counters["begin_ms"] = begin / n;
   state.counters["max_band_ms"] = maxBand;
-  state.counters["bands"] = double(bands) / std::max(1, frames);
-  state.counters["cpu_ms"] = (processCpuMs() - cpu0) / std::max(1, frames);
+  state.counters["bands"] = double(bands) / n;
+  state.counters["cpu_ms"] = (processCpuMs() - cpu0) / n;
 }
 
-BENCHMARK_CAPTURE(preview, ct_64, std::string("ct"), 64)->Unit(benchmark::kMillisecond)->Iterations(10);
-BENCHMARK_CAPTURE(preview, ct_128, std::string("ct"), 128)->Unit(benchmark::kMillisecond)->Iterations(10);
-BENCHMARK_CAPTURE(preview, ct_256, std::string("ct"), 256)->Unit(benchmark::kMillisecond)->Iterations(5);
+#define INCISE_PREVIEW_ROWS(kind, drag, c)                                 \
+  BENCHMARK_CAPTURE(preview, kind##_##c##_64, std::string(#c), 64, drag)   \
+      ->Unit(benchmark::kMillisecond)                                      \
+      ->Iterations(10);                                                    \
+  BENCHMARK_CAPTURE(preview, kind##_##c##_128, std::string(#c), 128, drag) \
+      ->Unit(benchmark::kMillisecond)                                      \
+      ->Iterations(10);                                                    \
+  BENCHMARK_CAPTURE(preview, kind##_##c##_256, std::string(#c), 256, drag) \
+      ->Unit(benchmark::kMillisecond)                                      \
+      ->Iterations(5);
+
+INCISE_PREVIEW_ROWS(pose, Drag::Pose, ct)
+INCISE_PREVIEW_ROWS(simplified, Drag::PoseSimplified, ct)
+INCISE_PREVIEW_ROWS(window_level, Drag::WindowLevel, ct)
 BENCHMARK_CAPTURE(full, ct, std::string("ct"))->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK_CAPTURE(refine, ct, std::string("ct"))->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK_CAPTURE(preview, phantom_64, std::string("phantom"), 64)->Unit(benchmark::kMillisecond)->Iterations(10);
-BENCHMARK_CAPTURE(preview, phantom_128, std::string("phantom"), 128)->Unit(benchmark::kMillisecond)->Iterations(10);
-BENCHMARK_CAPTURE(preview, phantom_256, std::string("phantom"), 256)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK_CAPTURE(refine, ct_last_band_40, std::string("ct"), 40.0, false)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(refine, ct_weighted_40, std::string("ct"), 40.0, true)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(refine, ct_weighted_80, std::string("ct"), 80.0, true)->Unit(benchmark::kMillisecond)->Iterations(3);
+INCISE_PREVIEW_ROWS(pose, Drag::Pose, phantom)
+INCISE_PREVIEW_ROWS(simplified, Drag::PoseSimplified, phantom)
+INCISE_PREVIEW_ROWS(window_level, Drag::WindowLevel, phantom)
 BENCHMARK_CAPTURE(full, phantom, std::string("phantom"))->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK_CAPTURE(refine, phantom, std::string("phantom"))->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK_CAPTURE(refine, phantom_weighted_40, std::string("phantom"), 40.0, true)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
 
 }  // namespace
 }  // namespace incise

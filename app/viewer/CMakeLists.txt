@@ -9,6 +9,7 @@ add_library(incise_viewer
   slice_view.cpp
   view_math.cpp
   refine.cpp
+  preview_clip.cpp
   glyph_atlas.cpp
   canvas.cpp
   window.cpp

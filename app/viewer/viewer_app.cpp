@@ -23,12 +23,14 @@
 #include "app/viewer/document.h"
 #include "app/viewer/events.h"
 #include "app/viewer/picking.h"
+#include "app/viewer/preview_clip.h"
 #include "app/viewer/refine.h"
 #include "app/viewer/slice_view.h"
 #include "app/viewer/view_math.h"
 #include "app/viewer/window.h"
 #include "io/error.h"
 #include "render/clip/clip_resources.h"
+#include "render/common/depth_layers.h"
 #include "render/gl/gl_util.h"
 #include "render/ray/ray_renderer.h"
 #include "render/slice/slice_renderer.h"
@@ -113,6 +115,9 @@ class ViewerApp final : public InputSink {
   std::string clipKey(const Scene& s) const;
   void pollClip();
   void requestClip(const Scene& s);
+  void pollPreviewClip();
+  // The simplified clip of the drag preview when it applies to `s` now (null otherwise).
+  std::shared_ptr<ClipResources> previewClipFor(const Scene& s) const;
   bool clipReady(const Scene& s) const { return clip_ && clipKeyResolved_ == clipKey(s); }
   ClipGeometry pickClip(const Scene& s) const;
   // frame
@@ -167,6 +172,19 @@ class ViewerApp final : public InputSink {
   Job<LoadedScene> load_;
   Job<ClipResources> clipJob_;
   std::shared_ptr<ClipResources> clip_;
+  // The drag preview's simplified clip meshes (app/viewer/preview_clip.h), built on a worker
+  // from clip_ once per clip geometry; previewFor_ is the clip key it was built for.
+  Job<std::optional<PreviewClip>> previewJob_;
+  std::shared_ptr<ClipResources> previewClip_;
+  std::string previewFor_, previewPending_;
+  size_t previewTriangles_ = 0, exactTriangles_ = 0;
+  // What the last preview's depth layers depend on (camera, poses, size): a preview whose
+  // peel would be the same draws the exact meshes (their peel is reused); one that must peel
+  // again draws the simplified ones.
+  std::string lastPreviewPeel_;
+  bool shownSimplified_ = false, shownPeelReused_ = false;
+  ImageRGBA lastPreview_;     // the row weights of the refinement (refine.h)
+  double msPerWeight_ = 0.0;  // learnt by the last refinement
   std::string clipKeyResolved_, clipKeyFailed_;
   ClipSettings clipResolvedFor_, clipResolvedPending_;
   TransferFunction dataTf_;
@@ -193,6 +211,7 @@ class ViewerApp final : public InputSink {
     std::shared_ptr<const VolumeData> data;
     int width = 0, height = 0;
     double castMs = 0.0;
+    bool peelReused = false;
   } refine_;
   gl::Texture fullTex_;  // the bands cast so far
   Clock::time_point lastEdit_ = Clock::now();
@@ -244,6 +263,7 @@ class ViewerApp final : public InputSink {
 ViewerApp::~ViewerApp() {
   load_.join();
   clipJob_.join();
+  previewJob_.join();
   if (window_) {
     window_->makeCurrent();
     refine_ = Refinement{};
@@ -415,6 +435,46 @@ void ViewerApp::pollClip() {
   doc_.touch();
 }
 
+void ViewerApp::pollPreviewClip() {
+  if (previewJob_.thread.joinable() && previewJob_.done) {
+    previewJob_.join();
+    if (previewJob_.key == clipKeyResolved_ && previewJob_.result && *previewJob_.result) {
+      PreviewClip& p = **previewJob_.result;
+      previewClip_ = std::make_shared<ClipResources>(std::move(p.resources));
+      previewTriangles_ = p.previewTriangles;
+      exactTriangles_ = p.exactTriangles;
+    }
+    if (!previewJob_.error.empty()) message("no simplified preview clip: " + previewJob_.error, true);
+    previewFor_ = previewJob_.key;
+    previewJob_.result.reset();
+    previewJob_.error.clear();
+  }
+  // One job per clip geometry (ray-depth meshes only: the voxel techniques and analytic
+  // shapes peel nothing).
+  if (!clip_ || clipKeyResolved_ == previewFor_ || previewJob_.running() || clip_->gl.meshes.empty()) return;
+  if (previewJob_.thread.joinable()) return;  // its result is taken above first
+  previewClip_.reset();
+  previewJob_.done = false;
+  previewJob_.key = clipKeyResolved_;
+  previewJob_.started = Clock::now();
+  const auto exact = clip_;
+  previewJob_.thread = std::thread([this, exact]() {
+    try {
+      previewJob_.result = makePreviewClip(*exact, kPreviewClipTriangles);
+    } catch (const std::exception& e) {
+      previewJob_.error = e.what();
+    }
+    previewJob_.done = true;
+  });
+}
+
+std::shared_ptr<ClipResources> ViewerApp::previewClipFor(const Scene& s) const {
+  if (!previewClip_ || previewFor_ != clipKeyResolved_ || !clip_ || !clipReady(s)) return nullptr;
+  if (s.clip.technique != ClipTechnique::RayDepth) return nullptr;
+  if (previewClip_->gl.meshes.size() != clip_->gl.meshes.size()) return nullptr;
+  return previewClip_;
+}
+
 ClipGeometry ViewerApp::pickClip(const Scene& s) const {
   if (!s.clip.enabled()) return {};
   const bool allShapes = std::all_of(s.clip.objects.begin(), s.clip.objects.end(),
@@ -530,13 +590,40 @@ void ViewerApp::render3d(Quality q) {
     // with the pixel's footprint to x 4 at an eighth.
     s.render.stepMm *= std::max(opt_.previewStepFactor, std::min(4.0, 1.0 / (2.0 * previewScale_)));
   }
+  // A preview that must peel again (the camera, a clip object or the preview's size
+  // changed) peels the simplified meshes; one whose peel is the last preview's (window /
+  // level, transfer function, shading, highlight) draws the exact ones, without a peel.
+  std::shared_ptr<ClipResources> clip = clip_;
+  bool simplified = false;
+  if (q == Quality::Preview && ready) {
+    std::ostringstream key;
+    key.precision(17);
+    key << sceneToJson([&] {
+      Scene k;
+      k.camera = s.camera;
+      return k;
+    }());
+    for (const auto& pose : clip_->gl.poses)
+      for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) key << ' ' << pose[c][r];
+    key << ' ' << s.render.width << 'x' << s.render.height << ' ' << clipKeyResolved_;
+    if (key.str() != lastPreviewPeel_) {
+      if (auto p = previewClipFor(s)) {
+        p->gl.poses = clip_->gl.poses;
+        clip = p;
+        simplified = true;
+      }
+    }
+    lastPreviewPeel_ = key.str();
+  }
   const auto t0 = Clock::now();
+  const long builds0 = DepthLayers::totalBuilds();
   RenderReport rep;
   try {
     ImageRGBA img;
     if (chooseRay(s)) {
       if (!ray_) ray_ = std::make_unique<RayRenderer>();
-      img = ray_->render(s, *data_, *clip_, &rep);
+      img = ray_->render(s, *data_, *clip, &rep);
     } else {
       if (!slice_) slice_ = std::make_unique<SliceRenderer>();
       img = slice_->render(s, *data_, clip_->gl, &rep);
@@ -556,6 +643,9 @@ void ViewerApp::render3d(Quality q) {
     viewH_ = img.height;
     report_ = rep;
     renderError_.clear();
+    shownSimplified_ = simplified;
+    shownPeelReused_ = rep.peelLayers > 0 && DepthLayers::totalBuilds() == builds0;
+    if (q == Quality::Preview) lastPreview_ = std::move(img);
   } catch (const std::exception& e) {
     window_->makeCurrent();
     gl::fn().glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -590,6 +680,7 @@ bool ViewerApp::refineStep() {
   if (!refine_.bands) {
     bool ready = false;
     const Scene s = posedScene(ready);
+    const long refineBuilds0 = DepthLayers::totalBuilds();
     if (!ready || !clip_) return true;  // the clip geometry is being prepared: the preview stays
     if (!chooseRay(s)) return false;    // the slice renderer draws in one call
     if (!ray_) ray_ = std::make_unique<RayRenderer>();
@@ -604,7 +695,13 @@ bool ViewerApp::refineStep() {
       shownRevision_ = doc_.revision();
       return true;
     }
-    refine_.bands.emplace(s.render.height, 40.0);
+    // Bands sized by the last preview's coverage (refine.h), the ms per weight carried over.
+    if (lastPreview_.width > 0)
+      refine_.bands.emplace(s.render.height, kBandBudgetMs,
+                            rowWeightsFromPreview(lastPreview_, s.render.height, s.render.background), msPerWeight_);
+    else
+      refine_.bands.emplace(s.render.height, kBandBudgetMs);
+    refine_.peelReused = DepthLayers::totalBuilds() == refineBuilds0;
     refine_.revision = doc_.revision();
     refine_.clip = clip_;
     refine_.data = data_;
@@ -642,6 +739,9 @@ bool ViewerApp::refineStep() {
   if (!refine_.bands->done()) return true;
   RenderReport rep;
   ray_->endFrame(&rep);
+  msPerWeight_ = refine_.bands->msPerWeight();
+  shownSimplified_ = false;
+  shownPeelReused_ = refine_.peelReused && rep.peelLayers > 0;
   window_->makeCurrent();
   g.glBindFramebuffer(GL_FRAMEBUFFER, 0);
   std::swap(viewTex_, fullTex_);
@@ -1016,7 +1116,12 @@ void ViewerApp::drawOverlay() {
   st.setf(std::ios::fixed);
   st.precision(1);
   st << "  |  " << renderMs_ << " ms (GL " << report_.frameMs << ")";
-  if (report_.peelLayers > 0) st << "  |  peel layers " << report_.peelLayers;
+  if (report_.peelLayers > 0) {
+    st << "  |  peel layers " << report_.peelLayers;
+    if (shownPeelReused_) st << " (reused)";
+  }
+  if (shownSimplified_ && shownQuality_ == Quality::Preview)
+    st << "  |  simplified clip " << previewTriangles_ << " of " << exactTriangles_ << " triangles";
   st << "  |  " << (s.shading.enabled ? "light" : "no light");
   if (s.shading.enabled && s.shading.clipSurface != ClipSurfaceModel::None) {
     const char* m[] = {"none", "skin", "impregnation", "surface"};
@@ -1748,6 +1853,7 @@ int ViewerApp::run() {
     try {
       pollLoading();
       pollClip();
+      pollPreviewClip();
       layout();
       if (data_) {
         const auto now = Clock::now();
@@ -1756,9 +1862,11 @@ int ViewerApp::run() {
           lastEdit_ = now;
         }
         // An edit abandons the full-quality frame in progress and is drawn as a preview; the
-        // refinement starts 0.15 s after the last edit (hovering alone does not hold it up)
-        // and casts one band per pass of this loop, so input is handled between two bands.
-        const bool settling = drag_ != Drag::None || seconds(lastEdit_, now) < 0.15;
+        // refinement starts kSettleSeconds after the last edit (hovering alone does not hold
+        // it up; a drag whose mouse stopped counts as stopped, its next move cancels the
+        // frame) and casts one band per pass of this loop, so input is handled between two
+        // bands.
+        const bool settling = seconds(lastEdit_, now) < kSettleSeconds;
         if (refine_.bands && refine_.revision != doc_.revision()) cancelRefinement();
         if (shownRevision_ != doc_.revision()) {
           render3d(Quality::Preview);

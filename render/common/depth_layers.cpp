@@ -1,5 +1,7 @@
 #include "render/common/depth_layers.h"
 
+#include <algorithm>
+#include <atomic>
 #include <stdexcept>
 #include <string>
 
@@ -18,10 +20,15 @@ gl::ProgramDesc DepthLayers::programDesc() {
   return desc;
 }
 
+namespace {
+std::atomic<long> gBuilds{0};
+}  // namespace
+
+long DepthLayers::totalBuilds() { return gBuilds.load(); }
+
 DepthLayers::DepthLayers() {
   program_ = gl::Program::build(programDesc());
   fbo_ = gl::Framebuffer::create();
-  query_ = gl::Query::create();
 }
 
 namespace {
@@ -69,8 +76,10 @@ void DepthLayers::allocate(int w, int h, int maxLayers) {
   gl::checkGlError("allocate depth layers");
 }
 
-bool DepthLayers::peel(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj, int pass) {
+bool DepthLayers::peel(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj, int pass, bool wait) {
   const auto& g = gl::fn();
+  while (int(queries_.size()) <= pass) queries_.push_back(gl::Query::create());
+  const GLuint query = queries_[size_t(pass)].id();
   program_.use();
   g.glUniform1i(program_.uniform("firstPass"), pass == 0 ? 1 : 0);
   g.glActiveTexture(GL_TEXTURE0 + unit::PeelPrevious);
@@ -107,11 +116,11 @@ bool DepthLayers::peel(const std::vector<ClipMeshInstance>& meshes, const glm::d
   g.glClearBufferfv(GL_DEPTH, 0, &one);
   g.glUniform1i(program_.uniform("keyPass"), 0);
   g.glDepthFunc(GL_LEQUAL);  // a face clamped to the far plane (depth 1) must still beat the clear value
-  g.glBeginQuery(GL_ANY_SAMPLES_PASSED, query_.id());
+  g.glBeginQuery(GL_ANY_SAMPLES_PASSED, query);
   drawAll();
   g.glEndQuery(GL_ANY_SAMPLES_PASSED);
-  GLuint any = 0;
-  g.glGetQueryObjectuiv(query_.id(), GL_QUERY_RESULT, &any);
+  GLuint any = 1;  // not waited for: the second pass is drawn (it writes nothing if the first found nothing)
+  if (wait) g.glGetQueryObjectuiv(query, GL_QUERY_RESULT, &any);
 
   // Pass 2: at that depth, the fragment with the smallest key writes the layer.
   // Layer `pass` (or the scratch texture past the cap) and the ping-pong (depth, key).
@@ -164,15 +173,29 @@ void DepthLayers::build(const std::vector<ClipMeshInstance>& meshes, const Camer
   // clipping it away. A front face before the near plane then opens an interval there.
   gl::ScopedEnable depthClamp(GL_DEPTH_CLAMP, true);
   g.glDepthMask(GL_TRUE);
-  count_ = 0;
+  ++gBuilds;
   capHit_ = 0;
-  for (int pass = 0; pass < maxLayers; ++pass) {
-    if (!peel(meshes, viewProj, pass)) break;
-    count_ = pass + 1;
+  // The speculative batch: the previous build's count plus one, issued without a wait.
+  // An empty pass writes nothing, so the first pass whose query found nothing ends the
+  // layers; the passes after it (peeled against an empty layer) are cleared below.
+  speculated_ = std::min(maxLayers, count_ + 1);
+  for (int pass = 0; pass < speculated_; ++pass) peel(meshes, viewProj, pass, false);
+  int found = 0;
+  for (; found < speculated_; ++found) {
+    GLuint any = 0;
+    g.glGetQueryObjectuiv(queries_[size_t(found)].id(), GL_QUERY_RESULT, &any);
+    if (any == 0) break;
   }
+  count_ = found;
+  // Every speculated layer had fragments: there may be more, peeled one by one.
+  if (found == speculated_)
+    for (int pass = speculated_; pass < maxLayers; ++pass) {
+      if (!peel(meshes, viewProj, pass)) break;
+      count_ = pass + 1;
+    }
   // Layers past the last one found stay cleared (depth 1, code 0) for the readers.
   const float emptyLayer[4] = {1.0f, 0.0f, 0.0f, 0.0f};
-  for (int i = count_ + 1; i < capacity_; ++i) {
+  for (int i = count_; i < capacity_; ++i) {
     g.glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, layers_.id(), 0, i);
     g.glClearBufferfv(GL_COLOR, 0, emptyLayer);
   }

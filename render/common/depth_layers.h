@@ -20,7 +20,11 @@
 //
 // The number of layers is found, not guessed: peel until an occlusion query reports no
 // fragment, up to `maxLayers`; when the cap is hit one more peel counts the pixels that
-// had more layers (capHitPixels).
+// had more layers (capHitPixels). Waiting for each layer's query would stall the driver
+// once per layer (llvmpipe: the binning thread waits for the rasterizer threads), so the
+// layers up to one past the previous build's count are issued without waiting, each with
+// its own query, and the queries are read after them; only when every one of those found
+// fragments does peeling go on, layer by layer (a rising count never loses a layer).
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -50,6 +54,12 @@ class DepthLayers {
   GLuint texture() const { return layers_.id(); }   // GL_TEXTURE_2D_ARRAY, RG32F
   GLuint normals() const { return normals_.id(); }  // GL_TEXTURE_2D_ARRAY, RGBA32F (withNormals)
   int layerCount() const { return count_; }         // layers holding at least one fragment
+  // Peel passes issued by the last build before its first query read (the speculative
+  // batch: the previous count plus one, at most maxLayers); for tests.
+  int speculativeLayers() const { return speculated_; }
+  // Builds (peels) by every DepthLayers of the process so far: tests check that a frame
+  // reused the layers instead of peeling (render/ray/depth_clip.cpp caches them).
+  static long totalBuilds();
   long capHitPixels() const { return capHit_; }
   int width() const { return width_; }
   int height() const { return height_; }
@@ -60,13 +70,16 @@ class DepthLayers {
   void allocate(int width, int height, int maxLayers);
   // One peel pass into `target` (an attached layer or the scratch texture); returns
   // whether any fragment was written.
-  bool peel(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj, int pass);
+  // `wait`: read the pass's query at once (the result is returned) and skip the second
+  // pass when it found nothing; otherwise both passes are issued and peel returns true
+  // (the caller reads queries_[pass] later).
+  bool peel(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj, int pass, bool wait = true);
 
   gl::Program program_;
   gl::Framebuffer fbo_;
   gl::Texture layers_, normals_, depth_, keyDepth_, prev_[2], nearest_, scratch_;
-  gl::Query query_;
-  int width_ = 0, height_ = 0, capacity_ = 0, maxLayers_ = 0, count_ = 0;
+  std::vector<gl::Query> queries_;  // one per pass (cap-hit pass included)
+  int width_ = 0, height_ = 0, capacity_ = 0, maxLayers_ = 0, count_ = 0, speculated_ = 0;
   long capHit_ = 0;
   bool withNormals_ = false;
 };

@@ -1,10 +1,16 @@
 // ClipTechnique::RayDepth in the ray caster (shaders/ray/clip_depth_layers.glsl): clip
-// meshes uploaded once per geometry id, peeled every frame at the image resolution (with
-// face normals when a clip surface is lit or has an impregnation layer); the ray integrates between the layers.
+// meshes uploaded once per geometry id, peeled at the image resolution (with face normals
+// when a clip surface is lit or has an impregnation layer); the ray integrates between the
+// layers. The layers depend only on the meshes, their poses, the peel camera, the image
+// size and the layer cap: a frame where none of them changed (window / level, transfer
+// function, shading, highlight, clip-surface model) reuses the last peel. The two most
+// recent geometry ids keep their meshes and layers (the viewer alternates a simplified
+// preview mesh with the exact one: neither is re-uploaded or re-peeled for nothing).
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 
 #include <glm/gtc/type_ptr.hpp>
@@ -24,10 +30,28 @@ class DepthClip final : public RayPart {
   void bind(const Frame& f) override;
   void report(const Frame& f, RenderReport& r) const override;
 
+  // What the layers of a peel depend on.
+  struct PeelKey {
+    glm::dmat4 viewProj{0.0};
+    std::vector<glm::dmat4> models;
+    int width = 0, height = 0, maxLayers = 0;
+    bool normals = false;
+    bool satisfies(const PeelKey& want) const {
+      return viewProj == want.viewProj && models == want.models && width == want.width && height == want.height &&
+             maxLayers == want.maxLayers && (normals || !want.normals);
+    }
+  };
+  struct Uploaded {
+    uint64_t id = 0;
+    std::vector<std::unique_ptr<GpuMesh>> meshes;
+    std::unique_ptr<DepthLayers> layers;
+    std::optional<PeelKey> peeled;
+  };
+
  private:
-  std::unique_ptr<DepthLayers> layers_;
-  std::vector<std::unique_ptr<GpuMesh>> meshes_;
-  uint64_t uploadedId_ = 0;
+  std::vector<Uploaded> sets_;  // most recent first, at most kKeptSets
+  Uploaded* current_ = nullptr;
+  static constexpr size_t kKeptSets = 2;
 };
 
 // The camera the clip meshes are peeled with: the scene's, with the far plane moved behind
@@ -65,33 +89,50 @@ void checkDepthClip(const Scene& scene, const ClipResources& res) {
 }
 
 void DepthClip::prepare(const Frame& f) {
-  if (!layers_) layers_ = std::make_unique<DepthLayers>();
-  if (uploadedId_ != f.clip.gl.id) {
-    meshes_.clear();
-    for (const auto& m : f.clip.gl.meshes) meshes_.push_back(std::make_unique<GpuMesh>(m));
-    uploadedId_ = f.clip.gl.id;
+  auto it = std::find_if(sets_.begin(), sets_.end(), [&](const Uploaded& u) { return u.id == f.clip.gl.id; });
+  if (it == sets_.end()) {
+    Uploaded u;
+    u.id = f.clip.gl.id;
+    for (const auto& m : f.clip.gl.meshes) u.meshes.push_back(std::make_unique<GpuMesh>(m));
+    u.layers = std::make_unique<DepthLayers>();
+    sets_.insert(sets_.begin(), std::move(u));
+    if (sets_.size() > kKeptSets) sets_.pop_back();
+  } else if (it != sets_.begin()) {
+    std::rotate(sets_.begin(), it, it + 1);
   }
-  std::vector<ClipMeshInstance> instances;
-  for (size_t i = 0; i < meshes_.size(); ++i) instances.push_back({meshes_[i].get(), f.clip.gl.poses[i]});
+  current_ = &sets_.front();
   // Face normals light the clip surface (skin, surface) and orient the impregnation layer.
-  const bool normals =
-      f.key.has(Feature::ClipSurface) || f.key.has(Feature::ClipSkin) || f.key.has(Feature::ClipImpregnation);
-  layers_->build(instances, peelCamera(f), f.width, f.height, f.scene.clip.maxPeelLayers, normals);
+  PeelKey key;
+  const Camera camera = peelCamera(f);
+  key.viewProj = camera.projectionMatrix(double(f.width) / f.height) * camera.view();
+  key.models.assign(f.clip.gl.poses.begin(), f.clip.gl.poses.begin() + ptrdiff_t(current_->meshes.size()));
+  key.width = f.width;
+  key.height = f.height;
+  key.maxLayers = f.scene.clip.maxPeelLayers;
+  key.normals = f.key.has(Feature::ClipSurface) || f.key.has(Feature::ClipSkin) || f.key.has(Feature::ClipImpregnation);
+  if (current_->peeled && current_->peeled->satisfies(key)) return;  // the layers of the last peel still hold
+  std::vector<ClipMeshInstance> instances;
+  for (size_t i = 0; i < current_->meshes.size(); ++i)
+    instances.push_back({current_->meshes[i].get(), f.clip.gl.poses[i]});
+  current_->peeled.reset();  // a build that throws leaves no valid layers
+  current_->layers->build(instances, camera, f.width, f.height, key.maxLayers, key.normals);
+  current_->peeled = std::move(key);
 }
 
 void DepthClip::bind(const Frame& f) {
   const auto& g = gl::fn();
-  bindTexture(unit::RayClipLayers, GL_TEXTURE_2D_ARRAY, layers_->texture());
-  bindTexture(unit::RayClipNormals, GL_TEXTURE_2D_ARRAY, layers_->normals());
-  g.glUniform4i(f.program.uniform("uDepthClip"), layers_->layerCount(), int(meshes_.size()),
+  const DepthLayers& layers = *current_->layers;
+  bindTexture(unit::RayClipLayers, GL_TEXTURE_2D_ARRAY, layers.texture());
+  bindTexture(unit::RayClipNormals, GL_TEXTURE_2D_ARRAY, layers.normals());
+  g.glUniform4i(f.program.uniform("uDepthClip"), layers.layerCount(), int(current_->meshes.size()),
                 clipCombineCode(f.scene.clip.combine), clipModeCode(f.scene.clip.mode));
   const Camera peel = peelCamera(f);
   g.glUniform2f(f.program.uniform("uDepthRange"), float(peel.nearMm), float(peel.farMm));
 }
 
 void DepthClip::report(const Frame& f, RenderReport& r) const {
-  r.peelLayers = layers_->layerCount();
-  r.capHitPixels = layers_->capHitPixels();
+  r.peelLayers = current_->layers->layerCount();
+  r.capHitPixels = current_->layers->capHitPixels();
   if (r.capHitPixels > 0)
     r.warnings.push_back("depth peeling hit its cap of " + std::to_string(f.scene.clip.maxPeelLayers) + " layers at " +
                          std::to_string(r.capHitPixels) + " pixels; clipping there is incomplete");

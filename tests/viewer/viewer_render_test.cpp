@@ -8,6 +8,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "render/clip/clip_resources.h"
+#include "render/common/depth_layers.h"
+#include "render/common/gpu_mesh.h"
 #include "render/ray/ray_renderer.h"
 #include "tests/support/gl_test_env.h"
 
@@ -132,6 +134,137 @@ TEST(ViewerRender, PrepareCompilesTheVariantsAheadOnce) {
   EXPECT_EQ(r.cachedPrograms(), 4);
   RayRenderer fresh;
   EXPECT_EQ(img.rgba, fresh.render(surface, data, clip).rgba);
+}
+
+// The depth layers are reused while what they depend on stays (meshes, poses, camera, size,
+// layer cap): a window / level drag, another transfer function, shading, clip-surface model
+// or highlight casts without a peel, and gives the image a renderer without the cache (a
+// fresh one, which peels) gives, bit for bit. A pose, camera or size change peels again.
+TEST(ViewerRender, ThePeelIsReusedUnlessTheClipGeometryOrViewChanged) {
+  auto ctx = test::makeTestContext();
+  const VolumeData data = test::phantomData("segmentation", 48);
+  const Scene s = liverCut(data);
+  ClipResources clip = resolveClipResources(s, data);
+  RayRenderer r;
+  long builds = DepthLayers::totalBuilds();
+  r.render(s, data, clip);
+  EXPECT_GT(DepthLayers::totalBuilds(), builds);
+  auto expectReused = [&](const Scene& changed, const char* what) {
+    const long before = DepthLayers::totalBuilds();
+    RenderReport rep;
+    const ImageRGBA cached = r.render(changed, data, clip, &rep);
+    EXPECT_EQ(DepthLayers::totalBuilds(), before) << what << ": peeled again";
+    EXPECT_GT(rep.peelLayers, 0) << what;
+    RayRenderer fresh;
+    RenderReport freshRep;
+    const long freshBefore = DepthLayers::totalBuilds();
+    const ImageRGBA uncached = fresh.render(changed, data, clip, &freshRep);
+    EXPECT_GT(DepthLayers::totalBuilds(), freshBefore) << what;
+    EXPECT_EQ(cached.rgba, uncached.rgba) << what;
+    EXPECT_EQ(rep.peelLayers, freshRep.peelLayers) << what;
+  };
+  Scene wl = s;  // what a right drag does (app/viewer/viewer_app.cpp)
+  for (int frame = 1; frame <= 3; ++frame) {
+    wl.tf.window *= 1.05;
+    wl.tf.level += 0.01 * wl.tf.window;
+    expectReused(wl, "window / level");
+  }
+  Scene tf = s;
+  tf.tf = TransferFunction::preset("ct-bone");
+  expectReused(tf, "transfer function preset");
+  Scene impregnation = s;
+  impregnation.shading.clipSurface = ClipSurfaceModel::Impregnation;
+  expectReused(impregnation, "clip-surface model");
+  Scene unlit = s;
+  unlit.shading.enabled = false;
+  unlit.shading.clipSurface = ClipSurfaceModel::None;
+  expectReused(unlit, "light off (the layers without normals would do)");
+  Scene highlight = s;
+  SegmentStyle st;
+  st.label = 3;
+  st.colour = glm::dvec3(1.0, 0.9, 0.3);
+  highlight.segments = {st};
+  expectReused(highlight, "highlight");
+
+  // What the layers depend on: each change peels once, the next frame reuses it.
+  auto expectPeel = [&](const Scene& changed, const char* what) {
+    const long before = DepthLayers::totalBuilds();
+    RenderReport rep;
+    const ImageRGBA img = r.render(changed, data, clip, &rep);
+    EXPECT_EQ(DepthLayers::totalBuilds(), before + 1) << what;
+    RayRenderer fresh;
+    EXPECT_EQ(img.rgba, fresh.render(changed, data, clip).rgba) << what;
+    const long after = DepthLayers::totalBuilds();
+    r.render(changed, data, clip);
+    EXPECT_EQ(DepthLayers::totalBuilds(), after) << what << ": not reused after the change";
+  };
+  Scene moved = s;
+  moved.clip.objects[0].transform = glm::translate(glm::dmat4(1.0), glm::dvec3(4.0, 0.0, 0.0));
+  clip.gl.poses[0] = moved.clip.objects[0].transform;
+  expectPeel(moved, "pose");
+  Scene orbit = moved;
+  orbit.camera.azimuthDeg += 10.0;
+  expectPeel(orbit, "camera");
+  Scene larger = orbit;
+  larger.render.width = 40;
+  expectPeel(larger, "image size");
+  Scene cap = larger;
+  cap.clip.maxPeelLayers = 3;
+  expectPeel(cap, "layer cap");
+}
+
+// Two spheres, one beside the other, then one behind the other: the layer count rises from 2
+// to 4 between two builds of the same DepthLayers. The layers issued without waiting (the
+// last count plus one) are followed by the rest: none is lost, every layer is the one a
+// fresh build peels; when the count falls again, the layers past it are cleared.
+TEST(ViewerRender, DepthLayersLoseNoLayerWhenTheCountRises) {
+  auto ctx = test::makeTestContext();
+  const VolumeData data = test::phantomData("segmentation", 48);
+  Scene s = test::phantomScene(data, "ct-soft-tissue", Projection::Perspective, 1.0, 48);
+  const double radius = 0.12 * data.grid.diagonal();
+  ClipObject o;
+  o.shape = ClipShape::sphere(glm::dvec3(0.0), radius);
+  s.clip.objects = {o, o};
+  s.clip.technique = ClipTechnique::RayDepth;
+  const ClipResources res = resolveClipResources(s, data);
+  ASSERT_EQ(res.gl.meshes.size(), 2u);
+  const GpuMesh a(res.gl.meshes[0]), b(res.gl.meshes[1]);
+  const Camera::Frame f = s.camera.frame();
+  const glm::dvec3 c = data.grid.centre();
+  const glm::dmat4 atCentre = glm::translate(glm::dmat4(1.0), c);
+  const glm::dmat4 beside = glm::translate(glm::dmat4(1.0), c + 3.0 * radius * f.right);
+  const glm::dmat4 behind = glm::translate(glm::dmat4(1.0), c + 3.0 * radius * f.forward);
+  const int size = 48, cap = 8;
+  DepthLayers layers;
+  auto expectAsFresh = [&](const glm::dmat4& second, int count, const char* what) {
+    DepthLayers fresh;
+    fresh.build({{&a, atCentre}, {&b, second}}, s.camera, size, size, cap);
+    EXPECT_EQ(fresh.layerCount(), count) << what;
+    EXPECT_EQ(layers.layerCount(), count) << what;
+    for (int i = 0; i < cap; ++i) EXPECT_TRUE(layers.readLayer(i) == fresh.readLayer(i)) << what << ", layer " << i;
+  };
+  layers.build({{&a, atCentre}, {&b, beside}}, s.camera, size, size, cap);
+  EXPECT_EQ(layers.speculativeLayers(), 1);  // nothing known yet: one layer, then one by one
+  expectAsFresh(beside, 2, "beside");
+  layers.build({{&a, atCentre}, {&b, behind}}, s.camera, size, size, cap);
+  EXPECT_EQ(layers.speculativeLayers(), 3);  // 2 + 1 issued unwaited, the fourth after them
+  expectAsFresh(behind, 4, "behind (rising)");
+  layers.build({{&a, atCentre}, {&b, beside}}, s.camera, size, size, cap);
+  EXPECT_EQ(layers.speculativeLayers(), 5);  // 4 + 1: three were empty
+  expectAsFresh(beside, 2, "beside again (falling)");
+
+  // Through the ray caster: the same frames give a fresh renderer's image.
+  RayRenderer r;
+  ClipResources moving = res;
+  for (const glm::dmat4& pose : {beside, behind, beside}) {
+    moving.gl.poses = {atCentre, pose};
+    RenderReport rep;
+    const ImageRGBA img = r.render(s, data, moving, &rep);
+    RayRenderer fresh;
+    RenderReport freshRep;
+    EXPECT_EQ(img.rgba, fresh.render(s, data, moving, &freshRep).rgba);
+    EXPECT_EQ(rep.peelLayers, freshRep.peelLayers);
+  }
 }
 
 }  // namespace

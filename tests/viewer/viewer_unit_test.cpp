@@ -10,11 +10,14 @@
 #include "app/viewer/document.h"
 #include "app/viewer/events.h"
 #include "app/viewer/picking.h"
+#include "app/viewer/preview_clip.h"
 #include "app/viewer/refine.h"
 #include "app/viewer/slice_view.h"
 #include "app/viewer/view_math.h"
 #include "io/error.h"
+#include "segmentation/clip_shapes.h"
 #include "segmentation/phantoms.h"
+#include "tests/support/mesh_test_util.h"
 
 namespace incise::viewer {
 namespace {
@@ -379,6 +382,142 @@ TEST(ViewerUnitRefine, BandsCoverTheFrameOnceAndFollowTheirCost) {
   EXPECT_EQ(b.bands(), bands);
   EXPECT_EQ(b.rowsDone(), 100);
   EXPECT_EQ(b.next().rows, 0);
+}
+
+}  // namespace
+}  // namespace incise::viewer
+
+namespace incise::viewer {
+namespace {
+
+// Where the body starts, a band sized by the last band's cost per row overshoots (it grew
+// through the cheap rows); sized by the row weights it stops at the budget.
+TEST(ViewerUnitRefine, WeightedBandsStopWhereTheExpensiveRowsStart) {
+  std::vector<double> w(100, 0.01);
+  for (int r = 50; r < 100; ++r) w[size_t(r)] = 1.0;
+  BandSchedule b(100, 40.0, w, 0.0);  // nothing learnt yet: the first band has 8 rows
+  Band first = b.next();
+  EXPECT_EQ(first.row, 0);
+  EXPECT_EQ(first.rows, 8);
+  b.finished(first, 0.8);  // 8 rows of weight 0.01: 10 ms per unit of weight
+  EXPECT_DOUBLE_EQ(b.msPerWeight(), 10.0);
+  // Rows 8..49 predict 0.1 ms each (4.2 ms), then 10 ms each: 3 more fit 40 ms; 45 rows in
+  // whole 4-row blocks: 44.
+  Band second = b.next();
+  EXPECT_EQ(second.row, 8);
+  EXPECT_EQ(second.rows, 44);
+  b.finished(second, 4.2 + 20.0);  // as predicted: the estimate stays
+  EXPECT_NEAR(b.msPerWeight(), 10.0, 1e-9);
+  EXPECT_EQ(b.next().row, 52);
+  EXPECT_EQ(b.next().rows, 4);
+  b.finished(b.next(), 80.0);  // twice the prediction (the machine got busy): half-way to 20
+  EXPECT_NEAR(b.msPerWeight(), 15.0, 1e-9);
+  EXPECT_EQ(b.next().rows, 4);  // 15 ms a row: 2.7 rows fit, at least one block
+  // A prior from the last frame sizes the first band too.
+  BandSchedule c(100, 40.0, w, 10.0);
+  EXPECT_EQ(c.next().rows, 52);
+  // The rest is covered once, in order.
+  int covered = 56;
+  while (!b.done()) {
+    const Band n = b.next();
+    EXPECT_EQ(n.row, covered);
+    covered += n.rows;
+    b.finished(n, 1.0);
+  }
+  EXPECT_EQ(covered, 100);
+}
+
+TEST(ViewerUnitRefine, RowWeightsAreThePreviewsCoverage) {
+  ImageRGBA p;
+  p.width = 4;
+  p.height = 2;
+  const glm::dvec3 bg(0.08, 0.08, 0.1);
+  p.rgba.resize(4 * 2 * 4);
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 4; ++x) {
+      float* px = p.at(x, y);
+      px[0] = float(bg.r), px[1] = float(bg.g), px[2] = float(bg.b), px[3] = 1.0f;
+    }
+  p.at(1, 1)[0] = 0.5f;  // the bottom row: one pixel of four met something
+  p.at(2, 1)[2] = 0.9f;  // and another
+  const std::vector<double> w = rowWeightsFromPreview(p, 6, bg);
+  ASSERT_EQ(w.size(), 6u);
+  for (int r = 0; r < 3; ++r) EXPECT_DOUBLE_EQ(w[size_t(r)], 0.01) << r;
+  for (int r = 3; r < 6; ++r) EXPECT_DOUBLE_EQ(w[size_t(r)], 0.51) << r;
+}
+
+// Each undirected edge is traversed as often one way as the other: the triangles form a
+// cycle (no boundary), so the winding count of depth clipping is well defined.
+void expectCycle(const TriangleMesh& m) {
+  std::map<std::pair<uint32_t, uint32_t>, int> edges;
+  for (const auto& t : m.triangles)
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = t[size_t(e)], b = t[size_t((e + 1) % 3)];
+      ASSERT_NE(a, b) << "a degenerate triangle";
+      if (a < b)
+        ++edges[{a, b}];
+      else
+        --edges[{b, a}];
+    }
+  for (const auto& [e, n] : edges) EXPECT_EQ(n, 0) << "edge " << e.first << "-" << e.second;
+}
+
+TEST(ViewerUnitPreviewClip, ASimplifiedTorusKeepsItsInsideAwayFromTheSurface) {
+  const double R = 40.0, r = 16.0;
+  const TriangleMesh exact = ClipShape::torus(glm::dvec3(0.0), R, r).mesh(96);
+  ASSERT_GT(exact.triangles.size(), 4000u);
+  const SimplifiedMesh s = simplifyClosedMesh(exact, 2000);
+  EXPECT_LE(s.mesh.triangles.size(), 2000u);
+  EXPECT_GT(s.mesh.triangles.size(), 500u);
+  EXPECT_GT(s.cellMm, 0.0);
+  expectCycle(s.mesh);
+  EXPECT_NEAR(s.mesh.signedVolume(), exact.signedVolume(), 0.1 * exact.signedVolume());
+  // A vertex moves at most a cell diagonal (to its cell's mean), so does every point of the
+  // surface: every point farther than that from the torus is inside or outside both.
+  int inside = 0, outside = 0;
+  for (double x = -60.0; x <= 60.0; x += 4.0)
+    for (double y = -60.0; y <= 60.0; y += 4.0)
+      for (double z = -20.0; z <= 20.0; z += 4.0) {
+        const double tube = std::hypot(std::hypot(x, y) - R, z);
+        if (std::abs(tube - r) < 1.05 * std::sqrt(3.0) * s.cellMm) continue;
+        const bool in = tube < r;
+        EXPECT_NEAR(test::windingNumber(s.mesh, glm::dvec3(x, y, z)), in ? 1.0 : 0.0, 1e-6)
+            << x << "," << y << "," << z;
+        ++(in ? inside : outside);
+      }
+  EXPECT_GT(inside, 50);
+  EXPECT_GT(outside, 1000);
+  // A mesh within the budget is left as it is; a bad cell size is refused.
+  const SimplifiedMesh same = simplifyClosedMesh(s.mesh, 2000);
+  EXPECT_EQ(same.cellMm, 0.0);
+  EXPECT_EQ(same.mesh.triangles, s.mesh.triangles);
+  try {
+    clusterMesh(exact, 0.0);
+    FAIL() << "a zero cell";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "clusterMesh: the cell size must be > 0 mm");
+  }
+}
+
+TEST(ViewerUnitPreviewClip, ThePreviewClipIsANewGeometryWithThePoses) {
+  ClipResources exact;
+  exact.gl.meshes = {ClipShape::torus(glm::dvec3(0.0), 30.0, 12.0).mesh(96),
+                     ClipShape::sphere(glm::dvec3(0.0), 10.0).mesh(8)};
+  exact.gl.poses = {glm::translate(glm::dmat4(1.0), glm::dvec3(5.0, 0.0, 0.0)), glm::dmat4(1.0)};
+  const auto p = makePreviewClip(exact, 1000);
+  ASSERT_TRUE(p);
+  EXPECT_NE(p->resources.gl.id, exact.gl.id);
+  EXPECT_EQ(p->resources.gl.poses, exact.gl.poses);
+  ASSERT_EQ(p->resources.gl.meshes.size(), 2u);
+  EXPECT_EQ(p->exactTriangles, exact.gl.meshes[0].triangles.size() + exact.gl.meshes[1].triangles.size());
+  EXPECT_EQ(p->previewTriangles,
+            p->resources.gl.meshes[0].triangles.size() + p->resources.gl.meshes[1].triangles.size());
+  EXPECT_LE(p->previewTriangles, 1000u + 64u);
+  for (const auto& m : p->resources.gl.meshes) expectCycle(m);
+  // Small meshes and voxel clips need none.
+  EXPECT_FALSE(makePreviewClip(exact, 1000000));
+  ClipResources none;
+  EXPECT_FALSE(makePreviewClip(none, 1000));
 }
 
 }  // namespace
