@@ -183,7 +183,10 @@ class ViewerApp final : public InputSink {
   // again draws the simplified ones.
   std::string lastPreviewPeel_;
   bool shownSimplified_ = false, shownPeelReused_ = false;
-  ImageRGBA lastPreview_;     // the row weights of the refinement (refine.h)
+  ImageRGBA lastPreview_;  // the row weights of the refinement (refine.h)
+  // The previews since the last full-quality frame (printed with it: scripts, benchmarks).
+  int previews_ = 0, previewsSimplified_ = 0;
+  double previewMsSum_ = 0.0, previewMsMax_ = 0.0;
   double msPerWeight_ = 0.0;  // learnt by the last refinement
   std::string clipKeyResolved_, clipKeyFailed_;
   ClipSettings clipResolvedFor_, clipResolvedPending_;
@@ -654,6 +657,10 @@ void ViewerApp::render3d(Quality q) {
   }
   renderMs_ = seconds(t0, Clock::now()) * 1000.0;
   if (q == Quality::Preview && renderError_.empty()) {
+    ++previews_;
+    previewsSimplified_ += simplified ? 1 : 0;
+    previewMsSum_ += renderMs_;
+    previewMsMax_ = std::max(previewMsMax_, renderMs_);
     // The preview's resolution follows its cost: aim at 50 ms per frame (down to 1/8 of
     // the pane), never finer than --preview-scale.
     if (renderMs_ > 60.0)
@@ -754,7 +761,13 @@ bool ViewerApp::refineStep() {
   shownRevision_ = refine_.revision;
   std::cout << "full quality " << refine_.width << "x" << refine_.height << " in " << refine_.bands->bands()
             << " bands, " << std::lround(refine_.castMs) << " ms of rendering, "
-            << std::lround(seconds(lastInput_, Clock::now()) * 1000.0) << " ms after the last input" << std::endl;
+            << std::lround(seconds(lastInput_, Clock::now()) * 1000.0) << " ms after the last input";
+  if (previews_ > 0)
+    std::cout << "; " << previews_ << " previews before it (" << previewsSimplified_ << " with the simplified clip), "
+              << std::lround(previewMsSum_ / previews_) << " ms mean, " << std::lround(previewMsMax_) << " ms max";
+  std::cout << std::endl;
+  previews_ = previewsSimplified_ = 0;
+  previewMsSum_ = previewMsMax_ = 0.0;
   refine_ = Refinement{};
   return true;
 }
@@ -1705,9 +1718,10 @@ void ViewerApp::onButton(int button, int action, int mods) {
     doc_.commitEdit();
   } else if (d == Drag::Orbit && click && button == GLFW_MOUSE_BUTTON_LEFT) {
     pick(mx_, my_, mods & GLFW_MOD_SHIFT);
-  } else if (d == Drag::WindowLevel || d == Drag::Orbit || d == Drag::Pan) {
-    doc_.touch();
   }
+  // An orbit, pan or window / level drag edited the view as it moved (each move touched the
+  // document): its release changes nothing, so a refinement begun while the mouse rested
+  // goes on.
 }
 
 void ViewerApp::onCursor(double x, double y) {

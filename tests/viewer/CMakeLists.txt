@@ -13,7 +13,7 @@ gtest_discover_tests(incise_viewer_tests TEST_FILTER "ViewerRender*" TEST_PREFIX
 find_program(XVFB_RUN xvfb-run)
 set(_window_tests ScenarioCutRotateImpregnationUndoSave KilledMidCutRestoresTheCut PickReportsTheSegmentAtKnownPixels
   BadInputIsReportedWithoutCrashing ShapeIsPlacedByASliceClickAndTechniqueSwitchesUndo
-  InputIsHandledWhileAFullQualityFrameRefines)
+  InputIsHandledWhileAFullQualityFrameRefines ADragPreviewsTheSimplifiedClipAndFullQualityIsExact)
 foreach(t ${_window_tests})
   if(XVFB_RUN)
     add_test(NAME viewer.window.${t}

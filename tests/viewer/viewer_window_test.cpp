@@ -551,5 +551,66 @@ TEST(ViewerWindow, InputIsHandledWhileAFullQualityFrameRefines) {
   test::keepArtifact("viewer-refine-window", readPng(dir / "out" / "final-window.png"));
 }
 
+// A drag of the camera over a concave segment cut by ray-depth clipping (the liver, 6272
+// triangles, above the preview's budget) previews with the simplified clip mesh
+// (app/viewer/preview_clip.h) and the full-quality frame after it peels the exact one: the
+// window's last frame matches `incise render` of the saved scene.
+TEST(ViewerWindow, ADragPreviewsTheSimplifiedClipAndFullQualityIsExact) {
+  const fs::path dir = testDir("simplified");
+  const Probe p = probe(dir);
+  ASSERT_GT(p.layout.w, 0) << "no layout line in " << readText(dir / "probe.stdout");
+  Scene start = p.scene;
+  ClipObject liver;
+  liver.labels = {2};
+  start.clip.objects = {liver};
+  start.clip.technique = ClipTechnique::RayDepth;
+  start.clip.mode = ClipMode::Cut;
+  start.shading.enabled = true;
+  start.shading.lights = {Light{}};
+  start.shading.clipSurface = ClipSurfaceModel::Skin;
+  writeSceneFile(dir / "start.scene.json", start);
+  const double y = p.layout.y + 12;
+  Events ev;
+  ev.waitIdle().press(p.layout.x + 12, y);  // orbit by 24 degrees
+  for (int i = 1; i <= 6; ++i) ev.cursor(p.layout.x + 12 + 10 * i, y);
+  ev.release(p.layout.x + 72, y).cursor(10, p.layout.y + p.layout.h + 10).waitIdle();
+  ev.write(dir / "drag.json");
+  const fs::path saved = dir / "saved.scene.json";
+  ASSERT_EQ(run("view --scene " + (dir / "start.scene.json").string() +
+                    " --no-cache --no-restore --no-autosave --state-dir " + (dir / "state").string() + " " + kWindow +
+                    " --replay " + (dir / "drag.json").string() + " --screenshot-dir " + (dir / "out").string() +
+                    " --save-scene " + saved.string(),
+                dir / "drag"),
+            0)
+      << readText(dir / "drag.stderr");
+  const std::string out = readText(dir / "drag.stdout");
+  const std::string err = readText(dir / "drag.stderr");
+  EXPECT_EQ(err.find("error"), std::string::npos) << err;
+  // The full-quality frame after the drag counts the previews drawn since the one before.
+  std::smatch m;
+  const std::regex line(
+      R"(full quality \d+x\d+ in \d+ bands, .*; (\d+) previews before it \((\d+) with the simplified clip\))");
+  int simplified = 0;
+  for (auto it = std::sregex_iterator(out.begin(), out.end(), line); it != std::sregex_iterator(); ++it)
+    simplified += std::stoi((*it)[2]);
+  EXPECT_GT(simplified, 0) << out;
+
+  const Scene s = readSceneFile(saved);
+  EXPECT_NEAR(s.camera.azimuthDeg, p.scene.camera.azimuthDeg - 0.4 * 60.0, 1e-9);
+  EXPECT_EQ(s.clip.technique, ClipTechnique::RayDepth);
+  ASSERT_EQ(
+      run("render --no-cache --scene " + saved.string() + " --out " + (dir / "offscreen.png").string(), dir / "render"),
+      0)
+      << readText(dir / "render.stderr");
+  const ImageRGBA window = readPng(dir / "out" / "final.png");
+  const ImageRGBA offscreen = readPng(dir / "offscreen.png");
+  ASSERT_EQ(window.width, offscreen.width);
+  ASSERT_EQ(window.height, offscreen.height);
+  const test::ImageError e = test::compareImages(window, offscreen, 2.5 / 255.0);
+  const bool failed = e.maxError > 2.5 / 255.0 || e.rmse > 1.0 / 255.0;
+  std::cout << "window vs offscreen: max " << e.maxError * 255.0 << "/255, rmse " << e.rmse * 255.0 << "/255\n";
+  EXPECT_FALSE(failed) << test::reportImages("viewer-simplified", window, offscreen, e, failed);
+}
+
 }  // namespace
 }  // namespace incise::viewer
