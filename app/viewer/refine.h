@@ -29,7 +29,7 @@ namespace incise::viewer {
 
 // The refinement starts this long after the last edit (a drag that pauses counts as
 // stopped) and casts bands of about this many ms between two input polls.
-constexpr double kSettleSeconds = 0.15;
+constexpr double kSettleSeconds = 0.1;
 constexpr double kBandBudgetMs = 40.0;
 
 struct Band {

@@ -4,8 +4,9 @@
 // layers. The layers depend only on the meshes, their poses, the peel camera, the image
 // size and the layer cap: a frame where none of them changed (window / level, transfer
 // function, shading, highlight, clip-surface model) reuses the last peel. The two most
-// recent geometry ids keep their meshes and layers (the viewer alternates a simplified
-// preview mesh with the exact one: neither is re-uploaded or re-peeled for nothing).
+// recent geometry ids keep their meshes, each with the layers of its two most recent image
+// sizes (the viewer alternates a simplified preview mesh with the exact one, and previews
+// with full-quality frames: none is re-uploaded or re-peeled for nothing).
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -41,17 +42,23 @@ class DepthClip final : public RayPart {
              maxLayers == want.maxLayers && (normals || !want.normals);
     }
   };
+  struct Peel {
+    std::unique_ptr<DepthLayers> layers;
+    std::optional<PeelKey> peeled;  // what `layers` hold (none: nothing valid)
+  };
   struct Uploaded {
     uint64_t id = 0;
     std::vector<std::unique_ptr<GpuMesh>> meshes;
-    std::unique_ptr<DepthLayers> layers;
-    std::optional<PeelKey> peeled;
+    // One per image size, most recent first (the viewer's preview size and the pane's:
+    // a window / level drag between two full-quality frames re-peels neither).
+    std::vector<std::pair<glm::ivec2, Peel>> peels;
   };
 
  private:
   std::vector<Uploaded> sets_;  // most recent first, at most kKeptSets
-  Uploaded* current_ = nullptr;
-  static constexpr size_t kKeptSets = 2;
+  const DepthLayers* current_ = nullptr;
+  int currentMeshes_ = 0;
+  static constexpr size_t kKeptSets = 2, kKeptSizes = 2;
 };
 
 // The camera the clip meshes are peeled with: the scene's, with the far plane moved behind
@@ -94,45 +101,56 @@ void DepthClip::prepare(const Frame& f) {
     Uploaded u;
     u.id = f.clip.gl.id;
     for (const auto& m : f.clip.gl.meshes) u.meshes.push_back(std::make_unique<GpuMesh>(m));
-    u.layers = std::make_unique<DepthLayers>();
     sets_.insert(sets_.begin(), std::move(u));
     if (sets_.size() > kKeptSets) sets_.pop_back();
   } else if (it != sets_.begin()) {
     std::rotate(sets_.begin(), it, it + 1);
   }
-  current_ = &sets_.front();
-  // Face normals light the clip surface (skin, surface) and orient the impregnation layer.
+  Uploaded& set = sets_.front();
+  const glm::ivec2 size(f.width, f.height);
+  auto p = std::find_if(set.peels.begin(), set.peels.end(), [&](const auto& e) { return e.first == size; });
+  if (p == set.peels.end()) {
+    Peel fresh;
+    fresh.layers = std::make_unique<DepthLayers>();
+    set.peels.insert(set.peels.begin(), {size, std::move(fresh)});
+    if (set.peels.size() > kKeptSizes) set.peels.pop_back();
+  } else if (p != set.peels.begin()) {
+    std::rotate(set.peels.begin(), p, p + 1);
+  }
+  Peel& peel = set.peels.front().second;
+  current_ = peel.layers.get();
+  currentMeshes_ = int(set.meshes.size());
   PeelKey key;
   const Camera camera = peelCamera(f);
   key.viewProj = camera.projectionMatrix(double(f.width) / f.height) * camera.view();
-  key.models.assign(f.clip.gl.poses.begin(), f.clip.gl.poses.begin() + ptrdiff_t(current_->meshes.size()));
+  key.models.assign(f.clip.gl.poses.begin(), f.clip.gl.poses.begin() + ptrdiff_t(set.meshes.size()));
   key.width = f.width;
   key.height = f.height;
   key.maxLayers = f.scene.clip.maxPeelLayers;
+  // Face normals light the clip surface (skin, surface) and orient the impregnation layer.
   key.normals = f.key.has(Feature::ClipSurface) || f.key.has(Feature::ClipSkin) || f.key.has(Feature::ClipImpregnation);
-  if (current_->peeled && current_->peeled->satisfies(key)) return;  // the layers of the last peel still hold
+  if (peel.peeled && peel.peeled->satisfies(key)) return;  // the layers of the last peel still hold
   std::vector<ClipMeshInstance> instances;
-  for (size_t i = 0; i < current_->meshes.size(); ++i)
-    instances.push_back({current_->meshes[i].get(), f.clip.gl.poses[i]});
-  current_->peeled.reset();  // a build that throws leaves no valid layers
-  current_->layers->build(instances, camera, f.width, f.height, key.maxLayers, key.normals);
-  current_->peeled = std::move(key);
+  for (size_t i = 0; i < set.meshes.size(); ++i) instances.push_back({set.meshes[i].get(), f.clip.gl.poses[i]});
+  peel.peeled.reset();  // a build that throws leaves no valid layers
+  peel.layers->build(instances, camera, f.width, f.height, key.maxLayers, key.normals);
+  peel.peeled = std::move(key);
 }
 
 void DepthClip::bind(const Frame& f) {
   const auto& g = gl::fn();
-  const DepthLayers& layers = *current_->layers;
+  const DepthLayers& layers = *current_;
   bindTexture(unit::RayClipLayers, GL_TEXTURE_2D_ARRAY, layers.texture());
   bindTexture(unit::RayClipNormals, GL_TEXTURE_2D_ARRAY, layers.normals());
-  g.glUniform4i(f.program.uniform("uDepthClip"), layers.layerCount(), int(current_->meshes.size()),
+  g.glUniform4i(f.program.uniform("uDepthClip"), layers.layerCount(), currentMeshes_,
                 clipCombineCode(f.scene.clip.combine), clipModeCode(f.scene.clip.mode));
   const Camera peel = peelCamera(f);
   g.glUniform2f(f.program.uniform("uDepthRange"), float(peel.nearMm), float(peel.farMm));
 }
 
 void DepthClip::report(const Frame& f, RenderReport& r) const {
-  r.peelLayers = current_->layers->layerCount();
-  r.capHitPixels = current_->layers->capHitPixels();
+  r.peelLayers = current_->layerCount();
+  r.capHitPixels = current_->capHitPixels();
   if (r.capHitPixels > 0)
     r.warnings.push_back("depth peeling hit its cap of " + std::to_string(f.scene.clip.maxPeelLayers) + " layers at " +
                          std::to_string(r.capHitPixels) + " pixels; clipping there is incomplete");

@@ -208,6 +208,9 @@ TEST(ViewerRender, ThePeelIsReusedUnlessTheClipGeometryOrViewChanged) {
   Scene larger = orbit;
   larger.render.width = 40;
   expectPeel(larger, "image size");
+  // The layers of the size before are kept too (the viewer's preview and full-quality sizes).
+  expectReused(orbit, "the size before");
+  expectReused(larger, "and back");
   Scene cap = larger;
   cap.clip.maxPeelLayers = 3;
   expectPeel(cap, "layer cap");
