@@ -4,23 +4,27 @@
 //   ct        the TotalSegmentator CT of ../shared/data, the colon (label 20, concave) cut
 //             by ray-depth clipping, light and the skin clip-surface model
 //   phantom   the segmentation phantom, the liver (label 2) cut the same way
-// Benchmarks (wall time per frame, readback included):
-//   preview/<case>_<size>      the drag preview of a clip-object drag at size x size, step
-//                              x 2 (x 4 at 64: the viewer's preview step; the viewer upscales
-//                              the image), the pose moved 1 mm per frame, the exact mesh
-//                              peeled every frame (what the viewer did before)
-//   simplified/<case>_<size>   the same with the simplified preview mesh
-//                              (app/viewer/preview_clip.h): what the viewer peels now while
-//                              the camera or a clip object moves
-//   window_level/<case>_<size> a window / level drag (the transfer function changes every
-//                              frame, camera and pose stay): the peel is reused, no mesh pass
-//   full/<case>                the full-quality 512x512 frame as one call (exact mesh)
-//   refine/<case>_<budget>     the viewer's progressive refinement after a pose drag:
-//                              beginFrame (the exact peel at 512), then bands of about
-//                              <budget> ms (app/viewer/refine.h) aligned to llvmpipe's
-//                              64-row tiles; to_full_ms is the time from the mouse stopping
-//                              to the last band (the viewer's settling delay included),
-//                              max_band_ms the longest input waits, bands per frame.
+// Benchmarks (wall time per frame, readback included; <case> is ct or phantom):
+//   preview/pose_<case>_<size>          the preview of a clip-object drag at size x size,
+//                                       step x 2 (x 4 at 64: the viewer's preview step; the
+//                                       viewer upscales it to the pane), the pose moved 1 mm a
+//                                       frame, the exact mesh peeled every frame
+//   preview/pose_waiting_<case>_<size>  the same, every peel layer waiting for its occlusion
+//                                       query (DepthLayers::setSpeculation(false): as before)
+//   preview/simplified_<case>_<size>    the same with the simplified preview mesh
+//                                       (app/viewer/preview_clip.h): what the viewer peels now
+//                                       while the camera or a clip object moves
+//   preview/window_level_<case>_<size>  a window / level drag (the transfer function changes
+//                                       every frame, camera and pose stay): the peel is reused
+//   full/<case>                         the full-quality 512x512 frame as one call (exact mesh)
+//   refine/<case>_<how>_<budget>        the refinement after a pose drag: beginFrame (the
+//                                       exact peel at 512), then bands of about <budget> ms
+//                                       (app/viewer/refine.h), sized by the last band alone
+//                                       (last_band: before) or by the last preview's row
+//                                       coverage (weighted: the viewer now); to_full_ms is the
+//                                       time from the mouse stopping to the last band (the
+//                                       viewer's settling delay included), max_band_ms the
+//                                       longest the input waits, bands per frame.
 // Counters: peel_ms (beginFrame and a glFinish the viewer does not do, so the peel's own
 // time is separate from the cast: setup and depth peeling), cast_ms (ray casting and
 // readback), peels (depth peels per frame: DepthLayers::totalBuilds), cpu_ms (the process's
@@ -141,7 +145,7 @@ void movePose(ClipResources& clip, Scene& s, int frame) {
   clip.gl.poses[0] = s.clip.objects[0].transform;
 }
 
-enum class Drag { Pose, PoseSimplified, WindowLevel };
+enum class Drag { Pose, PoseWaiting, PoseSimplified, WindowLevel };
 
 void preview(benchmark::State& state, const std::string& name, int size, Drag drag) {
   Fixture& f = fixture();
@@ -159,6 +163,7 @@ void preview(benchmark::State& state, const std::string& name, int size, Drag dr
   s.render.width = s.render.height = size;
   // The viewer's preview step: x 2, growing to x 4 at an eighth of the pane.
   s.render.stepMm *= std::max(2.0, std::min(4.0, 0.5 * kPane / size));
+  DepthLayers::setSpeculation(drag != Drag::PoseWaiting);
   RenderReport warm;
   f.renderer.render(s, c.data, clip, &warm);  // uploads and the program build: before timing
   const TransferFunction tf0 = s.tf;
@@ -195,6 +200,7 @@ void preview(benchmark::State& state, const std::string& name, int size, Drag dr
   state.counters["cpu_ms"] = (processCpuMs() - cpu0) / n;
   state.counters["peel_layers"] = layers;
   state.counters["peels"] = double(DepthLayers::totalBuilds() - builds0) / n;
+  DepthLayers::setSpeculation(true);
 }
 
 void full(benchmark::State& state, const std::string& name) {
@@ -297,6 +303,7 @@ void refine(benchmark::State& state, const std::string& name, double budgetMs, b
       ->Unit(benchmark::kMillisecond)                                      \
       ->Iterations(5);
 
+INCISE_PREVIEW_ROWS(pose_waiting, Drag::PoseWaiting, ct)
 INCISE_PREVIEW_ROWS(pose, Drag::Pose, ct)
 INCISE_PREVIEW_ROWS(simplified, Drag::PoseSimplified, ct)
 INCISE_PREVIEW_ROWS(window_level, Drag::WindowLevel, ct)

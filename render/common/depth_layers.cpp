@@ -22,9 +22,11 @@ gl::ProgramDesc DepthLayers::programDesc() {
 
 namespace {
 std::atomic<long> gBuilds{0};
+std::atomic<bool> gSpeculate{true};
 }  // namespace
 
 long DepthLayers::totalBuilds() { return gBuilds.load(); }
+void DepthLayers::setSpeculation(bool on) { gSpeculate = on; }
 
 DepthLayers::DepthLayers() {
   program_ = gl::Program::build(programDesc());
@@ -178,7 +180,7 @@ void DepthLayers::build(const std::vector<ClipMeshInstance>& meshes, const Camer
   // The speculative batch: the previous build's count plus one, issued without a wait.
   // An empty pass writes nothing, so the first pass whose query found nothing ends the
   // layers; the passes after it (peeled against an empty layer) are cleared below.
-  speculated_ = std::min(maxLayers, count_ + 1);
+  speculated_ = gSpeculate ? std::min(maxLayers, count_ + 1) : 1;
   for (int pass = 0; pass < speculated_; ++pass) peel(meshes, viewProj, pass, false);
   int found = 0;
   for (; found < speculated_; ++found) {

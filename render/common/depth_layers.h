@@ -60,6 +60,9 @@ class DepthLayers {
   // Builds (peels) by every DepthLayers of the process so far: tests check that a frame
   // reused the layers instead of peeling (render/ray/depth_clip.cpp caches them).
   static long totalBuilds();
+  // Off: every layer waits for its query before the next is issued, as before the
+  // speculative batch (bench/bench_viewer.cpp compares both in one run). On by default.
+  static void setSpeculation(bool on);
   long capHitPixels() const { return capHit_; }
   int width() const { return width_; }
   int height() const { return height_; }
