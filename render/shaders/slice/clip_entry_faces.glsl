@@ -3,8 +3,8 @@
 // depth and unit normal (world) FacePass::surface drew (slice/clip_face_normals.frag).
 // Included by their clip_test snippets with INCISE_CLIP_SKIN or INCISE_CLIP_IMPREGNATION.
 #include "common/units.glsl"
-layout(binding = UNIT_SLICE_PASS0) uniform sampler2D uFaceDepth;    // DEPTH32F: window depth, 1 where no face
-layout(binding = UNIT_SLICE_PASS1) uniform sampler2D uFaceNormals;  // RGBA32F: unit face normal (world)
+layout(binding = UNIT_SLICE_FACE_DEPTH) uniform sampler2D uFaceDepth;  // DEPTH32F: window depth, 1 where no face
+layout(binding = UNIT_SLICE_FACE_NORMALS) uniform sampler2D uFaceNormals;  // RGBA32F: unit face normal (world)
 uniform int uEntrySurface;  // 1: this sweep's intervals start on the faces
 #ifdef INCISE_CLIP_SKIN
 // The skin model (5.2): the first slice fragment of that interval is lit with the face's normal.
