@@ -133,7 +133,9 @@ class SliceReference {
     const ClipSurfaceModel model = lit_ && tech_ != ClipTechnique::None ? sh.clipSurface : ClipSurfaceModel::None;
     surfaceModel_ = model == ClipSurfaceModel::Surface;
     skinModel_ = model == ClipSurfaceModel::Skin;
-    impregnation_ = model == ClipSurfaceModel::Impregnation && tech_ == ClipTechnique::VoxelDistance;
+    // The impregnation layer: voxel-distance from its clip texture; the depth techniques along
+    // the ray from the clip surface the fragment's interval starts on (slice/clip_layer_distance.glsl).
+    impregnation_ = model == ClipSurfaceModel::Impregnation && tech_ != ClipTechnique::VoxelBinary;
     tagged_ = !scene.segments.empty() && data.labels.has_value();
     smooth_ = tagged_ && scene.smoothSegmentBoundaries && !data.distanceLabels.empty();
     gradientOpacity_ = lit_ && sh.gradientOpacityModulation;
@@ -452,19 +454,30 @@ class SliceReference {
     return optics::blinnPhong(s_.shading, c, n, -d, fr_.forward, confidence);
   }
   // shadeSample (common/shade_phong.glsl and the clip_surface hook).
+  // `entry`: with the depth techniques' impregnation layer, the clip surface this fragment's
+  // interval starts on (its point on the ray and unit normal), or nullptr where it has none.
+  struct LayerEntry {
+    glm::dvec3 x0, n;
+  };
   glm::dvec3 shade(const glm::dvec3& p, const glm::dvec3& idx, const glm::dvec3& colour, const glm::dvec3& d, bool skin,
-                   const glm::dvec3& clipNormal) const {
+                   const glm::dvec3& clipNormal, const LayerEntry* entry = nullptr) const {
     if (!lit_) return colour;
     const Shading& sh = s_.shading;
     const glm::dvec3 g = gradient(idx);
     const double len = glm::length(g);
     const glm::dvec3 n = len > 0.0 ? g / len : glm::dvec3(0.0, 0.0, 1.0);
     const glm::dvec3 lit = phong(colour, n, d, optics::gradientConfidence(len, 1e-3 * s_.tf.window));
-    if (impregnation_) {
+    if (impregnation_ && voxel_) {
       const double dist = (cut_ ? 1.0 : -1.0) * voxel_->distance(p);
       const double w = optics::layerWeight(sh.weight, std::max(0.0, dist), sh.layerThicknessMm);
       if (!(w > 0.0)) return lit;
       return w * phong(colour, voxel_->normal(p), d, 1.0) + (1.0 - w) * lit;
+    }
+    if (impregnation_) {
+      if (!entry) return lit;
+      const double w = optics::layerWeight(sh.weight, std::abs(glm::dot(p - entry->x0, entry->n)), sh.layerThicknessMm);
+      if (!(w > 0.0)) return lit;
+      return w * phong(colour, entry->n, d, 1.0) + (1.0 - w) * lit;
     }
     if (skinModel_ && skin) return phong(colour, clipNormal, d, 1.0) + glm::dvec3(mark_);
     return lit;
@@ -578,8 +591,11 @@ class SliceReference {
         const glm::dvec3 idx = data_.grid.toIndex(p);
         if (insideVolume(idx)) {
           const Sample sm = classify(idx);
-          const glm::dvec3 c = phong(sm.colour, ns, d, 1.0) + glm::dvec3(mark_);
-          composite(c, optics::surfaceAlpha(sm.tau, sh.layerThicknessMm));
+          double alpha = optics::surfaceAlpha(sm.tau, sh.layerThicknessMm);
+          glm::dvec3 c = alpha * phong(sm.colour, ns, d, 1.0);  // premultiplied
+          if (sh.markClipSurface) optics::addSurfaceMark(c, alpha);
+          C += T * c;
+          T *= 1.0 - alpha;
         }
       }
       for (int k = 0; k < stack_.slices; ++k) {
@@ -620,7 +636,43 @@ class SliceReference {
             skinNormal = ns;
           }
         }
-        const glm::dvec3 ca = w > 0.0 ? shade(p, idx, a.colour, d, skin, skinNormal) : glm::dvec3(0.0);
+        // The depth techniques' impregnation layer: the surface the fragment's interval starts on
+        // (slice/clip_entry_faces.glsl, slice/clip_multipass.glsl's pairOfFragment).
+        LayerEntry entry;
+        bool hasEntry = false;
+        if (impregnation_ && !voxel && w > 0.0) {
+          double ez = zs, et = ts;
+          glm::dvec3 en = ns;
+          bool has = hasStart;
+          if (tech_ == ClipTechnique::Multipass) {
+            Pair iv;
+            if (!merged_) {
+              iv = pairOf(pc, sweep);
+            } else {
+              for (int q = 0; q < pairSweeps_; ++q) {
+                const Pair c = pairOf(pc, q);
+                if (z < c.z0 || c.z0 >= 1.0) break;
+                if (z <= c.z1) {
+                  iv = c;
+                  break;
+                }
+              }
+            }
+            has = iv.startLayer >= 0;
+            if (has) {
+              const Face& f = pc.layers[size_t(iv.startLayer)];
+              ez = iv.z0;
+              et = f.t;
+              en = f.n;
+            }
+          }
+          if (has && ez > 0.0 && ez < 1.0 && ez <= z && insideVolume(data_.grid.toIndex(o + et * d))) {
+            entry = {o + et * d, en};
+            hasEntry = true;
+          }
+        }
+        const glm::dvec3 ca =
+            w > 0.0 ? shade(p, idx, a.colour, d, skin, skinNormal, hasEntry ? &entry : nullptr) : glm::dvec3(0.0);
         const glm::dvec3 cb =
             wRemoved > 0.0 ? shade(source, idxRemoved, b.colour, d, false, glm::dvec3(0.0)) : glm::dvec3(0.0);
         const double tau = a.tau * w + b.tau * wRemoved;

@@ -21,8 +21,10 @@
 //                 fading and the exploded view's displaced part included;
 //   clip surfaces: skin on the first slice at or after the face the sweep's interval starts
 //                 on (the faces' normals, the peeled layer's, the distance gradient), the
-//                 impregnation layer from the clip texture, the surface model's lit layer
-//                 drawn before its sweep (slice/clip_surface_layer.frag);
+//                 impregnation layer from the clip texture (voxel-distance) or along the ray
+//                 from the face or peeled layer the fragment's interval starts on (the depth
+//                 techniques, slice/clip_layer_distance.glsl), the surface model's lit layer
+//                 (with the surface mark under it) drawn before its sweep (slice/clip_surface_layer.frag);
 //   compositing:  front-to-back "under" in sweep order, no early termination (GL has none).
 // GL against this is the slice renderer's implementation error.
 #include "render/clip/clip_resources.h"

@@ -482,7 +482,7 @@ std::vector<int> drawableSliceRow(std::vector<int> row) {
   if (!voxel) row[kSFade] = row[kSExplode] = 0;
   const int skin = 1, impregnation = 2, surface = 3;
   if (row[kSFade] || row[kSExplode]) row[kSClipSurface] = 0;
-  if (row[kSClipSurface] == impregnation && t != kDistance) row[kSClipSurface] = skin;
+  if (row[kSClipSurface] == impregnation && t == kBinary) row[kSClipSurface] = skin;  // a mask has no distance
   if (row[kSClipSurface] == surface && (voxel || t == kInverse || (t == kShadow && row[kSMode] == 1)))
     row[kSClipSurface] = skin;
   return row;
