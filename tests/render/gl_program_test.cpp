@@ -206,10 +206,14 @@ TEST(GlVariants, EveryVariantPassesGlslangValidator) {
               slicePrograms);
   EXPECT_GT(slicePrograms, SliceRenderer::supportedVariants().size());
   std::set<std::string> used;
+  // Many programs share a stage's text (every ray variant has the same vertex shader); each
+  // distinct text is validated once (one glslangValidator process each).
+  std::set<std::string> validated;
   int n = 0;
   for (const auto& [name, src] : programs) {
     ++n;
     for (const auto& [ext, text] : {std::pair{"vert", src.vertex.text}, std::pair{"frag", src.fragment.text}}) {
+      if (!validated.insert(std::string(ext) + "\n" + text).second) continue;
       const auto file = dir / (std::to_string(n) + "." + ext);
       std::ofstream(file) << text;
       const auto log = dir / (std::to_string(n) + "." + ext + ".log");
@@ -226,6 +230,7 @@ TEST(GlVariants, EveryVariantPassesGlslangValidator) {
   }
   for (const auto& s : gl::embeddedShaders())
     EXPECT_TRUE(used.count(s.name)) << s.name << " is in no validated program";
+  std::printf("[ measure  ] glslangValidator: %zu distinct shader texts\n", validated.size());
 }
 #else
 TEST(GlVariants, EveryVariantPassesGlslangValidator) { GTEST_SKIP() << "glslangValidator not found at configure time"; }
