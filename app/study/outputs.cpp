@@ -109,8 +109,9 @@ std::string markdown(const StudyResult& r) {
        "meshes intersected exactly) at dx = "
     << fmt(r.fineStepMm) << " mm, at the scene's size (smaller images resampled bilinearly).\n";
   o << "- Implementation error: against the CPU reference evaluating the same representation at the same dx and "
-       "early termination (clip texture, tessellated meshes, transfer table and gradient texture as GL samples them); "
-       "n/a for the slice renderer (no slice sampling in the reference).\n";
+       "early termination (clip texture, tessellated meshes, transfer table and gradient texture as GL samples them; "
+       "the "
+       "slice renderer's slices and depth images).\n";
   o << "- Errors over RGB in [0, 1]: RMSE, max, 99th percentile of the per-pixel largest channel error, PSNR, the "
        "fraction of pixels off by more than 1/255, SSIM of the luminance (7x7).\n";
   o << "- Texture memory is an estimate from the textures the variant allocates (the render report has no figure).\n";

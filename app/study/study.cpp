@@ -265,11 +265,9 @@ Setting sceneSetting(const Scene& scene, const VolumeData& data) {
 ImplementationReference sameRepresentationReference(const Scene& scene, const VolumeData& data,
                                                     const ClipResources& clip) {
   ImplementationReference r;
-  if (featureRendererFor(scene) == FeatureRenderer::Slice) {
-    r.unavailable = "n/a (the same-representation reference has no slice sampling)";
-    return r;
-  }
-  if (scene.clip.enabled() && scene.clip.technique == ClipTechnique::VoxelBinary && clip.gl.volume) {
+  // The ray caster's voxel probing (the slice renderer tests each slice point on its own).
+  const bool ray = featureRendererFor(scene) == FeatureRenderer::Ray;
+  if (ray && scene.clip.enabled() && scene.clip.technique == ClipTechnique::VoxelBinary && clip.gl.volume) {
     const glm::dvec3 sp = clip.gl.volume->grid.spacing;
     if (scene.render.stepMm > 0.5 * std::min({sp.x, sp.y, sp.z})) {
       // Measured (issue 11): RMSE ~6e-3 against GL here, not float rounding; not yet explained.
@@ -281,7 +279,8 @@ ImplementationReference sameRepresentationReference(const Scene& scene, const Vo
   }
   try {
     // The clip texture, tessellated meshes, transfer table and gradient texture GL drew
-    // with, at its step and early termination (render/reference/same_representation.h).
+    // with, at its step and early termination, or the slice renderer's slices
+    // (render/reference/same_representation.h, same_representation_slice.h).
     r.image = renderReference(scene, data, clip, ReferenceMode::SameRepresentation);
   } catch (const std::invalid_argument& e) {
     r.unavailable = std::string("n/a (") + e.what() + ")";

@@ -56,7 +56,8 @@ using ImplementationReferenceFn =
 // ReferenceMode::SameRepresentation (render/reference/same_representation.h) at the same
 // step and early termination: the same clip representation (analytic shapes, the peeled
 // meshes, the clip texture sampled as GL samples it), transfer table and gradient texture.
-// The slice renderer's slice sampling it does not mirror: n/a.
+// For the slice renderer: its slices, depth images and per-fragment tests
+// (render/reference/same_representation_slice.h).
 ImplementationReference sameRepresentationReference(const Scene& scene, const VolumeData& data,
                                                     const ClipResources& clip);
 

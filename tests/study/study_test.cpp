@@ -267,7 +267,7 @@ TEST_F(StudyCommand, CsvParsesFrontIsMonotoneAndErrorsAgree) {
     double ms, rmse;
   };
   std::vector<P> front;
-  int drawn = 0, sceneRows = 0, implNumbers = 0;
+  int drawn = 0, sceneRows = 0, implNumbers = 0, sliceImplNumbers = 0;
   std::set<std::string> techniques;
   for (size_t r = 1; r < rows.size(); ++r) {
     const auto& v = rows[r];
@@ -293,25 +293,24 @@ TEST_F(StudyCommand, CsvParsesFrontIsMonotoneAndErrorsAgree) {
     }
     const std::string& impl = v[col["impl_rmse"]];
     if (impl.rfind("n/a", 0) == 0) {
-      // The slice renderer's slice sampling has no same-representation reference; voxel-binary
-      // with dx above half a clip voxel disagrees with it (open, issue 11).
-      const bool slice = v[col["renderer"]] == "slice";
-      EXPECT_TRUE(slice || v[col["technique"]] == "voxel-binary") << v[col["label"]];
-      EXPECT_NE(impl.find(slice ? "the same-representation reference has no slice sampling"
-                                : "voxel-binary with dx above half a clip voxel"),
-                std::string::npos)
-          << impl;
+      // The ray caster's voxel-binary with dx above half a clip voxel disagrees with the
+      // same-representation reference (open, issue 11); every other row has a number, the
+      // slice renderer's included (render/reference/same_representation_slice.h).
+      EXPECT_TRUE(v[col["renderer"]] == "ray" && v[col["technique"]] == "voxel-binary") << v[col["label"]];
+      EXPECT_NE(impl.find("voxel-binary with dx above half a clip voxel"), std::string::npos) << impl;
     } else {
       ++implNumbers;
-      // The ray caster against the reference evaluating the same mesh / clip texture /
-      // gradient texture at the same dx: float rounding (issue 11's bound).
+      sliceImplNumbers += v[col["renderer"]] == "slice";
+      // GL against the reference evaluating the same mesh / clip texture / gradient texture /
+      // slices at the same dx: float rounding (issue 11's bound).
       EXPECT_LT(toNumber(impl), 1e-3) << v[col["label"]];
     }
     if (v[col["pareto"]] == "1") front.push_back({ms, rmse});
   }
   EXPECT_GE(drawn, 6);
   EXPECT_EQ(sceneRows, 1);
-  EXPECT_GE(implNumbers, 4);  // ray-depth and voxel-distance at both steps
+  EXPECT_GE(implNumbers, 4);       // ray-depth and voxel-distance at both steps
+  EXPECT_GE(sliceImplNumbers, 1);  // slice multipass
   // Both renderers, depth and voxel techniques, asked of the renderers.
   for (const char* t : {"ray ray-depth", "ray voxel-binary", "ray voxel-distance", "slice multipass"})
     EXPECT_TRUE(techniques.count(t)) << t;
