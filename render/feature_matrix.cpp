@@ -245,17 +245,20 @@ std::vector<FeatureRule> makeRules() {
                         "') decides per fragment in one sweep and has no surface geometry to draw it from (use "
                         "impregnation, a depth technique or the ray caster)";
                }});
-  r.push_back({K::Refusal, R::Slice, "shading.clip_surface, clip.technique",
-               "the impregnation layer without voxel-distance",
-               "the layer needs a clip distance; depth images and a binary mask have none",
+  // The impregnation layer with the depth techniques measures its distance along the ray from
+  // the clip surface each interval starts on (slice/clip_layer_distance.glsl), as the ray
+  // caster does for clip meshes; a binary mask has neither a distance nor a surface.
+  r.push_back({K::Refusal, R::Slice, "shading.clip_surface, clip.technique", "the impregnation layer with voxel-binary",
+               "the layer needs a distance to the clip surface; a binary mask sampled nearest has none (voxel-distance "
+               "and the depth techniques draw it)",
                [](const Scene& s) {
                  return litClipSurface(s) && s.shading.clipSurface == ClipSurfaceModel::Impregnation &&
-                        activeTechnique(s) != ClipTechnique::VoxelDistance;
+                        activeTechnique(s) == ClipTechnique::VoxelBinary;
                },
-               [](const Scene& s) {
-                 return "shading.clip_surface: the impregnation layer needs a clip distance; in the slice renderer "
-                        "only voxel-distance has one, not '" +
-                        tech(s) + "' (use voxel-distance or the ray caster)";
+               [](const Scene&) {
+                 return std::string(
+                     "shading.clip_surface: the impregnation layer needs a distance to the clip surface; a binary clip "
+                     "mask has none (use voxel-distance, a depth technique or the ray caster)");
                }});
   return r;
 }
@@ -276,6 +279,23 @@ std::optional<FeatureRefusal> featureRefusal(const Scene& scene, FeatureRenderer
 
 void refuseUnsupported(const Scene& scene, FeatureRenderer renderer) {
   if (const auto r = featureRefusal(scene, renderer)) throw std::invalid_argument(r->message);
+}
+
+std::optional<std::string> textureLimitRefusal(const Scene& scene, FeatureRenderer renderer, glm::ivec3 dims,
+                                               int limit) {
+  if (dims.x <= limit && dims.y <= limit && dims.z <= limit) return std::nullopt;
+  const std::string size = "volume: " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
+                           std::to_string(dims.z) + " voxels exceed the GL 3D texture limit of " +
+                           std::to_string(limit) + " per axis (GL_MAX_3D_TEXTURE_SIZE)";
+  if (renderer == FeatureRenderer::Slice)
+    return size + "; the slice renderer draws the volume as one 3D texture (render.renderer: ray draws it in bricks)";
+  if (!scene.segments.empty() && scene.smoothSegmentBoundaries)
+    return size +
+           "; the ray caster draws it in bricks, but not with smooth_segment_boundaries (their distance "
+           "textures are one texture each): turn smooth_segment_boundaries off";
+  if (scene.clip.enabled() && (scene.clip.fadeWidthMm > 0.0 || scene.clip.exploded()))
+    return size + "; the ray caster draws it in bricks, but not with clip.fade_width_mm or clip.explode_offset_mm";
+  return std::nullopt;
 }
 
 std::vector<std::string> featureWarnings(const Scene& scene, FeatureRenderer renderer) {

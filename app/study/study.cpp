@@ -265,18 +265,6 @@ Setting sceneSetting(const Scene& scene, const VolumeData& data) {
 ImplementationReference sameRepresentationReference(const Scene& scene, const VolumeData& data,
                                                     const ClipResources& clip) {
   ImplementationReference r;
-  // The ray caster's voxel probing (the slice renderer tests each slice point on its own).
-  const bool ray = featureRendererFor(scene) == FeatureRenderer::Ray;
-  if (ray && scene.clip.enabled() && scene.clip.technique == ClipTechnique::VoxelBinary && clip.gl.volume) {
-    const glm::dvec3 sp = clip.gl.volume->grid.spacing;
-    if (scene.render.stepMm > 0.5 * std::min({sp.x, sp.y, sp.z})) {
-      // Measured (issue 11): RMSE ~6e-3 against GL here, not float rounding; not yet explained.
-      r.unavailable =
-          "n/a (voxel-binary with dx above half a clip voxel: the same-representation reference disagrees with GL, "
-          "open)";
-      return r;
-    }
-  }
   try {
     // The clip texture, tessellated meshes, transfer table and gradient texture GL drew
     // with, at its step and early termination, or the slice renderer's slices

@@ -21,8 +21,9 @@
 //                 fading and the exploded view's displaced part included;
 //   clip surfaces: skin on the first slice at or after the face the sweep's interval starts
 //                 on (the faces' normals, the peeled layer's, the distance gradient), the
-//                 impregnation layer from the clip texture, the surface model's lit layer
-//                 drawn before its sweep (slice/clip_surface_layer.frag);
+//                 impregnation layer from the clip texture or, for clip meshes, along the ray
+//                 from the face the fragment's interval starts on (slice/clip_layer_distance.glsl),
+//                 the surface model's lit layer drawn before its sweep (slice/clip_surface_layer.frag);
 //   compositing:  front-to-back "under" in sweep order, no early termination (GL has none).
 // GL against this is the slice renderer's implementation error.
 #include "render/clip/clip_resources.h"

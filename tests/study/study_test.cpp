@@ -293,11 +293,9 @@ TEST_F(StudyCommand, CsvParsesFrontIsMonotoneAndErrorsAgree) {
     }
     const std::string& impl = v[col["impl_rmse"]];
     if (impl.rfind("n/a", 0) == 0) {
-      // The ray caster's voxel-binary with dx above half a clip voxel disagrees with the
-      // same-representation reference (open, issue 11); every other row has a number, the
-      // slice renderer's included (render/reference/same_representation_slice.h).
-      EXPECT_TRUE(v[col["renderer"]] == "ray" && v[col["technique"]] == "voxel-binary") << v[col["label"]];
-      EXPECT_NE(impl.find("voxel-binary with dx above half a clip voxel"), std::string::npos) << impl;
+      // Every drawn row has a number, the slice renderer's included
+      // (render/reference/same_representation_slice.h).
+      ADD_FAILURE() << v[col["label"]] << ": " << impl;
     } else {
       ++implNumbers;
       sliceImplNumbers += v[col["renderer"]] == "slice";
