@@ -63,8 +63,10 @@ How to read it:
 - **Implementation error**: against the CPU reference in same-representation mode (`--reference
   same-representation`: the same shapes, the same peeled meshes, the same clip texture sampled as GL samples it,
   the same transfer table and gradient texture) at the same dx. It is float rounding (bound 1e-3, typically 1e-7
-  to 1e-5). It is n/a for the slice renderer (the reference does not mirror its slice sampling). Studies
-  generated before that mode existed show n/a for voxel techniques and precomputed gradients too. Issue 11's
+  to 1e-5). For the slice renderer the reference evaluates its slices, depth images and per-fragment tests
+  (`render/reference/same_representation_slice.h`). Studies generated before a renderer or technique had
+  that mode show n/a for it (the slice renderer before this change; voxel techniques and precomputed
+  gradients before issue 11). Issue 11's
   combination table with both numbers is in [feature-matrix.md](feature-matrix.md).
 - The Pareto front and the recommendation only take rows with the scene's own clip-surface model; rows with
   another model (grey in the plots) have their error measured against the exact rendering with that model.
