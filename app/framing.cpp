@@ -181,7 +181,8 @@ bool cameraSeesVolume(const Camera& camera, const Grid& grid, int width, int hei
   const glm::dmat4 clip = camera.projectionMatrix(double(width) / height) * camera.view();
   for (const auto& c : gridCorners(grid)) {
     const glm::dvec4 p = clip * glm::dvec4(c, 1.0);
-    if (p.w > 0 && std::abs(p.x) <= p.w && std::abs(p.y) <= p.w && p.z >= -p.w && p.z <= p.w) return true;
+    if (p.w > 0 && std::abs(p.x) <= p.w && std::abs(p.y) <= p.w && p.z >= -p.w)
+      return true;  // no far: it bounds no ray
   }
   // Rays on a 33 x 33 lattice over the image (edges included) against the grid's box.
   const int n = 33;
@@ -189,7 +190,7 @@ bool cameraSeesVolume(const Camera& camera, const Grid& grid, int width, int hei
     for (int a = 0; a < n; ++a) {
       glm::dvec3 o, d;
       camera.ray(-0.5 + double(a) / (n - 1) * width, -0.5 + double(b) / (n - 1) * height, width, height, o, d);
-      const double t0 = camera.nearT(d), t1 = camera.farMm / glm::dot(d, f.forward);
+      const double t0 = camera.nearT(d), t1 = 1e300;  // the far plane bounds no ray (docs/conventions.md)
       const glm::dvec3 oi = glm::dvec3(toIndex * glm::dvec4(o, 1.0)), di = glm::dvec3(toIndex * glm::dvec4(d, 0.0));
       double tmin = t0, tmax = t1;
       for (int k = 0; k < 3 && tmin <= tmax; ++k) {

@@ -38,7 +38,8 @@ std::vector<glm::dvec3> framedPoints(const Scene& scene, const VolumeData& data,
                                      std::vector<std::string>* notes = nullptr);
 // Frames scene.camera on `corners`, keeping the fields in `keep`.
 void frameCamera(Scene& scene, const std::vector<glm::dvec3>& corners, Camera::Keep keep = {});
-// False when no pixel's ray meets the volume's extent between the near and far planes.
+// False when no pixel's ray meets the volume's extent beyond the near plane (the far plane bounds no
+// ray: docs/conventions.md).
 bool cameraSeesVolume(const Camera& camera, const Grid& grid, int width, int height);
 // The warning for a camera that sees nothing, naming where it looks.
 std::string cameraSeesNothingWarning(const Camera& camera, const Grid& grid);

@@ -34,6 +34,23 @@ void ndcExtents(const Camera& c, const std::vector<glm::dvec3>& points, double a
   }
 }
 
+// The far plane bounds no ray (docs/conventions.md): a volume wholly beyond it is still drawn by
+// both renderers and the reference, so the camera sees it (no "sees nothing" warning). The check
+// stopped rays at the far plane and dropped corners beyond it.
+TEST(Framing, AVolumeBeyondTheFarPlaneIsSeen) {
+  Grid g;
+  g.dims = {32, 32, 32};
+  g.spacing = {2.0, 2.0, 2.0};
+  Camera c = Camera::framing(g.centre(), g.diagonal(), 30.0, 20.0);
+  EXPECT_TRUE(cameraSeesVolume(c, g, 40, 40));
+  c.farMm = c.nearMm + 1.0;  // in front of the volume
+  EXPECT_TRUE(cameraSeesVolume(c, g, 40, 40));
+  // The volume 2 diagonals behind the eye: nothing to see, whatever the far plane.
+  c.target = g.centre() + (2.0 * g.diagonal() + c.distance) * c.frame().forward;
+  c.farMm = 1e6;
+  EXPECT_FALSE(cameraSeesVolume(c, g, 40, 40));
+}
+
 TEST(Framing, FitFillsNinetyPercentOfTheBindingSideExactly) {
   Grid g;  // anisotropic, oblique, far from the origin
   g.dims = {120, 80, 40};
