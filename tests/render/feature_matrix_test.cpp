@@ -708,6 +708,32 @@ TEST(FeatureMatrix, SliceReferenceCoversSilhouettePixelsAsTheRasterizerDoes) {
   EXPECT_LE(e.maxError, 1e-4);  // every pixel, the silhouette's included
 }
 
+// The command line: a slice-renderer scene drawn by GL and by `--backend cpu --reference
+// same-representation` (which used to refuse slice scenes) agree to the PNG's 8 bits.
+TEST(FeatureMatrix, CommandLineSliceSceneAgreesWithItsSameRepresentationReference) {
+  const auto dir = test::scratchDir("feature-matrix-slice");
+  const std::string scene = (dir / "multipass.json").string();
+  std::ofstream(scene) << R"({"incise_scene": 1, "volume": {"phantom": "segmentation", "phantom_size": 24},
+    "render": {"width": 24, "height": 24, "step_mm": 2.0, "renderer": "slice"},
+    "shading": {"enabled": true, "clip_surface": "surface"},
+    "clip": {"technique": "multipass", "mode": "cut",
+             "objects": [{"shape": "sphere", "centre": [0, -20, 0], "radius": 25}]}})";
+  const auto gl = test::runIncise("render --scene " + scene + " --out " + (dir / "gl.png").string());
+  const auto cpu = test::runIncise("render --scene " + scene + " --backend cpu --reference same-representation --out " +
+                                   (dir / "cpu.png").string());
+  ASSERT_EQ(gl.code, 0) << gl.output;
+  ASSERT_EQ(cpu.code, 0) << cpu.output;
+  const ImageRGBA a = readPng(dir / "gl.png"), b = readPng(dir / "cpu.png");
+  const test::ImageError e = test::compareImages(a, b);
+  std::printf("command line, slice multipass + surface model: GL vs same-representation RMSE %.1e (max %.1e)\n", e.rmse,
+              e.maxError);
+  EXPECT_LE(e.maxError, 1.0 / 255.0 + 1e-6) << test::reportImages("cli-slice", a, b, e, true);
+  long drawn = 0;  // not an empty picture: pixels other than the corner's background
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) drawn += std::abs(a.at(x, y)[0] - a.at(0, 0)[0]) > 0.05f;
+  EXPECT_GT(drawn, 24 * 24 / 10);
+}
+
 // docs/feature-matrix.md holds the generated table (`incise features --markdown`) verbatim.
 TEST(FeatureMatrix, DocumentationIsCurrent) {
   std::ifstream in(std::string(INCISE_SOURCE_DIR) + "/docs/feature-matrix.md");
