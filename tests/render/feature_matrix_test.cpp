@@ -708,6 +708,32 @@ TEST(FeatureMatrix, SliceReferenceCoversSilhouettePixelsAsTheRasterizerDoes) {
   EXPECT_LE(e.maxError, 1e-4);  // every pixel, the silhouette's included
 }
 
+// The speed levers (scissor boxes, empty-space skipping, multipass in one sweep) change no
+// pixel: with them off (the paper's renderer: one sweep per depth pair) GL still agrees with the
+// same reference, which knows nothing of them.
+TEST(FeatureMatrix, SliceRendererWithoutItsSpeedLeversAgreesWithTheSameReference) {
+  auto ctx = test::makeTestContext();
+  VolumeData data = test::phantomData("segmentation", 32);
+  data.computeSegmentDistances({2, 3, 4});
+  SliceRenderer paper;
+  paper.setLevers(false);
+  for (int technique : {6, 8, 1}) {  // multipass, voxel-distance, single boundary
+    std::vector<int> row(sliceFactors().size(), 0);
+    row[kSTechnique] = technique;
+    row[kSObject] = technique == 6 ? 2 : 0;  // the segment mesh: several depth pairs per pixel
+    row[kSObjects] = technique == 6 ? 1 : 0;
+    row[kSTagging] = 3;
+    row[kSShading] = 2;
+    row[kSClipSurface] = 2;  // impregnation: multipass finds each fragment's pair when merged
+    const Scene scene = sliceSceneFor(data, row, 32);
+    const ClipResources res = resolveClipResources(scene, data, 48);
+    const char* name = technique == 6   ? "levers off: multipass, segment + sphere"
+                       : technique == 8 ? "levers off: voxel-distance"
+                                        : "levers off: single boundary";
+    sliceAgainstSameRepresentation(paper, scene, data, res, name);
+  }
+}
+
 // The command line: a slice-renderer scene drawn by GL and by `--backend cpu --reference
 // same-representation` (which used to refuse slice scenes) agree to the PNG's 8 bits.
 TEST(FeatureMatrix, CommandLineSliceSceneAgreesWithItsSameRepresentationReference) {
