@@ -11,6 +11,8 @@
 #include <iostream>
 #include <mutex>
 #include <numbers>
+#include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -122,7 +124,16 @@ class ViewerApp final : public InputSink {
   ClipGeometry pickClip(const Scene& s) const;
   // frame
   void layout();
-  Scene renderScene() const;  // the effective scene plus the hover highlight
+  Scene renderScene(bool hover = true) const;  // the effective scene plus the hover highlight
+  // A change of the hover highlight alone, over a full-quality image of the same scene: the
+  // rectangle where the segments concerned can show is recast at full quality (no preview).
+  bool highlightOnlyChange();
+  struct PixelRect {
+    int x = 0, y = 0, w = 0, h = 0;
+  };
+  // Where the voxels of `labels` (2 voxels around) project in the 3D view; none where one is
+  // behind the eye.
+  std::optional<PixelRect> labelsRect(const std::set<int>& labels, const Scene& s);
   void render3d(Quality q);
   Scene posedScene(bool& ready);  // renderScene() with the clip geometry it can draw now
   bool refineStep();              // one band of the full-quality frame; false: not refinable
@@ -215,8 +226,21 @@ class ViewerApp final : public InputSink {
     int width = 0, height = 0;
     double castMs = 0.0;
     bool peelReused = false;
+    // A highlight change: only the rectangle at (x0, y0) of width x height is cast, straight
+    // into the shown full-quality image.
+    bool partial = false;
+    int x0 = 0, y0 = 0;
+    std::string key;  // sceneToJson(renderScene(false)) of the frame
+    int hover = 0;
   } refine_;
-  gl::Texture fullTex_;  // the bands cast so far
+  // The shown image is a full-quality frame of lastFullKey_ (a highlight aside): the labels
+  // highlighted since it was cast are where it may be stale.
+  bool fullImageShown_ = false;
+  std::string lastFullKey_;
+  std::set<int> dirtyLabels_;
+  std::optional<PixelRect> partialPending_;
+  std::map<int, std::pair<glm::ivec3, glm::ivec3>> labelBoxes_;  // voxel index bounds per label
+  gl::Texture fullTex_;                                          // the bands cast so far
   Clock::time_point lastEdit_ = Clock::now();
   uint64_t seenRevision_ = ~0ull;
   Clock::time_point lastDraw_;
@@ -527,10 +551,10 @@ void ViewerApp::layout() {
   }
 }
 
-Scene ViewerApp::renderScene() const {
+Scene ViewerApp::renderScene(bool hover) const {
   Scene s = doc_.effectiveScene();
   // Hover highlight: the segment under the cursor drawn in its label colour, brighter.
-  if (hovered_ != 0 && data_ && data_->labels && doc_.visibilityOf(hovered_) != SegmentVisibility::Clipped) {
+  if (hover && hovered_ != 0 && data_ && data_->labels && doc_.visibilityOf(hovered_) != SegmentVisibility::Clipped) {
     auto it = data_->labels->table.find(hovered_);
     glm::dvec3 c(1.0, 0.9, 0.3);
     if (it != data_->labels->table.end())
@@ -583,6 +607,7 @@ Scene ViewerApp::posedScene(bool& ready) {
 }
 
 void ViewerApp::render3d(Quality q) {
+  partialPending_.reset();  // this frame replaces the whole image
   bool ready = false;
   Scene s = posedScene(ready);
   if (!clip_) return;
@@ -646,6 +671,7 @@ void ViewerApp::render3d(Quality q) {
     viewH_ = img.height;
     report_ = rep;
     renderError_.clear();
+    fullImageShown_ = false;
     shownSimplified_ = simplified;
     shownPeelReused_ = rep.peelLayers > 0 && DepthLayers::totalBuilds() == builds0;
     if (q == Quality::Preview) lastPreview_ = std::move(img);
@@ -671,6 +697,66 @@ void ViewerApp::render3d(Quality q) {
   // A stale clip is never "full quality"; a refused scene shows its error, nothing to refine.
   shownQuality_ = !renderError_.empty() ? Quality::Full : ready ? q : Quality::Preview;
   shownRevision_ = doc_.revision();
+}
+
+std::optional<ViewerApp::PixelRect> ViewerApp::labelsRect(const std::set<int>& labels, const Scene& s) {
+  if (!data_ || !data_->labels) return std::nullopt;
+  const LabelMap& lm = *data_->labels;
+  if (labelBoxes_.empty()) {
+    const glm::ivec3 d = lm.grid.dims;
+    for (int k = 0; k < d.z; ++k)
+      for (int j = 0; j < d.y; ++j)
+        for (int i = 0; i < d.x; ++i) {
+          const int l = lm.at(i, j, k);
+          if (l == 0) continue;
+          auto [it, added] = labelBoxes_.emplace(l, std::make_pair(glm::ivec3(i, j, k), glm::ivec3(i, j, k)));
+          if (!added) {
+            it->second.first = glm::min(it->second.first, glm::ivec3(i, j, k));
+            it->second.second = glm::max(it->second.second, glm::ivec3(i, j, k));
+          }
+        }
+    labelBoxes_.emplace(0, std::make_pair(glm::ivec3(1), glm::ivec3(0)));  // computed (an empty box)
+  }
+  const int w = s.render.width, h = s.render.height;
+  glm::dvec2 lo(1e300), hi(-1e300);
+  for (int l : labels) {
+    auto it = labelBoxes_.find(l);
+    if (it == labelBoxes_.end() || l == 0) continue;
+    // Two voxels around: nearest and smooth (distance) label lookups reach past the voxels.
+    const glm::dvec3 a = glm::dvec3(it->second.first) - 2.5, b = glm::dvec3(it->second.second) + 2.5;
+    for (int c = 0; c < 8; ++c) {
+      const glm::dvec3 idx((c & 1) ? b.x : a.x, (c & 2) ? b.y : a.y, (c & 4) ? b.z : a.z);
+      glm::dvec2 px;
+      if (!projectToPixel(s.camera, lm.grid.toWorld(idx), w, h, px)) return std::nullopt;
+      lo = glm::min(lo, px);
+      hi = glm::max(hi, px);
+    }
+  }
+  PixelRect r;
+  if (lo.x > hi.x) return r;  // no voxel: nothing shows
+  const int x0 = std::clamp(int(std::floor(lo.x)) - 2, 0, w), y0 = std::clamp(int(std::floor(lo.y)) - 2, 0, h);
+  const int x1 = std::clamp(int(std::ceil(hi.x)) + 2, 0, w), y1 = std::clamp(int(std::ceil(hi.y)) + 2, 0, h);
+  r = {x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0)};
+  return r;
+}
+
+bool ViewerApp::highlightOnlyChange() {
+  if (!fullImageShown_ || lastFullKey_.empty() || viewW_ != pane3d_.w || viewH_ != pane3d_.h || !ray_) return false;
+  if (sceneToJson(renderScene(false)) != lastFullKey_) return false;
+  bool ready = false;
+  const Scene s = posedScene(ready);
+  if (!ready || !chooseRay(s) || s.render.width != viewW_ || s.render.height != viewH_) return false;
+  std::set<int> labels = dirtyLabels_;
+  labels.insert(hovered_);
+  labels.erase(0);
+  const std::optional<PixelRect> r = labelsRect(labels, s);
+  if (!r) return false;  // a segment reaches behind the eye: the whole frame, from a preview
+  dirtyLabels_ = labels;
+  shownRevision_ = doc_.revision();
+  if (r->w == 0 || r->h == 0) return true;  // nothing of them in view: the image stands
+  partialPending_ = r;
+  shownQuality_ = Quality::Preview;  // to refine: the rectangle only
+  return true;
 }
 
 void ViewerApp::cancelRefinement() {
@@ -709,6 +795,8 @@ bool ViewerApp::refineStep() {
     else
       refine_.bands.emplace(s.render.height, kBandBudgetMs);
     refine_.peelReused = DepthLayers::totalBuilds() == refineBuilds0;
+    refine_.key = sceneToJson(renderScene(false));
+    refine_.hover = hovered_;
     refine_.revision = doc_.revision();
     refine_.clip = clip_;
     refine_.data = data_;
@@ -717,6 +805,22 @@ bool ViewerApp::refineStep() {
     refine_.castMs = seconds(t0, Clock::now()) * 1000.0;
     window_->makeCurrent();
     g.glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    if (partialPending_) {
+      const PixelRect r = *partialPending_;
+      partialPending_.reset();
+      refine_.partial = true;
+      refine_.x0 = r.x;
+      refine_.y0 = r.y;
+      refine_.width = r.w;
+      refine_.height = r.h;
+      std::vector<double> w;
+      if (lastPreview_.width > 0) {
+        w = rowWeightsFromPreview(lastPreview_, s.render.height, s.render.background);
+        w = std::vector<double>(w.begin() + r.y, w.begin() + r.y + r.h);
+      }
+      refine_.bands.emplace(r.h, kBandBudgetMs, std::move(w), msPerWeight_);
+      return true;
+    }
     if (!fullTex_) fullTex_ = gl::Texture::create();
     g.glBindTexture(GL_TEXTURE_2D, fullTex_.id());
     g.glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, refine_.width, refine_.height, 0, GL_RGBA, GL_FLOAT, nullptr);
@@ -727,7 +831,7 @@ bool ViewerApp::refineStep() {
   const Band b = refine_.bands->next();
   ImageRGBA band;
   try {
-    band = ray_->castTile(0, b.row, refine_.width, b.rows);
+    band = ray_->castTile(refine_.x0, refine_.y0 + b.row, refine_.width, b.rows);
   } catch (const std::exception& e) {
     window_->makeCurrent();
     message(std::string("cannot render this scene: ") + e.what(), true);
@@ -741,8 +845,9 @@ bool ViewerApp::refineStep() {
   refine_.castMs += ms;
   window_->makeCurrent();
   g.glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  g.glBindTexture(GL_TEXTURE_2D, fullTex_.id());
-  g.glTexSubImage2D(GL_TEXTURE_2D, 0, 0, b.row, band.width, band.height, GL_RGBA, GL_FLOAT, band.rgba.data());
+  g.glBindTexture(GL_TEXTURE_2D, refine_.partial ? viewTex_.id() : fullTex_.id());
+  g.glTexSubImage2D(GL_TEXTURE_2D, 0, refine_.x0, refine_.y0 + b.row, band.width, band.height, GL_RGBA, GL_FLOAT,
+                    band.rgba.data());
   if (!refine_.bands->done()) return true;
   RenderReport rep;
   ray_->endFrame(&rep);
@@ -751,23 +856,35 @@ bool ViewerApp::refineStep() {
   shownPeelReused_ = refine_.peelReused && rep.peelLayers > 0;
   window_->makeCurrent();
   g.glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  std::swap(viewTex_, fullTex_);
-  viewW_ = refine_.width;
-  viewH_ = refine_.height;
+  if (!refine_.partial) {
+    std::swap(viewTex_, fullTex_);
+    viewW_ = refine_.width;
+    viewH_ = refine_.height;
+  }
+  fullImageShown_ = true;
+  lastFullKey_ = refine_.key;
+  dirtyLabels_ = {refine_.hover};
   report_ = rep;
   renderError_.clear();
   renderMs_ = refine_.castMs;
   shownQuality_ = Quality::Full;
   shownRevision_ = refine_.revision;
-  std::cout << "full quality " << refine_.width << "x" << refine_.height << " in " << refine_.bands->bands()
-            << " bands, " << std::lround(refine_.castMs) << " ms of rendering, "
-            << std::lround(seconds(lastInput_, Clock::now()) * 1000.0) << " ms after the last input";
-  if (previews_ > 0)
-    std::cout << "; " << previews_ << " previews before it (" << previewsSimplified_ << " with the simplified clip), "
-              << std::lround(previewMsSum_ / previews_) << " ms mean, " << std::lround(previewMsMax_) << " ms max";
-  std::cout << std::endl;
-  previews_ = previewsSimplified_ = 0;
-  previewMsSum_ = previewMsMax_ = 0.0;
+  if (refine_.partial) {
+    std::cout << "highlight recast " << refine_.width << "x" << refine_.height << " at " << refine_.x0 << ","
+              << refine_.y0 << " of " << viewW_ << "x" << viewH_ << " in " << refine_.bands->bands() << " bands, "
+              << std::lround(refine_.castMs) << " ms of rendering, "
+              << std::lround(seconds(lastInput_, Clock::now()) * 1000.0) << " ms after the last input" << std::endl;
+  } else {
+    std::cout << "full quality " << refine_.width << "x" << refine_.height << " in " << refine_.bands->bands()
+              << " bands, " << std::lround(refine_.castMs) << " ms of rendering, "
+              << std::lround(seconds(lastInput_, Clock::now()) * 1000.0) << " ms after the last input";
+    if (previews_ > 0)
+      std::cout << "; " << previews_ << " previews before it (" << previewsSimplified_ << " with the simplified clip), "
+                << std::lround(previewMsSum_ / previews_) << " ms mean, " << std::lround(previewMsMax_) << " ms max";
+    std::cout << std::endl;
+    previews_ = previewsSimplified_ = 0;
+    previewMsSum_ = previewMsMax_ = 0.0;
+  }
   refine_ = Refinement{};
   return true;
 }
@@ -888,7 +1005,8 @@ void ViewerApp::drawFrame() {
     const bool exact = viewW_ == pane3d_.w && viewH_ == pane3d_.h;
     canvas_->image(viewTex_.id(), pane3d_.x, pane3d_.y, pane3d_.w, pane3d_.h, true, exact);
   }
-  if (refine_.bands && refine_.bands->rowsDone() > 0 && refine_.width == pane3d_.w && refine_.height == pane3d_.h) {
+  if (refine_.bands && !refine_.partial && refine_.bands->rowsDone() > 0 && refine_.width == pane3d_.w &&
+      refine_.height == pane3d_.h) {
     // The full-quality rows cast so far, over the upscaled preview.
     const int rows = refine_.bands->rowsDone();
     canvas_->image(fullTex_.id(), pane3d_.x, pane3d_.y, pane3d_.w, rows, true, true, 0.0,
@@ -1883,7 +2001,7 @@ int ViewerApp::run() {
         const bool settling = seconds(lastEdit_, now) < kSettleSeconds;
         if (refine_.bands && refine_.revision != doc_.revision()) cancelRefinement();
         if (shownRevision_ != doc_.revision()) {
-          render3d(Quality::Preview);
+          if (!highlightOnlyChange()) render3d(Quality::Preview);
         } else if (shownQuality_ != Quality::Full && !settling) {
           if (!refineStep()) render3d(Quality::Full);
         } else if (!settling && seconds(lastInput_, now) > 0.3 && !clipJob_.running()) {

@@ -554,7 +554,9 @@ TEST(ViewerWindow, InputIsHandledWhileAFullQualityFrameRefines) {
 // A drag of the camera over a concave segment cut by ray-depth clipping (the liver, 6272
 // triangles, above the preview's budget) previews with the simplified clip mesh
 // (app/viewer/preview_clip.h) and the full-quality frame after it peels the exact one: the
-// window's last frame matches `incise render` of the saved scene.
+// window's last frame matches `incise render` of the saved scene. Before the drag, hovering
+// over the kidney and off it again recasts only the kidney's rectangle at full quality
+// (no preview), each time: the image after it is `incise render`'s of the start scene.
 TEST(ViewerWindow, ADragPreviewsTheSimplifiedClipAndFullQualityIsExact) {
   const fs::path dir = testDir("simplified");
   const Probe p = probe(dir);
@@ -570,8 +572,16 @@ TEST(ViewerWindow, ADragPreviewsTheSimplifiedClipAndFullQualityIsExact) {
   start.shading.clipSurface = ClipSurfaceModel::Skin;
   writeSceneFile(dir / "start.scene.json", start);
   const double y = p.layout.y + 12;
+  const glm::dvec2 kidney = windowPixel(p, kKidney);
   Events ev;
-  ev.waitIdle().press(p.layout.x + 12, y);  // orbit by 24 degrees
+  ev.waitIdle()
+      .cursor(kidney.x, kidney.y)  // highlight the kidney
+      .waitIdle()
+      .key("P")                    // shot-001: highlighted
+      .cursor(p.layout.x + 12, y)  // off it (the background)
+      .waitIdle()
+      .key("P")                    // shot-002: as before the highlight
+      .press(p.layout.x + 12, y);  // orbit by 24 degrees
   for (int i = 1; i <= 6; ++i) ev.cursor(p.layout.x + 12 + 10 * i, y);
   ev.release(p.layout.x + 72, y).cursor(10, p.layout.y + p.layout.h + 10).waitIdle();
   ev.write(dir / "drag.json");
@@ -594,6 +604,30 @@ TEST(ViewerWindow, ADragPreviewsTheSimplifiedClipAndFullQualityIsExact) {
   for (auto it = std::sregex_iterator(out.begin(), out.end(), line); it != std::sregex_iterator(); ++it)
     simplified += std::stoi((*it)[2]);
   EXPECT_GT(simplified, 0) << out;
+  // The two highlight changes: a rectangle well inside the pane each (the phantom's kidneys,
+  // both sides of the spine, are one label: measured 294x269 of 440x380).
+  const std::regex recast(R"(highlight recast (\d+)x(\d+) at \d+,\d+ of (\d+)x(\d+))");
+  int recasts = 0;
+  for (auto it = std::sregex_iterator(out.begin(), out.end(), recast); it != std::sregex_iterator(); ++it) {
+    EXPECT_LT(std::stoi((*it)[1]) * std::stoi((*it)[2]), std::stoi((*it)[3]) * std::stoi((*it)[4]) * 3 / 4) << out;
+    ++recasts;
+  }
+  EXPECT_EQ(recasts, 2) << out;
+  ASSERT_EQ(
+      run("render --no-cache --scene " + (dir / "start.scene.json").string() + " --out " + (dir / "start.png").string(),
+          dir / "render-start"),
+      0)
+      << readText(dir / "render-start.stderr");
+  const ImageRGBA unlit = readPng(dir / "start.png");
+  const ImageRGBA highlighted = readPng(dir / "out" / "shot-001.png");
+  const ImageRGBA back = readPng(dir / "out" / "shot-002.png");
+  const test::ImageError h = test::compareImages(highlighted, unlit, 2.5 / 255.0);
+  EXPECT_GT(h.maxError, 0.1) << "the highlight does not show";
+  const test::ImageError b = test::compareImages(back, unlit, 2.5 / 255.0);
+  std::cout << "after the highlight vs offscreen: max " << b.maxError * 255.0 << "/255, rmse " << b.rmse * 255.0
+            << "/255\n";
+  EXPECT_FALSE(b.maxError > 2.5 / 255.0 || b.rmse > 1.0 / 255.0)
+      << test::reportImages("viewer-highlight-back", back, unlit, b, true);
 
   const Scene s = readSceneFile(saved);
   EXPECT_NEAR(s.camera.azimuthDeg, p.scene.camera.azimuthDeg - 0.4 * 60.0, 1e-9);
