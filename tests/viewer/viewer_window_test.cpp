@@ -578,9 +578,11 @@ TEST(ViewerWindow, ADragPreviewsTheSimplifiedClipAndFullQualityIsExact) {
       .cursor(kidney.x, kidney.y)  // highlight the kidney
       .waitIdle()
       .key("P")                    // shot-001: highlighted
+      .waitIdle()                  // until it is written
       .cursor(p.layout.x + 12, y)  // off it (the background)
       .waitIdle()
-      .key("P")                    // shot-002: as before the highlight
+      .key("P")  // shot-002: as before the highlight
+      .waitIdle()
       .press(p.layout.x + 12, y);  // orbit by 24 degrees
   for (int i = 1; i <= 6; ++i) ev.cursor(p.layout.x + 12 + 10 * i, y);
   ev.release(p.layout.x + 72, y).cursor(10, p.layout.y + p.layout.h + 10).waitIdle();
