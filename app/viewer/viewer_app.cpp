@@ -688,11 +688,24 @@ void ViewerApp::render3d(Quality q) {
     previewMsSum_ += renderMs_;
     previewMsMax_ = std::max(previewMsMax_, renderMs_);
     // The preview's resolution follows its cost: aim at 50 ms per frame (down to 1/8 of
-    // the pane), never finer than --preview-scale.
-    if (renderMs_ > 60.0)
-      previewScale_ = std::max(0.125, previewScale_ * std::sqrt(50.0 / renderMs_));
-    else if (renderMs_ < 30.0)
-      previewScale_ = std::min(opt_.previewScale, previewScale_ * 1.15);
+    // the pane), never finer than --preview-scale. Only a few scales: llvmpipe compiles the
+    // ray caster's machine code again for every new size of the depth-layer textures (1.8 s
+    // under load), so a scale that crept by 15 % a frame cost a compile per step.
+    std::vector<double> ladder;
+    for (double k : {0.125, 1.0 / 6.0, 0.25, 1.0 / 3.0, 0.5, 2.0 / 3.0, 1.0})
+      if (k < opt_.previewScale - 1e-9) ladder.push_back(k);
+    ladder.push_back(opt_.previewScale);
+    size_t at = 0;
+    while (at + 1 < ladder.size() && ladder[at + 1] <= previewScale_ + 1e-9) ++at;
+    if (renderMs_ > 60.0) {
+      const double want = previewScale_ * std::sqrt(50.0 / renderMs_);
+      while (at > 0 && ladder[at] > want + 1e-9) --at;
+    } else if (at + 1 < ladder.size()) {
+      // One step finer when its predicted cost (pixels) stays below 45 ms: no back and forth.
+      const double next = ladder[at + 1];
+      if (renderMs_ * (next * next) / (ladder[at] * ladder[at]) < 45.0) ++at;
+    }
+    previewScale_ = ladder[at];
   }
   // A stale clip is never "full quality"; a refused scene shows its error, nothing to refine.
   shownQuality_ = !renderError_.empty() ? Quality::Full : ready ? q : Quality::Preview;
