@@ -484,7 +484,8 @@ void ViewerApp::pollPreviewClip() {
   previewJob_.done = false;
   previewJob_.key = clipKeyResolved_;
   previewJob_.started = Clock::now();
-  const auto exact = clip_;
+  // A copy: the window thread writes clip_'s poses every frame.
+  auto exact = std::make_shared<const ClipResources>(*clip_);
   previewJob_.thread = std::thread([this, exact]() {
     try {
       previewJob_.result = makePreviewClip(*exact, kPreviewClipTriangles);
