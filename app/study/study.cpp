@@ -265,13 +265,10 @@ Setting sceneSetting(const Scene& scene, const VolumeData& data) {
 ImplementationReference sameRepresentationReference(const Scene& scene, const VolumeData& data,
                                                     const ClipResources& clip) {
   ImplementationReference r;
-  if (featureRendererFor(scene) == FeatureRenderer::Slice) {
-    r.unavailable = "n/a (the same-representation reference has no slice sampling)";
-    return r;
-  }
   try {
     // The clip texture, tessellated meshes, transfer table and gradient texture GL drew
-    // with, at its step and early termination (render/reference/same_representation.h).
+    // with, at its step and early termination, or the slice renderer's slices
+    // (render/reference/same_representation.h, same_representation_slice.h).
     r.image = renderReference(scene, data, clip, ReferenceMode::SameRepresentation);
   } catch (const std::invalid_argument& e) {
     r.unavailable = std::string("n/a (") + e.what() + ")";

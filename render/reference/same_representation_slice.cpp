@@ -120,6 +120,13 @@ struct Sample {
   double tau = 0.0;
 };
 
+// The impregnation layer of clip meshes at one fragment (has: the fragment lies in one).
+struct MeshLayer {
+  bool has = false;
+  double distance = 0.0;
+  glm::dvec3 normal{0.0, 0.0, 1.0};
+};
+
 class SliceReference {
  public:
   SliceReference(const Scene& scene, const VolumeData& data, const ClipResources& res)
@@ -133,8 +140,6 @@ class SliceReference {
     const ClipSurfaceModel model = lit_ && tech_ != ClipTechnique::None ? sh.clipSurface : ClipSurfaceModel::None;
     surfaceModel_ = model == ClipSurfaceModel::Surface;
     skinModel_ = model == ClipSurfaceModel::Skin;
-    // The impregnation layer: voxel-distance from its clip texture; the depth techniques along
-    // the ray from the clip surface the fragment's interval starts on (slice/clip_layer_distance.glsl).
     impregnation_ = model == ClipSurfaceModel::Impregnation && tech_ != ClipTechnique::VoxelBinary;
     tagged_ = !scene.segments.empty() && data.labels.has_value();
     smooth_ = tagged_ && scene.smoothSegmentBoundaries && !data.distanceLabels.empty();
@@ -453,31 +458,58 @@ class SliceReference {
   glm::dvec3 phong(const glm::dvec3& c, const glm::dvec3& n, const glm::dvec3& d, double confidence) const {
     return optics::blinnPhong(s_.shading, c, n, -d, fr_.forward, confidence);
   }
+  // The impregnation layer of the clip meshes at a fragment (slice/clip_layer_distance.glsl):
+  // the distance along the ray from the clip surface its interval starts on, projected on
+  // that surface's normal.
+  MeshLayer meshLayer(const PixelClip& pc, int sweep, double z, const glm::dvec3& o, const glm::dvec3& d,
+                      const glm::dvec3& p) const {
+    const Face* face = nullptr;
+    double zs = 1.0;
+    if (tech_ == ClipTechnique::Multipass) {
+      // pairOfFragment: the sweep's pair, or (every pair in one sweep) the pair holding z.
+      Pair iv;
+      if (!merged_) {
+        iv = pairOf(pc, sweep);
+      } else {
+        for (int k = 0; k < pairSweeps_; ++k) {
+          const Pair c = pairOf(pc, k);
+          if (z < c.z0 || c.z0 >= 1.0) break;
+          if (z <= c.z1) {
+            iv = c;
+            break;
+          }
+        }
+      }
+      if (iv.startLayer < 0) return {};
+      face = &pc.layers[size_t(iv.startLayer)];
+      zs = iv.z0;
+    } else {
+      face = sweepFace(pc, sweep);
+      if (!face) return {};
+      zs = face->z;
+    }
+    if (!(zs > 0.0 && zs < 1.0) || !(zs <= z)) return {};
+    const glm::dvec3 x0 = o + face->t * d;
+    if (!insideVolume(data_.grid.toIndex(x0))) return {};
+    return {true, std::abs(glm::dot(p - x0, face->n)), face->n};
+  }
+
   // shadeSample (common/shade_phong.glsl and the clip_surface hook).
-  // `entry`: with the depth techniques' impregnation layer, the clip surface this fragment's
-  // interval starts on (its point on the ray and unit normal), or nullptr where it has none.
-  struct LayerEntry {
-    glm::dvec3 x0, n;
-  };
   glm::dvec3 shade(const glm::dvec3& p, const glm::dvec3& idx, const glm::dvec3& colour, const glm::dvec3& d, bool skin,
-                   const glm::dvec3& clipNormal, const LayerEntry* entry = nullptr) const {
+                   const glm::dvec3& clipNormal, const MeshLayer& layer = {}) const {
     if (!lit_) return colour;
     const Shading& sh = s_.shading;
     const glm::dvec3 g = gradient(idx);
     const double len = glm::length(g);
     const glm::dvec3 n = len > 0.0 ? g / len : glm::dvec3(0.0, 0.0, 1.0);
     const glm::dvec3 lit = phong(colour, n, d, optics::gradientConfidence(len, 1e-3 * s_.tf.window));
-    if (impregnation_ && voxel_) {
-      const double dist = (cut_ ? 1.0 : -1.0) * voxel_->distance(p);
+    if (impregnation_) {
+      // clip_surface_impregnation.glsl: the voxel technique's distance field, or the mesh layer.
+      if (!voxel_ && !layer.has) return lit;
+      const double dist = voxel_ ? (cut_ ? 1.0 : -1.0) * voxel_->distance(p) : layer.distance;
       const double w = optics::layerWeight(sh.weight, std::max(0.0, dist), sh.layerThicknessMm);
       if (!(w > 0.0)) return lit;
-      return w * phong(colour, voxel_->normal(p), d, 1.0) + (1.0 - w) * lit;
-    }
-    if (impregnation_) {
-      if (!entry) return lit;
-      const double w = optics::layerWeight(sh.weight, std::abs(glm::dot(p - entry->x0, entry->n)), sh.layerThicknessMm);
-      if (!(w > 0.0)) return lit;
-      return w * phong(colour, entry->n, d, 1.0) + (1.0 - w) * lit;
+      return w * phong(colour, voxel_ ? voxel_->normal(p) : layer.normal, d, 1.0) + (1.0 - w) * lit;
     }
     if (skinModel_ && skin) return phong(colour, clipNormal, d, 1.0) + glm::dvec3(mark_);
     return lit;
@@ -593,7 +625,7 @@ class SliceReference {
           const Sample sm = classify(idx);
           double alpha = optics::surfaceAlpha(sm.tau, sh.layerThicknessMm);
           glm::dvec3 c = alpha * phong(sm.colour, ns, d, 1.0);  // premultiplied
-          if (sh.markClipSurface) optics::addSurfaceMark(c, alpha);
+          if (sh.markClipSurface) optics::addSurfaceMark(c, alpha);  // the mark's dark-gray surface under it
           C += T * c;
           T *= 1.0 - alpha;
         }
@@ -636,43 +668,8 @@ class SliceReference {
             skinNormal = ns;
           }
         }
-        // The depth techniques' impregnation layer: the surface the fragment's interval starts on
-        // (slice/clip_entry_faces.glsl, slice/clip_multipass.glsl's pairOfFragment).
-        LayerEntry entry;
-        bool hasEntry = false;
-        if (impregnation_ && !voxel && w > 0.0) {
-          double ez = zs, et = ts;
-          glm::dvec3 en = ns;
-          bool has = hasStart;
-          if (tech_ == ClipTechnique::Multipass) {
-            Pair iv;
-            if (!merged_) {
-              iv = pairOf(pc, sweep);
-            } else {
-              for (int q = 0; q < pairSweeps_; ++q) {
-                const Pair c = pairOf(pc, q);
-                if (z < c.z0 || c.z0 >= 1.0) break;
-                if (z <= c.z1) {
-                  iv = c;
-                  break;
-                }
-              }
-            }
-            has = iv.startLayer >= 0;
-            if (has) {
-              const Face& f = pc.layers[size_t(iv.startLayer)];
-              ez = iv.z0;
-              et = f.t;
-              en = f.n;
-            }
-          }
-          if (has && ez > 0.0 && ez < 1.0 && ez <= z && insideVolume(data_.grid.toIndex(o + et * d))) {
-            entry = {o + et * d, en};
-            hasEntry = true;
-          }
-        }
-        const glm::dvec3 ca =
-            w > 0.0 ? shade(p, idx, a.colour, d, skin, skinNormal, hasEntry ? &entry : nullptr) : glm::dvec3(0.0);
+        const MeshLayer layer = impregnation_ && !voxel && w > 0.0 ? meshLayer(pc, sweep, z, o, d, p) : MeshLayer{};
+        const glm::dvec3 ca = w > 0.0 ? shade(p, idx, a.colour, d, skin, skinNormal, layer) : glm::dvec3(0.0);
         const glm::dvec3 cb =
             wRemoved > 0.0 ? shade(source, idxRemoved, b.colour, d, false, glm::dvec3(0.0)) : glm::dvec3(0.0);
         const double tau = a.tau * w + b.tau * wRemoved;

@@ -482,7 +482,7 @@ std::vector<int> drawableSliceRow(std::vector<int> row) {
   if (!voxel) row[kSFade] = row[kSExplode] = 0;
   const int skin = 1, impregnation = 2, surface = 3;
   if (row[kSFade] || row[kSExplode]) row[kSClipSurface] = 0;
-  if (row[kSClipSurface] == impregnation && t == kBinary) row[kSClipSurface] = skin;  // a mask has no distance
+  if (row[kSClipSurface] == impregnation && t == kBinary) row[kSClipSurface] = skin;
   if (row[kSClipSurface] == surface && (voxel || t == kInverse || (t == kShadow && row[kSMode] == 1)))
     row[kSClipSurface] = skin;
   return row;
@@ -706,6 +706,58 @@ TEST(FeatureMatrix, SliceReferenceCoversSilhouettePixelsAsTheRasterizerDoes) {
   const test::ImageError e =
       sliceAgainstSameRepresentation(gl, scene, data, res, "segment silhouette, single boundary");
   EXPECT_LE(e.maxError, 1e-4);  // every pixel, the silhouette's included
+}
+
+// The speed levers (scissor boxes, empty-space skipping, multipass in one sweep) change no
+// pixel: with them off (the paper's renderer: one sweep per depth pair) GL still agrees with the
+// same reference, which knows nothing of them.
+TEST(FeatureMatrix, SliceRendererWithoutItsSpeedLeversAgreesWithTheSameReference) {
+  auto ctx = test::makeTestContext();
+  VolumeData data = test::phantomData("segmentation", 32);
+  data.computeSegmentDistances({2, 3, 4});
+  SliceRenderer paper;
+  paper.setLevers(false);
+  for (int technique : {6, 8, 1}) {  // multipass, voxel-distance, single boundary
+    std::vector<int> row(sliceFactors().size(), 0);
+    row[kSTechnique] = technique;
+    row[kSObject] = technique == 6 ? 2 : 0;  // the segment mesh: several depth pairs per pixel
+    row[kSObjects] = technique == 6 ? 1 : 0;
+    row[kSTagging] = 3;
+    row[kSShading] = 2;
+    row[kSClipSurface] = 2;  // impregnation: multipass finds each fragment's pair when merged
+    const Scene scene = sliceSceneFor(data, row, 32);
+    const ClipResources res = resolveClipResources(scene, data, 48);
+    const char* name = technique == 6   ? "levers off: multipass, segment + sphere"
+                       : technique == 8 ? "levers off: voxel-distance"
+                                        : "levers off: single boundary";
+    sliceAgainstSameRepresentation(paper, scene, data, res, name);
+  }
+}
+
+// The command line: a slice-renderer scene drawn by GL and by `--backend cpu --reference
+// same-representation` (which used to refuse slice scenes) agree to the PNG's 8 bits.
+TEST(FeatureMatrix, CommandLineSliceSceneAgreesWithItsSameRepresentationReference) {
+  const auto dir = test::scratchDir("feature-matrix-slice");
+  const std::string scene = (dir / "multipass.json").string();
+  std::ofstream(scene) << R"({"incise_scene": 1, "volume": {"phantom": "segmentation", "phantom_size": 24},
+    "render": {"width": 24, "height": 24, "step_mm": 2.0, "renderer": "slice"},
+    "shading": {"enabled": true, "clip_surface": "surface"},
+    "clip": {"technique": "multipass", "mode": "cut",
+             "objects": [{"shape": "sphere", "centre": [0, -20, 0], "radius": 25}]}})";
+  const auto gl = test::runIncise("render --scene " + scene + " --out " + (dir / "gl.png").string());
+  const auto cpu = test::runIncise("render --scene " + scene + " --backend cpu --reference same-representation --out " +
+                                   (dir / "cpu.png").string());
+  ASSERT_EQ(gl.code, 0) << gl.output;
+  ASSERT_EQ(cpu.code, 0) << cpu.output;
+  const ImageRGBA a = readPng(dir / "gl.png"), b = readPng(dir / "cpu.png");
+  const test::ImageError e = test::compareImages(a, b);
+  std::printf("command line, slice multipass + surface model: GL vs same-representation RMSE %.1e (max %.1e)\n", e.rmse,
+              e.maxError);
+  EXPECT_LE(e.maxError, 1.0 / 255.0 + 1e-6) << test::reportImages("cli-slice", a, b, e, true);
+  long drawn = 0;  // not an empty picture: pixels other than the corner's background
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) drawn += std::abs(a.at(x, y)[0] - a.at(0, 0)[0]) > 0.05f;
+  EXPECT_GT(drawn, 24 * 24 / 10);
 }
 
 // docs/feature-matrix.md holds the generated table (`incise features --markdown`) verbatim.
