@@ -624,7 +624,7 @@ class SliceReference {
         if (insideVolume(idx)) {
           const Sample sm = classify(idx);
           double alpha = optics::surfaceAlpha(sm.tau, sh.layerThicknessMm);
-          glm::dvec3 c = alpha * phong(sm.colour, ns, d, 1.0);  // premultiplied
+          glm::dvec3 c = alpha * phong(sm.colour, ns, d, 1.0);       // premultiplied
           if (sh.markClipSurface) optics::addSurfaceMark(c, alpha);  // the mark's dark-gray surface under it
           C += T * c;
           T *= 1.0 - alpha;
