@@ -104,32 +104,6 @@ std::vector<FeatureRule> makeRules() {
                  while (i < s.clip.objects.size() && s.clip.objects[i].shape) ++i;
                  return "clip.objects[" + std::to_string(i) + "]: analytic clipping needs a procedural shape";
                }});
-  r.push_back({K::Refusal, R::Ray, "clip.objects[].labels, segments, shading.clip_surface",
-               "the surface model on a segment clip object with volume tagging",
-               "the surface layer is classified on the clip surface itself, and a segment's clip surface is the "
-               "label map's own boundary, so which segment's style colours the layer is decided by float rounding: "
-               "GL against the same-representation reference measured RMSE 2.0e-3 to 2.5e-3 (voxel-distance) and "
-               "3.6e-4 (ray-depth) on issue 11's scene, not float-rounding small everywhere. Skin and impregnation "
-               "classify inside the volume and are drawn",
-               [](const Scene& s) {
-                 if (!litClipSurface(s) || s.shading.clipSurface != ClipSurfaceModel::Surface || s.segments.empty())
-                   return false;
-                 const ClipTechnique t = activeTechnique(s);
-                 if (t != ClipTechnique::RayDepth && t != ClipTechnique::VoxelDistance) return false;
-                 for (const auto& o : s.clip.objects)
-                   if (!o.labels.empty()) return true;
-                 return false;
-               },
-               [](const Scene& s) {
-                 size_t i = 0;
-                 while (i < s.clip.objects.size() && s.clip.objects[i].labels.empty()) ++i;
-                 return "shading.clip_surface: the surface model with volume tagging (segments) on a segment clip "
-                        "object (clip.objects[" +
-                        std::to_string(i) +
-                        "].labels) is not drawn: the layer lies on the label map's own boundary, where the segment "
-                        "style is decided by rounding; use clip_surface skin or impregnation, or clip with a shape or "
-                        "a mesh";
-               }});
   r.push_back({K::Warning, R::Ray, "clip.technique, shading.clip_surface", "voxel-binary with a clip-surface model",
                "a binary mask sampled nearest has no usable normal: the model is off (GL and the same-representation "
                "reference draw the volume lit without it; the exact reference draws the model, so the difference is "

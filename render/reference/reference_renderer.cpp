@@ -121,11 +121,13 @@ struct ReferenceRenderer::Samplers {
 
 namespace {
 
-// Volume tagging: the nearest label's style changes the material or hides the sample.
-void applySegmentStyle(const Scene& scene, const VolumeData& data, const glm::dvec3& idx, TransferFunction::Sample& s,
-                       const ReferenceRenderer::Samplers& smp) {
+// Volume tagging: the nearest label's style changes the material or hides the sample. The
+// value is read at idx, the label at styleIdx (the surface model's layer takes the style
+// just behind the clip surface, docs/conventions.md; everywhere else both are the sample's).
+void applySegmentStyle(const Scene& scene, const VolumeData& data, const glm::dvec3& idx, const glm::dvec3& styleIdx,
+                       TransferFunction::Sample& s, const ReferenceRenderer::Samplers& smp) {
   const bool smooth = scene.smoothSegmentBoundaries && !data.distanceLabels.empty();
-  const SegmentStyle* st = scene.styleOf(smooth ? data.smoothLabelAt(idx) : data.labelAt(idx));
+  const SegmentStyle* st = scene.styleOf(smooth ? data.smoothLabelAt(styleIdx) : data.labelAt(styleIdx));
   if (!st) return;
   if (st->tf) s = smp.tf(*st->tf, data.sample(idx));
   if (st->colour) s.colour = *st->colour;
@@ -212,7 +214,10 @@ ReferenceRenderer::RayResult ReferenceRenderer::trace(const Scene& scene, const 
       const glm::dvec3 p = o + iv.t0 * d;
       const glm::dvec3 idx = data.grid.toIndex(p);
       auto s = smp.tf(scene.tf, data.sample(idx));
-      if (tagged) applySegmentStyle(scene, data, idx, s, smp);  // the layer is classified as the volume is
+      // The layer is classified as the volume is, its segment style that of the label at the
+      // midpoint of the interval's first step (GL's step dx: the same point in both modes).
+      const double behind = iv.t0 + 0.5 * std::min(scene.render.stepMm, iv.t1 - iv.t0);
+      if (tagged) applySegmentStyle(scene, data, idx, data.grid.toIndex(o + behind * d), s, smp);
       glm::dvec3 c = optics::blinnPhong(sh, s.colour, iv.n0, toEye, forward, 1.0);
       if (sh.markClipSurface) c += glm::dvec3(0.25) * sh.ambient;
       const double alpha = optics::surfaceAlpha(s.tau, sh.layerThicknessMm);
@@ -226,7 +231,7 @@ ReferenceRenderer::RayResult ReferenceRenderer::trace(const Scene& scene, const 
         const glm::dvec3 p = o + t * d;
         const glm::dvec3 idx = data.grid.toIndex(p);
         auto s = smp.tf(scene.tf, data.sample(idx));
-        if (tagged) applySegmentStyle(scene, data, idx, s, smp);
+        if (tagged) applySegmentStyle(scene, data, idx, idx, s, smp);
         if (lit && sh.gradientOpacityModulation)
           s.tau *= optics::gradientOpacityWeight(glm::length(smp.grad(data, idx)), scene.tf.window,
                                                  sh.gradientOpacityScaleMm);
@@ -324,7 +329,7 @@ ReferenceRenderer::RayResult ReferenceRenderer::traceFadedOrExploded(const Scene
         const glm::dvec3 p = o + t * d - parts[k].shift;
         const glm::dvec3 idx = data.grid.toIndex(p);
         auto sample = smp.tf(scene.tf, data.sample(idx));
-        if (tagged) applySegmentStyle(scene, data, idx, sample, smp);
+        if (tagged) applySegmentStyle(scene, data, idx, idx, sample, smp);
         if (fade > 0.0) sample.tau *= parts[k].removed ? 1.0 - visibleWeight(p) : visibleWeight(p);
         if (sh.enabled && sh.gradientOpacityModulation)
           sample.tau *= optics::gradientOpacityWeight(glm::length(smp.grad(data, idx)), scene.tf.window,

@@ -362,6 +362,42 @@ TEST(FeatureMatrix, SurfaceLayerIsClassifiedWithTheSegmentStyles) {
   EXPECT_LT(e.rmse, kImplementationRmse) << test::reportImages("tagging-surface", g, exact, e, e.rmse > 1e-3);
 }
 
+// Cut an organ, tag the others, light the cut (issue 11; refused before): the surface model's
+// layer on a segment clip object lies on the label map's own boundary, where the label a point
+// reads is float rounding. The layer takes its segment style just behind the clip surface, at
+// the midpoint of the interval's first step (docs/conventions.md), in GL and in the reference.
+TEST(FeatureMatrix, SurfaceLayerOnASegmentClipWithTaggingAgreesWithTheReference) {
+  auto ctx = test::makeTestContext();
+  VolumeData data = test::phantomData("segmentation", 48);
+  data.computeSegmentDistances({2, 3, 4});
+  RayRenderer gl;
+  for (int technique : {2, 4})  // ray-depth, voxel-distance
+    for (int mode : {0, 1})
+      for (int smooth : {0, 1}) {
+        std::vector<int> row(factors().size(), 0);
+        row[kTechnique] = technique;
+        row[kObject] = 2;  // labels 2 and 3
+        row[kMode] = mode;
+        row[kTagging] = 2;  // liver and kidney recoloured, bowel clipped
+        row[kSmooth] = smooth;
+        row[kShading] = 1;
+        row[kClipSurface] = 3;
+        Scene scene = sceneFor(data, row, 64);
+        scene.render.stepMm = 1.0;
+        const std::string label = rowLabel(row);
+        ASSERT_FALSE(featureRefusal(scene, FeatureRenderer::Ray).has_value()) << label;
+        const ClipResources res = resolveClipResources(scene, data, 48);
+        RenderReport report;
+        const ImageRGBA g = gl.render(scene, data, res, &report);
+        const ImageRGBA same = renderReference(scene, data, res, ReferenceMode::SameRepresentation);
+        const test::ImageError e = test::compareImages(g, same);
+        std::printf("[ measure  ] %s: implementation RMSE %.1e (max %.1e)\n", label.c_str(), e.rmse, e.maxError);
+        EXPECT_LE(e.rmse, kImplementationRmse)
+            << label << " " << test::reportImages("segment-tagging-surface", g, same, e, e.rmse > kImplementationRmse);
+        EXPECT_EQ(report.intervalOverflowPixels, 0) << label;
+      }
+}
+
 // The slice renderer refuses from the same table, with the table's message.
 TEST(FeatureMatrix, SliceRendererRefusesFromTheMatrix) {
   int checked = 0;

@@ -47,16 +47,19 @@ int smoothLabel(vec3 tex, int nearest) {
 }
 #endif
 
-vec4 classify(vec3 tex) {
+// The value at tex, the segment style of the label at styleTex (the surface model's layer
+// takes its style just behind the clip surface: docs/conventions.md); classify(tex) is both at tex.
+vec4 classifyStyled(vec3 tex, vec3 styleTex) {
   const float value = texture(uVolume, tex).r;
   const float n = INCISE_TRANSFER_MAP.z;
   const float u = clamp((value - INCISE_TRANSFER_MAP.x) * INCISE_TRANSFER_MAP.y, 0.0, 1.0);
   vec4 s = texture(uTransfer, (u * (n - 1.0) + 0.5) / n);
   const ivec3 dims = textureSize(uLabels, 0);
 #ifdef INCISE_SMOOTH_SEGMENTS
-  const int label = smoothLabel(tex, texelFetch(uLabels, clamp(ivec3(floor(tex * vec3(dims))), ivec3(0), dims - 1), 0).r);
+  const int label =
+      smoothLabel(styleTex, texelFetch(uLabels, clamp(ivec3(floor(styleTex * vec3(dims))), ivec3(0), dims - 1), 0).r);
 #else
-  const int label = texelFetch(uLabels, clamp(ivec3(floor(tex * vec3(dims))), ivec3(0), dims - 1), 0).r;
+  const int label = texelFetch(uLabels, clamp(ivec3(floor(styleTex * vec3(dims))), ivec3(0), dims - 1), 0).r;
 #endif
   for (int i = 0; i < tagging.count.x; ++i) {
     if (tagging.styles[i].info.x != label) continue;
@@ -72,3 +75,4 @@ vec4 classify(vec3 tex) {
   }
   return s;
 }
+vec4 classify(vec3 tex) { return classifyStyled(tex, tex); }

@@ -4,9 +4,10 @@
 // for voxel clipping), composited in depth order before the interval's volume steps.
 #include "common/optical_model.glsl"
 vec3 clipSurfaceShade(vec3 p, vec3 colour, vec3 toEye, bool skin, vec3 clipNormal, vec3 volumeLit) { return volumeLit; }
-vec4 clipSurfaceLayer(vec3 tex, vec3 d, vec3 n) {
-  const vec4 s = classify(tex);
+// The layer of material s (classify's emission colour and extinction) with normal n seen along d.
+vec4 clipSurfaceLayerOf(vec4 s, vec3 d, vec3 n) {
   const vec3 c = blinnPhong(s.rgb, n, -d, 1.0) + clipSurfaceMark();
   const float alpha = surfaceAlpha(s.a, shading.layer.x);
   return vec4(alpha * c, alpha);
 }
+vec4 clipSurfaceLayer(vec3 tex, vec3 d, vec3 n) { return clipSurfaceLayerOf(classify(tex), d, n); }
