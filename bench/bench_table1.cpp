@@ -14,7 +14,13 @@
 //       (ray rows also without the fast paths, RayRenderer::setFastPaths, frames alternating) [--no-levers] (ray caster
 //       without native-type textures, empty-space skipping and the fast paths, slice renderer without its levers: the
 //       before of docs/performance.md, in the same
-//       build) [--slow-frame-ms 15000] (rows whose warm-up frame is slower: one timed frame)
+//       build) [--slow-frame-ms 15000] (rows whose warm-up frame is slower: one timed frame) [--count-steps] (ray rows:
+//       one more frame with RayRenderer::setDiagnosticDefines("#define INCISE_COUNT_STEPS"), whose pixels are each
+//       ray's counts; prints samples, steps, lit samples and clip texture reads per pixel and splits each row's ratio
+//       to its unclipped row into "more samples" x "more time per sample") [--defines A,B] (#define A 1 in the ray
+//       caster's programs: experiments with the shaders) [--ab-defines A,B] (ray rows also drawn by a second renderer
+//       whose programs add these #defines, frames alternating: a shader experiment against the build's own code in one
+//       process)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -49,9 +55,12 @@ struct Options {
   std::string tsv;
   std::string save;  // folder: the last frame of each row and size as PNG
   double slowFrameMs = 15000.0;
-  bool levers = true;   // false: the ray caster without native textures, empty-space skipping and fast paths
-  bool ab = false;      // ray rows also without the levers (or only without the fast paths), frames alternating
-  bool abFast = false;  // --ab-fast: the second renderer differs only in the fast paths
+  bool levers = true;       // false: the ray caster without native textures, empty-space skipping and fast paths
+  bool ab = false;          // ray rows also without the levers (or only without the fast paths), frames alternating
+  bool abFast = false;      // --ab-fast: the second renderer differs only in the fast paths
+  bool countSteps = false;  // --count-steps
+  std::string defines;      // --defines "A,B": #define A 1 ... in the ray caster's programs (experiments)
+  std::string abDefines;    // --ab-defines "A,B": the second renderer is the first plus these #defines
 };
 
 Options parse(int argc, char** argv) {
@@ -82,6 +91,13 @@ Options parse(int argc, char** argv) {
       o.slowFrameMs = std::stod(value());
     } else if (a == "--ab") {
       o.ab = true;
+    } else if (a == "--defines" && i + 1 < argc) {
+      for (const auto& name : split(argv[++i])) o.defines += "#define " + name + " 1\n";
+    } else if (a == "--ab-defines" && i + 1 < argc) {
+      for (const auto& name : split(argv[++i])) o.abDefines += "#define " + name + " 1\n";
+      o.ab = true;
+    } else if (a == "--count-steps") {
+      o.countSteps = true;
     } else if (a == "--ab-fast") {
       o.ab = o.abFast = true;
     } else if (a == "--no-levers") {
@@ -103,6 +119,8 @@ struct Cell {
   long nonFinite = 0;
   int frames = 0;
   double msOff = 0.0;  // --ab: the same row without the levers
+  // --count-steps: per pixel, over the whole image (INCISE_COUNT_STEPS in shaders/ray/raycast.frag).
+  double samples = 0.0, steps = 0.0, lit = 0.0, clipReads = 0.0;
 };
 struct Result {
   Row row;
@@ -141,10 +159,17 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
         ray->setEmptySpaceSkipping(o.levers);
         ray->setNativeTextures(o.levers);  // forced: automatic only from 2^26 voxels
         ray->setFastPaths(o.levers);
+        ray->setDiagnosticDefines(o.defines);
       }
       std::unique_ptr<RayRenderer> rayOff;
       std::unique_ptr<SliceRenderer> sliceOff;
-      if (o.ab && ray) {
+      if (o.ab && ray && !o.abDefines.empty()) {
+        rayOff = std::make_unique<RayRenderer>();  // the same renderer, its programs with the extra #defines
+        rayOff->setEmptySpaceSkipping(o.levers);
+        rayOff->setNativeTextures(o.levers);
+        rayOff->setFastPaths(o.levers);
+        rayOff->setDiagnosticDefines(o.defines + o.abDefines);
+      } else if (o.ab && ray) {
         rayOff = std::make_unique<RayRenderer>();
         rayOff->setEmptySpaceSkipping(o.abFast);
         rayOff->setNativeTextures(o.abFast);
@@ -200,6 +225,23 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
         }
         cell.ms = median(ms);
         cell.msOff = median(msOff);
+        if (o.countSteps && ray) {
+          // The same renderer settings, the counting variant: one frame, its pixels the counts.
+          RayRenderer counter;
+          counter.setEmptySpaceSkipping(o.levers);
+          counter.setNativeTextures(o.levers);
+          counter.setFastPaths(o.levers);
+          counter.setDiagnosticDefines(o.defines + "#define INCISE_COUNT_STEPS 1\n");
+          const ImageRGBA counts = counter.render(s, d.data, clip, nullptr);
+          double sum[4] = {0, 0, 0, 0};
+          for (size_t p = 0; p * 4 < counts.rgba.size(); ++p)
+            for (int k = 0; k < 4; ++k) sum[k] += counts.rgba[p * 4 + size_t(k)];
+          const double px = double(counts.width) * counts.height;
+          cell.samples = sum[0] / px;
+          cell.steps = sum[1] / px;
+          cell.lit = sum[2] / px;
+          cell.clipReads = sum[3] / px;
+        }
         if (!o.save.empty()) writePng(o.save + "/" + d.name + "." + row.id + "." + std::to_string(size) + ".png", last);
         res.bySize[size] = cell;
       }
@@ -236,7 +278,9 @@ void printTable(const Dataset& d, const std::vector<Result>& results, const Opti
       << fmt(d.stepMm, 2) << " mm, TF " << d.tf.presetName << " (window " << fmt(d.tf.window) << ", level "
       << fmt(d.tf.level) << "), load " << fmt(d.loadMs, 0) << " ms\n\n";
   out << "| renderer | technique | clip | shading |";
-  const char* offName = o.abFast ? " no fast paths ms | x none | speed-up |" : " no levers ms | x none | speed-up |";
+  const char* offName = !o.abDefines.empty() ? " with --ab-defines ms | x none | speed-up |"
+                        : o.abFast           ? " no fast paths ms | x none | speed-up |"
+                                             : " no levers ms | x none | speed-up |";
   for (int s : o.sizes) out << " " << s << "^2 ms | fps | x none |" << (o.ab ? offName : "");
   out << " GPU 3D textures | B/voxel | first frame ms |\n|---|---|---|---|";
   for (size_t i = 0; i < o.sizes.size(); ++i) out << "---:|---:|---:|" << (o.ab ? "---:|---:|---:|" : "");
@@ -280,6 +324,37 @@ void printTable(const Dataset& d, const std::vector<Result>& results, const Opti
   }
 }
 
+// --count-steps: what each ray row's ratio to its unclipped row is made of. x none = (samples
+// over the unclipped row's) x (ms per sample over the unclipped row's): a cut that exposes the
+// interior takes more samples than the plain frame that terminates early at the skin; a larger
+// shader costs more per sample (and per pixel: a row that samples nothing still costs its
+// per-pixel overhead, which shows as a high time per sample).
+void printCounts(const Dataset& d, const std::vector<Result>& results, const Options& o, std::ostream& out) {
+  out << "\n#### " << d.name << ": samples per pixel (--count-steps)\n\n";
+  out << "| renderer | technique | clip | shading | size | ms | x none | samples / px | x none | ms per sample x none |"
+         " steps / px | contributing / px | clip reads / px "
+         "|\n|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& r : results) {
+    const Row& row = r.row;
+    if (!r.refused.empty() || row.renderer != RowRenderer::Ray) continue;
+    const Result* base = baselineOf(results, row);
+    std::string clip = rowObjectName(row.object, d);
+    if (row.object != RowObject::None) clip += row.mode == ClipMode::Probe ? " probe" : " cut";
+    for (int s : o.sizes) {
+      const Cell& c = r.bySize.at(s);
+      out << "| ray | " << (row.object == RowObject::None ? "none" : clipTechniqueName(row.technique)) << " | " << clip
+          << " | " << rowShadingName(row.shading) << " | " << s << "^2 | " << fmt(c.ms) << " | ";
+      const Cell* b = base && base->bySize.count(s) ? &base->bySize.at(s) : nullptr;
+      if (b) out << fmt(c.ms / b->ms, 2) << "x";
+      out << " | " << fmt(c.samples, 1) << " | ";
+      if (b && b->samples > 0) out << fmt(c.samples / b->samples, 2) << "x";
+      out << " | ";
+      if (b && b->samples > 0 && c.samples > 0) out << fmt((c.ms / c.samples) / (b->ms / b->samples), 2) << "x";
+      out << " | " << fmt(c.steps, 1) << " | " << fmt(c.lit, 1) << " | " << fmt(c.clipReads, 1) << " |\n";
+    }
+  }
+}
+
 int run(int argc, char** argv) {
   const Options o = parse(argc, argv);
   auto ctx = gl::createContext(gl::backendFromName(o.context), 16, 16);
@@ -300,6 +375,7 @@ int run(int argc, char** argv) {
     const Dataset d = loadDataset(name, o.dataRoot);
     const auto results = runDataset(d, o, *ctx);
     printTable(d, results, o, md);
+    if (o.countSteps) printCounts(d, results, o, md);
     if (tsv)
       for (const auto& r : results)
         if (r.refused.empty())

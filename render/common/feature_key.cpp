@@ -63,6 +63,14 @@ constexpr FeatureInfo kFeatures[] = {
      [](const Scene& s) { return clips(s) && s.clip.fadeWidthMm > 0.0; }},
     {Feature::ClipExplode, "clip-explode", "INCISE_CLIP_EXPLODE",
      [](const Scene& s) { return clips(s) && s.clip.exploded(); }},
+    // One plane, box, sphere or cylinder (no torus): the ray caster's variant compiles its
+    // one span without the span algebra, whose code alone cost llvmpipe 2.8x per pixel
+    // (docs/performance.md).
+    {Feature::ClipOneShape, "clip-one-shape", "INCISE_CLIP_ONE_SHAPE",
+     [](const Scene& s) {
+       return clipTechnique(s) == ClipTechnique::Analytic && s.clip.objects.size() == 1 &&
+              s.clip.objects.front().shape && s.clip.objects.front().shape->kind != ShapeKind::Torus;
+     }},
 };
 }  // namespace
 
@@ -101,7 +109,8 @@ VariantKey variantKeyFor(const Scene& scene) {
 int maxIntervals(VariantKey key) {
   const bool manyIntervals = key.has(Feature::ClipDepth) || key.has(Feature::ClipVoxelBinary) ||
                              key.has(Feature::ClipVoxelDistance) || key.has(Feature::ClipTorus);
-  return manyIntervals ? kMaxDepthIntervals : kMaxClipIntervals;
+  if (manyIntervals) return kMaxDepthIntervals;
+  return key.has(Feature::ClipOneShape) ? 2 : kMaxClipIntervals;  // a convex shape leaves at most two
 }
 
 std::string variantDefines(VariantKey key) {

@@ -30,6 +30,7 @@ enum class Feature : uint32_t {
   GradientOpacity = 1u << 14,   // extinction scaled by the gradient magnitude (shading)
   ClipFade = 1u << 15,          // clip.fade_width_mm: smoothstep of the clip distance instead of a hard clip
   ClipExplode = 1u << 16,       // clip.explode_offset_mm: the clipped-away part drawn displaced
+  ClipOneShape = 1u << 17,      // ClipAnalytic with one convex shape: its one span, no span lists compiled
 };
 
 // Compile-time limits shared by the GLSL (#define block) and the C++ parameter blocks.

@@ -138,7 +138,8 @@ struct RayRenderer::Impl {
   std::map<const ray::RayTechnique*, std::unique_ptr<ray::RayPart>> parts;  // made on first use
   bool skipEmpty = true;
   bool fastPaths = true;
-  int compact = -1;  // -1: automatic (large volumes only), 0 off, 1 on
+  int compact = -1;         // -1: automatic (large volumes only), 0 off, 1 on
+  std::string diagnostics;  // setDiagnosticDefines
 
   // The frame being drawn (beginFrame .. endFrame).
   struct Pending {
@@ -163,7 +164,11 @@ struct RayRenderer::Impl {
   const gl::Program& program(VariantKey key) {
     const ProgramKey pk{key, fastPaths};
     auto it = programs.find(pk);
-    if (it == programs.end()) it = programs.emplace(pk, gl::Program::build(programDesc(key, fastPaths))).first;
+    if (it == programs.end()) {
+      gl::ProgramDesc desc = programDesc(key, fastPaths);
+      desc.defines += diagnostics;
+      it = programs.emplace(pk, gl::Program::build(desc)).first;
+    }
     return it->second;
   }
 
@@ -274,6 +279,11 @@ int RayRenderer::cachedPrograms() const { return int(impl_->programs.size()); }
 
 void RayRenderer::setEmptySpaceSkipping(bool on) { impl_->skipEmpty = on; }
 void RayRenderer::setFastPaths(bool on) { impl_->fastPaths = on; }
+void RayRenderer::setDiagnosticDefines(const std::string& defines) {
+  impl_->diagnostics = defines;
+  impl_->programs.clear();
+  impl_->warmed.clear();
+}
 void RayRenderer::setNativeTextures(bool on) { impl_->compact = on ? 1 : 0; }
 
 ImageRGBA RayRenderer::render(const Scene& scene, const VolumeData& data, RenderReport* report) {

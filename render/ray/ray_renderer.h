@@ -113,6 +113,11 @@ class RayRenderer {
   // ones keep R32F / R32I / RGBA32F, whose images match the reference to float rounding bit
   // for bit as before. Setting it forces it on or off (tests, benchmarks).
   void setNativeTextures(bool on);
+  // Benchmark diagnostics only (bench/, docs/performance.md): extra #define lines for every
+  // program, e.g. "#define INCISE_COUNT_STEPS 1\n", with which each pixel's colour is its ray's
+  // counts (r: samples classified, g: loop steps, b: samples lit) instead of the image.
+  // Empty (the default) draws the image.
+  void setDiagnosticDefines(const std::string& defines);
 
  private:
   struct Impl;

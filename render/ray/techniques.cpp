@@ -86,6 +86,15 @@ std::vector<RayTechnique> makeRegistry() {
                ClipTechnique::None,
                nullptr,
                nullptr});
+  t.push_back({"clip-one-shape",
+               Feature::ClipOneShape,
+               bit(Feature::Clip) | bit(Feature::ClipAnalytic),
+               0,
+               {},
+               false,
+               ClipTechnique::None,
+               nullptr,
+               nullptr});
   t.push_back({"gradient-texture",
                Feature::GradientTexture,
                bit(Feature::Shading),

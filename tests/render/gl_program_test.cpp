@@ -100,7 +100,7 @@ Scene sceneWith(bool clip, Projection p) {
 
 TEST(GlVariants, KeyFollowsTheScene) {
   EXPECT_EQ(variantKeyFor(sceneWith(false, Projection::Perspective)).name(), "base");
-  EXPECT_EQ(variantKeyFor(sceneWith(true, Projection::Orthographic)).name(), "ortho+clip+clip-analytic");
+  EXPECT_EQ(variantKeyFor(sceneWith(true, Projection::Orthographic)).name(), "ortho+clip+clip-analytic+clip-one-shape");
   Scene shaded = sceneWith(false, Projection::Perspective);
   shaded.shading.enabled = true;
   EXPECT_TRUE(variantKeyFor(shaded).has(Feature::Shading));
@@ -133,7 +133,7 @@ TEST(GlVariants, KeyBitsFollowTheirSceneFields) {
   s.shading.enabled = true;
   s.shading.precomputedGradients = true;
   s.shading.clipSurface = ClipSurfaceModel::Impregnation;
-  EXPECT_EQ(variantKeyFor(s).name(), "clip+clip-analytic+shading+gradient-texture+impregnation");
+  EXPECT_EQ(variantKeyFor(s).name(), "clip+clip-analytic+shading+gradient-texture+impregnation+clip-one-shape");
   s.clip.technique = ClipTechnique::RayDepth;  // the layer measured along the ray from the peeled boundary
   EXPECT_EQ(variantKeyFor(s).name(), "clip+shading+clip-depth+gradient-texture+impregnation");
   s.clip.technique = ClipTechnique::VoxelBinary;  // a mask has no distance: no layer

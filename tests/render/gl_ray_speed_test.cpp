@@ -253,6 +253,50 @@ TEST(GlRaySpeed, FastPathsLeaveEveryPixelAsItWas) {
          o.labels = {3};
          s.clip.objects = {o};
        }},
+      // Voxel clipping marches each interval as it is found (no interval arrays), binary too.
+      {"voxel binary, segment probe",
+       [](Scene& s, const VolumeData&) {
+         s.clip.technique = ClipTechnique::VoxelBinary;
+         s.clip.mode = ClipMode::Probe;
+         ClipObject o;
+         o.labels = {2, 3};
+         s.clip.objects = {o};
+       }},
+      {"voxel distance, segment cut, lit, surface, tagged",
+       [](Scene& s, const VolumeData&) {
+         litStatic(s);
+         s.shading.clipSurface = ClipSurfaceModel::Surface;
+         s.clip.technique = ClipTechnique::VoxelDistance;
+         ClipObject o;
+         o.labels = {2};
+         s.clip.objects = {o};
+         SegmentStyle kidney;
+         kidney.label = 3;
+         kidney.colour = glm::dvec3(0.2, 0.4, 0.9);
+         s.segments = {kidney};
+       }},
+      // One convex shape: a variant without the span algebra (clip-one-shape).
+      {"analytic half-space cut",
+       [](Scene& s, const VolumeData& d) {
+         s.clip.technique = ClipTechnique::Analytic;
+         ClipObject o;
+         o.shape = ClipShape::halfSpace(d.grid.centre(), glm::normalize(glm::dvec3(1.0, 0.3, 0.2)));
+         s.clip.objects = {o};
+       }},
+      {"analytic box probe, lit, surface, tagged",
+       [](Scene& s, const VolumeData& d) {
+         litStatic(s);
+         s.shading.clipSurface = ClipSurfaceModel::Surface;
+         s.clip.technique = ClipTechnique::Analytic;
+         s.clip.mode = ClipMode::Probe;
+         ClipObject o;
+         o.shape = ClipShape::box(d.grid.centre(), glm::dvec3(20.0, 25.0, 15.0));
+         s.clip.objects = {o};
+         SegmentStyle liver;
+         liver.label = 2;
+         liver.colour = glm::dvec3(0.9, 0.2, 0.2);
+         s.segments = {liver};
+       }},
   };
   for (const Variant& v : variants) {
     Scene s = test::phantomScene(data, "ct-soft-tissue", Projection::Perspective, 1.0, 64);

@@ -212,10 +212,13 @@ int clipShapeSpans(int k, vec3 ow, vec3 dw, float tMin, float tMax, out ClipSpan
 }
 
 int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS], out vec4 n0[MAX_INTERVALS]) {
-#if defined(INCISE_FAST_PATHS) && !defined(INCISE_CLIP_TORUS)
+#if defined(INCISE_FAST_PATHS) && defined(INCISE_CLIP_ONE_SHAPE) && !defined(INCISE_NO_ONE_SHAPE)
   // One convex shape: its one span straight to the visible intervals, without the span lists
   // (what clipSpansToVisible makes of a list of one), the common case of a plane, box or sphere.
-  if (clip.info.x == 1) {
+  // The span algebra below is not compiled into this variant: its code alone, never run, made
+  // llvmpipe's half-space frame 2.8x slower (docs/performance.md). INCISE_NO_ONE_SHAPE
+  // (bench_table1 --ab-defines) compiles it in again, to measure the lever.
+  {
     ClipSpan sp;
     const bool hit = convexShapeSpan(0, o, d, a, b, sp);
     if ((clip.info.z != 0) == gClipInvert) {  // probe (or the exploded part of a cut): the inside
@@ -247,7 +250,7 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
     }
     return m;
   }
-#endif
+#else
   ClipSpan inside[MAX_INTERVALS];
   int n = 0;
   for (int k = 0; k < clip.info.x; ++k) {
@@ -263,6 +266,7 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
     inside = next;
   }
   return clipSpansToVisible(inside, n, (clip.info.z != 0) != gClipInvert, a, b, iv, n0);
+#endif
 }
 
 #if defined(INCISE_CLIP_IMPREGNATION) || defined(INCISE_CLIP_FADE)

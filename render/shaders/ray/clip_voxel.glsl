@@ -22,7 +22,25 @@ uniform int uClipCut;
 uniform float uClipSafeStep;
 #endif
 
+#if defined(INCISE_FAST_PATHS) && !defined(INCISE_CLIP_FADE) && !defined(INCISE_CLIP_EXPLODE) && \
+    !defined(INCISE_NO_CLIP_STREAM)
+// Each visible interval straight to the march (ray/raycast.frag, marchInterval): no arrays.
+// INCISE_NO_CLIP_STREAM (bench_table1 --ab-defines) keeps the arrays, to measure the lever.
+#define INCISE_CLIP_STREAM 1
+#define INCISE_CLIP_EMIT(ta, tb, nrm) \
+  if (!marchInterval(ta, tb, nrm)) return m;
+#else
+#define INCISE_CLIP_EMIT(ta, tb, nrm) \
+  if (m < MAX_INTERVALS) {            \
+    iv[m] = vec2(ta, tb);             \
+    n0[m++] = nrm;                    \
+  } else {                            \
+    intervalsDropped();               \
+  }
+#endif
+
 float clipFieldAt(vec3 tc) {  // < 0 inside; tc: clip texture coordinates
+  INCISE_COUNT(3);
 #ifdef INCISE_CLIP_VOXEL_BINARY
   return 0.5 - texture(uClipVolume, tc).r;
 #else
@@ -71,27 +89,18 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
     if (!(t < b)) break;
     cell[k] += stepDir[k];
     tFace[k] = a + (float(cell[k] + (gD[k] > 0.0 ? 1 : 0)) - g0[k]) / gD[k];
+    INCISE_COUNT(3);
     const bool now = (texelFetch(uClipVolume, clamp(cell, ivec3(0), dims - 1), 0).r > 0.5) != cut;
     if (now == visible) continue;
     if (now) {
       start = t;
     } else if (t > start) {
-      if (m < MAX_INTERVALS) {
-        iv[m] = vec2(start, t);
-        n0[m++] = vec4(0.0);  // a mask has no usable normal: no clip-surface shading
-      } else {
-        intervalsDropped();
-      }
+      INCISE_CLIP_EMIT(start, t, vec4(0.0));  // a mask has no usable normal: no clip-surface shading
     }
     visible = now;
   }
   if (visible && b > start) {
-    if (m < MAX_INTERVALS) {
-      iv[m] = vec2(start, b);
-      n0[m++] = vec4(0.0);
-    } else {
-      intervalsDropped();
-    }
+    INCISE_CLIP_EMIT(start, b, vec4(0.0));
   }
   return m;
 }
@@ -127,12 +136,7 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
         start = tc;
         startNormal = vec4(clipFieldNormal(o + tc * d), 1.0);
       } else if (tc > start) {
-        if (m < MAX_INTERVALS) {
-          iv[m] = vec2(start, tc);
-          n0[m++] = startNormal;
-        } else {
-          intervalsDropped();
-        }
+        INCISE_CLIP_EMIT(start, tc, startNormal);
       }
       visible = now;
     }
@@ -149,12 +153,7 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
 #endif
   }
   if (visible && b > start) {
-    if (m < MAX_INTERVALS) {
-      iv[m] = vec2(start, b);
-      n0[m++] = startNormal;
-    } else {
-      intervalsDropped();
-    }
+    INCISE_CLIP_EMIT(start, b, startNormal);
   }
   return m;
 }
