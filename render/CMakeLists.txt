@@ -11,6 +11,8 @@ add_library(incise_render_core
   reference/mesh_intervals.cpp
   reference/layer_distance.cpp
   reference/same_representation.cpp
+  reference/same_representation_slice.cpp
+  slice/slice_stack.cpp
   feature_matrix.cpp
   clip/clip_volume.cpp
   clip/clip_resources.cpp
@@ -27,6 +29,7 @@ add_library(incise_render_gl
   common/feature_key.cpp
   common/gl_binding.cpp
   common/volume_textures.cpp
+  common/bricks.cpp
   common/shading_block.cpp
   common/gpu_mesh.cpp
   common/depth_layers.cpp

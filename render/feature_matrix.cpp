@@ -133,6 +133,44 @@ std::vector<FeatureRule> makeRules() {
                [](const Scene& s) {
                  return "clip: technique '" + tech(s) + "' belongs to the ray caster, not the slice renderer";
                }});
+  r.push_back({K::Refusal, R::Slice, "clip.technique, clip.mode", "two-pass or inverse-z probing, depth-shift cutting",
+               "two-pass (3.2) and the 1/z mapping (3.4) are convex cutting, depth shift (3.3) convex probing: each "
+               "does the one mode its depth test can express",
+               [](const Scene& s) {
+                 const ClipTechnique t = activeTechnique(s);
+                 const bool cut = s.clip.mode == ClipMode::Cut;
+                 return ((t == ClipTechnique::TwoPass || t == ClipTechnique::InverseZ) && !cut) ||
+                        (t == ClipTechnique::DepthShift && cut);
+               },
+               [](const Scene& s) {
+                 // The same words as the slice technique registry (render/slice/techniques.cpp).
+                 const ClipTechnique t = activeTechnique(s);
+                 if (t == ClipTechnique::TwoPass)
+                   return std::string(
+                       "clip: two-pass rendering (3.2) is convex cutting; for probing use depth-shift, shadow-test or "
+                       "multipass");
+                 if (t == ClipTechnique::DepthShift)
+                   return std::string(
+                       "clip: depth-shift (3.3) is convex probing; for cutting use inverse-z, two-pass, shadow-test or "
+                       "multipass");
+                 return std::string(
+                     "clip: the 1/z mapping (3.4) is convex cutting; for probing use depth-shift, shadow-test or "
+                     "multipass");
+               }});
+  r.push_back({K::Refusal, R::Slice, "clip.technique, clip.objects[]",
+               "several clip objects with a convex depth technique, or more than 4 with multipass",
+               "the convex techniques (3.1-3.5) hold one front and one back face per pixel; multipass counts the "
+               "winding of at most 4 objects per pixel",
+               [](const Scene& s) {
+                 const ClipTechnique t = activeTechnique(s);
+                 if (!isDepthTechnique(t) || t == ClipTechnique::RayDepth) return false;
+                 return s.clip.objects.size() > (t == ClipTechnique::Multipass ? 4u : 1u);
+               },
+               [](const Scene& s) {
+                 if (activeTechnique(s) == ClipTechnique::Multipass)
+                   return std::string("clip: multipass clipping combines at most 4 meshes");
+                 return "clip: " + tech(s) + " takes one convex clip object; use multipass to combine several";
+               }});
   r.push_back({K::Refusal, R::Slice, "clip.fade_width_mm, clip.explode_offset_mm, clip.technique",
                "fading or an exploded view with a depth technique",
                "a depth test sees one fragment's own depth: no distance to fade over, no second part to displace",
@@ -181,17 +219,20 @@ std::vector<FeatureRule> makeRules() {
                         "') decides per fragment in one sweep and has no surface geometry to draw it from (use "
                         "impregnation, a depth technique or the ray caster)";
                }});
-  r.push_back({K::Refusal, R::Slice, "shading.clip_surface, clip.technique",
-               "the impregnation layer without voxel-distance",
-               "the layer needs a clip distance; depth images and a binary mask have none",
+  // The impregnation layer with the depth techniques measures its distance along the ray from
+  // the clip surface each interval starts on (slice/clip_layer_distance.glsl), as the ray
+  // caster does for clip meshes; a binary mask has neither a distance nor a surface.
+  r.push_back({K::Refusal, R::Slice, "shading.clip_surface, clip.technique", "the impregnation layer with voxel-binary",
+               "the layer needs a distance to the clip surface; a binary mask sampled nearest has none (voxel-distance "
+               "and the depth techniques draw it)",
                [](const Scene& s) {
                  return litClipSurface(s) && s.shading.clipSurface == ClipSurfaceModel::Impregnation &&
-                        activeTechnique(s) != ClipTechnique::VoxelDistance;
+                        activeTechnique(s) == ClipTechnique::VoxelBinary;
                },
-               [](const Scene& s) {
-                 return "shading.clip_surface: the impregnation layer needs a clip distance; in the slice renderer "
-                        "only voxel-distance has one, not '" +
-                        tech(s) + "' (use voxel-distance or the ray caster)";
+               [](const Scene&) {
+                 return std::string(
+                     "shading.clip_surface: the impregnation layer needs a distance to the clip surface; a binary clip "
+                     "mask has none (use voxel-distance, a depth technique or the ray caster)");
                }});
   return r;
 }
@@ -212,6 +253,23 @@ std::optional<FeatureRefusal> featureRefusal(const Scene& scene, FeatureRenderer
 
 void refuseUnsupported(const Scene& scene, FeatureRenderer renderer) {
   if (const auto r = featureRefusal(scene, renderer)) throw std::invalid_argument(r->message);
+}
+
+std::optional<std::string> textureLimitRefusal(const Scene& scene, FeatureRenderer renderer, glm::ivec3 dims,
+                                               int limit) {
+  if (dims.x <= limit && dims.y <= limit && dims.z <= limit) return std::nullopt;
+  const std::string size = "volume: " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
+                           std::to_string(dims.z) + " voxels exceed the GL 3D texture limit of " +
+                           std::to_string(limit) + " per axis (GL_MAX_3D_TEXTURE_SIZE)";
+  if (renderer == FeatureRenderer::Slice)
+    return size + "; the slice renderer draws the volume as one 3D texture (render.renderer: ray draws it in bricks)";
+  if (!scene.segments.empty() && scene.smoothSegmentBoundaries)
+    return size +
+           "; the ray caster draws it in bricks, but not with smooth_segment_boundaries (their distance "
+           "textures are one texture each): turn smooth_segment_boundaries off";
+  if (scene.clip.enabled() && (scene.clip.fadeWidthMm > 0.0 || scene.clip.exploded()))
+    return size + "; the ray caster draws it in bricks, but not with clip.fade_width_mm or clip.explode_offset_mm";
+  return std::nullopt;
 }
 
 std::vector<std::string> featureWarnings(const Scene& scene, FeatureRenderer renderer) {

@@ -27,6 +27,7 @@ set(INCISE_SHADER_FILES
   # ray/: the ray caster: raycast.frag and its techniques' snippets
   ${INCISE_SHADER_DIR}/ray/raycast.frag
   ${INCISE_SHADER_DIR}/ray/ray_params.glsl
+  ${INCISE_SHADER_DIR}/ray/bricks.glsl
   ${INCISE_SHADER_DIR}/ray/classify_tf.glsl
   ${INCISE_SHADER_DIR}/ray/classify_tagged.glsl
   ${INCISE_SHADER_DIR}/ray/clip_none.glsl
@@ -52,7 +53,8 @@ set(INCISE_SHADER_FILES
   ${INCISE_SHADER_DIR}/slice/multipass_pairs.frag
   ${INCISE_SHADER_DIR}/slice/clip_voxel.glsl
   ${INCISE_SHADER_DIR}/slice/clip_faces.frag
-  ${INCISE_SHADER_DIR}/slice/clip_skin_faces.glsl
+  ${INCISE_SHADER_DIR}/slice/clip_entry_faces.glsl
+  ${INCISE_SHADER_DIR}/slice/clip_layer_distance.glsl
   ${INCISE_SHADER_DIR}/slice/clip_face_normals.frag
   ${INCISE_SHADER_DIR}/slice/clip_faces_shifted.frag
   ${INCISE_SHADER_DIR}/slice/close_near_plane.frag

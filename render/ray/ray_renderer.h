@@ -90,8 +90,9 @@ class RayRenderer {
   struct Sources {
     std::string vertex, fragment;
   };
-  // `fastPaths`: as setFastPaths (what the renderer draws by default: on).
-  static Sources sources(VariantKey key, bool fastPaths = true);
+  // `fastPaths`: as setFastPaths (what the renderer draws by default: on); `bricks`: the
+  // program that draws a bricked volume brick by brick (setMax3DTextureSize).
+  static Sources sources(VariantKey key, bool fastPaths = true, bool bricks = false);
   // Variants that together use every snippet and #ifdef branch (tests validate them all).
   static std::vector<VariantKey> supportedVariants();
 
@@ -118,6 +119,17 @@ class RayRenderer {
   // counts (r: samples classified, g: loop steps, b: samples lit) instead of the image.
   // Empty (the default) draws the image.
   void setDiagnosticDefines(const std::string& defines);
+  // Bricks (issue 13, render/common/bricks.h): a volume with a dimension beyond the 3D texture
+  // limit is uploaded in bricks that each fit (with the overlap filtering and gradients read)
+  // and drawn brick by brick, front to back, marching the unbricked ray's steps: the same
+  // image up to float rounding. The limit is GL_MAX_3D_TEXTURE_SIZE; `n` > 0 forces a smaller
+  // one (tests, benchmarks), 0 gives the driver's back. Not drawn in bricks (refused, naming
+  // the volume's size and the limit): smooth segment boundaries, fading and exploded views, a
+  // clip volume (voxel clipping) itself beyond the limit.
+  void setMax3DTextureSize(int n);
+  int max3DTextureSize() const;
+  // Bricks of the volume last uploaded (1: one texture each).
+  int brickCount() const;
 
  private:
   struct Impl;

@@ -23,8 +23,9 @@ uniform float uClipSafeStep;
 #endif
 
 #if defined(INCISE_FAST_PATHS) && !defined(INCISE_CLIP_FADE) && !defined(INCISE_CLIP_EXPLODE) && \
-    !defined(INCISE_NO_CLIP_STREAM)
-// Each visible interval straight to the march (ray/raycast.frag, marchInterval): no arrays.
+    !defined(INCISE_BRICKS) && !defined(INCISE_NO_CLIP_STREAM)
+// Each visible interval straight to the march (ray/raycast.frag, marchInterval): no arrays
+// (bricked volumes march their intervals brick by brick from the arrays: ray/bricks.glsl).
 // INCISE_NO_CLIP_STREAM (bench_table1 --ab-defines) keeps the arrays, to measure the lever.
 #define INCISE_CLIP_STREAM 1
 #define INCISE_CLIP_EMIT(ta, tb, nrm) \

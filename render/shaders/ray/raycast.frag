@@ -14,6 +14,9 @@ layout(binding = UNIT_TRANSFER) uniform sampler1D uTransfer;  // rgb: emission c
 // bit for bit the same.
 layout(binding = UNIT_OCCUPANCY) uniform sampler3D uOccupancy;
 layout(location = 0) out vec4 outColour;
+#ifdef INCISE_BRICKS
+uniform vec3 uBrickTexel;  // one voxel of the brick being drawn (ray/bricks.glsl; the on-the-fly gradient step)
+#endif
 
 #ifndef MAX_INTERVALS
 #error "MAX_INTERVALS comes from the variant's #define block (render/common/feature_key.cpp)"
@@ -190,6 +193,10 @@ bool marchInterval(float ta, float tb, vec4 startNormal) {
 }
 #endif
 
+#ifdef INCISE_BRICKS
+#include "ray/bricks.glsl"
+#endif
+
 void main() {
   vec3 o, d;
   float tStart;
@@ -206,6 +213,10 @@ void main() {
     outColour = vec4(colourParts + tParts * ray.background.rgb, 1.0);
     return;
   }
+#endif
+#ifdef INCISE_BRICKS
+  marchBrick(o, d, tStart);  // a volume beyond the 3D texture limit: one draw per brick
+  return;
 #endif
   const vec3 oTex = (ray.worldToTex * vec4(o, 1.0)).xyz;
   const vec3 dTex = mat3(ray.worldToTex) * d;
