@@ -253,7 +253,7 @@ TEST(GlRaySpeed, FastPathsLeaveEveryPixelAsItWas) {
          o.labels = {3};
          s.clip.objects = {o};
        }},
-      // Voxel clipping marches each interval as it is found (no interval arrays), binary too.
+      // Voxel-binary walks the clip voxels (issue 11); a tagged surface layer takes its style behind the surface.
       {"voxel binary, segment probe",
        [](Scene& s, const VolumeData&) {
          s.clip.technique = ClipTechnique::VoxelBinary;

@@ -22,15 +22,7 @@ uniform int uClipCut;
 uniform float uClipSafeStep;
 #endif
 
-#if defined(INCISE_FAST_PATHS) && !defined(INCISE_CLIP_FADE) && !defined(INCISE_CLIP_EXPLODE) && \
-    !defined(INCISE_BRICKS) && !defined(INCISE_NO_CLIP_STREAM)
-// Each visible interval straight to the march (ray/raycast.frag, marchInterval): no arrays
-// (bricked volumes march their intervals brick by brick from the arrays: ray/bricks.glsl).
-// INCISE_NO_CLIP_STREAM (bench_table1 --ab-defines) keeps the arrays, to measure the lever.
-#define INCISE_CLIP_STREAM 1
-#define INCISE_CLIP_EMIT(ta, tb, nrm) \
-  if (!marchInterval(ta, tb, nrm)) return m;
-#else
+// One visible interval into iv / n0, or counted as dropped (intervalsDropped).
 #define INCISE_CLIP_EMIT(ta, tb, nrm) \
   if (m < MAX_INTERVALS) {            \
     iv[m] = vec2(ta, tb);             \
@@ -38,7 +30,6 @@ uniform float uClipSafeStep;
   } else {                            \
     intervalsDropped();               \
   }
-#endif
 
 float clipFieldAt(vec3 tc) {  // < 0 inside; tc: clip texture coordinates
   INCISE_COUNT(3);

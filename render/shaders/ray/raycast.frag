@@ -54,16 +54,6 @@ bool gClipInvert = false;
 vec4 gClipEntry = vec4(0.0);
 vec3 gClipEntryNormal = vec3(0.0, 0.0, 1.0);
 
-// Streaming clip snippets (a snippet that defines INCISE_CLIP_STREAM: voxel clipping with the
-// fast paths, outside fading and exploded views): visibleIntervals hands each visible interval
-// to marchInterval as soon as it finds it, and stops when that returns false (the ray
-// terminated), instead of storing the intervals in iv / n0. The same intervals are marched
-// with the same steps at the same t as from the arrays, so the image is the same; but nothing
-// is indexed at run time (llvmpipe turns every dynamically indexed write and read of iv / n0
-// into a pass over the whole array: docs/performance.md), no interval is ever dropped, and
-// the clip texture is not probed past early termination.
-bool marchInterval(float ta, float tb, vec4 startNormal);
-
 // HOOK: clip_intervals - defines `int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS], out vec4 n0[MAX_INTERVALS])`: the sorted, disjoint, non-empty parts of [a, b] to integrate along the world ray o + t d (|d| = 1, t in mm), in iv[0 .. count-1]; returns count (0 .. MAX_INTERVALS), calling intervalsDropped() when it had to drop one. n0[i].xyz is the unit clip-surface normal at iv[i].x and n0[i].w 1 when that start lies on a clip surface (0 where it is the volume's entry or the near plane). Probe/cut and union/intersection are the snippet's business. With INCISE_CLIP_IMPREGNATION it also defines `float clipDistance(vec3 p)` (signed mm, < 0 inside the combined clip object) and `vec3 clipDistanceNormal(vec3 p)` (its unit gradient).
 
 // HOOK: gradient - defines `vec3 volumeGradient(vec3 tex)`: the data gradient in world units (value per mm) at texture coordinate tex, as VolumeData::gradient (central differences of one voxel in index space, or the precomputed texture). Only shading variants call it.
@@ -142,56 +132,6 @@ vec4 surfaceLayer(vec3 oTex, vec3 dTex, vec3 d, float ta, float tb, vec3 n) {
 #endif
 }
 
-#ifdef INCISE_CLIP_STREAM
-// The ray's state while a streaming snippet hands it intervals (main sets the first four).
-vec3 gO, gDir, gOTex, gDTex;
-vec3 gColour = vec3(0.0);
-float gT = 1.0;
-// One visible interval, as the nest in main integrates it (the same arithmetic); false once
-// the ray has terminated.
-bool marchInterval(float ta, float tb, vec4 startNormal) {
-  const float dx = ray.viewport.z;
-  const bool onSurface = startNormal.w > 0.5;
-  gClipEntry = vec4(gO + ta * gDir, startNormal.w);
-  gClipEntryNormal = startNormal.xyz;
-  if (onSurface) {  // the surface model's lit 2D layer, before the volume steps
-    const vec4 srf = surfaceLayer(gOTex, gDTex, gDir, ta, tb, startNormal.xyz);
-    gColour += gT * srf.rgb;
-    gT *= 1.0 - srf.a;
-  }
-  const float len = tb - ta;
-  if (!(gT > ray.viewport.w)) return false;
-  if (!(len > 0.0)) return true;
-  const int n = max(1, int(ceil(len / dx - 1.0e-5)));
-  bool probe = ray.bricks.w > 0.5;
-  for (int s = 0; s < n; ++s) {
-    INCISE_COUNT(1);
-    const float t0 = ta + float(s) * dx;
-    const float ds = (s == n - 1) ? (tb - t0) : dx;
-    const float t = t0 + 0.5 * ds;
-    const vec3 tex = gOTex + t * gDTex;
-    if (probe && brickEmpty(tex)) {
-      const int next = int(ceil((brickExit(gOTex, gDTex, tex) - ta) / dx - 0.5));
-      s = max(s, next - 1);
-      continue;
-    }
-    INCISE_COUNT(0);
-    vec4 cs = classify(tex);
-#ifdef INCISE_GRADIENT_OPACITY
-    cs.a *= clamp(length(volumeGradient(tex)) * uOpacityPerGradient, 0.0, 1.0);
-#endif
-    probe = ray.bricks.w > 0.5 && !(cs.a > 0.0);
-    if (!(cs.a > 0.0)) continue;
-    INCISE_COUNT(2);
-    const vec3 c = shadeSample(gO + t * gDir, tex, cs.rgb, gDir, onSurface && s == 0, startNormal.xyz);
-    const float alpha = stepAlpha(cs.a * ds);
-    gColour += gT * alpha * c;
-    gT *= 1.0 - alpha;
-    if (!(gT > ray.viewport.w)) return false;  // early ray termination, as the reference tests it
-  }
-  return true;
-}
-#endif
 
 #ifdef INCISE_BRICKS
 #include "ray/bricks.glsl"
@@ -229,20 +169,9 @@ void main() {
     if (b > a) {
       vec2 iv[MAX_INTERVALS];
       vec4 n0[MAX_INTERVALS];
-#ifdef INCISE_CLIP_STREAM
-      gO = o;
-      gDir = d;
-      gOTex = oTex;
-      gDTex = dTex;
-      visibleIntervals(o, d, a, b, iv, n0);  // marches each interval as it is found
-      colour = gColour;
-      T = gT;
-#else
       const int count = visibleIntervals(o, d, a, b, iv, n0);
-#endif
       if (gIntervalsDropped) atomicCounterIncrement(uIntervalOverflow);
-#if defined(INCISE_CLIP_STREAM)
-#elif defined(INCISE_FAST_PATHS) && defined(INCISE_CLIP)
+#if defined(INCISE_FAST_PATHS) && defined(INCISE_CLIP)
       // One loop over the steps of every clip interval, the next interval taken when one
       // ends: the same steps at the same t as the nest below (#else), which llvmpipe ran
       // 1.1-1.3x slower in clip variants (docs/performance.md). Without clipping the one
