@@ -120,6 +120,13 @@ struct Sample {
   double tau = 0.0;
 };
 
+// The impregnation layer of clip meshes at one fragment (has: the fragment lies in one).
+struct MeshLayer {
+  bool has = false;
+  double distance = 0.0;
+  glm::dvec3 normal{0.0, 0.0, 1.0};
+};
+
 class SliceReference {
  public:
   SliceReference(const Scene& scene, const VolumeData& data, const ClipResources& res)
@@ -133,7 +140,7 @@ class SliceReference {
     const ClipSurfaceModel model = lit_ && tech_ != ClipTechnique::None ? sh.clipSurface : ClipSurfaceModel::None;
     surfaceModel_ = model == ClipSurfaceModel::Surface;
     skinModel_ = model == ClipSurfaceModel::Skin;
-    impregnation_ = model == ClipSurfaceModel::Impregnation && tech_ == ClipTechnique::VoxelDistance;
+    impregnation_ = model == ClipSurfaceModel::Impregnation && tech_ != ClipTechnique::VoxelBinary;
     tagged_ = !scene.segments.empty() && data.labels.has_value();
     smooth_ = tagged_ && scene.smoothSegmentBoundaries && !data.distanceLabels.empty();
     gradientOpacity_ = lit_ && sh.gradientOpacityModulation;
@@ -451,9 +458,45 @@ class SliceReference {
   glm::dvec3 phong(const glm::dvec3& c, const glm::dvec3& n, const glm::dvec3& d, double confidence) const {
     return optics::blinnPhong(s_.shading, c, n, -d, fr_.forward, confidence);
   }
+  // The impregnation layer of the clip meshes at a fragment (slice/clip_layer_distance.glsl):
+  // the distance along the ray from the clip surface its interval starts on, projected on
+  // that surface's normal.
+  MeshLayer meshLayer(const PixelClip& pc, int sweep, double z, const glm::dvec3& o, const glm::dvec3& d,
+                      const glm::dvec3& p) const {
+    const Face* face = nullptr;
+    double zs = 1.0;
+    if (tech_ == ClipTechnique::Multipass) {
+      // pairOfFragment: the sweep's pair, or (every pair in one sweep) the pair holding z.
+      Pair iv;
+      if (!merged_) {
+        iv = pairOf(pc, sweep);
+      } else {
+        for (int k = 0; k < pairSweeps_; ++k) {
+          const Pair c = pairOf(pc, k);
+          if (z < c.z0 || c.z0 >= 1.0) break;
+          if (z <= c.z1) {
+            iv = c;
+            break;
+          }
+        }
+      }
+      if (iv.startLayer < 0) return {};
+      face = &pc.layers[size_t(iv.startLayer)];
+      zs = iv.z0;
+    } else {
+      face = sweepFace(pc, sweep);
+      if (!face) return {};
+      zs = face->z;
+    }
+    if (!(zs > 0.0 && zs < 1.0) || !(zs <= z)) return {};
+    const glm::dvec3 x0 = o + face->t * d;
+    if (!insideVolume(data_.grid.toIndex(x0))) return {};
+    return {true, std::abs(glm::dot(p - x0, face->n)), face->n};
+  }
+
   // shadeSample (common/shade_phong.glsl and the clip_surface hook).
   glm::dvec3 shade(const glm::dvec3& p, const glm::dvec3& idx, const glm::dvec3& colour, const glm::dvec3& d, bool skin,
-                   const glm::dvec3& clipNormal) const {
+                   const glm::dvec3& clipNormal, const MeshLayer& layer = {}) const {
     if (!lit_) return colour;
     const Shading& sh = s_.shading;
     const glm::dvec3 g = gradient(idx);
@@ -461,10 +504,12 @@ class SliceReference {
     const glm::dvec3 n = len > 0.0 ? g / len : glm::dvec3(0.0, 0.0, 1.0);
     const glm::dvec3 lit = phong(colour, n, d, optics::gradientConfidence(len, 1e-3 * s_.tf.window));
     if (impregnation_) {
-      const double dist = (cut_ ? 1.0 : -1.0) * voxel_->distance(p);
+      // clip_surface_impregnation.glsl: the voxel technique's distance field, or the mesh layer.
+      if (!voxel_ && !layer.has) return lit;
+      const double dist = voxel_ ? (cut_ ? 1.0 : -1.0) * voxel_->distance(p) : layer.distance;
       const double w = optics::layerWeight(sh.weight, std::max(0.0, dist), sh.layerThicknessMm);
       if (!(w > 0.0)) return lit;
-      return w * phong(colour, voxel_->normal(p), d, 1.0) + (1.0 - w) * lit;
+      return w * phong(colour, voxel_ ? voxel_->normal(p) : layer.normal, d, 1.0) + (1.0 - w) * lit;
     }
     if (skinModel_ && skin) return phong(colour, clipNormal, d, 1.0) + glm::dvec3(mark_);
     return lit;
@@ -620,7 +665,8 @@ class SliceReference {
             skinNormal = ns;
           }
         }
-        const glm::dvec3 ca = w > 0.0 ? shade(p, idx, a.colour, d, skin, skinNormal) : glm::dvec3(0.0);
+        const MeshLayer layer = impregnation_ && !voxel && w > 0.0 ? meshLayer(pc, sweep, z, o, d, p) : MeshLayer{};
+        const glm::dvec3 ca = w > 0.0 ? shade(p, idx, a.colour, d, skin, skinNormal, layer) : glm::dvec3(0.0);
         const glm::dvec3 cb =
             wRemoved > 0.0 ? shade(source, idxRemoved, b.colour, d, false, glm::dvec3(0.0)) : glm::dvec3(0.0);
         const double tau = a.tau * w + b.tau * wRemoved;
