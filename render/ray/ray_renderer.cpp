@@ -207,8 +207,9 @@ struct RayRenderer::Impl {
   std::map<const ray::RayTechnique*, std::unique_ptr<ray::RayPart>> parts;  // made on first use
   bool skipEmpty = true;
   bool fastPaths = true;
-  int compact = -1;        // -1: automatic (large volumes only), 0 off, 1 on
-  gl::Texture brickAccum;  // bricks: colour and transmittance between the draws (RGBA32F)
+  int compact = -1;         // -1: automatic (large volumes only), 0 off, 1 on
+  std::string diagnostics;  // setDiagnosticDefines
+  gl::Texture brickAccum;   // bricks: colour and transmittance between the draws (RGBA32F)
   int brickAccumW = 0, brickAccumH = 0;
 
   // Whether `data` is drawn in bricks (a dimension beyond the 3D texture limit).
@@ -241,7 +242,11 @@ struct RayRenderer::Impl {
   const gl::Program& program(VariantKey key, bool bricks) {
     const ProgramKey pk{key, fastPaths, bricks};
     auto it = programs.find(pk);
-    if (it == programs.end()) it = programs.emplace(pk, gl::Program::build(programDesc(key, fastPaths, bricks))).first;
+    if (it == programs.end()) {
+      gl::ProgramDesc desc = programDesc(key, fastPaths, bricks);
+      desc.defines += diagnostics;
+      it = programs.emplace(pk, gl::Program::build(desc)).first;
+    }
     return it->second;
   }
 
@@ -427,6 +432,11 @@ int RayRenderer::cachedPrograms() const { return int(impl_->programs.size()); }
 
 void RayRenderer::setEmptySpaceSkipping(bool on) { impl_->skipEmpty = on; }
 void RayRenderer::setFastPaths(bool on) { impl_->fastPaths = on; }
+void RayRenderer::setDiagnosticDefines(const std::string& defines) {
+  impl_->diagnostics = defines;
+  impl_->programs.clear();
+  impl_->warmed.clear();
+}
 void RayRenderer::setNativeTextures(bool on) { impl_->compact = on ? 1 : 0; }
 void RayRenderer::setMax3DTextureSize(int n) { impl_->textures.setMaxTextureSize(n); }
 int RayRenderer::max3DTextureSize() const { return impl_->textures.maxTextureSize(); }

@@ -74,7 +74,13 @@ void marchBrick(vec3 o, vec3 d, float tStart) {
         if (tb < s0 - dx) continue;  // before this brick: another draw's
         if (ta > s1 + dx) break;     // past it: later draws'
         if (onSurface && brickOwns(oTex + ta * dTex)) {  // the surface model's layer, where it lies
+#ifdef INCISE_CLIP_SURFACE  // its segment style behind the surface, as raycast.frag's surfaceLayer
+          const vec3 texTa = (oTex + ta * dTex) * uBrickScale + uBrickOffset;
+          const vec3 texBehind = (oTex + (ta + 0.5 * min(dx, tb - ta)) * dTex) * uBrickScale + uBrickOffset;
+          const vec4 srf = clipSurfaceLayerOf(classifyStyled(texTa, texBehind), d, startNormal.xyz);
+#else
           const vec4 srf = clipSurfaceLayer((oTex + ta * dTex) * uBrickScale + uBrickOffset, d, startNormal.xyz);
+#endif
           colour += T * srf.rgb;
           T *= 1.0 - srf.a;
         }

@@ -22,6 +22,17 @@ uniform vec3 uBrickTexel;  // one voxel of the brick being drawn (ray/bricks.gls
 #error "MAX_INTERVALS comes from the variant's #define block (render/common/feature_key.cpp)"
 #endif
 
+// Benchmark diagnostics (RayRenderer::setDiagnosticDefines; bench_table1 --count-steps): with
+// INCISE_COUNT_STEPS the pixel's colour is its ray's counts instead: samples classified, loop
+// steps (brick skips included), samples lit, clip texture reads (voxel clipping). Off, the
+// counting lines are empty.
+#ifdef INCISE_COUNT_STEPS
+vec4 gCounts = vec4(0.0);
+#define INCISE_COUNT(k) gCounts[k] += 1.0
+#else
+#define INCISE_COUNT(k)
+#endif
+
 #ifdef INCISE_GRADIENT_OPACITY
 uniform float uOpacityPerGradient;  // scale / window: extinction x clamp(|grad| x this, 0, 1)
 #endif
@@ -107,6 +118,21 @@ float brickExit(vec3 oTex, vec3 dTex, vec3 tex) {
 
 // HOOK: clip_parts - fading and exploded views (INCISE_CLIP_FADE / INCISE_CLIP_EXPLODE): defines `void marchParts(vec3 o, vec3 d, float tStart, inout vec3 colour, inout float T)`, the whole ray as the reference's traceFadedOrExploded integrates it (the clipped volume weighted by the fade, the clipped-away part displaced by the explode offset); the default defines nothing.
 
+// The surface model's layer at the start ta of the visible interval [ta, tb] (normal n): the
+// material is the volume's value on the clip surface, the segment style that of the label
+// just behind it, at the midpoint of the interval's first step, ta + min(dx, tb - ta) / 2
+// (docs/conventions.md): on a segment clip object the clip surface is the label map's own
+// boundary, where the label a point reads is float rounding. The reference does the same.
+vec4 surfaceLayer(vec3 oTex, vec3 dTex, vec3 d, float ta, float tb, vec3 n) {
+#ifdef INCISE_CLIP_SURFACE
+  const float behind = ta + 0.5 * min(ray.viewport.z, tb - ta);
+  return clipSurfaceLayerOf(classifyStyled(oTex + ta * dTex, oTex + behind * dTex), d, n);
+#else
+  return clipSurfaceLayer(oTex + ta * dTex, d, n);
+#endif
+}
+
+
 #ifdef INCISE_BRICKS
 #include "ray/bricks.glsl"
 #endif
@@ -164,7 +190,7 @@ void main() {
           gClipEntry = vec4(o + ta * d, startNormal.w);
           gClipEntryNormal = startNormal.xyz;
           if (onSurface) {  // the surface model's lit 2D layer, before the volume steps
-            const vec4 srf = clipSurfaceLayer(oTex + ta * dTex, d, startNormal.xyz);
+            const vec4 srf = surfaceLayer(oTex, dTex, d, ta, tb, startNormal.xyz);
             colour += T * srf.rgb;
             T *= 1.0 - srf.a;
           }
@@ -176,6 +202,7 @@ void main() {
           probe = ray.bricks.w > 0.5;
           continue;
         }
+        INCISE_COUNT(1);
         const float t0 = ta + float(s) * dx;
         const float ds = (s == n - 1) ? (tb - t0) : dx;
         const float t = t0 + 0.5 * ds;
@@ -185,12 +212,14 @@ void main() {
           s = max(s, next - 1) + 1;
           continue;
         }
+        INCISE_COUNT(0);
         vec4 cs = classify(tex);
 #ifdef INCISE_GRADIENT_OPACITY
         cs.a *= clamp(length(volumeGradient(tex)) * uOpacityPerGradient, 0.0, 1.0);
 #endif
         probe = ray.bricks.w > 0.5 && !(cs.a > 0.0);
         if (cs.a > 0.0) {
+          INCISE_COUNT(2);
           const vec3 c = shadeSample(o + t * d, tex, cs.rgb, d, onSurface && s == 0, startNormal.xyz);
           const float alpha = stepAlpha(cs.a * ds);
           colour += T * alpha * c;
@@ -209,7 +238,7 @@ void main() {
         gClipEntry = vec4(o + ta * d, startNormal.w);
         gClipEntryNormal = startNormal.xyz;
         if (onSurface) {  // the surface model's lit 2D layer, before the volume steps
-          const vec4 srf = clipSurfaceLayer(oTex + ta * dTex, d, startNormal.xyz);
+          const vec4 srf = surfaceLayer(oTex, dTex, d, ta, tb, startNormal.xyz);
           colour += T * srf.rgb;
           T *= 1.0 - srf.a;
         }
@@ -221,6 +250,7 @@ void main() {
         const int n = max(1, int(ceil(len / dx - 1.0e-5)));
         bool probe = ray.bricks.w > 0.5;  // look at the occupancy after a transparent sample only
         for (int s = 0; s < n; ++s) {
+          INCISE_COUNT(1);
           const float t0 = ta + float(s) * dx;
           const float ds = (s == n - 1) ? (tb - t0) : dx;
           const float t = t0 + 0.5 * ds;
@@ -232,12 +262,14 @@ void main() {
             s = max(s, next - 1);
             continue;
           }
+          INCISE_COUNT(0);
           vec4 cs = classify(tex);
 #ifdef INCISE_GRADIENT_OPACITY
           cs.a *= clamp(length(volumeGradient(tex)) * uOpacityPerGradient, 0.0, 1.0);
 #endif
           probe = ray.bricks.w > 0.5 && !(cs.a > 0.0);
           if (!(cs.a > 0.0)) continue;  // no extinction, no emission: nothing to light or add
+          INCISE_COUNT(2);
           const vec3 c = shadeSample(o + t * d, tex, cs.rgb, d, onSurface && s == 0, startNormal.xyz);
           const float alpha = stepAlpha(cs.a * ds);
           colour += T * alpha * c;
@@ -252,4 +284,7 @@ void main() {
     }
   }
   outColour = vec4(colour + T * ray.background.rgb, 1.0);
+#ifdef INCISE_COUNT_STEPS
+  outColour = gCounts;
+#endif
 }
