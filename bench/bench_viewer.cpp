@@ -36,6 +36,7 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -108,6 +109,10 @@ struct Fixture {
     s.camera =
         viewer::fitCamera(Camera::framing(c.data.grid.centre(), c.data.grid.diagonal(), 30.0, 20.0), c.data.grid, 1.0);
     s.render.width = s.render.height = kPane;
+    // Full quality's step: the scene default (0.5 mm) unless INCISE_BENCH_STEP_MM says
+    // otherwise (e.g. half the CT's 3 mm voxel); the previews scale it as the viewer does.
+    if (const char* e = std::getenv("INCISE_BENCH_STEP_MM")) s.render.stepMm = std::stod(e);
+    std::cout << name << ": full-quality step " << s.render.stepMm << " mm\n";
     s.shading.enabled = true;
     s.shading.lights = {Light{}};
     s.shading.clipSurface = ClipSurfaceModel::Skin;

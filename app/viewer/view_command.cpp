@@ -21,6 +21,7 @@ struct ViewArgs {
       cache;
   int phantomSize = -1;
   double previewScale = -1.0;
+  double stepMm = -1.0;
   bool noRestore = false, noAutosave = false, noCache = false, stay = false;
 };
 
@@ -57,6 +58,7 @@ int runView(const ViewArgs& a) {
   o.autosave = !a.noAutosave;
   o.exitAfterReplay = !a.stay;
   if (a.previewScale > 0.0) o.previewScale = a.previewScale;
+  if (a.stepMm > 0.0) o.stepMm = a.stepMm;
   if (!a.noCache) o.cacheDir = !a.cache.empty() ? a.cache : GeometryCache::defaultDirectory().string();
   return runViewer(o);
 }
@@ -103,6 +105,11 @@ void addViewCommand(CLI::App& root) {
   cmd.add_option("--cache", a->cache, "geometry cache for segment meshes (default $XDG_CACHE_HOME/incise)")
       ->type_name("DIR");
   cmd.add_flag("--no-cache", a->noCache, "bypass the geometry cache");
+  cmd.add_option("--step", a->stepMm,
+                 "full-quality step along the ray in mm (default: the scene's, or for a case opened without one half "
+                 "the smallest voxel spacing, at least 0.5)")
+      ->type_name("MM")
+      ->check(app::numberIn(1e-3, 100.0));
   cmd.add_option("--preview-scale", a->previewScale, "resolution of the preview while dragging (default 0.5)")
       ->type_name("F")
       ->check(app::numberIn(0.1, 1.0));

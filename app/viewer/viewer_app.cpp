@@ -179,6 +179,7 @@ class ViewerApp final : public InputSink {
   std::vector<std::pair<int, std::string>> segmentRows_;  // labels present, with names
   Camera home_;
   bool framed_ = false;
+  bool stepChosen_ = false;  // the step came from a scene file or the restored autosave
 
   Job<LoadedScene> load_;
   Job<ClipResources> clipJob_;
@@ -327,6 +328,7 @@ void ViewerApp::restoreAutosave() {
     s.segments = saved.segments;
     s.render.stepMm = saved.render.stepMm;
     s.render.background = saved.render.background;
+    stepChosen_ = true;
     message("restored the last session's cut from " + autosave_.string());
   } catch (const std::exception& e) {
     message(std::string("autosave not restored: ") + e.what(), true);
@@ -380,6 +382,21 @@ void ViewerApp::pollLoading() {
   if (!s.cameraSet) {
     s.camera = home_;
     s.cameraSet = true;
+  }
+  // A case opened without a scene samples at half its smallest voxel spacing when that is
+  // coarser than the default step (a 3 mm CT: 1.5 mm, not 0.5 mm, six samples a voxel); the
+  // saved scene carries the step, so `incise render --scene` draws the same image.
+  if (opt_.stepMm > 0.0) {
+    s.render.stepMm = opt_.stepMm;
+  } else if (!opt_.sceneFromFile && !stepChosen_) {
+    const glm::dvec3 sp = data_->grid.spacing;
+    const double half = 0.5 * std::min({sp.x, sp.y, sp.z});
+    if (half > s.render.stepMm) {
+      s.render.stepMm = half;
+      std::ostringstream os;
+      os << "step " << half << " mm (half the smallest voxel spacing)";
+      message(os.str());
+    }
   }
   framed_ = true;
   // For scripts and tests driving the window: where the panes are.

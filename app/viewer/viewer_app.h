@@ -29,6 +29,7 @@ struct ViewerOptions {
   std::string meshPath;            // the mesh M makes the clip object
   bool exitAfterReplay = true;
   double previewScale = 0.5;       // preview resolution while dragging
+  double stepMm = 0.0;             // --step: the full-quality step (0: the scene's or the data's)
   double previewStepFactor = 2.0;  // ... and its longer step
 };
 

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "app/scene_data.h"
 #include "app/scene_file.h"
 #include "app/viewer/events.h"
 #include "app/viewer/view_math.h"
@@ -191,6 +192,12 @@ TEST(ViewerWindow, ScenarioCutRotateImpregnationUndoSave) {
   EXPECT_NEAR(s.camera.elevationDeg, p.scene.camera.elevationDeg, 1e-9);
   EXPECT_EQ(s.render.width, p.layout.w);
   EXPECT_EQ(s.render.height, p.layout.h);
+  {  // opened without a scene: half the smallest voxel spacing where that is coarser than 0.5 mm
+    Scene ph;
+    ph.volume.phantom = "segmentation";
+    const glm::dvec3 sp = loadSceneData(ph).data.grid.spacing;
+    EXPECT_DOUBLE_EQ(s.render.stepMm, std::max(0.5, 0.5 * std::min({sp.x, sp.y, sp.z})));
+  }
 
   // The window's last frame (3D pane, read back from the window) against the offscreen
   // renderer on the saved scene. Both are 8-bit: the window quantizes the float image
@@ -496,11 +503,13 @@ TEST(ViewerWindow, InputIsHandledWhileAFullQualityFrameRefines) {
       .waitIdle();
   ev.write(dir / "refine.json");
   const fs::path saved = dir / "saved.scene.json";
-  ASSERT_EQ(run(std::string("view --phantom segmentation --no-cache --no-restore --no-autosave --state-dir ") +
-                    (dir / "state").string() + " " + kWindow + " --replay " + (dir / "refine.json").string() +
-                    " --screenshot-dir " + (dir / "out").string() + " --save-scene " + saved.string(),
-                dir / "refine"),
-            0)
+  // --step 0.5: a full-quality frame long enough (several bands) for the drag to arrive mid-frame.
+  ASSERT_EQ(
+      run(std::string("view --phantom segmentation --step 0.5 --no-cache --no-restore --no-autosave --state-dir ") +
+              (dir / "state").string() + " " + kWindow + " --replay " + (dir / "refine.json").string() +
+              " --screenshot-dir " + (dir / "out").string() + " --save-scene " + saved.string(),
+          dir / "refine"),
+      0)
       << readText(dir / "refine.stderr");
   const std::string out = readText(dir / "refine.stdout");
   const std::string err = readText(dir / "refine.stderr");
