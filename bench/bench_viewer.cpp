@@ -109,8 +109,10 @@ struct Fixture {
     s.camera =
         viewer::fitCamera(Camera::framing(c.data.grid.centre(), c.data.grid.diagonal(), 30.0, 20.0), c.data.grid, 1.0);
     s.render.width = s.render.height = kPane;
-    // Full quality's step: the scene default (0.5 mm) unless INCISE_BENCH_STEP_MM says
-    // otherwise (e.g. half the CT's 3 mm voxel); the previews scale it as the viewer does.
+    // Full quality's step: the viewer's for a case opened without a scene (half the smallest
+    // voxel spacing, at least 0.5 mm: 1.5 mm for the 3 mm CT) unless INCISE_BENCH_STEP_MM
+    // says otherwise; the previews scale it as the viewer does.
+    s.render.stepMm = viewer::caseStepMm(c.data.grid, s.render.stepMm);
     if (const char* e = std::getenv("INCISE_BENCH_STEP_MM")) s.render.stepMm = std::stod(e);
     std::cout << name << ": full-quality step " << s.render.stepMm << " mm\n";
     s.shading.enabled = true;

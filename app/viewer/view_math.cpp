@@ -47,4 +47,9 @@ bool projectToPixel(const Camera& c, const glm::dvec3& p, int width, int height,
   return true;
 }
 
+double caseStepMm(const Grid& grid, double defaultStepMm) {
+  const double half = 0.5 * std::min({grid.spacing.x, grid.spacing.y, grid.spacing.z});
+  return std::max(defaultStepMm, half);
+}
+
 }  // namespace incise::viewer

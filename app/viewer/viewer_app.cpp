@@ -389,12 +389,11 @@ void ViewerApp::pollLoading() {
   if (opt_.stepMm > 0.0) {
     s.render.stepMm = opt_.stepMm;
   } else if (!opt_.sceneFromFile && !stepChosen_) {
-    const glm::dvec3 sp = data_->grid.spacing;
-    const double half = 0.5 * std::min({sp.x, sp.y, sp.z});
-    if (half > s.render.stepMm) {
-      s.render.stepMm = half;
+    const double step = caseStepMm(data_->grid, s.render.stepMm);
+    if (step != s.render.stepMm) {
+      s.render.stepMm = step;
       std::ostringstream os;
-      os << "step " << half << " mm (half the smallest voxel spacing)";
+      os << "step " << step << " mm (half the smallest voxel spacing)";
       message(os.str());
     }
   }

@@ -22,6 +22,20 @@
 namespace incise::viewer {
 namespace {
 
+// A case opened without a scene: half the smallest spacing, never finer than the default.
+TEST(ViewerUnitStep, ACaseSamplesAtHalfItsSmallestVoxelSpacing) {
+  Grid g;
+  g.dims = {10, 10, 10};
+  g.spacing = {3.0, 3.0, 3.0};
+  EXPECT_DOUBLE_EQ(caseStepMm(g, 0.5), 1.5);
+  g.spacing = {0.5, 0.5, 5.0};  // anisotropic: the finest axis decides
+  EXPECT_DOUBLE_EQ(caseStepMm(g, 0.5), 0.5);
+  g.spacing = {0.8, 0.8, 0.8};
+  EXPECT_DOUBLE_EQ(caseStepMm(g, 0.5), 0.5);
+  g.spacing = {2.0, 4.0, 1.6};
+  EXPECT_DOUBLE_EQ(caseStepMm(g, 0.5), 0.8);
+}
+
 TEST(ViewerUnitEvents, RoundTripKeepsEveryField) {
   EventLog log;
   log.width = 640;
