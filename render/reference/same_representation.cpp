@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "render/feature_matrix.h"
+#include "render/reference/gl_texture.h"
 #include "render/reference/same_representation_slice.h"
 
 namespace incise {
@@ -23,28 +24,11 @@ struct ClipTexture {
   double poseScale;
   bool binary;
 
-  size_t at(int i, int j, int k) const { return size_t(i) + size_t(dims.x) * (size_t(j) + size_t(dims.y) * size_t(k)); }
-  double trilinear(const glm::dvec3& tc) const {
-    int i0[3], i1[3];
-    double f[3];
-    for (int a = 0; a < 3; ++a) {
-      const double c = std::clamp(tc[a] * dims[a] - 0.5, 0.0, double(dims[a] - 1));
-      const double fl = std::floor(c);
-      i0[a] = int(fl);
-      i1[a] = std::min(i0[a] + 1, dims[a] - 1);
-      f[a] = c - fl;
-    }
-    auto v = [&](int i, int j, int k) { return double(distance[at(i, j, k)]); };
-    const double c00 = v(i0[0], i0[1], i0[2]) * (1 - f[0]) + v(i1[0], i0[1], i0[2]) * f[0];
-    const double c10 = v(i0[0], i1[1], i0[2]) * (1 - f[0]) + v(i1[0], i1[1], i0[2]) * f[0];
-    const double c01 = v(i0[0], i0[1], i1[2]) * (1 - f[0]) + v(i1[0], i0[1], i1[2]) * f[0];
-    const double c11 = v(i0[0], i1[1], i1[2]) * (1 - f[0]) + v(i1[0], i1[1], i1[2]) * f[0];
-    return (c00 * (1 - f[1]) + c10 * f[1]) * (1 - f[2]) + (c01 * (1 - f[1]) + c11 * f[1]) * f[2];
-  }
+  size_t at(int i, int j, int k) const { return texelIndex(dims, i, j, k); }
+  double trilinear(const glm::dvec3& tc) const { return sampleLinear(dims, distance, tc); }
   bool maskInside(const glm::dvec3& tc) const {
-    int i[3];
-    for (int a = 0; a < 3; ++a) i[a] = std::clamp(int(std::floor(tc[a] * dims[a])), 0, dims[a] - 1);
-    return distance[at(i[0], i[1], i[2])] < 0.0f;  // ClipVolume::binary(): 1 inside
+    const glm::ivec3 i = nearestTexel(dims, tc);
+    return distance[at(i.x, i.y, i.z)] < 0.0f;  // ClipVolume::binary(): 1 inside
   }
   // < 0 inside, as clipFieldAt.
   double field(const glm::dvec3& tc) const {
