@@ -169,10 +169,10 @@ const std::vector<Factor>& factors() {
   return f;
 }
 
-std::string rowLabel(const std::vector<int>& row) {
+std::string rowLabel(const std::vector<int>& row, const std::vector<Factor>& table = factors()) {
   std::ostringstream o;
   for (size_t f = 0; f < row.size(); ++f)
-    o << (f ? " " : "") << factors()[f].name << "=" << factors()[f].levels[size_t(row[f])];
+    o << (f ? " " : "") << table[f].name << "=" << table[f].levels[size_t(row[f])];
   return o.str();
 }
 
@@ -462,33 +462,16 @@ enum SF {
   kSFade,  // the last two: covered pairwise
   kSExplode
 };
+// The ray caster's factors with the slice renderer's techniques (the other factors line up
+// one to one).
 const std::vector<Factor>& sliceFactors() {
-  static const std::vector<Factor> f = {
-      {"technique",
-       {"none", "single-boundary", "two-pass", "depth-shift", "inverse-z", "shadow-test", "multipass", "voxel-binary",
-        "voxel-distance"}},
-      {"object", {"sphere", "box", "segment"}},
-      {"objects", {"one", "union", "intersection"}},
-      {"mode", {"probe", "cut"}},
-      {"tagging", {"off", "shown", "clipped", "ghosted"}},
-      {"material", {"colour", "tf"}},
-      {"smooth", {"off", "on"}},
-      {"shading", {"off", "precomputed", "central"}},
-      {"clip_surface", {"none", "skin", "impregnation", "surface"}},
-      {"weight", {"step", "linear", "smooth"}},
-      {"projection", {"perspective", "orthographic"}},
-      {"gradient_opacity", {"off", "on"}},
-      {"fade", {"off", "on"}},
-      {"explode", {"off", "on"}},
-  };
+  static const std::vector<Factor> f = [] {
+    std::vector<Factor> t = factors();
+    t[kTechnique].levels = {"none",        "single-boundary", "two-pass",     "depth-shift",   "inverse-z",
+                            "shadow-test", "multipass",       "voxel-binary", "voxel-distance"};
+    return t;
+  }();
   return f;
-}
-
-std::string sliceRowLabel(const std::vector<int>& row) {
-  std::ostringstream o;
-  for (size_t f = 0; f < row.size(); ++f)
-    o << (f ? " " : "") << sliceFactors()[f].name << "=" << sliceFactors()[f].levels[size_t(row[f])];
-  return o.str();
 }
 
 // The ray caster's scene for the same feature values (the factors line up one to one), drawn
@@ -549,7 +532,7 @@ int checkSliceRows(const std::vector<std::vector<int>>& rows, const char* what,
   std::map<std::string, double> worst;
   int drawn = 0, refused = 0;
   for (const auto& row : rows) {
-    const std::string label = sliceRowLabel(row);
+    const std::string label = rowLabel(row, sliceFactors());
     SCOPED_TRACE(label);
     const Scene scene = sliceSceneFor(data, row, pixels);
     std::shared_ptr<ClipResources> res = std::make_shared<ClipResources>();
