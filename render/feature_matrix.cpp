@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "render/clip/clip_resources.h"
+#include "render/common/feature_key.h"
 
 namespace incise {
 
@@ -298,6 +299,16 @@ std::string featureMatrixMarkdown() {
         o << "| " << enumName(r.renderer) << " | " << r.summary << " | `" << r.fields << "` | " << r.reason << " |\n";
   }
   return o.str();
+}
+
+void refuseBeyondSliceCapacity(const Scene& scene) {
+  if (scene.smoothSegmentBoundaries && int(scene.segments.size()) > kMaxSmoothSegments)
+    throw std::invalid_argument("smooth_segment_boundaries: the slice renderer places the boundaries of at most " +
+                                std::to_string(kMaxSmoothSegments) + " styled segments, got " +
+                                std::to_string(scene.segments.size()));
+  if (int(scene.segments.size()) > kMaxSegmentStyles)
+    throw std::invalid_argument("segments: the slice renderer takes at most " + std::to_string(kMaxSegmentStyles) +
+                                " styled labels, got " + std::to_string(scene.segments.size()));
 }
 
 }  // namespace incise

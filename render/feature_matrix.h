@@ -62,6 +62,11 @@ struct FeatureRefusal {
 std::optional<FeatureRefusal> featureRefusal(const Scene& scene, FeatureRenderer renderer);
 // Throws std::invalid_argument(message) where featureRefusal gives one.
 void refuseUnsupported(const Scene& scene, FeatureRenderer renderer);
+
+// The slice renderer's capacity beyond the matrix's rows (styled segments, smooth boundaries):
+// throws std::invalid_argument naming the field. SliceRenderer::variantFor and its
+// same-representation reference both call it.
+void refuseBeyondSliceCapacity(const Scene& scene);
 // The warnings of the Warning rules that apply.
 std::vector<std::string> featureWarnings(const Scene& scene, FeatureRenderer renderer);
 

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "render/common/feature_key.h"
+#include "render/feature_matrix.h"
 #include "render/optical_model.h"
 #include "render/reference/gl_texture.h"
 #include "render/slice/slice_stack.h"
@@ -675,13 +676,7 @@ class SliceReference {
 ImageRGBA renderSliceSameRepresentation(const Scene& scene, const VolumeData& data, const ClipResources& res,
                                         RenderReport* report, int threads) {
   // What SliceRenderer::variantFor refuses besides the feature matrix, with its messages.
-  if (scene.smoothSegmentBoundaries && int(scene.segments.size()) > kMaxSmoothSegments)
-    throw std::invalid_argument("smooth_segment_boundaries: the slice renderer places the boundaries of at most " +
-                                std::to_string(kMaxSmoothSegments) + " styled segments, got " +
-                                std::to_string(scene.segments.size()));
-  if (int(scene.segments.size()) > kMaxSegmentStyles)
-    throw std::invalid_argument("segments: the slice renderer takes at most " + std::to_string(kMaxSegmentStyles) +
-                                " styled labels, got " + std::to_string(scene.segments.size()));
+  refuseBeyondSliceCapacity(scene);
   const auto start = std::chrono::steady_clock::now();
   const int n = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
   SliceReference ref(scene, data, res);

@@ -178,13 +178,7 @@ SliceVariant SliceRenderer::variantFor(const Scene& scene) {
   const ClipTechnique tech = scene.clip.enabled() ? scene.clip.technique : ClipTechnique::None;
   // The combinations the slice renderer does not draw: one table (render/feature_matrix.h).
   refuseUnsupported(scene, FeatureRenderer::Slice);
-  if (scene.smoothSegmentBoundaries && int(scene.segments.size()) > kMaxSmoothSegments)
-    throw std::invalid_argument("smooth_segment_boundaries: the slice renderer places the boundaries of at most " +
-                                std::to_string(kMaxSmoothSegments) + " styled segments, got " +
-                                std::to_string(scene.segments.size()));
-  if (int(scene.segments.size()) > kMaxSegmentStyles)
-    throw std::invalid_argument("segments: the slice renderer takes at most " + std::to_string(kMaxSegmentStyles) +
-                                " styled labels, got " + std::to_string(scene.segments.size()));
+  refuseBeyondSliceCapacity(scene);
   SliceVariant v;
   if (tech != ClipTechnique::None) {
     const char* snippet = sliceClipSnippet(tech);
