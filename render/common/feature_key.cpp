@@ -70,6 +70,24 @@ constexpr FeatureInfo kFeatures[] = {
        return clipTechnique(s) == ClipTechnique::Analytic && s.clip.objects.size() == 1 &&
               s.clip.objects.front().shape && s.clip.objects.front().shape->kind != ShapeKind::Torus;
      }},
+    // ... of which a ray keeps at most one visible interval: a half-space (probe or cut) or any
+    // convex probe (not drawn exploded or faded, which also integrate the other side). The
+    // ray caster marches it as the unclipped program does, [a, b] tightened to it
+    // (MAX_INTERVALS 1, no interval switching; docs/performance.md).
+    {Feature::ClipOneInterval, "clip-one-interval", "INCISE_CLIP_ONE_INTERVAL",
+     [](const Scene& s) {
+       if (clipTechnique(s) != ClipTechnique::Analytic || s.clip.objects.size() != 1) return false;
+       const auto& shape = s.clip.objects.front().shape;
+       if (!shape || shape->kind == ShapeKind::Torus || s.clip.fadeWidthMm > 0.0 || s.clip.exploded()) return false;
+       return shape->kind == ShapeKind::HalfSpace || s.clip.mode == ClipMode::Probe;
+     }},
+    // ... whose shape is a plane: the snippet compiles the plane's span only (llvmpipe runs
+    // every branch of an `if`, so the other kinds' code cost every pixel).
+    {Feature::ClipHalfSpace, "clip-half-space", "INCISE_CLIP_HALF_SPACE",
+     [](const Scene& s) {
+       return clipTechnique(s) == ClipTechnique::Analytic && s.clip.objects.size() == 1 &&
+              s.clip.objects.front().shape && s.clip.objects.front().shape->kind == ShapeKind::HalfSpace;
+     }},
 };
 }  // namespace
 
@@ -109,6 +127,7 @@ int maxIntervals(VariantKey key) {
   const bool manyIntervals = key.has(Feature::ClipDepth) || key.has(Feature::ClipVoxelBinary) ||
                              key.has(Feature::ClipVoxelDistance) || key.has(Feature::ClipTorus);
   if (manyIntervals) return kMaxDepthIntervals;
+  if (key.has(Feature::ClipOneInterval)) return 1;
   return key.has(Feature::ClipOneShape) ? 2 : kMaxClipIntervals;  // a convex shape leaves at most two
 }
 

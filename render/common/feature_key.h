@@ -31,6 +31,8 @@ enum class Feature : uint32_t {
   ClipFade = 1u << 15,          // clip.fade_width_mm: smoothstep of the clip distance instead of a hard clip
   ClipExplode = 1u << 16,       // clip.explode_offset_mm: the clipped-away part drawn displaced
   ClipOneShape = 1u << 17,      // ClipAnalytic with one convex shape: its one span, no span lists compiled
+  ClipOneInterval = 1u << 18,   // ClipOneShape leaving one visible interval (a half-space, a convex probe)
+  ClipHalfSpace = 1u << 19,     // ClipOneShape whose shape is a half-space: only the plane's code compiled
 };
 
 // Compile-time limits shared by the GLSL (#define block) and the C++ parameter blocks.

@@ -23,6 +23,13 @@ endif()
 gtest_discover_tests(incise_render_gl_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
 # ---- end of GL renderer tests ---------------------------------------------------------------
 
+# --- clipping pays only for what remains (issue 13, session 5): the one-interval, plane-only and planar
+# impregnation layer variants against the programs without them, pixel for pixel ---
+add_executable(incise_ray_clip_fast_tests gl_ray_clip_fast_test.cpp)
+target_link_libraries(incise_ray_clip_fast_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
+  incise_warnings)
+gtest_discover_tests(incise_ray_clip_fast_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
+
 # --- bricks beyond the 3D texture limit (issue 13): forced small limits against the unbricked image ---
 add_executable(incise_ray_bricks_tests gl_ray_bricks_test.cpp)
 target_link_libraries(incise_ray_bricks_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main

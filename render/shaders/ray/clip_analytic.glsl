@@ -66,12 +66,15 @@ vec3 shapeNormalLocal(int kind, ClipShapeGpu s, vec3 p) {
 }
 
 // The local interval [t0, t1] clipped to [lo, hi] as a world span with its end normals;
-// false when nothing is left.
-bool shapeSpan(int kind, ClipShapeGpu s, vec3 o, vec3 d, float t0, float t1, float lo, float hi, out ClipSpan sp) {
+// false when nothing is left. An end clipped to lo or hi is world's .x or .y exactly (the
+// world [a, b] that lo and hi were divided from: lo x scale may round off a by an ulp, which
+// left a sliver interval at the volume's face).
+bool shapeSpan(int kind, ClipShapeGpu s, vec3 o, vec3 d, float t0, float t1, float lo, float hi, vec2 world,
+               out ClipSpan sp) {
   const float c0 = max(t0, lo), c1 = min(t1, hi);
   if (!(c1 > c0)) return false;
   const mat3 toWorld = transpose(mat3(s.worldToLocal));  // R / scale: normalized below
-  sp.t = vec2(c0, c1) * s.params.z;
+  sp.t = vec2(t0 > lo ? c0 * s.params.z : world.x, t1 < hi ? c1 * s.params.z : world.y);
   sp.n0 = t0 > lo ? vec4(normalize(toWorld * shapeNormalLocal(kind, s, o + c0 * d)), 1.0) : vec4(0.0);
   sp.n1 = t1 < hi ? vec4(normalize(toWorld * shapeNormalLocal(kind, s, o + c1 * d)), 1.0) : vec4(0.0);
   return true;
@@ -81,7 +84,7 @@ bool shapeSpan(int kind, ClipShapeGpu s, vec3 o, vec3 d, float t0, float t1, flo
 void pushShapeSpan(int kind, ClipShapeGpu s, vec3 o, vec3 d, float t0, float t1, float lo, float hi,
                    inout ClipSpan out_[MAX_INTERVALS], inout int n) {
   ClipSpan sp;
-  if (!shapeSpan(kind, s, o, d, t0, t1, lo, hi, sp)) return;
+  if (!shapeSpan(kind, s, o, d, t0, t1, lo, hi, vec2(lo, hi) * s.params.z, sp)) return;
   if (n >= MAX_INTERVALS) {
     intervalsDropped();
     return;
@@ -126,14 +129,23 @@ void torusSpans(ClipShapeGpu s, vec3 o, vec3 d, float lo, float hi, inout ClipSp
 #endif
 
 // The inside span of convex shape k (sphere, box, cylinder, half-space) along o + t d within
-// [tMin, tMax] (world t); false where the ray misses it there.
+// [tMin, tMax] (world t); false where the ray misses it there. Each kind gives its local
+// interval [t0, t1] and shapeSpan is called once: llvmpipe runs every branch of an `if`
+// (masked; only loops exit early), so a call per kind cost four spans and eight normals per
+// pixel. INCISE_CLIP_HALF_SPACE (the variant's one shape is a plane) compiles the plane only.
 bool convexShapeSpan(int k, vec3 ow, vec3 dw, float tMin, float tMax, out ClipSpan sp) {
   const ClipShapeGpu s = clip.shapes[k];
   const float scale = s.params.z;
   const vec3 o = (s.worldToLocal * vec4(ow, 1.0)).xyz;
   const vec3 d = mat3(s.worldToLocal) * dw * scale;  // R^T dw: unit length
   const float lo = tMin / scale, hi = tMax / scale;
+#if defined(INCISE_CLIP_HALF_SPACE) && !defined(INCISE_NO_HALF_SPACE_ONLY)
+  const int kind = kShapeHalfSpace;
+#else
   const int kind = int(s.params.w + 0.5);
+#endif
+  float t0 = 0.0, t1 = 0.0;
+  bool hit = false;
   if (kind == kShapeSphere) {
     const float r = s.params.x;
     const float b = dot(o, d);
@@ -143,11 +155,13 @@ bool convexShapeSpan(int k, vec3 ow, vec3 dw, float tMin, float tMax, out ClipSp
       const float c = dot(o, o) - r * r;
       const float q = -b - sign(b) * sqrt(disc);
       const vec2 iv = q == 0.0 ? vec2(-sqrt(disc), sqrt(disc)) : vec2(min(q, c / q), max(q, c / q));
-      return shapeSpan(kind, s, o, d, iv.x, iv.y, lo, hi, sp);
+      t0 = iv.x;
+      t1 = iv.y;
+      hit = true;
     }
   } else if (kind == kShapeBox) {
     const vec3 h = s.halfExtents.xyz;
-    float t0 = -3.0e38, t1 = 3.0e38;
+    float b0 = -3.0e38, b1 = 3.0e38;
     bool miss = false;
     for (int a = 0; a < 3; ++a) {
       if (d[a] == 0.0) {
@@ -155,10 +169,12 @@ bool convexShapeSpan(int k, vec3 ow, vec3 dw, float tMin, float tMax, out ClipSp
         continue;
       }
       const float ta = (-h[a] - o[a]) / d[a], tb = (h[a] - o[a]) / d[a];
-      t0 = max(t0, min(ta, tb));
-      t1 = min(t1, max(ta, tb));
+      b0 = max(b0, min(ta, tb));
+      b1 = min(b1, max(ta, tb));
     }
-    if (!miss && t1 > t0) return shapeSpan(kind, s, o, d, t0, t1, lo, hi, sp);
+    t0 = b0;
+    t1 = b1;
+    hit = !miss && b1 > b0;
   } else if (kind == kShapeCylinder) {
     const float r = s.params.x, hh = s.params.y;
     vec2 c = vec2(-3.0e38, 3.0e38);
@@ -180,17 +196,22 @@ bool convexShapeSpan(int k, vec3 ow, vec3 dw, float tMin, float tMax, out ClipSp
       const float za = (-hh - o.z) / d.z, zb = (hh - o.z) / d.z;
       z = vec2(min(za, zb), max(za, zb));
     }
-    if (!miss) return shapeSpan(kind, s, o, d, max(c.x, z.x), min(c.y, z.y), lo, hi, sp);
+    t0 = max(c.x, z.x);
+    t1 = min(c.y, z.y);
+    hit = !miss;
   } else if (kind == kShapeHalfSpace) {  // inside: local z < 0
     if (d.z == 0.0) {
-      if (o.z < 0.0) return shapeSpan(kind, s, o, d, lo - 1.0, hi + 1.0, lo, hi, sp);
+      t0 = lo - 1.0;
+      t1 = hi + 1.0;
+      hit = o.z < 0.0;
     } else {
       const float t = -o.z / d.z;
-      if (d.z > 0.0) return shapeSpan(kind, s, o, d, lo - 1.0, t, lo, hi, sp);
-      return shapeSpan(kind, s, o, d, t, hi + 1.0, lo, hi, sp);
+      t0 = d.z > 0.0 ? lo - 1.0 : t;
+      t1 = d.z > 0.0 ? t : hi + 1.0;
+      hit = true;
     }
   }
-  return false;
+  return hit && shapeSpan(kind, s, o, d, t0, t1, lo, hi, vec2(tMin, tMax), sp);
 }
 
 // The inside spans of shape k along o + t d within [tMin, tMax] (world t).
@@ -231,6 +252,18 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
       n0[0] = vec4(0.0);
       return 1;
     }
+#if MAX_INTERVALS == 1
+    // clip-one-interval, a half-space cut: the inside span reaches a or b (exactly, shapeSpan),
+    // so what is left is the one side of the plane, as below with no second interval.
+    if (sp.t.x > a) {
+      iv[0] = vec2(a, min(sp.t.x, b));
+      n0[0] = vec4(0.0);
+      return 1;
+    }
+    iv[0] = vec2(sp.t.y, b);
+    n0[0] = sp.n1;
+    return sp.t.y < b ? 1 : 0;
+#else
     int m = 0;
     if (sp.t.x > a) {
       iv[0] = vec2(a, min(sp.t.x, b));
@@ -249,6 +282,7 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
       ++m;
     }
     return m;
+#endif
   }
 #else
   ClipSpan inside[MAX_INTERVALS];

@@ -77,6 +77,12 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
 }
 
 #ifdef INCISE_CLIP_IMPREGNATION
+// The layer is planar per interval (its entry's face normal): the impregnation snippet lights
+// it once per interval, in the nest of raycast.frag (common/clip_surface_impregnation.glsl;
+// not in the bricks' march, which does not call clipLayerBegin).
+#if !defined(INCISE_BRICKS) && !defined(INCISE_NO_PLANAR_LAYER)
+#define INCISE_CLIP_PLANAR_LAYER 1
+#endif
 // Clip meshes have no distance field here: the impregnation layer's distance is measured
 // from the peeled boundary the ray entered the visible interval through (main sets
 // gClipEntry per interval), along the ray and projected on that boundary's normal,

@@ -21,6 +21,13 @@ uniform vec3 uBrickTexel;  // one voxel of the brick being drawn (ray/bricks.gls
 #ifndef MAX_INTERVALS
 #error "MAX_INTERVALS comes from the variant's #define block (render/common/feature_key.cpp)"
 #endif
+// clip-one-interval (a half-space, a convex probe): the one visible interval is marched by the
+// nest below as the unclipped program marches [a, b]. INCISE_NO_ONE_INTERVAL (bench_table1
+// --ab-defines) draws it as the one-shape program did, two intervals and the flat loop.
+#if defined(INCISE_CLIP_ONE_INTERVAL) && defined(INCISE_NO_ONE_INTERVAL)
+#undef MAX_INTERVALS
+#define MAX_INTERVALS 2
+#endif
 
 // Benchmark diagnostics (RayRenderer::setDiagnosticDefines; bench_table1 --count-steps): with
 // INCISE_COUNT_STEPS the pixel's colour is its ray's counts instead: samples classified, loop
@@ -171,11 +178,14 @@ void main() {
       vec4 n0[MAX_INTERVALS];
       const int count = visibleIntervals(o, d, a, b, iv, n0);
       if (gIntervalsDropped) atomicCounterIncrement(uIntervalOverflow);
-#if defined(INCISE_FAST_PATHS) && defined(INCISE_CLIP)
+#if defined(INCISE_FAST_PATHS) && defined(INCISE_CLIP) && MAX_INTERVALS > 1 && !defined(INCISE_CLIP_PLANAR_LAYER)
       // One loop over the steps of every clip interval, the next interval taken when one
       // ends: the same steps at the same t as the nest below (#else), which llvmpipe ran
       // 1.1-1.3x slower in clip variants (docs/performance.md). Without clipping the one
-      // interval's loop is the nest's inner loop already.
+      // interval's loop is the nest's inner loop already, and so it is with one clip interval
+      // (clip-one-interval). The impregnation layer of ray-depth is lit once per interval
+      // (INCISE_CLIP_PLANAR_LAYER), which the nest's outer loop does; in the flat loop, where
+      // llvmpipe runs the interval switch on every step, it would cost every step.
       int i = -1, s = 0, n = 0;
       float ta = 0.0, tb = 0.0;
       vec4 startNormal = vec4(0.0);
@@ -237,6 +247,9 @@ void main() {
         const bool onSurface = startNormal.w > 0.5;
         gClipEntry = vec4(o + ta * d, startNormal.w);
         gClipEntryNormal = startNormal.xyz;
+#ifdef INCISE_CLIP_PLANAR_LAYER
+        clipLayerBegin(-d);  // the impregnation layer's lighting, once per interval
+#endif
         if (onSurface) {  // the surface model's lit 2D layer, before the volume steps
           const vec4 srf = surfaceLayer(oTex, dTex, d, ta, tb, startNormal.xyz);
           colour += T * srf.rgb;
