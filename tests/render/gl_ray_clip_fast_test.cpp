@@ -1,6 +1,6 @@
 // Clipping pays only for what remains (issue 13, session 5): the ray caster's variants for one
 // clip interval (clip-one-interval: a half-space, a convex probe), for a plane alone
-// (clip-half-space), and the ray-depth impregnation layer lit once per interval
+// (clip-half-space), one convex shape marched by the nest, and the ray-depth impregnation layer lit once per interval
 // (INCISE_CLIP_PLANAR_LAYER) change nothing but time: every pixel as the programs without
 // them draw it (their INCISE_NO_* switches, RayRenderer::setDiagnosticDefines), and as the
 // renderer without its fast paths. No timings are asserted (bench_table1 --ab-defines has them).
@@ -77,7 +77,9 @@ TEST(GlRayClipFast, OneIntervalVariantsFollowTheScene) {
   const glm::dvec3 c = data.grid.centre();
   const ClipShape plane = ClipShape::halfSpace(c, glm::dvec3(0.0, 0.0, 1.0));
   const ClipShape ball = ClipShape::sphere(c, 10.0);
-  auto key = [&](const ClipShape& shape, ClipMode mode) { return RayRenderer::variantFor(analyticScene(data, shape, mode)); };
+  auto key = [&](const ClipShape& shape, ClipMode mode) {
+    return RayRenderer::variantFor(analyticScene(data, shape, mode));
+  };
   // A plane leaves one interval cut or probed, and compiles only its own code.
   for (ClipMode mode : {ClipMode::Cut, ClipMode::Probe}) {
     EXPECT_TRUE(key(plane, mode).has(Feature::ClipOneInterval));
@@ -113,7 +115,8 @@ TEST(GlRayClipFast, OneIntervalAndPlaneOnlyLeaveEveryPixelAsItWas) {
   const VolumeData data = test::phantomData("segmentation", 64);
   const glm::dvec3 c = data.grid.centre();
   const glm::dvec3 n = glm::normalize(glm::dvec3(1.0, 0.3, 0.2));
-  const std::string off = "#define INCISE_NO_ONE_INTERVAL 1\n#define INCISE_NO_HALF_SPACE_ONLY 1\n";
+  const std::string off =
+      "#define INCISE_NO_ONE_INTERVAL 1\n#define INCISE_NO_HALF_SPACE_ONLY 1\n#define INCISE_NO_ONE_SHAPE_NEST 1\n";
   {
     const Scene s = analyticScene(data, ClipShape::halfSpace(c, n), ClipMode::Cut);
     expectSamePixels("half-space cut", s, data, off);
@@ -175,9 +178,8 @@ TEST(GlRayClipFast, PlanarImpregnationLayerLeavesEveryPixelAsItWas) {
       s.clip.technique = ClipTechnique::RayDepth;
       s.clip.mode = mode;
       ClipObject o;
-      o.shape = mode == ClipMode::Cut
-                    ? ClipShape::sphere(data.grid.centre() + glm::dvec3(0.3, -0.3, 0.3) * r, 0.7 * r)
-                    : ClipShape::box(data.grid.centre(), glm::dvec3(0.6, 0.45, 0.7) * r);
+      o.shape = mode == ClipMode::Cut ? ClipShape::sphere(data.grid.centre() + glm::dvec3(0.3, -0.3, 0.3) * r, 0.7 * r)
+                                      : ClipShape::box(data.grid.centre(), glm::dvec3(0.6, 0.45, 0.7) * r);
       s.clip.objects = {o};
       lit(s, ClipSurfaceModel::Impregnation);
       s.shading.weight = wf;

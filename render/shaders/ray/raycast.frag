@@ -23,7 +23,8 @@ uniform vec3 uBrickTexel;  // one voxel of the brick being drawn (ray/bricks.gls
 #endif
 // clip-one-interval (a half-space, a convex probe): the one visible interval is marched by the
 // nest below as the unclipped program marches [a, b]. INCISE_NO_ONE_INTERVAL (bench_table1
-// --ab-defines) draws it as the one-shape program did, two intervals and the flat loop.
+// --ab-defines) keeps two intervals as the one-shape program does; with INCISE_NO_ONE_SHAPE_NEST
+// too, in the flat loop, the session-4 program.
 #if defined(INCISE_CLIP_ONE_INTERVAL) && defined(INCISE_NO_ONE_INTERVAL)
 #undef MAX_INTERVALS
 #define MAX_INTERVALS 2
@@ -178,14 +179,16 @@ void main() {
       vec4 n0[MAX_INTERVALS];
       const int count = visibleIntervals(o, d, a, b, iv, n0);
       if (gIntervalsDropped) atomicCounterIncrement(uIntervalOverflow);
-#if defined(INCISE_FAST_PATHS) && defined(INCISE_CLIP) && MAX_INTERVALS > 1 && !defined(INCISE_CLIP_PLANAR_LAYER)
+#if defined(INCISE_FAST_PATHS) && defined(INCISE_CLIP) && MAX_INTERVALS > 1 && !defined(INCISE_CLIP_PLANAR_LAYER) && \
+    !(defined(INCISE_CLIP_ONE_SHAPE) && !defined(INCISE_NO_ONE_SHAPE_NEST))
       // One loop over the steps of every clip interval, the next interval taken when one
       // ends: the same steps at the same t as the nest below (#else), which llvmpipe ran
-      // 1.1-1.3x slower in clip variants (docs/performance.md). Without clipping the one
-      // interval's loop is the nest's inner loop already, and so it is with one clip interval
-      // (clip-one-interval). The impregnation layer of ray-depth is lit once per interval
-      // (INCISE_CLIP_PLANAR_LAYER), which the nest's outer loop does; in the flat loop, where
-      // llvmpipe runs the interval switch on every step, it would cost every step.
+      // 1.1-1.3x slower in clip variants with many intervals (docs/performance.md). llvmpipe
+      // runs every branch of an `if` (masked), so here the interval switch costs every step:
+      // the nest marches one convex shape's one or two intervals faster (clip-one-shape;
+      // INCISE_NO_ONE_SHAPE_NEST gives them this loop again), and the impregnation layer of
+      // ray-depth, lit once per interval (INCISE_CLIP_PLANAR_LAYER), is lit in the nest's outer
+      // loop. Without clipping the one interval's loop is the nest's inner loop already.
       int i = -1, s = 0, n = 0;
       float ta = 0.0, tb = 0.0;
       vec4 startNormal = vec4(0.0);
