@@ -17,6 +17,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bench/bench_common.h"
@@ -102,9 +103,9 @@ void imageSeries(const Options& o, std::ostream& out) {
 
 void volumeSeries(const Options& o, std::ostream& out, gl::GlContext& ctx) {
   out << "\n### Volume size (synthetic int16 CT, 1 mm, ray caster, 256^2, step 1 mm)\n\n"
-      << "| volume | voxels | load+convert ms | plain ms | shaded ms | GPU 3D textures plain / shaded | B/voxel shaded "
-         "|\n"
-      << "|---|---:|---:|---:|---:|---:|---:|\n";
+      << "| volume | voxels | generate ms | convert ms | plain ms | shaded ms | GPU 3D textures plain / shaded | "
+         "B/voxel shaded |\n"
+      << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
   std::vector<glm::ivec3> dims = {{128, 128, 128}, {256, 256, 256}, {384, 384, 384}, {512, 512, 512}, {512, 512, 1000}};
   if (o.quick) dims = {{128, 128, 128}, {256, 256, 256}};
   std::vector<double> n, plain;
@@ -129,10 +130,10 @@ void volumeSeries(const Options& o, std::ostream& out, gl::GlContext& ctx) {
       mb = textureMemory(ctx);
     }
     auto cell = [](const Timed& t) { return t.error.empty() ? fmt(t.ms) : "failed: " + t.error; };
-    out << "| " << dm.x << "x" << dm.y << "x" << dm.z << " | " << voxels << " | " << fmt(d.loadMs, 0) << " | "
-        << cell(a) << " | " << (lit ? cell(b) : "not run (--big)") << " | " << fmt(ma.bytes3d / 1048576.0, 0) << " / "
-        << (lit && b.error.empty() ? fmt(mb.bytes3d / 1048576.0, 0) : "-") << " MiB | "
-        << (lit && b.error.empty() ? fmt(double(mb.bytes3d) / double(voxels), 1) : "-") << " |\n";
+    out << "| " << dm.x << "x" << dm.y << "x" << dm.z << " | " << voxels << " | " << fmt(d.loadMs - d.convertMs, 0)
+        << " | " << fmt(d.convertMs, 0) << " | " << cell(a) << " | " << (lit ? cell(b) : "not run (--big)") << " | "
+        << fmt(ma.bytes3d / 1048576.0, 0) << " / " << (lit && b.error.empty() ? fmt(mb.bytes3d / 1048576.0, 0) : "-")
+        << " MiB | " << (lit && b.error.empty() ? fmt(double(mb.bytes3d) / double(voxels), 1) : "-") << " |\n";
     if (a.error.empty()) {
       n.push_back(std::cbrt(double(voxels)));
       plain.push_back(a.ms);
@@ -274,28 +275,66 @@ void segmentSeries(const Options& o, std::ostream& out) {
   }
 }
 
+// The gradients alone: VolumeData::voxelGradient at every voxel on both cores, no GL (what
+// VolumeTextures::updateGradients and the packed gradients compute before they upload).
+double gradientComputeMs(const VolumeData& data) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const glm::ivec3 n = data.grid.dims;
+  double sums[2] = {0.0, 0.0};
+  auto work = [&](int part) {
+    double s = 0.0;
+    for (int k = part; k < n.z; k += 2)
+      for (int j = 0; j < n.y; ++j)
+        for (int i = 0; i < n.x; ++i) s += data.voxelGradient(i, j, k).x;
+    sums[part] = s;
+  };
+  std::thread other(work, 1);
+  work(0);
+  other.join();
+  const double ms = msSince(t0);
+  if (!std::isfinite(sums[0] + sums[1])) throw std::logic_error("non-finite gradient");
+  return ms;
+}
+
 void oneTimeCosts(const Options& o, std::ostream& out) {
-  out << "\n### One-time costs\n\n| data | voxels | load ms | volume upload ms | gradients (compute + upload) ms | "
-         "distance volume ms | mesh ms |\n"
-      << "|---|---:|---:|---:|---:|---:|---:|\n";
+  out << "\n### One-time costs\n\n| data | voxels | load ms | of which convert | volume upload ms | gradient compute "
+         "ms "
+         "| gradients (compute + upload) ms | distance volume ms | mesh ms | first frame plain (setup) ms | first "
+         "frame lit (setup) ms |\n"
+      << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   std::vector<std::string> names = o.quick ? std::vector<std::string>{"engine"} : datasetNames();
   for (const auto& name : names) {
     const Dataset d = loadDataset(name, INCISE_SHARED_DATA);
-    VolumeTextures tex;
+    double upload = 0.0, grad = 0.0;
+    {
+      VolumeTextures tex;
+      auto t0 = std::chrono::steady_clock::now();
+      tex.update(d.data, d.tf, true);
+      upload = msSince(t0);
+      t0 = std::chrono::steady_clock::now();
+      tex.updateGradients(d.data);
+      grad = msSince(t0);
+    }
+    const double compute = gradientComputeMs(d.data);
     auto t0 = std::chrono::steady_clock::now();
-    tex.update(d.data, d.tf, true);
-    const double upload = msSince(t0);
-    t0 = std::chrono::steady_clock::now();
-    tex.updateGradients(d.data);
-    const double grad = msSince(t0);
-    t0 = std::chrono::steady_clock::now();
     const ClipResources v = resolveClipResources(sceneFor(d, rowOf("ray.voxel-distance.concave-cut.off"), 256), d.data);
     const double dist = msSince(t0);
     t0 = std::chrono::steady_clock::now();
     const ClipResources m = resolveClipResources(sceneFor(d, rowOf("ray.ray-depth.concave-cut.off"), 256), d.data);
     const double mesh = msSince(t0);
-    out << "| " << name << " | " << d.data.grid.voxelCount() << " | " << fmt(d.loadMs, 0) << " | " << fmt(upload, 0)
-        << " | " << fmt(grad, 0) << " | " << fmt(dist, 0) << " | " << fmt(mesh, 0) << " |\n";
+    // What a user waits for: the first frame of a new renderer (uploads, the packed
+    // gradients of the lit one, the program's compile and the draw), 512^2.
+    auto first = [&](const char* row) {
+      RayRenderer ray;
+      const auto s0 = std::chrono::steady_clock::now();
+      RenderReport rep;
+      ray.render(sceneFor(d, rowOf(row), 512), d.data, ClipResources{}, &rep);
+      return fmt(msSince(s0), 0) + " (" + fmt(rep.setupMs, 0) + ")";
+    };
+    const std::string plainFirst = first("ray.none.off"), litFirst = first("ray.none.volume");
+    out << "| " << name << " | " << d.data.grid.voxelCount() << " | " << fmt(d.loadMs, 0) << " | "
+        << fmt(d.convertMs, 0) << " | " << fmt(upload, 0) << " | " << fmt(compute, 0) << " | " << fmt(grad, 0) << " | "
+        << fmt(dist, 0) << " | " << fmt(mesh, 0) << " | " << plainFirst << " | " << litFirst << " |\n";
   }
   // Shader compile per variant: the first frame of a new variant on a renderer whose textures
   // are already resident, less a steady frame.

@@ -35,8 +35,11 @@ Dataset loadDataset(const std::string& name, const std::string& dataRoot) {
   Volume v = loadVolume(d.path, opt);
   std::optional<LabelMap> labels;
   if (!d.labelsPath.empty()) labels = loadLabelMap(d.labelsPath, opt);
+  const auto convert = std::chrono::steady_clock::now();
   d.data = VolumeData::fromVolume(v, std::move(labels));
-  d.loadMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const auto end = std::chrono::steady_clock::now();
+  d.loadMs = std::chrono::duration<double, std::milli>(end - start).count();
+  d.convertMs = std::chrono::duration<double, std::milli>(end - convert).count();
   d.tf = defaultTransferFunction(d.data.values, d.data.range.min, d.data.range.max, name == "ct");
   d.camera = Camera::framing(d.data.grid.centre(), d.data.grid.diagonal(), 30.0, 20.0);
   const glm::dvec3 sp = d.data.grid.spacing;
@@ -200,18 +203,30 @@ SyntheticCt syntheticCt(glm::ivec3 dims, glm::dvec3 spacing) {
   lm.grid = g;
   lm.labels.assign(g.voxelCount(), 0);
   const glm::dvec3 half = 0.5 * glm::dvec3(dims) * spacing;
+  // The grid is axis-aligned: world x depends on i alone (and so on), so the sines and the
+  // nodule centres are tabulated once (the same values as per voxel, faster to generate).
+  std::vector<double> wx(size_t(dims.x)), wy(size_t(dims.y)), wz(size_t(dims.z)), sinX(wx.size()), sinY(wy.size()),
+      sinZ(wz.size());
+  for (int i = 0; i < dims.x; ++i)
+    sinX[size_t(i)] = std::sin(0.35 * (wx[size_t(i)] = g.toWorld(glm::dvec3(i, 0, 0)).x));
+  for (int j = 0; j < dims.y; ++j)
+    sinY[size_t(j)] = std::sin(0.29 * (wy[size_t(j)] = g.toWorld(glm::dvec3(0, j, 0)).y));
+  for (int k = 0; k < dims.z; ++k)
+    sinZ[size_t(k)] = std::sin(0.23 * (wz[size_t(k)] = g.toWorld(glm::dvec3(0, 0, k)).z));
+  glm::dvec3 nodule[8];
+  for (int n = 0; n < 8; ++n) nodule[n] = glm::dvec3(0.3 * std::cos(n * 0.8), 0.1 * std::sin(n * 1.3), -0.8 + 0.2 * n);
   auto work = [&](int k0, int k1) {
     for (int k = k0; k < k1; ++k)
       for (int j = 0; j < dims.y; ++j)
         for (int i = 0; i < dims.x; ++i) {
-          const glm::dvec3 p = g.toWorld(glm::dvec3(i, j, k));
+          const glm::dvec3 p(wx[size_t(i)], wy[size_t(j)], wz[size_t(k)]);
           const glm::dvec3 q = p / half;  // [-1, 1]
           const size_t li = g.linearIndex(i, j, k);
           double v = -1000.0;
           int label = 0;
           const double body = (q.x * q.x) / 0.81 + (q.y * q.y) / 0.49;
           if (body < 1.0) {
-            v = 40.0 + 30.0 * std::sin(0.35 * p.x) * std::sin(0.29 * p.y) * std::sin(0.23 * p.z);
+            v = 40.0 + 30.0 * sinX[size_t(i)] * sinY[size_t(j)] * sinZ[size_t(k)];
             const double lx = std::abs(q.x) - 0.4, ly = q.y + 0.05;
             if (q.z > 0.0 && (lx * lx) / 0.06 + (ly * ly) / 0.12 < 1.0) {
               v = -800.0;
@@ -228,8 +243,7 @@ SyntheticCt syntheticCt(glm::ivec3 dims, glm::dvec3 spacing) {
               label = 3;
             }
             for (int n = 0; n < 8; ++n) {  // nodules along the body
-              const glm::dvec3 c(0.3 * std::cos(n * 0.8), 0.1 * std::sin(n * 1.3), -0.8 + 0.2 * n);
-              if (glm::length((q - c) * glm::dvec3(1.0, 1.0, 2.0)) < 0.06) {
+              if (glm::length((q - nodule[n]) * glm::dvec3(1.0, 1.0, 2.0)) < 0.06) {
                 v = 120.0;
                 label = 4 + n;
               }
@@ -252,8 +266,11 @@ Dataset syntheticDataset(glm::ivec3 dims, glm::dvec3 spacing) {
   d.name = "synthetic-ct-" + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" + std::to_string(dims.z);
   const auto start = std::chrono::steady_clock::now();
   SyntheticCt ct = syntheticCt(dims, spacing);
+  const auto convert = std::chrono::steady_clock::now();
   d.data = VolumeData::fromVolume(ct.volume, std::move(ct.labels));
-  d.loadMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const auto end = std::chrono::steady_clock::now();
+  d.loadMs = std::chrono::duration<double, std::milli>(end - start).count();
+  d.convertMs = std::chrono::duration<double, std::milli>(end - convert).count();
   d.tf = TransferFunction::preset("ct-soft-tissue");
   d.camera = Camera::framing(d.data.grid.centre(), d.data.grid.diagonal(), 30.0, 20.0);
   d.stepMm = std::min({spacing.x, spacing.y, spacing.z});

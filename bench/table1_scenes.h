@@ -24,6 +24,7 @@ struct Dataset {
   double stepMm = 1.0;
   std::vector<int> segment;  // the segment clip (labels), empty without a label map
   double loadMs = 0.0;       // file read + conversion to physical floats
+  double convertMs = 0.0;    // of which the conversion (VolumeData::fromVolume)
 };
 
 // `dataRoot`: the folder holding opensciviz-engine-bonsai/ and totalsegmentator-ct-mr-examples/.

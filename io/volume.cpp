@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "io/error.h"
+#include "io/large_buffer.h"
 
 namespace incise {
 
@@ -74,7 +75,7 @@ ValueRange Volume::range() const {
 }
 
 std::vector<float> Volume::physicalFloats() const {
-  std::vector<float> out(grid_.voxelCount());
+  std::vector<float> out = largeVector<float>(grid_.voxelCount());
   std::visit(
       [&](const auto& v) {
         for (size_t i = 0; i < v.size(); ++i) out[i] = float(double(v[i]) * slope_ + intercept_);

@@ -1,6 +1,7 @@
 #pragma once
 // The data a render reads, loaded once from a Scene's VolumeSource: the volume as
 // physical floats (what both renderers sample), its grid and an optional label map.
+#include <cstddef>
 #include <optional>
 #include <vector>
 
@@ -34,6 +35,19 @@ struct VolumeData {
   double sampleArray(const std::vector<float>& a, const glm::dvec3& index) const;
   // Central-difference gradient in world units (value per mm) at an index position.
   glm::dvec3 gradient(const glm::dvec3& index) const;
+  // gradient() at the voxel centre (i, j, k), the same value without its six trilinear
+  // samples: at an integer index a clamped trilinear sample is the voxel itself (finite
+  // values, Volume::checkFinite), so the differences are of the axis neighbours, clamped
+  // at the faces. What the precomputed gradient textures hold, per voxel in a few ns.
+  glm::dvec3 voxelGradient(int i, int j, int k) const {
+    const glm::ivec3 n = grid.dims;
+    const float* c = values.data() + grid.linearIndex(i, j, k);
+    const ptrdiff_t sy = n.x, sz = ptrdiff_t(n.x) * n.y;
+    const glm::dvec3 gi(0.5 * (double(c[i + 1 < n.x ? 1 : 0]) - double(c[i > 0 ? -1 : 0])),
+                        0.5 * (double(c[j + 1 < n.y ? sy : 0]) - double(c[j > 0 ? -sy : 0])),
+                        0.5 * (double(c[k + 1 < n.z ? sz : 0]) - double(c[k > 0 ? -sz : 0])));
+    return grid.direction * (gi / grid.spacing);
+  }
 };
 
 }  // namespace incise

@@ -252,7 +252,7 @@ void VolumeTextures::updateGradients(const VolumeData& data) {
     gradients_.push_back(uploadBox<float>(br.origin, br.size, format, GL_RGBA, GL_FLOAT, 4, GL_LINEAR,
                                           what + brickSuffix(layout_, b) + ")", true,
                                           [&](int i, int j, int k, float* px) {
-                                            const glm::dvec3 gw = data.gradient(glm::dvec3(i, j, k));
+                                            const glm::dvec3 gw = data.voxelGradient(i, j, k);
                                             px[0] = float(gw.x);
                                             px[1] = float(gw.y);
                                             px[2] = float(gw.z);

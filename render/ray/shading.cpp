@@ -68,7 +68,7 @@ void PackedGradients::update(const VolumeData& data, const VolumeTextures& textu
       double m = 0.0;
       for (int j = 0; j < d.y; ++j)
         for (int i = 0; i < d.x; ++i) {
-          const glm::dvec3 g = data.gradient(glm::dvec3(i, j, k));
+          const glm::dvec3 g = data.voxelGradient(i, j, k);
           m = std::max({m, std::abs(g.x), std::abs(g.y), std::abs(g.z)});
         }
       part[size_t(k)] = m;
@@ -109,7 +109,7 @@ void PackedGradients::update(const VolumeData& data, const VolumeTextures& textu
       for (int j = 0; j < d.y; ++j)
         for (int i = 0; i < d.x; ++i, o += 4) {
           const float v = data.values[data.grid.linearIndex(i, j, k)];
-          const glm::dvec3 gw = data.gradient(glm::dvec3(i, j, k));
+          const glm::dvec3 gw = data.voxelGradient(i, j, k);
           if (isFloat) {
             bufF[o] = v;
             bufF[o + 1] = float(gw.x);

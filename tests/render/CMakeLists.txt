@@ -1,6 +1,6 @@
 # --- CPU reference and render core (lead) ---
 add_executable(incise_render_core_tests reference_test.cpp mesh_intervals_test.cpp optical_model_test.cpp
-  hard_cases_reference_test.cpp)
+  hard_cases_reference_test.cpp gradient_precompute_test.cpp)
 target_link_libraries(incise_render_core_tests PRIVATE incise_render_core incise_test_support GTest::gtest_main incise_warnings)
 gtest_discover_tests(incise_render_core_tests TEST_PREFIX "render." DISCOVERY_TIMEOUT 60)
 
@@ -55,3 +55,9 @@ target_compile_definitions(incise_feature_matrix_tests PRIVATE INCISE_SOURCE_DIR
   INCISE_EXE="$<TARGET_FILE:incise>")
 add_dependencies(incise_feature_matrix_tests incise)
 gtest_discover_tests(incise_feature_matrix_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "gl;matrix" TIMEOUT 900)
+
+# --- the precomputed gradient texture read back against VolumeData::gradient (issue 13, one-time costs) ---
+add_executable(incise_gradient_texture_tests gl_gradient_texture_test.cpp)
+target_link_libraries(incise_gradient_texture_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
+  incise_warnings)
+gtest_discover_tests(incise_gradient_texture_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
