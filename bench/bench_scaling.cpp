@@ -13,10 +13,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <thread>
 #include <vector>
 
@@ -103,12 +105,12 @@ void imageSeries(const Options& o, std::ostream& out) {
 
 void volumeSeries(const Options& o, std::ostream& out, gl::GlContext& ctx) {
   out << "\n### Volume size (synthetic int16 CT, 1 mm, ray caster, 256^2, step 1 mm)\n\n"
-      << "| volume | voxels | generate ms | convert ms | plain ms | shaded ms | GPU 3D textures plain / shaded | "
-         "B/voxel shaded |\n"
-      << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
+      << "| volume | voxels | generate ms | convert ms | first frame plain / shaded ms | plain ms | shaded ms | GPU 3D "
+         "textures plain / shaded | B/voxel shaded |\n"
+      << "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   std::vector<glm::ivec3> dims = {{128, 128, 128}, {256, 256, 256}, {384, 384, 384}, {512, 512, 512}, {512, 512, 1000}};
   if (o.quick) dims = {{128, 128, 128}, {256, 256, 256}};
-  std::vector<double> n, plain;
+  std::vector<double> n, plain, nLit, shaded, vox, gen, conv;
   for (glm::ivec3 dm : dims) {
     Timed a, b;
     TextureMemory ma, mb;
@@ -131,18 +133,34 @@ void volumeSeries(const Options& o, std::ostream& out, gl::GlContext& ctx) {
     }
     auto cell = [](const Timed& t) { return t.error.empty() ? fmt(t.ms) : "failed: " + t.error; };
     out << "| " << dm.x << "x" << dm.y << "x" << dm.z << " | " << voxels << " | " << fmt(d.loadMs - d.convertMs, 0)
-        << " | " << fmt(d.convertMs, 0) << " | " << cell(a) << " | " << (lit ? cell(b) : "not run (--big)") << " | "
-        << fmt(ma.bytes3d / 1048576.0, 0) << " / " << (lit && b.error.empty() ? fmt(mb.bytes3d / 1048576.0, 0) : "-")
-        << " MiB | " << (lit && b.error.empty() ? fmt(double(mb.bytes3d) / double(voxels), 1) : "-") << " |\n";
+        << " | " << fmt(d.convertMs, 0) << " | " << (a.error.empty() ? fmt(a.firstMs, 0) : "-") << " / "
+        << (lit && b.error.empty() ? fmt(b.firstMs, 0) : "-") << " | " << cell(a) << " | "
+        << (lit ? cell(b) : "not run (--big)") << " | " << fmt(ma.bytes3d / 1048576.0, 0) << " / "
+        << (lit && b.error.empty() ? fmt(mb.bytes3d / 1048576.0, 0) : "-") << " MiB | "
+        << (lit && b.error.empty() ? fmt(double(mb.bytes3d) / double(voxels), 1) : "-") << " |\n";
     if (a.error.empty()) {
       n.push_back(std::cbrt(double(voxels)));
       plain.push_back(a.ms);
     }
+    if (lit && b.error.empty()) {
+      nLit.push_back(std::cbrt(double(voxels)));
+      shaded.push_back(b.ms);
+    }
+    vox.push_back(double(voxels));
+    gen.push_back(d.loadMs - d.convertMs);
+    conv.push_back(d.convertMs);
   }
   if (n.size() >= 2)
     out << "\nExponent in edge length N (voxels^(1/3)): plain "
-        << fmt(slope(n.front(), plain.front(), n.back(), plain.back()), 2)
-        << " (1.0: linear in the samples per ray; memory grows as N^3).\n";
+        << fmt(slope(n.front(), plain.front(), n.back(), plain.back()), 2) << " (" << int(n.front() + 0.5) << " to "
+        << int(n.back() + 0.5) << ")";
+  if (nLit.size() >= 2)
+    out << ", shaded " << fmt(slope(nLit.front(), shaded.front(), nLit.back(), shaded.back()), 2) << " ("
+        << int(nLit.front() + 0.5) << " to " << int(nLit.back() + 0.5) << ")";
+  if (n.size() >= 2) out << " (1.0: linear in the samples per ray; memory grows as N^3).\n";
+  if (vox.size() >= 2)
+    out << "Exponent in voxels: generate " << fmt(slope(vox.front(), gen.front(), vox.back(), gen.back()), 2)
+        << ", convert " << fmt(slope(vox.front(), conv.front(), vox.back(), conv.back()), 2) << ".\n";
 }
 
 // Brick overhead (render/common/bricks.h): the same synthetic CT drawn as one texture and in
@@ -240,6 +258,7 @@ void segmentSeries(const Options& o, std::ostream& out) {
       << "| segments | mesh ms | ray-depth ms (layers) | distance volume ms | voxel-distance ms | tagging (clipped) ms "
          "|\n|---:|---:|---:|---:|---:|---:|\n";
   std::vector<int> counts = o.quick ? std::vector<int>{1, 5} : std::vector<int>{1, 5, 10, 20, 40};
+  std::vector<double> segs, meshS, rdS, distS, vdS, tagS;
   for (int n : counts) {
     d.segment.assign(present.begin(), present.begin() + std::min<size_t>(n, present.size()));
     Scene s = sceneFor(d, rowOf("ray.ray-depth.concave-cut.off"), 256);
@@ -272,6 +291,25 @@ void segmentSeries(const Options& o, std::ostream& out) {
     const Timed t = timeFrames(o.frames, [&](RenderReport& rep) { ray.render(st, d.data, ClipResources{}, &rep); });
     out << "| " << d.segment.size() << " | " << meshMs << " | " << rd << " | " << distMs << " | " << vd << " | "
         << (t.error.empty() ? fmt(t.ms) : "refused: " + t.error) << " |\n";
+    const std::pair<const std::string*, std::vector<double>*> cells[] = {
+        {&meshMs, &meshS}, {&rd, &rdS}, {&distMs, &distS}, {&vd, &vdS}};
+    for (const auto& [cell, series] : cells) {
+      char* end = nullptr;
+      const double x = std::strtod(cell->c_str(), &end);
+      series->push_back(end != cell->c_str() ? x : std::nan(""));
+    }
+    tagS.push_back(t.error.empty() ? t.ms : std::nan(""));
+    segs.push_back(double(d.segment.size()));
+  }
+  if (segs.size() >= 2) {
+    auto e = [&](const std::vector<double>& y) {
+      return std::isfinite(y.front()) && std::isfinite(y.back())
+                 ? fmt(slope(segs.front(), y.front(), segs.back(), y.back()), 2)
+                 : std::string("-");
+    };
+    out << "\nExponent in segments (" << int(segs.front()) << " to " << int(segs.back()) << "): mesh " << e(meshS)
+        << ", ray-depth " << e(rdS) << ", distance volume " << e(distS) << ", voxel-distance " << e(vdS) << ", tagging "
+        << e(tagS) << ".\n";
   }
 }
 
@@ -385,13 +423,20 @@ int run(int argc, char** argv) {
   }
   auto ctx = gl::createContext(gl::backendFromName(o.context), 16, 16);
   std::cout << "## How cost grows (incise_bench_scaling)\n\nDevice: " << ctx->renderer() << ".\n";
+  std::cout << std::unitbuf;  // every row as it is measured (a long run that dies keeps its rows)
   auto want = [&](const char* s) { return o.only.find(s) != std::string::npos; };
-  if (want("image")) imageSeries(o, std::cout);
-  if (want("volume")) volumeSeries(o, std::cout, *ctx);
-  if (want("layers")) layerSeries(o, std::cout);
-  if (want("segments")) segmentSeries(o, std::cout);
-  if (want("once")) oneTimeCosts(o, std::cout);
-  if (want("bricks")) brickSeries(o, std::cout);
+  auto series = [&](const char* name, auto run) {
+    if (!want(name)) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    run();
+    std::cout << "\n(" << name << ": " << fmt(msSince(t0) / 1000.0, 0) << " s)\n";
+  };
+  series("image", [&] { imageSeries(o, std::cout); });
+  series("volume", [&] { volumeSeries(o, std::cout, *ctx); });
+  series("layers", [&] { layerSeries(o, std::cout); });
+  series("segments", [&] { segmentSeries(o, std::cout); });
+  series("once", [&] { oneTimeCosts(o, std::cout); });
+  series("bricks", [&] { brickSeries(o, std::cout); });
   std::cout.flush();
   return 0;
 }

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "io/large_buffer.h"
 #include "io/load.h"
 
 namespace incise::bench {
@@ -198,10 +199,10 @@ SyntheticCt syntheticCt(glm::ivec3 dims, glm::dvec3 spacing) {
   g.dims = dims;
   g.spacing = spacing;
   g.origin = -0.5 * glm::dvec3(dims - 1) * spacing;
-  std::vector<int16_t> hu(g.voxelCount());
+  std::vector<int16_t> hu = largeVector<int16_t>(g.voxelCount());
   LabelMap lm;
   lm.grid = g;
-  lm.labels.assign(g.voxelCount(), 0);
+  lm.labels = largeVector<int32_t>(g.voxelCount());
   const glm::dvec3 half = 0.5 * glm::dvec3(dims) * spacing;
   // The grid is axis-aligned: world x depends on i alone (and so on), so the sines and the
   // nodule centres are tabulated once (the same values as per voxel, faster to generate).
