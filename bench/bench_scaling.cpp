@@ -9,7 +9,8 @@
 // CPU clock). Prints Markdown.
 //
 //   build/bench/incise_bench_scaling [--quick] [--frames 3] [--only image,volume,layers,segments,once,bricks]
-//       [--big] (lit renders of the >= 512^3 volumes too) [--context osmesa|egl]
+//       [--big] (lit renders of the >= 512^3 volumes too) [--cold-shaders] (Mesa's shader disk cache off)
+//       [--context osmesa|egl]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -36,7 +37,7 @@ namespace incise::bench {
 namespace {
 
 struct Options {
-  bool quick = false, big = false;
+  bool quick = false, big = false, coldShaders = false;
   int frames = 3;
   std::string only = "image,volume,layers,segments,once,bricks";
   std::string context = "osmesa";
@@ -105,9 +106,9 @@ void imageSeries(const Options& o, std::ostream& out) {
 
 void volumeSeries(const Options& o, std::ostream& out, gl::GlContext& ctx) {
   out << "\n### Volume size (synthetic int16 CT, 1 mm, ray caster, 256^2, step 1 mm)\n\n"
-      << "| volume | voxels | generate ms | convert ms | first frame plain / shaded ms | plain ms | shaded ms | GPU 3D "
-         "textures plain / shaded | B/voxel shaded |\n"
-      << "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+      << "| volume | voxels | generate ms | convert ms | first frame plain / shaded ms | plain ms | shaded ms | shaded "
+         "on the fly ms | GPU 3D textures plain / shaded | B/voxel shaded |\n"
+      << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   std::vector<glm::ivec3> dims = {{128, 128, 128}, {256, 256, 256}, {384, 384, 384}, {512, 512, 512}, {512, 512, 1000}};
   if (o.quick) dims = {{128, 128, 128}, {256, 256, 256}};
   std::vector<double> n, plain, nLit, shaded, vox, gen, conv;
@@ -131,13 +132,20 @@ void volumeSeries(const Options& o, std::ostream& out, gl::GlContext& ctx) {
       });
       mb = textureMemory(ctx);
     }
+    Timed c;  // lit with on-the-fly gradients: no gradient texture (2 B/voxel for the int16 volume)
+    if (lit) {
+      RayRenderer ray;
+      c = timeFrames(o.frames, [&](RenderReport& r) {
+        ray.render(sceneFor(d, rowOf("ray.none.on-the-fly"), 256), d.data, ClipResources{}, &r);
+      });
+    }
     auto cell = [](const Timed& t) { return t.error.empty() ? fmt(t.ms) : "failed: " + t.error; };
     out << "| " << dm.x << "x" << dm.y << "x" << dm.z << " | " << voxels << " | " << fmt(d.loadMs - d.convertMs, 0)
         << " | " << fmt(d.convertMs, 0) << " | " << (a.error.empty() ? fmt(a.firstMs, 0) : "-") << " / "
         << (lit && b.error.empty() ? fmt(b.firstMs, 0) : "-") << " | " << cell(a) << " | "
-        << (lit ? cell(b) : "not run (--big)") << " | " << fmt(ma.bytes3d / 1048576.0, 0) << " / "
-        << (lit && b.error.empty() ? fmt(mb.bytes3d / 1048576.0, 0) : "-") << " MiB | "
-        << (lit && b.error.empty() ? fmt(double(mb.bytes3d) / double(voxels), 1) : "-") << " |\n";
+        << (lit ? cell(b) : "not run (--big)") << " | " << (lit ? cell(c) : "not run (--big)") << " | "
+        << fmt(ma.bytes3d / 1048576.0, 0) << " / " << (lit && b.error.empty() ? fmt(mb.bytes3d / 1048576.0, 0) : "-")
+        << " MiB | " << (lit && b.error.empty() ? fmt(double(mb.bytes3d) / double(voxels), 1) : "-") << " |\n";
     if (a.error.empty()) {
       n.push_back(std::cbrt(double(voxels)));
       plain.push_back(a.ms);
@@ -302,10 +310,14 @@ void segmentSeries(const Options& o, std::ostream& out) {
     segs.push_back(double(d.segment.size()));
   }
   if (segs.size() >= 2) {
+    // From the first to the last point measured (a refusal ends a series early).
     auto e = [&](const std::vector<double>& y) {
-      return std::isfinite(y.front()) && std::isfinite(y.back())
-                 ? fmt(slope(segs.front(), y.front(), segs.back(), y.back()), 2)
-                 : std::string("-");
+      size_t last = y.size();
+      while (last > 0 && !std::isfinite(y[last - 1])) --last;
+      if (last < 2 || !std::isfinite(y.front())) return std::string("-");
+      std::string r = fmt(slope(segs.front(), y.front(), segs[last - 1], y[last - 1]), 2);
+      if (last < y.size()) r += " (to " + std::to_string(int(segs[last - 1])) + ")";
+      return r;
     };
     out << "\nExponent in segments (" << int(segs.front()) << " to " << int(segs.back()) << "): mesh " << e(meshS)
         << ", ray-depth " << e(rdS) << ", distance volume " << e(distS) << ", voxel-distance " << e(vdS) << ", tagging "
@@ -315,7 +327,9 @@ void segmentSeries(const Options& o, std::ostream& out) {
 
 // The gradients alone: VolumeData::voxelGradient at every voxel on both cores, no GL (what
 // VolumeTextures::updateGradients and the packed gradients compute before they upload).
-double gradientComputeMs(const VolumeData& data) {
+// `reference`: VolumeData::gradient (six trilinear samples a voxel: what they computed before
+// session 5) instead, for the comparison.
+double gradientComputeMs(const VolumeData& data, bool reference = false) {
   const auto t0 = std::chrono::steady_clock::now();
   const glm::ivec3 n = data.grid.dims;
   double sums[2] = {0.0, 0.0};
@@ -323,7 +337,8 @@ double gradientComputeMs(const VolumeData& data) {
     double s = 0.0;
     for (int k = part; k < n.z; k += 2)
       for (int j = 0; j < n.y; ++j)
-        for (int i = 0; i < n.x; ++i) s += data.voxelGradient(i, j, k).x;
+        for (int i = 0; i < n.x; ++i)
+          s += (reference ? data.gradient(glm::dvec3(i, j, k)) : data.voxelGradient(i, j, k)).x;
     sums[part] = s;
   };
   std::thread other(work, 1);
@@ -353,7 +368,7 @@ void oneTimeCosts(const Options& o, std::ostream& out) {
       tex.updateGradients(d.data);
       grad = msSince(t0);
     }
-    const double compute = gradientComputeMs(d.data);
+    const double compute = gradientComputeMs(d.data), before = gradientComputeMs(d.data, true);
     auto t0 = std::chrono::steady_clock::now();
     const ClipResources v = resolveClipResources(sceneFor(d, rowOf("ray.voxel-distance.concave-cut.off"), 256), d.data);
     const double dist = msSince(t0);
@@ -371,8 +386,9 @@ void oneTimeCosts(const Options& o, std::ostream& out) {
     };
     const std::string plainFirst = first("ray.none.off"), litFirst = first("ray.none.volume");
     out << "| " << name << " | " << d.data.grid.voxelCount() << " | " << fmt(d.loadMs, 0) << " | "
-        << fmt(d.convertMs, 0) << " | " << fmt(upload, 0) << " | " << fmt(compute, 0) << " | " << fmt(grad, 0) << " | "
-        << fmt(dist, 0) << " | " << fmt(mesh, 0) << " | " << plainFirst << " | " << litFirst << " |\n";
+        << fmt(d.convertMs, 0) << " | " << fmt(upload, 0) << " | " << fmt(compute, 0) << " (" << fmt(before, 0)
+        << ") | " << fmt(grad, 0) << " | " << fmt(dist, 0) << " | " << fmt(mesh, 0) << " | " << plainFirst << " | "
+        << litFirst << " |\n";
   }
   // Shader compile per variant: the first frame of a new variant on a renderer whose textures
   // are already resident, less a steady frame.
@@ -409,6 +425,8 @@ int run(int argc, char** argv) {
     if (a == "--quick") {
       o.quick = true;
       o.frames = 1;
+    } else if (a == "--cold-shaders") {
+      o.coldShaders = true;
     } else if (a == "--big") {
       o.big = true;
     } else if (a == "--frames") {
@@ -421,8 +439,15 @@ int run(int argc, char** argv) {
       throw std::invalid_argument("unknown option '" + a + "' (see the header of bench/bench_scaling.cpp)");
     }
   }
+  // Mesa keeps compiled shaders on disk (~/.cache/mesa_shader_cache, on by default): what a
+  // user's second start finds. --cold-shaders turns it off for this process (read when the
+  // first context is made), so every program compiles as on a first start.
+  if (o.coldShaders) setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
   auto ctx = gl::createContext(gl::backendFromName(o.context), 16, 16);
-  std::cout << "## How cost grows (incise_bench_scaling)\n\nDevice: " << ctx->renderer() << ".\n";
+  std::cout << "## How cost grows (incise_bench_scaling)\n\nDevice: " << ctx->renderer()
+            << "; Mesa's shader disk cache "
+            << (o.coldShaders ? "off (--cold-shaders)" : "as configured (on unless MESA_SHADER_CACHE_DISABLE)")
+            << ".\n";
   std::cout << std::unitbuf;  // every row as it is measured (a long run that dies keeps its rows)
   auto want = [&](const char* s) { return o.only.find(s) != std::string::npos; };
   auto series = [&](const char* name, auto run) {
