@@ -351,9 +351,8 @@ double gradientComputeMs(const VolumeData& data, bool reference = false) {
 
 void oneTimeCosts(const Options& o, std::ostream& out) {
   out << "\n### One-time costs\n\n| data | voxels | load ms | of which convert | volume upload ms | gradient compute "
-         "ms "
-         "| gradients (compute + upload) ms | distance volume ms | mesh ms | first frame plain (setup) ms | first "
-         "frame lit (setup) ms |\n"
+         "ms (before: six samples) | gradients (compute + upload) ms | distance volume ms | mesh ms | first frame "
+         "plain (setup) ms | first frame lit (setup) ms |\n"
       << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   std::vector<std::string> names = o.quick ? std::vector<std::string>{"engine"} : datasetNames();
   for (const auto& name : names) {
