@@ -3,9 +3,12 @@
 // "madvise" mode, as on Debian): the first touch of a fresh buffer costs a page fault per
 // 4 KiB page, which on a virtual machine is most of the time of filling it (64 MiB: ~200 ms
 // here against ~10 ms on 2 MiB pages; docs/performance.md, "How cost grows"). Advice only:
-// where it is refused the buffer is the same, on small pages.
+// where it is refused the buffer is the same, on small pages. INCISE_HUGE_PAGES=0 in the
+// environment turns the advice off (for an A/B).
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <vector>
 
 #if defined(__linux__)
@@ -13,6 +16,14 @@
 #endif
 
 namespace incise {
+
+inline bool hugePagesAdvised() {
+  static const bool on = [] {
+    const char* e = std::getenv("INCISE_HUGE_PAGES");
+    return !(e && std::strcmp(e, "0") == 0);
+  }();
+  return on;
+}
 
 // A vector of n value-initialized elements whose storage was advised huge pages before its
 // first touch (buffers of 4 MiB and more).
@@ -23,7 +34,7 @@ std::vector<T> largeVector(size_t n) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
   constexpr uintptr_t kHuge = uintptr_t(2) << 20;
   const size_t bytes = n * sizeof(T);
-  if (bytes >= 2 * kHuge) {
+  if (bytes >= 2 * kHuge && hugePagesAdvised()) {
     const uintptr_t begin = (uintptr_t(v.data()) + kHuge - 1) & ~(kHuge - 1);
     const uintptr_t end = (uintptr_t(v.data()) + bytes) & ~(kHuge - 1);
     if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <string>
 
+#include "io/large_buffer.h"
 #include "render/volume_data.h"
 #include "segmentation/phantoms.h"
 
@@ -93,6 +94,26 @@ TEST(GradientPrecompute, VoxelGradientOfALinearRampIsItsAnalyticGradient) {
         const glm::dvec3 expected(6.0 * face(i, n.x), -2.0 * face(j, n.y), 2.5 * face(k, n.z));
         EXPECT_EQ(d.voxelGradient(i, j, k), expected) << "voxel (" << i << ", " << j << ", " << k << ")";
       }
+}
+
+// The physical floats' buffer (io/large_buffer.h): huge-page advice changes nothing of the
+// vector - the size asked for, every element zero, small and large, and the conversion fills it.
+TEST(GradientPrecompute, LargeVectorIsAZeroedVectorOfTheSizeAskedFor) {
+  for (const size_t n : {size_t(0), size_t(7), size_t(3) << 20, (size_t(5) << 20) + 3}) {
+    const std::vector<float> v = largeVector<float>(n);
+    ASSERT_EQ(v.size(), n);
+    size_t nonZero = 0;
+    for (float x : v) nonZero += x != 0.0f ? 1 : 0;
+    EXPECT_EQ(nonZero, 0u) << n;
+  }
+  Grid g;
+  g.dims = glm::ivec3(256, 128, 64);  // 8 MiB of floats: advised
+  std::vector<int16_t> raw(g.voxelCount());
+  for (size_t i = 0; i < raw.size(); ++i) raw[i] = int16_t(int(i % 4001) - 2000);
+  const std::vector<float> f = Volume(g, raw, 0.5, -3.0).physicalFloats();
+  ASSERT_EQ(f.size(), raw.size());
+  for (size_t i = 0; i < raw.size(); i += 9973) EXPECT_EQ(f[i], float(double(raw[i]) * 0.5 - 3.0)) << i;
+  EXPECT_EQ(f.back(), float(double(raw.back()) * 0.5 - 3.0));
 }
 
 }  // namespace
