@@ -9,14 +9,18 @@
 // CPU clock). Prints Markdown.
 //
 //   build/bench/incise_bench_scaling [--quick] [--frames 3] [--only image,volume,layers,segments,once,bricks]
-//       [--big] (lit renders of the >= 512^3 volumes too) [--context osmesa|egl]
+//       [--big] (lit renders of the >= 512^3 volumes too) [--cold-shaders] (Mesa's shader disk cache off)
+//       [--context osmesa|egl]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <thread>
 #include <vector>
 
 #include "bench/bench_common.h"
@@ -33,7 +37,7 @@ namespace incise::bench {
 namespace {
 
 struct Options {
-  bool quick = false, big = false;
+  bool quick = false, big = false, coldShaders = false;
   int frames = 3;
   std::string only = "image,volume,layers,segments,once,bricks";
   std::string context = "osmesa";
@@ -102,12 +106,12 @@ void imageSeries(const Options& o, std::ostream& out) {
 
 void volumeSeries(const Options& o, std::ostream& out, gl::GlContext& ctx) {
   out << "\n### Volume size (synthetic int16 CT, 1 mm, ray caster, 256^2, step 1 mm)\n\n"
-      << "| volume | voxels | load+convert ms | plain ms | shaded ms | GPU 3D textures plain / shaded | B/voxel shaded "
-         "|\n"
-      << "|---|---:|---:|---:|---:|---:|---:|\n";
+      << "| volume | voxels | generate ms | convert ms | first frame plain / shaded ms | plain ms | shaded ms | shaded "
+         "on the fly ms | GPU 3D textures plain / shaded | B/voxel shaded |\n"
+      << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   std::vector<glm::ivec3> dims = {{128, 128, 128}, {256, 256, 256}, {384, 384, 384}, {512, 512, 512}, {512, 512, 1000}};
   if (o.quick) dims = {{128, 128, 128}, {256, 256, 256}};
-  std::vector<double> n, plain;
+  std::vector<double> n, plain, nLit, shaded, vox, gen, conv;
   for (glm::ivec3 dm : dims) {
     Timed a, b;
     TextureMemory ma, mb;
@@ -128,20 +132,43 @@ void volumeSeries(const Options& o, std::ostream& out, gl::GlContext& ctx) {
       });
       mb = textureMemory(ctx);
     }
+    Timed c;  // lit with on-the-fly gradients: no gradient texture (2 B/voxel for the int16 volume)
+    if (lit) {
+      RayRenderer ray;
+      c = timeFrames(o.frames, [&](RenderReport& r) {
+        ray.render(sceneFor(d, rowOf("ray.none.on-the-fly"), 256), d.data, ClipResources{}, &r);
+      });
+    }
     auto cell = [](const Timed& t) { return t.error.empty() ? fmt(t.ms) : "failed: " + t.error; };
-    out << "| " << dm.x << "x" << dm.y << "x" << dm.z << " | " << voxels << " | " << fmt(d.loadMs, 0) << " | "
-        << cell(a) << " | " << (lit ? cell(b) : "not run (--big)") << " | " << fmt(ma.bytes3d / 1048576.0, 0) << " / "
-        << (lit && b.error.empty() ? fmt(mb.bytes3d / 1048576.0, 0) : "-") << " MiB | "
-        << (lit && b.error.empty() ? fmt(double(mb.bytes3d) / double(voxels), 1) : "-") << " |\n";
+    out << "| " << dm.x << "x" << dm.y << "x" << dm.z << " | " << voxels << " | " << fmt(d.loadMs - d.convertMs, 0)
+        << " | " << fmt(d.convertMs, 0) << " | " << (a.error.empty() ? fmt(a.firstMs, 0) : "-") << " / "
+        << (lit && b.error.empty() ? fmt(b.firstMs, 0) : "-") << " | " << cell(a) << " | "
+        << (lit ? cell(b) : "not run (--big)") << " | " << (lit ? cell(c) : "not run (--big)") << " | "
+        << fmt(ma.bytes3d / 1048576.0, 0) << " / " << (lit && b.error.empty() ? fmt(mb.bytes3d / 1048576.0, 0) : "-")
+        << " MiB | " << (lit && b.error.empty() ? fmt(double(mb.bytes3d) / double(voxels), 1) : "-") << " |\n";
     if (a.error.empty()) {
       n.push_back(std::cbrt(double(voxels)));
       plain.push_back(a.ms);
     }
+    if (lit && b.error.empty()) {
+      nLit.push_back(std::cbrt(double(voxels)));
+      shaded.push_back(b.ms);
+    }
+    vox.push_back(double(voxels));
+    gen.push_back(d.loadMs - d.convertMs);
+    conv.push_back(d.convertMs);
   }
   if (n.size() >= 2)
     out << "\nExponent in edge length N (voxels^(1/3)): plain "
-        << fmt(slope(n.front(), plain.front(), n.back(), plain.back()), 2)
-        << " (1.0: linear in the samples per ray; memory grows as N^3).\n";
+        << fmt(slope(n.front(), plain.front(), n.back(), plain.back()), 2) << " (" << int(n.front() + 0.5) << " to "
+        << int(n.back() + 0.5) << ")";
+  if (nLit.size() >= 2)
+    out << ", shaded " << fmt(slope(nLit.front(), shaded.front(), nLit.back(), shaded.back()), 2) << " ("
+        << int(nLit.front() + 0.5) << " to " << int(nLit.back() + 0.5) << ")";
+  if (n.size() >= 2) out << " (1.0: linear in the samples per ray; memory grows as N^3).\n";
+  if (vox.size() >= 2)
+    out << "Exponent in voxels: generate " << fmt(slope(vox.front(), gen.front(), vox.back(), gen.back()), 2)
+        << ", convert " << fmt(slope(vox.front(), conv.front(), vox.back(), conv.back()), 2) << ".\n";
 }
 
 // Brick overhead (render/common/bricks.h): the same synthetic CT drawn as one texture and in
@@ -239,6 +266,7 @@ void segmentSeries(const Options& o, std::ostream& out) {
       << "| segments | mesh ms | ray-depth ms (layers) | distance volume ms | voxel-distance ms | tagging (clipped) ms "
          "|\n|---:|---:|---:|---:|---:|---:|\n";
   std::vector<int> counts = o.quick ? std::vector<int>{1, 5} : std::vector<int>{1, 5, 10, 20, 40};
+  std::vector<double> segs, meshS, rdS, distS, vdS, tagS;
   for (int n : counts) {
     d.segment.assign(present.begin(), present.begin() + std::min<size_t>(n, present.size()));
     Scene s = sceneFor(d, rowOf("ray.ray-depth.concave-cut.off"), 256);
@@ -271,31 +299,95 @@ void segmentSeries(const Options& o, std::ostream& out) {
     const Timed t = timeFrames(o.frames, [&](RenderReport& rep) { ray.render(st, d.data, ClipResources{}, &rep); });
     out << "| " << d.segment.size() << " | " << meshMs << " | " << rd << " | " << distMs << " | " << vd << " | "
         << (t.error.empty() ? fmt(t.ms) : "refused: " + t.error) << " |\n";
+    const std::pair<const std::string*, std::vector<double>*> cells[] = {
+        {&meshMs, &meshS}, {&rd, &rdS}, {&distMs, &distS}, {&vd, &vdS}};
+    for (const auto& [cell, series] : cells) {
+      char* end = nullptr;
+      const double x = std::strtod(cell->c_str(), &end);
+      series->push_back(end != cell->c_str() ? x : std::nan(""));
+    }
+    tagS.push_back(t.error.empty() ? t.ms : std::nan(""));
+    segs.push_back(double(d.segment.size()));
+  }
+  if (segs.size() >= 2) {
+    // From the first to the last point measured (a refusal ends a series early).
+    auto e = [&](const std::vector<double>& y) {
+      size_t last = y.size();
+      while (last > 0 && !std::isfinite(y[last - 1])) --last;
+      if (last < 2 || !std::isfinite(y.front())) return std::string("-");
+      std::string r = fmt(slope(segs.front(), y.front(), segs[last - 1], y[last - 1]), 2);
+      if (last < y.size()) r += " (to " + std::to_string(int(segs[last - 1])) + ")";
+      return r;
+    };
+    out << "\nExponent in segments (" << int(segs.front()) << " to " << int(segs.back()) << "): mesh " << e(meshS)
+        << ", ray-depth " << e(rdS) << ", distance volume " << e(distS) << ", voxel-distance " << e(vdS) << ", tagging "
+        << e(tagS) << ".\n";
   }
 }
 
+// The gradients alone: VolumeData::voxelGradient at every voxel on both cores, no GL (what
+// VolumeTextures::updateGradients and the packed gradients compute before they upload).
+// `reference`: VolumeData::gradient (six trilinear samples a voxel: what they computed before
+// session 5) instead, for the comparison.
+double gradientComputeMs(const VolumeData& data, bool reference = false) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const glm::ivec3 n = data.grid.dims;
+  double sums[2] = {0.0, 0.0};
+  auto work = [&](int part) {
+    double s = 0.0;
+    for (int k = part; k < n.z; k += 2)
+      for (int j = 0; j < n.y; ++j)
+        for (int i = 0; i < n.x; ++i)
+          s += (reference ? data.gradient(glm::dvec3(i, j, k)) : data.voxelGradient(i, j, k)).x;
+    sums[part] = s;
+  };
+  std::thread other(work, 1);
+  work(0);
+  other.join();
+  const double ms = msSince(t0);
+  if (!std::isfinite(sums[0] + sums[1])) throw std::logic_error("non-finite gradient");
+  return ms;
+}
+
 void oneTimeCosts(const Options& o, std::ostream& out) {
-  out << "\n### One-time costs\n\n| data | voxels | load ms | volume upload ms | gradients (compute + upload) ms | "
-         "distance volume ms | mesh ms |\n"
-      << "|---|---:|---:|---:|---:|---:|---:|\n";
+  out << "\n### One-time costs\n\n| data | voxels | load ms | of which convert | volume upload ms | gradient compute "
+         "ms (before: six samples) | gradients (compute + upload) ms | distance volume ms | mesh ms | first frame "
+         "plain (setup) ms | first frame lit (setup) ms |\n"
+      << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   std::vector<std::string> names = o.quick ? std::vector<std::string>{"engine"} : datasetNames();
   for (const auto& name : names) {
     const Dataset d = loadDataset(name, INCISE_SHARED_DATA);
-    VolumeTextures tex;
+    double upload = 0.0, grad = 0.0;
+    {
+      VolumeTextures tex;
+      auto t0 = std::chrono::steady_clock::now();
+      tex.update(d.data, d.tf, true);
+      upload = msSince(t0);
+      t0 = std::chrono::steady_clock::now();
+      tex.updateGradients(d.data);
+      grad = msSince(t0);
+    }
+    const double compute = gradientComputeMs(d.data), before = gradientComputeMs(d.data, true);
     auto t0 = std::chrono::steady_clock::now();
-    tex.update(d.data, d.tf, true);
-    const double upload = msSince(t0);
-    t0 = std::chrono::steady_clock::now();
-    tex.updateGradients(d.data);
-    const double grad = msSince(t0);
-    t0 = std::chrono::steady_clock::now();
     const ClipResources v = resolveClipResources(sceneFor(d, rowOf("ray.voxel-distance.concave-cut.off"), 256), d.data);
     const double dist = msSince(t0);
     t0 = std::chrono::steady_clock::now();
     const ClipResources m = resolveClipResources(sceneFor(d, rowOf("ray.ray-depth.concave-cut.off"), 256), d.data);
     const double mesh = msSince(t0);
-    out << "| " << name << " | " << d.data.grid.voxelCount() << " | " << fmt(d.loadMs, 0) << " | " << fmt(upload, 0)
-        << " | " << fmt(grad, 0) << " | " << fmt(dist, 0) << " | " << fmt(mesh, 0) << " |\n";
+    // What a user waits for: the first frame of a new renderer (uploads, the packed
+    // gradients of the lit one, the program's compile and the draw), 512^2.
+    auto first = [&](const char* row) {
+      RayRenderer ray;
+      const auto s0 = std::chrono::steady_clock::now();
+      RenderReport rep;
+      ray.render(sceneFor(d, rowOf(row), 512), d.data, ClipResources{}, &rep);
+      return fmt(msSince(s0), 0) + " (" + fmt(rep.setupMs, 0) + ")";
+    };
+    const std::string plainFirst = first("ray.none.off"), litFirst = first("ray.none.volume");
+    out << "| " << name << " | " << d.data.grid.voxelCount() << " | " << fmt(d.loadMs, 0) << " | "
+        << fmt(d.convertMs, 0) << " | " << fmt(upload, 0) << " | " << fmt(compute, 0) << " (" << fmt(before, 0)
+        << ") | " << fmt(grad, 0) << " | " << fmt(dist, 0) << " | " << fmt(mesh, 0) << " | " << plainFirst << " | "
+        << litFirst << " |\n";
   }
   // Shader compile per variant: the first frame of a new variant on a renderer whose textures
   // are already resident, less a steady frame.
@@ -332,6 +424,8 @@ int run(int argc, char** argv) {
     if (a == "--quick") {
       o.quick = true;
       o.frames = 1;
+    } else if (a == "--cold-shaders") {
+      o.coldShaders = true;
     } else if (a == "--big") {
       o.big = true;
     } else if (a == "--frames") {
@@ -344,15 +438,29 @@ int run(int argc, char** argv) {
       throw std::invalid_argument("unknown option '" + a + "' (see the header of bench/bench_scaling.cpp)");
     }
   }
+  // Mesa keeps compiled shaders on disk (~/.cache/mesa_shader_cache, on by default): what a
+  // user's second start finds. --cold-shaders turns it off for this process (read when the
+  // first context is made), so every program compiles as on a first start.
+  if (o.coldShaders) setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
   auto ctx = gl::createContext(gl::backendFromName(o.context), 16, 16);
-  std::cout << "## How cost grows (incise_bench_scaling)\n\nDevice: " << ctx->renderer() << ".\n";
+  std::cout << "## How cost grows (incise_bench_scaling)\n\nDevice: " << ctx->renderer()
+            << "; Mesa's shader disk cache "
+            << (o.coldShaders ? "off (--cold-shaders)" : "as configured (on unless MESA_SHADER_CACHE_DISABLE)")
+            << ".\n";
+  std::cout << std::unitbuf;  // every row as it is measured (a long run that dies keeps its rows)
   auto want = [&](const char* s) { return o.only.find(s) != std::string::npos; };
-  if (want("image")) imageSeries(o, std::cout);
-  if (want("volume")) volumeSeries(o, std::cout, *ctx);
-  if (want("layers")) layerSeries(o, std::cout);
-  if (want("segments")) segmentSeries(o, std::cout);
-  if (want("once")) oneTimeCosts(o, std::cout);
-  if (want("bricks")) brickSeries(o, std::cout);
+  auto series = [&](const char* name, auto run) {
+    if (!want(name)) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    run();
+    std::cout << "\n(" << name << ": " << fmt(msSince(t0) / 1000.0, 0) << " s)\n";
+  };
+  series("image", [&] { imageSeries(o, std::cout); });
+  series("volume", [&] { volumeSeries(o, std::cout, *ctx); });
+  series("layers", [&] { layerSeries(o, std::cout); });
+  series("segments", [&] { segmentSeries(o, std::cout); });
+  series("once", [&] { oneTimeCosts(o, std::cout); });
+  series("bricks", [&] { brickSeries(o, std::cout); });
   std::cout.flush();
   return 0;
 }
