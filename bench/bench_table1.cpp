@@ -20,7 +20,11 @@
 //       to its unclipped row into "more samples" x "more time per sample") [--defines A,B] (#define A 1 in the ray
 //       caster's programs: experiments with the shaders) [--ab-defines A,B] (ray rows also drawn by a second renderer
 //       whose programs add these #defines, frames alternating: a shader experiment against the build's own code in one
-//       process)
+//       process) [--vs-ray] (every slice row also drawn by the ray caster on the same scene, frames alternating:
+//       the column "/ ray caster, same scene"; the depth techniques' counterpart is ray-depth with the same clip
+//       object, mode and shading, voxel clipping's the same voxel technique) [--ab-slice NAMES] (slice rows also drawn
+//       with the levers but NAMES off, frames alternating: scissors, empty-space, one-sweep, reuse-clip, tiles,
+//       clip-tiles (SliceLevers), or session4: the levers before session 5)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -61,6 +65,8 @@ struct Options {
   bool countSteps = false;  // --count-steps
   std::string defines;      // --defines "A,B": #define A 1 ... in the ray caster's programs (experiments)
   std::string abDefines;    // --ab-defines "A,B": the second renderer is the first plus these #defines
+  bool vsRay = false;       // --vs-ray: slice rows also drawn by the ray caster, same scene, frames alternating
+  std::string abSlice;      // --ab-slice NAMES: the second slice renderer has these levers off
 };
 
 Options parse(int argc, char** argv) {
@@ -96,6 +102,11 @@ Options parse(int argc, char** argv) {
     } else if (a == "--ab-defines" && i + 1 < argc) {
       for (const auto& name : split(argv[++i])) o.abDefines += "#define " + name + " 1\n";
       o.ab = true;
+    } else if (a == "--ab-slice") {
+      o.abSlice = value();
+      o.ab = true;
+    } else if (a == "--vs-ray") {
+      o.vsRay = true;
     } else if (a == "--count-steps") {
       o.countSteps = true;
     } else if (a == "--ab-fast") {
@@ -119,6 +130,7 @@ struct Cell {
   long nonFinite = 0;
   int frames = 0;
   double msOff = 0.0;  // --ab: the same row without the levers
+  double msRay = 0.0;  // --vs-ray: the ray caster on the same scene
   // --count-steps: per pixel, over the whole image (INCISE_COUNT_STEPS in shaders/ray/raycast.frag).
   double samples = 0.0, steps = 0.0, lit = 0.0, clipReads = 0.0;
 };
@@ -136,6 +148,37 @@ std::string clipKey(const Row& r) {
   if (r.object == RowObject::None) return "none";
   const bool voxel = isVoxelTechnique(r.technique), depth = isDepthTechnique(r.technique);
   return std::to_string(int(r.object)) + (voxel ? "v" : depth ? "d" : "a") + std::to_string(int(r.mode));
+}
+
+// --ab-slice: every slice lever but `names`.
+SliceLevers sliceLeversWithout(const std::string& names) {
+  SliceLevers l;
+  for (const auto& n : split(names)) {
+    bool SliceLevers::*f = n == "scissors"      ? &SliceLevers::scissors
+                           : n == "empty-space" ? &SliceLevers::emptySpace
+                           : n == "one-sweep"   ? &SliceLevers::oneSweep
+                           : n == "reuse-clip"  ? &SliceLevers::reuseClipData
+                           : n == "tiles"       ? &SliceLevers::tiles
+                           : n == "clip-tiles"  ? &SliceLevers::clipTiles
+                                                : nullptr;
+    if (n == "session4")
+      l = SliceLevers::session4();
+    else if (!f)
+      throw std::invalid_argument("--ab-slice: unknown lever '" + n +
+                                  "' (scissors, empty-space, one-sweep, reuse-clip, tiles, clip-tiles, session4)");
+    else
+      l.*f = false;
+  }
+  return l;
+}
+
+// --vs-ray: the ray-caster row of a slice row's scene (the paper's depth techniques: ray-depth
+// with the same clip object, mode and shading; voxel clipping: the same technique).
+Row rayPeerOf(const Row& row) {
+  Row r = row;
+  r.renderer = RowRenderer::Ray;
+  if (row.object != RowObject::None && isDepthTechnique(row.technique)) r.technique = ClipTechnique::RayDepth;
+  return r;
 }
 
 std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext& ctx) {
@@ -169,7 +212,7 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
         rayOff->setNativeTextures(o.levers);
         rayOff->setFastPaths(o.levers);
         rayOff->setDiagnosticDefines(o.defines + o.abDefines);
-      } else if (o.ab && ray) {
+      } else if (o.ab && ray && o.abSlice.empty()) {  // --ab-slice: only the slice rows get a second renderer
         rayOff = std::make_unique<RayRenderer>();
         rayOff->setEmptySpaceSkipping(o.abFast);
         rayOff->setNativeTextures(o.abFast);
@@ -179,12 +222,18 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
         slice->setLevers(o.levers);
         if (o.ab) {
           sliceOff = std::make_unique<SliceRenderer>();
-          sliceOff->setLevers(false);
+          if (o.abSlice.empty())
+            sliceOff->setLevers(false);
+          else
+            sliceOff->setLevers(sliceLeversWithout(o.abSlice));
         }
       }
+      std::unique_ptr<RayRenderer> rayPeer;  // --vs-ray
+      if (o.vsRay && slice) rayPeer = std::make_unique<RayRenderer>();
       bool firstFrame = true;
       for (int size : o.sizes) {
         const Scene s = sceneFor(d, row, size);
+        const Scene peerScene = sceneFor(d, rayPeerOf(row), size);
         ImageRGBA last;
         auto draw = [&](RenderReport& rep) {
           if (ray)
@@ -209,6 +258,9 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
           RenderReport w2;
           drawOff(w2);
         }
+        std::vector<double> msRay;
+        RenderReport wr;
+        if (rayPeer) rayPeer->render(peerScene, d.data, clip, &wr);
         const int frames = warm.frameMs > o.slowFrameMs ? 1 : o.frames;
         cell.frames = frames;
         for (int f = 0; f < frames; ++f) {
@@ -220,11 +272,17 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
             drawOff(r2);
             msOff.push_back(r2.frameMs);
           }
+          if (rayPeer) {
+            RenderReport r3;
+            rayPeer->render(peerScene, d.data, clip, &r3);
+            msRay.push_back(r3.frameMs);
+          }
           cell.nonFinite = std::max(cell.nonFinite, rep.nonFinitePixels);
           res.layers = rep.peelLayers;
         }
         cell.ms = median(ms);
         cell.msOff = median(msOff);
+        cell.msRay = median(msRay);
         if (o.countSteps && ray) {
           // The same renderer settings, the counting variant: one frame, its pixels the counts.
           RayRenderer counter;
@@ -247,6 +305,7 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
       }
       rayOff.reset();  // only the row's own renderer counts
       sliceOff.reset();
+      rayPeer.reset();
       res.memory = textureMemory(ctx);
     } catch (const std::exception& e) {
       res.refused = e.what();
@@ -278,12 +337,16 @@ void printTable(const Dataset& d, const std::vector<Result>& results, const Opti
       << fmt(d.stepMm, 2) << " mm, TF " << d.tf.presetName << " (window " << fmt(d.tf.window) << ", level "
       << fmt(d.tf.level) << "), load " << fmt(d.loadMs, 0) << " ms\n\n";
   out << "| renderer | technique | clip | shading |";
-  const char* offName = !o.abDefines.empty() ? " with --ab-defines ms | x none | speed-up |"
-                        : o.abFast           ? " no fast paths ms | x none | speed-up |"
-                                             : " no levers ms | x none | speed-up |";
-  for (int s : o.sizes) out << " " << s << "^2 ms | fps | x none |" << (o.ab ? offName : "");
+  const char* offName = !o.abSlice.empty()     ? " with --ab-slice off ms | x none | speed-up |"
+                        : !o.abDefines.empty() ? " with --ab-defines ms | x none | speed-up |"
+                        : o.abFast             ? " no fast paths ms | x none | speed-up |"
+                                               : " no levers ms | x none | speed-up |";
+  const char* rayName = " ray caster ms | / ray caster, same scene |";
+  for (int s : o.sizes)
+    out << " " << s << "^2 ms | fps | x none |" << (o.ab ? offName : "") << (o.vsRay ? rayName : "");
   out << " GPU 3D textures | B/voxel | first frame ms |\n|---|---|---|---|";
-  for (size_t i = 0; i < o.sizes.size(); ++i) out << "---:|---:|---:|" << (o.ab ? "---:|---:|---:|" : "");
+  for (size_t i = 0; i < o.sizes.size(); ++i)
+    out << "---:|---:|---:|" << (o.ab ? "---:|---:|---:|" : "") << (o.vsRay ? "---:|---:|" : "");
   out << "---:|---:|---:|\n";
   const double voxels = double(g.voxelCount());
   for (const auto& r : results) {
@@ -298,7 +361,7 @@ void printTable(const Dataset& d, const std::vector<Result>& results, const Opti
       for (char& c : msg)
         if (c == '|') c = '/';
       out << " refused: " << msg;
-      for (size_t i = 0; i < o.sizes.size() * (o.ab ? 6 : 3) + 2; ++i) out << " |";
+      for (size_t i = 0; i < o.sizes.size() * ((o.ab ? 6 : 3) + (o.vsRay ? 2 : 0)) + 2; ++i) out << " |";
       out << "\n";
       continue;
     }
@@ -318,6 +381,7 @@ void printTable(const Dataset& d, const std::vector<Result>& results, const Opti
             << (c.msOff > 0 ? fmt(c.msOff) + " | " + offRatio + " | " + fmt(c.msOff / c.ms, 2) + "x" : " - | | -")
             << " |";
       }
+      if (o.vsRay) out << " " << (c.msRay > 0 ? fmt(c.msRay) + " | " + fmt(c.ms / c.msRay, 2) + "x" : " - | -") << " |";
     }
     out << " " << fmt(double(r.memory.bytes3d) / (1024.0 * 1024.0)) << " MiB (" << r.memory.count3d << ") | "
         << fmt(double(r.memory.bytes3d) / voxels, 1) << " | " << fmt(r.firstFrameMs, 0) << " |\n";

@@ -13,6 +13,13 @@ class DepthShift final : public SliceClipTechnique {
   int prepare(const SliceClipFrame& f) override {
     faces_.frontAndBack(f);
     faces_.draw(f, f.compositeFbo, true, faces_.closedFront());  // z_back - z_front into the depth buffer
+    // A fragment is kept for z_front <= z <= z_front + (z_back - z_front) of the buffer.
+    hasTiles_ = f.tile > 0;
+    if (hasTiles_) {
+      const std::vector<float> front = readDepthTexture(faces_.closedFront(), f.width, f.height);
+      const std::vector<float> shifted = readDepthBuffer(f.compositeFbo, f.width, f.height);
+      tileRanges(tiles_, 1, 0, f, &front, &front, &shifted);
+    }
     surface_ = f.clipSurfaceNormals;
     if (surface_) faces_.surface(f, false);  // the probe starts on the front faces
     return 1;
@@ -30,9 +37,17 @@ class DepthShift final : public SliceClipTechnique {
     g.glDepthFunc(GL_LEQUAL);
   }
 
+  const SliceTileDepths* keptDepths(int, int& first, int& n) const override {
+    first = 0;
+    n = 1;
+    return hasTiles_ ? &tiles_ : nullptr;
+  }
+
  private:
   FacePass faces_;
   bool surface_ = false;
+  SliceTileDepths tiles_;
+  bool hasTiles_ = false;
 };
 
 }  // namespace

@@ -2,6 +2,7 @@
 // render/shaders/slice/clip_multipass.glsl, multipass_pairs.frag).
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -23,9 +24,29 @@ class Multipass final : public SliceClipTechnique {
   int prepare(const SliceClipFrame& f) override {
     const auto& g = gl::fn();
     if (f.meshes->size() > 4) throw std::invalid_argument("clip: multipass clipping combines at most 4 meshes");
+    const bool cut = f.clip->mode == ClipMode::Cut;
+    // The peeled layers and the pairs depend only on these: a frame where none changed
+    // (transfer function, shading, window / level) reuses them, as the ray caster's ray-depth
+    // reuses its peel (render/ray/depth_clip.cpp).
+    Key key;
+    key.viewProj = f.camera->projectionMatrix(double(f.width) / f.height) * f.camera->view();
+    for (const auto& m : *f.meshes) key.models.push_back(m.model);
+    key.clipId = f.clipId;
+    key.width = f.width;
+    key.height = f.height;
+    key.maxLayers = f.clip->maxPeelLayers;
+    key.normals = f.clipSurfaceNormals;
+    key.cut = cut;
+    key.intersection = f.clip->combine == ClipCombine::Intersection;
+    key.tile = f.tile;
+    merged_ = f.mergeSweeps;
+    if (f.reuseClipData && built_ && *built_ == key) {
+      g.glBindFramebuffer(GL_FRAMEBUFFER, f.compositeFbo);
+      return merged_ ? 1 : pairs_;
+    }
+    built_.reset();
     normals_ = f.clipSurfaceNormals;
     layers_.build(*f.meshes, *f.camera, f.width, f.height, f.clip->maxPeelLayers, normals_);
-    const bool cut = f.clip->mode == ClipMode::Cut;
     // Visible pairs from L boundaries: a ray ends outside every (closed) clip object, so it
     // ends invisible in probe mode and visible in cut mode; the visibility changes at most
     // L times. Probe: at most ceil(L/2) pairs (L odd when the camera starts inside, e.g.
@@ -56,12 +77,13 @@ class Multipass final : public SliceClipTechnique {
       intervals_.run(pairTex_.id(), k, f.width, f.height);
     }
     g.glBindFramebuffer(GL_FRAMEBUFFER, f.compositeFbo);
+    if (f.tile > 0) tileDepths(f);
+    built_ = std::move(key);
     // One sweep tests every pair: a pixel's pairs are disjoint and front to back, so its
     // fragments blend in the same order as in one sweep per pair (the paper's passes),
     // at a 1/pairs of the fragments. The surface model draws a layer before each pair's
     // slices and the skin lights each pair's first slice: the renderer keeps the sweep per
     // pair for them (mergeSweeps false); the impregnation layer finds each fragment's pair.
-    merged_ = f.mergeSweeps;
     return merged_ ? 1 : pairs_;
   }
   void beginSweep(int sweep, const gl::Program& p, const SliceClipFrame&) override {
@@ -79,10 +101,53 @@ class Multipass final : public SliceClipTechnique {
     gl::fn().glUniform1i(p.uniform("uInterval"), merged_ ? -1 : sweep);
     return true;
   }
+  const SliceTileDepths* keptDepths(int sweep, int& first, int& n) const override {
+    if (tiles_.count != pairs_ || tiles_.ranges.empty()) return nullptr;
+    first = merged_ ? 0 : sweep;
+    n = merged_ ? pairs_ : 1;
+    return &tiles_;
+  }
   int peelLayers() const override { return layers_.layerCount(); }
   long capHitPixels() const override { return layers_.capHitPixels(); }
 
  private:
+  struct Key {
+    glm::dmat4 viewProj{0.0};
+    std::vector<glm::dmat4> models;
+    uint64_t clipId = 0;
+    int width = 0, height = 0, maxLayers = 0, tile = 0;
+    bool normals = false, cut = false, intersection = false;
+    bool operator==(const Key&) const = default;
+  };
+  // Per tile and pair, the smallest start and largest end of the pair over the tile's
+  // pixels, from the pairs read back (a pixel without the pair holds (1, 1), kept as such:
+  // one sweep per pair would keep a fragment at depth 1 there).
+  void tileDepths(const SliceClipFrame& f) {
+    const auto& g = gl::fn();
+    std::vector<float> px(size_t(f.width) * f.height * 4 * size_t(pairCap_));
+    g.glBindTexture(GL_TEXTURE_2D_ARRAY, pairTex_.id());
+    g.glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    g.glGetTexImage(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA, GL_FLOAT, px.data());
+    const int t = f.tile;
+    tiles_.tilesX = (f.width + t - 1) / t;
+    tiles_.tilesY = (f.height + t - 1) / t;
+    tiles_.count = pairs_;
+    tiles_.ranges.assign(size_t(tiles_.tilesX) * tiles_.tilesY * size_t(pairs_), glm::vec2(2.0f, -1.0f));
+    for (int k = 0; k < pairs_; ++k)
+      for (int y = 0; y < f.height; ++y) {
+        const float* row = &px[((size_t(k) * f.height + y) * f.width) * 4];
+        glm::vec2* tileRow = &tiles_.ranges[size_t(y / t) * tiles_.tilesX * pairs_];
+        for (int x = 0; x < f.width; ++x) {
+          // No pair k here: (1, 1), which one sweep per pair keeps at depth 1 only.
+          const float zs = row[x * 4], ze = row[x * 4 + 1];
+          glm::vec2& r = tileRow[size_t(x / t) * pairs_ + size_t(k)];
+          r.x = std::min(r.x, zs);
+          r.y = std::max(r.y, ze);
+        }
+      }
+  }
+  std::optional<Key> built_;  // what layers_, pairTex_ and tiles_ hold
+  SliceTileDepths tiles_;
   DepthLayers layers_;
   FullscreenPass intervals_;
   gl::Texture pairTex_;  // RGBA32F per pair: z_start, z_end, start layer (-1: near plane)

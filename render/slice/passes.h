@@ -3,7 +3,9 @@
 // shadow_test, multipass, voxel) share: the clip-face depth passes and a fullscreen pass into
 // a float texture, and each technique's factory for the registry in techniques.cpp.
 #include <memory>
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include <glm/gtc/type_ptr.hpp>
 
@@ -202,6 +204,45 @@ class FullscreenPass {
   gl::Framebuffer fbo_;
   gl::VertexArray vao_;
 };
+
+// SliceClipFrame::tile (a speed lever): a depth texture or the depth buffer of `fbo`, read
+// back as w x h window depths from the window's bottom left.
+inline std::vector<float> readDepthTexture(GLuint tex, int w, int h) {
+  std::vector<float> z(size_t(w) * h);
+  const auto& g = gl::fn();
+  g.glBindTexture(GL_TEXTURE_2D, tex);
+  g.glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  g.glGetTexImage(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT, GL_FLOAT, z.data());
+  return z;
+}
+inline std::vector<float> readDepthBuffer(GLuint fbo, int w, int h) {
+  std::vector<float> z(size_t(w) * h);
+  const auto& g = gl::fn();
+  g.glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  g.glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  g.glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, z.data());
+  return z;
+}
+// Range i of `t` (of `count` per tile, SliceClipFrame::tile pixels a tile): per tile the
+// smallest of the pixels' `lo` and the largest of their `hi` (nullptr: unbounded; `hiAdd`,
+// if given, is added to hi pixel by pixel: depth shift's z_front + (z_back - z_front)).
+inline void tileRanges(SliceTileDepths& t, int count, int i, const SliceClipFrame& f, const std::vector<float>* lo,
+                       const std::vector<float>* hi, const std::vector<float>* hiAdd = nullptr) {
+  const int tile = f.tile;
+  if (i == 0) {
+    t.tilesX = (f.width + tile - 1) / tile;
+    t.tilesY = (f.height + tile - 1) / tile;
+    t.count = count;
+    t.ranges.assign(size_t(t.tilesX) * t.tilesY * size_t(count), glm::vec2(3.0f, -3.0f));
+  }
+  for (int y = 0; y < f.height; ++y)
+    for (int x = 0; x < f.width; ++x) {
+      const size_t p = size_t(y) * f.width + x;
+      glm::vec2& r = t.ranges[(size_t(y / tile) * t.tilesX + size_t(x / tile)) * size_t(count) + size_t(i)];
+      r.x = std::min(r.x, lo ? (*lo)[p] : -2.0f);
+      r.y = std::max(r.y, hi ? (*hi)[p] + (hiAdd ? (*hiAdd)[p] : 0.0f) : 2.0f);
+    }
+}
 
 // The techniques, one file each (paper 3.1-3.6 and section 4).
 std::unique_ptr<SliceClipTechnique> makeSingleBoundary(ClipMode mode);      // single_boundary.cpp

@@ -26,6 +26,18 @@ class ShadowTest final : public SliceClipTechnique {
   const char* snippet() const override { return sliceClipSnippet(ClipTechnique::ShadowTest); }
   int prepare(const SliceClipFrame& f) override {
     faces_.frontAndBack(f);
+    // Probing keeps z_front < z <= z_back, cutting z <= z_front or z > z_back.
+    hasTiles_ = f.tile > 0;
+    if (hasTiles_) {
+      const std::vector<float> front = readDepthTexture(faces_.closedFront(), f.width, f.height);
+      const std::vector<float> back = readDepthTexture(faces_.back(), f.width, f.height);
+      if (mode_ == ClipMode::Probe) {
+        tileRanges(tiles_, 1, 0, f, &front, &back);
+      } else {
+        tileRanges(tiles_, 2, 0, f, nullptr, &front);
+        tileRanges(tiles_, 2, 1, f, &back, nullptr);
+      }
+    }
     // Probing starts on the front faces, cutting (skin only: variantFor refuses its surface
     // model) on the back faces.
     surface_ = f.clipSurfaceNormals;
@@ -46,10 +58,18 @@ class ShadowTest final : public SliceClipTechnique {
     gl::fn().glDisable(GL_DEPTH_TEST);
   }
 
+  const SliceTileDepths* keptDepths(int, int& first, int& n) const override {
+    first = 0;
+    n = tiles_.count;
+    return hasTiles_ ? &tiles_ : nullptr;
+  }
+
  private:
   ClipMode mode_;
   FacePass faces_;
   gl::Sampler shadow_;
+  SliceTileDepths tiles_;
+  bool hasTiles_ = false;
   bool surface_ = false;
 };
 

@@ -13,6 +13,12 @@ class SingleBoundary final : public SliceClipTechnique {
   const char* snippet() const override { return sliceClipSnippet(ClipTechnique::SingleBoundary); }
   int prepare(const SliceClipFrame& f) override {
     faces_.draw(f, f.compositeFbo, false);
+    // The depth test keeps z < z_front (cut) or z > z_front (probe).
+    hasTiles_ = f.tile > 0;
+    if (hasTiles_) {
+      const std::vector<float> z = readDepthBuffer(f.compositeFbo, f.width, f.height);
+      tileRanges(tiles_, 1, 0, f, mode_ == ClipMode::Cut ? nullptr : &z, mode_ == ClipMode::Cut ? &z : nullptr);
+    }
     surface_ = f.clipSurfaceNormals && mode_ == ClipMode::Probe;  // a cut ends on the faces, no interval starts there
     if (surface_) faces_.surface(f, false);
     return 1;
@@ -28,9 +34,17 @@ class SingleBoundary final : public SliceClipTechnique {
     g.glDepthFunc(mode_ == ClipMode::Cut ? GL_LESS : GL_GREATER);
   }
 
+  const SliceTileDepths* keptDepths(int, int& first, int& n) const override {
+    first = 0;
+    n = 1;
+    return hasTiles_ ? &tiles_ : nullptr;
+  }
+
  private:
   ClipMode mode_;
   FacePass faces_;
+  SliceTileDepths tiles_;
+  bool hasTiles_ = false;
   bool surface_ = false;
 };
 

@@ -131,6 +131,135 @@ SliceScissors sliceScissors(const Scene& scene, const VolumeData& data, const sl
   return out;
 }
 
+// levers_.tiles: masks of kTile x kTile pixel tiles per slice (row-major from the window's
+// bottom left, as gl_FragCoord and the scissor), merged into scissor boxes. A draw call
+// costs llvmpipe about as much as rasterizing 4-16 tiles of fragments that are then
+// discarded (the CT of bench_table1, loaded: ~100 us a draw with its scissor change, ~26 ns
+// a discarded fragment; 8 row bands per slice were slower than 1), so boxes are merged
+// where that leaves out fewer than kTilesPerDraw tiles.
+constexpr int kTile = 16;
+constexpr int kTilesPerDraw = 8;
+
+struct TileGrid {
+  int tilesX = 0, tilesY = 0;
+  size_t perSlice() const { return size_t(tilesX) * tilesY; }
+};
+TileGrid tileGrid(int w, int h) { return {(w + kTile - 1) / kTile, (h + kTile - 1) / kTile}; }
+
+// The window depth of slice k's fragments: the slice is a plane of constant eye depth, drawn
+// at the float zEye the renderer passes (drawSlices).
+double sliceWindowDepth(const glm::dmat4& proj, const slice::SliceStack& stack, int k) {
+  const double ze = double(float(stack.zMin + (k + 0.5) * stack.dx));
+  const glm::dvec4 c = proj * glm::dvec4(0.0, 0.0, -ze, 1.0);
+  return 0.5 * c.z / c.w + 0.5;
+}
+
+// Disjoint scissor boxes covering the marked tiles of each slice (`mask`: slices x tiles):
+// per tile row the marked runs (gaps of up to kTilesPerDraw tiles bridged), single runs of
+// consecutive rows merged into one box while that adds at most kTilesPerDraw tiles.
+SliceScissors scissorsFromTiles(const std::vector<uint8_t>& mask, const TileGrid& g, int slices, int w, int h) {
+  SliceScissors out;
+  out.ranges.assign(size_t(slices), {0, 0});
+  auto emit = [&](int tx0, int tx1, int ty0, int ty1) {  // tiles [tx0, tx1] x [ty0, ty1]
+    const int x = tx0 * kTile, y = ty0 * kTile;
+    out.rects.emplace_back(x, y, std::min(w, (tx1 + 1) * kTile) - x, std::min(h, (ty1 + 1) * kTile) - y);
+  };
+  std::vector<std::pair<int, int>> runs;
+  for (int k = 0; k < slices; ++k) {
+    const uint8_t* m = &mask[size_t(k) * g.perSlice()];
+    const int first = int(out.rects.size());
+    bool open = false;
+    int cx0 = 0, cx1 = 0, cy0 = 0, cy1 = 0;
+    long covered = 0;  // marked-or-bridged tiles of the open box's rows
+    for (int ty = 0; ty < g.tilesY; ++ty) {
+      runs.clear();
+      for (int tx = 0; tx < g.tilesX; ++tx) {
+        if (!m[size_t(ty) * g.tilesX + tx]) continue;
+        if (!runs.empty() && tx - runs.back().second - 1 <= kTilesPerDraw)
+          runs.back().second = tx;
+        else
+          runs.emplace_back(tx, tx);
+      }
+      if (runs.size() == 1) {
+        const auto [a, b] = runs.front();
+        if (open) {
+          const int ux0 = std::min(cx0, a), ux1 = std::max(cx1, b);
+          const long merged = long(ux1 - ux0 + 1) * (ty - cy0 + 1);
+          if (merged - (covered + (b - a + 1)) <= kTilesPerDraw) {
+            cx0 = ux0;
+            cx1 = ux1;
+            cy1 = ty;
+            covered += b - a + 1;
+            continue;
+          }
+          emit(cx0, cx1, cy0, cy1);
+        }
+        open = true;
+        cx0 = a;
+        cx1 = b;
+        cy0 = cy1 = ty;
+        covered = b - a + 1;
+        continue;
+      }
+      if (open) emit(cx0, cx1, cy0, cy1);
+      open = false;
+      for (const auto& [a, b] : runs) emit(a, b, ty, ty);
+    }
+    if (open) emit(cx0, cx1, cy0, cy1);
+    out.ranges[size_t(k)] = {first, int(out.rects.size()) - first};
+  }
+  return out;
+}
+
+// Marks in `mask` (slices x tiles) the tiles that the cross-section of the world box with
+// corners `lo`, `hi` (axis-aligned in index space, given as world corners through `toWorld`)
+// covers on each slice, with a pixel of margin.
+void markBox(std::vector<uint8_t>& mask, const TileGrid& g, const slice::SliceStack& stack, const glm::dmat4& view,
+             const glm::dmat4& proj, int w, int h, const std::array<glm::dvec3, 8>& world) {
+  std::array<glm::dvec3, 8> c;
+  double d0 = 1e300, d1 = -1e300;
+  for (size_t i = 0; i < 8; ++i) {
+    c[i] = glm::dvec3(view * glm::dvec4(world[i], 1.0));
+    d0 = std::min(d0, -c[i].z);
+    d1 = std::max(d1, -c[i].z);
+  }
+  const int k0 = std::max(0, int(std::ceil((d0 - stack.zMin) / stack.dx - 0.5)));
+  const int k1 = std::min(stack.slices - 1, int(std::floor((d1 - stack.zMin) / stack.dx - 0.5)));
+  static constexpr int kEdges[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3},
+                                        {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+  for (int k = k0; k <= k1; ++k) {
+    const double ze = -double(float(stack.zMin + (k + 0.5) * stack.dx));
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    auto addPoint = [&](const glm::dvec3& e) {
+      const glm::dvec4 q = proj * glm::dvec4(e, 1.0);
+      if (!(q.w > 0.0)) return;
+      const double x = (q.x / q.w * 0.5 + 0.5) * w, y = (q.y / q.w * 0.5 + 0.5) * h;
+      x0 = std::min(x0, x);
+      x1 = std::max(x1, x);
+      y0 = std::min(y0, y);
+      y1 = std::max(y1, y);
+    };
+    for (const auto& e : kEdges) {
+      const glm::dvec3 a = c[size_t(e[0])], b = c[size_t(e[1])];
+      if ((a.z - ze) * (b.z - ze) > 0.0) continue;
+      if (a.z == b.z) {
+        addPoint(a);
+        addPoint(b);
+      } else {
+        addPoint(a + (ze - a.z) / (b.z - a.z) * (b - a));
+      }
+    }
+    if (!(x1 >= x0)) continue;
+    const int tx0 = std::max(0, int(std::floor((x0 - 1.0) / kTile)));
+    const int tx1 = std::min(g.tilesX - 1, int(std::floor((x1 + 1.0) / kTile)));
+    const int ty0 = std::max(0, int(std::floor((y0 - 1.0) / kTile)));
+    const int ty1 = std::min(g.tilesY - 1, int(std::floor((y1 + 1.0) / kTile)));
+    uint8_t* m = &mask[size_t(k) * g.perSlice()];
+    for (int ty = ty0; ty <= ty1; ++ty)
+      for (int tx = tx0; tx <= tx1; ++tx) m[size_t(ty) * g.tilesX + tx] = 1;
+  }
+}
+
 // The composited slices (premultiplied, transmittance in 1 - alpha) over the background;
 // returns the number of non-finite colour values.
 long compositeBackground(ImageRGBA& img, const glm::dvec3& background) {
@@ -369,6 +498,62 @@ void SliceRenderer::drawSlices(const gl::Program& prog, const slice::SliceStack&
   if (scissors) g.glDisable(GL_SCISSOR_TEST);
 }
 
+std::vector<uint8_t> SliceRenderer::occupiedTiles(const Scene& scene, const VolumeData& data,
+                                                  const slice::SliceStack& stack, bool occupancy) {
+  const int w = scene.render.width, h = scene.render.height;
+  const TileGrid g = tileGrid(w, h);
+  std::vector<uint8_t> mask(g.perSlice() * size_t(stack.slices), 0);
+  const glm::dmat4 view = scene.camera.view();
+  const glm::dmat4 proj = scene.camera.projectionMatrix(double(w) / h);
+  const glm::ivec3 d = data.grid.dims;
+  // Cells of S^3 bricks (at most ~24 a side, so that the CPU work stays bounded for large
+  // volumes): a cell is marked if one of its bricks is occupied; without occupancy the one
+  // cell is the volume box. Each cell's box in index space, with 0.05 voxel of margin (the
+  // fragments' interpolated positions are float), clamped to the volume's [-0.5, dims - 0.5].
+  glm::ivec3 nb(1), cell = d + 1;
+  int S = 1;
+  if (occupancy) {
+    const glm::ivec3 bricks = textures_.brickDims();
+    occupied_.assign(size_t(bricks.x) * bricks.y * bricks.z, 0);
+    const auto& gf = gl::fn();
+    gf.glBindTexture(GL_TEXTURE_3D, textures_.occupancy());
+    gf.glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    gf.glGetTexImage(GL_TEXTURE_3D, 0, GL_RED, GL_UNSIGNED_BYTE, occupied_.data());
+    S = std::max(1, (std::max({bricks.x, bricks.y, bricks.z}) + 23) / 24);
+    nb = (bricks + S - 1) / S;
+    cell = glm::ivec3(S * kBrickSize);
+    std::vector<uint8_t> cells(size_t(nb.x) * nb.y * nb.z, 0);
+    for (int z = 0; z < bricks.z; ++z)
+      for (int y = 0; y < bricks.y; ++y)
+        for (int x = 0; x < bricks.x; ++x)
+          if (occupied_[(size_t(z) * bricks.y + y) * bricks.x + x])
+            cells[(size_t(z / S) * nb.y + y / S) * nb.x + x / S] = 1;
+    occupied_ = std::move(cells);
+  } else {
+    occupied_.assign(1, 1);
+  }
+  const double margin = 0.05;
+  std::vector<glm::dvec3> offsets{glm::dvec3(0.0)};
+  if (scene.clip.exploded()) offsets.push_back(scene.clip.explodeOffsetMm);
+  for (int z = 0; z < nb.z; ++z)
+    for (int y = 0; y < nb.y; ++y)
+      for (int x = 0; x < nb.x; ++x) {
+        if (!occupied_[(size_t(z) * nb.y + y) * nb.x + x]) continue;
+        const glm::dvec3 c(x, y, z);
+        const glm::dvec3 lo = glm::max(glm::dvec3(-0.5 - margin), c * glm::dvec3(cell) - 0.5 - margin);
+        const glm::dvec3 hi = glm::min(glm::dvec3(d) - 0.5 + margin, (c + 1.0) * glm::dvec3(cell) - 0.5 + margin);
+        for (const glm::dvec3& off : offsets) {
+          std::array<glm::dvec3, 8> world;
+          for (int i = 0; i < 8; ++i)
+            world[size_t(i)] =
+                data.grid.toWorld(glm::dvec3((i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z)) +
+                off;
+          markBox(mask, g, stack, view, proj, w, h, world);
+        }
+      }
+  return mask;
+}
+
 void SliceRenderer::resetState() {
   const auto& g = gl::fn();
   g.glBindVertexArray(0);
@@ -398,7 +583,7 @@ ImageRGBA SliceRenderer::render(const Scene& given, const VolumeData& data, cons
   if (data.distanceLabels.empty()) variant.key = variant.key.without(Feature::SmoothSegments);
   const bool tagging = variant.key.has(Feature::Tagging);
   textures_.update(data, scene.tf, tagging);
-  if (levers_) textures_.updateOccupancy(data, TaggingBlock::transferFunctions(scene));
+  if (levers_.emptySpace) textures_.updateOccupancy(data, TaggingBlock::transferFunctions(scene));
   ensureTarget(w, h);
   SliceClipTechnique* tech = technique(scene);
   std::vector<ClipMeshInstance> instances = clipInstances(scene, clip);
@@ -422,17 +607,49 @@ ImageRGBA SliceRenderer::render(const Scene& given, const VolumeData& data, cons
                        h,
                        fbo_.id(),
                        surfaceModel || skinModel || meshLayer,
-                       levers_ && !surfaceModel && !skinModel};
+                       levers_.oneSweep && !surfaceModel && !skinModel,
+                       levers_.reuseClipData,
+                       clip.id,
+                       levers_.scissors && levers_.tiles && levers_.clipTiles ? kTile : 0};
   const int sweeps = tech ? tech->prepare(frame) : 1;
+
   uploadBlock(params_, block::SliceParams, slice::sliceParams(scene, data, stack.dx));
   prog.use();
   if (variant.key.has(Feature::Shading))
     shading_.bind(scene, data, variant.key, prog, textures_);             // block::Shading and the gradient texture
   if (tagging) tagging_.bind(scene, data, variant.key, prog, textures_);  // block::SegmentStyles, labels, tables
   const glm::vec3 bricks(glm::dvec3(data.grid.dims) / double(kBrickSize));
-  gl::fn().glUniform4f(prog.uniform("uBricks"), bricks.x, bricks.y, bricks.z,
-                       levers_ && textures_.occupancy() ? 1.0f : 0.0f);
-  const SliceScissors scissors = levers_ ? sliceScissors(scene, data, stack) : SliceScissors{};
+  const bool skipEmpty = levers_.emptySpace && textures_.occupancy();
+  gl::fn().glUniform4f(prog.uniform("uBricks"), bricks.x, bricks.y, bricks.z, skipEmpty ? 1.0f : 0.0f);
+  const bool tiles = levers_.scissors && levers_.tiles;
+  SliceScissors scissors = levers_.scissors && !tiles ? sliceScissors(scene, data, stack) : SliceScissors{};
+  const std::vector<uint8_t> occupied = tiles ? occupiedTiles(scene, data, stack, skipEmpty) : std::vector<uint8_t>{};
+  const TileGrid grid = tileGrid(w, h);
+  // Sweep s's boxes: the occupied tiles, less those whose pixels the clip test discards at
+  // the slice's depth (SliceClipTechnique::keptDepths); a window-depth margin of 2e-6 covers
+  // the float rounding of the fragments' depth (the pairs' depths are stored floats).
+  auto tileScissors = [&](int sweep) {
+    int first = 0, n = 0;
+    const SliceTileDepths* depths = tech && frame.tile ? tech->keptDepths(sweep, first, n) : nullptr;
+    if (depths && (depths->tilesX != grid.tilesX || depths->tilesY != grid.tilesY)) depths = nullptr;
+    if (!depths) return scissorsFromTiles(occupied, grid, stack.slices, w, h);
+    std::vector<uint8_t> mask = occupied;
+    const glm::dmat4 proj = scene.camera.projectionMatrix(double(w) / h);
+    for (int k = 0; k < stack.slices; ++k) {
+      const double z = sliceWindowDepth(proj, stack, k), eps = 2e-6;
+      uint8_t* m = &mask[size_t(k) * grid.perSlice()];
+      for (size_t t = 0; t < grid.perSlice(); ++t) {
+        if (!m[t]) continue;
+        bool kept = false;
+        for (int i = first; i < first + n && !kept; ++i) {
+          const glm::vec2 r = depths->ranges[t * size_t(depths->count) + size_t(i)];
+          kept = double(r.x) - eps <= z && z <= double(r.y) + eps;
+        }
+        m[t] = kept ? 1 : 0;
+      }
+    }
+    return scissorsFromTiles(mask, grid, stack.slices, w, h);
+  };
   for (int s = 0; s < sweeps; ++s) {
     // The surface model (5.5): the clip surface the intervals of sweep s start on, a lit
     // layer composited "under" what is in front of it and before that sweep's slices.
@@ -451,7 +668,8 @@ ImageRGBA SliceRenderer::render(const Scene& given, const VolumeData& data, cons
       gl::fn().glUniform1i(prog.uniform("uEntrySurface"), on ? 1 : 0);  // location -1 (voxels): ignored
       gl::fn().glUniform1f(prog.uniform("uLayerSide"), scene.clip.mode == ClipMode::Cut ? 1.0f : -1.0f);
     }
-    drawSlices(prog, stack, levers_ ? &scissors : nullptr);
+    if (tiles) scissors = tileScissors(s);
+    drawSlices(prog, stack, levers_.scissors ? &scissors : nullptr);
   }
   resetState();
   ImageRGBA img = gl::readColor(fbo_.id(), w, h);  // glReadPixels waits for the GPU

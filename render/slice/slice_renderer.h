@@ -57,6 +57,32 @@ struct SliceVariant {
 
 struct SliceScissors;  // slice_renderer.cpp: per slice the scissor boxes around its cross-section
 
+// The slice renderer's speed levers, none of which changes a pixel (SliceClipping.
+// SpeedLeversChangeNoPixel, SliceSpeed.*): each is a switch for A/B runs (bench_table1 --ab,
+// --ab-slice). Off together: the renderer as the paper draws it.
+struct SliceLevers {
+  // Per slice, scissor boxes around what the slice can draw (the quad and its varyings are
+  // unchanged, so every fragment drawn is the fragment drawn before).
+  bool scissors = true;
+  // Empty-space skipping: a fragment whose brick no transfer function makes visible (brick
+  // occupancy), or whose extinction is zero, is discarded before classification and shading.
+  bool emptySpace = true;
+  // Multipass in one sweep (not with the surface or skin model).
+  bool oneSweep = true;
+  // The clip technique's per-frame data (multipass: the peeled layers and the pairs) reused
+  // while nothing it depends on changed (camera, clip geometry and poses, image size, mode).
+  bool reuseClipData = true;
+  // The scissor boxes (with `scissors`) from a mask of 16 x 16 pixel tiles per slice instead
+  // of 8 row bands of the volume box's cross-section: the tiles the occupied bricks' cross-
+  // sections cover (with `emptySpace`), merged into as few boxes as pay for their draw call.
+  bool tiles = true;
+  // With `tiles`: also leave out the tiles the clip test discards at that slice's depth
+  // (multipass: outside every depth pair the sweep keeps, from the pairs read back per tile).
+  bool clipTiles = true;
+  static SliceLevers none() { return {false, false, false, false, false, false}; }
+  static SliceLevers session4() { return {true, true, true, false, false, false}; }  // before session 5
+};
+
 class SliceRenderer {
  public:
   // The variant `scene` calls for; throws std::invalid_argument for what the slice
@@ -78,11 +104,11 @@ class SliceRenderer {
 
   ImageRGBA render(const Scene& scene, const VolumeData& data, const GlClipGeometry& clip,
                    RenderReport* report = nullptr);
-  // The speed levers (default on), none of which changes a pixel: per-slice scissor boxes
-  // around the volume's cross-section, empty-space skipping (brick occupancy, zero
-  // extinction) before classification and shading, and multipass in one sweep. Off: the
+  // The speed levers (default on, SliceLevers), none of which changes a pixel. Off: the
   // renderer as the paper draws it, the "before" of bench_table1 --ab.
-  void setLevers(bool on) { levers_ = on; }
+  void setLevers(bool on) { levers_ = on ? SliceLevers{} : SliceLevers::none(); }
+  void setLevers(const SliceLevers& levers) { levers_ = levers; }
+  const SliceLevers& levers() const { return levers_; }
 
  private:
   const gl::Program& program(const SliceVariant& variant);
@@ -96,6 +122,10 @@ class SliceRenderer {
                        const VolumeData& data);
   // `scissors`: per slice the boxes to draw it in (nullptr: the whole viewport).
   void drawSlices(const gl::Program& prog, const slice::SliceStack& stack, const SliceScissors* scissors);
+  // levers_.tiles: the per-slice tiles the occupied bricks' cross-sections cover (every
+  // tile of the volume box's without occupancy); empty when the lever is off.
+  std::vector<uint8_t> occupiedTiles(const Scene& scene, const VolumeData& data, const slice::SliceStack& stack,
+                                     bool occupancy);
   void resetState();
   void fillReport(RenderReport& report, const Scene& scene, const SliceVariant& variant, const SliceClipTechnique* tech,
                   double setupMs, double frameMs, long nonFinite);
@@ -112,7 +142,8 @@ class SliceRenderer {
   gl::Framebuffer fbo_;
   gl::Texture colour_, depth_;
   int width_ = 0, height_ = 0;
-  bool levers_ = true;
+  SliceLevers levers_;
+  std::vector<uint8_t> occupied_;  // the occupancy texture read back (levers_.tiles)
   gl::VertexArray vao_;
   gl::Buffer params_ = gl::Buffer::create();  // block::SliceParams
 };

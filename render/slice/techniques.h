@@ -5,6 +5,7 @@
 // every frame: moving a clip object costs no preprocessing), then the renderer sweeps all
 // slices front to back once per sweep, after beginSweep() has set the technique's
 // fixed-function state and uniforms.
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,6 +31,22 @@ struct SliceClipFrame {
   // A technique may draw in one sweep what the paper draws in several (not with the skin or
   // surface model, which act per sweep).
   bool mergeSweeps = true;
+  // Speed levers (SliceLevers): reuse the last frame's clip data (peeled layers, pairs) when
+  // nothing it depends on changed (`clipId`: the clip geometry's id); `tile` > 0: report
+  // per tile of tile x tile pixels the window depths each sweep can keep (keptDepths).
+  bool reuseClipData = false;
+  uint64_t clipId = 0;
+  int tile = 0;
+};
+
+// Per tile of SliceClipFrame::tile pixels (tilesX x tilesY, row-major from the window's
+// bottom left), `count` window-depth ranges [min start, max end] over the tile's pixels: a
+// sweep keeps no fragment of the tile whose window depth lies outside all of the ranges it
+// names (keptDepths). A speed lever: the renderer leaves out the slices' tiles that lie
+// outside, which the clip test would discard anyway.
+struct SliceTileDepths {
+  int tilesX = 0, tilesY = 0, count = 0;
+  std::vector<glm::vec2> ranges;  // [tile * count + i]
 };
 
 class SliceClipTechnique {
@@ -56,6 +73,9 @@ class SliceClipTechnique {
   // uEntrySurface: slice/clip_entry_faces.glsl, slice/clip_multipass.glsl); with multipass in
   // one sweep `uInterval` is -1 and each fragment finds its pair.
   virtual bool bindClipSurface(int /*sweep*/, const gl::Program& /*program*/) { return false; }
+  // The speed lever of SliceClipFrame::tile: the depth ranges of sweep `sweep`, ranges
+  // [first, first + n) of each tile (nullptr: not known, every tile may keep fragments).
+  virtual const SliceTileDepths* keptDepths(int /*sweep*/, int& /*first*/, int& /*n*/) const { return nullptr; }
   virtual int peelLayers() const { return 0; }
   virtual long capHitPixels() const { return 0; }
 };

@@ -21,10 +21,20 @@ class TwoPass final : public SliceClipTechnique {
     return true;
   }
   void beginSweep(int sweep, const gl::Program& p, const SliceClipFrame& f) override {
-    if (sweep == 0)
+    if (sweep == 0) {
       faces_.frontAndBack(f, f.compositeFbo);  // z_front, closed by the near plane
-    else
+      // Sweep 0 keeps z < z_front, sweep 1 z > z_back (the composite depth then holds the
+      // back faces as back() does: the same pass).
+      hasTiles_ = f.tile > 0;
+      if (hasTiles_) {
+        const std::vector<float> front = readDepthTexture(faces_.closedFront(), f.width, f.height);
+        const std::vector<float> back = readDepthTexture(faces_.back(), f.width, f.height);
+        tileRanges(tiles_, 2, 0, f, nullptr, &front);
+        tileRanges(tiles_, 2, 1, f, &back, nullptr);
+      }
+    } else {
       faces_.draw(f, f.compositeFbo, true);  // z_back
+    }
     p.use();
     const auto& g = gl::fn();
     g.glEnable(GL_DEPTH_TEST);
@@ -32,9 +42,17 @@ class TwoPass final : public SliceClipTechnique {
     g.glDepthFunc(sweep == 0 ? GL_LESS : GL_GREATER);
   }
 
+  const SliceTileDepths* keptDepths(int sweep, int& first, int& n) const override {
+    first = sweep;
+    n = 1;
+    return hasTiles_ ? &tiles_ : nullptr;
+  }
+
  private:
   FacePass faces_;
   bool surface_ = false;
+  SliceTileDepths tiles_;
+  bool hasTiles_ = false;
 };
 
 }  // namespace
