@@ -124,30 +124,37 @@ class Multipass final : public SliceClipTechnique {
   // one sweep per pair would keep a fragment at depth 1 there).
   void tileDepths(const SliceClipFrame& f) {
     const auto& g = gl::fn();
-    std::vector<float> px(size_t(f.width) * f.height * 4 * size_t(pairCap_));
-    g.glBindTexture(GL_TEXTURE_2D_ARRAY, pairTex_.id());
+    if (!readFbo_) readFbo_ = gl::Framebuffer::create();
+    std::vector<float> px(size_t(f.width) * f.height * 2);  // one pair's (z_start, z_end) at a time
+    g.glBindFramebuffer(GL_FRAMEBUFFER, readFbo_.id());
+    g.glReadBuffer(GL_COLOR_ATTACHMENT0);
     g.glPixelStorei(GL_PACK_ALIGNMENT, 4);
-    g.glGetTexImage(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA, GL_FLOAT, px.data());
     const int t = f.tile;
     tiles_.tilesX = (f.width + t - 1) / t;
     tiles_.tilesY = (f.height + t - 1) / t;
     tiles_.count = pairs_;
     tiles_.ranges.assign(size_t(tiles_.tilesX) * tiles_.tilesY * size_t(pairs_), glm::vec2(2.0f, -1.0f));
-    for (int k = 0; k < pairs_; ++k)
+    for (int k = 0; k < pairs_; ++k) {
+      g.glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, pairTex_.id(), 0, k);
+      g.glReadPixels(0, 0, f.width, f.height, GL_RG, GL_FLOAT, px.data());
       for (int y = 0; y < f.height; ++y) {
-        const float* row = &px[((size_t(k) * f.height + y) * f.width) * 4];
+        const float* row = &px[size_t(y) * f.width * 2];
         glm::vec2* tileRow = &tiles_.ranges[size_t(y / t) * tiles_.tilesX * pairs_];
         for (int x = 0; x < f.width; ++x) {
           // No pair k here: (1, 1), which one sweep per pair keeps at depth 1 only.
-          const float zs = row[x * 4], ze = row[x * 4 + 1];
+          const float zs = row[x * 2], ze = row[x * 2 + 1];
           glm::vec2& r = tileRow[size_t(x / t) * pairs_ + size_t(k)];
           r.x = std::min(r.x, zs);
           r.y = std::max(r.y, ze);
         }
       }
+    }
+    g.glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, 0, 0, 0);
+    g.glBindFramebuffer(GL_FRAMEBUFFER, f.compositeFbo);
   }
   std::optional<Key> built_;  // what layers_, pairTex_ and tiles_ hold
   SliceTileDepths tiles_;
+  gl::Framebuffer readFbo_;  // tileDepths: one pair layer at a time
   DepthLayers layers_;
   FullscreenPass intervals_;
   gl::Texture pairTex_;  // RGBA32F per pair: z_start, z_end, start layer (-1: near plane)
