@@ -519,6 +519,7 @@ std::vector<uint8_t> SliceRenderer::occupiedTiles(const Scene& scene, const Volu
     gf.glBindTexture(GL_TEXTURE_3D, textures_.occupancy());
     gf.glPixelStorei(GL_PACK_ALIGNMENT, 1);
     gf.glGetTexImage(GL_TEXTURE_3D, 0, GL_RED, GL_UNSIGNED_BYTE, occupied_.data());
+    gf.glPixelStorei(GL_PACK_ALIGNMENT, 4);  // the default again
     S = std::max(1, (std::max({bricks.x, bricks.y, bricks.z}) + 23) / 24);
     nb = (bricks + S - 1) / S;
     cell = glm::ivec3(S * kBrickSize);
