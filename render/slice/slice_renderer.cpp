@@ -211,9 +211,10 @@ SliceScissors scissorsFromTiles(const std::vector<uint8_t>& mask, const TileGrid
   return out;
 }
 
-// Marks in `mask` (slices x tiles) the tiles that the cross-section of the world box with
-// corners `lo`, `hi` (axis-aligned in index space, given as world corners through `toWorld`)
-// covers on each slice, with a pixel of margin.
+// Marks in `mask` (slices x tiles) the tiles that the cross-section of a box (`world`: its 8
+// corners, a box in index space) covers on each slice, with a pixel of margin. A slice plane
+// has one eye depth, so its projection is a scaled copy: the projected cross-section's bounding
+// box holds every pixel whose fragment samples inside the box.
 void markBox(std::vector<uint8_t>& mask, const TileGrid& g, const slice::SliceStack& stack, const glm::dmat4& view,
              const glm::dmat4& proj, int w, int h, const std::array<glm::dvec3, 8>& world) {
   std::array<glm::dvec3, 8> c;
