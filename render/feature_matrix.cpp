@@ -256,12 +256,13 @@ void refuseUnsupported(const Scene& scene, FeatureRenderer renderer) {
   if (const auto r = featureRefusal(scene, renderer)) throw std::invalid_argument(r->message);
 }
 
-std::optional<std::string> textureLimitRefusal(const Scene& scene, FeatureRenderer renderer, glm::ivec3 dims,
-                                               int limit) {
+std::optional<std::string> textureLimitRefusal(const Scene& scene, FeatureRenderer renderer, glm::ivec3 dims, int limit,
+                                               const std::string& why) {
   if (dims.x <= limit && dims.y <= limit && dims.z <= limit) return std::nullopt;
-  const std::string size = "volume: " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
-                           std::to_string(dims.z) + " voxels exceed the GL 3D texture limit of " +
-                           std::to_string(limit) + " per axis (GL_MAX_3D_TEXTURE_SIZE)";
+  const std::string size = !why.empty() ? why
+                                        : "volume: " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
+                                              std::to_string(dims.z) + " voxels exceed the GL 3D texture limit of " +
+                                              std::to_string(limit) + " per axis (GL_MAX_3D_TEXTURE_SIZE)";
   if (renderer == FeatureRenderer::Slice)
     return size + "; the slice renderer draws the volume as one 3D texture (render.renderer: ray draws it in bricks)";
   if (!scene.segments.empty() && scene.smoothSegmentBoundaries)

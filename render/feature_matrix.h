@@ -75,8 +75,10 @@ std::vector<std::string> featureWarnings(const Scene& scene, FeatureRenderer ren
 // segment boundaries (their distance textures are not bricked) and fading / exploded views
 // (their own march); the slice renderer draws the volume as one 3D texture and refuses them.
 // The message names the volume's size, the limit and the field; nullopt where it is drawn.
-std::optional<std::string> textureLimitRefusal(const Scene& scene, FeatureRenderer renderer, glm::ivec3 dims,
-                                               int limit);
+// `why`, when given, replaces the first part (what exceeds which limit: the ray caster also
+// bricks a volume whose largest texture would exceed kMaxTextureBytes).
+std::optional<std::string> textureLimitRefusal(const Scene& scene, FeatureRenderer renderer, glm::ivec3 dims, int limit,
+                                               const std::string& why = "");
 
 // docs/feature-matrix.md's generated section: the features and every rule with its reason.
 std::string featureMatrixMarkdown();

@@ -95,6 +95,28 @@ std::string brickSuffix(const BrickLayout& l, size_t b) {
 
 }  // namespace
 
+int textureLimitForBytes(glm::ivec3 dims, int axisLimit, int bytesPerTexel, uint64_t maxBytes) {
+  if (bytesPerTexel <= 0) return axisLimit;
+  int limit = axisLimit;
+  while (limit > 2 * kBrickMargin + 1) {
+    // The largest brick of the layout is the first one (the others are remainders of it).
+    const glm::ivec3 size = BrickLayout::make(dims, limit).bricks.front().size;
+    if (uint64_t(size.x) * uint64_t(size.y) * uint64_t(size.z) * uint64_t(bytesPerTexel) <= maxBytes) return limit;
+    limit = std::min(limit - 1, int(0.8 * std::max({size.x, size.y, size.z})));
+  }
+  return 2 * kBrickMargin + 1;
+}
+
+bool VolumeTextures::integerData(const VolumeData& data) const {
+  if (integerData_ != data.values.data() || integerDataSize_ != data.values.size()) {
+    double lo = 0.0, hi = 0.0;
+    integerDataValue_ = integerRange(data.values, lo, hi);
+    integerData_ = data.values.data();
+    integerDataSize_ = data.values.size();
+  }
+  return integerDataValue_;
+}
+
 int VolumeTextures::maxTextureSize() const {
   if (maxTextureSizeOverride_ > 0) return maxTextureSizeOverride_;
   return driverMaxTextureSize();
@@ -115,7 +137,7 @@ void VolumeTextures::update(const VolumeData& data, const TransferFunction& tf, 
   const auto& g = gl::fn();
   bool uploaded = false;
   const glm::ivec3 d = data.grid.dims;
-  const int limit = maxTextureSize();
+  const int limit = limitFor(d);
   if (!bricks) {
     if (const auto refusal = textureLimitRefusal(Scene{}, FeatureRenderer::Slice, d, limit))
       throw std::invalid_argument(*refusal);

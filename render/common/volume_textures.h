@@ -42,6 +42,15 @@ namespace incise {
 
 inline constexpr int kTransferTableSize = 4096;
 inline constexpr int kBrickSize = 8;
+// The most one 3D texture may hold. GL has no query for it: llvmpipe (Mesa 22.3, measured with
+// RGBA16_SNORM 512x512xN on OSMesa) allocates 1.56 GiB and refuses 1.76 GiB with
+// GL_OUT_OF_MEMORY, while many textures of 0.75 GiB each fit together. A texture that would be
+// larger (the precomputed gradients of a 512 x 512 x 1000 CT: 2 GiB) is cut into bricks.
+inline constexpr uint64_t kMaxTextureBytes = uint64_t(1) << 30;
+
+// The largest per-axis brick limit <= `axisLimit` whose bricks (BrickLayout::make, margins
+// included) each hold at most `maxBytes` at `bytesPerTexel`; `axisLimit` when one texture fits.
+int textureLimitForBytes(glm::ivec3 dims, int axisLimit, int bytesPerTexel, uint64_t maxBytes = kMaxTextureBytes);
 
 class VolumeTextures {
  public:
@@ -55,6 +64,16 @@ class VolumeTextures {
   void setMaxTextureSize(int n) { maxTextureSizeOverride_ = n; }
   int maxTextureSize() const;
   int driverMaxTextureSize() const;  // GL_MAX_3D_TEXTURE_SIZE
+  // The bytes per voxel of the largest 3D texture the caller will upload for the volume (the
+  // ray caster: its precomputed gradients when lit, else the volume); 0: no byte limit (the
+  // slice renderer). With it, update() bricks a volume one of whose textures would exceed
+  // kMaxTextureBytes (textureLimitForBytes) as if the axis limit were lower.
+  void setLargestTexelBytes(int bytes) { largestTexelBytes_ = bytes; }
+  // The per-axis limit the layout is made for: maxTextureSize(), lowered by the byte limit.
+  int limitFor(glm::ivec3 dims) const { return textureLimitForBytes(dims, maxTextureSize(), largestTexelBytes_); }
+  // Whether every value of `data` is an integer (so native textures hold it exactly): scanned
+  // once per volume.
+  bool integerData(const VolumeData& data) const;
   // The layout of the volume's textures: one brick when it fits.
   const BrickLayout& bricks() const { return layout_; }
   // Brick b's textures (b < bricks().bricks.size()); with one brick, volume(), labels(), gradients().
@@ -87,6 +106,10 @@ class VolumeTextures {
   gl::Texture transfer_, occupancy_;
   BrickLayout layout_;
   int maxTextureSizeOverride_ = 0;
+  int largestTexelBytes_ = 0;
+  mutable const float* integerData_ = nullptr;
+  mutable size_t integerDataSize_ = 0;
+  mutable bool integerDataValue_ = false;
   mutable int driverMaxTextureSize_ = 0;
   const float* gradientData_ = nullptr;
   const float* volumeData_ = nullptr;

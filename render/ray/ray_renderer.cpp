@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <cstring>
 #include <map>
 #include <optional>
@@ -212,11 +213,44 @@ struct RayRenderer::Impl {
   gl::Texture brickAccum;   // bricks: colour and transmittance between the draws (RGBA32F)
   int brickAccumW = 0, brickAccumH = 0;
 
-  // Whether `data` is drawn in bricks (a dimension beyond the 3D texture limit).
-  bool bricked(const VolumeData& data) const {
-    const int limit = textures.maxTextureSize();
+  bool nativeTextures(const VolumeData& data) const {
+    return compact == 1 || (compact < 0 && data.grid.voxelCount() >= kNativeTexturesFromVoxels);
+  }
+  // The bytes per voxel of the largest 3D texture a frame of `key` uploads: the precomputed
+  // gradients when lit (packed or not: RGBA16 / RGBA16F for integer data in native textures,
+  // else RGBA32F), else the volume (labels are no larger).
+  int texelBytes(const VolumeData& data, VariantKey key) const {
+    const bool native = nativeTextures(data) && textures.integerData(data);
+    if (key.has(Feature::GradientTexture)) return native ? 8 : 16;
+    return native ? 2 : 4;
+  }
+  // The per-axis limit of the layout: the driver's 3D texture limit, lowered where one of the
+  // frame's textures would exceed kMaxTextureBytes.
+  int textureLimit(const VolumeData& data, VariantKey key) const {
+    return textureLimitForBytes(data.grid.dims, textures.maxTextureSize(), texelBytes(data, key));
+  }
+  // Whether `data` is drawn in bricks (a dimension beyond the texture limit).
+  bool bricked(const VolumeData& data, VariantKey key) const {
+    const int limit = textureLimit(data, key);
     const glm::ivec3 d = data.grid.dims;
     return d.x > limit || d.y > limit || d.z > limit;
+  }
+  // Refuses what bricks cannot draw when the bricks come from the byte limit alone (the
+  // per-axis limit is checked by checkSupported).
+  void checkTextureBytes(const Scene& scene, const VolumeData& data, VariantKey key) const {
+    const int limit = textureLimit(data, key);
+    if (limit >= textures.maxTextureSize()) return;
+    const glm::ivec3 d = data.grid.dims;
+    const double gib = double(d.x) * d.y * d.z * texelBytes(data, key) / double(uint64_t(1) << 30);
+    char size[64];
+    std::snprintf(size, sizeof size, "%.2f", gib);
+    const std::string why = "volume: " + std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z) +
+                            " voxels take " + size + " GiB in one texture at " + std::to_string(texelBytes(data, key)) +
+                            " bytes a voxel (" +
+                            (key.has(Feature::GradientTexture) ? "precomputed gradients" : "the volume") +
+                            "), beyond the 1 GiB a 3D texture may hold (kMaxTextureBytes)";
+    if (const auto refusal = textureLimitRefusal(scene, FeatureRenderer::Ray, d, limit, why))
+      throw std::invalid_argument(*refusal);
   }
 
   // The frame being drawn (beginFrame .. endFrame).
@@ -253,8 +287,8 @@ struct RayRenderer::Impl {
   // Uploads what `scene` needs (volume, transfer function, labels, occupancy) and returns
   // the active parts of `key`.
   std::vector<ray::RayPart*> setUp(const Scene& scene, const VolumeData& data, VariantKey key) {
-    textures.update(data, scene.tf, key.has(Feature::Tagging),
-                    compact == 1 || (compact < 0 && data.grid.voxelCount() >= kNativeTexturesFromVoxels), true);
+    textures.setLargestTexelBytes(texelBytes(data, key));
+    textures.update(data, scene.tf, key.has(Feature::Tagging), nativeTextures(data), true);
     if (skipEmpty) {
       // Empty-space skipping for every transfer function the frame classifies with.
       std::vector<const TransferFunction*> tfs = {&scene.tf};
@@ -463,8 +497,9 @@ void RayRenderer::beginFrame(const Scene& scene, const VolumeData& data, const C
   const auto setupStart = Clock::now();
   checkSupported(scene, data, clip, im.textures.maxTextureSize());
   const VariantKey key = variantFor(scene, &data);
+  im.checkTextureBytes(scene, data, key);
   const auto& g = gl::fn();
-  const bool bricks = im.bricked(data);
+  const bool bricks = im.bricked(data, key);
   const gl::Program& prog = im.program(key, bricks);
   const std::vector<ray::RayPart*> parts = im.setUp(scene, data, key);
   const int w = scene.render.width, h = scene.render.height;
@@ -581,7 +616,8 @@ void RayRenderer::endFrame(RenderReport* report) {
 }
 
 bool RayRenderer::prepared(const Scene& scene, const VolumeData& data) const {
-  return impl_->warmed.count({variantFor(scene, &data), impl_->fastPaths, impl_->bricked(data)}) > 0;
+  return impl_->warmed.count(
+             {variantFor(scene, &data), impl_->fastPaths, impl_->bricked(data, variantFor(scene, &data))}) > 0;
 }
 
 int RayRenderer::prepare(const std::vector<Scene>& scenes, const VolumeData& data, const ClipResources& clip) {
@@ -591,7 +627,7 @@ int RayRenderer::prepare(const std::vector<Scene>& scenes, const VolumeData& dat
   int compiled = 0;
   for (const Scene& scene : scenes) {
     const VariantKey key = variantFor(scene, &data);
-    const bool bricks = im.bricked(data);
+    const bool bricks = im.bricked(data, key);
     if (im.warmed.count({key, im.fastPaths, bricks})) continue;
     try {
       checkSupported(scene, data, clip, im.textures.maxTextureSize());

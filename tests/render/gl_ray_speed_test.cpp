@@ -13,6 +13,8 @@
 
 #include "io/load.h"
 #include "render/clip/clip_resources.h"
+#include "render/common/bricks.h"
+#include "render/common/volume_textures.h"
 #include "render/ray/ray_renderer.h"
 #include "render/reference/reference_renderer.h"
 #include "tests/support/gl_test_env.h"
@@ -195,6 +197,41 @@ TEST(GlRaySpeed, WholeBodyCtRendersLitAndSegmentClipped) {
   EXPECT_EQ(plain.nonFinitePixels, 0);
   EXPECT_EQ(cut.nonFinitePixels, 0);
   EXPECT_GT(diff, 0.05);  // the body is clipped away around the liver
+
+  // Lit with precomputed gradients (the scene default): the gradient texture alone would take
+  // 2 GiB (RGBA16F), beyond what one llvmpipe texture holds (kMaxTextureBytes), so the ray
+  // caster draws the volume in bricks; the image is the on-the-fly one up to the gradient
+  // scheme (central differences of voxels, interpolated, against those of interpolated samples),
+  // unclipped.
+  s.shading.precomputedGradients = true;
+  s.clip = ClipSettings{};
+  RenderReport pre;
+  const ImageRGBA precomputed = gl.render(s, data, &pre);
+  const auto err = test::compareImages(precomputed, uncut);
+  std::printf(
+      "[ measure  ] precomputed gradients: %d bricks, %.2f B/voxel, frame %.0f ms; against on the fly RMSE %.4f\n",
+      gl.brickCount(), double(pre.textureBytes) / double(g.voxelCount()), pre.frameMs, err.rmse);
+  EXPECT_GT(gl.brickCount(), 1);
+  EXPECT_EQ(pre.nonFinitePixels, 0);
+  EXPECT_FALSE(err.hasNonFinite);
+  EXPECT_LT(err.rmse, 5e-3);  // measured 4e-4
+}
+
+// The byte limit of one 3D texture lowers the brick limit only where a texture would exceed it.
+TEST(GlRaySpeed, BricksKeepEveryTextureWithinTheByteLimit) {
+  const glm::ivec3 ct(512, 512, 1000);
+  EXPECT_EQ(textureLimitForBytes(ct, 2048, 2), 2048);  // the int16 volume: 0.49 GiB, one texture
+  EXPECT_EQ(textureLimitForBytes(ct, 2048, 0), 2048);  // no byte limit
+  for (int bytes : {8, 16}) {
+    const int limit = textureLimitForBytes(ct, 2048, bytes);
+    const BrickLayout layout = BrickLayout::make(ct, limit);
+    EXPECT_TRUE(layout.bricked()) << bytes;
+    for (const Brick& b : layout.bricks) EXPECT_LE(uint64_t(b.voxels()) * uint64_t(bytes), kMaxTextureBytes) << bytes;
+    // Not needlessly small: the next larger limit would exceed the byte limit.
+    const Brick& big = BrickLayout::make(ct, limit + 1).bricks.front();
+    EXPECT_GT(uint64_t(big.voxels()) * uint64_t(bytes), kMaxTextureBytes / 2) << bytes;
+  }
+  EXPECT_EQ(textureLimitForBytes(glm::ivec3(300, 300, 300), 256, 16), 256);  // the axis limit already bricks it
 }
 
 // The fast paths (RayRenderer::setFastPaths) against the renderer without them, scene by
