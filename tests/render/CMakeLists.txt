@@ -29,6 +29,12 @@ target_link_libraries(incise_ray_bricks_tests PRIVATE incise_render_gl incise_te
   incise_warnings)
 gtest_discover_tests(incise_ray_bricks_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
 
+# --- the lit samples' speed levers (issue 13, session 5): each lever against the reference and switched off ---
+add_executable(incise_ray_shading_speed_tests gl_ray_shading_speed_test.cpp)
+target_link_libraries(incise_ray_shading_speed_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
+  incise_warnings)
+gtest_discover_tests(incise_ray_shading_speed_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
+
 # --- slice renderer and the paper's clipping techniques (lead) ---
 add_executable(incise_slice_tests slice_clipping_test.cpp)
 target_link_libraries(incise_slice_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main incise_warnings)
