@@ -28,7 +28,8 @@ double maxDifference(const ImageRGBA& a, const ImageRGBA& b) {
 }
 
 // `off`: the lever's #define (empty: every lever on, as the renderer draws by default).
-ImageRGBA renderLit(const Scene& scene, const VolumeData& data, const std::string& off, RenderReport* report = nullptr) {
+ImageRGBA renderLit(const Scene& scene, const VolumeData& data, const std::string& off,
+                    RenderReport* report = nullptr) {
   RayRenderer r;
   if (!off.empty()) r.setDiagnosticDefines("#define " + off + " 1\n");
   return r.render(scene, data, resolveClipResources(scene, data), report);
@@ -65,7 +66,8 @@ Scene litScene(const VolumeData& data, double shininess, bool precomputed) {
   return s;
 }
 
-// Integer shininess is raised by squaring instead of pow() (INCISE_NO_SPEC_SQUARING: pow).
+// Integer shininess is raised by squaring instead of pow() (common/optical_model.glsl's
+// specularPower, in every GL path; INCISE_NO_SPEC_SQUARING: pow).
 // With on-the-fly gradients the ray caster stays within GlRayShading's bounds for the
 // reference (RMSE 2e-5, max 5e-3; EveryClipSurfaceModelMatchesTheReference), with precomputed
 // ones within its packed-gradient bounds (0.02, 0.25), and it moves no pixel by more than
@@ -76,8 +78,8 @@ TEST(GlRayShadingSpeed, SpecularBySquaringStaysWithinTheReferenceBounds) {
   for (double shininess : {32.0, 1.0, 7.0, 100.0, 1024.0})
     for (bool precomputed : {false, true}) {
       const Scene s = litScene(data, shininess, precomputed);
-      const std::string name = "gl-ray-spec-squaring-" + std::to_string(int(shininess)) +
-                               (precomputed ? "-precomputed" : "-on-the-fly");
+      const std::string name =
+          "gl-ray-spec-squaring-" + std::to_string(int(shininess)) + (precomputed ? "-precomputed" : "-on-the-fly");
       RenderReport report;
       const ImageRGBA on = renderLit(s, data, "", &report);
       const ImageRGBA off = renderLit(s, data, "INCISE_NO_SPEC_SQUARING");
@@ -88,8 +90,8 @@ TEST(GlRayShadingSpeed, SpecularBySquaringStaysWithinTheReferenceBounds) {
       const bool failed = err.hasNonFinite || err.rmse >= rmseTol || err.maxError >= maxTol;
       const std::string what = test::reportImages(name, on, expected, err, failed);
       const double moved = maxDifference(on, off);
-      std::printf("[ measure  ] %s; pow(): RMSE %.3g max %.3g; squaring vs pow() max %.3g (variant %s)\n",
-                  what.c_str(), errOff.rmse, errOff.maxError, moved, report.variant.c_str());
+      std::printf("[ measure  ] %s; pow(): RMSE %.3g max %.3g; squaring vs pow() max %.3g (variant %s)\n", what.c_str(),
+                  errOff.rmse, errOff.maxError, moved, report.variant.c_str());
       EXPECT_FALSE(err.hasNonFinite) << what;
       EXPECT_EQ(report.nonFinitePixels, 0) << name;
       EXPECT_LT(err.rmse, rmseTol) << what;

@@ -18,6 +18,28 @@ float gradientConfidence(float gradientMagnitude, float epsilon) {
   return clamp(gradientMagnitude / epsilon, 0.0, 1.0);
 }
 
+// x^shininess for x in [0, 1], optics::blinnPhong's std::pow. A whole-number shininess in
+// [1, 1024] (the default 32; a scene file's range) is raised by squaring, one step per bit,
+// instead of pow(), which llvmpipe evaluates as exp2(s * log2(x)) (two polynomial
+// approximations): shaded ray-caster frames 1.2-1.3x faster (docs/performance.md, "Lit
+// samples"). The product is the exact power within a few float roundings (closer to the
+// reference's double std::pow than exp2(log2()); 4e-7 in the images); a non-integer shininess
+// keeps pow(). INCISE_NO_SPEC_SQUARING: pow() always.
+float specularPower(float x) {
+  const float s = shading.material.w;
+#ifndef INCISE_NO_SPEC_SQUARING
+  if (s >= 1.0 && s <= 1024.0 && floor(s) == s) {
+    float r = 1.0, b = x;
+    for (int e = int(s); e > 0; e >>= 1) {
+      if ((e & 1) != 0) r *= b;
+      b *= b;
+    }
+    return r;
+  }
+#endif
+  return pow(x, s);
+}
+
 // optics::blinnPhong: two-sided, `n` unit (any orientation), `toEye` unit.
 vec3 blinnPhong(vec3 colour, vec3 n, vec3 toEye, float confidence) {
   const vec3 nn = dot(n, toEye) < 0.0 ? -n : n;
@@ -27,7 +49,7 @@ vec3 blinnPhong(vec3 colour, vec3 n, vec3 toEye, float confidence) {
     const float diff = max(0.0, dot(nn, toLight));
     const vec3 hv = toLight + toEye;
     const vec3 h = hv / max(length(hv), 1.0e-30);
-    const float spec = diff > 0.0 ? pow(max(0.0, dot(nn, h)), shading.material.w) : 0.0;
+    const float spec = diff > 0.0 ? specularPower(max(0.0, dot(nn, h))) : 0.0;
     // Unlit fallback (confidence 0): as if the surface faced the light, without highlight.
     const float diffuse = confidence * diff + (1.0 - confidence);
     result += shading.lightColour[i].rgb * (shading.material.y * diffuse * colour + shading.material.z * confidence * spec);
