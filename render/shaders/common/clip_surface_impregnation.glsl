@@ -20,7 +20,7 @@ void clipLayerBegin(vec3 toEye) {
     const float diff = max(0.0, dot(nn, toLight));
     const vec3 hv = toLight + toEye;
     const vec3 h = hv / max(length(hv), 1.0e-30);
-    const float spec = diff > 0.0 ? pow(max(0.0, dot(nn, h)), shading.material.w) : 0.0;
+    const float spec = diff > 0.0 ? specularPower(max(0.0, dot(nn, h))) : 0.0;
     gLayerDiffuse[i] = shading.material.y * diff;
     gLayerSpecular[i] = shading.material.z * spec;
   }
