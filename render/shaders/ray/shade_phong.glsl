@@ -2,7 +2,8 @@
 // constants of Blinn-Phong for the first light (its direction and half vector: the view
 // direction is one per ray; scenes mostly have one headlight) computed once in shadeBeginRay
 // (raycast.frag calls it when INCISE_SHADE_PER_RAY is defined), further lights per sample; the
-// same arithmetic as optics::blinnPhong (common/optical_model.glsl), bit for bit.
+// same arithmetic as optics::blinnPhong (common/optical_model.glsl, specularPower included),
+// bit for bit.
 #include "common/optical_model.glsl"
 #define INCISE_SHADE_PER_RAY 1
 vec3 gToLight0, gHalf0;
@@ -29,7 +30,7 @@ vec3 shadeSample(vec3 p, vec3 tex, vec3 colour, vec3 d, bool skin, vec3 clipNorm
       h = halfVector(toLight, toEye);
     }
     const float diff = max(0.0, dot(nn, toLight));
-    const float spec = diff > 0.0 ? pow(max(0.0, dot(nn, h)), shading.material.w) : 0.0;
+    const float spec = diff > 0.0 ? specularPower(max(0.0, dot(nn, h))) : 0.0;
     const float diffuse = confidence * diff + (1.0 - confidence);
     lit += shading.lightColour[i].rgb * (shading.material.y * diffuse * colour + shading.material.z * confidence * spec);
   }
