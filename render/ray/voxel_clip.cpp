@@ -23,7 +23,39 @@ class VoxelClip final : public RayPart {
   gl::Texture texture_;
   uint64_t uploadedId_ = 0;
   bool binary_ = false;
+  glm::vec3 insideLo_{0.0f}, insideHi_{0.0f};  // the clip bounds (clipInsideBounds)
 };
+
+// The clip bounds of shaders/ray/clip_voxel.glsl, in clip texture coordinates ((index + 0.5) /
+// dims): a box outside which every read of the clip volume is outside (distance >= 0, mask 0).
+// The voxels inside (distance < 0, the mask's 1) span [lo, hi] in index space. The mask's voxel
+// i covers texture coordinates [i, i + 1) / dims (nearest): one voxel of margin each side for
+// float rounding. A trilinear sample is inside only in a cell with an inside corner, (lo - 1,
+// hi + 1) in index space: one more voxel of margin. A side where the inside voxels touch the
+// grid's edge is unbounded (GL_CLAMP_TO_EDGE repeats the edge voxel). No inside voxel: a point
+// far outside the grid, which no ray of the volume meets.
+void clipInsideBounds(const ClipVolume& v, bool binary, glm::vec3& lo, glm::vec3& hi) {
+  const glm::ivec3 dims = v.grid.dims;
+  glm::ivec3 a(dims), b(-1);
+  for (int k = 0; k < dims.z; ++k)
+    for (int j = 0; j < dims.y; ++j) {
+      const float* row = &v.distance[v.grid.linearIndex(0, j, k)];
+      for (int i = 0; i < dims.x; ++i)
+        if (row[i] < 0.0f) {
+          a = glm::min(a, glm::ivec3(i, j, k));
+          b = glm::max(b, glm::ivec3(i, j, k));
+        }
+    }
+  if (b.x < 0) {
+    lo = hi = glm::vec3(-1.0e4f);
+    return;
+  }
+  for (int k = 0; k < 3; ++k) {
+    const double d = dims[k];
+    lo[k] = a[k] == 0 ? -1.0e30f : float(binary ? (a[k] - 1.0) / d : (a[k] - 1.5) / d);
+    hi[k] = b[k] == dims[k] - 1 ? 1.0e30f : float(binary ? (b[k] + 2.0) / d : (b[k] + 2.5) / d);
+  }
+}
 
 // Sphere tracing's bound (shaders/ray/clip_voxel.glsl): the distance volume (an EDT, an
 // exact SDF sampled, or their min / max) changes by at most one voxel spacing per voxel along
@@ -82,6 +114,7 @@ void VoxelClip::bind(const Frame& f) {
     gl::checkGlError("uploading the clip volume (R32F 3D)");
     uploadedId_ = f.clip.gl.id;
     binary_ = binary;
+    clipInsideBounds(v, binary, insideLo_, insideHi_);
   }
   bindTexture(unit::RayClipVolume, GL_TEXTURE_3D, texture_.id());
   const glm::mat4 w2t(v.worldToTexture());
@@ -90,6 +123,9 @@ void VoxelClip::bind(const Frame& f) {
   g.glUniform4f(f.program.uniform("uClipVoxel"), float(1.0 / v.grid.dims.x), float(1.0 / v.grid.dims.y),
                 float(1.0 / v.grid.dims.z), float(scale));
   g.glUniform1i(f.program.uniform("uClipCut"), clipModeCode(f.scene.clip.mode));
+  // Absent (-1, ignored by GL) in a program built with INCISE_NO_CLIP_BOUNDS.
+  g.glUniform3fv(f.program.uniform("uClipInsideLo"), 1, glm::value_ptr(insideLo_));
+  g.glUniform3fv(f.program.uniform("uClipInsideHi"), 1, glm::value_ptr(insideHi_));
   if (f.fastPaths && !binary) g.glUniform1f(f.program.uniform("uClipSafeStep"), float(safeStepFactor(v.pose)));
 }
 

@@ -12,6 +12,7 @@ add_executable(incise_render_gl_tests
   gl_ray_clip_test.cpp
   gl_ray_shading_test.cpp
   gl_ray_voxel_test.cpp
+  gl_ray_voxel_levers_test.cpp
   gl_ray_speed_test.cpp
   gl_ray_effects_test.cpp
 )

@@ -22,6 +22,33 @@ uniform int uClipCut;
 uniform float uClipSafeStep;
 #endif
 
+#ifndef INCISE_NO_CLIP_BOUNDS
+// The clip bounds (render/ray/voxel_clip.cpp): the box in clip texture coordinates outside
+// which every read of the clip volume says "outside" (the voxels inside the clip object, one
+// voxel wider for the mask's rounding, two for the trilinear field's cells; unbounded on a
+// side where they touch the grid's edge, which GL_CLAMP_TO_EDGE repeats; empty: lo > hi). No
+// read is needed there: the walks below start at the box and stop past it, in the same state
+// and on the same probes or voxel faces as walking the whole ray, so the intervals are the
+// same bit for bit (INCISE_NO_CLIP_BOUNDS walks the whole ray, for the A/B).
+uniform vec3 uClipInsideLo, uClipInsideHi;
+
+// The t range [e0, e1] of the ray tcO + t tcD (clip texture coordinates) in the clip bounds.
+bool clipInsideSpan(vec3 tcO, vec3 tcD, out float e0, out float e1) {
+  e0 = -3.0e38;
+  e1 = 3.0e38;
+  for (int k = 0; k < 3; ++k) {
+    if (tcD[k] == 0.0) {
+      if (tcO[k] < uClipInsideLo[k] || tcO[k] > uClipInsideHi[k]) return false;
+      continue;
+    }
+    const float ta = (uClipInsideLo[k] - tcO[k]) / tcD[k], tb = (uClipInsideHi[k] - tcO[k]) / tcD[k];
+    e0 = max(e0, min(ta, tb));
+    e1 = min(e1, max(ta, tb));
+  }
+  return e1 >= e0;
+}
+#endif
+
 // One visible interval into iv / n0, or counted as dropped (intervalsDropped).
 #define INCISE_CLIP_EMIT(ta, tb, nrm) \
   if (m < MAX_INTERVALS) {            \
@@ -72,13 +99,42 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
   }
   // At most one crossing per axis per voxel of extent: a bound on the walk, never reached.
   const int maxSteps = int(dot(abs(gD), vec3(b - a))) + 4;
-  bool visible = (texelFetch(uClipVolume, clamp(cell, ivec3(0), dims - 1), 0).r > 0.5) != cut;
   float start = a;
   int m = 0;
+#ifdef INCISE_NO_CLIP_BOUNDS
+  bool visible = (texelFetch(uClipVolume, clamp(cell, ivec3(0), dims - 1), 0).r > 0.5) != cut;
+#else
+  float e0, e1;
+  if (!clipInsideSpan((uClipWorldToTex * vec4(o, 1.0)).xyz, mat3(uClipWorldToTex) * d, e0, e1) || e1 < a || e0 > b) {
+    if (cut && b > a) INCISE_CLIP_EMIT(a, b, vec4(0.0));  // no voxel of the mask on the ray: all outside
+    return m;
+  }
+  bool visible = cut;  // outside the bounds: outside
+  if (e0 > a) {
+    // Jump to the voxel the walk is in at e0: per axis, the first of its voxels whose exit
+    // face lies past e0, with that face's t from the walk's own formula (the same float).
+    for (int k = 0; k < 3; ++k) {
+      if (gD[k] == 0.0) continue;
+      const int off = gD[k] > 0.0 ? 1 : 0, c0 = cell[k];
+      int c = int(floor(g0[k] + (e0 - a) * gD[k]));
+      c = stepDir[k] > 0 ? max(c, c0) : min(c, c0);
+      for (int r = 0; r < 3 && a + (float(c + off) - g0[k]) / gD[k] <= e0; ++r) c += stepDir[k];
+      for (int r = 0; r < 3 && c != c0 && a + (float(c - stepDir[k] + off) - g0[k]) / gD[k] > e0; ++r)
+        c -= stepDir[k];
+      cell[k] = c;
+      tFace[k] = a + (float(c + off) - g0[k]) / gD[k];
+    }
+  } else {
+    visible = (texelFetch(uClipVolume, clamp(cell, ivec3(0), dims - 1), 0).r > 0.5) != cut;
+  }
+#endif
   for (int s = 0; s < maxSteps; ++s) {
     const int k = tFace.x <= tFace.y ? (tFace.x <= tFace.z ? 0 : 2) : (tFace.y <= tFace.z ? 1 : 2);
     const float t = tFace[k];
     if (!(t < b)) break;
+#ifndef INCISE_NO_CLIP_BOUNDS
+    if (t > e1 && visible == cut) break;  // every voxel from here on is outside: no change left
+#endif
     cell[k] += stepDir[k];
     tFace[k] = a + (float(cell[k] + (gD[k] > 0.0 ? 1 : 0)) - g0[k]) / gD[k];
     INCISE_COUNT(3);
@@ -102,8 +158,6 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
   const float dx = ray.viewport.z;
   // The map is affine: march in clip texture space (one multiply-add per probe).
   const vec3 tcO = (uClipWorldToTex * vec4(o, 1.0)).xyz, tcD = mat3(uClipWorldToTex) * d;
-  float tPrev = a;
-  bool visible = (clipFieldAt(tcO + a * tcD) < 0.0) != cut;
   float start = a;
   vec4 startNormal = vec4(0.0);
   int m = 0;
@@ -113,7 +167,32 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
   const vec3 perAxis = abs(tcD) / uClipVoxel.xyz;  // clip voxels per mm along the ray, per axis
   const float h = min(dx, 0.5 / max(max(perAxis.x, perAxis.y), max(perAxis.z, 1.0e-6)));
   const int n = max(1, int(ceil((b - a) / h - 1.0e-5)));
-  for (int s = 1; s <= n; ++s) {
+  // The probes read: sFirst .. sLast of 0 .. n (probe s at a + s h, probe n at b), the state
+  // before sFirst that of probe sFirst - 1 at tPrev.
+  int sFirst = 1, sLast = n;
+  float tPrev = a;
+  bool visible;
+#ifdef INCISE_NO_CLIP_BOUNDS
+  visible = (clipFieldAt(tcO + a * tcD) < 0.0) != cut;
+#else
+  float e0, e1;
+  if (!clipInsideSpan(tcO, tcD, e0, e1) || e1 < a || e0 > b) {
+    if (cut && b > a) INCISE_CLIP_EMIT(a, b, startNormal);  // the field is outside all along the ray
+    return m;
+  }
+  // Probes before the bounds read outside, and so do those past them (one probe of margin).
+  const int j0 = int(clamp(floor((e0 - a) / h) - 1.0, 0.0, float(n - 1)));
+  if (j0 > 0) {
+    visible = cut;
+    tPrev = a + float(j0) * h;
+    sFirst = j0 + 1;
+  } else {
+    visible = (clipFieldAt(tcO + a * tcD) < 0.0) != cut;
+  }
+  sLast = int(clamp(ceil((e1 - a) / h) + 1.0, float(sFirst), float(n)));
+#endif
+#ifdef INCISE_NO_FLAT_BISECTION
+  for (int s = sFirst; s <= sLast; ++s) {
     const float t = s == n ? b : a + float(s) * h;
     const float field = clipFieldAt(tcO + t * tcD);
     const bool now = (field < 0.0) != cut;
@@ -137,13 +216,65 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
     // Skip the probes that cannot see another sign (clipped-away and visible space far from
     // the clip surface): the same probes at the same t decide every crossing, so the
     // intervals are those of probing each one.
-    const int skip = min(int(abs(field) * uClipSafeStep / h), n - 1 - s);
+    const int skip = min(int(abs(field) * uClipSafeStep / h), sLast - 1 - s);
     if (skip > 0) {
       s += skip;
       tPrev = a + float(s) * h;
     }
 #endif
   }
+#else
+  // The same probes and bisections in one loop, one clip texture read per iteration: a probe,
+  // or one step of the bisection under way (k of 16 done). Nested in the probe loop, a
+  // bisection ran for llvmpipe's whole SIMD group each time any one of its rays crossed the
+  // clip surface, once per distinct crossing; here each ray pays for its own crossings only.
+  // The reads are at the same t in the same order, so the intervals are bit for bit the nest's
+  // (INCISE_NO_FLAT_BISECTION compiles the nest back in).
+  int s = sFirst, k = -1;  // the next probe; the bisection step (-1: probing)
+  float t0 = 0.0, t1 = 0.0, tProbe = tPrev, fieldProbe = 0.0;
+  for (int it = 0; it < 17 * n + 1; ++it) {  // n probes and at most n crossings of 16 steps
+    float tq;
+    if (k < 0) {
+      if (s > sLast) break;
+      tq = s == n ? b : a + float(s) * h;
+    } else {
+      tq = 0.5 * (t0 + t1);
+    }
+    const float field = clipFieldAt(tcO + tq * tcD);
+    const bool now = (field < 0.0) != cut;
+    if (k < 0) {
+      tProbe = tq;
+      fieldProbe = field;
+      if (now != visible) {  // bisection: t0 keeps the old state, t1 the new one
+        t0 = tPrev;
+        t1 = tq;
+        k = 0;
+        continue;
+      }
+    } else {
+      if (now == visible) t0 = tq; else t1 = tq;
+      if (++k < 16) continue;
+      const float tc = 0.5 * (t0 + t1);
+      if (!visible) {
+        start = tc;
+        startNormal = vec4(clipFieldNormal(o + tc * d), 1.0);
+      } else if (tc > start) {
+        INCISE_CLIP_EMIT(start, tc, startNormal);
+      }
+      visible = !visible;
+      k = -1;
+    }
+    tPrev = tProbe;
+#ifdef INCISE_FAST_PATHS
+    const int skip = min(int(abs(fieldProbe) * uClipSafeStep / h), sLast - 1 - s);
+    if (skip > 0) {
+      s += skip;
+      tPrev = a + float(s) * h;
+    }
+#endif
+    ++s;
+  }
+#endif
   if (visible && b > start) {
     INCISE_CLIP_EMIT(start, b, startNormal);
   }

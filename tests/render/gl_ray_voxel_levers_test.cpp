@@ -1,0 +1,203 @@
+// The voxel clipping levers of session 5 (shaders/ray/clip_voxel.glsl, render/ray/voxel_clip.cpp):
+// the clip bounds (the walks start at the box of the inside voxels and stop past it) and the
+// flat bisection (probes and bisection steps in one loop) each leave every pixel as it was:
+// the renderer with the lever switched off (INCISE_NO_CLIP_BOUNDS, INCISE_NO_FLAT_BISECTION
+// through RayRenderer::setDiagnosticDefines, as bench_table1 --ab-defines does) draws the same
+// image bit for bit, over binary and distance clipping, cut and probe, lit with each clip
+// surface model, posed, orthographic, a clip object cut by the grid's edge and the exploded
+// view (the inverted walk). And the bounds do what they are for: fewer clip
+// texture reads (the INCISE_COUNT_STEPS diagnostics).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "render/clip/clip_resources.h"
+#include "render/ray/ray_renderer.h"
+#include "tests/support/gl_test_env.h"
+
+namespace incise {
+namespace {
+
+double maxDifference(const ImageRGBA& a, const ImageRGBA& b) {
+  double worst = 0.0;
+  for (size_t i = 0; i < a.rgba.size(); ++i)
+    if (i % 4 != 3) worst = std::max(worst, double(std::abs(a.rgba[i] - b.rgba[i])));
+  return worst;
+}
+
+// The fraction of pixels that differ by more than 1e-3 in a colour channel.
+double changedFraction(const ImageRGBA& a, const ImageRGBA& b) {
+  size_t n = 0;
+  for (size_t p = 0; p * 4 < a.rgba.size(); ++p)
+    for (int c = 0; c < 3; ++c)
+      if (std::abs(a.rgba[p * 4 + c] - b.rgba[p * 4 + c]) > 1e-3f) {
+        ++n;
+        break;
+      }
+  return double(n) / double(a.rgba.size() / 4);
+}
+
+struct Case {
+  const char* name;
+  void (*apply)(Scene&, const VolumeData&);
+};
+
+void lit(Scene& s) {
+  s.shading.enabled = true;
+  s.shading.lights = {Light{}};
+  s.shading.precomputedGradients = true;
+}
+
+ClipObject sphere(const glm::dvec3& c, double r) {
+  ClipObject o;
+  o.shape = ClipShape::sphere(c, r);
+  return o;
+}
+
+// A point on the camera's side of the volume's centre, `f` diagonals towards the eye.
+glm::dvec3 front(const Scene& s, const VolumeData& d, double f) {
+  return d.grid.centre() - f * d.grid.diagonal() * s.camera.frame().forward;
+}
+
+ClipObject segment(std::vector<int> labels) {
+  ClipObject o;
+  o.labels = std::move(labels);
+  return o;
+}
+
+const Case kCases[] = {
+    {"distance, sphere cut",
+     [](Scene& s, const VolumeData& d) {
+       s.clip.technique = ClipTechnique::VoxelDistance;
+       s.clip.objects = {sphere(front(s, d, 0.15), 0.25 * d.grid.diagonal())};
+     }},
+    {"distance, segment probe, lit, impregnation",
+     [](Scene& s, const VolumeData&) {
+       lit(s);
+       s.shading.clipSurface = ClipSurfaceModel::Impregnation;
+       s.clip.technique = ClipTechnique::VoxelDistance;
+       s.clip.mode = ClipMode::Probe;
+       s.clip.objects = {segment({3})};
+     }},
+    {"distance, segment cut, lit, surface",
+     [](Scene& s, const VolumeData&) {
+       lit(s);
+       s.shading.clipSurface = ClipSurfaceModel::Surface;
+       s.clip.technique = ClipTechnique::VoxelDistance;
+       s.clip.objects = {segment({1})};
+     }},
+    {"distance, posed box and sphere, skin",
+     [](Scene& s, const VolumeData& d) {
+       lit(s);
+       s.shading.clipSurface = ClipSurfaceModel::Skin;
+       s.clip.technique = ClipTechnique::VoxelDistance;
+       ClipObject box;
+       const double a = 0.6;
+       const double q = 0.1 * d.grid.diagonal();
+       box.shape = ClipShape::box(front(s, d, 0.2) + glm::dvec3(-q, 0.5 * q, 0), glm::dvec3(1.2 * q, 0.9 * q, 1.4 * q),
+                                  glm::dmat3(std::cos(a), std::sin(a), 0, -std::sin(a), std::cos(a), 0, 0, 0, 1));
+       box.sdfSpacingMm = 2.0;
+       s.clip.objects = {box, sphere(front(s, d, 0.25) + glm::dvec3(q, 0.5 * q, -0.5 * q), q)};
+       s.clip.combine = ClipCombine::Union;
+     }},
+    {"distance, sphere through the grid's corner (unbounded sides), orthographic",
+     [](Scene& s, const VolumeData& d) {
+       s.camera.projection = Projection::Orthographic;
+       s.clip.technique = ClipTechnique::VoxelDistance;
+       s.clip.objects = {sphere(d.grid.toWorld(glm::dvec3(0.0)), 0.4 * d.grid.diagonal())};
+     }},
+    {"distance, exploded view",
+     [](Scene& s, const VolumeData& d) {
+       s.clip.technique = ClipTechnique::VoxelDistance;
+       s.clip.objects = {sphere(front(s, d, 0.15), 0.2 * d.grid.diagonal())};
+       s.clip.explodeOffsetMm = glm::dvec3(25, -10, 10);
+     }},
+    {"binary, segment probe",
+     [](Scene& s, const VolumeData&) {
+       s.clip.technique = ClipTechnique::VoxelBinary;
+       s.clip.mode = ClipMode::Probe;
+       s.clip.objects = {segment({2, 3})};
+     }},
+    {"binary, sphere cut, lit, surface",
+     [](Scene& s, const VolumeData& d) {
+       lit(s);
+       s.shading.clipSurface = ClipSurfaceModel::Surface;
+       s.clip.technique = ClipTechnique::VoxelBinary;
+       s.clip.objects = {sphere(front(s, d, 0.2), 0.2 * d.grid.diagonal())};
+     }},
+    {"binary, sphere through the grid's corner, probe, orthographic",
+     [](Scene& s, const VolumeData& d) {
+       s.camera.projection = Projection::Orthographic;
+       s.clip.technique = ClipTechnique::VoxelBinary;
+       s.clip.mode = ClipMode::Probe;
+       s.clip.objects = {sphere(d.grid.toWorld(glm::dvec3(63.0)), 0.4 * d.grid.diagonal())};
+     }},
+};
+
+ImageRGBA renderWith(const std::string& defines, const Scene& s, const VolumeData& data, const ClipResources& clip,
+                     RenderReport* report) {
+  RayRenderer r;
+  r.setDiagnosticDefines(defines);
+  return r.render(s, data, clip, report);
+}
+
+TEST(GlRayVoxelLevers, EachLeverLeavesEveryPixelAsItWas) {
+  auto ctx = test::makeTestContext();
+  const VolumeData data = test::phantomData("segmentation", 64);
+  const char* const offs[] = {"#define INCISE_NO_CLIP_BOUNDS 1\n", "#define INCISE_NO_FLAT_BISECTION 1\n",
+                              "#define INCISE_NO_CLIP_BOUNDS 1\n#define INCISE_NO_FLAT_BISECTION 1\n"};
+  for (const Case& c : kCases) {
+    Scene s = test::phantomScene(data, "ct-soft-tissue", Projection::Perspective, 1.0, 64);
+    c.apply(s, data);
+    const ClipResources clip = resolveClipResources(s, data);
+    RenderReport onReport;
+    const ImageRGBA on = renderWith("", s, data, clip, &onReport);
+    EXPECT_EQ(onReport.nonFinitePixels, 0) << c.name;
+    Scene unclipped = s;
+    unclipped.clip = ClipSettings{};
+    const double changed = changedFraction(on, renderWith("", unclipped, data, ClipResources{}, nullptr));
+    std::printf("[ measure  ] %s: %.1f%% of the pixels changed by the clip\n", c.name, 100.0 * changed);
+    EXPECT_GT(changed, 0.02) << c.name << ": the clip changes the image";
+    for (const char* off : offs) {
+      RenderReport offReport;
+      const ImageRGBA before = renderWith(off, s, data, clip, &offReport);
+      const double diff = maxDifference(on, before);
+      std::printf("[ measure  ] %s: max difference with / without the lever(s) %.3g\n", c.name, diff);
+      EXPECT_EQ(diff, 0.0) << c.name << " against " << off;
+      EXPECT_EQ(onReport.intervalOverflowPixels, offReport.intervalOverflowPixels) << c.name;
+    }
+  }
+}
+
+// The clip texture reads per pixel (INCISE_COUNT_STEPS: the pixel's alpha) over the image.
+double clipReadsPerPixel(const std::string& defines, const Scene& s, const VolumeData& data,
+                         const ClipResources& clip) {
+  const ImageRGBA counts = renderWith("#define INCISE_COUNT_STEPS 1\n" + defines, s, data, clip, nullptr);
+  double sum = 0.0;
+  for (size_t i = 3; i < counts.rgba.size(); i += 4) sum += counts.rgba[i];
+  return sum / double(counts.rgba.size() / 4);
+}
+
+TEST(GlRayVoxelLevers, ClipBoundsReadLessOfTheClipVolume) {
+  auto ctx = test::makeTestContext();
+  const VolumeData data = test::phantomData("segmentation", 64);
+  for (ClipTechnique t : {ClipTechnique::VoxelBinary, ClipTechnique::VoxelDistance}) {
+    Scene s = test::phantomScene(data, "ct-soft-tissue", Projection::Perspective, 1.0, 64);
+    s.clip.technique = t;
+    s.clip.mode = ClipMode::Probe;
+    s.clip.objects = {sphere(data.grid.centre() + glm::dvec3(10, -10, 5), 12.0)};  // a small part of the volume
+    const ClipResources clip = resolveClipResources(s, data);
+    const double bounded = clipReadsPerPixel("", s, data, clip);
+    const double whole = clipReadsPerPixel("#define INCISE_NO_CLIP_BOUNDS 1\n", s, data, clip);
+    std::printf("[ measure  ] %s: clip reads per pixel %.2f with the clip bounds, %.2f without\n",
+                t == ClipTechnique::VoxelBinary ? "binary" : "distance", bounded, whole);
+    EXPECT_GT(whole, 0.0);
+    EXPECT_LT(bounded, 0.5 * whole);
+  }
+}
+
+}  // namespace
+}  // namespace incise
