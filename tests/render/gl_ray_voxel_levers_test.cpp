@@ -17,6 +17,7 @@
 #include "render/clip/clip_resources.h"
 #include "render/ray/ray_renderer.h"
 #include "tests/support/gl_test_env.h"
+#include "tests/support/image_compare.h"
 
 namespace incise {
 namespace {
@@ -147,21 +148,25 @@ ImageRGBA renderWith(const std::string& defines, const Scene& s, const VolumeDat
 TEST(GlRayVoxelLevers, EachLeverLeavesEveryPixelAsItWas) {
   auto ctx = test::makeTestContext();
   const VolumeData data = test::phantomData("segmentation", 64);
-  const char* const offs[] = {"#define INCISE_NO_CLIP_BOUNDS 1\n", "#define INCISE_NO_FLAT_BISECTION 1\n",
-                              "#define INCISE_NO_CLIP_BOUNDS 1\n#define INCISE_NO_FLAT_BISECTION 1\n"};
+  // False position places crossings differently (FalsePositionMovesNoPixelFarFromTheBisections):
+  // the exact levers are compared with the bisection in both renderers.
+  const std::string bisection = "#define INCISE_NO_FALSE_POSITION 1\n";
+  const std::string offs[] = {bisection + "#define INCISE_NO_CLIP_BOUNDS 1\n",
+                              bisection + "#define INCISE_NO_FLAT_BISECTION 1\n",
+                              bisection + "#define INCISE_NO_CLIP_BOUNDS 1\n#define INCISE_NO_FLAT_BISECTION 1\n"};
   for (const Case& c : kCases) {
     Scene s = test::phantomScene(data, "ct-soft-tissue", Projection::Perspective, 1.0, 64);
     c.apply(s, data);
     const ClipResources clip = resolveClipResources(s, data);
     RenderReport onReport;
-    const ImageRGBA on = renderWith("", s, data, clip, &onReport);
+    const ImageRGBA on = renderWith(bisection, s, data, clip, &onReport);
     EXPECT_EQ(onReport.nonFinitePixels, 0) << c.name;
     Scene unclipped = s;
     unclipped.clip = ClipSettings{};
     const double changed = changedFraction(on, renderWith("", unclipped, data, ClipResources{}, nullptr));
     std::printf("[ measure  ] %s: %.1f%% of the pixels changed by the clip\n", c.name, 100.0 * changed);
     EXPECT_GT(changed, 0.02) << c.name << ": the clip changes the image";
-    for (const char* off : offs) {
+    for (const std::string& off : offs) {
       RenderReport offReport;
       const ImageRGBA before = renderWith(off, s, data, clip, &offReport);
       const double diff = maxDifference(on, before);
@@ -179,6 +184,31 @@ double clipReadsPerPixel(const std::string& defines, const Scene& s, const Volum
   double sum = 0.0;
   for (size_t i = 3; i < counts.rgba.size(); i += 4) sum += counts.rgba[i];
   return sum / double(counts.rgba.size() / 4);
+}
+
+// False position against the 16 bisection steps it replaces, on the same brackets: crossings
+// placed to h / 4096 instead of h / 2^17 move the first sample of an interval by at most that.
+TEST(GlRayVoxelLevers, FalsePositionMovesNoPixelFarFromTheBisections) {
+  auto ctx = test::makeTestContext();
+  const VolumeData data = test::phantomData("segmentation", 64);
+  double worst = 0.0, worstRmse = 0.0;
+  for (const Case& c : kCases) {
+    if (std::string(c.name).rfind("distance", 0) != 0) continue;  // voxel-binary has no bisection
+    Scene s = test::phantomScene(data, "ct-soft-tissue", Projection::Perspective, 1.0, 64);
+    c.apply(s, data);
+    const ClipResources clip = resolveClipResources(s, data);
+    RenderReport fpReport, biReport;
+    const ImageRGBA fp = renderWith("", s, data, clip, &fpReport);
+    const ImageRGBA bi = renderWith("#define INCISE_NO_FALSE_POSITION 1\n", s, data, clip, &biReport);
+    const test::ImageError e = test::compareImages(fp, bi);
+    std::printf("[ measure  ] %s: false position against bisection RMSE %.2e, max %.2e\n", c.name, e.rmse, e.maxError);
+    worst = std::max(worst, e.maxError);
+    worstRmse = std::max(worstRmse, e.rmse);
+    EXPECT_EQ(fpReport.nonFinitePixels, 0) << c.name;
+    EXPECT_EQ(fpReport.intervalOverflowPixels, biReport.intervalOverflowPixels) << c.name;
+  }
+  EXPECT_LE(worstRmse, 1e-5);
+  EXPECT_LE(worst, 1e-3);
 }
 
 TEST(GlRayVoxelLevers, ClipBoundsReadLessOfTheClipVolume) {

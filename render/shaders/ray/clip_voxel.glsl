@@ -170,10 +170,11 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
   // The probes read: sFirst .. sLast of 0 .. n (probe s at a + s h, probe n at b), the state
   // before sFirst that of probe sFirst - 1 at tPrev.
   int sFirst = 1, sLast = n;
-  float tPrev = a;
-  bool visible;
+  float tPrev = a, fieldPrev = 0.0;  // the field at tPrev where it was read (prevRead)
+  bool visible, prevRead = true;
 #ifdef INCISE_NO_CLIP_BOUNDS
-  visible = (clipFieldAt(tcO + a * tcD) < 0.0) != cut;
+  fieldPrev = clipFieldAt(tcO + a * tcD);
+  visible = (fieldPrev < 0.0) != cut;
 #else
   float e0, e1;
   if (!clipInsideSpan(tcO, tcD, e0, e1) || e1 < a || e0 > b) {
@@ -185,9 +186,11 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
   if (j0 > 0) {
     visible = cut;
     tPrev = a + float(j0) * h;
+    prevRead = false;
     sFirst = j0 + 1;
   } else {
-    visible = (clipFieldAt(tcO + a * tcD) < 0.0) != cut;
+    fieldPrev = clipFieldAt(tcO + a * tcD);
+    visible = (fieldPrev < 0.0) != cut;
   }
   sLast = int(clamp(ceil((e1 - a) / h) + 1.0, float(sFirst), float(n)));
 #endif
@@ -224,14 +227,27 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
 #endif
   }
 #else
-  // The same probes and bisections in one loop, one clip texture read per iteration: a probe,
-  // or one step of the bisection under way (k of 16 done). Nested in the probe loop, a
-  // bisection ran for llvmpipe's whole SIMD group each time any one of its rays crossed the
-  // clip surface, once per distinct crossing; here each ray pays for its own crossings only.
-  // The reads are at the same t in the same order, so the intervals are bit for bit the nest's
-  // (INCISE_NO_FLAT_BISECTION compiles the nest back in).
-  int s = sFirst, k = -1;  // the next probe; the bisection step (-1: probing)
+  // The same probes and crossings in one loop, one clip texture read per iteration: a probe,
+  // or one step of placing the crossing under way. Nested in the probe loop, a bisection ran
+  // for llvmpipe's whole SIMD group each time any one of its rays crossed the clip surface, once
+  // per distinct crossing; here each ray pays for its own crossings only (INCISE_NO_FLAT_BISECTION
+  // compiles the nest back in: with INCISE_NO_FALSE_POSITION the reads are at the same t in the
+  // same order, and the intervals bit for bit the nest's).
+  // False position (INCISE_NO_FALSE_POSITION: 16 bisection steps instead): each step reads the
+  // field where the line through the bracket's ends crosses zero (Illinois: the end kept twice
+  // in a row has its value halved, so both ends move), a bisection step while the field at the
+  // bracket's old end is unknown (a probe skipped by sphere tracing) or the line's zero falls
+  // outside; done when the field read is within tol of its zero along the line's slope, or
+  // after 8 steps. The bracket is the bisection's, and so is the crossing to tol (h / 4096:
+  // 16 bisection steps placed it to h / 2^17).
+  int s = sFirst, k = -1;  // the next probe; the step of placing the crossing (-1: probing)
   float t0 = 0.0, t1 = 0.0, tProbe = tPrev, fieldProbe = 0.0;
+#ifndef INCISE_NO_FALSE_POSITION
+  float f0 = 0.0, f1 = 0.0;  // the field at t0 (where f0Known) and t1, Illinois-scaled
+  bool f0Known = false;
+  int kept = 0;  // the end the last step kept: -1 t0, 1 t1, 0 none yet
+  const float tol = h * (1.0 / 4096.0);
+#endif
   for (int it = 0; it < 17 * n + 1; ++it) {  // n probes and at most n crossings of 16 steps
     float tq;
     if (k < 0) {
@@ -239,22 +255,54 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
       tq = s == n ? b : a + float(s) * h;
     } else {
       tq = 0.5 * (t0 + t1);
+#ifndef INCISE_NO_FALSE_POSITION
+      if (f0Known) {
+        const float line = t1 - f1 * (t1 - t0) / (f1 - f0);
+        if (line > t0 && line < t1) tq = line;
+      }
+#endif
     }
     const float field = clipFieldAt(tcO + tq * tcD);
     const bool now = (field < 0.0) != cut;
     if (k < 0) {
       tProbe = tq;
       fieldProbe = field;
-      if (now != visible) {  // bisection: t0 keeps the old state, t1 the new one
+      if (now != visible) {  // t0 keeps the old state, t1 the new one
         t0 = tPrev;
         t1 = tq;
         k = 0;
+#ifndef INCISE_NO_FALSE_POSITION
+        f0 = fieldPrev;
+        f0Known = prevRead;
+        f1 = field;
+        kept = 0;
+#endif
         continue;
       }
+      fieldPrev = field;
+      prevRead = true;
     } else {
+#ifdef INCISE_NO_FALSE_POSITION
       if (now == visible) t0 = tq; else t1 = tq;
       if (++k < 16) continue;
       const float tc = 0.5 * (t0 + t1);
+#else
+      const float slope = f0Known ? abs(f1 - f0) / (t1 - t0) : 0.0;
+      if (now == visible) {
+        t0 = tq;
+        f0 = field;
+        f0Known = true;
+        if (kept == 1) f1 *= 0.5;
+        kept = 1;
+      } else {
+        t1 = tq;
+        f1 = field;
+        if (kept == -1) f0 *= 0.5;
+        kept = -1;
+      }
+      if (++k < 8 && !(abs(field) <= slope * tol)) continue;
+      const float tc = tq;
+#endif
       if (!visible) {
         start = tc;
         startNormal = vec4(clipFieldNormal(o + tc * d), 1.0);
@@ -263,6 +311,8 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
       }
       visible = !visible;
       k = -1;
+      fieldPrev = fieldProbe;
+      prevRead = true;
     }
     tPrev = tProbe;
 #ifdef INCISE_FAST_PATHS
@@ -270,6 +320,7 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
     if (skip > 0) {
       s += skip;
       tPrev = a + float(s) * h;
+      prevRead = false;
     }
 #endif
     ++s;
