@@ -154,27 +154,34 @@ void brickSeries(const Options& o, std::ostream& out) {
       << "^2, step 1 mm, frames alternating)\n\n"
       << "| row | limit | bricks | ms | x one texture | texture MiB |\n|---|---:|---:|---:|---:|---:|\n";
   const int limits[] = {0, n / 2 + 2 * kBrickMargin, n / 4 + 2 * kBrickMargin};  // 1, 8, 64 bricks
-  for (const char* row : {"ray.none.off", "ray.none.volume"}) {
+  // Voxel clipping: also the bricks with each brick's draw walking the ray's clip volume again
+  // (INCISE_NO_BRICK_INTERVALS, shaders/ray/bricks.glsl), the before of keeping the intervals.
+  for (const char* row : {"ray.none.off", "ray.none.volume", "ray.voxel-distance.concave-cut.off"}) {
     const Scene scene = sceneFor(d, rowOf(row), size);
+    const bool voxel = scene.clip.enabled();
     std::vector<std::unique_ptr<RayRenderer>> rs;
-    for (int limit : limits) {
+    std::vector<int> rowLimits(std::begin(limits), std::end(limits));
+    if (voxel) rowLimits.insert(rowLimits.end(), {limits[1], limits[2]});
+    for (size_t i = 0; i < rowLimits.size(); ++i) {
       rs.push_back(std::make_unique<RayRenderer>());
-      rs.back()->setMax3DTextureSize(limit);
+      rs.back()->setMax3DTextureSize(rowLimits[i]);
+      if (i >= 3) rs.back()->setDiagnosticDefines("#define INCISE_NO_BRICK_INTERVALS 1\n");
     }
-    const ClipResources none;
+    const ClipResources clip = voxel ? resolveClipResources(scene, d.data) : ClipResources{};
     std::vector<std::vector<double>> ms(rs.size());
     std::vector<RenderReport> last(rs.size());
     for (int f = 0; f <= o.frames; ++f)  // frame 0: warm-up (compile, upload)
       for (size_t i = 0; i < rs.size(); ++i) {
         RenderReport r;
-        rs[i]->render(scene, d.data, none, &r);
+        rs[i]->render(scene, d.data, clip, &r);
         if (f > 0) ms[i].push_back(r.frameMs);
         last[i] = r;
       }
     for (size_t i = 0; i < rs.size(); ++i)
-      out << "| " << row << " | " << (limits[i] > 0 ? std::to_string(limits[i]) : std::string("driver")) << " | "
-          << rs[i]->brickCount() << " | " << fmt(median(ms[i])) << " | " << fmt(median(ms[i]) / median(ms[0]), 2)
-          << "x | " << fmt(double(last[i].textureBytes) / 1048576.0, 1) << " |\n";
+      out << "| " << row << (i >= 3 ? " (walked per brick)" : "") << " | "
+          << (rowLimits[i] > 0 ? std::to_string(rowLimits[i]) : std::string("driver")) << " | " << rs[i]->brickCount()
+          << " | " << fmt(median(ms[i])) << " | " << fmt(median(ms[i]) / median(ms[0]), 2) << "x | "
+          << fmt(double(last[i].textureBytes) / 1048576.0, 1) << " |\n";
   }
 }
 

@@ -211,6 +211,10 @@ struct RayRenderer::Impl {
   std::string diagnostics;  // setDiagnosticDefines
   gl::Texture brickAccum;   // bricks: colour and transmittance between the draws (RGBA32F)
   int brickAccumW = 0, brickAccumH = 0;
+  // Bricks with voxel clipping (shaders/ray/bricks.glsl, INCISE_BRICK_INTERVALS): each ray's
+  // clip intervals between the draws, two a layer (RGBA32F array), and their count and flags (R32UI).
+  gl::Texture brickIntervals, brickIntervalFlags;
+  int brickIntervalsW = 0, brickIntervalsH = 0, brickIntervalLayers = 0;
 
   // Whether `data` is drawn in bricks (a dimension beyond the 3D texture limit).
   bool bricked(const VolumeData& data) const {
@@ -317,6 +321,30 @@ struct RayRenderer::Impl {
       brickAccumH = target.height;
     }
     g.glBindImageTexture(IMAGE_BRICK_ACCUM, brickAccum.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_RGBA32F);
+    // The program declares the interval images where it keeps the rays' intervals between the
+    // draws (voxel clipping, unless built with INCISE_NO_BRICK_INTERVALS).
+    const bool keepIntervals = prog.uniform("uBrickIntervalFlags") >= 0;
+    if (keepIntervals) {
+      const int layers = (maxIntervals(frame.key) + 1) / 2;
+      if (!brickIntervals || brickIntervalsW != target.width || brickIntervalsH != target.height ||
+          brickIntervalLayers != layers) {
+        brickIntervals = gl::Texture::create();
+        g.glBindTexture(GL_TEXTURE_2D_ARRAY, brickIntervals.id());
+        g.glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_RGBA32F, target.width, target.height, layers);
+        g.glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
+        brickIntervalFlags = gl::Texture::create();
+        g.glBindTexture(GL_TEXTURE_2D, brickIntervalFlags.id());
+        g.glTexStorage2D(GL_TEXTURE_2D, 1, GL_R32UI, target.width, target.height);
+        g.glBindTexture(GL_TEXTURE_2D, 0);
+        brickIntervalsW = target.width;
+        brickIntervalsH = target.height;
+        brickIntervalLayers = layers;
+        gl::checkGlError("allocating the bricks' interval images (" + std::to_string(layers) + " layers)");
+      }
+      g.glBindImageTexture(IMAGE_BRICK_INTERVALS, brickIntervals.id(), 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA32F);
+      g.glBindImageTexture(IMAGE_BRICK_INTERVAL_FLAGS, brickIntervalFlags.id(), 0, GL_FALSE, 0, GL_READ_WRITE,
+                           GL_R32UI);
+    }
     const Grid& grid = frame.data.grid;
     const glm::dvec3 dims(grid.dims);
     const Camera::Frame cam = frame.scene.camera.frame();
@@ -369,6 +397,10 @@ struct RayRenderer::Impl {
     g.glUniform1i(pass, 2);
     g.glDrawArrays(GL_TRIANGLES, 0, 3);
     g.glBindImageTexture(IMAGE_BRICK_ACCUM, 0, 0, GL_FALSE, 0, GL_READ_WRITE, GL_RGBA32F);
+    if (keepIntervals) {
+      g.glBindImageTexture(IMAGE_BRICK_INTERVALS, 0, 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA32F);
+      g.glBindImageTexture(IMAGE_BRICK_INTERVAL_FLAGS, 0, 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
+    }
   }
 };
 

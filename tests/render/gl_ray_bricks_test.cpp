@@ -322,6 +322,71 @@ TEST(GlRayBricks, TilesAndLimitChangesGiveTheSameImage) {
   EXPECT_EQ(gl::fn().glGetError(), GLenum(GL_NO_ERROR));
 }
 
+// Voxel clipping over bricks walks each ray's clip volume once, in the start draw, and keeps
+// the intervals between the brick draws (INCISE_BRICK_INTERVALS, shaders/ray/bricks.glsl):
+// bit for bit the image of walking it again in every brick's draw (INCISE_NO_BRICK_INTERVALS),
+// with the same interval-overflow count, drawn whole and in tiles.
+TEST(GlRayBricks, VoxelClipIntervalsKeptBetweenTheDrawsGiveTheSameImage) {
+  auto ctx = test::makeTestContext();
+  const VolumeData data = test::phantomData("segmentation", 64);
+  struct Case {
+    const char* name;
+    ClipTechnique technique;
+    ClipMode mode;
+    ClipSurfaceModel model;
+  };
+  const Case cases[] = {
+      {"voxel distance, segment probe, skin", ClipTechnique::VoxelDistance, ClipMode::Probe, ClipSurfaceModel::Skin},
+      {"voxel distance, segment cut, surface", ClipTechnique::VoxelDistance, ClipMode::Cut, ClipSurfaceModel::Surface},
+      {"voxel distance, segment cut, impregnation", ClipTechnique::VoxelDistance, ClipMode::Cut,
+       ClipSurfaceModel::Impregnation},
+      {"voxel binary, segment probe, surface", ClipTechnique::VoxelBinary, ClipMode::Probe, ClipSurfaceModel::Surface},
+  };
+  RayRenderer kept, walked, whole;
+  kept.setMax3DTextureSize(24);
+  walked.setMax3DTextureSize(24);
+  walked.setDiagnosticDefines("#define INCISE_NO_BRICK_INTERVALS 1\n");
+  for (const Case& c : cases) {
+    Scene s = test::phantomScene(data, "ct-soft-tissue", Projection::Perspective, 1.0, 48);
+    lit(s, false);
+    s.shading.clipSurface = c.model;
+    s.clip.technique = c.technique;
+    s.clip.mode = c.mode;
+    ClipObject o;
+    o.labels = {c.mode == ClipMode::Cut ? 1 : 3};
+    o.sdfSpacingMm = 3.0 * data.grid.spacing.x;
+    s.clip.objects = {o};
+    const ClipResources clip = resolveClipResources(s, data);
+    RenderReport keptReport, walkedReport;
+    const ImageRGBA a = kept.render(s, data, clip, &keptReport);
+    const ImageRGBA b = walked.render(s, data, clip, &walkedReport);
+    EXPECT_EQ(kept.brickCount(), 64) << c.name;
+    const double diff = maxDifference(a, b);
+    const test::ImageError e = test::compareImages(a, whole.render(s, data, clip));
+    std::printf("[ measure  ] %s: kept against walked per brick max difference %.3g; against unbricked RMSE %.2e\n",
+                c.name, diff, e.rmse);
+    EXPECT_EQ(diff, 0.0) << c.name;
+    EXPECT_EQ(keptReport.intervalOverflowPixels, walkedReport.intervalOverflowPixels) << c.name;
+    EXPECT_EQ(keptReport.nonFinitePixels, 0) << c.name;
+    EXPECT_LE(e.rmse, kBrickRmse) << c.name;
+    EXPECT_LE(e.maxError, kBrickMax) << c.name;
+    kept.beginFrame(s, data, clip);
+    ImageRGBA tiled = a;
+    for (int y = 0; y < 48; y += 20)
+      for (int x = 0; x < 48; x += 20) {
+        const ImageRGBA t = kept.castTile(x, y, 20, 20);
+        for (int j = 0; j < t.height; ++j)
+          for (int i = 0; i < t.width; ++i)
+            for (int k = 0; k < 4; ++k)
+              tiled.rgba[(size_t(y + j) * 48 + size_t(x + i)) * 4 + size_t(k)] =
+                  t.rgba[(size_t(j) * size_t(t.width) + size_t(i)) * 4 + size_t(k)];
+      }
+    kept.endFrame();
+    EXPECT_EQ(maxDifference(tiled, a), 0.0) << c.name << ", in tiles";
+  }
+  EXPECT_EQ(gl::fn().glGetError(), GLenum(GL_NO_ERROR));
+}
+
 // A volume longer than the driver's own GL_MAX_3D_TEXTURE_SIZE (no forced limit): the ray
 // caster draws it in bricks, within the reference bounds of the unbricked renderer; the slice
 // renderer refuses it, naming the size and the limit; the ray caster refuses what it does

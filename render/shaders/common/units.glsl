@@ -42,5 +42,7 @@
 
 // Image units.
 #define IMAGE_BRICK_ACCUM 0  // RGBA32F 2D: ray caster over bricks, colour and transmittance between the draws
+#define IMAGE_BRICK_INTERVALS 1       // RGBA32F 2D array: bricks with voxel clipping, each ray's clip intervals (two a layer)
+#define IMAGE_BRICK_INTERVAL_FLAGS 2  // R32UI 2D: their count (bits 0-7) and which start on the clip surface (bit 8 + i)
 
 #endif

@@ -3,13 +3,52 @@
 // the steps of its ray whose sample lies in this brick's core, with the brick's textures
 // (volume, labels, gradients) bound where the one texture would be. The clip intervals are
 // the ray's own, found over the whole volume in every brick's draw (analytic, depth layers, the clip
-// volume: textures of their own, not bricked), and the steps are those of the unbricked ray
+// volume: textures of their own, not bricked; voxel clipping's once per ray, in the start draw,
+// kept in two images between the draws), and the steps are those of the unbricked ray
 // (the same t grid, the same ownership test in every draw), so the image is the unbricked
 // one up to float rounding. Colour and transmittance carry from draw to draw in uBrickAccum
 // (RGBA32F, one texel per pixel): a start draw over the tile sets colour 0 and T 1, each
 // brick's draw (scissored to the brick's footprint on the screen) marches, a finish draw over
 // the tile writes the composite over the background (the brick draws write no colour).
 layout(binding = IMAGE_BRICK_ACCUM, rgba32f) uniform coherent image2D uBrickAccum;
+#if (defined(INCISE_CLIP_VOXEL_BINARY) || defined(INCISE_CLIP_VOXEL_DISTANCE)) && !defined(INCISE_NO_BRICK_INTERVALS)
+// Voxel clipping: the clip walk is the expensive part of a ray's intervals, so the start draw
+// walks each ray once and keeps its intervals here for the brick draws (the normals at their
+// starts are recomputed where used, clipStartNormal: bit for bit the walk's). The renderer
+// binds the two images where the program declares them (INCISE_NO_BRICK_INTERVALS: every
+// brick's draw walks the ray again, as every other clip technique's does).
+#define INCISE_BRICK_INTERVALS 1
+#if MAX_INTERVALS > 24
+#error "the interval flags hold 8 bits of count and 24 of surface starts"
+#endif
+layout(binding = IMAGE_BRICK_INTERVALS, rgba32f) uniform coherent image2DArray uBrickIntervals;
+layout(binding = IMAGE_BRICK_INTERVAL_FLAGS, r32ui) uniform coherent uimage2D uBrickIntervalFlags;
+
+// The start draw's walk: the ray's intervals over the whole volume into the two images.
+void storeRayIntervals(vec3 o, vec3 d, float tStart, ivec2 px) {
+  const vec3 oTex = (ray.worldToTex * vec4(o, 1.0)).xyz;
+  const vec3 dTex = mat3(ray.worldToTex) * d;
+  float a, b;
+  uint flags = 0u;
+  if (volumeInterval(oTex, dTex, a, b)) {
+    a = max(a, tStart);
+    if (b > a) {
+      vec2 iv[MAX_INTERVALS];
+      vec4 n0[MAX_INTERVALS];
+      const int count = visibleIntervals(o, d, a, b, iv, n0);
+      if (gIntervalsDropped) atomicCounterIncrement(uIntervalOverflow);  // once per pixel
+      for (int i = 0; i < count; i += 2) {
+        const vec2 second = i + 1 < count ? iv[i + 1] : vec2(0.0);
+        imageStore(uBrickIntervals, ivec3(px, i >> 1), vec4(iv[i], second));
+      }
+      flags = uint(count);
+      for (int i = 0; i < count; ++i)
+        if (n0[i].w > 0.5) flags |= 256u << uint(i);
+    }
+  }
+  imageStore(uBrickIntervalFlags, px, uvec4(flags));
+}
+#endif
 uniform int uBrickPass;         // 0: start, 1: march this brick, 2: finish
 uniform ivec3 uBrickIndex;      // this brick in the grid of bricks
 uniform ivec3 uBrickCount;      // bricks per axis
@@ -42,6 +81,9 @@ void marchBrick(vec3 o, vec3 d, float tStart) {
   const ivec2 px = ivec2(gl_FragCoord.xy);
   if (uBrickPass == 0) {
     imageStore(uBrickAccum, px, vec4(0.0, 0.0, 0.0, 1.0));
+#ifdef INCISE_BRICK_INTERVALS
+    storeRayIntervals(o, d, tStart, px);
+#endif
     outColour = vec4(0.0);  // masked off
     return;
   }
@@ -58,14 +100,29 @@ void marchBrick(vec3 o, vec3 d, float tStart) {
   float a, b, s0, s1;
   if (T > ray.viewport.w && volumeInterval(oTex, dTex, a, b)) {
     a = max(a, tStart);
-    // The ray's first sample decides which draw counts an interval overflow (one per pixel).
-    const bool counts = brickOwns(oTex + a * dTex);
     if (b > a && brickSpan(oTex, dTex, s0, s1) && s1 >= a - dx && s0 <= b + dx) {
+#ifdef INCISE_BRICK_INTERVALS
+      const uint flags = imageLoad(uBrickIntervalFlags, px).r;  // the start draw's walk
+      const int count = int(flags & 255u);
+#else
+      // The ray's first sample decides which draw counts an interval overflow (one per pixel).
+      const bool counts = brickOwns(oTex + a * dTex);
       vec2 iv[MAX_INTERVALS];
       vec4 n0[MAX_INTERVALS];
       const int count = visibleIntervals(o, d, a, b, iv, n0);
       if (gIntervalsDropped && counts) atomicCounterIncrement(uIntervalOverflow);
+#endif
       for (int i = 0; i < count; ++i) {
+#ifdef INCISE_BRICK_INTERVALS
+        const vec4 pair = imageLoad(uBrickIntervals, ivec3(px, i >> 1));
+        const float ta = (i & 1) == 0 ? pair.x : pair.z, tb = (i & 1) == 0 ? pair.y : pair.w;
+        if (tb < s0 - dx) continue;  // before this brick: another draw's
+        if (ta > s1 + dx) break;     // past it: later draws'
+        const vec4 startNormal = clipStartNormal(o, d, ta, (flags & (256u << uint(i))) != 0u);
+        const bool onSurface = startNormal.w > 0.5;
+        gClipEntry = vec4(o + ta * d, startNormal.w);
+        gClipEntryNormal = startNormal.xyz;
+#else
         const float ta = iv[i].x, tb = iv[i].y;
         const vec4 startNormal = n0[i];
         const bool onSurface = startNormal.w > 0.5;
@@ -73,6 +130,7 @@ void marchBrick(vec3 o, vec3 d, float tStart) {
         gClipEntryNormal = startNormal.xyz;
         if (tb < s0 - dx) continue;  // before this brick: another draw's
         if (ta > s1 + dx) break;     // past it: later draws'
+#endif
         if (onSurface && brickOwns(oTex + ta * dTex)) {  // the surface model's layer, where it lies
 #ifdef INCISE_CLIP_SURFACE  // its segment style behind the surface, as raycast.frag's surfaceLayer
           const vec3 texTa = (oTex + ta * dTex) * uBrickScale + uBrickOffset;

@@ -333,6 +333,17 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
 }
 #endif
 
+// The n0 the walk gave the interval starting at ta (shaders/ray/bricks.glsl keeps only the
+// intervals between its draws): the clip-surface normal there, computed as the walk did (the
+// same point, the same float), where the interval starts on the clip surface; a mask has none.
+vec4 clipStartNormal(vec3 o, vec3 d, float ta, bool onSurface) {
+#ifdef INCISE_CLIP_VOXEL_BINARY
+  return vec4(0.0);
+#else
+  return onSurface ? vec4(clipFieldNormal(o + ta * d), 1.0) : vec4(0.0);
+#endif
+}
+
 #if defined(INCISE_CLIP_IMPREGNATION) || defined(INCISE_CLIP_FADE)
 float clipDistance(vec3 p) { return clipField(p); }
 vec3 clipDistanceNormal(vec3 p) { return clipFieldNormal(p); }
