@@ -157,8 +157,9 @@ void brickSeries(const Options& o, std::ostream& out) {
   // Voxel clipping: also the bricks with each brick's draw walking the ray's clip volume again
   // (INCISE_NO_BRICK_INTERVALS, shaders/ray/bricks.glsl), the before of keeping the intervals.
   for (const char* row : {"ray.none.off", "ray.none.volume", "ray.voxel-distance.concave-cut.off"}) {
-    const Scene scene = sceneFor(d, rowOf(row), size);
+    Scene scene = sceneFor(d, rowOf(row), size);
     const bool voxel = scene.clip.enabled();
+    if (voxel) scene.clip.objects[0].sdfSpacingMm = 4.0;  // a 64^3 clip volume: one texture under every limit
     std::vector<std::unique_ptr<RayRenderer>> rs;
     std::vector<int> rowLimits(std::begin(limits), std::end(limits));
     if (voxel) rowLimits.insert(rowLimits.end(), {limits[1], limits[2]});

@@ -5,14 +5,16 @@
 // through RayRenderer::setDiagnosticDefines, as bench_table1 --ab-defines does) draws the same
 // image bit for bit, over binary and distance clipping, cut and probe, lit with each clip
 // surface model, posed, orthographic, a clip object cut by the grid's edge and the exploded
-// view (the inverted walk). And the bounds do what they are for: fewer clip
-// texture reads (the INCISE_COUNT_STEPS diagnostics).
+// view (the inverted walk). False position (INCISE_NO_FALSE_POSITION: the bisection) changes
+// the image on purpose, within 1e-3 of the bisection's. And the bounds do what they are for:
+// fewer clip texture reads (the INCISE_COUNT_STEPS diagnostics).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "render/clip/clip_resources.h"
 #include "render/ray/ray_renderer.h"
@@ -148,31 +150,35 @@ ImageRGBA renderWith(const std::string& defines, const Scene& s, const VolumeDat
 TEST(GlRayVoxelLevers, EachLeverLeavesEveryPixelAsItWas) {
   auto ctx = test::makeTestContext();
   const VolumeData data = test::phantomData("segmentation", 64);
-  // False position places crossings differently (FalsePositionMovesNoPixelFarFromTheBisections):
-  // the exact levers are compared with the bisection in both renderers.
+  // False position places crossings differently (FalsePositionMovesNoPixelFarFromTheBisections),
+  // so the flat loop is compared with the nest on the bisection in both renderers; the clip
+  // bounds with either.
   const std::string bisection = "#define INCISE_NO_FALSE_POSITION 1\n";
-  const std::string offs[] = {bisection + "#define INCISE_NO_CLIP_BOUNDS 1\n",
-                              bisection + "#define INCISE_NO_FLAT_BISECTION 1\n",
-                              bisection + "#define INCISE_NO_CLIP_BOUNDS 1\n#define INCISE_NO_FLAT_BISECTION 1\n"};
+  const std::pair<std::string, std::string> pairs[] = {
+      {"", "#define INCISE_NO_CLIP_BOUNDS 1\n"},
+      {bisection, bisection + "#define INCISE_NO_CLIP_BOUNDS 1\n"},
+      {bisection, bisection + "#define INCISE_NO_FLAT_BISECTION 1\n"},
+      {bisection, bisection + "#define INCISE_NO_CLIP_BOUNDS 1\n#define INCISE_NO_FLAT_BISECTION 1\n"}};
   for (const Case& c : kCases) {
     Scene s = test::phantomScene(data, "ct-soft-tissue", Projection::Perspective, 1.0, 64);
     c.apply(s, data);
     const ClipResources clip = resolveClipResources(s, data);
     RenderReport onReport;
-    const ImageRGBA on = renderWith(bisection, s, data, clip, &onReport);
+    const ImageRGBA on = renderWith("", s, data, clip, &onReport);
     EXPECT_EQ(onReport.nonFinitePixels, 0) << c.name;
     Scene unclipped = s;
     unclipped.clip = ClipSettings{};
     const double changed = changedFraction(on, renderWith("", unclipped, data, ClipResources{}, nullptr));
     std::printf("[ measure  ] %s: %.1f%% of the pixels changed by the clip\n", c.name, 100.0 * changed);
     EXPECT_GT(changed, 0.02) << c.name << ": the clip changes the image";
-    for (const std::string& off : offs) {
-      RenderReport offReport;
-      const ImageRGBA before = renderWith(off, s, data, clip, &offReport);
-      const double diff = maxDifference(on, before);
+    for (const auto& [with, without] : pairs) {
+      RenderReport withReport, offReport;
+      const ImageRGBA after = renderWith(with, s, data, clip, &withReport);
+      const ImageRGBA before = renderWith(without, s, data, clip, &offReport);
+      const double diff = maxDifference(after, before);
       std::printf("[ measure  ] %s: max difference with / without the lever(s) %.3g\n", c.name, diff);
-      EXPECT_EQ(diff, 0.0) << c.name << " against " << off;
-      EXPECT_EQ(onReport.intervalOverflowPixels, offReport.intervalOverflowPixels) << c.name;
+      EXPECT_EQ(diff, 0.0) << c.name << ": " << with << " against " << without;
+      EXPECT_EQ(withReport.intervalOverflowPixels, offReport.intervalOverflowPixels) << c.name;
     }
   }
 }

@@ -235,11 +235,13 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
   // same order, and the intervals bit for bit the nest's).
   // False position (INCISE_NO_FALSE_POSITION: 16 bisection steps instead): each step reads the
   // field where the line through the bracket's ends crosses zero (Illinois: the end kept twice
-  // in a row has its value halved, so both ends move), a bisection step while the field at the
-  // bracket's old end is unknown (a probe skipped by sphere tracing) or the line's zero falls
-  // outside; done when the field read is within tol of its zero along the line's slope, or
-  // after 8 steps. The bracket is the bisection's, and so is the crossing to tol (h / 4096:
-  // 16 bisection steps placed it to h / 2^17).
+  // in a row has its value halved, so both ends move; a bisection step where the line's zero
+  // falls outside); done when the field read is within tol of its zero along the line's slope,
+  // or after 8 steps. The bracket is the bisection's, and so is the crossing to tol (h / 4096:
+  // 16 bisection steps placed it to h / 2^17). Where the field at the bracket's old end was not
+  // read (a probe skipped by sphere tracing, or before the clip bounds) it is read first, so
+  // that the crossing depends on the bracket alone, as the bisection's did: the same with and
+  // without the fast paths and the clip bounds.
   int s = sFirst, k = -1;  // the next probe; the step of placing the crossing (-1: probing)
   float t0 = 0.0, t1 = 0.0, tProbe = tPrev, fieldProbe = 0.0;
 #ifndef INCISE_NO_FALSE_POSITION
@@ -256,7 +258,9 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
     } else {
       tq = 0.5 * (t0 + t1);
 #ifndef INCISE_NO_FALSE_POSITION
-      if (f0Known) {
+      if (!f0Known) {
+        tq = t0;
+      } else {
         const float line = t1 - f1 * (t1 - t0) / (f1 - f0);
         if (line > t0 && line < t1) tq = line;
       }
@@ -287,7 +291,12 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
       if (++k < 16) continue;
       const float tc = 0.5 * (t0 + t1);
 #else
-      const float slope = f0Known ? abs(f1 - f0) / (t1 - t0) : 0.0;
+      if (!f0Known) {  // the bracket's old end was not read (skipped, or before the clip bounds)
+        f0 = field;
+        f0Known = true;
+        continue;
+      }
+      const float slope = abs(f1 - f0) / (t1 - t0);
       if (now == visible) {
         t0 = tq;
         f0 = field;
