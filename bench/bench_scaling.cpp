@@ -154,8 +154,9 @@ void brickSeries(const Options& o, std::ostream& out) {
       << "^2, step 1 mm, frames alternating)\n\n"
       << "| row | limit | bricks | ms | x one texture | texture MiB |\n|---|---:|---:|---:|---:|---:|\n";
   const int limits[] = {0, n / 2 + 2 * kBrickMargin, n / 4 + 2 * kBrickMargin};  // 1, 8, 64 bricks
-  // Voxel clipping: also the bricks with each brick's draw walking the ray's clip volume again
-  // (INCISE_NO_BRICK_INTERVALS, shaders/ray/bricks.glsl), the before of keeping the intervals.
+  // Voxel clipping: also the bricks with the intervals of each ray kept between the draws (the
+  // experiment INCISE_BRICK_KEEP_INTERVALS, shaders/ray/bricks.glsl) instead of each brick's
+  // draw walking the ray's clip volume again.
   for (const char* row : {"ray.none.off", "ray.none.volume", "ray.voxel-distance.concave-cut.off"}) {
     Scene scene = sceneFor(d, rowOf(row), size);
     const bool voxel = scene.clip.enabled();
@@ -166,7 +167,7 @@ void brickSeries(const Options& o, std::ostream& out) {
     for (size_t i = 0; i < rowLimits.size(); ++i) {
       rs.push_back(std::make_unique<RayRenderer>());
       rs.back()->setMax3DTextureSize(rowLimits[i]);
-      if (i >= 3) rs.back()->setDiagnosticDefines("#define INCISE_NO_BRICK_INTERVALS 1\n");
+      if (i >= 3) rs.back()->setDiagnosticDefines("#define INCISE_BRICK_KEEP_INTERVALS 1\n");
     }
     const ClipResources clip = voxel ? resolveClipResources(scene, d.data) : ClipResources{};
     std::vector<std::vector<double>> ms(rs.size());
@@ -179,7 +180,7 @@ void brickSeries(const Options& o, std::ostream& out) {
         last[i] = r;
       }
     for (size_t i = 0; i < rs.size(); ++i)
-      out << "| " << row << (i >= 3 ? " (walked per brick)" : "") << " | "
+      out << "| " << row << (i >= 3 ? " (intervals kept between draws)" : "") << " | "
           << (rowLimits[i] > 0 ? std::to_string(rowLimits[i]) : std::string("driver")) << " | " << rs[i]->brickCount()
           << " | " << fmt(median(ms[i])) << " | " << fmt(median(ms[i]) / median(ms[0]), 2) << "x | "
           << fmt(double(last[i].textureBytes) / 1048576.0, 1) << " |\n";

@@ -211,8 +211,8 @@ struct RayRenderer::Impl {
   std::string diagnostics;  // setDiagnosticDefines
   gl::Texture brickAccum;   // bricks: colour and transmittance between the draws (RGBA32F)
   int brickAccumW = 0, brickAccumH = 0;
-  // Bricks with voxel clipping (shaders/ray/bricks.glsl, INCISE_BRICK_INTERVALS): each ray's
-  // clip intervals between the draws, two a layer (RGBA32F array), and their count and flags (R32UI).
+  // Bricks with voxel clipping, the experiment INCISE_BRICK_KEEP_INTERVALS (shaders/ray/bricks.glsl):
+  // each ray's clip intervals between the draws, two a layer (RGBA32F array), their count and flags (R32UI).
   gl::Texture brickIntervals, brickIntervalFlags;
   int brickIntervalsW = 0, brickIntervalsH = 0, brickIntervalLayers = 0;
 
@@ -322,7 +322,7 @@ struct RayRenderer::Impl {
     }
     g.glBindImageTexture(IMAGE_BRICK_ACCUM, brickAccum.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_RGBA32F);
     // The program declares the interval images where it keeps the rays' intervals between the
-    // draws (voxel clipping, unless built with INCISE_NO_BRICK_INTERVALS).
+    // draws (voxel clipping built with INCISE_BRICK_KEEP_INTERVALS, an experiment).
     const bool keepIntervals = prog.uniform("uBrickIntervalFlags") >= 0;
     if (keepIntervals) {
       const int layers = (maxIntervals(frame.key) + 1) / 2;

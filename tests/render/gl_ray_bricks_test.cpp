@@ -322,10 +322,10 @@ TEST(GlRayBricks, TilesAndLimitChangesGiveTheSameImage) {
   EXPECT_EQ(gl::fn().glGetError(), GLenum(GL_NO_ERROR));
 }
 
-// Voxel clipping over bricks walks each ray's clip volume once, in the start draw, and keeps
-// the intervals between the brick draws (INCISE_BRICK_INTERVALS, shaders/ray/bricks.glsl):
-// bit for bit the image of walking it again in every brick's draw (INCISE_NO_BRICK_INTERVALS),
-// with the same interval-overflow count, drawn whole and in tiles.
+// The experiment INCISE_BRICK_KEEP_INTERVALS (shaders/ray/bricks.glsl): voxel clipping over
+// bricks walking each ray's clip volume once, in the start draw, and keeping the intervals
+// between the brick draws, gives bit for bit the image of walking it again in every brick's
+// draw (the default), with the same interval-overflow count, drawn whole and in tiles.
 TEST(GlRayBricks, VoxelClipIntervalsKeptBetweenTheDrawsGiveTheSameImage) {
   auto ctx = test::makeTestContext();
   const VolumeData data = test::phantomData("segmentation", 64);
@@ -344,8 +344,8 @@ TEST(GlRayBricks, VoxelClipIntervalsKeptBetweenTheDrawsGiveTheSameImage) {
   };
   RayRenderer kept, walked, whole;
   kept.setMax3DTextureSize(24);
+  kept.setDiagnosticDefines("#define INCISE_BRICK_KEEP_INTERVALS 1\n");
   walked.setMax3DTextureSize(24);
-  walked.setDiagnosticDefines("#define INCISE_NO_BRICK_INTERVALS 1\n");
   for (const Case& c : cases) {
     Scene s = test::phantomScene(data, "ct-soft-tissue", Projection::Perspective, 1.0, 48);
     lit(s, false);

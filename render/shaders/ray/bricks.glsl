@@ -3,20 +3,21 @@
 // the steps of its ray whose sample lies in this brick's core, with the brick's textures
 // (volume, labels, gradients) bound where the one texture would be. The clip intervals are
 // the ray's own, found over the whole volume in every brick's draw (analytic, depth layers, the clip
-// volume: textures of their own, not bricked; voxel clipping's once per ray, in the start draw,
-// kept in two images between the draws), and the steps are those of the unbricked ray
+// volume: textures of their own, not bricked), and the steps are those of the unbricked ray
 // (the same t grid, the same ownership test in every draw), so the image is the unbricked
 // one up to float rounding. Colour and transmittance carry from draw to draw in uBrickAccum
 // (RGBA32F, one texel per pixel): a start draw over the tile sets colour 0 and T 1, each
 // brick's draw (scissored to the brick's footprint on the screen) marches, a finish draw over
 // the tile writes the composite over the background (the brick draws write no colour).
 layout(binding = IMAGE_BRICK_ACCUM, rgba32f) uniform coherent image2D uBrickAccum;
-#if (defined(INCISE_CLIP_VOXEL_BINARY) || defined(INCISE_CLIP_VOXEL_DISTANCE)) && !defined(INCISE_NO_BRICK_INTERVALS)
-// Voxel clipping: the clip walk is the expensive part of a ray's intervals, so the start draw
-// walks each ray once and keeps its intervals here for the brick draws (the normals at their
-// starts are recomputed where used, clipStartNormal: bit for bit the walk's). The renderer
-// binds the two images where the program declares them (INCISE_NO_BRICK_INTERVALS: every
-// brick's draw walks the ray again, as every other clip technique's does).
+#if (defined(INCISE_CLIP_VOXEL_BINARY) || defined(INCISE_CLIP_VOXEL_DISTANCE)) && defined(INCISE_BRICK_KEEP_INTERVALS)
+// An experiment, off (docs/performance.md, "Voxel clipping and bricks"): with
+// INCISE_BRICK_KEEP_INTERVALS the start draw walks each ray's clip volume once and keeps its
+// intervals here for the brick draws (the normals at their starts recomputed where used,
+// clipStartNormal: bit for bit the walk's) instead of every brick's draw walking the ray again.
+// The same image, but slower on llvmpipe since the walk got cheap (the clip bounds, false
+// position): the image loads and the start draw's walk over every pixel cost more than the
+// walks they save. The renderer binds the two images where the program declares them.
 #define INCISE_BRICK_INTERVALS 1
 #if MAX_INTERVALS > 24
 #error "the interval flags hold 8 bits of count and 24 of surface starts"
