@@ -7,8 +7,10 @@
 // entered through one (the volume's box faces are clip voxel faces) and the probe spacing
 // was half a voxel, and which voxel a point on a face reads is float rounding (issue 11).
 // VoxelDistance: the signed distance sampled trilinearly, probed every min(dx, half a clip
-// voxel), each change of sign bisected onto the trilinear zero crossing. Probe keeps the
-// inside, cut the outside (inversion). Distance normals: the field's gradient.
+// voxel), each change of sign placed on the trilinear zero crossing (false position from the
+// probes' bracket; docs/performance.md, "Voxel clipping and bricks"). Both walks read only
+// within the clip bounds. Probe keeps the inside, cut the outside (inversion). Distance
+// normals: the field's gradient.
 #include "common/units.glsl"
 layout(binding = UNIT_RAY_CLIP_VOLUME) uniform sampler3D uClipVolume;  // R32F: binary 1 inside / 0 outside (nearest), or signed mm (linear)
 uniform mat4 uClipWorldToTex;  // ClipVolume::worldToTexture (pose included)
@@ -26,10 +28,11 @@ uniform float uClipSafeStep;
 // The clip bounds (render/ray/voxel_clip.cpp): the box in clip texture coordinates outside
 // which every read of the clip volume says "outside" (the voxels inside the clip object, one
 // voxel wider for the mask's rounding, two for the trilinear field's cells; unbounded on a
-// side where they touch the grid's edge, which GL_CLAMP_TO_EDGE repeats; empty: lo > hi). No
-// read is needed there: the walks below start at the box and stop past it, in the same state
-// and on the same probes or voxel faces as walking the whole ray, so the intervals are the
-// same bit for bit (INCISE_NO_CLIP_BOUNDS walks the whole ray, for the A/B).
+// side where they touch the grid's edge, which GL_CLAMP_TO_EDGE repeats; no inside voxel: a
+// point far outside the grid). No read is needed there: the walks below start at the box and
+// stop past it, in the same state and on the same probes or voxel faces as walking the whole
+// ray, so the intervals are the same bit for bit (INCISE_NO_CLIP_BOUNDS walks the whole ray,
+// for the A/B).
 uniform vec3 uClipInsideLo, uClipInsideHi;
 
 // The t range [e0, e1] of the ray tcO + t tcD (clip texture coordinates) in the clip bounds.
