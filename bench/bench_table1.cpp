@@ -9,7 +9,8 @@
 // (scripts/bench-vs-vtk.sh joins it with the VTK peer).
 //
 //   build/bench/incise_bench_table1 [--quick] [--data engine,bonsai,ct] [--sizes 512,1024]
-//       [--frames 5] [--rows SUBSTRING] [--context osmesa|egl] [--data-root ../shared/data]
+//       [--frames 5] [--moving] (every timed frame a camera 1e-4 degree off the last: clip geometry re-peeled as in a
+//       drag) [--rows SUBSTRING] [--context osmesa|egl] [--data-root ../shared/data]
 //       [--save DIR] [--tsv FILE] [--ab] (rows also without the levers, frames alternating; slice rows too) [--ab-fast]
 //       (ray rows also without the fast paths, RayRenderer::setFastPaths, frames alternating) [--no-levers] (ray caster
 //       without native-type textures, empty-space skipping and the fast paths, slice renderer without its levers: the
@@ -63,6 +64,7 @@ struct Options {
   bool ab = false;          // ray rows also without the levers (or only without the fast paths), frames alternating
   bool abFast = false;      // --ab-fast: the second renderer differs only in the fast paths
   bool countSteps = false;  // --count-steps
+  bool moving = false;      // --moving: every timed frame's camera differs (clip geometry re-peeled, as in a drag)
   std::string defines;      // --defines "A,B": #define A 1 ... in the ray caster's programs (experiments)
   std::string abDefines;    // --ab-defines "A,B": the second renderer is the first plus these #defines
   bool vsRay = false;       // --vs-ray: slice rows also drawn by the ray caster, same scene, frames alternating
@@ -109,6 +111,8 @@ Options parse(int argc, char** argv) {
       o.vsRay = true;
     } else if (a == "--count-steps") {
       o.countSteps = true;
+    } else if (a == "--moving") {
+      o.moving = true;
     } else if (a == "--ab-fast") {
       o.ab = o.abFast = true;
     } else if (a == "--no-levers") {
@@ -232,8 +236,9 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
       if (o.vsRay && slice) rayPeer = std::make_unique<RayRenderer>();
       bool firstFrame = true;
       for (int size : o.sizes) {
-        const Scene s = sceneFor(d, row, size);
-        const Scene peerScene = sceneFor(d, rayPeerOf(row), size);
+        Scene s = sceneFor(d, row, size);
+        Scene peerScene = sceneFor(d, rayPeerOf(row), size);
+        const double azimuth = s.camera.azimuthDeg;
         ImageRGBA last;
         auto draw = [&](RenderReport& rep) {
           if (ray)
@@ -264,6 +269,12 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
         const int frames = warm.frameMs > o.slowFrameMs ? 1 : o.frames;
         cell.frames = frames;
         for (int f = 0; f < frames; ++f) {
+          if (o.moving) {
+            // A camera 1e-4 degree off the last frame's: the same image to the eye, but every
+            // cache keyed on the camera (ray-depth's peel, multipass's layers and pairs) is
+            // rebuilt, as in every frame of a drag.
+            s.camera.azimuthDeg = peerScene.camera.azimuthDeg = azimuth + (f % 2 == 0 ? 1e-4 : -1e-4);
+          }
           RenderReport rep;
           draw(rep);
           ms.push_back(rep.frameMs);
