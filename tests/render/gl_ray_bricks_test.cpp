@@ -34,13 +34,6 @@ namespace {
 constexpr double kBrickRmse = 1e-5;
 constexpr double kBrickMax = 2e-3;
 
-double maxDifference(const ImageRGBA& a, const ImageRGBA& b) {
-  double worst = 0.0;
-  for (size_t i = 0; i < a.rgba.size(); ++i)
-    if (i % 4 != 3) worst = std::max(worst, double(std::abs(a.rgba[i] - b.rgba[i])));
-  return worst;
-}
-
 TEST(Bricks, LayoutOwnsEveryVoxelOnceAndFitsTheLimit) {
   for (const int limit : {32, 24, 7}) {
     const glm::ivec3 dims(64, 50, 9);
@@ -204,8 +197,8 @@ TEST(GlRayBricks, ForcedBricksMatchTheUnbrickedImage) {
       const bool failed = err.hasNonFinite || err.rmse > kBrickRmse || err.maxError > kBrickMax;
       const std::string what = test::reportImages(name, actual, expected, err, failed);
       std::printf("[ measure  ] %s, limit %d (%zu bricks): bricked vs unbricked %s, max %.3g; frame %.1f ms vs %.1f\n",
-                  c.name, limit, layout.bricks.size(), what.c_str(), maxDifference(actual, expected), report.frameMs,
-                  wholeReport.frameMs);
+                  c.name, limit, layout.bricks.size(), what.c_str(), test::maxRgbDifference(actual, expected),
+                  report.frameMs, wholeReport.frameMs);
       EXPECT_FALSE(err.hasNonFinite) << c.name;
       EXPECT_EQ(report.nonFinitePixels, 0) << c.name;
       EXPECT_LE(err.rmse, kBrickRmse) << c.name << " limit " << limit << ": " << what;
@@ -215,7 +208,7 @@ TEST(GlRayBricks, ForcedBricksMatchTheUnbrickedImage) {
     }
     ImageRGBA black = expected;
     std::fill(black.rgba.begin(), black.rgba.end(), 0.0f);
-    EXPECT_GT(maxDifference(expected, black), 0.05) << c.name;  // something is drawn
+    EXPECT_GT(test::maxRgbDifference(expected, black), 0.05) << c.name;  // something is drawn
   }
 }
 
@@ -314,7 +307,7 @@ TEST(GlRayBricks, TilesAndLimitChangesGiveTheSameImage) {
                 t.rgba[(size_t(j) * size_t(t.width) + size_t(i)) * 4 + size_t(c)];
     }
   r.endFrame();
-  EXPECT_EQ(maxDifference(tiled, full), 0.0);
+  EXPECT_EQ(test::maxRgbDifference(tiled, full), 0.0);
   r.setMax3DTextureSize(0);  // the driver's limit: one texture again
   const ImageRGBA whole = r.render(s, data);
   EXPECT_EQ(r.brickCount(), 1);
@@ -361,7 +354,7 @@ TEST(GlRayBricks, VoxelClipIntervalsKeptBetweenTheDrawsGiveTheSameImage) {
     const ImageRGBA a = kept.render(s, data, clip, &keptReport);
     const ImageRGBA b = walked.render(s, data, clip, &walkedReport);
     EXPECT_EQ(kept.brickCount(), 64) << c.name;
-    const double diff = maxDifference(a, b);
+    const double diff = test::maxRgbDifference(a, b);
     const test::ImageError e = test::compareImages(a, whole.render(s, data, clip));
     std::printf("[ measure  ] %s: kept against walked per brick max difference %.3g; against unbricked RMSE %.2e\n",
                 c.name, diff, e.rmse);
@@ -382,7 +375,7 @@ TEST(GlRayBricks, VoxelClipIntervalsKeptBetweenTheDrawsGiveTheSameImage) {
                   t.rgba[(size_t(j) * size_t(t.width) + size_t(i)) * 4 + size_t(k)];
       }
     kept.endFrame();
-    EXPECT_EQ(maxDifference(tiled, a), 0.0) << c.name << ", in tiles";
+    EXPECT_EQ(test::maxRgbDifference(tiled, a), 0.0) << c.name << ", in tiles";
   }
   EXPECT_EQ(gl::fn().glGetError(), GLenum(GL_NO_ERROR));
 }
@@ -442,12 +435,12 @@ TEST(GlRayBricks, BeyondTheDriversLimit) {
   for (int k = 0; k < data.grid.dims.z; ++k)
     for (int j = 0; j < data.grid.dims.y; ++j)
       for (int i = limit; i < data.grid.dims.x; ++i) front.values[data.grid.linearIndex(i, j, k)] = -1000.0f;
-  EXPECT_GT(maxDifference(actual, ReferenceRenderer(opt).render(s, front)), 0.01);
+  EXPECT_GT(test::maxRgbDifference(actual, ReferenceRenderer(opt).render(s, front)), 0.01);
   EXPECT_LT(err.rmse, 1e-5) << what;
   EXPECT_LT(err.maxError, 1e-3) << what;
   ImageRGBA black = actual;
   std::fill(black.rgba.begin(), black.rgba.end(), 0.0f);
-  EXPECT_GT(maxDifference(actual, black), 0.05);  // something is drawn
+  EXPECT_GT(test::maxRgbDifference(actual, black), 0.05);  // something is drawn
 
   const std::string size = "volume: " + std::to_string(limit + 37) + "x6x5 voxels exceed the GL 3D texture limit of " +
                            std::to_string(limit) + " per axis (GL_MAX_3D_TEXTURE_SIZE)";

@@ -17,17 +17,10 @@
 #include "render/common/feature_key.h"
 #include "render/ray/ray_renderer.h"
 #include "tests/support/gl_test_env.h"
+#include "tests/support/image_compare.h"
 
 namespace incise {
 namespace {
-
-// Largest per-channel difference (RGB).
-double maxDifference(const ImageRGBA& a, const ImageRGBA& b) {
-  double worst = 0.0;
-  for (size_t i = 0; i < a.rgba.size(); ++i)
-    if (i % 4 != 3) worst = std::max(worst, double(std::abs(a.rgba[i] - b.rgba[i])));
-  return worst;
-}
 
 void lit(Scene& s, ClipSurfaceModel model) {
   s.shading.enabled = true;
@@ -60,7 +53,7 @@ void expectSamePixels(const char* name, const Scene& s, const VolumeData& data, 
   const ImageRGBA a = on.render(s, data, clip, &onReport);
   const ImageRGBA b = off.render(s, data, clip);
   const ImageRGBA c = slow.render(s, data, clip);
-  const double diffOff = maxDifference(a, b), diffSlow = maxDifference(a, c);
+  const double diffOff = test::maxRgbDifference(a, b), diffSlow = test::maxRgbDifference(a, c);
   std::printf("[ measure  ] %s (%s): max difference without the levers %.3g, without the fast paths %.3g\n", name,
               onReport.variant.c_str(), diffOff, diffSlow);
   EXPECT_EQ(diffOff, 0.0) << name;
@@ -69,7 +62,7 @@ void expectSamePixels(const char* name, const Scene& s, const VolumeData& data, 
   EXPECT_EQ(onReport.intervalOverflowPixels, 0) << name;
   ImageRGBA black = a;
   std::fill(black.rgba.begin(), black.rgba.end(), 0.0f);
-  EXPECT_GT(maxDifference(a, black), 0.05) << name;  // something is drawn
+  EXPECT_GT(test::maxRgbDifference(a, black), 0.05) << name;  // something is drawn
 }
 
 TEST(GlRayClipFast, OneIntervalVariantsFollowTheScene) {
@@ -192,7 +185,7 @@ TEST(GlRayClipFast, PlanarImpregnationLayerLeavesEveryPixelAsItWas) {
       none.shading.clipSurface = ClipSurfaceModel::None;
       RayRenderer gl;
       const ClipResources clip = resolveClipResources(s, data);
-      EXPECT_GT(maxDifference(gl.render(s, data, clip), gl.render(none, data, clip)), 0.01) << name;
+      EXPECT_GT(test::maxRgbDifference(gl.render(s, data, clip), gl.render(none, data, clip)), 0.01) << name;
     }
 }
 

@@ -19,14 +19,6 @@
 namespace incise {
 namespace {
 
-// Largest per-channel difference (RGB).
-double maxDifference(const ImageRGBA& a, const ImageRGBA& b) {
-  double worst = 0.0;
-  for (size_t i = 0; i < a.rgba.size(); ++i)
-    if (i % 4 != 3) worst = std::max(worst, double(std::abs(a.rgba[i] - b.rgba[i])));
-  return worst;
-}
-
 // `off`: the lever's #define (empty: every lever on, as the renderer draws by default).
 ImageRGBA renderLit(const Scene& scene, const VolumeData& data, const std::string& off,
                     RenderReport* report = nullptr) {
@@ -89,7 +81,7 @@ TEST(GlRayShadingSpeed, SpecularBySquaringStaysWithinTheReferenceBounds) {
       const double rmseTol = precomputed ? 0.02 : 2e-5, maxTol = precomputed ? 0.25 : 5e-3;
       const bool failed = err.hasNonFinite || err.rmse >= rmseTol || err.maxError >= maxTol;
       const std::string what = test::reportImages(name, on, expected, err, failed);
-      const double moved = maxDifference(on, off);
+      const double moved = test::maxRgbDifference(on, off);
       std::printf("[ measure  ] %s; pow(): RMSE %.3g max %.3g; squaring vs pow() max %.3g (variant %s)\n", what.c_str(),
                   errOff.rmse, errOff.maxError, moved, report.variant.c_str());
       EXPECT_FALSE(err.hasNonFinite) << what;
@@ -100,7 +92,7 @@ TEST(GlRayShadingSpeed, SpecularBySquaringStaysWithinTheReferenceBounds) {
     }
   for (double shininess : {20.5, 1.5}) {
     const Scene s = litScene(data, shininess, true);
-    EXPECT_EQ(maxDifference(renderLit(s, data, ""), renderLit(s, data, "INCISE_NO_SPEC_SQUARING")), 0.0)
+    EXPECT_EQ(test::maxRgbDifference(renderLit(s, data, ""), renderLit(s, data, "INCISE_NO_SPEC_SQUARING")), 0.0)
         << "shininess " << shininess;
   }
 }

@@ -23,14 +23,6 @@
 namespace incise {
 namespace {
 
-// Largest per-channel difference (RGB), and whether every value is finite.
-double maxDifference(const ImageRGBA& a, const ImageRGBA& b) {
-  double worst = 0.0;
-  for (size_t i = 0; i < a.rgba.size(); ++i)
-    if (i % 4 != 3) worst = std::max(worst, double(std::abs(a.rgba[i] - b.rgba[i])));
-  return worst;
-}
-
 ImageRGBA renderWith(bool skip, const Scene& scene, const VolumeData& data, RenderReport* report = nullptr) {
   RayRenderer r;
   r.setEmptySpaceSkipping(skip);
@@ -82,7 +74,7 @@ TEST(GlRaySpeed, EmptySpaceSkippingLeavesEveryPixelAsItWas) {
     RenderReport on;
     const ImageRGBA skipped = renderWith(true, s, data, &on);
     const ImageRGBA full = renderWith(false, s, data);
-    const double diff = maxDifference(skipped, full);
+    const double diff = test::maxRgbDifference(skipped, full);
     std::printf("[ measure  ] %s: max difference with / without skipping %.3g\n", v.name, diff);
     EXPECT_EQ(diff, 0.0) << v.name;
     EXPECT_EQ(on.nonFinitePixels, 0) << v.name;
@@ -187,7 +179,7 @@ TEST(GlRaySpeed, WholeBodyCtRendersLitAndSegmentClipped) {
   s.clip.objects = {liver};
   RenderReport cut;
   const ImageRGBA image = gl.render(s, data, &cut);
-  const double diff = maxDifference(image, uncut);
+  const double diff = test::maxRgbDifference(image, uncut);
   std::printf(
       "[ measure  ] 512x512x1000 int16, lit: volume %s, %.2f B/voxel, frame %.0f ms uncut, %.0f ms cut; "
       "the clip changes pixels by up to %.3f\n",
@@ -344,13 +336,13 @@ TEST(GlRaySpeed, FastPathsLeaveEveryPixelAsItWas) {
     RenderReport onReport, offReport;
     const ImageRGBA on = fast.render(s, data, clip, &onReport);
     const ImageRGBA off = before.render(s, data, clip, &offReport);
-    const double diff = maxDifference(on, off);
+    const double diff = test::maxRgbDifference(on, off);
     std::printf("[ measure  ] %s: max difference with / without the fast paths %.3g\n", v.name, diff);
     EXPECT_EQ(diff, 0.0) << v.name;
     EXPECT_EQ(onReport.nonFinitePixels, 0) << v.name;
     ImageRGBA black = on;
     std::fill(black.rgba.begin(), black.rgba.end(), 0.0f);
-    EXPECT_GT(maxDifference(on, black), 0.05) << v.name;  // something is drawn
+    EXPECT_GT(test::maxRgbDifference(on, black), 0.05) << v.name;  // something is drawn
   }
 }
 

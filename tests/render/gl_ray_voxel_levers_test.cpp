@@ -24,13 +24,6 @@
 namespace incise {
 namespace {
 
-double maxDifference(const ImageRGBA& a, const ImageRGBA& b) {
-  double worst = 0.0;
-  for (size_t i = 0; i < a.rgba.size(); ++i)
-    if (i % 4 != 3) worst = std::max(worst, double(std::abs(a.rgba[i] - b.rgba[i])));
-  return worst;
-}
-
 // The fraction of pixels that differ by more than 1e-3 in a colour channel.
 double changedFraction(const ImageRGBA& a, const ImageRGBA& b) {
   size_t n = 0;
@@ -175,7 +168,7 @@ TEST(GlRayVoxelLevers, EachLeverLeavesEveryPixelAsItWas) {
       RenderReport withReport, offReport;
       const ImageRGBA after = renderWith(with, s, data, clip, &withReport);
       const ImageRGBA before = renderWith(without, s, data, clip, &offReport);
-      const double diff = maxDifference(after, before);
+      const double diff = test::maxRgbDifference(after, before);
       std::printf("[ measure  ] %s: max difference with / without the lever(s) %.3g\n", c.name, diff);
       EXPECT_EQ(diff, 0.0) << c.name << ": " << with << " against " << without;
       EXPECT_EQ(withReport.intervalOverflowPixels, offReport.intervalOverflowPixels) << c.name;

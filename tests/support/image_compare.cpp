@@ -32,6 +32,8 @@ ImageError compareImages(const ImageRGBA& a, const ImageRGBA& e, double threshol
   return err;
 }
 
+double maxRgbDifference(const ImageRGBA& a, const ImageRGBA& b) { return compareImages(a, b).maxError; }
+
 static std::filesystem::path outDir() {
   std::filesystem::path d(INCISE_TEST_OUTPUT);
   std::filesystem::create_directories(d);

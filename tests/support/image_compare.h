@@ -16,6 +16,9 @@ struct ImageError {
 };
 
 ImageError compareImages(const ImageRGBA& actual, const ImageRGBA& expected, double threshold = 0.05);
+// The largest per-channel difference over RGB (compareImages' maxError): 0 when two renders
+// agree bit for bit.
+double maxRgbDifference(const ImageRGBA& a, const ImageRGBA& b);
 // Writes the three images when `failed`; returns a description for the assertion message.
 std::string reportImages(const std::string& name, const ImageRGBA& actual, const ImageRGBA& expected,
                          const ImageError& err, bool failed);
