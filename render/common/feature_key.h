@@ -33,6 +33,7 @@ enum class Feature : uint32_t {
   ClipOneShape = 1u << 17,      // ClipAnalytic with one convex shape: its one span, no span lists compiled
   ClipOneInterval = 1u << 18,   // ClipOneShape leaving one visible interval (a half-space, a convex probe)
   ClipHalfSpace = 1u << 19,     // ClipOneShape whose shape is a half-space: only the plane's code compiled
+  ShadingLights = 1u << 20,     // Shading with more than one light (one light: the ray caster's loop-free path)
 };
 
 // Compile-time limits shared by the GLSL (#define block) and the C++ parameter blocks.

@@ -113,6 +113,8 @@ std::vector<RayTechnique> makeRegistry() {
                ClipTechnique::None,
                nullptr,
                nullptr});
+  t.push_back(
+      {"lights", Feature::ShadingLights, bit(Feature::Shading), 0, {}, false, ClipTechnique::None, nullptr, nullptr});
   t.push_back({"gradient-texture",
                Feature::GradientTexture,
                bit(Feature::Shading),

@@ -43,6 +43,12 @@ target_link_libraries(incise_ray_shading_speed_tests PRIVATE incise_render_gl in
   incise_warnings)
 gtest_discover_tests(incise_ray_shading_speed_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
 
+# --- lit frames (issue 13, session 6): the lit sample's levers against the renderer without them ---
+add_executable(incise_ray_lit_tests gl_ray_lit_test.cpp)
+target_link_libraries(incise_ray_lit_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
+  incise_warnings)
+gtest_discover_tests(incise_ray_lit_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
+
 # --- slice renderer and the paper's clipping techniques (lead) ---
 add_executable(incise_slice_tests slice_clipping_test.cpp)
 target_link_libraries(incise_slice_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main incise_warnings)
