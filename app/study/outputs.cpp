@@ -35,20 +35,6 @@ std::string mdCell(std::string s) {
   return s;
 }
 
-const char* modelName(ClipSurfaceModel m) {
-  switch (m) {
-    case ClipSurfaceModel::None:
-      return "none";
-    case ClipSurfaceModel::Skin:
-      return "skin";
-    case ClipSurfaceModel::Impregnation:
-      return "impregnation";
-    case ClipSurfaceModel::Surface:
-      return "surface";
-  }
-  return "?";
-}
-
 void writeText(const std::filesystem::path& path, const std::string& text) {
   writeFileAtomically(path, std::vector<uint8_t>(text.begin(), text.end()));
 }
@@ -68,7 +54,7 @@ std::string csv(const StudyResult& r) {
       << (s.renderer == RendererChoice::Slice ? "slice" : "ray") << "," << clipTechniqueName(s.technique) << ","
       << fmt(s.stepMm) << "," << (s.sdfSpacingMm > 0 ? fmt(s.sdfSpacingMm) : "") << ","
       << (s.maxPeelLayers > 0 ? std::to_string(s.maxPeelLayers) : "") << "," << (s.shading ? "on" : "off") << ","
-      << (s.shading ? (s.precomputedGradients ? "texture" : "fly") : "") << "," << modelName(s.clipSurface) << ","
+      << (s.shading ? (s.precomputedGradients ? "texture" : "fly") : "") << "," << enumName(s.clipSurface) << ","
       << s.width << "," << s.height << "," << (w.sceneLook ? 1 : 0) << "," << (w.sceneSetting ? 1 : 0) << ","
       << (onFront(r, i) ? 1 : 0) << ",";
     if (!w.drawn) {

@@ -35,20 +35,6 @@ std::string num(double v) {
   return b;
 }
 
-const char* modelName(ClipSurfaceModel m) {
-  switch (m) {
-    case ClipSurfaceModel::None:
-      return "none";
-    case ClipSurfaceModel::Skin:
-      return "skin";
-    case ClipSurfaceModel::Impregnation:
-      return "impregnation";
-    case ClipSurfaceModel::Surface:
-      return "surface";
-  }
-  return "?";
-}
-
 bool usesPeelCap(ClipTechnique t) { return t == ClipTechnique::RayDepth || t == ClipTechnique::Multipass; }
 
 // Every clip technique the scene model knows (clipTechniqueName answers "?" past the last).
@@ -218,7 +204,7 @@ std::string Setting::label() const {
   if (maxPeelLayers > 0) s += " peel=" + std::to_string(maxPeelLayers);
   if (shading) {
     s += precomputedGradients ? " grad=texture" : " grad=fly";
-    if (technique != ClipTechnique::None) s += std::string(" ") + modelName(clipSurface);
+    if (technique != ClipTechnique::None) s += std::string(" ") + enumName(clipSurface);
   }
   s += " " + std::to_string(width) + "x" + std::to_string(height);
   return s;
@@ -447,7 +433,7 @@ StudyResult runStudy(const Scene& scene, const VolumeData& data, const std::stri
   const ClipResources exact = exactResources(scene, data, opt.cacheDir);
   result.resolveSeconds += msSince(exactStart) / 1000.0;
   std::map<std::string, ImageRGBA> exactRefs;  // by look
-  auto lookKey = [](const Setting& s) { return std::string(s.shading ? "lit:" : "unlit:") + modelName(s.clipSurface); };
+  auto lookKey = [](const Setting& s) { return std::string(s.shading ? "lit:" : "unlit:") + enumName(s.clipSurface); };
   auto exactReference = [&](const Setting& s) -> const ImageRGBA& {
     const std::string k = lookKey(s);
     auto it = exactRefs.find(k);
@@ -666,14 +652,14 @@ std::vector<ConvergencePoint> runConvergence(const Scene& scene, const VolumeDat
     const ImageRGBA truth = ReferenceRenderer(ro).render(r, data, nullptr, exact.exact);
     RayRenderer ray;
     for (double dx : steps) {
-      progress.show(done++, 4 * steps.size(), std::string(modelName(m)) + " dx=" + num(dx));
+      progress.show(done++, 4 * steps.size(), std::string(enumName(m)) + " dx=" + num(dx));
       s.render.stepMm = dx;
       r.render.stepMm = dx;
       ReferenceOptions at;
       at.stepMm = dx;
       const ImageRGBA cpu = ReferenceRenderer(at).render(r, data, nullptr, exact.exact);
       const ImageRGBA gl = ray.render(s, data, res, nullptr);
-      out.push_back({modelName(m), dx, compareImages(gl, truth).rmse, compareImages(cpu, truth).rmse});
+      out.push_back({enumName(m), dx, compareImages(gl, truth).rmse, compareImages(cpu, truth).rmse});
     }
   }
   progress.done();

@@ -1285,8 +1285,7 @@ void ViewerApp::drawOverlay() {
     st << "  |  simplified clip " << previewTriangles_ << " of " << exactTriangles_ << " triangles";
   st << "  |  " << (s.shading.enabled ? "light" : "no light");
   if (s.shading.enabled && s.shading.clipSurface != ClipSurfaceModel::None) {
-    const char* m[] = {"none", "skin", "impregnation", "surface"};
-    st << ", " << m[int(s.shading.clipSurface)] << " " << s.shading.layerThicknessMm << " mm";
+    st << ", " << enumName(s.shading.clipSurface) << " " << s.shading.layerThicknessMm << " mm";
   }
   if (s.shading.markClipSurface) st << ", mark";
   if (doc_.keyhole()) st << "  |  keyhole " << (doc_.keyholeCone() ? "cone " : "") << doc_.keyholeRadiusMm() << " mm";

@@ -77,20 +77,6 @@ Scene litScene(const VolumeData& data, const std::string& clip, ClipSurfaceModel
   return s;
 }
 
-const char* modelName(ClipSurfaceModel m) {
-  switch (m) {
-    case ClipSurfaceModel::None:
-      return "none";
-    case ClipSurfaceModel::Skin:
-      return "skin";
-    case ClipSurfaceModel::Impregnation:
-      return "impregnation";
-    case ClipSurfaceModel::Surface:
-      return "surface";
-  }
-  return "?";
-}
-
 // On-the-fly gradients are the reference's central differences: float vs double only.
 // Measured on llvmpipe: RMSE <= 4e-6, max <= 6e-4 over the cases.
 TEST(GlRayShading, EveryClipSurfaceModelMatchesTheReference) {
@@ -100,7 +86,7 @@ TEST(GlRayShading, EveryClipSurfaceModelMatchesTheReference) {
          {ClipSurfaceModel::None, ClipSurfaceModel::Skin, ClipSurfaceModel::Impregnation, ClipSurfaceModel::Surface}) {
       Scene s = litScene(data, clip, model, false);
       s.shading.markClipSurface = model == ClipSurfaceModel::Surface;
-      compareWithReference(std::string("gl-ray-lit-") + clip + "-" + modelName(model), s, data, 2e-5, 5e-3);
+      compareWithReference(std::string("gl-ray-lit-") + clip + "-" + enumName(model), s, data, 2e-5, 5e-3);
     }
 }
 
@@ -193,10 +179,10 @@ TEST(GlRayShading, ImpregnationAndSurfaceConvergeAsDxShrinks) {
     const ImageRGBA i1 = s.render(gl, dx), i2 = s.render(gl, dx / 2), i4 = s.render(gl, dx / 4),
                     i8 = s.render(gl, dx / 8);
     const double d1 = maxDiff(i1, i2), d2 = maxDiff(i2, i4), d3 = maxDiff(i4, i8);
-    std::printf("[ measure  ] GL %s: max differences %g %g %g\n", modelName(model), d1, d2, d3);
-    EXPECT_LT(d2, 0.75 * d1) << modelName(model);
-    EXPECT_LT(d3, 0.75 * d2) << modelName(model);
-    EXPECT_LT(d3, 0.01) << modelName(model);
+    std::printf("[ measure  ] GL %s: max differences %g %g %g\n", enumName(model), d1, d2, d3);
+    EXPECT_LT(d2, 0.75 * d1) << enumName(model);
+    EXPECT_LT(d3, 0.75 * d2) << enumName(model);
+    EXPECT_LT(d3, 0.01) << enumName(model);
   }
 }
 
