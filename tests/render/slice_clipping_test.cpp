@@ -27,13 +27,7 @@ class SliceClipping : public ::testing::Test {
     data_ = test::phantomData("fig9", 48);
     scene_ = test::phantomScene(data_, "fig9", Projection::Perspective, 0.5, 64);
   }
-  void clipWith(ClipTechnique t, ClipMode mode, const ClipShape& shape) {
-    scene_.clip.technique = t;
-    scene_.clip.mode = mode;
-    ClipObject o;
-    o.shape = shape;
-    scene_.clip.objects = {o};
-  }
+  void clipWith(ClipTechnique t, ClipMode mode, const ClipShape& shape) { test::clipWith(scene_, t, mode, shape); }
   // Renders with the slice renderer and the reference; returns the error.
   test::ImageError compare(const std::string& name, RenderReport* report = nullptr) {
     ensureRenderer();

@@ -26,13 +26,7 @@ class SliceSpeed : public ::testing::Test {
     data_ = test::phantomData("segmentation", 48);
     scene_ = test::phantomScene(data_, "ct-soft-tissue", Projection::Perspective, 0.5, 64);
   }
-  void clipWith(ClipTechnique t, ClipMode mode, const ClipShape& shape) {
-    scene_.clip.technique = t;
-    scene_.clip.mode = mode;
-    ClipObject o;
-    o.shape = shape;
-    scene_.clip.objects = {o};
-  }
+  void clipWith(ClipTechnique t, ClipMode mode, const ClipShape& shape) { test::clipWith(scene_, t, mode, shape); }
   void light(ClipSurfaceModel model) {
     scene_.shading.enabled = true;
     scene_.shading.lights = {Light{}};

@@ -35,4 +35,13 @@ inline Scene phantomScene(const VolumeData& data, const std::string& tf, Project
   return s;
 }
 
+// One clip object of `shape`, clipped by technique `t` in `mode`.
+inline void clipWith(Scene& s, ClipTechnique t, ClipMode mode, const ClipShape& shape) {
+  s.clip.technique = t;
+  s.clip.mode = mode;
+  ClipObject o;
+  o.shape = shape;
+  s.clip.objects = {o};
+}
+
 }  // namespace incise::test
