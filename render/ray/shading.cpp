@@ -11,6 +11,8 @@
 // range by the largest component (decoded in the shader: g = gba * scale + bias). It is bound
 // as the volume (unit::Volume), so classification reads the same values and a lit sample
 // takes one 3D fetch instead of two (the driver merges the two identical fetches).
+// With INCISE_PACKED_RGBA8 in the program (opt-in) 8-bit data get RGBA8 instead of RGBA16:
+// faster on llvmpipe, less exact (ray/gradient_packed.glsl).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -40,7 +42,7 @@ void parallelSlices(int n, Body body) {
 class PackedGradients {
  public:
   // Re-made when the volume or its texture format changes.
-  void update(const VolumeData& data, const VolumeTextures& textures);
+  void update(const VolumeData& data, const VolumeTextures& textures, bool eightBit);
   GLuint texture() const { return texture_.id(); }
   float scale() const { return scale_; }
   float bias() const { return bias_; }
@@ -50,13 +52,15 @@ class PackedGradients {
   gl::Texture texture_;
   const float* data_ = nullptr;
   std::string format_;
+  bool eight_ = false;
   float scale_ = 1.0f, bias_ = 0.0f;
   uint64_t bytes_ = 0;
 };
 
-void PackedGradients::update(const VolumeData& data, const VolumeTextures& textures) {
-  if (texture_ && data_ == data.values.data() && format_ == textures.volumeFormat()) return;
+void PackedGradients::update(const VolumeData& data, const VolumeTextures& textures, bool eightBit) {
   const std::string& vf = textures.volumeFormat();
+  eightBit = eightBit && vf == "R16 (8-bit data)";
+  if (texture_ && data_ == data.values.data() && format_ == vf && eight_ == eightBit) return;
   const glm::ivec3 d = data.grid.dims;
   const size_t slice = size_t(d.x) * size_t(d.y);
   const bool isFloat = vf == "R32F", isSnorm = vf == "R16_SNORM";
@@ -82,18 +86,20 @@ void PackedGradients::update(const VolumeData& data, const VolumeTextures& textu
   texture_.reset();
   texture_ = gl::Texture::create();
   g.glBindTexture(GL_TEXTURE_3D, texture_.id());
-  const GLenum internal = isFloat ? GL_RGBA32F : (isSnorm ? GL_RGBA16_SNORM : GL_RGBA16);
-  const GLenum type = isFloat ? GL_FLOAT : (isSnorm ? GL_SHORT : GL_UNSIGNED_SHORT);
-  const std::string what = "uploading the packed value + gradient texture (" +
-                           std::string(isFloat ? "RGBA32F" : (isSnorm ? "RGBA16_SNORM" : "RGBA16")) + " 3D)";
+  const GLenum internal = isFloat ? GL_RGBA32F : (isSnorm ? GL_RGBA16_SNORM : (eightBit ? GL_RGBA8 : GL_RGBA16));
+  const GLenum type = isFloat ? GL_FLOAT : (isSnorm ? GL_SHORT : (eightBit ? GL_UNSIGNED_BYTE : GL_UNSIGNED_SHORT));
+  const std::string what =
+      "uploading the packed value + gradient texture (" +
+      std::string(isFloat ? "RGBA32F" : (isSnorm ? "RGBA16_SNORM" : (eightBit ? "RGBA8" : "RGBA16"))) + " 3D)";
   g.glTexImage3D(GL_TEXTURE_3D, 0, GLint(internal), d.x, d.y, d.z, 0, GL_RGBA, type, nullptr);
   gl::checkGlError(what);
   g.glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  const size_t texelBytes = isFloat ? 16 : 8;
+  const size_t texelBytes = isFloat ? 16 : (eightBit ? 4 : 8);
   const int slab = int(std::max<size_t>(1, (size_t(32) << 20) / (slice * texelBytes)));
   std::vector<float> bufF;
   std::vector<int16_t> bufS;
   std::vector<uint16_t> bufU;
+  std::vector<uint8_t> buf8;
   for (int z0 = 0; z0 < d.z; z0 += slab) {
     const int nz = std::min(slab, d.z - z0);
     const size_t n = slice * size_t(nz) * 4;
@@ -101,6 +107,8 @@ void PackedGradients::update(const VolumeData& data, const VolumeTextures& textu
       bufF.resize(n);
     else if (isSnorm)
       bufS.resize(n);
+    else if (eightBit)
+      buf8.resize(n);
     else
       bufU.resize(n);
     parallelSlices(nz, [&](int kk) {
@@ -118,15 +126,20 @@ void PackedGradients::update(const VolumeData& data, const VolumeTextures& textu
           } else if (isSnorm) {
             bufS[o] = int16_t(std::lround((double(v) - voffset) / vscale * 32767.0));
             for (int c = 0; c < 3; ++c) bufS[o + 1 + c] = int16_t(std::lround(gw[c] / gmax * 32767.0));
+          } else if (eightBit) {
+            buf8[o] = uint8_t(std::lround((double(v) - voffset) / vscale * 255.0));
+            for (int c = 0; c < 3; ++c) buf8[o + 1 + c] = uint8_t(std::lround((gw[c] / gmax * 0.5 + 0.5) * 255.0));
           } else {
             bufU[o] = uint16_t(std::lround((double(v) - voffset) / vscale * 65535.0));
             for (int c = 0; c < 3; ++c) bufU[o + 1 + c] = uint16_t(std::lround((gw[c] / gmax * 0.5 + 0.5) * 65535.0));
           }
         }
     });
-    const void* px = isFloat
-                         ? static_cast<const void*>(bufF.data())
-                         : (isSnorm ? static_cast<const void*>(bufS.data()) : static_cast<const void*>(bufU.data()));
+    const void* px =
+        isFloat
+            ? static_cast<const void*>(bufF.data())
+            : (isSnorm ? static_cast<const void*>(bufS.data())
+                       : (eightBit ? static_cast<const void*>(buf8.data()) : static_cast<const void*>(bufU.data())));
     g.glTexSubImage3D(GL_TEXTURE_3D, 0, 0, 0, z0, d.x, d.y, nz, GL_RGBA, type, px);
   }
   g.glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
@@ -136,12 +149,13 @@ void PackedGradients::update(const VolumeData& data, const VolumeTextures& textu
     g.glTexParameteri(GL_TEXTURE_3D, w, GL_CLAMP_TO_EDGE);
   g.glBindTexture(GL_TEXTURE_3D, 0);
   gl::checkGlError(what);
-  // Decode: float as is; SNORM texel t = g / gmax; UNORM t = (g / gmax + 1) / 2.
+  // Decode: float as is; SNORM texel t = g / gmax; UNORM (16 or 8 bits) t = (g / gmax + 1) / 2.
   scale_ = isFloat ? 1.0f : float(isSnorm ? gmax : 2.0 * gmax);
   bias_ = isFloat || isSnorm ? 0.0f : float(-gmax);
   bytes_ = data.grid.voxelCount() * texelBytes;
   data_ = data.values.data();
   format_ = vf;
+  eight_ = eightBit;
 }
 
 class ShadingPart final : public RayPart {
@@ -150,9 +164,13 @@ class ShadingPart final : public RayPart {
     const bool packed = f.fastPaths && !f.textures.bricks().bricked() && f.key.has(Feature::GradientTexture);
     block_.bind(f.scene, f.data, packed ? f.key.without(Feature::GradientTexture) : f.key, f.program, f.textures);
     if (!packed) return;
-    packed_.update(f.data, f.textures);
+    // A program with INCISE_PACKED_RGBA8 (ray/gradient_packed.glsl) decodes uPackedGradient8: it asks
+    // for RGBA8 where the data are 8-bit (an accuracy-for-speed choice, off by default).
+    const GLint eightLoc = f.program.uniform("uPackedGradient8");
+    packed_.update(f.data, f.textures, eightLoc >= 0);
     bindTexture(unit::Volume, GL_TEXTURE_3D, packed_.texture());
-    gl::fn().glUniform2f(f.program.uniform("uPackedGradient"), packed_.scale(), packed_.bias());
+    gl::fn().glUniform2f(eightLoc >= 0 ? eightLoc : f.program.uniform("uPackedGradient"), packed_.scale(),
+                         packed_.bias());
   }
   void report(const Frame& f, RenderReport& r) const override {
     if (f.fastPaths && !f.textures.bricks().bricked() && f.key.has(Feature::GradientTexture))
