@@ -175,6 +175,7 @@ const std::vector<FeatureEdit>& featureEdits() {
        [](Scene& s) { s.smoothSegmentBoundaries = false; }},
       {Feature::GradientOpacity, "shading.gradient_opacity_modulation: false",
        [](Scene& s) { s.shading.gradientOpacityModulation = false; }},
+      {Feature::ShadingLights, "shading.lights: the first only", [](Scene& s) { s.shading.lights.resize(1); }},
   };
   return e;
 }
