@@ -89,7 +89,7 @@ constexpr FeatureInfo kFeatures[] = {
               s.clip.objects.front().shape && s.clip.objects.front().shape->kind == ShapeKind::HalfSpace;
      }},
     // More than one light: the ray caster's fast path loops over them; with one (the default
-    // headlight) or none it lights without a loop, which llvmpipe runs 1.2-1.3x faster
+    // headlight) or none it lights without a loop, which llvmpipe runs 1.1-1.4x faster
     // (ray/shade_phong.glsl, docs/performance.md "Lit frames (session 6)").
     {Feature::ShadingLights, "lights", "INCISE_SHADING_LIGHTS",
      [](const Scene& s) { return s.shading.enabled && s.shading.lights.size() > 1; }},

@@ -7,7 +7,7 @@
 #include "common/optical_model.glsl"
 // INCISE_PACKED_RGBA8 (opt-in, RayRenderer::setDiagnosticDefines / bench_table1 --defines): for
 // 8-bit data in native textures the texture is RGBA8 instead of RGBA16 (render/ray/shading.cpp
-// reads the uniform's name): the same decode, 4 instead of 8 B/voxel, shaded frames 1.15-1.2x
+// reads the uniform's name): the same decode, 4 instead of 8 B/voxel, shaded frames 1.1-1.2x
 // faster on llvmpipe, which filters 8-bit formats with 8-bit weights and results, so the
 // image moves by RMSE 2.5e-3 - 5e-3, max 0.085 on the engine and bonsai (docs/performance.md,
 // "Lit frames (session 6)"): beyond every bound the tests hold the renderer to, not a default.

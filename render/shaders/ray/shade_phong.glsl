@@ -8,7 +8,7 @@
 // One light or none (no INCISE_SHADING_LIGHTS in the variant): lit without a loop, the
 // specular power by the same squarings unrolled (specularPowerFlat). llvmpipe runs the body of
 // a loop at least once for the whole SIMD group, even with no iteration to make, and a loop
-// in the sample loop costs it more than its arithmetic: this path took 1.2-1.3x off shaded
+// in the sample loop costs it more than its arithmetic: this path took 1.1-1.4x off shaded
 // frames (docs/performance.md, "Lit frames (session 6)"). More lights: the loop over them.
 // INCISE_NO_FLAT_LIGHT: the loop for one light too (the program before the lever).
 #include "common/optical_model.glsl"
