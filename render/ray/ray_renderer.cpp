@@ -141,10 +141,13 @@ RayParamsGpu rayParams(const Scene& scene, const VolumeData& data, const VolumeT
 }
 
 // The pixels (GL's bottom-up x, y, w, h within `tile`) whose rays can take a sample in the
-// core of `brick`: the bounding rectangle of its eight corners projected as raycast.frag's
-// primaryRay casts (pixel centres), one pixel wider each side; the whole tile when a corner lies
-// at or behind the eye plane (perspective). False when it misses the tile.
-bool brickFootprint(const Scene& scene, const Grid& grid, const Brick& brick, const int tile[4], int box[4]) {
+// voxel cells [cellLo, cellHi) of `grid` (a brick's core, or the whole volume: the unit cube of
+// raycast.frag's volumeInterval): the bounding rectangle of the box's eight corners projected as
+// raycast.frag's primaryRay casts (pixel centres), one pixel wider each side; the whole tile when
+// a corner lies at or behind the eye plane (perspective: the eye inside or beside the box). A
+// convex box in front of the eye projects inside its corners' hull. False when it misses the tile.
+bool boxFootprint(const Scene& scene, const Grid& grid, glm::ivec3 cellLo, glm::ivec3 cellHi, const int tile[4],
+                  int box[4]) {
   const Camera& cam = scene.camera;
   const Camera::Frame f = cam.frame();
   const double w = scene.render.width, h = scene.render.height, aspect = w / h;
@@ -152,8 +155,7 @@ bool brickFootprint(const Scene& scene, const Grid& grid, const Brick& brick, co
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   bool whole = false;
   for (int c = 0; c < 8 && !whole; ++c) {
-    const glm::dvec3 cell((c & 1) ? brick.coreHi.x : brick.coreLo.x, (c & 2) ? brick.coreHi.y : brick.coreLo.y,
-                          (c & 4) ? brick.coreHi.z : brick.coreLo.z);
+    const glm::dvec3 cell((c & 1) ? cellHi.x : cellLo.x, (c & 2) ? cellHi.y : cellLo.y, (c & 4) ? cellHi.z : cellLo.z);
     const glm::dvec3 v = grid.toWorld(cell - 0.5) - f.eye;
     double nx, ny;
     if (cam.projection == Projection::Orthographic) {
@@ -187,6 +189,10 @@ bool brickFootprint(const Scene& scene, const Grid& grid, const Brick& brick, co
   box[2] = bx1 - bx0;
   box[3] = by1 - by0;
   return true;
+}
+
+bool brickFootprint(const Scene& scene, const Grid& grid, const Brick& brick, const int tile[4], int box[4]) {
+  return boxFootprint(scene, grid, brick.coreLo, brick.coreHi, tile, box);
 }
 
 }  // namespace
@@ -331,12 +337,48 @@ struct RayRenderer::Impl {
     gl::ScopedEnable scissorTest(GL_SCISSOR_TEST, true);
     g.glScissor(scissor[0], scissor[1], scissor[2], scissor[3]);
     g.glBindVertexArray(emptyVao.id());
-    if (textures.bricks().bricked())
+    if (textures.bricks().bricked()) {
       drawBricks(prog, frame, scissor, warm);
-    else
-      g.glDrawArrays(GL_TRIANGLES, 0, 3);
+    } else {
+      int box[4];
+      if (warm || !volumeFootprint(frame, scissor, box) || std::equal(box, box + 4, scissor)) {
+        g.glDrawArrays(GL_TRIANGLES, 0, 3);
+      } else {
+        // Only the volume's screen footprint is cast; the rest of the tile is what raycast.frag
+        // writes for a ray that misses the volume, the background (0 when each pixel is its
+        // ray's counts, INCISE_COUNT_STEPS), by a clear.
+        const bool counts = diagnostics.find("INCISE_COUNT_STEPS") != std::string::npos;
+        const glm::vec3 bg(frame.scene.render.background);
+        GLfloat previous[4];
+        g.glGetFloatv(GL_COLOR_CLEAR_VALUE, previous);
+        if (counts)
+          g.glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+        else
+          g.glClearColor(bg.r, bg.g, bg.b, 1.0f);
+        g.glClear(GL_COLOR_BUFFER_BIT);
+        g.glClearColor(previous[0], previous[1], previous[2], previous[3]);
+        if (box[2] > 0 && box[3] > 0) {
+          g.glScissor(box[0], box[1], box[2], box[3]);
+          g.glDrawArrays(GL_TRIANGLES, 0, 3);
+          g.glScissor(scissor[0], scissor[1], scissor[2], scissor[3]);
+        }
+      }
+    }
     g.glBindVertexArray(0);
     g.glUseProgram(0);
+  }
+
+  // The footprint lever (docs/performance.md, "What a pixel costs"): whether the draw over
+  // `scissor` is narrowed to `box`, the pixels whose rays can meet the volume (an empty box: no
+  // pixel of the tile can). Not with the exploded view (the clipped-away part is drawn displaced,
+  // beyond the volume's box) and not with INCISE_NO_FOOTPRINT among the diagnostic defines (the
+  // A/B switch: bench_table1 --ab-defines INCISE_NO_FOOTPRINT). False: draw the whole scissor.
+  bool volumeFootprint(const ray::Frame& frame, const int scissor[4], int box[4]) const {
+    if (frame.key.has(Feature::ClipExplode) || diagnostics.find("INCISE_NO_FOOTPRINT") != std::string::npos)
+      return false;
+    const Grid& grid = frame.data.grid;
+    if (!boxFootprint(frame.scene, grid, glm::ivec3(0), grid.dims, scissor, box)) box[2] = box[3] = 0;
+    return true;
   }
 
   // The bricks front to back (BrickLayout::visibilityOrder), one draw each over its footprint

@@ -31,6 +31,13 @@ target_link_libraries(incise_ray_clip_fast_tests PRIVATE incise_render_gl incise
   incise_warnings)
 gtest_discover_tests(incise_ray_clip_fast_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
 
+# --- what a pixel costs (issue 13, session 6): the footprint and ray-depth's layer walk against the programs
+# without them, pixel for pixel ---
+add_executable(incise_ray_pixel_cost_tests gl_ray_pixel_cost_test.cpp)
+target_link_libraries(incise_ray_pixel_cost_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
+  incise_warnings)
+gtest_discover_tests(incise_ray_pixel_cost_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
+
 # --- bricks beyond the 3D texture limit (issue 13): forced small limits against the unbricked image ---
 add_executable(incise_ray_bricks_tests gl_ray_bricks_test.cpp)
 target_link_libraries(incise_ray_bricks_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main

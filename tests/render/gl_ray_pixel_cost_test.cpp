@@ -1,0 +1,210 @@
+// What a pixel costs before and around its samples (issue 13, session 6): the ray caster's
+// levers on the per-pixel work leave every pixel as it was. The volume's screen footprint
+// (RayRenderer: only the pixels whose rays can meet the volume are cast, the rest cleared to
+// the background) against the renderer with INCISE_NO_FOOTPRINT, through perspective,
+// orthographic, rolled and inside-the-volume cameras, tiles, clip variants and the counting
+// diagnostics. No timings are asserted (bench_table1 --ab-defines has them).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "render/clip/clip_resources.h"
+#include "render/ray/ray_renderer.h"
+#include "tests/support/gl_test_env.h"
+#include "tests/support/image_compare.h"
+
+namespace incise {
+namespace {
+
+// The largest difference over all four channels (the counting diagnostics use alpha too).
+double maxDifference4(const ImageRGBA& a, const ImageRGBA& b) {
+  if (a.width != b.width || a.height != b.height) return 1e30;
+  double m = 0.0;
+  for (size_t i = 0; i < a.rgba.size(); ++i) {
+    const double d = std::abs(double(a.rgba[i]) - double(b.rgba[i]));
+    if (!(d <= m)) m = std::isnan(d) ? 1e30 : d;
+  }
+  return m;
+}
+
+// Pixels that differ from the background (the volume's image) and pixels that show it.
+void countPixels(const ImageRGBA& img, const glm::dvec3& bg, long& shown, long& background) {
+  shown = background = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const float* p = img.at(x, y);
+      if (p[0] == float(bg.r) && p[1] == float(bg.g) && p[2] == float(bg.b))
+        ++background;
+      else
+        ++shown;
+    }
+}
+
+// A solid box: every voxel 200 HU (opaque-ish under ct-soft-tissue), so every ray that meets
+// the volume's box shows it, up to its edges: a footprint one pixel short would show.
+VolumeData solidBox() {
+  Grid g;
+  g.dims = glm::ivec3(40, 30, 20);
+  g.spacing = glm::dvec3(1.0, 1.5, 2.0);
+  g.origin = glm::dvec3(-12.0, 7.0, 3.0);
+  return VolumeData::fromVolume(Volume(g, std::vector<int16_t>(g.voxelCount(), int16_t(200))));
+}
+
+Scene boxScene(const VolumeData& data, Projection projection) {
+  Scene s = test::phantomScene(data, "ct-soft-tissue", projection, 1.0, 64);
+  s.render.width = 72;
+  s.render.height = 56;
+  s.render.background = glm::dvec3(0.2, 0.3, 0.4);
+  s.camera = Camera::framing(data.grid.centre(), 1.6 * data.grid.diagonal(), 35.0, 25.0);
+  s.camera.projection = projection;
+  s.camera.orthoHeight = 1.4 * data.grid.diagonal();
+  return s;
+}
+
+const char* kNoFootprint = "#define INCISE_NO_FOOTPRINT 1\n";
+
+// Renders `s` with the footprint and without: the same pixels; returns the footprint image.
+ImageRGBA expectFootprintExact(const char* name, const Scene& s, const VolumeData& data,
+                               const std::string& defines = "") {
+  const ClipResources clip = resolveClipResources(s, data);
+  RayRenderer on, off;
+  on.setDiagnosticDefines(defines);
+  off.setDiagnosticDefines(defines + kNoFootprint);
+  RenderReport report;
+  const ImageRGBA a = on.render(s, data, clip, &report);
+  const ImageRGBA b = off.render(s, data, clip);
+  const double diff = maxDifference4(a, b);
+  std::printf("[ measure  ] %s (%s): max difference without the footprint %.3g\n", name, report.variant.c_str(), diff);
+  EXPECT_EQ(diff, 0.0) << name;
+  EXPECT_EQ(report.nonFinitePixels, 0) << name;
+  return a;
+}
+
+TEST(GlRayPixelCost, FootprintLeavesEveryPixelAsItWas) {
+  auto ctx = test::makeTestContext();
+  const VolumeData data = solidBox();
+  struct Case {
+    const char* name;
+    Projection projection;
+    void (*apply)(Scene&, const VolumeData&);
+    bool shows, leavesBackground;  // expected: pixels showing the volume, pixels of background
+  };
+  const Case cases[] = {
+      {"perspective", Projection::Perspective, [](Scene&, const VolumeData&) {}, true, true},
+      {"orthographic", Projection::Orthographic, [](Scene&, const VolumeData&) {}, true, true},
+      {"perspective, rolled 30 degrees", Projection::Perspective,
+       [](Scene& s, const VolumeData&) { s.camera.rollDeg = 30.0; }, true, true},
+      {"perspective, off centre (the box leaves the image)", Projection::Perspective,
+       [](Scene& s, const VolumeData& d) { s.camera.target = d.grid.centre() + glm::dvec3(25.0, 0.0, 18.0); }, true, true},
+      {"orthographic, off centre", Projection::Orthographic,
+       [](Scene& s, const VolumeData& d) { s.camera.target = d.grid.centre() + glm::dvec3(-25.0, 10.0, -15.0); },
+       true, true},
+      {"perspective, the eye inside the volume", Projection::Perspective,
+       [](Scene& s, const VolumeData&) {
+         s.camera.distance = 3.0;
+         s.camera.nearMm = 1.0;
+       },
+       true, false},
+      {"perspective, the eye beside the box, the near plane cutting it", Projection::Perspective,
+       [](Scene& s, const VolumeData& d) {
+         s.camera.distance = 0.55 * d.grid.diagonal();
+         s.camera.nearMm = 6.0;
+       },
+       true, false},
+      {"perspective, the volume behind the eye", Projection::Perspective,
+       [](Scene& s, const VolumeData& d) {
+         s.camera.target = d.grid.centre() + glm::dvec3(0.0, -300.0, 0.0);
+         s.camera.azimuthDeg = 180.0;
+         s.camera.elevationDeg = 0.0;
+         s.camera.distance = 100.0;
+       },
+       false, true},
+  };
+  for (const Case& c : cases) {
+    Scene s = boxScene(data, c.projection);
+    c.apply(s, data);
+    const ImageRGBA img = expectFootprintExact(c.name, s, data);
+    long shown = 0, background = 0;
+    countPixels(img, s.render.background, shown, background);
+    std::printf("[ measure  ] %s: %ld pixels show the volume, %ld the background\n", c.name, shown, background);
+    if (c.shows) {
+      EXPECT_GT(shown, 0) << c.name;
+    }
+    if (c.leavesBackground) {
+      EXPECT_GT(background, 0) << c.name;
+    }
+  }
+}
+
+// The clip variants, lit, the surface model, and the counting diagnostics (0 outside).
+TEST(GlRayPixelCost, FootprintLeavesClipVariantsAndCountsAsTheyWere) {
+  auto ctx = test::makeTestContext();
+  const VolumeData data = test::phantomData("fig9", 48);
+  const double r = 0.5 * data.grid.diagonal() / std::sqrt(3.0);
+  for (const char* what : {"half-space", "ray-depth cut, impregnation", "ray-depth probe, surface", "voxel probe"}) {
+    Scene s = test::phantomScene(data, "fig9", Projection::Perspective, 0.5, 64);
+    s.render.width = 64;
+    s.render.height = 40;
+    s.camera = Camera::framing(data.grid.centre(), 1.5 * data.grid.diagonal(), 35.0, 25.0);
+    s.render.background = glm::dvec3(0.5, 0.1, 0.3);
+    ClipObject o;
+    const std::string w = what;
+    if (w == "half-space") {
+      s.clip.technique = ClipTechnique::Analytic;
+      o.shape = ClipShape::halfSpace(data.grid.centre(), glm::normalize(glm::dvec3(1.0, 0.2, -0.3)));
+    } else if (w == "voxel probe") {
+      s.clip.technique = ClipTechnique::VoxelDistance;
+      s.clip.mode = ClipMode::Probe;
+      o.shape = ClipShape::sphere(data.grid.centre(), 0.8 * r);
+    } else {
+      s.clip.technique = ClipTechnique::RayDepth;
+      s.clip.mode = w.find("probe") != std::string::npos ? ClipMode::Probe : ClipMode::Cut;
+      o.shape = ClipShape::sphere(data.grid.centre() + glm::dvec3(0.3, -0.3, 0.3) * r, 0.7 * r);
+      s.shading.enabled = true;
+      s.shading.lights = {Light{}};
+      s.shading.clipSurface =
+          s.clip.mode == ClipMode::Probe ? ClipSurfaceModel::Surface : ClipSurfaceModel::Impregnation;
+    }
+    s.clip.objects = {o};
+    expectFootprintExact(what, s, data);
+    expectFootprintExact((w + ", counting").c_str(), s, data, "#define INCISE_COUNT_STEPS 1\n");
+  }
+}
+
+// Tiles (the viewer's progressive frames): a tile beside the volume is all background, one
+// across its edge is cut at the footprint, and each equals that part of the whole frame.
+TEST(GlRayPixelCost, FootprintLeavesTilesAsTheWholeFrame) {
+  auto ctx = test::makeTestContext();
+  const VolumeData data = solidBox();
+  Scene s = boxScene(data, Projection::Perspective);
+  const ClipResources clip = resolveClipResources(s, data);
+  RayRenderer off;
+  off.setDiagnosticDefines(kNoFootprint);
+  const ImageRGBA whole = off.render(s, data, clip);
+  RayRenderer on;
+  on.beginFrame(s, data, clip);
+  const int tiles[][4] = {{0, 0, 9, 7}, {0, 0, 36, 28}, {30, 20, 25, 30}, {50, 0, 22, 56}, {0, 40, 72, 16}};
+  for (const auto& t : tiles) {
+    const ImageRGBA tile = on.castTile(t[0], t[1], t[2], t[3]);
+    ImageRGBA expected;
+    expected.width = t[2];
+    expected.height = t[3];
+    for (int y = 0; y < t[3]; ++y)
+      for (int x = 0; x < t[2]; ++x) {
+        const float* p = whole.at(t[0] + x, t[1] + y);
+        expected.rgba.insert(expected.rgba.end(), p, p + 4);
+      }
+    const double diff = maxDifference4(tile, expected);
+    std::printf("[ measure  ] tile %d,%d %dx%d: max difference against the whole frame without the footprint %.3g\n",
+                t[0], t[1], t[2], t[3], diff);
+    EXPECT_EQ(diff, 0.0) << t[0] << "," << t[1];
+  }
+  on.endFrame(nullptr);
+}
+
+}  // namespace
+}  // namespace incise
