@@ -3,7 +3,11 @@
 // (RayRenderer: only the pixels whose rays can meet the volume are cast, the rest cleared to
 // the background) against the renderer with INCISE_NO_FOOTPRINT, through perspective,
 // orthographic, rolled and inside-the-volume cameras, tiles, clip variants and the counting
-// diagnostics. No timings are asserted (bench_table1 --ab-defines has them).
+// diagnostics; ray-depth marched by the nest (INCISE_NO_DEPTH_NEST: the flat loop) and the
+// impregnation layer's steps marched apart from the rest of the interval (INCISE_NO_LAYER_SPLIT),
+// against the programs without them and the renderer without its fast paths, cut and probe,
+// union and intersection of several meshes, the near plane inside a mesh, grazing and thick
+// layers. No timings are asserted (bench_table1 --ab-defines has them).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -99,10 +103,11 @@ TEST(GlRayPixelCost, FootprintLeavesEveryPixelAsItWas) {
       {"perspective, rolled 30 degrees", Projection::Perspective,
        [](Scene& s, const VolumeData&) { s.camera.rollDeg = 30.0; }, true, true},
       {"perspective, off centre (the box leaves the image)", Projection::Perspective,
-       [](Scene& s, const VolumeData& d) { s.camera.target = d.grid.centre() + glm::dvec3(25.0, 0.0, 18.0); }, true, true},
+       [](Scene& s, const VolumeData& d) { s.camera.target = d.grid.centre() + glm::dvec3(25.0, 0.0, 18.0); }, true,
+       true},
       {"orthographic, off centre", Projection::Orthographic,
-       [](Scene& s, const VolumeData& d) { s.camera.target = d.grid.centre() + glm::dvec3(-25.0, 10.0, -15.0); },
-       true, true},
+       [](Scene& s, const VolumeData& d) { s.camera.target = d.grid.centre() + glm::dvec3(-25.0, 10.0, -15.0); }, true,
+       true},
       {"perspective, the eye inside the volume", Projection::Perspective,
        [](Scene& s, const VolumeData&) {
          s.camera.distance = 3.0;
@@ -204,6 +209,115 @@ TEST(GlRayPixelCost, FootprintLeavesTilesAsTheWholeFrame) {
     EXPECT_EQ(diff, 0.0) << t[0] << "," << t[1];
   }
   on.endFrame(nullptr);
+}
+
+// Ray-depth scenes: `lit` 0 unlit, 1 volume shading, 2 impregnation, 3 surface model.
+Scene depthScene(const VolumeData& data, ClipMode mode, ClipCombine combine, int objects, int lit) {
+  Scene s = test::phantomScene(data, "fig9", Projection::Perspective, 0.5, 48);
+  s.clip.technique = ClipTechnique::RayDepth;
+  s.clip.mode = mode;
+  s.clip.combine = combine;
+  const double r = 0.5 * data.grid.diagonal() / std::sqrt(3.0);
+  const glm::dvec3 c = data.grid.centre();
+  s.clip.objects.clear();
+  const glm::dvec3 offsets[] = {{0.3, -0.3, 0.3}, {-0.25, 0.2, -0.1}, {0.0, 0.35, -0.3}};
+  for (int k = 0; k < objects; ++k) {
+    ClipObject o;
+    if (k == 1)
+      o.shape = ClipShape::box(c + offsets[k] * r, glm::dvec3(0.5, 0.35, 0.6) * r);
+    else
+      o.shape = ClipShape::sphere(c + offsets[k] * r, (0.7 - 0.15 * k) * r);
+    s.clip.objects.push_back(o);
+  }
+  if (lit > 0) {
+    s.shading.enabled = true;
+    Light head, side;
+    side.headlight = false;
+    side.direction = glm::normalize(glm::dvec3(-0.3, 0.8, -0.5));
+    side.colour = glm::dvec3(0.6, 0.5, 0.4);
+    s.shading.lights = {head, side};
+    s.shading.precomputedGradients = true;
+    s.shading.clipSurface = lit == 2   ? ClipSurfaceModel::Impregnation
+                            : lit == 3 ? ClipSurfaceModel::Surface
+                                       : ClipSurfaceModel::None;
+    s.shading.layerThicknessMm = 3.0;
+  }
+  return s;
+}
+
+// `s` drawn by the default renderer, by the one with `offDefines`, and without the fast paths.
+void expectDepthExact(const std::string& name, const Scene& s, const VolumeData& data, const std::string& offDefines) {
+  const ClipResources clip = resolveClipResources(s, data);
+  RayRenderer on, off, slow;
+  off.setDiagnosticDefines(offDefines);
+  slow.setFastPaths(false);
+  RenderReport report;
+  const ImageRGBA a = on.render(s, data, clip, &report);
+  const double diffOff = maxDifference4(a, off.render(s, data, clip));
+  const double diffSlow = maxDifference4(a, slow.render(s, data, clip));
+  std::printf("[ measure  ] %s (%s, %d layers): max difference without the lever %.3g, without the fast paths %.3g\n",
+              name.c_str(), report.variant.c_str(), report.peelLayers, diffOff, diffSlow);
+  EXPECT_EQ(diffOff, 0.0) << name;
+  EXPECT_EQ(diffSlow, 0.0) << name;
+  EXPECT_EQ(report.intervalOverflowPixels, 0) << name;
+}
+
+TEST(GlRayPixelCost, DepthNestLeavesEveryPixelAsItWas) {
+  auto ctx = test::makeTestContext();
+  const VolumeData data = test::phantomData("fig9", 48);
+  const char* off = "#define INCISE_NO_DEPTH_NEST 1\n";
+  for (ClipMode mode : {ClipMode::Cut, ClipMode::Probe})
+    for (int lit : {0, 1, 3}) {
+      const std::string m = mode == ClipMode::Cut ? "cut" : "probe";
+      const std::string l = lit == 0 ? "unlit" : lit == 1 ? "lit" : "surface model";
+      expectDepthExact("ray-depth " + m + ", one sphere, " + l, depthScene(data, mode, ClipCombine::Union, 1, lit),
+                       data, off);
+    }
+  expectDepthExact("ray-depth cut, union of three", depthScene(data, ClipMode::Cut, ClipCombine::Union, 3, 1), data,
+                   off);
+  expectDepthExact("ray-depth probe, intersection of two",
+                   depthScene(data, ClipMode::Probe, ClipCombine::Intersection, 2, 0), data, off);
+  Scene nearInside = depthScene(data, ClipMode::Cut, ClipCombine::Union, 2, 1);
+  nearInside.camera.distance = 0.45 * data.grid.diagonal();  // the near plane inside the volume and the sphere
+  nearInside.camera.nearMm = 0.25 * data.grid.diagonal();
+  expectDepthExact("ray-depth cut, the near plane inside a mesh", nearInside, data, off);
+}
+
+TEST(GlRayPixelCost, ImpregnationLayerStepsApartLeaveEveryPixelAsItWas) {
+  auto ctx = test::makeTestContext();
+  const VolumeData data = test::phantomData("fig9", 48);
+  const char* off = "#define INCISE_NO_LAYER_SPLIT 1\n";
+  for (ClipMode mode : {ClipMode::Cut, ClipMode::Probe})
+    for (WeightFunction wf : {WeightFunction::Step, WeightFunction::Linear, WeightFunction::Smooth}) {
+      Scene s = depthScene(data, mode, ClipCombine::Union, 1, 2);
+      s.shading.weight = wf;
+      expectDepthExact(std::string("impregnation ") + (mode == ClipMode::Cut ? "cut" : "probe") + ", weight " +
+                           std::to_string(int(wf)),
+                       s, data, off);
+    }
+  // Thin and thick layers (a fraction of a step; most of the ray), steps of 1 mm, two meshes,
+  // the near plane inside one, orthographic (rays parallel: grazing faces at the silhouette).
+  for (double thickness : {0.2, 1.0, 25.0}) {
+    Scene s = depthScene(data, ClipMode::Cut, ClipCombine::Union, 2, 2);
+    s.shading.layerThicknessMm = thickness;
+    s.render.stepMm = 1.0;
+    expectDepthExact("impregnation, two meshes, thickness " + std::to_string(thickness), s, data, off);
+  }
+  Scene nearInside = depthScene(data, ClipMode::Probe, ClipCombine::Union, 1, 2);
+  nearInside.camera.distance = 0.45 * data.grid.diagonal();
+  nearInside.camera.nearMm = 0.25 * data.grid.diagonal();
+  expectDepthExact("impregnation probe, the near plane inside the mesh", nearInside, data, off);
+  Scene ortho = depthScene(data, ClipMode::Cut, ClipCombine::Intersection, 2, 2);
+  ortho.camera.projection = Projection::Orthographic;
+  ortho.camera.orthoHeight = 1.1 * data.grid.diagonal();
+  expectDepthExact("impregnation, orthographic, intersection of two", ortho, data, off);
+  // The layer is there: without the impregnation model the image differs.
+  Scene s = depthScene(data, ClipMode::Cut, ClipCombine::Union, 1, 2);
+  Scene none = s;
+  none.shading.clipSurface = ClipSurfaceModel::None;
+  RayRenderer gl;
+  const ClipResources clip = resolveClipResources(s, data);
+  EXPECT_GT(test::maxRgbDifference(gl.render(s, data, clip), gl.render(none, data, clip)), 0.01);
 }
 
 }  // namespace

@@ -31,8 +31,30 @@ vec3 layerLit(vec3 colour) {
     if (i < shading.info.x) result += shading.lightColour[i].rgb * (gLayerDiffuse[i] * colour + gLayerSpecular[i]);
   return result;
 }
+// The layer's steps first (session 6): the layer is the start of the interval, |(p - entry) . n|
+// < thickness with p - entry = (t - ta) d, and a step s samples at t - ta >= s dx, so from
+// clipLayerSteps on every sample lies beyond it (w = 0, clipSurfaceShade is volumeLit). The
+// march (raycast.frag's nest) takes those steps first with gLayerSteps true, then the rest with
+// it false: there the layer's code folds away (llvmpipe runs every branch of an `if`, so it ran
+// on every lit step). The reach has a margin of 1% of the thickness and 1e-4 mm per mm of the
+// entry's distance from the origin, far above the float rounding of p and the entry, so the
+// samples past it compute w = 0 in the layer's own arithmetic too: every pixel as before.
+// INCISE_NO_LAYER_SPLIT marches the interval in one loop again.
+#ifndef INCISE_NO_LAYER_SPLIT
+#define INCISE_CLIP_LAYER_SPLIT 1
+bool gLayerSteps = true;
+int clipLayerSteps(vec3 d, float dx, int n) {
+  if (!(gClipEntry.w > 0.5)) return 0;  // the interval starts at the volume's face or the near plane: no layer
+  const float dn = abs(dot(d, gClipEntryNormal));
+  const float reach = 1.01 * shading.layer.x + 1.0e-4 * (1.0 + length(gClipEntry.xyz));
+  return int(min(ceil(reach / max(dn * dx, 1.0e-30)), float(n)));
+}
+#endif
 #endif
 vec3 clipSurfaceShade(vec3 p, vec3 colour, vec3 toEye, bool skin, vec3 clipNormal, vec3 volumeLit) {
+#ifdef INCISE_CLIP_LAYER_SPLIT
+  if (!gLayerSteps) return volumeLit;
+#endif
   const float dist = shading.layer.z * clipDistance(p);
   const float w = layerWeight(max(0.0, dist), shading.layer.x);
   if (!(w > 0.0)) return volumeLit;

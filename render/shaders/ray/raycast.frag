@@ -34,6 +34,11 @@ uniform vec3 uBrickTexel;  // one voxel of the brick being drawn (ray/bricks.gls
 // INCISE_COUNT_STEPS the pixel's colour is its ray's counts instead: samples classified, loop
 // steps (brick skips included), samples lit, clip texture reads (voxel clipping). Off, the
 // counting lines are empty.
+// What a pixel costs before its samples (docs/performance.md, "What a pixel costs"; bench_table1
+// --ab-defines, never in a product program): INCISE_FLOOR_WRITE writes the background at once,
+// INCISE_FLOOR_SETUP after the primary ray and its volume interval, INCISE_FLOOR_INTERVALS after
+// the clip intervals too; INCISE_FLOOR_TRANSPARENT marches every sample as usual but lets none
+// contribute (a transparent transfer function that empty-space skipping does not know of).
 #ifdef INCISE_COUNT_STEPS
 vec4 gCounts = vec4(0.0);
 #define INCISE_COUNT(k) gCounts[k] += 1.0
@@ -145,7 +150,51 @@ vec4 surfaceLayer(vec3 oTex, vec3 dTex, vec3 d, float ta, float tb, vec3 n) {
 #include "ray/bricks.glsl"
 #endif
 
+// The nest's inner loop: steps s .. sEnd - 1 of the visible interval [ta, tb] of n steps (the
+// last one shortened), from s on (brick skips may leave s past sEnd); false when the ray
+// terminated early.
+bool marchSteps(inout int s, int sEnd, int n, float ta, float tb, vec3 o, vec3 d, vec3 oTex, vec3 dTex, bool onSurface,
+                vec4 startNormal, inout bool probe, inout vec3 colour, inout float T) {
+  const float dx = ray.viewport.z;
+  for (; s < sEnd; ++s) {
+    INCISE_COUNT(1);
+    const float t0 = ta + float(s) * dx;
+    const float ds = (s == n - 1) ? (tb - t0) : dx;
+    const float t = t0 + 0.5 * ds;
+    const vec3 tex = oTex + t * dTex;
+    if (probe && brickEmpty(tex)) {
+      // Every step whose midpoint lies in this brick is transparent: go on with the
+      // first one whose midpoint is at or past the brick's exit.
+      const int next = int(ceil((brickExit(oTex, dTex, tex) - ta) / dx - 0.5));
+      s = max(s, next - 1);
+      continue;
+    }
+    INCISE_COUNT(0);
+    vec4 cs = classify(tex);
+#ifdef INCISE_FLOOR_TRANSPARENT
+    cs.a = cs.a > 1.0e30 ? cs.a : 0.0;
+#endif
+#ifdef INCISE_GRADIENT_OPACITY
+    cs.a *= clamp(length(volumeGradient(tex)) * uOpacityPerGradient, 0.0, 1.0);
+#endif
+    probe = ray.bricks.w > 0.5 && !(cs.a > 0.0);
+    if (!(cs.a > 0.0)) continue;  // no extinction, no emission: nothing to light or add
+    INCISE_COUNT(2);
+    const vec3 c = shadeSample(o + t * d, tex, cs.rgb, d, onSurface && s == 0, startNormal.xyz);
+    const float alpha = stepAlpha(cs.a * ds);
+    colour += T * alpha * c;
+    T *= 1.0 - alpha;
+    if (!(T > ray.viewport.w)) return false;  // early ray termination, as the reference tests it
+  }
+  return true;
+}
+
+
 void main() {
+#ifdef INCISE_FLOOR_WRITE
+  outColour = vec4(ray.background.rgb, 1.0);
+  return;
+#endif
   vec3 o, d;
   float tStart;
   primaryRay(o, d, tStart);
@@ -172,6 +221,10 @@ void main() {
   vec3 colour = vec3(0.0);
   float T = 1.0;
   float a, b;
+#ifdef INCISE_FLOOR_SETUP
+  outColour = vec4(ray.background.rgb + (volumeInterval(oTex, dTex, a, b) && b > max(a, tStart) ? 1.0e-30 : 0.0), 1.0);
+  return;
+#endif
   if (volumeInterval(oTex, dTex, a, b)) {
     a = max(a, tStart);
     if (b > a) {
@@ -179,8 +232,13 @@ void main() {
       vec4 n0[MAX_INTERVALS];
       const int count = visibleIntervals(o, d, a, b, iv, n0);
       if (gIntervalsDropped) atomicCounterIncrement(uIntervalOverflow);
+#ifdef INCISE_FLOOR_INTERVALS
+      outColour = vec4(ray.background.rgb + 1.0e-30 * float(count) * iv[0].x * n0[0].x, 1.0);
+      return;
+#endif
 #if defined(INCISE_FAST_PATHS) && defined(INCISE_CLIP) && MAX_INTERVALS > 1 && !defined(INCISE_CLIP_PLANAR_LAYER) && \
-    !(defined(INCISE_CLIP_ONE_SHAPE) && !defined(INCISE_NO_ONE_SHAPE_NEST))
+    !(defined(INCISE_CLIP_ONE_SHAPE) && !defined(INCISE_NO_ONE_SHAPE_NEST)) && \
+    !(defined(INCISE_CLIP_DEPTH) && !defined(INCISE_NO_DEPTH_NEST))
       // One loop over the steps of every clip interval, the next interval taken when one
       // ends: the same steps at the same t as the nest below (#else), which llvmpipe ran
       // 1.1-1.3x slower in clip variants with many intervals (docs/performance.md). llvmpipe
@@ -188,7 +246,10 @@ void main() {
       // the nest marches one convex shape's one or two intervals faster (clip-one-shape;
       // INCISE_NO_ONE_SHAPE_NEST gives them this loop again), and the impregnation layer of
       // ray-depth, lit once per interval (INCISE_CLIP_PLANAR_LAYER), is lit in the nest's outer
-      // loop. Without clipping the one interval's loop is the nest's inner loop already.
+      // loop. Ray-depth's intervals are marched by the nest too (session 6: 1.15x faster unlit,
+      // 1.05x lit on CT, bonsai and engine, frames alternating; INCISE_NO_DEPTH_NEST gives them
+      // this loop again). Without clipping the one interval's loop is the nest's inner loop
+      // already. What is left here: voxel clipping, the torus's span algebra, several shapes.
       int i = -1, s = 0, n = 0;
       float ta = 0.0, tb = 0.0;
       vec4 startNormal = vec4(0.0);
@@ -227,6 +288,9 @@ void main() {
         }
         INCISE_COUNT(0);
         vec4 cs = classify(tex);
+#ifdef INCISE_FLOOR_TRANSPARENT
+        cs.a = cs.a > 1.0e30 ? cs.a : 0.0;
+#endif
 #ifdef INCISE_GRADIENT_OPACITY
         cs.a *= clamp(length(volumeGradient(tex)) * uOpacityPerGradient, 0.0, 1.0);
 #endif
@@ -265,36 +329,20 @@ void main() {
         // from adding an empty step (float: 1e-5 where the double reference uses 1e-9).
         const int n = max(1, int(ceil(len / dx - 1.0e-5)));
         bool probe = ray.bricks.w > 0.5;  // look at the occupancy after a transparent sample only
-        for (int s = 0; s < n; ++s) {
-          INCISE_COUNT(1);
-          const float t0 = ta + float(s) * dx;
-          const float ds = (s == n - 1) ? (tb - t0) : dx;
-          const float t = t0 + 0.5 * ds;
-          const vec3 tex = oTex + t * dTex;
-          if (probe && brickEmpty(tex)) {
-            // Every step whose midpoint lies in this brick is transparent: go on with the
-            // first one whose midpoint is at or past the brick's exit.
-            const int next = int(ceil((brickExit(oTex, dTex, tex) - ta) / dx - 0.5));
-            s = max(s, next - 1);
-            continue;
-          }
-          INCISE_COUNT(0);
-          vec4 cs = classify(tex);
-#ifdef INCISE_GRADIENT_OPACITY
-          cs.a *= clamp(length(volumeGradient(tex)) * uOpacityPerGradient, 0.0, 1.0);
-#endif
-          probe = ray.bricks.w > 0.5 && !(cs.a > 0.0);
-          if (!(cs.a > 0.0)) continue;  // no extinction, no emission: nothing to light or add
-          INCISE_COUNT(2);
-          const vec3 c = shadeSample(o + t * d, tex, cs.rgb, d, onSurface && s == 0, startNormal.xyz);
-          const float alpha = stepAlpha(cs.a * ds);
-          colour += T * alpha * c;
-          T *= 1.0 - alpha;
-          if (!(T > ray.viewport.w)) {  // early ray termination, as the reference tests it
-            go = false;
-            break;
-          }
+        int s = 0;
+#ifdef INCISE_CLIP_LAYER_SPLIT
+        // The impregnation layer's steps, then the rest of the interval, where no sample lies in
+        // the layer (w = 0) and clipSurfaceShade is volumeLit: compiled without the layer's code
+        // (gLayerSteps false, folded), which llvmpipe would run on every step (masked).
+        gLayerSteps = true;
+        if (!marchSteps(s, clipLayerSteps(d, dx, n), n, ta, tb, o, d, oTex, dTex, onSurface, startNormal, probe,
+                        colour, T)) {
+          go = false;
+          break;
         }
+        gLayerSteps = false;
+#endif
+        if (!marchSteps(s, n, n, ta, tb, o, d, oTex, dTex, onSurface, startNormal, probe, colour, T)) go = false;
       }
 #endif
     }
