@@ -140,23 +140,20 @@ RayParamsGpu rayParams(const Scene& scene, const VolumeData& data, const VolumeT
   return p;
 }
 
-// The pixels (GL's bottom-up x, y, w, h within `tile`) whose rays can take a sample in the
-// voxel cells [cellLo, cellHi) of `grid` (a brick's core, or the whole volume: the unit cube of
-// raycast.frag's volumeInterval): the bounding rectangle of the box's eight corners projected as
-// raycast.frag's primaryRay casts (pixel centres), one pixel wider each side; the whole tile when
-// a corner lies at or behind the eye plane (perspective: the eye inside or beside the box). A
-// convex box in front of the eye projects inside its corners' hull. False when it misses the tile.
-bool boxFootprint(const Scene& scene, const Grid& grid, glm::ivec3 cellLo, glm::ivec3 cellHi, const int tile[4],
-                  int box[4]) {
+// The pixels (GL's bottom-up x, y, w, h within `tile`) whose rays can meet the convex hull of
+// `points` (world): the bounding rectangle of the points projected as raycast.frag's primaryRay
+// casts (pixel centres), one pixel wider each side; the whole tile when a point lies at or behind
+// the eye plane (perspective: the eye inside or beside the hull). A convex body in front of the
+// eye projects inside its points' hull. False when it misses the tile.
+bool pointsFootprint(const Scene& scene, const std::vector<glm::dvec3>& points, const int tile[4], int box[4]) {
   const Camera& cam = scene.camera;
   const Camera::Frame f = cam.frame();
   const double w = scene.render.width, h = scene.render.height, aspect = w / h;
   const double tanHalf = std::tan(cam.fovYDeg * 3.14159265358979323846 / 360.0);
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   bool whole = false;
-  for (int c = 0; c < 8 && !whole; ++c) {
-    const glm::dvec3 cell((c & 1) ? cellHi.x : cellLo.x, (c & 2) ? cellHi.y : cellLo.y, (c & 4) ? cellHi.z : cellLo.z);
-    const glm::dvec3 v = grid.toWorld(cell - 0.5) - f.eye;
+  for (const glm::dvec3& p : points) {
+    const glm::dvec3 v = p - f.eye;
     double nx, ny;
     if (cam.projection == Projection::Orthographic) {
       const double half = 0.5 * cam.orthoHeight;
@@ -191,6 +188,18 @@ bool boxFootprint(const Scene& scene, const Grid& grid, glm::ivec3 cellLo, glm::
   return true;
 }
 
+// The footprint of the voxel cells [cellLo, cellHi) of `grid` (a brick's core, or the whole
+// volume: the unit cube of raycast.frag's volumeInterval).
+bool boxFootprint(const Scene& scene, const Grid& grid, glm::ivec3 cellLo, glm::ivec3 cellHi, const int tile[4],
+                  int box[4]) {
+  std::vector<glm::dvec3> corners;
+  for (int c = 0; c < 8; ++c) {
+    const glm::dvec3 cell((c & 1) ? cellHi.x : cellLo.x, (c & 2) ? cellHi.y : cellLo.y, (c & 4) ? cellHi.z : cellLo.z);
+    corners.push_back(grid.toWorld(cell - 0.5));
+  }
+  return pointsFootprint(scene, corners, tile, box);
+}
+
 bool brickFootprint(const Scene& scene, const Grid& grid, const Brick& brick, const int tile[4], int box[4]) {
   return boxFootprint(scene, grid, brick.coreLo, brick.coreHi, tile, box);
 }
@@ -216,7 +225,10 @@ struct RayRenderer::Impl {
   bool fastPaths = true;
   int compact = -1;         // -1: automatic (large volumes only), 0 off, 1 on
   std::string diagnostics;  // setDiagnosticDefines
-  gl::Texture brickAccum;   // bricks: colour and transmittance between the draws (RGBA32F)
+  // The ray-depth probe's footprint: each clip mesh's bounding box (object space) for geometry id probeBoundsId.
+  std::vector<std::pair<glm::dvec3, glm::dvec3>> probeBounds;
+  uint64_t probeBoundsId = ~uint64_t(0);
+  gl::Texture brickAccum;  // bricks: colour and transmittance between the draws (RGBA32F)
   int brickAccumW = 0, brickAccumH = 0;
   // Bricks with voxel clipping, the experiment INCISE_BRICK_KEEP_INTERVALS (shaders/ray/bricks.glsl):
   // each ray's clip intervals between the draws, two a layer (RGBA32F array), their count and flags (R32UI).
@@ -373,11 +385,46 @@ struct RayRenderer::Impl {
   // pixel of the tile can). Not with the exploded view (the clipped-away part is drawn displaced,
   // beyond the volume's box) and not with INCISE_NO_FOOTPRINT among the diagnostic defines (the
   // A/B switch: bench_table1 --ab-defines INCISE_NO_FOOTPRINT). False: draw the whole scissor.
-  bool volumeFootprint(const ray::Frame& frame, const int scissor[4], int box[4]) const {
+  bool volumeFootprint(const ray::Frame& frame, const int scissor[4], int box[4]) {
     if (frame.key.has(Feature::ClipExplode) || diagnostics.find("INCISE_NO_FOOTPRINT") != std::string::npos)
       return false;
     const Grid& grid = frame.data.grid;
-    if (!boxFootprint(frame.scene, grid, glm::ivec3(0), grid.dims, scissor, box)) box[2] = box[3] = 0;
+    if (!boxFootprint(frame.scene, grid, glm::ivec3(0), grid.dims, scissor, box)) {
+      box[2] = box[3] = 0;
+      return true;
+    }
+    // A ray-depth probe keeps only what lies inside its meshes: a pixel off their projection has
+    // no depth layer, so no visible interval. The corners of each mesh's bounding box, posed.
+    if (frame.key.has(Feature::ClipDepth) && frame.scene.clip.mode == ClipMode::Probe &&
+        !frame.key.has(Feature::ClipFade)) {
+      const GlClipGeometry& geo = frame.clip.gl;
+      if (probeBoundsId != geo.id || probeBounds.size() != geo.meshes.size()) {
+        probeBounds.clear();
+        for (const TriangleMesh& m : geo.meshes) {
+          glm::dvec3 lo(1e300), hi(-1e300);
+          for (const glm::dvec3& v : m.vertices) {
+            lo = glm::min(lo, v);
+            hi = glm::max(hi, v);
+          }
+          probeBounds.push_back({lo, hi});
+        }
+        probeBoundsId = geo.id;
+      }
+      std::vector<glm::dvec3> corners;
+      for (size_t i = 0; i < probeBounds.size() && i < geo.poses.size(); ++i) {
+        const auto& [lo, hi] = probeBounds[i];
+        if (!(lo.x <= hi.x)) continue;  // no vertices
+        for (int c = 0; c < 8; ++c)
+          corners.push_back(glm::dvec3(
+              geo.poses[i] * glm::dvec4((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z, 1.0)));
+      }
+      int inner[4];
+      if (corners.empty() || !pointsFootprint(frame.scene, corners, box, inner)) {
+        box[2] = box[3] = 0;
+        return true;
+      }
+      std::copy(inner, inner + 4, box);
+    }
     return true;
   }
 

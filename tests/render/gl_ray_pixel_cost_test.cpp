@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "render/clip/clip_resources.h"
 #include "render/ray/ray_renderer.h"
 #include "tests/support/gl_test_env.h"
@@ -318,6 +320,79 @@ TEST(GlRayPixelCost, ImpregnationLayerStepsApartLeaveEveryPixelAsItWas) {
   RayRenderer gl;
   const ClipResources clip = resolveClipResources(s, data);
   EXPECT_GT(test::maxRgbDifference(gl.render(s, data, clip), gl.render(none, data, clip)), 0.01);
+}
+
+// A ray-depth probe is cast only over its meshes' footprint (inside the volume's): small and
+// off-centre meshes, one reaching out of the volume, posed (rotated, scaled), two meshes far
+// apart (union and intersection), the eye inside a mesh, lit with the surface model.
+TEST(GlRayPixelCost, DepthProbeFootprintLeavesEveryPixelAsItWas) {
+  auto ctx = test::makeTestContext();
+  const VolumeData data = solidBox();
+  const glm::dvec3 c = data.grid.centre();
+  struct Case {
+    const char* name;
+    std::vector<ClipObject> objects;
+    ClipCombine combine;
+    void (*apply)(Scene&, const VolumeData&);
+  };
+  auto sphere = [](glm::dvec3 centre, double r) {
+    ClipObject o;
+    o.shape = ClipShape::sphere(centre, r);
+    return o;
+  };
+  ClipObject posed;
+  posed.shape = ClipShape::box(glm::dvec3(0.0), glm::dvec3(4.0, 2.0, 3.0));
+  posed.transform = glm::translate(glm::dmat4(1.0), c + glm::dvec3(6.0, -4.0, 2.0)) *
+                    glm::rotate(glm::dmat4(1.0), 0.7, glm::normalize(glm::dvec3(1.0, 2.0, 0.5))) *
+                    glm::scale(glm::dmat4(1.0), glm::dvec3(1.4));
+  ClipObject aligned;  // its bounding box is itself: the footprint is tight at its corners
+  aligned.shape = ClipShape::box(c + glm::dvec3(-4.0, 3.0, 2.0), glm::dvec3(7.0, 5.0, 4.0));
+  const Case cases[] = {
+      {"an axis-aligned box", {aligned}, ClipCombine::Union, nullptr},
+      {"a small sphere off centre", {sphere(c + glm::dvec3(8.0, 5.0, -4.0), 6.0)}, ClipCombine::Union, nullptr},
+      {"a sphere reaching out of the volume",
+       {sphere(c + glm::dvec3(-18.0, 0.0, 12.0), 12.0)},
+       ClipCombine::Union,
+       nullptr},
+      {"a posed box", {posed}, ClipCombine::Union, nullptr},
+      {"two spheres far apart, union",
+       {sphere(c + glm::dvec3(-12.0, -10.0, -5.0), 5.0), sphere(c + glm::dvec3(12.0, 10.0, 6.0), 4.0)},
+       ClipCombine::Union,
+       nullptr},
+      {"two overlapping spheres, intersection",
+       {sphere(c + glm::dvec3(-3.0, 0.0, 0.0), 7.0), sphere(c + glm::dvec3(3.0, 2.0, 0.0), 7.0)},
+       ClipCombine::Intersection,
+       nullptr},
+      {"the eye inside the sphere",
+       {sphere(c, 14.0)},
+       ClipCombine::Union,
+       [](Scene& s, const VolumeData&) {
+         s.camera.distance = 4.0;
+         s.camera.nearMm = 1.0;
+       }},
+      {"lit, surface model, orthographic",
+       {sphere(c + glm::dvec3(5.0, -3.0, 2.0), 8.0)},
+       ClipCombine::Union,
+       [](Scene& s, const VolumeData&) {
+         s.camera.projection = Projection::Orthographic;
+         s.shading.enabled = true;
+         s.shading.lights = {Light{}};
+         s.shading.clipSurface = ClipSurfaceModel::Surface;
+       }},
+  };
+  for (const Case& k : cases) {
+    Scene s = boxScene(data, Projection::Perspective);
+    s.clip.technique = ClipTechnique::RayDepth;
+    s.clip.mode = ClipMode::Probe;
+    s.clip.combine = k.combine;
+    s.clip.objects = k.objects;
+    if (k.apply) k.apply(s, data);
+    const ImageRGBA img = expectFootprintExact(k.name, s, data);
+    long shown = 0, background = 0;
+    countPixels(img, s.render.background, shown, background);
+    std::printf("[ measure  ] %s: %ld pixels show the probe, %ld the background\n", k.name, shown, background);
+    EXPECT_GT(shown, 0) << k.name;
+  }
 }
 
 }  // namespace
