@@ -393,6 +393,41 @@ struct RayRenderer::Impl {
       box[2] = box[3] = 0;
       return true;
     }
+    // One half-space (analytic): only the volume on its visible side can be seen, a convex
+    // polytope whose vertices are the box corners on that side and the plane's crossings of the
+    // box edges (the plane as the analytic snippet poses it: the object's similarity transform
+    // folded into the shape).
+    const ClipSettings& clipSettings = frame.scene.clip;
+    if (frame.key.has(Feature::ClipAnalytic) && clipSettings.objects.size() == 1 &&
+        clipSettings.objects.front().shape && clipSettings.objects.front().shape->kind == ShapeKind::HalfSpace &&
+        !frame.key.has(Feature::ClipFade)) {
+      const ClipObject& o = clipSettings.objects.front();
+      const glm::dvec3 point(o.transform * glm::dvec4(o.shape->centre, 1.0));
+      const glm::dvec3 normal = glm::normalize(glm::dmat3(o.transform) * o.shape->rotation[2]);
+      const double side = clipSettings.mode == ClipMode::Cut ? 1.0 : -1.0;  // cut keeps the outside
+      glm::dvec3 corner[8];
+      double dist[8];
+      for (int c = 0; c < 8; ++c) {
+        const glm::dvec3 cell((c & 1) ? grid.dims.x : 0, (c & 2) ? grid.dims.y : 0, (c & 4) ? grid.dims.z : 0);
+        corner[c] = grid.toWorld(cell - 0.5);
+        dist[c] = side * glm::dot(corner[c] - point, normal);
+      }
+      std::vector<glm::dvec3> vertices;
+      for (int c = 0; c < 8; ++c) {
+        if (dist[c] >= 0.0) vertices.push_back(corner[c]);
+        for (int bit = 1; bit < 8; bit <<= 1) {  // each edge once, from its lower corner
+          const int e = c | bit;
+          if ((c & bit) || !((dist[c] < 0.0) != (dist[e] < 0.0))) continue;
+          vertices.push_back(corner[c] + (corner[e] - corner[c]) * (dist[c] / (dist[c] - dist[e])));
+        }
+      }
+      int inner[4];
+      if (vertices.empty() || !pointsFootprint(frame.scene, vertices, box, inner)) {
+        box[2] = box[3] = 0;
+        return true;
+      }
+      std::copy(inner, inner + 4, box);
+    }
     // A ray-depth probe keeps only what lies inside its meshes: a pixel off their projection has
     // no depth layer, so no visible interval. The corners of each mesh's bounding box, posed.
     if (frame.key.has(Feature::ClipDepth) && frame.scene.clip.mode == ClipMode::Probe &&

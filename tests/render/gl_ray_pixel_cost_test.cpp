@@ -395,5 +395,80 @@ TEST(GlRayPixelCost, DepthProbeFootprintLeavesEveryPixelAsItWas) {
   }
 }
 
+// One half-space is cast only over the visible side's part of the volume (the box cut by the
+// plane): cut and probe, oblique and posed planes, a plane missing the volume (all or nothing
+// visible), orthographic, the eye inside the volume, lit with the surface model.
+TEST(GlRayPixelCost, HalfSpaceFootprintLeavesEveryPixelAsItWas) {
+  auto ctx = test::makeTestContext();
+  const VolumeData data = solidBox();
+  const glm::dvec3 c = data.grid.centre();
+  struct Case {
+    const char* name;
+    glm::dvec3 point, normal;
+    ClipMode mode;
+    void (*apply)(Scene&, const VolumeData&);
+  };
+  const Case cases[] = {
+      {"cut through the centre", c, {1.0, 0.0, 0.0}, ClipMode::Cut, nullptr},
+      {"probe through the centre", c, {1.0, 0.0, 0.0}, ClipMode::Probe, nullptr},
+      {"oblique cut off centre", c + glm::dvec3(5.0, -3.0, 2.0), {0.6, -0.5, 0.62}, ClipMode::Cut, nullptr},
+      {"oblique probe, a corner left", c + glm::dvec3(14.0, 16.0, 15.0), {0.5, 0.6, 0.62}, ClipMode::Probe, nullptr},
+      {"a plane beyond the volume, cut (nothing left)",
+       c + glm::dvec3(0.0, 0.0, -60.0),
+       {0.0, 0.0, -1.0},
+       ClipMode::Cut,
+       nullptr},
+      {"a plane beyond the volume, probe (everything left)",
+       c + glm::dvec3(0.0, 0.0, -60.0),
+       {0.0, 0.0, -1.0},
+       ClipMode::Probe,
+       nullptr},
+      {"posed cut (rotated and moved by the object's transform)",
+       glm::dvec3(0.0),
+       {0.0, 0.0, 1.0},
+       ClipMode::Cut,
+       [](Scene& s, const VolumeData& d) {
+         s.clip.objects.front().transform =
+             glm::translate(glm::dmat4(1.0), d.grid.centre() + glm::dvec3(3.0, 0.0, 0.0)) *
+             glm::rotate(glm::dmat4(1.0), 1.1, glm::normalize(glm::dvec3(1.0, 1.0, 0.2)));
+       }},
+      {"orthographic cut",
+       c + glm::dvec3(-4.0, 2.0, 0.0),
+       {-0.7, 0.2, 0.3},
+       ClipMode::Cut,
+       [](Scene& s, const VolumeData&) { s.camera.projection = Projection::Orthographic; }},
+      {"the eye inside the volume",
+       c + glm::dvec3(2.0, 0.0, 0.0),
+       {0.3, 0.9, 0.1},
+       ClipMode::Cut,
+       [](Scene& s, const VolumeData&) {
+         s.camera.distance = 4.0;
+         s.camera.nearMm = 1.0;
+       }},
+      {"lit, surface model",
+       c + glm::dvec3(1.0, 1.0, 1.0),
+       {0.2, -0.9, 0.4},
+       ClipMode::Cut,
+       [](Scene& s, const VolumeData&) {
+         s.shading.enabled = true;
+         s.shading.lights = {Light{}};
+         s.shading.clipSurface = ClipSurfaceModel::Surface;
+       }},
+  };
+  for (const Case& k : cases) {
+    Scene s = boxScene(data, Projection::Perspective);
+    s.clip.technique = ClipTechnique::Analytic;
+    s.clip.mode = k.mode;
+    ClipObject o;
+    o.shape = ClipShape::halfSpace(k.point, glm::normalize(k.normal));
+    s.clip.objects = {o};
+    if (k.apply) k.apply(s, data);
+    const ImageRGBA img = expectFootprintExact(k.name, s, data);
+    long shown = 0, background = 0;
+    countPixels(img, s.render.background, shown, background);
+    std::printf("[ measure  ] %s: %ld pixels show the volume, %ld the background\n", k.name, shown, background);
+  }
+}
+
 }  // namespace
 }  // namespace incise
