@@ -110,6 +110,8 @@ std::vector<Row> table1Rows() {
       {ray, T::VoxelDistance, cut, O::Concave, S::Off},
       {ray, T::VoxelDistance, cut, O::Concave, S::Volume},
       {ray, T::VoxelDistance, cut, O::Concave, S::Impregnation},
+      {ray, T::VoxelDistance, cut, O::Concave, S::Skin},
+      {ray, T::VoxelDistance, cut, O::Concave, S::Surface},
       {slice, T::None, cut, O::None, S::Off},
       {slice, T::None, cut, O::None, S::Volume},
       {slice, T::SingleBoundary, cut, O::Sphere, S::Off},

@@ -79,3 +79,9 @@ add_executable(incise_gradient_texture_tests gl_gradient_texture_test.cpp)
 target_link_libraries(incise_gradient_texture_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
   incise_warnings)
 gtest_discover_tests(incise_gradient_texture_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
+
+# --- the voxel distance walk (issue 13, session 6): late normals against the normals in the walk's loop ---
+add_executable(incise_ray_voxel_walk_tests gl_ray_voxel_walk_test.cpp)
+target_link_libraries(incise_ray_voxel_walk_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
+  incise_warnings)
+gtest_discover_tests(incise_ray_voxel_walk_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)

@@ -16,6 +16,15 @@ layout(binding = UNIT_RAY_CLIP_VOLUME) uniform sampler3D uClipVolume;  // R32F: 
 uniform mat4 uClipWorldToTex;  // ClipVolume::worldToTexture (pose included)
 uniform vec4 uClipVoxel;       // xyz: one clip voxel in texture space (1 / dims), w: pose scale (object mm -> world mm)
 uniform int uClipCut;
+// Late normals: where a clip-surface model reads the clip surface's normal (skin, the surface
+// model), the distance walk computes it after its loop, once per interval that starts on the
+// surface, instead of at the crossing inside the loop, whose iterations all carried its six
+// reads (llvmpipe runs a loop body's branches masked; docs/performance.md, "Voxel clipping's
+// walk"). INCISE_NO_LATE_NORMALS: in the loop. The same point, the same float: the same normal.
+// Elsewhere the normal is unused and the compiler drops its reads from the loop already.
+#if (defined(INCISE_CLIP_SKIN) || defined(INCISE_CLIP_SURFACE)) && !defined(INCISE_NO_LATE_NORMALS)
+#define INCISE_VOXEL_LATE_NORMALS 1
+#endif
 #if defined(INCISE_FAST_PATHS) && !defined(INCISE_CLIP_VOXEL_BINARY)
 // Sphere tracing between the probes: along a unit ray the trilinear field changes by at most
 // this factor times its value's distance in mm (render/ray/voxel_clip.cpp: 1 / (sqrt(3) x the
@@ -156,7 +165,16 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
   return m;
 }
 #else
+int visibleIntervalsWalk(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS], out vec4 n0[MAX_INTERVALS]);
 int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS], out vec4 n0[MAX_INTERVALS]) {
+  const int m = visibleIntervalsWalk(o, d, a, b, iv, n0);
+#ifdef INCISE_VOXEL_LATE_NORMALS
+  for (int i = 0; i < m; ++i)
+    if (n0[i].w > 0.5) n0[i] = vec4(clipFieldNormal(o + iv[i].x * d), 1.0);
+#endif
+  return m;
+}
+int visibleIntervalsWalk(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS], out vec4 n0[MAX_INTERVALS]) {
   const bool cut = (uClipCut != 0) != gClipInvert;  // the exploded view's removed part swaps them
   const float dx = ray.viewport.z;
   // The map is affine: march in clip texture space (one multiply-add per probe).
@@ -211,7 +229,11 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
       const float tc = 0.5 * (t0 + t1);
       if (now) {
         start = tc;
+#ifdef INCISE_VOXEL_LATE_NORMALS
+        startNormal = vec4(0.0, 0.0, 0.0, 1.0);  // the normal after the walk (visibleIntervals)
+#else
         startNormal = vec4(clipFieldNormal(o + tc * d), 1.0);
+#endif
       } else if (tc > start) {
         INCISE_CLIP_EMIT(start, tc, startNormal);
       }
@@ -317,7 +339,11 @@ int visibleIntervals(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTERVALS
 #endif
       if (!visible) {
         start = tc;
+#ifdef INCISE_VOXEL_LATE_NORMALS
+        startNormal = vec4(0.0, 0.0, 0.0, 1.0);  // the normal after the walk (visibleIntervals)
+#else
         startNormal = vec4(clipFieldNormal(o + tc * d), 1.0);
+#endif
       } else if (tc > start) {
         INCISE_CLIP_EMIT(start, tc, startNormal);
       }
