@@ -1,4 +1,4 @@
-// The voxel distance walk of session 6 (shaders/ray/clip_voxel.glsl): late normals. Where a
+// Voxel distance clipping's levers of session 6. Late normals (shaders/ray/clip_voxel.glsl): where a
 // clip-surface model reads the clip surface's normal (skin, the surface model), the walk computes
 // it after its loop, once per interval that starts on the surface, instead of inside the loop at
 // the crossing. The same point and the same float: the renderer with INCISE_NO_LATE_NORMALS
@@ -7,6 +7,8 @@
 // clip object cut by the grid's corner (the exploded and faded views light the volume only). And
 // the normals matter in these scenes: the same scene without a clip-surface model differs (the
 // skin is one step deep: 0.5-17% of the pixels here), so wrong or missing late normals would show.
+// The nest (shaders/ray/raycast.frag): voxel distance's intervals marched by the nest instead of
+// the flat loop, INCISE_NO_VOXEL_NEST, the same steps at the same t: every pixel as it was.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -130,6 +132,66 @@ TEST(GlRayVoxelWalk, LateNormalsLeaveEveryPixelAsItWas) {
     const double changed = changedFraction(late, renderWith("", plain, data, clip, nullptr));
     std::printf("[ measure  ] %s: %.1f%% of the pixels changed by the clip-surface model\n", c.name, 100.0 * changed);
     EXPECT_GT(changed, 0.002) << c.name << ": the clip-surface model (and so its normal) shows in the image";
+  }
+}
+
+// The march of voxel distance's intervals by raycast.frag's nest instead of its flat loop (the
+// same steps at the same t): every pixel as it was, unlit and lit with each clip-surface model,
+// a torus cut (up to four intervals a ray), posed, orthographic.
+TEST(GlRayVoxelWalk, NestLeavesEveryPixelAsItWas) {
+  auto ctx = test::makeTestContext();
+  const VolumeData data = test::phantomData("segmentation", 64);
+  struct Nest {
+    const char* name;
+    void (*apply)(Scene&, const VolumeData&);
+  };
+  const Nest cases[] = {
+      {"torus cut",
+       [](Scene& s, const VolumeData& d) {
+         ClipObject o;
+         o.shape = ClipShape::torus(d.grid.centre(), 0.2 * d.grid.diagonal(), 0.08 * d.grid.diagonal());
+         s.clip.objects = {o};
+       }},
+      {"sphere cut, lit",
+       [](Scene& s, const VolumeData& d) {
+         lit(s, ClipSurfaceModel::None);
+         s.clip.objects = {sphere(front(s, d, 0.15), 0.25 * d.grid.diagonal())};
+       }},
+      {"segment probe, impregnation",
+       [](Scene& s, const VolumeData&) {
+         lit(s, ClipSurfaceModel::Impregnation);
+         s.clip.mode = ClipMode::Probe;
+         s.clip.objects = {segment({3})};
+       }},
+      {"segment cut, surface",
+       [](Scene& s, const VolumeData&) {
+         lit(s, ClipSurfaceModel::Surface);
+         s.clip.objects = {segment({1})};
+       }},
+      {"sphere through the grid's corner, skin, orthographic",
+       [](Scene& s, const VolumeData& d) {
+         lit(s, ClipSurfaceModel::Skin);
+         s.camera.projection = Projection::Orthographic;
+         s.clip.objects = {sphere(d.grid.toWorld(glm::dvec3(0.0)), 0.4 * d.grid.diagonal())};
+       }},
+  };
+  for (const Nest& c : cases) {
+    Scene s = test::phantomScene(data, "ct-soft-tissue", Projection::Perspective, 1.0, 64);
+    s.clip.technique = ClipTechnique::VoxelDistance;
+    c.apply(s, data);
+    const ClipResources clip = resolveClipResources(s, data);
+    RenderReport nestReport, flatReport;
+    const ImageRGBA nest = renderWith("", s, data, clip, &nestReport);
+    const ImageRGBA flat = renderWith("#define INCISE_NO_VOXEL_NEST 1\n", s, data, clip, &flatReport);
+    EXPECT_EQ(nestReport.nonFinitePixels, 0) << c.name;
+    const double diff = test::maxRgbDifference(nest, flat);
+    std::printf("[ measure  ] %s: max difference nest / flat loop %.3g\n", c.name, diff);
+    EXPECT_EQ(diff, 0.0) << c.name;
+    EXPECT_EQ(nestReport.intervalOverflowPixels, flatReport.intervalOverflowPixels) << c.name;
+    Scene unclipped = s;
+    unclipped.clip = ClipSettings{};
+    EXPECT_GT(changedFraction(nest, renderWith("", unclipped, data, ClipResources{}, nullptr)), 0.02)
+        << c.name << ": the clip changes the image";
   }
 }
 

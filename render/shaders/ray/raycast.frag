@@ -180,7 +180,8 @@ void main() {
       const int count = visibleIntervals(o, d, a, b, iv, n0);
       if (gIntervalsDropped) atomicCounterIncrement(uIntervalOverflow);
 #if defined(INCISE_FAST_PATHS) && defined(INCISE_CLIP) && MAX_INTERVALS > 1 && !defined(INCISE_CLIP_PLANAR_LAYER) && \
-    !(defined(INCISE_CLIP_ONE_SHAPE) && !defined(INCISE_NO_ONE_SHAPE_NEST))
+    !(defined(INCISE_CLIP_ONE_SHAPE) && !defined(INCISE_NO_ONE_SHAPE_NEST)) && \
+    !(defined(INCISE_CLIP_VOXEL_DISTANCE) && !defined(INCISE_NO_VOXEL_NEST))
       // One loop over the steps of every clip interval, the next interval taken when one
       // ends: the same steps at the same t as the nest below (#else), which llvmpipe ran
       // 1.1-1.3x slower in clip variants with many intervals (docs/performance.md). llvmpipe
@@ -188,7 +189,9 @@ void main() {
       // the nest marches one convex shape's one or two intervals faster (clip-one-shape;
       // INCISE_NO_ONE_SHAPE_NEST gives them this loop again), and the impregnation layer of
       // ray-depth, lit once per interval (INCISE_CLIP_PLANAR_LAYER), is lit in the nest's outer
-      // loop. Without clipping the one interval's loop is the nest's inner loop already.
+      // loop; so are voxel distance's few intervals (0.88-0.93x unlit on bonsai and engine,
+      // docs/performance.md "Voxel clipping's walk"; INCISE_NO_VOXEL_NEST: this loop). Without
+      // clipping the one interval's loop is the nest's inner loop already.
       int i = -1, s = 0, n = 0;
       float ta = 0.0, tb = 0.0;
       vec4 startNormal = vec4(0.0);
