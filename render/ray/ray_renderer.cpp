@@ -140,21 +140,20 @@ RayParamsGpu rayParams(const Scene& scene, const VolumeData& data, const VolumeT
   return p;
 }
 
-// The pixels (GL's bottom-up x, y, w, h within `tile`) whose rays can take a sample in the
-// core of `brick`: the bounding rectangle of its eight corners projected as raycast.frag's
-// primaryRay casts (pixel centres), one pixel wider each side; the whole tile when a corner lies
-// at or behind the eye plane (perspective). False when it misses the tile.
-bool brickFootprint(const Scene& scene, const Grid& grid, const Brick& brick, const int tile[4], int box[4]) {
+// The pixels (GL's bottom-up x, y, w, h within `tile`) whose rays can meet the convex hull of
+// `points` (world): the bounding rectangle of the points projected as raycast.frag's primaryRay
+// casts (pixel centres), one pixel wider each side; the whole tile when a point lies at or behind
+// the eye plane (perspective: the eye inside or beside the hull). A convex body in front of the
+// eye projects inside its points' hull. False when it misses the tile.
+bool pointsFootprint(const Scene& scene, const std::vector<glm::dvec3>& points, const int tile[4], int box[4]) {
   const Camera& cam = scene.camera;
   const Camera::Frame f = cam.frame();
   const double w = scene.render.width, h = scene.render.height, aspect = w / h;
   const double tanHalf = std::tan(cam.fovYDeg * 3.14159265358979323846 / 360.0);
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   bool whole = false;
-  for (int c = 0; c < 8 && !whole; ++c) {
-    const glm::dvec3 cell((c & 1) ? brick.coreHi.x : brick.coreLo.x, (c & 2) ? brick.coreHi.y : brick.coreLo.y,
-                          (c & 4) ? brick.coreHi.z : brick.coreLo.z);
-    const glm::dvec3 v = grid.toWorld(cell - 0.5) - f.eye;
+  for (const glm::dvec3& p : points) {
+    const glm::dvec3 v = p - f.eye;
     double nx, ny;
     if (cam.projection == Projection::Orthographic) {
       const double half = 0.5 * cam.orthoHeight;
@@ -189,6 +188,22 @@ bool brickFootprint(const Scene& scene, const Grid& grid, const Brick& brick, co
   return true;
 }
 
+// The footprint of the voxel cells [cellLo, cellHi) of `grid` (a brick's core, or the whole
+// volume: the unit cube of raycast.frag's volumeInterval).
+bool boxFootprint(const Scene& scene, const Grid& grid, glm::ivec3 cellLo, glm::ivec3 cellHi, const int tile[4],
+                  int box[4]) {
+  std::vector<glm::dvec3> corners;
+  for (int c = 0; c < 8; ++c) {
+    const glm::dvec3 cell((c & 1) ? cellHi.x : cellLo.x, (c & 2) ? cellHi.y : cellLo.y, (c & 4) ? cellHi.z : cellLo.z);
+    corners.push_back(grid.toWorld(cell - 0.5));
+  }
+  return pointsFootprint(scene, corners, tile, box);
+}
+
+bool brickFootprint(const Scene& scene, const Grid& grid, const Brick& brick, const int tile[4], int box[4]) {
+  return boxFootprint(scene, grid, brick.coreLo, brick.coreHi, tile, box);
+}
+
 }  // namespace
 
 // Automatic native-type textures from this many voxels (a 406^3 volume, 256 MiB as R32F, 1.25 GiB
@@ -210,7 +225,10 @@ struct RayRenderer::Impl {
   bool fastPaths = true;
   int compact = -1;         // -1: automatic (large volumes only), 0 off, 1 on
   std::string diagnostics;  // setDiagnosticDefines
-  gl::Texture brickAccum;   // bricks: colour and transmittance between the draws (RGBA32F)
+  // The ray-depth probe's footprint: each clip mesh's bounding box (object space) for geometry id probeBoundsId.
+  std::vector<std::pair<glm::dvec3, glm::dvec3>> probeBounds;
+  uint64_t probeBoundsId = ~uint64_t(0);
+  gl::Texture brickAccum;  // bricks: colour and transmittance between the draws (RGBA32F)
   int brickAccumW = 0, brickAccumH = 0;
   // Bricks with voxel clipping, the experiment INCISE_BRICK_KEEP_INTERVALS (shaders/ray/bricks.glsl):
   // each ray's clip intervals between the draws, two a layer (RGBA32F array), their count and flags (R32UI).
@@ -331,12 +349,118 @@ struct RayRenderer::Impl {
     gl::ScopedEnable scissorTest(GL_SCISSOR_TEST, true);
     g.glScissor(scissor[0], scissor[1], scissor[2], scissor[3]);
     g.glBindVertexArray(emptyVao.id());
-    if (textures.bricks().bricked())
+    if (textures.bricks().bricked()) {
       drawBricks(prog, frame, scissor, warm);
-    else
-      g.glDrawArrays(GL_TRIANGLES, 0, 3);
+    } else {
+      int box[4];
+      if (warm || !volumeFootprint(frame, scissor, box) || std::equal(box, box + 4, scissor)) {
+        g.glDrawArrays(GL_TRIANGLES, 0, 3);
+      } else {
+        // Only the volume's screen footprint is cast; the rest of the tile is what raycast.frag
+        // writes for a ray that misses the volume, the background (0 when each pixel is its
+        // ray's counts, INCISE_COUNT_STEPS), by a clear.
+        const bool counts = diagnostics.find("INCISE_COUNT_STEPS") != std::string::npos;
+        const glm::vec3 bg(frame.scene.render.background);
+        GLfloat previous[4];
+        g.glGetFloatv(GL_COLOR_CLEAR_VALUE, previous);
+        if (counts)
+          g.glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+        else
+          g.glClearColor(bg.r, bg.g, bg.b, 1.0f);
+        g.glClear(GL_COLOR_BUFFER_BIT);
+        g.glClearColor(previous[0], previous[1], previous[2], previous[3]);
+        if (box[2] > 0 && box[3] > 0) {
+          g.glScissor(box[0], box[1], box[2], box[3]);
+          g.glDrawArrays(GL_TRIANGLES, 0, 3);
+          g.glScissor(scissor[0], scissor[1], scissor[2], scissor[3]);
+        }
+      }
+    }
     g.glBindVertexArray(0);
     g.glUseProgram(0);
+  }
+
+  // The footprint lever (docs/performance.md, "What a pixel costs"): whether the draw over
+  // `scissor` is narrowed to `box`, the pixels whose rays can meet the volume (an empty box: no
+  // pixel of the tile can). Not with the exploded view (the clipped-away part is drawn displaced,
+  // beyond the volume's box) and not with INCISE_NO_FOOTPRINT among the diagnostic defines (the
+  // A/B switch: bench_table1 --ab-defines INCISE_NO_FOOTPRINT). False: draw the whole scissor.
+  bool volumeFootprint(const ray::Frame& frame, const int scissor[4], int box[4]) {
+    if (frame.key.has(Feature::ClipExplode) || diagnostics.find("INCISE_NO_FOOTPRINT") != std::string::npos)
+      return false;
+    const Grid& grid = frame.data.grid;
+    if (!boxFootprint(frame.scene, grid, glm::ivec3(0), grid.dims, scissor, box)) {
+      box[2] = box[3] = 0;
+      return true;
+    }
+    // One half-space (analytic): only the volume on its visible side can be seen, a convex
+    // polytope whose vertices are the box corners on that side and the plane's crossings of the
+    // box edges (the plane as the analytic snippet poses it: the object's similarity transform
+    // folded into the shape).
+    const ClipSettings& clipSettings = frame.scene.clip;
+    if (frame.key.has(Feature::ClipAnalytic) && clipSettings.objects.size() == 1 &&
+        clipSettings.objects.front().shape && clipSettings.objects.front().shape->kind == ShapeKind::HalfSpace &&
+        !frame.key.has(Feature::ClipFade)) {
+      const ClipObject& o = clipSettings.objects.front();
+      const glm::dvec3 point(o.transform * glm::dvec4(o.shape->centre, 1.0));
+      const glm::dvec3 normal = glm::normalize(glm::dmat3(o.transform) * o.shape->rotation[2]);
+      const double side = clipSettings.mode == ClipMode::Cut ? 1.0 : -1.0;  // cut keeps the outside
+      glm::dvec3 corner[8];
+      double dist[8];
+      for (int c = 0; c < 8; ++c) {
+        const glm::dvec3 cell((c & 1) ? grid.dims.x : 0, (c & 2) ? grid.dims.y : 0, (c & 4) ? grid.dims.z : 0);
+        corner[c] = grid.toWorld(cell - 0.5);
+        dist[c] = side * glm::dot(corner[c] - point, normal);
+      }
+      std::vector<glm::dvec3> vertices;
+      for (int c = 0; c < 8; ++c) {
+        if (dist[c] >= 0.0) vertices.push_back(corner[c]);
+        for (int bit = 1; bit < 8; bit <<= 1) {  // each edge once, from its lower corner
+          const int e = c | bit;
+          if ((c & bit) || !((dist[c] < 0.0) != (dist[e] < 0.0))) continue;
+          vertices.push_back(corner[c] + (corner[e] - corner[c]) * (dist[c] / (dist[c] - dist[e])));
+        }
+      }
+      int inner[4];
+      if (vertices.empty() || !pointsFootprint(frame.scene, vertices, box, inner)) {
+        box[2] = box[3] = 0;
+        return true;
+      }
+      std::copy(inner, inner + 4, box);
+    }
+    // A ray-depth probe keeps only what lies inside its meshes: a pixel off their projection has
+    // no depth layer, so no visible interval. The corners of each mesh's bounding box, posed.
+    if (frame.key.has(Feature::ClipDepth) && frame.scene.clip.mode == ClipMode::Probe &&
+        !frame.key.has(Feature::ClipFade)) {
+      const GlClipGeometry& geo = frame.clip.gl;
+      if (probeBoundsId != geo.id || probeBounds.size() != geo.meshes.size()) {
+        probeBounds.clear();
+        for (const TriangleMesh& m : geo.meshes) {
+          glm::dvec3 lo(1e300), hi(-1e300);
+          for (const glm::dvec3& v : m.vertices) {
+            lo = glm::min(lo, v);
+            hi = glm::max(hi, v);
+          }
+          probeBounds.push_back({lo, hi});
+        }
+        probeBoundsId = geo.id;
+      }
+      std::vector<glm::dvec3> corners;
+      for (size_t i = 0; i < probeBounds.size() && i < geo.poses.size(); ++i) {
+        const auto& [lo, hi] = probeBounds[i];
+        if (!(lo.x <= hi.x)) continue;  // no vertices
+        for (int c = 0; c < 8; ++c)
+          corners.push_back(glm::dvec3(
+              geo.poses[i] * glm::dvec4((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z, 1.0)));
+      }
+      int inner[4];
+      if (corners.empty() || !pointsFootprint(frame.scene, corners, box, inner)) {
+        box[2] = box[3] = 0;
+        return true;
+      }
+      std::copy(inner, inner + 4, box);
+    }
+    return true;
   }
 
   // The bricks front to back (BrickLayout::visibilityOrder), one draw each over its footprint
