@@ -238,7 +238,8 @@ void main() {
 #endif
 #if defined(INCISE_FAST_PATHS) && defined(INCISE_CLIP) && MAX_INTERVALS > 1 && !defined(INCISE_CLIP_PLANAR_LAYER) && \
     !(defined(INCISE_CLIP_ONE_SHAPE) && !defined(INCISE_NO_ONE_SHAPE_NEST)) && \
-    !(defined(INCISE_CLIP_DEPTH) && !defined(INCISE_NO_DEPTH_NEST))
+    !(defined(INCISE_CLIP_DEPTH) && !defined(INCISE_NO_DEPTH_NEST)) && \
+    !(defined(INCISE_CLIP_VOXEL_DISTANCE) && !defined(INCISE_NO_VOXEL_NEST))
       // One loop over the steps of every clip interval, the next interval taken when one
       // ends: the same steps at the same t as the nest below (#else), which llvmpipe ran
       // 1.1-1.3x slower in clip variants with many intervals (docs/performance.md). llvmpipe
@@ -248,8 +249,10 @@ void main() {
       // ray-depth, lit once per interval (INCISE_CLIP_PLANAR_LAYER), is lit in the nest's outer
       // loop. Ray-depth's intervals are marched by the nest too (session 6: 1.15x faster unlit,
       // 1.05x lit on CT, bonsai and engine, frames alternating; INCISE_NO_DEPTH_NEST gives them
-      // this loop again). Without clipping the one interval's loop is the nest's inner loop
-      // already. What is left here: voxel clipping, the torus's span algebra, several shapes.
+      // this loop again), and so are voxel distance's few intervals (8-15% faster unlit on bonsai
+      // and engine, docs/performance.md "Voxel clipping's walk"; INCISE_NO_VOXEL_NEST: this loop).
+      // Without clipping the one interval's loop is the nest's inner loop already. What is left
+      // here: voxel-binary clipping, the torus's span algebra, several shapes.
       int i = -1, s = 0, n = 0;
       float ta = 0.0, tb = 0.0;
       vec4 startNormal = vec4(0.0);
