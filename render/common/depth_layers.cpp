@@ -23,10 +23,13 @@ gl::ProgramDesc DepthLayers::programDesc() {
 namespace {
 std::atomic<long> gBuilds{0};
 std::atomic<bool> gSpeculate{true};
+std::atomic<bool> gSinglePass{true};
 }  // namespace
 
 long DepthLayers::totalBuilds() { return gBuilds.load(); }
 void DepthLayers::setSpeculation(bool on) { gSpeculate = on; }
+void DepthLayers::setSinglePass(bool on) { gSinglePass = on; }
+bool DepthLayers::singlePass() { return gSinglePass.load(); }
 
 DepthLayers::DepthLayers() {
   program_ = gl::Program::build(programDesc());
@@ -75,7 +78,68 @@ void DepthLayers::allocate(int w, int h, int maxLayers) {
   setupFloatTexture2D(nearest_, GL_R32F, w, h);
   scratch_ = gl::Texture::create();
   setupFloatTexture2D(scratch_, GL_RG32F, w, h);
+  for (auto& c : counts_) {
+    c = gl::Texture::create();
+    g.glBindTexture(GL_TEXTURE_2D, c.id());
+    g.glTexStorage2D(GL_TEXTURE_2D, 1, GL_R32UI, w, h);
+  }
+  stats_ = gl::Texture::create();
+  g.glBindTexture(GL_TEXTURE_2D, stats_.id());
+  g.glTexStorage2D(GL_TEXTURE_2D, 1, GL_R32UI, 3, h);
+  slots_ = gl::Texture();
+  slotNormals_ = gl::Texture();
+  slotCount_ = slotNormalCount_ = 0;
+  writtenValid_ = false;  // new layers: cleared whole by the next single-pass build
   gl::checkGlError("allocate depth layers");
+}
+
+void DepthLayers::allocateSlots(int slots, bool normals) {
+  const auto& g = gl::fn();
+  auto make = [&](gl::Texture& t) {
+    t = gl::Texture::create();
+    g.glBindTexture(GL_TEXTURE_2D_ARRAY, t.id());
+    g.glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_RGBA32F, width_, height_, slots);
+  };
+  if (slots > slotCount_) {
+    make(slots_);
+    slotCount_ = slots;
+  }
+  if (normals && slotNormalCount_ < slotCount_) {
+    make(slotNormals_);
+    slotNormalCount_ = slotCount_;
+  }
+  gl::checkGlError("allocate depth fragment lists");
+}
+
+void DepthLayers::clearColor(GLuint texture, int layer, const GLuint* uvalue, const float* fvalue) {
+  const auto& g = gl::fn();
+  if (layer < 0)
+    g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, texture, 0);
+  else
+    g.glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, texture, 0, layer);
+  const GLenum buf = GL_COLOR_ATTACHMENT0;
+  g.glDrawBuffers(1, &buf);
+  if (uvalue) g.glClearBufferuiv(GL_COLOR, 0, uvalue);
+  if (fvalue) g.glClearBufferfv(GL_COLOR, 0, fvalue);
+}
+
+void DepthLayers::drawMeshes(const gl::Program& program, const std::vector<ClipMeshInstance>& meshes,
+                             const glm::dmat4& viewProj) const {
+  const auto& g = gl::fn();
+  double base = 0.0;
+  for (size_t i = 0; i < meshes.size(); ++i) {
+    const glm::mat4 mvp(viewProj * meshes[i].model);
+    g.glUniformMatrix4fv(program.uniform("modelViewProjection"), 1, GL_FALSE, glm::value_ptr(mvp));
+    const glm::mat4 model(meshes[i].model);
+    g.glUniformMatrix4fv(program.uniform("model"), 1, GL_FALSE, glm::value_ptr(model));
+    g.glUniform1f(program.uniform("objectCode"), float(i + 1));
+    g.glUniform1f(program.uniform("primitiveBase"), float(base));
+    // A mirroring pose flips the winding: keep "front" meaning "outside".
+    g.glFrontFace(glm::determinant(glm::dmat3(meshes[i].model)) < 0.0 ? GL_CW : GL_CCW);
+    meshes[i].mesh->draw();
+    base += meshes[i].mesh->indexCount() / 3;
+  }
+  g.glFrontFace(GL_CCW);
 }
 
 bool DepthLayers::peel(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj, int pass, bool wait) {
@@ -87,22 +151,7 @@ bool DepthLayers::peel(const std::vector<ClipMeshInstance>& meshes, const glm::d
   g.glActiveTexture(GL_TEXTURE0 + unit::PeelPrevious);
   g.glBindTexture(GL_TEXTURE_2D, prev_[(pass + 1) % 2].id());
   g.glUniform1i(program_.uniform("previousDepth"), unit::PeelPrevious);
-  const auto drawAll = [&] {
-    double base = 0.0;
-    for (size_t i = 0; i < meshes.size(); ++i) {
-      const glm::mat4 mvp(viewProj * meshes[i].model);
-      g.glUniformMatrix4fv(program_.uniform("modelViewProjection"), 1, GL_FALSE, glm::value_ptr(mvp));
-      const glm::mat4 model(meshes[i].model);
-      g.glUniformMatrix4fv(program_.uniform("model"), 1, GL_FALSE, glm::value_ptr(model));
-      g.glUniform1f(program_.uniform("objectCode"), float(i + 1));
-      g.glUniform1f(program_.uniform("primitiveBase"), float(base));
-      // A mirroring pose flips the winding: keep "front" meaning "outside".
-      g.glFrontFace(glm::determinant(glm::dmat3(meshes[i].model)) < 0.0 ? GL_CW : GL_CCW);
-      meshes[i].mesh->draw();
-      base += meshes[i].mesh->indexCount() / 3;
-    }
-    g.glFrontFace(GL_CCW);
-  };
+  const auto drawAll = [&] { drawMeshes(program_, meshes, viewProj); };
 
   // Pass 1: the nearest depth after the previous layer, into `nearest_`.
   g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, nearest_.id(), 0);
@@ -177,6 +226,123 @@ void DepthLayers::build(const std::vector<ClipMeshInstance>& meshes, const Camer
   g.glDepthMask(GL_TRUE);
   ++gBuilds;
   capHit_ = 0;
+  lastSingle_ = gSinglePass && buildSinglePass(meshes, viewProj);
+  if (!lastSingle_) buildByPeeling(meshes, viewProj, maxLayers);
+  g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, 0, 0);
+  g.glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  gl::checkGlError("build depth layers");
+}
+
+bool DepthLayers::buildSinglePass(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj) {
+  const auto& g = gl::fn();
+  if (!fragmentProgram_) {
+    gl::ProgramDesc d;
+    d.vertex = "common/depth_peel.vert";
+    d.fragment = "common/depth_fragments.frag";
+    d.label = "depth-fragments";
+    fragmentProgram_ = gl::Program::build(d);
+    d.vertex = "common/fullscreen.vert";
+    d.fragment = "common/depth_resolve.frag";
+    d.label = "depth-resolve";
+    resolveProgram_ = gl::Program::build(d);
+  }
+  GLint maxArrayLayers = 0;
+  g.glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxArrayLayers);
+  const auto fits = [&](int slots) {
+    const double bytes = double(width_) * height_ * slots * 16.0 * (withNormals_ ? 2.0 : 1.0);
+    return slots <= maxArrayLayers && bytes <= kMaxFragmentBytes;
+  };
+  int slots = std::max(slotCount_, 8);
+  if (!fits(slots)) return false;
+  allocateSlots(slots, withNormals_);
+  slots = slotCount_;
+  gl::ScopedEnable noDepth(GL_DEPTH_TEST, false);  // every fragment counts; depth clamping stays on (build)
+  g.glFramebufferTexture(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, 0, 0);
+  g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, 0, 0);
+  g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, 0, 0);
+  const float emptyLayer[4] = {1.0f, 0.0f, 0.0f, 0.0f};
+  if (!writtenValid_)  // what the layers hold is not known per pixel: clear them all once
+    for (int i = 0; i < capacity_; ++i) clearColor(layers_.id(), i, nullptr, emptyLayer);
+  const int cur = 1 - currentCounts_;  // counts_[currentCounts_]: the layers the last build wrote
+  const GLuint zero[4] = {0, 0, 0, 0};
+  std::vector<GLuint> stats(size_t(3) * height_);
+  long maxN = 0, capHit = 0, total = 0;
+  fragmentDraws_ = 0;
+  gl::VertexArray emptyVao = gl::VertexArray::create();
+  for (;;) {
+    clearColor(counts_[cur].id(), -1, zero, nullptr);
+    clearColor(stats_.id(), -1, zero, nullptr);
+    // No colour output: the passes write images only (the attachment gives the size).
+    g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, nearest_.id(), 0);
+    const GLenum none = GL_NONE;
+    g.glDrawBuffers(1, &none);
+    gl::checkFramebuffer("depth fragment lists");
+    const GLuint normalSlots = withNormals_ ? slotNormals_.id() : slots_.id();  // bound, not written
+    g.glBindImageTexture(image::PeelCount, counts_[cur].id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
+    g.glBindImageTexture(image::PeelFragments, slots_.id(), 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA32F);
+    g.glBindImageTexture(image::PeelFragmentNormals, normalSlots, 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA32F);
+    fragmentProgram_.use();
+    g.glUniform1i(fragmentProgram_.uniform("slots"), slots);
+    g.glUniform1i(fragmentProgram_.uniform("withNormals"), withNormals_ ? 1 : 0);
+    drawMeshes(fragmentProgram_, meshes, viewProj);
+    ++fragmentDraws_;
+    g.glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+
+    g.glBindImageTexture(image::PeelWritten, counts_[1 - cur].id(), 0, GL_FALSE, 0, GL_READ_ONLY, GL_R32UI);
+    g.glBindImageTexture(image::PeelLayers, layers_.id(), 0, GL_TRUE, 0, GL_WRITE_ONLY, GL_RG32F);
+    g.glBindImageTexture(image::PeelLayerNormals, normals_.id(), 0, GL_TRUE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+    g.glBindImageTexture(image::PeelStats, stats_.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
+    resolveProgram_.use();
+    g.glUniform1i(resolveProgram_.uniform("slots"), slots);
+    g.glUniform1i(resolveProgram_.uniform("maxLayers"), maxLayers_);
+    g.glUniform1i(resolveProgram_.uniform("withNormals"), withNormals_ ? 1 : 0);
+    g.glUniform1i(resolveProgram_.uniform("previousValid"), writtenValid_ ? 1 : 0);
+    g.glBindVertexArray(emptyVao.id());
+    g.glDrawArrays(GL_TRIANGLES, 0, 3);
+    g.glBindVertexArray(0);
+    g.glMemoryBarrier(GL_ALL_BARRIER_BITS);
+    g.glBindTexture(GL_TEXTURE_2D, stats_.id());
+    g.glGetTexImage(GL_TEXTURE_2D, 0, GL_RED_INTEGER, GL_UNSIGNED_INT, stats.data());
+    maxN = capHit = total = 0;
+    for (int y = 0; y < height_; ++y) {
+      maxN = std::max(maxN, long(stats[size_t(y) * 3]));
+      capHit += long(stats[size_t(y) * 3 + 1]);
+      total += long(stats[size_t(y) * 3 + 2]);
+    }
+    if (maxN <= slots) break;
+    // A list overflowed (its pixel wrote nothing): again with room for the longest one.
+    if (fragmentDraws_ > 1) throw std::logic_error("depth layers: the fragment count changed between two draws");
+    if (!fits(int(maxN))) {
+      writtenValid_ = false;  // the peel writes every layer
+      for (GLuint u : {image::PeelCount, image::PeelWritten, image::PeelFragments, image::PeelFragmentNormals,
+                       image::PeelLayers, image::PeelLayerNormals, image::PeelStats})
+        g.glBindImageTexture(u, 0, 0, GL_FALSE, 0, GL_READ_ONLY, GL_R32UI);
+      return false;
+    }
+    allocateSlots(int(maxN), withNormals_);
+    slots = slotCount_;
+  }
+  for (GLuint u : {image::PeelCount, image::PeelWritten, image::PeelFragments, image::PeelFragmentNormals,
+                   image::PeelLayers, image::PeelLayerNormals, image::PeelStats})
+    g.glBindImageTexture(u, 0, 0, GL_FALSE, 0, GL_READ_ONLY, GL_R32UI);
+  g.glUseProgram(0);
+  currentCounts_ = cur;
+  writtenValid_ = true;
+  count_ = int(std::min<long>(maxN, maxLayers_));
+  capHit_ = count_ == maxLayers_ ? capHit : 0;
+  speculated_ = 0;
+  maxFragments_ = maxN;
+  fragments_ = total;
+  return true;
+}
+
+void DepthLayers::buildByPeeling(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj,
+                                 int maxLayers) {
+  const auto& g = gl::fn();
+  const int w = width_, h = height_;
+  writtenValid_ = false;
+  fragmentDraws_ = 0;
+  maxFragments_ = fragments_ = -1;
   // The speculative batch: the previous build's count plus one, issued without a wait.
   // An empty pass writes nothing, so the first pass whose query found nothing ends the
   // layers; the passes after it (peeled against an empty layer) are cleared below.
@@ -209,9 +375,6 @@ void DepthLayers::build(const std::vector<ClipMeshInstance>& meshes, const Camer
     for (size_t p = 0; p < size_t(w) * h; ++p)
       if (rg[p * 2] < 1.0f) ++capHit_;
   }
-  g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, 0, 0);
-  g.glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  gl::checkGlError("build depth layers");
 }
 
 std::vector<glm::vec2> DepthLayers::readLayer(int i) const {
@@ -221,6 +384,15 @@ std::vector<glm::vec2> DepthLayers::readLayer(int i) const {
   g.glGetTexImage(GL_TEXTURE_2D_ARRAY, 0, GL_RG, GL_FLOAT, all.data());
   const size_t n = size_t(width_) * height_;
   return std::vector<glm::vec2>(all.begin() + ptrdiff_t(n * i), all.begin() + ptrdiff_t(n * (i + 1)));
+}
+
+std::vector<glm::vec4> DepthLayers::readNormals(int i) const {
+  const auto& g = gl::fn();
+  std::vector<glm::vec4> all(size_t(width_) * height_ * capacity_);
+  g.glBindTexture(GL_TEXTURE_2D_ARRAY, normals_.id());
+  g.glGetTexImage(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA, GL_FLOAT, all.data());
+  const size_t n = size_t(width_) * height_;
+  return std::vector<glm::vec4>(all.begin() + ptrdiff_t(n * i), all.begin() + ptrdiff_t(n * (i + 1)));
 }
 
 }  // namespace incise

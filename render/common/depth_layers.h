@@ -25,6 +25,19 @@
 // layers up to one past the previous build's count are issued without waiting, each with
 // its own query, and the queries are read after them; only when every one of those found
 // fragments does peeling go on, layer by layer (a rising count never loses a layer).
+//
+// Depth layers in one draw (session 6, on by default; setSinglePass(false): the peel above).
+// Peeling draws the meshes twice per layer and once more to stop: the liver of the CT
+// (24540 triangles, 10 layers) took 22 draws. Instead one draw of the meshes appends every
+// fragment (depth, key, code, normal - the peel's own expressions) to a per-pixel list in
+// image arrays (an imageAtomicAdd counter per pixel picks the slot), and one fullscreen pass
+// (shaders/common/depth_resolve.frag) selects each pixel's layers in the peel's order,
+// (depth, key), writes them, clears what the previous build left past this build's layers,
+// and counts per row the largest list, the cap-hit pixels and the fragments. The layers,
+// normals, layerCount() and capHitPixels() are the peel's bit for bit (tests/render/
+// gl_depth_layers_test.cpp). The lists have as many slots as the largest list seen so far
+// (8 at first); a pixel with more keeps none, and the build draws again with enough slots,
+// or peels when they would take more than kMaxFragmentBytes.
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -63,11 +76,26 @@ class DepthLayers {
   // Off: every layer waits for its query before the next is issued, as before the
   // speculative batch (bench/bench_viewer.cpp compares both in one run). On by default.
   static void setSpeculation(bool on);
+  // Off: peel (two draws per layer) instead of one draw and a resolve. On by default; the
+  // layers are the same either way (bench_table1 --ab-peel compares both in one run).
+  static void setSinglePass(bool on);
+  static bool singlePass();
+  // The fragment lists may take this much (bytes, normals included); more: the build peels.
+  static constexpr double kMaxFragmentBytes = 512.0 * 1024 * 1024;
+  // How the last build ran: true for one draw and a resolve, false for the peel.
+  bool lastBuildSinglePass() const { return lastSingle_; }
+  // One draw and a resolve only: draws of the meshes by the last build (1, or 2 when the lists
+  // had to grow), the largest fragment count of a pixel and all fragments (-1 after a peel).
+  int fragmentDraws() const { return fragmentDraws_; }
+  long maxFragmentsPerPixel() const { return maxFragments_; }
+  long fragments() const { return fragments_; }
   long capHitPixels() const { return capHit_; }
   int width() const { return width_; }
   int height() const { return height_; }
   // Reads layer i back (depth, code per pixel, row 0 at the bottom as in GL): for tests.
   std::vector<glm::vec2> readLayer(int i) const;
+  // Reads normal layer i back (x, y, z, 0 per pixel; meaningful where layer i has a fragment).
+  std::vector<glm::vec4> readNormals(int i) const;
 
  private:
   void allocate(int width, int height, int maxLayers);
@@ -77,6 +105,14 @@ class DepthLayers {
   // pass when it found nothing; otherwise both passes are issued and peel returns true
   // (the caller reads queries_[pass] later).
   bool peel(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj, int pass, bool wait = true);
+  void drawMeshes(const gl::Program& program, const std::vector<ClipMeshInstance>& meshes,
+                  const glm::dmat4& viewProj) const;
+  // One draw and a resolve; false (nothing changed that the peel does not write) when the
+  // lists would need more than kMaxFragmentBytes.
+  bool buildSinglePass(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj);
+  void buildByPeeling(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj, int maxLayers);
+  void allocateSlots(int slots, bool normals);
+  void clearColor(GLuint texture, int layer, const GLuint* uvalue, const float* fvalue);
 
   gl::Program program_;
   gl::Framebuffer fbo_;
@@ -85,6 +121,14 @@ class DepthLayers {
   int width_ = 0, height_ = 0, capacity_ = 0, maxLayers_ = 0, count_ = 0, speculated_ = 0;
   long capHit_ = 0;
   bool withNormals_ = false;
+  // One draw and a resolve: the programs, the per-pixel counts (this build's and the last
+  // one's, ping-pong), the lists, the per-row statistics.
+  gl::Program fragmentProgram_, resolveProgram_;
+  gl::Texture counts_[2], slots_, slotNormals_, stats_;
+  int slotCount_ = 0, slotNormalCount_ = 0, currentCounts_ = 0, fragmentDraws_ = 0;
+  bool writtenValid_ = false;  // counts_[1 - currentCounts_] holds the layers written per pixel
+  bool lastSingle_ = false;
+  long maxFragments_ = -1, fragments_ = -1;
 };
 
 }  // namespace incise

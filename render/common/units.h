@@ -39,3 +39,15 @@ inline constexpr GLuint SliceParams = BLOCK_SLICE_PARAMS;
 inline constexpr GLuint RayIntervalOverflow = ATOMIC_RAY_INTERVAL_OVERFLOW;  // atomic counter buffer binding
 
 }  // namespace incise::block
+
+namespace incise::image {
+
+inline constexpr GLuint PeelCount = IMAGE_PEEL_COUNT;  // image units (glBindImageTexture)
+inline constexpr GLuint PeelWritten = IMAGE_PEEL_WRITTEN;
+inline constexpr GLuint PeelFragments = IMAGE_PEEL_FRAGMENTS;
+inline constexpr GLuint PeelFragmentNormals = IMAGE_PEEL_FRAGMENT_NORMALS;
+inline constexpr GLuint PeelLayers = IMAGE_PEEL_LAYERS;
+inline constexpr GLuint PeelLayerNormals = IMAGE_PEEL_LAYER_NORMALS;
+inline constexpr GLuint PeelStats = IMAGE_PEEL_STATS;
+
+}  // namespace incise::image

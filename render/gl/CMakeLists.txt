@@ -24,6 +24,8 @@ set(INCISE_SHADER_FILES
   ${INCISE_SHADER_DIR}/common/clip_volume_normal.glsl
   ${INCISE_SHADER_DIR}/common/depth_peel.vert
   ${INCISE_SHADER_DIR}/common/depth_peel.frag
+  ${INCISE_SHADER_DIR}/common/depth_fragments.frag
+  ${INCISE_SHADER_DIR}/common/depth_resolve.frag
   # ray/: the ray caster: raycast.frag and its techniques' snippets
   ${INCISE_SHADER_DIR}/ray/raycast.frag
   ${INCISE_SHADER_DIR}/ray/ray_params.glsl

@@ -43,6 +43,13 @@ target_link_libraries(incise_ray_shading_speed_tests PRIVATE incise_render_gl in
   incise_warnings)
 gtest_discover_tests(incise_ray_shading_speed_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
 
+# --- depth layers in one draw (issue 13, session 6): against the peel, bit for bit, and frames of ray-depth and
+# multipass with the layers built both ways ---
+add_executable(incise_depth_layers_tests gl_depth_layers_test.cpp)
+target_link_libraries(incise_depth_layers_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
+  incise_warnings)
+gtest_discover_tests(incise_depth_layers_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
+
 # --- slice renderer and the paper's clipping techniques (lead) ---
 add_executable(incise_slice_tests slice_clipping_test.cpp)
 target_link_libraries(incise_slice_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main incise_warnings)

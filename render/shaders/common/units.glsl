@@ -44,5 +44,13 @@
 #define IMAGE_BRICK_ACCUM 0  // RGBA32F 2D: ray caster over bricks, colour and transmittance between the draws
 #define IMAGE_BRICK_INTERVALS 1       // RGBA32F 2D array: bricks with voxel clipping, each ray's clip intervals (two a layer)
 #define IMAGE_BRICK_INTERVAL_FLAGS 2  // R32UI 2D: their count (bits 0-7) and which start on the clip surface (bit 8 + i)
+// Depth layers in one draw (render/common/depth_layers.h: depth_fragments.frag, depth_resolve.frag).
+#define IMAGE_PEEL_COUNT 3             // R32UI 2D: fragments per pixel (then the layers the resolve wrote there)
+#define IMAGE_PEEL_WRITTEN 4           // R32UI 2D: the layers the previous build wrote per pixel
+#define IMAGE_PEEL_FRAGMENTS 5         // RGBA32F 2D array: each pixel's fragments (depth, key, code, 0), unsorted
+#define IMAGE_PEEL_FRAGMENT_NORMALS 6  // RGBA32F 2D array: their face normals
+#define IMAGE_PEEL_LAYERS 7            // RG32F 2D array: the layers (DepthLayers::texture)
+#define IMAGE_PEEL_LAYER_NORMALS 8     // RGBA32F 2D array: their normals (DepthLayers::normals)
+#define IMAGE_PEEL_STATS 9             // R32UI 2D, 3 x height: per row the largest count, cap-hit pixels, fragments
 
 #endif

@@ -1,0 +1,27 @@
+// Depth layers in one draw (render/common/depth_layers.h, session 6): every fragment of
+// every clip mesh is kept, in the order the rasterizer delivers it, in a per-pixel list;
+// depth_resolve.frag then sorts each list by (window depth, key) into the layers the peel
+// (depth_peel.frag) writes. A fragment's depth, key, code and normal are computed exactly as
+// the peel computes them (same vertex stage, same expressions), so the layers are the same
+// bit for bit.
+#include "common/units.glsl"
+layout(binding = IMAGE_PEEL_COUNT, r32ui) uniform coherent uimage2D fragmentCount;  // fragments so far, per pixel
+layout(binding = IMAGE_PEEL_FRAGMENTS, rgba32f) uniform writeonly image2DArray fragments;  // (depth, key, code, 0)
+layout(binding = IMAGE_PEEL_FRAGMENT_NORMALS, rgba32f) uniform writeonly image2DArray fragmentNormals;
+uniform int slots;             // layers of `fragments`: a pixel with more keeps none (the build grows them)
+uniform int withNormals;
+uniform float objectCode;      // object index + 1
+uniform float primitiveBase;   // triangles of the meshes drawn before this one
+in vec3 worldPosition;
+void main() {
+  const float z = clamp(gl_FragCoord.z, 0.0, 1.0);  // as the peel: what its depth test sees
+  const float key = primitiveBase + float(gl_PrimitiveID) + 1.0;
+  const ivec2 px = ivec2(gl_FragCoord.xy);
+  const vec3 n = cross(dFdx(worldPosition), dFdy(worldPosition));
+  const float len = length(n);
+  const vec4 normal = vec4(len > 0.0 ? n / len : vec3(0.0, 0.0, 1.0), 0.0);
+  const uint slot = imageAtomicAdd(fragmentCount, px, 1u);
+  if (slot >= uint(slots)) return;
+  imageStore(fragments, ivec3(px, int(slot)), vec4(z, key, gl_FrontFacing ? objectCode : -objectCode, 0.0));
+  if (withNormals != 0) imageStore(fragmentNormals, ivec3(px, int(slot)), normal);
+}
