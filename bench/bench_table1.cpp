@@ -25,7 +25,9 @@
 //       the column "/ ray caster, same scene"; the depth techniques' counterpart is ray-depth with the same clip
 //       object, mode and shading, voxel clipping's the same voxel technique) [--ab-slice NAMES] (slice rows also drawn
 //       with the levers but NAMES off, frames alternating: scissors, empty-space, one-sweep, reuse-clip, tiles,
-//       clip-tiles (SliceLevers), or session4: the levers before session 5)
+//       clip-tiles (SliceLevers), or session4: the levers before session 5) [--ab-peel] (every row also drawn by a
+//       second renderer of the same settings whose depth layers are peeled, DepthLayers::setSinglePass(false), frames
+//       alternating: the depth layers in one draw against the peel; with --moving both rebuild them every frame)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -43,6 +45,7 @@
 #include "bench/table1_scenes.h"
 #include "io/image_write.h"
 #include "render/clip/clip_resources.h"
+#include "render/common/depth_layers.h"
 #include "render/gl/context.h"
 #include "render/ray/ray_renderer.h"
 #include "render/slice/slice_renderer.h"
@@ -69,6 +72,7 @@ struct Options {
   std::string abDefines;    // --ab-defines "A,B": the second renderer is the first plus these #defines
   bool vsRay = false;       // --vs-ray: slice rows also drawn by the ray caster, same scene, frames alternating
   std::string abSlice;      // --ab-slice NAMES: the second slice renderer has these levers off
+  bool abPeel = false;      // --ab-peel: the second renderer is the first with its depth layers peeled
 };
 
 Options parse(int argc, char** argv) {
@@ -113,6 +117,8 @@ Options parse(int argc, char** argv) {
       o.countSteps = true;
     } else if (a == "--moving") {
       o.moving = true;
+    } else if (a == "--ab-peel") {
+      o.ab = o.abPeel = true;
     } else if (a == "--ab-fast") {
       o.ab = o.abFast = true;
     } else if (a == "--no-levers") {
@@ -210,7 +216,13 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
       }
       std::unique_ptr<RayRenderer> rayOff;
       std::unique_ptr<SliceRenderer> sliceOff;
-      if (o.ab && ray && !o.abDefines.empty()) {
+      if (o.abPeel && ray) {
+        rayOff = std::make_unique<RayRenderer>();  // the same renderer; drawOff peels its layers
+        rayOff->setEmptySpaceSkipping(o.levers);
+        rayOff->setNativeTextures(o.levers);
+        rayOff->setFastPaths(o.levers);
+        rayOff->setDiagnosticDefines(o.defines);
+      } else if (o.ab && ray && !o.abDefines.empty()) {
         rayOff = std::make_unique<RayRenderer>();  // the same renderer, its programs with the extra #defines
         rayOff->setEmptySpaceSkipping(o.levers);
         rayOff->setNativeTextures(o.levers);
@@ -226,7 +238,9 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
         slice->setLevers(o.levers);
         if (o.ab) {
           sliceOff = std::make_unique<SliceRenderer>();
-          if (o.abSlice.empty())
+          if (o.abPeel)
+            sliceOff->setLevers(o.levers);
+          else if (o.abSlice.empty())
             sliceOff->setLevers(false);
           else
             sliceOff->setLevers(sliceLeversWithout(o.abSlice));
@@ -256,8 +270,10 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
         std::vector<double> ms, msOff;
         Cell cell;
         auto drawOff = [&](RenderReport& rep) {
+          if (o.abPeel) DepthLayers::setSinglePass(false);
           if (rayOff) rayOff->render(s, d.data, clip, &rep);
           if (sliceOff) sliceOff->render(s, d.data, clip.gl, &rep);
+          DepthLayers::setSinglePass(true);
         };
         if (rayOff || sliceOff) {
           RenderReport w2;
@@ -348,7 +364,8 @@ void printTable(const Dataset& d, const std::vector<Result>& results, const Opti
       << fmt(d.stepMm, 2) << " mm, TF " << d.tf.presetName << " (window " << fmt(d.tf.window) << ", level "
       << fmt(d.tf.level) << "), load " << fmt(d.loadMs, 0) << " ms\n\n";
   out << "| renderer | technique | clip | shading |";
-  const char* offName = !o.abSlice.empty()     ? " with --ab-slice off ms | x none | speed-up |"
+  const char* offName = o.abPeel               ? " layers peeled (--ab-peel) ms | x none | speed-up |"
+                        : !o.abSlice.empty()   ? " with --ab-slice off ms | x none | speed-up |"
                         : !o.abDefines.empty() ? " with --ab-defines ms | x none | speed-up |"
                         : o.abFast             ? " no fast paths ms | x none | speed-up |"
                                                : " no levers ms | x none | speed-up |";

@@ -85,7 +85,7 @@ void DepthLayers::allocate(int w, int h, int maxLayers) {
   }
   stats_ = gl::Texture::create();
   g.glBindTexture(GL_TEXTURE_2D, stats_.id());
-  g.glTexStorage2D(GL_TEXTURE_2D, 1, GL_R32UI, 3, h);
+  g.glTexStorage2D(GL_TEXTURE_2D, 1, GL_R32UI, kStatsColumns, h);
   slots_ = gl::Texture();
   slotNormals_ = gl::Texture();
   slotCount_ = slotNormalCount_ = 0;
@@ -245,32 +245,49 @@ bool DepthLayers::buildSinglePass(const std::vector<ClipMeshInstance>& meshes, c
     d.fragment = "common/depth_resolve.frag";
     d.label = "depth-resolve";
     resolveProgram_ = gl::Program::build(d);
+    emptyVao_ = gl::VertexArray::create();
   }
   GLint maxArrayLayers = 0;
   g.glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxArrayLayers);
-  const auto fits = [&](int slots) {
-    const double bytes = double(width_) * height_ * slots * 16.0 * (withNormals_ ? 2.0 : 1.0);
+  const auto fits = [&](long slots) {
+    const double bytes = double(width_) * height_ * double(slots) * 16.0 * (withNormals_ ? 2.0 : 1.0);
     return slots <= maxArrayLayers && bytes <= kMaxFragmentBytes;
   };
-  int slots = std::max(slotCount_, 8);
-  if (!fits(slots)) return false;
-  allocateSlots(slots, withNormals_);
-  slots = slotCount_;
+  if (!fits(std::max(slotCount_, 8))) return false;
+  allocateSlots(std::max(slotCount_, 8), withNormals_);
   gl::ScopedEnable noDepth(GL_DEPTH_TEST, false);  // every fragment counts; depth clamping stays on (build)
   g.glFramebufferTexture(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, 0, 0);
   g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, 0, 0);
   g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, 0, 0);
   const float emptyLayer[4] = {1.0f, 0.0f, 0.0f, 0.0f};
-  if (!writtenValid_)  // what the layers hold is not known per pixel: clear them all once
+  if (!writtenValid_) {  // what the layers hold is not known per pixel: clear them all once
     for (int i = 0; i < capacity_; ++i) clearColor(layers_.id(), i, nullptr, emptyLayer);
-  const int cur = 1 - currentCounts_;  // counts_[currentCounts_]: the layers the last build wrote
+    for (auto& r : countRect_) r = Rect{0, 0, width_, height_};  // and the counts wherever they are
+  }
+  const int cur = 1 - currentCounts_;  // counts_[currentCounts_]: the layers the last build wrote per pixel
   const GLuint zero[4] = {0, 0, 0, 0};
-  std::vector<GLuint> stats(size_t(3) * height_);
-  long maxN = 0, capHit = 0, total = 0;
+  std::vector<GLuint> stats(size_t(kStatsColumns) * height_);
+  const auto readStats = [&] {
+    g.glMemoryBarrier(GL_TEXTURE_UPDATE_BARRIER_BIT);
+    g.glBindTexture(GL_TEXTURE_2D, stats_.id());
+    g.glGetTexImage(GL_TEXTURE_2D, 0, GL_RED_INTEGER, GL_UNSIGNED_INT, stats.data());
+  };
+  const auto unbindImages = [&] {
+    for (GLuint u : {image::PeelCount, image::PeelWritten, image::PeelFragments, image::PeelFragmentNormals,
+                     image::PeelLayers, image::PeelLayerNormals, image::PeelStats})
+      g.glBindImageTexture(u, 0, 0, GL_FALSE, 0, GL_READ_ONLY, GL_R32UI);
+  };
+  long maxN = 0;
+  Rect rect;  // the pixels with a fragment
   fragmentDraws_ = 0;
-  gl::VertexArray emptyVao = gl::VertexArray::create();
   for (;;) {
-    clearColor(counts_[cur].id(), -1, zero, nullptr);
+    {
+      // counts_[cur] is 0 outside countRect_[cur] (the rectangle of the build that wrote it).
+      gl::ScopedEnable scissor(GL_SCISSOR_TEST, true);
+      const Rect& r = countRect_[cur];
+      g.glScissor(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0);
+      if (!r.empty()) clearColor(counts_[cur].id(), -1, zero, nullptr);
+    }
     clearColor(stats_.id(), -1, zero, nullptr);
     // No colour output: the passes write images only (the attachment gives the size).
     g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, nearest_.id(), 0);
@@ -281,58 +298,73 @@ bool DepthLayers::buildSinglePass(const std::vector<ClipMeshInstance>& meshes, c
     g.glBindImageTexture(image::PeelCount, counts_[cur].id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
     g.glBindImageTexture(image::PeelFragments, slots_.id(), 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA32F);
     g.glBindImageTexture(image::PeelFragmentNormals, normalSlots, 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA32F);
+    g.glBindImageTexture(image::PeelStats, stats_.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
     fragmentProgram_.use();
-    g.glUniform1i(fragmentProgram_.uniform("slots"), slots);
+    g.glUniform1i(fragmentProgram_.uniform("slots"), slotCount_);
     g.glUniform1i(fragmentProgram_.uniform("withNormals"), withNormals_ ? 1 : 0);
+    g.glUniform1i(fragmentProgram_.uniform("width"), width_);
     drawMeshes(fragmentProgram_, meshes, viewProj);
     ++fragmentDraws_;
-    g.glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
-
-    g.glBindImageTexture(image::PeelWritten, counts_[1 - cur].id(), 0, GL_FALSE, 0, GL_READ_ONLY, GL_R32UI);
-    g.glBindImageTexture(image::PeelLayers, layers_.id(), 0, GL_TRUE, 0, GL_WRITE_ONLY, GL_RG32F);
-    g.glBindImageTexture(image::PeelLayerNormals, normals_.id(), 0, GL_TRUE, 0, GL_WRITE_ONLY, GL_RGBA32F);
-    g.glBindImageTexture(image::PeelStats, stats_.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
-    resolveProgram_.use();
-    g.glUniform1i(resolveProgram_.uniform("slots"), slots);
-    g.glUniform1i(resolveProgram_.uniform("maxLayers"), maxLayers_);
-    g.glUniform1i(resolveProgram_.uniform("withNormals"), withNormals_ ? 1 : 0);
-    g.glUniform1i(resolveProgram_.uniform("previousValid"), writtenValid_ ? 1 : 0);
-    g.glBindVertexArray(emptyVao.id());
-    g.glDrawArrays(GL_TRIANGLES, 0, 3);
-    g.glBindVertexArray(0);
-    g.glMemoryBarrier(GL_ALL_BARRIER_BITS);
-    g.glBindTexture(GL_TEXTURE_2D, stats_.id());
-    g.glGetTexImage(GL_TEXTURE_2D, 0, GL_RED_INTEGER, GL_UNSIGNED_INT, stats.data());
-    maxN = capHit = total = 0;
+    readStats();
+    maxN = 0;
+    rect = Rect{width_, height_, 0, 0};
     for (int y = 0; y < height_; ++y) {
-      maxN = std::max(maxN, long(stats[size_t(y) * 3]));
-      capHit += long(stats[size_t(y) * 3 + 1]);
-      total += long(stats[size_t(y) * 3 + 2]);
+      const GLuint* row = &stats[size_t(y) * kStatsColumns];
+      maxN = std::max(maxN, long(row[0]));
+      if (row[2] == 0) continue;
+      rect.x0 = std::min(rect.x0, width_ - int(row[1]));
+      rect.x1 = std::max(rect.x1, int(row[2]));
+      rect.y0 = std::min(rect.y0, y);
+      rect.y1 = y + 1;
     }
-    if (maxN <= slots) break;
-    // A list overflowed (its pixel wrote nothing): again with room for the longest one.
+    countRect_[cur] = rect.empty() ? Rect{} : rect;
+    if (maxN <= slotCount_) break;
+    // A list overflowed: again, with room for the longest one (or peel when it does not fit).
     if (fragmentDraws_ > 1) throw std::logic_error("depth layers: the fragment count changed between two draws");
-    if (!fits(int(maxN))) {
+    countRect_[cur] = Rect{0, 0, width_, height_};
+    if (!fits(maxN)) {
       writtenValid_ = false;  // the peel writes every layer
-      for (GLuint u : {image::PeelCount, image::PeelWritten, image::PeelFragments, image::PeelFragmentNormals,
-                       image::PeelLayers, image::PeelLayerNormals, image::PeelStats})
-        g.glBindImageTexture(u, 0, 0, GL_FALSE, 0, GL_READ_ONLY, GL_R32UI);
+      unbindImages();
       return false;
     }
     allocateSlots(int(maxN), withNormals_);
-    slots = slotCount_;
   }
-  for (GLuint u : {image::PeelCount, image::PeelWritten, image::PeelFragments, image::PeelFragmentNormals,
-                   image::PeelLayers, image::PeelLayerNormals, image::PeelStats})
-    g.glBindImageTexture(u, 0, 0, GL_FALSE, 0, GL_READ_ONLY, GL_R32UI);
+  g.glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+  // The resolve, on the pixels with a fragment now and those the previous build wrote.
+  const Rect& before = countRect_[1 - cur];
+  const Rect all{std::min(rect.x0, before.x0), std::min(rect.y0, before.y0), std::max(rect.x1, before.x1),
+                 std::max(rect.y1, before.y1)};
+  long capHit = 0;
+  if (!all.empty()) {
+    g.glBindImageTexture(image::PeelWritten, counts_[1 - cur].id(), 0, GL_FALSE, 0, GL_READ_ONLY, GL_R32UI);
+    g.glBindImageTexture(image::PeelLayers, layers_.id(), 0, GL_TRUE, 0, GL_WRITE_ONLY, GL_RG32F);
+    g.glBindImageTexture(image::PeelLayerNormals, normals_.id(), 0, GL_TRUE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+    resolveProgram_.use();
+    g.glUniform1i(resolveProgram_.uniform("slots"), slotCount_);
+    g.glUniform1i(resolveProgram_.uniform("maxLayers"), maxLayers_);
+    g.glUniform1i(resolveProgram_.uniform("withNormals"), withNormals_ ? 1 : 0);
+    g.glUniform1i(resolveProgram_.uniform("previousValid"), writtenValid_ ? 1 : 0);
+    gl::ScopedEnable scissor(GL_SCISSOR_TEST, true);
+    g.glScissor(all.x0, all.y0, all.x1 - all.x0, all.y1 - all.y0);
+    g.glBindVertexArray(emptyVao_.id());
+    g.glDrawArrays(GL_TRIANGLES, 0, 3);
+    g.glBindVertexArray(0);
+    if (maxN > maxLayers_) {  // the cap is hit: the resolve counted the pixels the peel's extra pass finds
+      readStats();
+      for (int y = 0; y < height_; ++y) capHit += long(stats[size_t(y) * kStatsColumns + 3]);
+    }
+  }
+  // The readers sample the layers; readLayer / readNormals read them back.
+  g.glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+  unbindImages();
   g.glUseProgram(0);
+  // The layers written per pixel are in counts_[cur] now, inside `rect`.
   currentCounts_ = cur;
   writtenValid_ = true;
   count_ = int(std::min<long>(maxN, maxLayers_));
-  capHit_ = count_ == maxLayers_ ? capHit : 0;
+  capHit_ = capHit;
   speculated_ = 0;
   maxFragments_ = maxN;
-  fragments_ = total;
   return true;
 }
 
@@ -342,7 +374,7 @@ void DepthLayers::buildByPeeling(const std::vector<ClipMeshInstance>& meshes, co
   const int w = width_, h = height_;
   writtenValid_ = false;
   fragmentDraws_ = 0;
-  maxFragments_ = fragments_ = -1;
+  maxFragments_ = -1;
   // The speculative batch: the previous build's count plus one, issued without a wait.
   // An empty pass writes nothing, so the first pass whose query found nothing ends the
   // layers; the passes after it (peeled against an empty layer) are cleared below.

@@ -85,10 +85,9 @@ class DepthLayers {
   // How the last build ran: true for one draw and a resolve, false for the peel.
   bool lastBuildSinglePass() const { return lastSingle_; }
   // One draw and a resolve only: draws of the meshes by the last build (1, or 2 when the lists
-  // had to grow), the largest fragment count of a pixel and all fragments (-1 after a peel).
+  // had to grow), the largest fragment count of a pixel (-1 after a peel).
   int fragmentDraws() const { return fragmentDraws_; }
   long maxFragmentsPerPixel() const { return maxFragments_; }
-  long fragments() const { return fragments_; }
   long capHitPixels() const { return capHit_; }
   int width() const { return width_; }
   int height() const { return height_; }
@@ -123,12 +122,21 @@ class DepthLayers {
   bool withNormals_ = false;
   // One draw and a resolve: the programs, the per-pixel counts (this build's and the last
   // one's, ping-pong), the lists, the per-row statistics.
+  struct Rect {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // pixels [x0, x1) x [y0, y1)
+    bool empty() const { return x1 <= x0 || y1 <= y0; }
+  };
+  // Per row of stats_: the longest list, width - the first x and 1 + the last x with a
+  // fragment (0: none; depth_fragments.frag), the cap-hit pixels (depth_resolve.frag).
+  static constexpr int kStatsColumns = 4;
   gl::Program fragmentProgram_, resolveProgram_;
+  gl::VertexArray emptyVao_;
   gl::Texture counts_[2], slots_, slotNormals_, stats_;
+  Rect countRect_[2];  // counts_[i] is 0 outside countRect_[i]
   int slotCount_ = 0, slotNormalCount_ = 0, currentCounts_ = 0, fragmentDraws_ = 0;
-  bool writtenValid_ = false;  // counts_[1 - currentCounts_] holds the layers written per pixel
+  bool writtenValid_ = false;  // counts_[currentCounts_] holds the layers the last build wrote per pixel
   bool lastSingle_ = false;
-  long maxFragments_ = -1, fragments_ = -1;
+  long maxFragments_ = -1;
 };
 
 }  // namespace incise

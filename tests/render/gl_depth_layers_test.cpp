@@ -89,9 +89,10 @@ void expectSameLayers(const Built& peel, const Built& single, const std::string&
     }
     EXPECT_EQ(differing, 0) << name << ": layer " << i << " differs at " << differing << " pixels";
   }
-  std::printf("[ measure  ] %s: %d layers, %ld layer fragments, %ld normals compared, %ld cap-hit pixels, largest "
-              "list %ld\n",
-              name.c_str(), peel.count, fragments, normalsCompared, peel.capHit, single.maxFragments);
+  std::printf(
+      "[ measure  ] %s: %d layers, %ld layer fragments, %ld normals compared, %ld cap-hit pixels, largest "
+      "list %ld\n",
+      name.c_str(), peel.count, fragments, normalsCompared, peel.capHit, single.maxFragments);
   EXPECT_GT(fragments, 0) << name << ": the case has no fragment";
 }
 
@@ -290,7 +291,6 @@ TEST(GlDepthLayers, SinglePassBuildsWithOneDrawOnceTheListsFit) {
   EXPECT_EQ(d.fragmentDraws(), 1) << "4 fragments per pixel fit the first 8 slots";
   EXPECT_EQ(d.layerCount(), 4);
   EXPECT_EQ(d.maxFragmentsPerPixel(), 4);
-  EXPECT_GT(d.fragments(), 0);
   EXPECT_EQ(d.speculativeLayers(), 0);
   Camera ortho = lookingAt(0.0, 0.0);
   ortho.projection = Projection::Orthographic;
@@ -385,8 +385,8 @@ TEST(GlDepthLayers, MultipassFramesAreTheSameWithTheLayersInOneDraw) {
         SliceRenderer r;
         img[single] = r.render(s, data, geo, &rep[single]);
       }
-      const std::string what = std::string(variant == 1 ? "impregnation" : "unlit") +
-                               (mode == ClipMode::Cut ? ", cut" : ", probe");
+      const std::string what =
+          std::string(variant == 1 ? "impregnation" : "unlit") + (mode == ClipMode::Cut ? ", cut" : ", probe");
       EXPECT_GT(rep[0].peelLayers, 2) << what;
       EXPECT_EQ(rep[1].peelLayers, rep[0].peelLayers) << what;
       ASSERT_EQ(img[1].rgba.size(), img[0].rgba.size());

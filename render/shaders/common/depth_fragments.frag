@@ -8,6 +8,10 @@
 layout(binding = IMAGE_PEEL_COUNT, r32ui) uniform coherent uimage2D fragmentCount;  // fragments so far, per pixel
 layout(binding = IMAGE_PEEL_FRAGMENTS, rgba32f) uniform writeonly image2DArray fragments;  // (depth, key, code, 0)
 layout(binding = IMAGE_PEEL_FRAGMENT_NORMALS, rgba32f) uniform writeonly image2DArray fragmentNormals;
+// Per row y, for the build to read back: (0, y) the longest list, (1, y) width - the first x and
+// (2, y) 1 + the last x with a fragment (0: none), so the resolve runs on that rectangle only.
+layout(binding = IMAGE_PEEL_STATS, r32ui) uniform uimage2D stats;
+uniform int width;
 uniform int slots;             // layers of `fragments`: a pixel with more keeps none (the build grows them)
 uniform int withNormals;
 uniform float objectCode;      // object index + 1
@@ -21,6 +25,11 @@ void main() {
   const float len = length(n);
   const vec4 normal = vec4(len > 0.0 ? n / len : vec3(0.0, 0.0, 1.0), 0.0);
   const uint slot = imageAtomicAdd(fragmentCount, px, 1u);
+  if (slot == 0u) {  // once per pixel
+    imageAtomicMax(stats, ivec2(1, px.y), uint(width - px.x));
+    imageAtomicMax(stats, ivec2(2, px.y), uint(px.x + 1));
+  }
+  if (slot + 1u > imageLoad(stats, ivec2(0, px.y)).r) imageAtomicMax(stats, ivec2(0, px.y), slot + 1u);
   if (slot >= uint(slots)) return;
   imageStore(fragments, ivec3(px, int(slot)), vec4(z, key, gl_FrontFacing ? objectCode : -objectCode, 0.0));
   if (withNormals != 0) imageStore(fragmentNormals, ivec3(px, int(slot)), normal);

@@ -5,8 +5,9 @@
 // Written: layers 0 .. min(n, maxLayers) - 1 with (depth, signed object code) and, with
 // normals, the fragment's normal; (1, 0) in the layers the previous build wrote here and
 // this one does not (all other layers are (1, 0) already). Per row, for the build to read
-// back: the largest n, the pixels past the cap whose next fragment is before the far plane
-// (the peel's cap-hit pass), and the sum of n.
+// back: the pixels past the cap whose next fragment is before the far plane (what the peel's
+// cap-hit pass counts). It runs on the rectangle of the pixels with a fragment now or in the
+// previous build (scissor).
 #include "common/units.glsl"
 layout(binding = IMAGE_PEEL_COUNT, r32ui) uniform uimage2D fragmentCount;  // n; rewritten to the layers written
 layout(binding = IMAGE_PEEL_WRITTEN, r32ui) uniform readonly uimage2D writtenBefore;  // the previous build's
@@ -14,7 +15,7 @@ layout(binding = IMAGE_PEEL_FRAGMENTS, rgba32f) uniform readonly image2DArray fr
 layout(binding = IMAGE_PEEL_FRAGMENT_NORMALS, rgba32f) uniform readonly image2DArray fragmentNormals;
 layout(binding = IMAGE_PEEL_LAYERS, rg32f) uniform writeonly image2DArray layers;
 layout(binding = IMAGE_PEEL_LAYER_NORMALS, rgba32f) uniform writeonly image2DArray layerNormals;
-layout(binding = IMAGE_PEEL_STATS, r32ui) uniform uimage2D stats;  // x = 0: max n, 1: cap-hit pixels, 2: sum n
+layout(binding = IMAGE_PEEL_STATS, r32ui) uniform uimage2D stats;  // (3, y): cap-hit pixels of row y
 uniform int slots;
 uniform int maxLayers;
 uniform int withNormals;
@@ -23,11 +24,7 @@ void main() {
   const ivec2 px = ivec2(gl_FragCoord.xy);
   const uint n = imageLoad(fragmentCount, px).r;
   const int before = previousValid != 0 ? int(imageLoad(writtenBefore, px).r) : 0;
-  if (n > 0u) {
-    imageAtomicMax(stats, ivec2(0, px.y), n);
-    imageAtomicAdd(stats, ivec2(2, px.y), n);
-  }
-  if (n > uint(slots)) return;  // the list overflowed: the build runs again with more slots
+  if (n > uint(slots)) return;  // not reached: the build drew again with more slots before resolving
   const int m = int(n);
   const int keep = min(m, maxLayers);
   const int select = m > maxLayers ? maxLayers + 1 : m;
@@ -46,7 +43,7 @@ void main() {
     }
     prev = b.xy;
     if (i == maxLayers) {
-      if (b.x < 1.0) imageAtomicAdd(stats, ivec2(1, px.y), 1u);  // the peel's cap-hit pass sees it
+      if (b.x < 1.0) imageAtomicAdd(stats, ivec2(3, px.y), 1u);  // the peel's cap-hit pass sees it
       break;
     }
     imageStore(layers, ivec3(px, i), vec4(b.x, b.z, 0.0, 0.0));

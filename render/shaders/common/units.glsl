@@ -51,6 +51,6 @@
 #define IMAGE_PEEL_FRAGMENT_NORMALS 6  // RGBA32F 2D array: their face normals
 #define IMAGE_PEEL_LAYERS 7            // RG32F 2D array: the layers (DepthLayers::texture)
 #define IMAGE_PEEL_LAYER_NORMALS 8     // RGBA32F 2D array: their normals (DepthLayers::normals)
-#define IMAGE_PEEL_STATS 9             // R32UI 2D, 3 x height: per row the largest count, cap-hit pixels, fragments
+#define IMAGE_PEEL_STATS 9             // R32UI 2D, 4 x height: per row the longest list, first / last x, cap-hit pixels
 
 #endif
