@@ -238,6 +238,7 @@ TEST(ViewerRender, DepthLayersLoseNoLayerWhenTheCountRises) {
   const glm::dmat4 beside = glm::translate(glm::dmat4(1.0), c + 3.0 * radius * f.right);
   const glm::dmat4 behind = glm::translate(glm::dmat4(1.0), c + 3.0 * radius * f.forward);
   const int size = 48, cap = 8;
+  DepthLayers::setSinglePass(false);  // the peel's speculative batch (the single-pass build: gl_depth_layers_test)
   DepthLayers layers;
   auto expectAsFresh = [&](const glm::dmat4& second, int count, const char* what) {
     DepthLayers fresh;
@@ -255,6 +256,7 @@ TEST(ViewerRender, DepthLayersLoseNoLayerWhenTheCountRises) {
   layers.build({{&a, atCentre}, {&b, beside}}, s.camera, size, size, cap);
   EXPECT_EQ(layers.speculativeLayers(), 5);  // 4 + 1: three were empty
   expectAsFresh(beside, 2, "beside again (falling)");
+  DepthLayers::setSinglePass(true);
 
   // Through the ray caster: the same frames give a fresh renderer's image.
   RayRenderer r;
