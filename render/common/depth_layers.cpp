@@ -24,12 +24,15 @@ namespace {
 std::atomic<long> gBuilds{0};
 std::atomic<bool> gSpeculate{true};
 std::atomic<bool> gSinglePass{true};
+std::atomic<double> gFragmentListLimit{512.0 * 1024 * 1024};
 }  // namespace
 
 long DepthLayers::totalBuilds() { return gBuilds.load(); }
 void DepthLayers::setSpeculation(bool on) { gSpeculate = on; }
 void DepthLayers::setSinglePass(bool on) { gSinglePass = on; }
 bool DepthLayers::singlePass() { return gSinglePass.load(); }
+void DepthLayers::setFragmentListLimit(double bytes) { gFragmentListLimit = bytes; }
+double DepthLayers::fragmentListLimit() { return gFragmentListLimit.load(); }
 
 DepthLayers::DepthLayers() {
   program_ = gl::Program::build(programDesc());
@@ -226,6 +229,7 @@ void DepthLayers::build(const std::vector<ClipMeshInstance>& meshes, const Camer
   g.glDepthMask(GL_TRUE);
   ++gBuilds;
   capHit_ = 0;
+  fragmentDraws_ = 0;
   lastSingle_ = gSinglePass && buildSinglePass(meshes, viewProj);
   if (!lastSingle_) buildByPeeling(meshes, viewProj, maxLayers);
   g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, 0, 0);
@@ -251,7 +255,7 @@ bool DepthLayers::buildSinglePass(const std::vector<ClipMeshInstance>& meshes, c
   g.glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxArrayLayers);
   const auto fits = [&](long slots) {
     const double bytes = double(width_) * height_ * double(slots) * 16.0 * (withNormals_ ? 2.0 : 1.0);
-    return slots <= maxArrayLayers && bytes <= kMaxFragmentBytes;
+    return slots <= maxArrayLayers && bytes <= gFragmentListLimit.load();
   };
   if (!fits(std::max(slotCount_, 8))) return false;
   allocateSlots(std::max(slotCount_, 8), withNormals_);
@@ -279,7 +283,6 @@ bool DepthLayers::buildSinglePass(const std::vector<ClipMeshInstance>& meshes, c
   };
   long maxN = 0;
   Rect rect;  // the pixels with a fragment
-  fragmentDraws_ = 0;
   for (;;) {
     {
       // counts_[cur] is 0 outside countRect_[cur] (the rectangle of the build that wrote it).
@@ -373,7 +376,6 @@ void DepthLayers::buildByPeeling(const std::vector<ClipMeshInstance>& meshes, co
   const auto& g = gl::fn();
   const int w = width_, h = height_;
   writtenValid_ = false;
-  fragmentDraws_ = 0;
   maxFragments_ = -1;
   // The speculative batch: the previous build's count plus one, issued without a wait.
   // An empty pass writes nothing, so the first pass whose query found nothing ends the

@@ -37,7 +37,7 @@
 // normals, layerCount() and capHitPixels() are the peel's bit for bit (tests/render/
 // gl_depth_layers_test.cpp). The lists have as many slots as the largest list seen so far
 // (8 at first); a pixel with more keeps none, and the build draws again with enough slots,
-// or peels when they would take more than kMaxFragmentBytes.
+// or peels when they would take more than fragmentListLimit().
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -80,12 +80,15 @@ class DepthLayers {
   // layers are the same either way (bench_table1 --ab-peel compares both in one run).
   static void setSinglePass(bool on);
   static bool singlePass();
-  // The fragment lists may take this much (bytes, normals included); more: the build peels.
-  static constexpr double kMaxFragmentBytes = 512.0 * 1024 * 1024;
+  // The fragment lists may take this much (bytes, normals included; default 512 MiB); a build
+  // whose lists would need more peels instead (tests lower it to reach that path).
+  static void setFragmentListLimit(double bytes);
+  static double fragmentListLimit();
   // How the last build ran: true for one draw and a resolve, false for the peel.
   bool lastBuildSinglePass() const { return lastSingle_; }
-  // One draw and a resolve only: draws of the meshes by the last build (1, or 2 when the lists
-  // had to grow), the largest fragment count of a pixel (-1 after a peel).
+  // Draws of the meshes into fragment lists by the last build (1, or 2 when the lists had to
+  // grow; 1 before a fallback to peeling that found lists past the limit; 0 when it peeled at
+  // once) and the largest fragment count of a pixel (-1 after a peel).
   int fragmentDraws() const { return fragmentDraws_; }
   long maxFragmentsPerPixel() const { return maxFragments_; }
   long capHitPixels() const { return capHit_; }
@@ -107,7 +110,7 @@ class DepthLayers {
   void drawMeshes(const gl::Program& program, const std::vector<ClipMeshInstance>& meshes,
                   const glm::dmat4& viewProj) const;
   // One draw and a resolve; false (nothing changed that the peel does not write) when the
-  // lists would need more than kMaxFragmentBytes.
+  // lists would need more than fragmentListLimit().
   bool buildSinglePass(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj);
   void buildByPeeling(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj, int maxLayers);
   void allocateSlots(int slots, bool normals);

@@ -305,6 +305,50 @@ TEST(GlDepthLayers, SinglePassBuildsWithOneDrawOnceTheListsFit) {
   EXPECT_EQ(d.fragmentDraws(), 1) << "the grown lists are kept";
 }
 
+TEST(GlDepthLayers, ListsPastTheLimitPeelInstead) {
+  // The lists take width x height x slots x 16 bytes (32 with normals). Under a limit that
+  // 8 slots exceed the build peels at once; under one that 8 fit but the 12 a pixel needs do
+  // not, it peels after the one draw that found the 12. The layers are the peel's either way.
+  auto ctx = test::makeTestContext();
+  struct Limit {
+    explicit Limit(double bytes) : before(DepthLayers::fragmentListLimit()) {
+      DepthLayers::setFragmentListLimit(bytes);
+    }
+    ~Limit() { DepthLayers::setFragmentListLimit(before); }
+    double before;
+  };
+  Camera ortho = lookingAt(0.0, 0.0);
+  ortho.projection = Projection::Orthographic;
+  ortho.orthoHeight = 24.0;
+  const TriangleMesh row = cubeRow(ortho.frame().forward, 6);
+  GpuMesh g(row);
+  const std::vector<ClipMeshInstance> inst = {{&g, glm::dmat4(1.0)}};
+  const int w = 64, h = 48;
+  Built peel;
+  {
+    SinglePass off(false);
+    DepthLayers d;
+    d.build(inst, ortho, w, h, 16, true);
+    peel = capture(d, 16, true);
+  }
+  SinglePass on(true);
+  for (int slotsThatFit : {7, 10}) {
+    Limit limit(double(w) * h * slotsThatFit * 32.0);
+    DepthLayers d;
+    d.build(inst, ortho, w, h, 16, true);
+    EXPECT_FALSE(d.lastBuildSinglePass()) << slotsThatFit << " slots fit";
+    EXPECT_EQ(d.fragmentDraws(), slotsThatFit < 8 ? 0 : 1) << slotsThatFit << " slots fit";
+    Built fallback = capture(d, 16, true);
+    fallback.single = true;  // expectSameLayers checks the one-draw build; this one peeled on purpose
+    expectSameLayers(peel, fallback, "peeled past a limit of " + std::to_string(slotsThatFit) + " slots");
+    // Under the default limit the same DepthLayers draws once more.
+    Limit generous(512.0 * 1024 * 1024);
+    d.build(inst, ortho, w, h, 16, true);
+    EXPECT_TRUE(d.lastBuildSinglePass());
+    expectSameLayers(peel, capture(d, 16, true), "one draw after a peel");
+  }
+}
+
 // Whole frames: ray-depth clipping (unlit, volume shading, impregnation, the surface model)
 // and the slice renderer's multipass, with the layers built both ways, pixel for pixel.
 Scene torusScene(const VolumeData& data, ClipTechnique t) {
