@@ -20,6 +20,22 @@ gl::ProgramDesc DepthLayers::programDesc() {
   return desc;
 }
 
+gl::ProgramDesc DepthLayers::fragmentProgramDesc() {
+  gl::ProgramDesc desc;
+  desc.vertex = "common/depth_peel.vert";
+  desc.fragment = "common/depth_fragments.frag";
+  desc.label = "depth-fragments";
+  return desc;
+}
+
+gl::ProgramDesc DepthLayers::resolveProgramDesc() {
+  gl::ProgramDesc desc;
+  desc.vertex = "common/fullscreen.vert";
+  desc.fragment = "common/depth_resolve.frag";
+  desc.label = "depth-resolve";
+  return desc;
+}
+
 namespace {
 std::atomic<long> gBuilds{0};
 std::atomic<bool> gSpeculate{true};
@@ -222,6 +238,9 @@ void DepthLayers::build(const std::vector<ClipMeshInstance>& meshes, const Camer
   gl::ScopedEnable depthTest(GL_DEPTH_TEST, true);
   gl::ScopedEnable cull(GL_CULL_FACE, false);
   gl::ScopedEnable blend(GL_BLEND, false);
+  gl::ScopedEnable noScissor(GL_SCISSOR_TEST, false);  // the one-draw build scissors its own passes
+  GLint scissorBox[4] = {0, 0, 0, 0};
+  g.glGetIntegerv(GL_SCISSOR_BOX, scissorBox);
   // Clip geometry beyond the far plane (a half-space's box) or before the near plane must
   // still count in the winding: depth clamping keeps it, at depth 1 or 0, instead of
   // clipping it away. A front face before the near plane then opens an interval there.
@@ -232,6 +251,7 @@ void DepthLayers::build(const std::vector<ClipMeshInstance>& meshes, const Camer
   fragmentDraws_ = 0;
   lastSingle_ = gSinglePass && buildSinglePass(meshes, viewProj);
   if (!lastSingle_) buildByPeeling(meshes, viewProj, maxLayers);
+  g.glScissor(scissorBox[0], scissorBox[1], scissorBox[2], scissorBox[3]);
   g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, 0, 0);
   g.glBindFramebuffer(GL_FRAMEBUFFER, 0);
   gl::checkGlError("build depth layers");
@@ -240,15 +260,8 @@ void DepthLayers::build(const std::vector<ClipMeshInstance>& meshes, const Camer
 bool DepthLayers::buildSinglePass(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj) {
   const auto& g = gl::fn();
   if (!fragmentProgram_) {
-    gl::ProgramDesc d;
-    d.vertex = "common/depth_peel.vert";
-    d.fragment = "common/depth_fragments.frag";
-    d.label = "depth-fragments";
-    fragmentProgram_ = gl::Program::build(d);
-    d.vertex = "common/fullscreen.vert";
-    d.fragment = "common/depth_resolve.frag";
-    d.label = "depth-resolve";
-    resolveProgram_ = gl::Program::build(d);
+    fragmentProgram_ = gl::Program::build(fragmentProgramDesc());
+    resolveProgram_ = gl::Program::build(resolveProgramDesc());
     emptyVao_ = gl::VertexArray::create();
   }
   GLint maxArrayLayers = 0;
@@ -335,8 +348,10 @@ bool DepthLayers::buildSinglePass(const std::vector<ClipMeshInstance>& meshes, c
   g.glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
   // The resolve, on the pixels with a fragment now and those the previous build wrote.
   const Rect& before = countRect_[1 - cur];
-  const Rect all{std::min(rect.x0, before.x0), std::min(rect.y0, before.y0), std::max(rect.x1, before.x1),
-                 std::max(rect.y1, before.y1)};
+  const Rect all = rect.empty()     ? before
+                   : before.empty() ? rect
+                                    : Rect{std::min(rect.x0, before.x0), std::min(rect.y0, before.y0),
+                                           std::max(rect.x1, before.x1), std::max(rect.y1, before.y1)};
   long capHit = 0;
   if (!all.empty()) {
     g.glBindImageTexture(image::PeelWritten, counts_[1 - cur].id(), 0, GL_FALSE, 0, GL_READ_ONLY, GL_R32UI);

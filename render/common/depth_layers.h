@@ -58,8 +58,10 @@ class DepthLayers {
  public:
   // Triangle numbers are the tie-break key, exact in float: all meshes together stay below.
   static constexpr double kMaxPeelTriangles = 16777215.0;
-  DepthLayers();                         // needs a current context
-  static gl::ProgramDesc programDesc();  // the peel program (tests validate it)
+  DepthLayers();                                 // needs a current context
+  static gl::ProgramDesc programDesc();          // the peel program (tests validate it)
+  static gl::ProgramDesc fragmentProgramDesc();  // the one-draw build: its fragment lists
+  static gl::ProgramDesc resolveProgramDesc();   // and its resolve
   // Peels `meshes` as seen by `camera` at width x height. `withNormals`: also fill
   // normals() with each fragment's unit face normal (world), for lighting clip surfaces.
   void build(const std::vector<ClipMeshInstance>& meshes, const Camera& camera, int width, int height, int maxLayers,

@@ -94,7 +94,9 @@ std::vector<gl::ProgramDesc> slicePassPrograms() {
           desc("common/fullscreen.vert", "slice/close_near_plane.frag", "close-near-plane"),
           desc("common/fullscreen.vert", "slice/inverse_z_mid_scale.frag", "slice/inverse_z_mid_scale.frag"),
           desc("common/fullscreen.vert", "slice/multipass_pairs.frag", "slice/multipass_pairs.frag"),
-          DepthLayers::programDesc()};
+          DepthLayers::programDesc(),
+          DepthLayers::fragmentProgramDesc(),
+          DepthLayers::resolveProgramDesc()};
 }
 
 }  // namespace incise

@@ -17,6 +17,7 @@
 #include "render/clip/clip_resources.h"
 #include "render/common/depth_layers.h"
 #include "render/common/gpu_mesh.h"
+#include "render/gl/gl_functions.h"
 #include "render/ray/ray_renderer.h"
 #include "render/slice/slice_renderer.h"
 #include "segmentation/clip_shapes.h"
@@ -303,6 +304,40 @@ TEST(GlDepthLayers, SinglePassBuildsWithOneDrawOnceTheListsFit) {
   EXPECT_EQ(d.layerCount(), 12);
   d.build(deep, ortho, 64, 48, 16);
   EXPECT_EQ(d.fragmentDraws(), 1) << "the grown lists are kept";
+}
+
+TEST(GlDepthLayers, TheCallersScissorNeitherCutsTheLayersNorIsLost) {
+  auto ctx = test::makeTestContext();
+  const TriangleMesh torus = ClipShape::torus(kCentre, 15.0, 6.0).mesh(40);
+  GpuMesh g(torus);
+  const std::vector<ClipMeshInstance> inst = {{&g, glm::dmat4(1.0)}};
+  const Camera cam = lookingAt(0.0, 0.0);
+  Built peel;
+  {
+    SinglePass off(false);
+    DepthLayers d;
+    d.build(inst, cam, 64, 48, 16, true);
+    peel = capture(d, 16, true);
+  }
+  const auto& api = gl::fn();
+  for (bool single : {false, true}) {
+    SinglePass mode(single);
+    api.glEnable(GL_SCISSOR_TEST);
+    api.glScissor(3, 5, 7, 9);
+    DepthLayers d;
+    d.build(inst, cam, 64, 48, 16, true);
+    EXPECT_EQ(api.glIsEnabled(GL_SCISSOR_TEST), GL_TRUE);
+    GLint box[4] = {0, 0, 0, 0};
+    api.glGetIntegerv(GL_SCISSOR_BOX, box);
+    EXPECT_EQ(box[0], 3);
+    EXPECT_EQ(box[1], 5);
+    EXPECT_EQ(box[2], 7);
+    EXPECT_EQ(box[3], 9);
+    api.glDisable(GL_SCISSOR_TEST);
+    Built b = capture(d, 16, true);
+    b.single = true;  // expectSameLayers: the peel's build is compared too
+    expectSameLayers(peel, b, single ? "one draw under a scissor" : "peeled under a scissor");
+  }
 }
 
 TEST(GlDepthLayers, ListsPastTheLimitPeelInstead) {
