@@ -25,6 +25,19 @@
 // layers up to one past the previous build's count are issued without waiting, each with
 // its own query, and the queries are read after them; only when every one of those found
 // fragments does peeling go on, layer by layer (a rising count never loses a layer).
+//
+// Depth layers in one draw (session 6, on by default; setSinglePass(false): the peel above).
+// Peeling draws the meshes twice per layer and once more to stop: the liver of the CT
+// (24540 triangles, 10 layers) took 22 draws. Instead one draw of the meshes appends every
+// fragment (depth, key, code, normal - the peel's own expressions) to a per-pixel list in
+// image arrays (an imageAtomicAdd counter per pixel picks the slot), and one fullscreen pass
+// (shaders/common/depth_resolve.frag) selects each pixel's layers in the peel's order,
+// (depth, key), writes them, clears what the previous build left past this build's layers,
+// and counts per row the largest list, the cap-hit pixels and the fragments. The layers,
+// normals, layerCount() and capHitPixels() are the peel's bit for bit (tests/render/
+// gl_depth_layers_test.cpp). The lists have as many slots as the largest list seen so far
+// (8 at first); a pixel with more keeps none, and the build draws again with enough slots,
+// or peels when they would take more than fragmentListLimit().
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -45,8 +58,10 @@ class DepthLayers {
  public:
   // Triangle numbers are the tie-break key, exact in float: all meshes together stay below.
   static constexpr double kMaxPeelTriangles = 16777215.0;
-  DepthLayers();                         // needs a current context
-  static gl::ProgramDesc programDesc();  // the peel program (tests validate it)
+  DepthLayers();                                 // needs a current context
+  static gl::ProgramDesc programDesc();          // the peel program (tests validate it)
+  static gl::ProgramDesc fragmentProgramDesc();  // the one-draw build: its fragment lists
+  static gl::ProgramDesc resolveProgramDesc();   // and its resolve
   // Peels `meshes` as seen by `camera` at width x height. `withNormals`: also fill
   // normals() with each fragment's unit face normal (world), for lighting clip surfaces.
   void build(const std::vector<ClipMeshInstance>& meshes, const Camera& camera, int width, int height, int maxLayers,
@@ -63,11 +78,28 @@ class DepthLayers {
   // Off: every layer waits for its query before the next is issued, as before the
   // speculative batch (bench/bench_viewer.cpp compares both in one run). On by default.
   static void setSpeculation(bool on);
+  // Off: peel (two draws per layer) instead of one draw and a resolve. On by default; the
+  // layers are the same either way (bench_table1 --ab-peel compares both in one run).
+  static void setSinglePass(bool on);
+  static bool singlePass();
+  // The fragment lists may take this much (bytes, normals included; default 512 MiB); a build
+  // whose lists would need more peels instead (tests lower it to reach that path).
+  static void setFragmentListLimit(double bytes);
+  static double fragmentListLimit();
+  // How the last build ran: true for one draw and a resolve, false for the peel.
+  bool lastBuildSinglePass() const { return lastSingle_; }
+  // Draws of the meshes into fragment lists by the last build (1, or 2 when the lists had to
+  // grow; 1 before a fallback to peeling that found lists past the limit; 0 when it peeled at
+  // once) and the largest fragment count of a pixel (-1 after a peel).
+  int fragmentDraws() const { return fragmentDraws_; }
+  long maxFragmentsPerPixel() const { return maxFragments_; }
   long capHitPixels() const { return capHit_; }
   int width() const { return width_; }
   int height() const { return height_; }
   // Reads layer i back (depth, code per pixel, row 0 at the bottom as in GL): for tests.
   std::vector<glm::vec2> readLayer(int i) const;
+  // Reads normal layer i back (x, y, z, 0 per pixel; meaningful where layer i has a fragment).
+  std::vector<glm::vec4> readNormals(int i) const;
 
  private:
   void allocate(int width, int height, int maxLayers);
@@ -77,6 +109,14 @@ class DepthLayers {
   // pass when it found nothing; otherwise both passes are issued and peel returns true
   // (the caller reads queries_[pass] later).
   bool peel(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj, int pass, bool wait = true);
+  void drawMeshes(const gl::Program& program, const std::vector<ClipMeshInstance>& meshes,
+                  const glm::dmat4& viewProj) const;
+  // One draw and a resolve; false (nothing changed that the peel does not write) when the
+  // lists would need more than fragmentListLimit().
+  bool buildSinglePass(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj);
+  void buildByPeeling(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj, int maxLayers);
+  void allocateSlots(int slots, bool normals);
+  void clearColor(GLuint texture, int layer, const GLuint* uvalue, const float* fvalue);
 
   gl::Program program_;
   gl::Framebuffer fbo_;
@@ -85,6 +125,23 @@ class DepthLayers {
   int width_ = 0, height_ = 0, capacity_ = 0, maxLayers_ = 0, count_ = 0, speculated_ = 0;
   long capHit_ = 0;
   bool withNormals_ = false;
+  // One draw and a resolve: the programs, the per-pixel counts (this build's and the last
+  // one's, ping-pong), the lists, the per-row statistics.
+  struct Rect {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // pixels [x0, x1) x [y0, y1)
+    bool empty() const { return x1 <= x0 || y1 <= y0; }
+  };
+  // Per row of stats_: the longest list, width - the first x and 1 + the last x with a
+  // fragment (0: none; depth_fragments.frag), the cap-hit pixels (depth_resolve.frag).
+  static constexpr int kStatsColumns = 4;
+  gl::Program fragmentProgram_, resolveProgram_;
+  gl::VertexArray emptyVao_;
+  gl::Texture counts_[2], slots_, slotNormals_, stats_;
+  Rect countRect_[2];  // counts_[i] is 0 outside countRect_[i]
+  int slotCount_ = 0, slotNormalCount_ = 0, currentCounts_ = 0, fragmentDraws_ = 0;
+  bool writtenValid_ = false;  // counts_[currentCounts_] holds the layers the last build wrote per pixel
+  bool lastSingle_ = false;
+  long maxFragments_ = -1;
 };
 
 }  // namespace incise
