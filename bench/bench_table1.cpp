@@ -28,6 +28,9 @@
 //       clip-tiles (SliceLevers), or session4: the levers before session 5) [--ab-peel] (every row also drawn by a
 //       second renderer of the same settings whose depth layers are peeled, DepthLayers::setSinglePass(false), frames
 //       alternating: the depth layers in one draw against the peel; with --moving both rebuild them every frame)
+//       [--ab-native] (ray rows also drawn by a second renderer of the same settings but R32F textures,
+//       setNativeTextures(false): what the product uploads below 2^26 voxels, against the native-type textures the
+//       rows use, frames alternating)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -73,6 +76,7 @@ struct Options {
   bool vsRay = false;       // --vs-ray: slice rows also drawn by the ray caster, same scene, frames alternating
   std::string abSlice;      // --ab-slice NAMES: the second slice renderer has these levers off
   bool abPeel = false;      // --ab-peel: the second renderer is the first with its depth layers peeled
+  bool abNative = false;    // --ab-native: the second renderer is the first with R32F textures
 };
 
 Options parse(int argc, char** argv) {
@@ -119,6 +123,8 @@ Options parse(int argc, char** argv) {
       o.moving = true;
     } else if (a == "--ab-peel") {
       o.ab = o.abPeel = true;
+    } else if (a == "--ab-native") {
+      o.ab = o.abNative = true;
     } else if (a == "--ab-fast") {
       o.ab = o.abFast = true;
     } else if (a == "--no-levers") {
@@ -216,7 +222,13 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
       }
       std::unique_ptr<RayRenderer> rayOff;
       std::unique_ptr<SliceRenderer> sliceOff;
-      if (o.abPeel && ray) {
+      if (o.abNative && ray) {
+        rayOff = std::make_unique<RayRenderer>();  // the same renderer with the textures of small volumes
+        rayOff->setEmptySpaceSkipping(o.levers);
+        rayOff->setNativeTextures(false);
+        rayOff->setFastPaths(o.levers);
+        rayOff->setDiagnosticDefines(o.defines);
+      } else if (o.abPeel && ray) {
         rayOff = std::make_unique<RayRenderer>();  // the same renderer; drawOff peels its layers
         rayOff->setEmptySpaceSkipping(o.levers);
         rayOff->setNativeTextures(o.levers);
@@ -238,7 +250,7 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
         slice->setLevers(o.levers);
         if (o.ab) {
           sliceOff = std::make_unique<SliceRenderer>();
-          if (o.abPeel)
+          if (o.abPeel || o.abNative)
             sliceOff->setLevers(o.levers);
           else if (o.abSlice.empty())
             sliceOff->setLevers(false);
@@ -364,7 +376,8 @@ void printTable(const Dataset& d, const std::vector<Result>& results, const Opti
       << fmt(d.stepMm, 2) << " mm, TF " << d.tf.presetName << " (window " << fmt(d.tf.window) << ", level "
       << fmt(d.tf.level) << "), load " << fmt(d.loadMs, 0) << " ms\n\n";
   out << "| renderer | technique | clip | shading |";
-  const char* offName = o.abPeel               ? " layers peeled (--ab-peel) ms | x none | speed-up |"
+  const char* offName = o.abNative             ? " R32F textures (--ab-native) ms | x none | speed-up |"
+                        : o.abPeel             ? " layers peeled (--ab-peel) ms | x none | speed-up |"
                         : !o.abSlice.empty()   ? " with --ab-slice off ms | x none | speed-up |"
                         : !o.abDefines.empty() ? " with --ab-defines ms | x none | speed-up |"
                         : o.abFast             ? " no fast paths ms | x none | speed-up |"
