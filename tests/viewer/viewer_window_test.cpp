@@ -514,12 +514,18 @@ TEST(ViewerWindow, InputIsHandledWhileAFullQualityFrameRefines) {
   const std::string out = readText(dir / "refine.stdout");
   const std::string err = readText(dir / "refine.stderr");
   EXPECT_EQ(err.find("error"), std::string::npos) << err;
-  // The drag arrived mid-frame: the refinement was abandoned part of the way down.
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(refinement cancelled at row (\d+) of (\d+) by an edit)"))) << out;
-  EXPECT_GT(std::stoi(m[1]), 0) << out;
-  EXPECT_LT(std::stoi(m[1]), std::stoi(m[2])) << out;
-  EXPECT_EQ(std::stoi(m[2]), p.layout.h);
+  // The drag arrived mid-frame: the refinement was abandoned part of the way down. The second
+  // keyhole key may cancel the first one's frame before its first band (row 0): look for the
+  // cancellation part of the way down among all of them.
+  const std::regex cancelled(R"(refinement cancelled at row (\d+) of (\d+) by an edit)");
+  int midFrame = 0;
+  for (auto it = std::sregex_iterator(out.begin(), out.end(), cancelled); it != std::sregex_iterator(); ++it) {
+    const int row = std::stoi((*it)[1]), rows = std::stoi((*it)[2]);
+    EXPECT_EQ(rows, p.layout.h) << out;
+    EXPECT_LT(row, rows) << out;
+    if (row > 0) ++midFrame;
+  }
+  EXPECT_GE(midFrame, 1) << out;
   EXPECT_NE(out.find("full quality " + std::to_string(p.layout.w) + "x" + std::to_string(p.layout.h)),
             std::string::npos)
       << out;
