@@ -24,11 +24,7 @@ namespace {
 
 void lit(Scene& s, ClipSurfaceModel model) {
   s.shading.enabled = true;
-  Light head, side;
-  side.headlight = false;
-  side.direction = glm::normalize(glm::dvec3(-0.3, 0.8, -0.5));
-  side.colour = glm::dvec3(0.6, 0.5, 0.4);
-  s.shading.lights = {head, side};
+  s.shading.lights = {Light{}, test::sideLight()};
   s.shading.precomputedGradients = true;
   s.shading.clipSurface = model;
 }

@@ -29,14 +29,6 @@ ImageRGBA renderWith(const Scene& scene, const VolumeData& data, const std::stri
   return r.render(scene, data, resolveClipResources(scene, data), report);
 }
 
-Light sideLight() {
-  Light side;
-  side.headlight = false;
-  side.direction = glm::normalize(glm::dvec3(-0.3, 0.8, -0.5));
-  side.colour = glm::dvec3(0.6, 0.5, 0.4);
-  return side;
-}
-
 // fig9 lit by one light, a sphere cut away (the clip surface model `model`).
 Scene litScene(const VolumeData& data, bool precomputed, double shininess, ClipSurfaceModel model) {
   Scene s = test::phantomScene(data, "fig9", Projection::Perspective, 0.5, 48);
@@ -64,7 +56,7 @@ TEST(GlRayLit, OnlySeveralLightsCompileTheLightLoop) {
   EXPECT_FALSE(RayRenderer::variantFor(s).has(Feature::ShadingLights));
   s.shading.lights = {};
   EXPECT_FALSE(RayRenderer::variantFor(s).has(Feature::ShadingLights));
-  s.shading.lights = {Light{}, sideLight()};
+  s.shading.lights = {Light{}, test::sideLight()};
   EXPECT_TRUE(RayRenderer::variantFor(s).has(Feature::ShadingLights));
   EXPECT_NE(RayRenderer::variantFor(s).name().find("lights"), std::string::npos);
   s.shading.enabled = false;
@@ -92,7 +84,7 @@ TEST(GlRayLit, OneLightWithoutTheLoopLeavesEveryPixelAsItWas) {
   cases.push_back({"surface model", litScene(data, true, 32.0, ClipSurfaceModel::Surface)});
   cases.push_back({"skin", litScene(data, false, 32.0, ClipSurfaceModel::Skin)});
   Scene side = litScene(data, true, 32.0, ClipSurfaceModel::None);
-  side.shading.lights = {sideLight()};
+  side.shading.lights = {test::sideLight()};
   cases.push_back({"one coloured side light", side});
   Scene dark = litScene(data, true, 32.0, ClipSurfaceModel::None);
   dark.shading.lights = {};

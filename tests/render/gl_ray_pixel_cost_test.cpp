@@ -233,11 +233,7 @@ Scene depthScene(const VolumeData& data, ClipMode mode, ClipCombine combine, int
   }
   if (lit > 0) {
     s.shading.enabled = true;
-    Light head, side;
-    side.headlight = false;
-    side.direction = glm::normalize(glm::dvec3(-0.3, 0.8, -0.5));
-    side.colour = glm::dvec3(0.6, 0.5, 0.4);
-    s.shading.lights = {head, side};
+    s.shading.lights = {Light{}, test::sideLight()};
     s.shading.precomputedGradients = true;
     s.shading.clipSurface = lit == 2   ? ClipSurfaceModel::Impregnation
                             : lit == 3 ? ClipSurfaceModel::Surface

@@ -47,28 +47,11 @@ void lit(Scene& s) {
   s.shading.precomputedGradients = true;
 }
 
-ClipObject sphere(const glm::dvec3& c, double r) {
-  ClipObject o;
-  o.shape = ClipShape::sphere(c, r);
-  return o;
-}
-
-// A point on the camera's side of the volume's centre, `f` diagonals towards the eye.
-glm::dvec3 front(const Scene& s, const VolumeData& d, double f) {
-  return d.grid.centre() - f * d.grid.diagonal() * s.camera.frame().forward;
-}
-
-ClipObject segment(std::vector<int> labels) {
-  ClipObject o;
-  o.labels = std::move(labels);
-  return o;
-}
-
 const Case kCases[] = {
     {"distance, sphere cut",
      [](Scene& s, const VolumeData& d) {
        s.clip.technique = ClipTechnique::VoxelDistance;
-       s.clip.objects = {sphere(front(s, d, 0.15), 0.25 * d.grid.diagonal())};
+       s.clip.objects = {test::sphereObject(test::towardsEye(s, d, 0.15), 0.25 * d.grid.diagonal())};
      }},
     {"distance, segment probe, lit, impregnation",
      [](Scene& s, const VolumeData&) {
@@ -76,14 +59,14 @@ const Case kCases[] = {
        s.shading.clipSurface = ClipSurfaceModel::Impregnation;
        s.clip.technique = ClipTechnique::VoxelDistance;
        s.clip.mode = ClipMode::Probe;
-       s.clip.objects = {segment({3})};
+       s.clip.objects = {test::segmentObject({3})};
      }},
     {"distance, segment cut, lit, surface",
      [](Scene& s, const VolumeData&) {
        lit(s);
        s.shading.clipSurface = ClipSurfaceModel::Surface;
        s.clip.technique = ClipTechnique::VoxelDistance;
-       s.clip.objects = {segment({1})};
+       s.clip.objects = {test::segmentObject({1})};
      }},
     {"distance, posed box and sphere, skin",
      [](Scene& s, const VolumeData& d) {
@@ -93,43 +76,44 @@ const Case kCases[] = {
        ClipObject box;
        const double a = 0.6;
        const double q = 0.1 * d.grid.diagonal();
-       box.shape = ClipShape::box(front(s, d, 0.2) + glm::dvec3(-q, 0.5 * q, 0), glm::dvec3(1.2 * q, 0.9 * q, 1.4 * q),
+       box.shape = ClipShape::box(test::towardsEye(s, d, 0.2) + glm::dvec3(-q, 0.5 * q, 0),
+                                  glm::dvec3(1.2 * q, 0.9 * q, 1.4 * q),
                                   glm::dmat3(std::cos(a), std::sin(a), 0, -std::sin(a), std::cos(a), 0, 0, 0, 1));
        box.sdfSpacingMm = 2.0;
-       s.clip.objects = {box, sphere(front(s, d, 0.25) + glm::dvec3(q, 0.5 * q, -0.5 * q), q)};
+       s.clip.objects = {box, test::sphereObject(test::towardsEye(s, d, 0.25) + glm::dvec3(q, 0.5 * q, -0.5 * q), q)};
        s.clip.combine = ClipCombine::Union;
      }},
     {"distance, sphere through the grid's corner (unbounded sides), orthographic",
      [](Scene& s, const VolumeData& d) {
        s.camera.projection = Projection::Orthographic;
        s.clip.technique = ClipTechnique::VoxelDistance;
-       s.clip.objects = {sphere(d.grid.toWorld(glm::dvec3(0.0)), 0.4 * d.grid.diagonal())};
+       s.clip.objects = {test::sphereObject(d.grid.toWorld(glm::dvec3(0.0)), 0.4 * d.grid.diagonal())};
      }},
     {"distance, exploded view",
      [](Scene& s, const VolumeData& d) {
        s.clip.technique = ClipTechnique::VoxelDistance;
-       s.clip.objects = {sphere(front(s, d, 0.15), 0.2 * d.grid.diagonal())};
+       s.clip.objects = {test::sphereObject(test::towardsEye(s, d, 0.15), 0.2 * d.grid.diagonal())};
        s.clip.explodeOffsetMm = glm::dvec3(25, -10, 10);
      }},
     {"binary, segment probe",
      [](Scene& s, const VolumeData&) {
        s.clip.technique = ClipTechnique::VoxelBinary;
        s.clip.mode = ClipMode::Probe;
-       s.clip.objects = {segment({2, 3})};
+       s.clip.objects = {test::segmentObject({2, 3})};
      }},
     {"binary, sphere cut, lit, surface",
      [](Scene& s, const VolumeData& d) {
        lit(s);
        s.shading.clipSurface = ClipSurfaceModel::Surface;
        s.clip.technique = ClipTechnique::VoxelBinary;
-       s.clip.objects = {sphere(front(s, d, 0.2), 0.2 * d.grid.diagonal())};
+       s.clip.objects = {test::sphereObject(test::towardsEye(s, d, 0.2), 0.2 * d.grid.diagonal())};
      }},
     {"binary, sphere through the grid's corner, probe, orthographic",
      [](Scene& s, const VolumeData& d) {
        s.camera.projection = Projection::Orthographic;
        s.clip.technique = ClipTechnique::VoxelBinary;
        s.clip.mode = ClipMode::Probe;
-       s.clip.objects = {sphere(d.grid.toWorld(glm::dvec3(63.0)), 0.4 * d.grid.diagonal())};
+       s.clip.objects = {test::sphereObject(d.grid.toWorld(glm::dvec3(63.0)), 0.4 * d.grid.diagonal())};
      }},
 };
 
@@ -217,7 +201,8 @@ TEST(GlRayVoxelLevers, ClipBoundsReadLessOfTheClipVolume) {
     Scene s = test::phantomScene(data, "ct-soft-tissue", Projection::Perspective, 1.0, 64);
     s.clip.technique = t;
     s.clip.mode = ClipMode::Probe;
-    s.clip.objects = {sphere(data.grid.centre() + glm::dvec3(10, -10, 5), 12.0)};  // a small part of the volume
+    s.clip.objects = {
+        test::sphereObject(data.grid.centre() + glm::dvec3(10, -10, 5), 12.0)};  // a small part of the volume
     const ClipResources clip = resolveClipResources(s, data);
     const double bounded = clipReadsPerPixel("", s, data, clip);
     const double whole = clipReadsPerPixel("#define INCISE_NO_CLIP_BOUNDS 1\n", s, data, clip);

@@ -44,23 +44,6 @@ void lit(Scene& s, ClipSurfaceModel model) {
   s.shading.clipSurface = model;
 }
 
-ClipObject sphere(const glm::dvec3& c, double r) {
-  ClipObject o;
-  o.shape = ClipShape::sphere(c, r);
-  return o;
-}
-
-// A point on the camera's side of the volume's centre, `f` diagonals towards the eye.
-glm::dvec3 front(const Scene& s, const VolumeData& d, double f) {
-  return d.grid.centre() - f * d.grid.diagonal() * s.camera.frame().forward;
-}
-
-ClipObject segment(std::vector<int> labels) {
-  ClipObject o;
-  o.labels = std::move(labels);
-  return o;
-}
-
 struct Case {
   const char* name;
   void (*apply)(Scene&, const VolumeData&);
@@ -70,18 +53,18 @@ const Case kCases[] = {
     {"skin, sphere cut",
      [](Scene& s, const VolumeData& d) {
        lit(s, ClipSurfaceModel::Skin);
-       s.clip.objects = {sphere(front(s, d, 0.15), 0.25 * d.grid.diagonal())};
+       s.clip.objects = {test::sphereObject(test::towardsEye(s, d, 0.15), 0.25 * d.grid.diagonal())};
      }},
     {"surface, segment cut",
      [](Scene& s, const VolumeData&) {
        lit(s, ClipSurfaceModel::Surface);
-       s.clip.objects = {segment({1})};
+       s.clip.objects = {test::segmentObject({1})};
      }},
     {"skin, segment probe",
      [](Scene& s, const VolumeData&) {
        lit(s, ClipSurfaceModel::Skin);
        s.clip.mode = ClipMode::Probe;
-       s.clip.objects = {segment({3})};
+       s.clip.objects = {test::segmentObject({3})};
      }},
     {"surface, posed box and sphere",
      [](Scene& s, const VolumeData& d) {
@@ -89,17 +72,18 @@ const Case kCases[] = {
        ClipObject box;
        const double a = 0.6;
        const double q = 0.1 * d.grid.diagonal();
-       box.shape = ClipShape::box(front(s, d, 0.2) + glm::dvec3(-q, 0.5 * q, 0), glm::dvec3(1.2 * q, 0.9 * q, 1.4 * q),
+       box.shape = ClipShape::box(test::towardsEye(s, d, 0.2) + glm::dvec3(-q, 0.5 * q, 0),
+                                  glm::dvec3(1.2 * q, 0.9 * q, 1.4 * q),
                                   glm::dmat3(std::cos(a), std::sin(a), 0, -std::sin(a), std::cos(a), 0, 0, 0, 1));
        box.sdfSpacingMm = 2.0;
-       s.clip.objects = {box, sphere(front(s, d, 0.25) + glm::dvec3(q, 0.5 * q, -0.5 * q), q)};
+       s.clip.objects = {box, test::sphereObject(test::towardsEye(s, d, 0.25) + glm::dvec3(q, 0.5 * q, -0.5 * q), q)};
        s.clip.combine = ClipCombine::Union;
      }},
     {"skin, sphere through the grid's corner, orthographic",
      [](Scene& s, const VolumeData& d) {
        lit(s, ClipSurfaceModel::Skin);
        s.camera.projection = Projection::Orthographic;
-       s.clip.objects = {sphere(d.grid.toWorld(glm::dvec3(0.0)), 0.4 * d.grid.diagonal())};
+       s.clip.objects = {test::sphereObject(d.grid.toWorld(glm::dvec3(0.0)), 0.4 * d.grid.diagonal())};
      }},
 };
 
@@ -155,24 +139,24 @@ TEST(GlRayVoxelWalk, NestLeavesEveryPixelAsItWas) {
       {"sphere cut, lit",
        [](Scene& s, const VolumeData& d) {
          lit(s, ClipSurfaceModel::None);
-         s.clip.objects = {sphere(front(s, d, 0.15), 0.25 * d.grid.diagonal())};
+         s.clip.objects = {test::sphereObject(test::towardsEye(s, d, 0.15), 0.25 * d.grid.diagonal())};
        }},
       {"segment probe, impregnation",
        [](Scene& s, const VolumeData&) {
          lit(s, ClipSurfaceModel::Impregnation);
          s.clip.mode = ClipMode::Probe;
-         s.clip.objects = {segment({3})};
+         s.clip.objects = {test::segmentObject({3})};
        }},
       {"segment cut, surface",
        [](Scene& s, const VolumeData&) {
          lit(s, ClipSurfaceModel::Surface);
-         s.clip.objects = {segment({1})};
+         s.clip.objects = {test::segmentObject({1})};
        }},
       {"sphere through the grid's corner, skin, orthographic",
        [](Scene& s, const VolumeData& d) {
          lit(s, ClipSurfaceModel::Skin);
          s.camera.projection = Projection::Orthographic;
-         s.clip.objects = {sphere(d.grid.toWorld(glm::dvec3(0.0)), 0.4 * d.grid.diagonal())};
+         s.clip.objects = {test::sphereObject(d.grid.toWorld(glm::dvec3(0.0)), 0.4 * d.grid.diagonal())};
        }},
   };
   for (const Nest& c : cases) {

@@ -3,6 +3,10 @@
 // each test in its own process) and the phantom scenes the GL and CPU renderers compare on.
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include <glm/glm.hpp>
 
 #include "render/gl/context.h"
 #include "render/scene.h"
@@ -33,6 +37,32 @@ inline Scene phantomScene(const VolumeData& data, const std::string& tf, Project
   s.camera.projection = projection;
   s.cameraSet = true;
   return s;
+}
+
+// The tests' second light: not a headlight, from above and to the side, tinted.
+inline Light sideLight() {
+  Light side;
+  side.headlight = false;
+  side.direction = glm::normalize(glm::dvec3(-0.3, 0.8, -0.5));
+  side.colour = glm::dvec3(0.6, 0.5, 0.4);
+  return side;
+}
+
+// A clip object: a sphere, or the segments of the label map with these labels.
+inline ClipObject sphereObject(const glm::dvec3& c, double r) {
+  ClipObject o;
+  o.shape = ClipShape::sphere(c, r);
+  return o;
+}
+inline ClipObject segmentObject(std::vector<int> labels) {
+  ClipObject o;
+  o.labels = std::move(labels);
+  return o;
+}
+
+// A point on the camera's side of the volume's centre, `f` diagonals towards the eye.
+inline glm::dvec3 towardsEye(const Scene& s, const VolumeData& d, double f) {
+  return d.grid.centre() - f * d.grid.diagonal() * s.camera.frame().forward;
 }
 
 // One clip object of `shape`, clipped by technique `t` in `mode`.
