@@ -61,6 +61,14 @@ bool clipInsideSpan(vec3 tcO, vec3 tcD, out float e0, out float e1) {
 }
 #endif
 
+// The normal of an interval starting on the clip surface at t (ray o + t d): with late normals
+// a placeholder that visibleIntervals fills after the walk.
+#ifdef INCISE_VOXEL_LATE_NORMALS
+#define INCISE_CLIP_START_NORMAL(t) vec4(0.0, 0.0, 0.0, 1.0)
+#else
+#define INCISE_CLIP_START_NORMAL(t) vec4(clipFieldNormal(o + (t) * d), 1.0)
+#endif
+
 // One visible interval into iv / n0, or counted as dropped (intervalsDropped).
 #define INCISE_CLIP_EMIT(ta, tb, nrm) \
   if (m < MAX_INTERVALS) {            \
@@ -229,11 +237,7 @@ int visibleIntervalsWalk(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTER
       const float tc = 0.5 * (t0 + t1);
       if (now) {
         start = tc;
-#ifdef INCISE_VOXEL_LATE_NORMALS
-        startNormal = vec4(0.0, 0.0, 0.0, 1.0);  // the normal after the walk (visibleIntervals)
-#else
-        startNormal = vec4(clipFieldNormal(o + tc * d), 1.0);
-#endif
+        startNormal = INCISE_CLIP_START_NORMAL(tc);
       } else if (tc > start) {
         INCISE_CLIP_EMIT(start, tc, startNormal);
       }
@@ -339,11 +343,7 @@ int visibleIntervalsWalk(vec3 o, vec3 d, float a, float b, out vec2 iv[MAX_INTER
 #endif
       if (!visible) {
         start = tc;
-#ifdef INCISE_VOXEL_LATE_NORMALS
-        startNormal = vec4(0.0, 0.0, 0.0, 1.0);  // the normal after the walk (visibleIntervals)
-#else
-        startNormal = vec4(clipFieldNormal(o + tc * d), 1.0);
-#endif
+        startNormal = INCISE_CLIP_START_NORMAL(tc);
       } else if (tc > start) {
         INCISE_CLIP_EMIT(start, tc, startNormal);
       }
