@@ -28,6 +28,8 @@
 //       clip-tiles (SliceLevers), or session4: the levers before session 5) [--ab-peel] (every row also drawn by a
 //       second renderer of the same settings whose depth layers are peeled, DepthLayers::setSinglePass(false), frames
 //       alternating: the depth layers in one draw against the peel; with --moving both rebuild them every frame)
+//       [--ab-lean] (the same, but the second renderer's one draw keeps session 6's per-row statistics,
+//       DepthLayers::setLeanDraw(false))
 //       [--ab-native] (ray rows also drawn by a second renderer of the same settings but R32F textures,
 //       setNativeTextures(false): what the product uploads below 2^26 voxels, against the native-type textures the
 //       rows use, frames alternating)
@@ -76,6 +78,7 @@ struct Options {
   bool vsRay = false;       // --vs-ray: slice rows also drawn by the ray caster, same scene, frames alternating
   std::string abSlice;      // --ab-slice NAMES: the second slice renderer has these levers off
   bool abPeel = false;      // --ab-peel: the second renderer is the first with its depth layers peeled
+  bool abLean = false;      // --ab-lean: ... with its depth layers' draw keeping per-row statistics (session 6)
   bool abNative = false;    // --ab-native: the second renderer is the first with R32F textures
 };
 
@@ -123,6 +126,8 @@ Options parse(int argc, char** argv) {
       o.moving = true;
     } else if (a == "--ab-peel") {
       o.ab = o.abPeel = true;
+    } else if (a == "--ab-lean") {
+      o.ab = o.abPeel = o.abLean = true;
     } else if (a == "--ab-native") {
       o.ab = o.abNative = true;
     } else if (a == "--ab-fast") {
@@ -282,10 +287,12 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
         std::vector<double> ms, msOff;
         Cell cell;
         auto drawOff = [&](RenderReport& rep) {
-          if (o.abPeel) DepthLayers::setSinglePass(false);
+          if (o.abPeel && !o.abLean) DepthLayers::setSinglePass(false);
+          if (o.abLean) DepthLayers::setLeanDraw(false);
           if (rayOff) rayOff->render(s, d.data, clip, &rep);
           if (sliceOff) sliceOff->render(s, d.data, clip.gl, &rep);
           DepthLayers::setSinglePass(true);
+          DepthLayers::setLeanDraw(true);
         };
         if (rayOff || sliceOff) {
           RenderReport w2;
@@ -377,6 +384,7 @@ void printTable(const Dataset& d, const std::vector<Result>& results, const Opti
       << fmt(d.tf.level) << "), load " << fmt(d.loadMs, 0) << " ms\n\n";
   out << "| renderer | technique | clip | shading |";
   const char* offName = o.abNative             ? " R32F textures (--ab-native) ms | x none | speed-up |"
+                        : o.abLean             ? " session-6 draw (--ab-lean) ms | x none | speed-up |"
                         : o.abPeel             ? " layers peeled (--ab-peel) ms | x none | speed-up |"
                         : !o.abSlice.empty()   ? " with --ab-slice off ms | x none | speed-up |"
                         : !o.abDefines.empty() ? " with --ab-defines ms | x none | speed-up |"

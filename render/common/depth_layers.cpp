@@ -20,16 +20,19 @@ gl::ProgramDesc DepthLayers::programDesc() {
   return desc;
 }
 
-gl::ProgramDesc DepthLayers::fragmentProgramDesc() {
+gl::ProgramDesc DepthLayers::fragmentProgramDesc(bool leanDraw, bool normals) {
   gl::ProgramDesc desc;
+  if (!leanDraw) desc.defines = "#define INCISE_PEEL_ROW_STATS 1\n";
+  if (leanDraw && !normals) desc.defines = "#define INCISE_PEEL_NO_NORMALS 1\n";
   desc.vertex = "common/depth_peel.vert";
   desc.fragment = "common/depth_fragments.frag";
   desc.label = "depth-fragments";
   return desc;
 }
 
-gl::ProgramDesc DepthLayers::resolveProgramDesc() {
+gl::ProgramDesc DepthLayers::resolveProgramDesc(bool leanDraw) {
   gl::ProgramDesc desc;
+  if (!leanDraw) desc.defines = "#define INCISE_PEEL_ROW_STATS 1\n";
   desc.vertex = "common/fullscreen.vert";
   desc.fragment = "common/depth_resolve.frag";
   desc.label = "depth-resolve";
@@ -40,6 +43,7 @@ namespace {
 std::atomic<long> gBuilds{0};
 std::atomic<bool> gSpeculate{true};
 std::atomic<bool> gSinglePass{true};
+std::atomic<bool> gLeanDraw{true};
 std::atomic<double> gFragmentListLimit{512.0 * 1024 * 1024};
 }  // namespace
 
@@ -47,6 +51,8 @@ long DepthLayers::totalBuilds() { return gBuilds.load(); }
 void DepthLayers::setSpeculation(bool on) { gSpeculate = on; }
 void DepthLayers::setSinglePass(bool on) { gSinglePass = on; }
 bool DepthLayers::singlePass() { return gSinglePass.load(); }
+void DepthLayers::setLeanDraw(bool on) { gLeanDraw = on; }
+bool DepthLayers::leanDraw() { return gLeanDraw.load(); }
 void DepthLayers::setFragmentListLimit(double bytes) { gFragmentListLimit = bytes; }
 double DepthLayers::fragmentListLimit() { return gFragmentListLimit.load(); }
 
@@ -257,13 +263,46 @@ void DepthLayers::build(const std::vector<ClipMeshInstance>& meshes, const Camer
   gl::checkGlError("build depth layers");
 }
 
+DepthLayers::Rect DepthLayers::meshRect(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj) const {
+  const Rect whole{0, 0, width_, height_};
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  bool any = false;
+  for (const auto& m : meshes) {
+    const glm::dmat4 mvp = viewProj * m.model;
+    for (const glm::vec3& v : m.mesh->positions()) {
+      const glm::dvec4 p = mvp * glm::dvec4(glm::dvec3(v), 1.0);
+      // At or behind the eye plane (or so close to it that float rounding of the GPU's own
+      // projection could move a vertex by a pixel): the mesh's projection is unbounded.
+      if (!(p.w > 1.0e-4 * std::max({1.0, std::abs(p.x), std::abs(p.y)}))) return whole;
+      x0 = std::min(x0, p.x / p.w);
+      x1 = std::max(x1, p.x / p.w);
+      y0 = std::min(y0, p.y / p.w);
+      y1 = std::max(y1, p.y / p.w);
+      any = true;
+    }
+  }
+  if (!any) return Rect{};
+  // Window x = (ndc + 1) w / 2; pixel i's centre is at i + 0.5. Two pixels of margin cover the
+  // float rounding of the GPU's transform many times over.
+  const auto lower = [](double ndc, int size) {
+    return int(std::clamp(std::floor(0.5 * (ndc + 1.0) * size) - 2.0, 0.0, double(size)));
+  };
+  const auto upper = [](double ndc, int size) {
+    return int(std::clamp(std::ceil(0.5 * (ndc + 1.0) * size) + 2.0, 0.0, double(size)));
+  };
+  Rect r{lower(x0, width_), lower(y0, height_), upper(x1, width_), upper(y1, height_)};
+  return r.empty() ? Rect{} : r;
+}
+
 bool DepthLayers::buildSinglePass(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj) {
   const auto& g = gl::fn();
-  if (!fragmentProgram_) {
-    fragmentProgram_ = gl::Program::build(fragmentProgramDesc());
-    resolveProgram_ = gl::Program::build(resolveProgramDesc());
-    emptyVao_ = gl::VertexArray::create();
-  }
+  const bool lean = gLeanDraw.load();
+  const int mode = lean ? 1 : 0, fmode = lean && !withNormals_ ? 2 : mode;
+  if (!fragmentProgram_[fmode]) fragmentProgram_[fmode] = gl::Program::build(fragmentProgramDesc(lean, fmode != 2));
+  if (!resolveProgram_[mode]) resolveProgram_[mode] = gl::Program::build(resolveProgramDesc(lean));
+  if (!emptyVao_) emptyVao_ = gl::VertexArray::create();
+  const gl::Program& fragmentProgram = fragmentProgram_[fmode];
+  const gl::Program& resolveProgram = resolveProgram_[mode];
   GLint maxArrayLayers = 0;
   g.glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxArrayLayers);
   const auto fits = [&](long slots) {
@@ -294,8 +333,8 @@ bool DepthLayers::buildSinglePass(const std::vector<ClipMeshInstance>& meshes, c
                      image::PeelLayers, image::PeelLayerNormals, image::PeelStats})
       g.glBindImageTexture(u, 0, 0, GL_FALSE, 0, GL_READ_ONLY, GL_R32UI);
   };
-  long maxN = 0;
-  Rect rect;  // the pixels with a fragment
+  const Rect box = lean ? meshRect(meshes, viewProj) : Rect{};
+  long maxN = 0, capHit = 0;
   for (;;) {
     {
       // counts_[cur] is 0 outside countRect_[cur] (the rectangle of the build that wrote it).
@@ -315,26 +354,66 @@ bool DepthLayers::buildSinglePass(const std::vector<ClipMeshInstance>& meshes, c
     g.glBindImageTexture(image::PeelFragments, slots_.id(), 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA32F);
     g.glBindImageTexture(image::PeelFragmentNormals, normalSlots, 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA32F);
     g.glBindImageTexture(image::PeelStats, stats_.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
-    fragmentProgram_.use();
-    g.glUniform1i(fragmentProgram_.uniform("slots"), slotCount_);
-    g.glUniform1i(fragmentProgram_.uniform("withNormals"), withNormals_ ? 1 : 0);
-    g.glUniform1i(fragmentProgram_.uniform("width"), width_);
-    drawMeshes(fragmentProgram_, meshes, viewProj);
+    fragmentProgram.use();
+    g.glUniform1i(fragmentProgram.uniform("slots"), slotCount_);
+    g.glUniform1i(fragmentProgram.uniform("withNormals"), withNormals_ ? 1 : 0);
+    g.glUniform1i(fragmentProgram.uniform("width"), width_);
+    drawMeshes(fragmentProgram, meshes, viewProj);
     ++fragmentDraws_;
-    readStats();
-    maxN = 0;
-    rect = Rect{width_, height_, 0, 0};
-    for (int y = 0; y < height_; ++y) {
-      const GLuint* row = &stats[size_t(y) * kStatsColumns];
-      maxN = std::max(maxN, long(row[0]));
-      if (row[2] == 0) continue;
-      rect.x0 = std::min(rect.x0, width_ - int(row[1]));
-      rect.x1 = std::max(rect.x1, int(row[2]));
-      rect.y0 = std::min(rect.y0, y);
-      rect.y1 = y + 1;
+    Rect rect;  // the pixels with a fragment (lean: the pixels the meshes can cover)
+    if (lean) {
+      rect = box;
+    } else {
+      readStats();
+      maxN = 0;
+      rect = Rect{width_, height_, 0, 0};
+      for (int y = 0; y < height_; ++y) {
+        const GLuint* row = &stats[size_t(y) * kStatsColumns];
+        maxN = std::max(maxN, long(row[0]));
+        if (row[2] == 0) continue;
+        rect.x0 = std::min(rect.x0, width_ - int(row[1]));
+        rect.x1 = std::max(rect.x1, int(row[2]));
+        rect.y0 = std::min(rect.y0, y);
+        rect.y1 = y + 1;
+      }
     }
     countRect_[cur] = rect.empty() ? Rect{} : rect;
-    if (maxN <= slotCount_) break;
+    if (lean || maxN <= slotCount_) {
+      g.glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+      // The resolve, on the pixels with a fragment now and those the previous build wrote.
+      const Rect& before = countRect_[1 - cur];
+      const Rect all = rect.empty()     ? before
+                       : before.empty() ? rect
+                                        : Rect{std::min(rect.x0, before.x0), std::min(rect.y0, before.y0),
+                                               std::max(rect.x1, before.x1), std::max(rect.y1, before.y1)};
+      capHit = 0;
+      if (lean) maxN = 0;  // no pixel resolved, no fragment: the meshes are off the image
+      if (!all.empty()) {
+        g.glBindImageTexture(image::PeelWritten, counts_[1 - cur].id(), 0, GL_FALSE, 0, GL_READ_ONLY, GL_R32UI);
+        g.glBindImageTexture(image::PeelLayers, layers_.id(), 0, GL_TRUE, 0, GL_WRITE_ONLY, GL_RG32F);
+        g.glBindImageTexture(image::PeelLayerNormals, normals_.id(), 0, GL_TRUE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+        resolveProgram.use();
+        g.glUniform1i(resolveProgram.uniform("slots"), slotCount_);
+        g.glUniform1i(resolveProgram.uniform("maxLayers"), maxLayers_);
+        g.glUniform1i(resolveProgram.uniform("withNormals"), withNormals_ ? 1 : 0);
+        g.glUniform1i(resolveProgram.uniform("previousValid"), writtenValid_ ? 1 : 0);
+        gl::ScopedEnable scissor(GL_SCISSOR_TEST, true);
+        g.glScissor(all.x0, all.y0, all.x1 - all.x0, all.y1 - all.y0);
+        g.glBindVertexArray(emptyVao_.id());
+        g.glDrawArrays(GL_TRIANGLES, 0, 3);
+        g.glBindVertexArray(0);
+        if (lean || maxN > maxLayers_) {  // lean: the longest list; the cap hit: the pixels past it
+          readStats();
+          for (int y = 0; y < height_; ++y) {
+            if (lean) maxN = std::max(maxN, long(stats[size_t(y) * kStatsColumns]));
+            capHit += long(stats[size_t(y) * kStatsColumns + 3]);
+          }
+        }
+      }
+      if (maxN <= slotCount_) break;
+      // Lean: a list overflowed, and its pixel resolved nothing (the others resolved what they
+      // will resolve again): draw and resolve again with room for the longest one.
+    }
     // A list overflowed: again, with room for the longest one (or peel when it does not fit).
     if (fragmentDraws_ > 1) throw std::logic_error("depth layers: the fragment count changed between two draws");
     countRect_[cur] = Rect{0, 0, width_, height_};
@@ -345,38 +424,11 @@ bool DepthLayers::buildSinglePass(const std::vector<ClipMeshInstance>& meshes, c
     }
     allocateSlots(int(maxN), withNormals_);
   }
-  g.glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
-  // The resolve, on the pixels with a fragment now and those the previous build wrote.
-  const Rect& before = countRect_[1 - cur];
-  const Rect all = rect.empty()     ? before
-                   : before.empty() ? rect
-                                    : Rect{std::min(rect.x0, before.x0), std::min(rect.y0, before.y0),
-                                           std::max(rect.x1, before.x1), std::max(rect.y1, before.y1)};
-  long capHit = 0;
-  if (!all.empty()) {
-    g.glBindImageTexture(image::PeelWritten, counts_[1 - cur].id(), 0, GL_FALSE, 0, GL_READ_ONLY, GL_R32UI);
-    g.glBindImageTexture(image::PeelLayers, layers_.id(), 0, GL_TRUE, 0, GL_WRITE_ONLY, GL_RG32F);
-    g.glBindImageTexture(image::PeelLayerNormals, normals_.id(), 0, GL_TRUE, 0, GL_WRITE_ONLY, GL_RGBA32F);
-    resolveProgram_.use();
-    g.glUniform1i(resolveProgram_.uniform("slots"), slotCount_);
-    g.glUniform1i(resolveProgram_.uniform("maxLayers"), maxLayers_);
-    g.glUniform1i(resolveProgram_.uniform("withNormals"), withNormals_ ? 1 : 0);
-    g.glUniform1i(resolveProgram_.uniform("previousValid"), writtenValid_ ? 1 : 0);
-    gl::ScopedEnable scissor(GL_SCISSOR_TEST, true);
-    g.glScissor(all.x0, all.y0, all.x1 - all.x0, all.y1 - all.y0);
-    g.glBindVertexArray(emptyVao_.id());
-    g.glDrawArrays(GL_TRIANGLES, 0, 3);
-    g.glBindVertexArray(0);
-    if (maxN > maxLayers_) {  // the cap is hit: the resolve counted the pixels the peel's extra pass finds
-      readStats();
-      for (int y = 0; y < height_; ++y) capHit += long(stats[size_t(y) * kStatsColumns + 3]);
-    }
-  }
   // The readers sample the layers; readLayer / readNormals read them back.
   g.glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
   unbindImages();
   g.glUseProgram(0);
-  // The layers written per pixel are in counts_[cur] now, inside `rect`.
+  // The layers written per pixel are in counts_[cur] now, inside countRect_[cur].
   currentCounts_ = cur;
   writtenValid_ = true;
   count_ = int(std::min<long>(maxN, maxLayers_));

@@ -38,6 +38,15 @@
 // gl_depth_layers_test.cpp). The lists have as many slots as the largest list seen so far
 // (8 at first); a pixel with more keeps none, and the build draws again with enough slots,
 // or peels when they would take more than fragmentListLimit().
+//
+// The lean draw (session 7, on by default; setLeanDraw(false): session 6's draw). The draw only
+// counts and stores fragments: the rectangle the resolve runs on is the meshes' vertices
+// projected on the CPU (two pixels wider; the whole image when one lies at or behind the eye
+// plane), and the resolve itself records each row's longest list and the cap-hit pixels, read
+// back once after it; a list that overflowed resolves nothing and the build draws and resolves
+// again with enough slots. Without normals the draw's program has no world position and no
+// face normal (INCISE_PEEL_NO_NORMALS). The same layers, bit for bit (tests/render/
+// gl_clip_moving_test.cpp).
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -58,10 +67,12 @@ class DepthLayers {
  public:
   // Triangle numbers are the tie-break key, exact in float: all meshes together stay below.
   static constexpr double kMaxPeelTriangles = 16777215.0;
-  DepthLayers();                                 // needs a current context
-  static gl::ProgramDesc programDesc();          // the peel program (tests validate it)
-  static gl::ProgramDesc fragmentProgramDesc();  // the one-draw build: its fragment lists
-  static gl::ProgramDesc resolveProgramDesc();   // and its resolve
+  DepthLayers();                         // needs a current context
+  static gl::ProgramDesc programDesc();  // the peel program (tests validate it)
+  // The one-draw build: its fragment lists and its resolve (leanDraw false: session 6's, with the
+  // per-row statistics in the draw, INCISE_PEEL_ROW_STATS).
+  static gl::ProgramDesc fragmentProgramDesc(bool leanDraw = true, bool normals = true);
+  static gl::ProgramDesc resolveProgramDesc(bool leanDraw = true);
   // Peels `meshes` as seen by `camera` at width x height. `withNormals`: also fill
   // normals() with each fragment's unit face normal (world), for lighting clip surfaces.
   void build(const std::vector<ClipMeshInstance>& meshes, const Camera& camera, int width, int height, int maxLayers,
@@ -82,6 +93,14 @@ class DepthLayers {
   // layers are the same either way (bench_table1 --ab-peel compares both in one run).
   static void setSinglePass(bool on);
   static bool singlePass();
+  // The lean draw (session 7, on by default): the one-draw build's draw only appends fragments; the
+  // rectangle the resolve runs on is the meshes' projected bounding boxes (conservative: pixels
+  // without a fragment resolve to nothing), and the longest list and the cap-hit pixels come from
+  // the resolve, read back once after it (a list that overflowed: drawn and resolved again with more
+  // slots). Off: the draw also keeps per-row statistics (each fragment's extra atomics), read back
+  // between the draw and the resolve (session 6). The layers are the same bit for bit either way.
+  static void setLeanDraw(bool on);
+  static bool leanDraw();
   // The fragment lists may take this much (bytes, normals included; default 512 MiB); a build
   // whose lists would need more peels instead (tests lower it to reach that path).
   static void setFragmentListLimit(double bytes);
@@ -134,7 +153,11 @@ class DepthLayers {
   // Per row of stats_: the longest list, width - the first x and 1 + the last x with a
   // fragment (0: none; depth_fragments.frag), the cap-hit pixels (depth_resolve.frag).
   static constexpr int kStatsColumns = 4;
-  gl::Program fragmentProgram_, resolveProgram_;
+  // The pixels the meshes can cover (their vertices projected, two pixels wider; the whole
+  // image when a corner lies at or behind the eye), for the lean draw.
+  Rect meshRect(const std::vector<ClipMeshInstance>& meshes, const glm::dmat4& viewProj) const;
+  // [0] session 6's, [1] the lean draw's, [2] the lean draw's without normals (resolve: [0], [1])
+  gl::Program fragmentProgram_[3], resolveProgram_[2];
   gl::VertexArray emptyVao_;
   gl::Texture counts_[2], slots_, slotNormals_, stats_;
   Rect countRect_[2];  // counts_[i] is 0 outside countRect_[i]

@@ -10,10 +10,12 @@ GpuMesh::GpuMesh(const TriangleMesh& mesh) {
   const auto& g = gl::fn();
   std::vector<float> pos;
   pos.reserve(mesh.vertices.size() * 3);
+  positions_.reserve(mesh.vertices.size());
   for (const auto& v : mesh.vertices) {
     pos.push_back(float(v.x));
     pos.push_back(float(v.y));
     pos.push_back(float(v.z));
+    positions_.emplace_back(float(v.x), float(v.y), float(v.z));
   }
   std::vector<uint32_t> idx;
   idx.reserve(mesh.triangles.size() * 3);

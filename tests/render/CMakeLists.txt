@@ -63,6 +63,13 @@ target_link_libraries(incise_depth_layers_tests PRIVATE incise_render_gl incise_
   incise_warnings)
 gtest_discover_tests(incise_depth_layers_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
 
+# --- clipping in moving frames (issue 13, session 7): the depth layers' lean draw against session 6's draw and the
+# peel through a drag, bit for bit, and drag frames of ray-depth and multipass ---
+add_executable(incise_clip_moving_tests gl_clip_moving_test.cpp)
+target_link_libraries(incise_clip_moving_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
+  incise_warnings)
+gtest_discover_tests(incise_clip_moving_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
+
 # --- slice renderer and the paper's clipping techniques (lead) ---
 add_executable(incise_slice_tests slice_clipping_test.cpp)
 target_link_libraries(incise_slice_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main incise_warnings)

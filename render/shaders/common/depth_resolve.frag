@@ -15,7 +15,7 @@ layout(binding = IMAGE_PEEL_FRAGMENTS, rgba32f) uniform readonly image2DArray fr
 layout(binding = IMAGE_PEEL_FRAGMENT_NORMALS, rgba32f) uniform readonly image2DArray fragmentNormals;
 layout(binding = IMAGE_PEEL_LAYERS, rg32f) uniform writeonly image2DArray layers;
 layout(binding = IMAGE_PEEL_LAYER_NORMALS, rgba32f) uniform writeonly image2DArray layerNormals;
-layout(binding = IMAGE_PEEL_STATS, r32ui) uniform uimage2D stats;  // (3, y): cap-hit pixels of row y
+layout(binding = IMAGE_PEEL_STATS, r32ui) uniform uimage2D stats;  // (3, y): cap-hit pixels of row y (and (0, y))
 uniform int slots;
 uniform int maxLayers;
 uniform int withNormals;
@@ -24,7 +24,14 @@ void main() {
   const ivec2 px = ivec2(gl_FragCoord.xy);
   const uint n = imageLoad(fragmentCount, px).r;
   const int before = previousValid != 0 ? int(imageLoad(writtenBefore, px).r) : 0;
+#ifndef INCISE_PEEL_ROW_STATS
+  // The lean draw: (0, y) the longest list of row y, read back after this pass. A pixel whose list
+  // overflowed resolves nothing; the build then draws and resolves again with more slots.
+  if (n > imageLoad(stats, ivec2(0, px.y)).r) imageAtomicMax(stats, ivec2(0, px.y), n);
+  if (n > uint(slots)) return;
+#else
   if (n > uint(slots)) return;  // not reached: the build drew again with more slots before resolving
+#endif
   const int m = int(n);
   const int keep = min(m, maxLayers);
   const int select = m > maxLayers ? maxLayers + 1 : m;
