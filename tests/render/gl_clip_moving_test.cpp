@@ -78,13 +78,11 @@ long expectSame(const Layers& want, const Layers& got, const std::string& what) 
       if (std::memcmp(&want.layers[i][p], &got.layers[i][p], sizeof(glm::vec2)) != 0) ++differing;
       if (want.layers[i][p].y == 0.0f) continue;
       ++fragments;
-      if (!want.normals.empty() &&
-          std::memcmp(&want.normals[i][p], &got.normals[i][p], sizeof(glm::vec4)) != 0)
+      if (!want.normals.empty() && std::memcmp(&want.normals[i][p], &got.normals[i][p], sizeof(glm::vec4)) != 0)
         ++normalsDiffering;
     }
     EXPECT_EQ(differing, 0) << what << ": layer " << i << " differs at " << differing << " pixels";
-    EXPECT_EQ(normalsDiffering, 0) << what << ": layer " << i << " normals differ at " << normalsDiffering
-                                   << " pixels";
+    EXPECT_EQ(normalsDiffering, 0) << what << ": layer " << i << " normals differ at " << normalsDiffering << " pixels";
   }
   return fragments;
 }
@@ -137,9 +135,10 @@ void expectDragMatchesTheFreshPeel(const std::vector<TriangleMesh>& meshes, cons
       }
     }
   }
-  std::printf("[ measure  ] %s: %zu steps, %ld layer fragments, %d steps with the lists grown, %d with the cap hit, "
-              "%d with no fragment\n",
-              name.c_str(), steps.size(), fragments, grew, capHit, empty);
+  std::printf(
+      "[ measure  ] %s: %zu steps, %ld layer fragments, %d steps with the lists grown, %d with the cap hit, "
+      "%d with no fragment\n",
+      name.c_str(), steps.size(), fragments, grew, capHit, empty);
   EXPECT_GT(fragments, 0) << name;
 }
 
@@ -149,7 +148,8 @@ TEST(GlClipMoving, LeanDrawLayersAreThePeelsThroughADrag) {
   std::vector<Step> steps;
   // A drag: small camera steps (as bench_table1 --moving), then bigger ones.
   for (int i = 0; i < 6; ++i) steps.push_back({"azimuth step " + std::to_string(i), lookingAt(10.0 + 1e-4 * i, 20.0)});
-  for (int i = 0; i < 4; ++i) steps.push_back({"orbit " + std::to_string(i), lookingAt(10.0 + 25.0 * i, 20.0 - 9.0 * i)});
+  for (int i = 0; i < 4; ++i)
+    steps.push_back({"orbit " + std::to_string(i), lookingAt(10.0 + 25.0 * i, 20.0 - 9.0 * i)});
   // The torus moved across the image border, off the image, and back.
   Step across{"across the border", lookingAt(0.0, 10.0)};
   across.pose[3] = glm::dvec4(24.0, 6.0, 0.0, 1.0);
