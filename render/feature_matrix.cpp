@@ -39,6 +39,7 @@ const std::vector<SceneFeature>& sceneFeatures() {
       {"shading", "shading.enabled", "off, on"},
       {"gradients", "shading.precomputed_gradients", "precomputed texture, central differences"},
       {"gradient opacity", "shading.gradient_opacity_modulation", "off, on"},
+      {"lights", "shading.lights", "one (the headlight: a light without the light loop), several"},
       {"clip-surface model", "shading.clip_surface", "none, skin, impregnation, surface"},
       {"layer weight", "shading.weight", "step, linear, smooth"},
       {"fade", "clip.fade_width_mm", "0 (hard clip), > 0"},

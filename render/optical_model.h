@@ -81,6 +81,13 @@ inline double stepAlpha(double tau, double ds) { return -std::expm1(-tau * ds); 
 
 // Alpha of the surface model's virtual layer.
 inline double surfaceAlpha(double tau, double dxSurface) { return stepAlpha(tau, dxSurface); }
+// The surface model's layer thickness h = min(dx_srf, len) for a visible interval of length
+// `len` (mm) behind the clip surface: the layer is no thicker than the material it stands for.
+// So the layer vanishes with the interval instead of jumping from nothing to a full layer
+// where a ray grazes the clip object (a sliver that rasterized depth layers may miss while
+// the exact ray-mesh hits keep it, or the other way round): stable under the geometry's
+// rounding, as the skin model's one step of min(dx, len) is. The mark scales by h / dx_srf.
+inline double surfaceLayerThickness(double dxSurface, double len) { return std::min(dxSurface, std::max(len, 0.0)); }
 
 // The surface mark (Fig. 13b, shading.mark_clip_surface): "an additional ambient lighting
 // term makes the clipping object visible as a dark-gray surface" - the whole clip surface,
@@ -89,9 +96,11 @@ inline double surfaceAlpha(double tau, double dxSurface) { return stepAlpha(tau,
 inline constexpr double kMarkGrey = 0.3, kMarkAlpha = 0.5;
 // The surface model's layer with the mark: premultiplied colour `c` (alpha * lit colour) and
 // `alpha` become the layer over the mark.
-inline void addSurfaceMark(glm::dvec3& c, double& alpha) {
-  c += (1.0 - alpha) * kMarkAlpha * glm::dvec3(kMarkGrey);
-  alpha += (1.0 - alpha) * kMarkAlpha;
+// `coverage` (h / dx_srf, surfaceLayerThickness) scales the mark's alpha with the layer's.
+inline void addSurfaceMark(glm::dvec3& c, double& alpha, double coverage = 1.0) {
+  const double markAlpha = kMarkAlpha * coverage;
+  c += (1.0 - alpha) * markAlpha * glm::dvec3(kMarkGrey);
+  alpha += (1.0 - alpha) * markAlpha;
 }
 
 }  // namespace incise::optics

@@ -222,9 +222,10 @@ ReferenceRenderer::RayResult ReferenceRenderer::trace(const Scene& scene, const 
       // midpoint of the interval's first step (GL's step dx: the same point in both modes).
       const double behind = iv.t0 + 0.5 * std::min(scene.render.stepMm, iv.t1 - iv.t0);
       if (tagged) applySegmentStyle(scene, data, idx, data.grid.toIndex(o + behind * d), s, smp);
-      double alpha = optics::surfaceAlpha(s.tau, sh.layerThicknessMm);
+      const double h = optics::surfaceLayerThickness(sh.layerThicknessMm, iv.t1 - iv.t0);
+      double alpha = optics::surfaceAlpha(s.tau, h);
       glm::dvec3 c = alpha * optics::blinnPhong(sh, s.colour, iv.n0, toEye, forward, 1.0);  // premultiplied
-      if (sh.markClipSurface) optics::addSurfaceMark(c, alpha);
+      if (sh.markClipSurface) optics::addSurfaceMark(c, alpha, h / sh.layerThicknessMm);
       r.colour += r.transmittance * c;
       r.transmittance *= 1.0 - alpha;
     }

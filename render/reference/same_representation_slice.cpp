@@ -426,6 +426,16 @@ class SliceReference {
       if (!(idx[a] >= -0.5 && idx[a] <= data_.grid.dims[a] - 0.5)) return false;
     return true;
   }
+  // The ray parameter (mm) from index point `idx` to the volume's exit along `dIdx` (index units
+  // per mm): slice/clip_surface_layer.frag's volumeExit.
+  double volumeExit(const glm::dvec3& idx, const glm::dvec3& dIdx) const {
+    double t = 3.0e38;
+    for (int a = 0; a < 3; ++a) {
+      if (dIdx[a] > 0.0) t = std::min(t, (data_.grid.dims[a] - 0.5 - idx[a]) / dIdx[a]);
+      if (dIdx[a] < 0.0) t = std::min(t, (-0.5 - idx[a]) / dIdx[a]);
+    }
+    return std::max(t, 0.0);
+  }
   glm::dvec3 phong(const glm::dvec3& c, const glm::dvec3& n, const glm::dvec3& d, double confidence) const {
     return optics::blinnPhong(s_.shading, c, n, -d, fr_.forward, confidence);
   }
@@ -570,7 +580,7 @@ class SliceReference {
     for (int sweep = 0; sweep < sweeps; ++sweep) {
       // The face (or multipass pair start) this sweep's intervals start on.
       bool hasStart = false;
-      double zs = 1.0, ts = 0.0;
+      double zs = 1.0, ts = 0.0, ze = 1.0;  // ze: the pair's end (window depth), 1: none before the far plane
       glm::dvec3 ns(0.0, 0.0, 1.0);
       if (tech_ == ClipTechnique::Multipass) {
         const Pair iv = pairOf(pc, sweep);
@@ -578,6 +588,7 @@ class SliceReference {
           const Face& f = pc.layers[size_t(iv.startLayer)];
           hasStart = true;
           zs = iv.z0;
+          ze = iv.z1;
           ts = f.t;
           ns = f.n;
         }
@@ -594,9 +605,17 @@ class SliceReference {
         const glm::dvec3 idx = data_.grid.toIndex(p);
         if (insideVolume(idx)) {
           const Sample sm = classify(idx);
-          double alpha = optics::surfaceAlpha(sm.tau, sh.layerThicknessMm);
-          glm::dvec3 c = alpha * phong(sm.colour, ns, d, 1.0);       // premultiplied
-          if (sh.markClipSurface) optics::addSurfaceMark(c, alpha);  // the mark's dark-gray surface under it
+          // Its thickness min(dx_srf, len): len to the volume's exit and the pair's end.
+          double len = volumeExit(idx, data_.grid.toIndex(p + d) - idx);
+          if (ze < 1.0) {
+            const double zEye = cam_.eyeDepth(ze);
+            len = std::min(len, (ortho_ ? zEye : zEye / cosA) - ts);
+          }
+          const double h = optics::surfaceLayerThickness(sh.layerThicknessMm, len);
+          double alpha = optics::surfaceAlpha(sm.tau, h);
+          glm::dvec3 c = alpha * phong(sm.colour, ns, d, 1.0);  // premultiplied
+          if (sh.markClipSurface)
+            optics::addSurfaceMark(c, alpha, h / sh.layerThicknessMm);  // the mark's dark-gray surface under it
           C += T * c;
           T *= 1.0 - alpha;
         }

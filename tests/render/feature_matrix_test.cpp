@@ -146,6 +146,7 @@ enum F {
   kWeight,
   kProjection,
   kGradientOpacity,
+  kLights,
   kFade,  // the last two: covered pairwise (the triples leave them out to fit the time)
   kExplode
 };
@@ -163,6 +164,7 @@ const std::vector<Factor>& factors() {
       {"weight", {"step", "linear", "smooth"}},
       {"projection", {"perspective", "orthographic"}},
       {"gradient_opacity", {"off", "on"}},
+      {"lights", {"one", "two"}},
       {"fade", {"off", "on"}},
       {"explode", {"off", "on"}},
   };
@@ -225,6 +227,7 @@ Scene sceneFor(const VolumeData& data, const std::vector<int>& row, int pixels) 
   sh.enabled = row[kShading] > 0;
   sh.precomputedGradients = row[kShading] == 1;
   sh.gradientOpacityModulation = row[kGradientOpacity] == 1;
+  if (row[kLights] == 1) sh.lights = {Light{}, test::sideLight()};
   sh.clipSurface = ClipSurfaceModel(row[kClipSurface]);
   sh.weight = WeightFunction(row[kWeight]);
   sh.layerThicknessMm = 6.0;
@@ -302,20 +305,20 @@ int checkRows(const std::vector<std::vector<int>>& rows, const char* what) {
   return drawn;
 }
 
-// Every triple of values of 12 features (all but fade and explode, which the pairs cover).
+// Every triple of values of 13 features (all but fade and explode, which the pairs cover).
 TEST(FeatureMatrix, EveryTripleOfFeaturesIsDrawnWithinTheImplementationBoundOrRefusedByBoth) {
   std::vector<Factor> drawable = factors();
   drawable.resize(kFade);
   auto rows = coveringArray(drawable, 3, 11);
   for (auto& r : rows) r.resize(factors().size(), 0);  // fade and explode off
-  const int drawn = checkRows(rows, "every triple of the 12 features the ray caster draws");
+  const int drawn = checkRows(rows, "every triple of the 13 features the ray caster draws");
   EXPECT_GE(drawn, int(rows.size()) * 3 / 4);  // only analytic clipping of a segment is refused
 }
 
-// Every pair of values of all 14 features, fade and explode included.
+// Every pair of values of all 15 features, fade and explode included.
 TEST(FeatureMatrix, EveryPairOfFeaturesWithFadeAndExplodeIsDrawnWithinTheBoundOrRefusedByBoth) {
   const auto rows = coveringArray(factors(), 2, 13);
-  EXPECT_GT(checkRows(rows, "every pair of the 14 features"), 0);
+  EXPECT_GT(checkRows(rows, "every pair of the 15 features"), 0);
 }
 
 // The covering array really covers: every triple of levels of any three features is in a row.
@@ -459,6 +462,7 @@ enum SF {
   kSWeight,
   kSProjection,
   kSGradientOpacity,
+  kSLights,
   kSFade,  // the last two: covered pairwise
   kSExplode
 };
@@ -594,24 +598,24 @@ int checkSliceRows(const std::vector<std::vector<int>>& rows, const char* what,
   return drawn;
 }
 
-// Every pair of values of all 14 slice-renderer features, fade and explode included.
+// Every pair of values of all 15 slice-renderer features, fade and explode included.
 TEST(FeatureMatrix, SliceRendererEveryPairOfFeaturesIsDrawnWithinTheBoundOrRefusedByBoth) {
   const auto rows = withDrawableSliceRows(coveringArray(sliceFactors(), 2, 17));
   std::map<std::string, double> worst;
-  EXPECT_GT(checkSliceRows(rows, "every pair of the 14 slice-renderer features", &worst), int(rows.size()) / 3);
+  EXPECT_GT(checkSliceRows(rows, "every pair of the 15 slice-renderer features", &worst), int(rows.size()) / 3);
   for (const char* t : {"none", "single-boundary", "two-pass", "depth-shift", "inverse-z", "shadow-test", "multipass",
                         "voxel-binary", "voxel-distance"})
     EXPECT_TRUE(worst.count(t)) << "no " << t << " scene was drawn";
 }
 
-// Every triple of values of the 12 slice-renderer features that are not fade and explode.
+// Every triple of values of the 13 slice-renderer features that are not fade and explode.
 TEST(FeatureMatrix, SliceRendererEveryTripleOfFeaturesIsDrawnWithinTheBoundOrRefusedByBoth) {
   std::vector<Factor> drawable = sliceFactors();
   drawable.resize(kSFade);
   auto rows = coveringArray(drawable, 3, 19);
   for (auto& r : rows) r.resize(sliceFactors().size(), 0);  // fade and explode off
   rows = withDrawableSliceRows(rows);
-  EXPECT_GT(checkSliceRows(rows, "every triple of the 12 slice-renderer features (and their drawable repairs)"),
+  EXPECT_GT(checkSliceRows(rows, "every triple of the 13 slice-renderer features (and their drawable repairs)"),
             int(rows.size()) / 3);
 }
 

@@ -381,6 +381,58 @@ TEST(HardCases, DepthComplexityAboveThePeelCapAndTheIntervalLimitIsReportedPerPi
   }
 }
 
+// --- the surface model on slivers --------------------------------------------------------
+
+// The surface model (5.5) draws the clip surface as a lit layer of virtual thickness dx_srf
+// before the interval behind it. Drawn at full thickness whatever the interval's length, a
+// sliver of the clip object (a ray grazing its silhouette) jumps from nothing to a full layer:
+// rasterized depth layers and exact ray-mesh hits disagree on such rays (llvmpipe snaps
+// vertices to 1/256 pixel), and the feature matrix found a 0.034 mm sliver of a segment
+// probe drawn by the reference and missed by GL (max error 0.34 at one pixel). The layer's
+// thickness is min(dx_srf, len) instead (optics::surfaceLayerThickness, both renderers and
+// the reference): here a probe slab seen face-on, 0.02 / 0.5 / 2 / 6 mm thick, dx_srf 2 mm.
+// The layer grows with the slab up to dx_srf, then stays; GL matches the reference for the
+// analytic slab, its mesh (ray-depth) and the slice renderer's multipass.
+TEST(HardCases, TheSurfaceModelsLayerIsNoThickerThanTheSliverBehindIt) {
+  auto ctx = test::makeTestContext();
+  const VolumeData data = test::phantomData("fig9", 32);
+  Scene s = frontOrtho(data, 0.5);
+  s.shading.enabled = true;
+  s.shading.clipSurface = ClipSurfaceModel::Surface;
+  s.shading.layerThicknessMm = 2.0;
+  s.clip.mode = ClipMode::Probe;
+  s.render.background = glm::dvec3(0.0);
+  const auto contrast = [](const ImageRGBA& img) {  // the centre pixel against the black background
+    const float* p = img.at(img.width / 2, img.height / 2);
+    return double(p[0] + p[1] + p[2]);
+  };
+  for (ClipTechnique t : {ClipTechnique::Analytic, ClipTechnique::RayDepth, ClipTechnique::Multipass}) {
+    s.clip.technique = t;
+    std::vector<double> seen;
+    for (double thick : {0.02, 0.5, 2.0, 6.0}) {
+      s.clip.objects = {shapeObject(ClipShape::box(glm::dvec3(0.5, 0.0, 0.5), glm::dvec3(10.0, thick / 2, 10.0)))};
+      const std::string name = std::string("surface-layer-slab-") + clipTechniqueName(t) + "-" + std::to_string(thick);
+      const bool slice = t == ClipTechnique::Multipass, analytic = t == ClipTechnique::Analytic;
+      const Judged j = judge(name, s, data, analytic ? resolveClipResources(s, data) : sameMeshes(s, data),
+                             slice      ? kSliceRmse
+                             : analytic ? 1e-5
+                                        : kRayRmse,
+                             slice      ? kSliceMax
+                             : analytic ? 1e-3
+                                        : kRayMax,
+                             slice ? Gl::Slice : Gl::Ray);
+      seen.push_back(contrast(j.gl));
+      std::printf("[ measure  ] %s: centre pixel %.4f (reference %.4f)\n", name.c_str(), contrast(j.gl),
+                  contrast(j.ref));
+    }
+    const std::string tn = clipTechniqueName(t);
+    EXPECT_GT(seen[2], 0.02) << tn << ": the 2 mm slab's layer must show";
+    EXPECT_LT(seen[0], 0.05 * seen[2]) << tn << ": a 0.02 mm sliver drew (nearly) a full layer";
+    EXPECT_LT(seen[0], seen[1]) << tn;
+    EXPECT_LT(seen[1], seen[2]) << tn;
+  }
+}
+
 // --- the step dx ---------------------------------------------------------------------------
 
 // dx -> 0: thousands of steps per ray, each alpha tiny; float accumulation of T and colour

@@ -64,4 +64,4 @@ vec3 clipSurfaceShade(vec3 p, vec3 colour, vec3 toEye, bool skin, vec3 clipNorma
   return w * blinnPhong(colour, clipDistanceNormal(p), toEye, 1.0) + (1.0 - w) * volumeLit;
 #endif
 }
-vec4 clipSurfaceLayer(vec3 tex, vec3 d, vec3 n) { return vec4(0.0); }
+vec4 clipSurfaceLayer(vec3 tex, vec3 d, vec3 n, float len) { return vec4(0.0); }

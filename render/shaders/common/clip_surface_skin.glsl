@@ -5,4 +5,4 @@
 vec3 clipSurfaceShade(vec3 p, vec3 colour, vec3 toEye, bool skin, vec3 clipNormal, vec3 volumeLit) {
   return skin ? blinnPhong(colour, clipNormal, toEye, 1.0) + clipSurfaceMark() : volumeLit;
 }
-vec4 clipSurfaceLayer(vec3 tex, vec3 d, vec3 n) { return vec4(0.0); }
+vec4 clipSurfaceLayer(vec3 tex, vec3 d, vec3 n, float len) { return vec4(0.0); }

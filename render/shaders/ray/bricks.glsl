@@ -136,9 +136,9 @@ void marchBrick(vec3 o, vec3 d, float tStart) {
 #ifdef INCISE_CLIP_SURFACE  // its segment style behind the surface, as raycast.frag's surfaceLayer
           const vec3 texTa = (oTex + ta * dTex) * uBrickScale + uBrickOffset;
           const vec3 texBehind = (oTex + (ta + 0.5 * min(dx, tb - ta)) * dTex) * uBrickScale + uBrickOffset;
-          const vec4 srf = clipSurfaceLayerOf(classifyStyled(texTa, texBehind), d, startNormal.xyz);
+          const vec4 srf = clipSurfaceLayerOf(classifyStyled(texTa, texBehind), d, startNormal.xyz, tb - ta);
 #else
-          const vec4 srf = clipSurfaceLayer((oTex + ta * dTex) * uBrickScale + uBrickOffset, d, startNormal.xyz);
+          const vec4 srf = clipSurfaceLayer((oTex + ta * dTex) * uBrickScale + uBrickOffset, d, startNormal.xyz, tb - ta);
 #endif
           colour += T * srf.rgb;
           T *= 1.0 - srf.a;

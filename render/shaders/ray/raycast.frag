@@ -71,7 +71,7 @@ vec3 gClipEntryNormal = vec3(0.0, 0.0, 1.0);
 
 // HOOK: gradient - defines `vec3 volumeGradient(vec3 tex)`: the data gradient in world units (value per mm) at texture coordinate tex, as VolumeData::gradient (central differences of one voxel in index space, or the precomputed texture). Only shading variants call it.
 
-// HOOK: clip_surface - defines `vec3 clipSurfaceShade(vec3 p, vec3 colour, vec3 toEye, bool skin, vec3 clipNormal, vec3 volumeLit)`: the lit colour of a volume sample given its unlit emission `colour` and its volume-lit colour (paper 5.2-5.4: skin on the first step of an interval that starts on a clip surface, `skin`, with normal clipNormal; the impregnation layer's weighted mix; otherwise volumeLit), and `vec4 clipSurfaceLayer(vec3 tex, vec3 d, vec3 n)`: premultiplied colour and alpha of the clip surface with normal n drawn at the start of an interval on it, before the volume steps (the surface model, 5.5; vec4(0) for the others).
+// HOOK: clip_surface - defines `vec3 clipSurfaceShade(vec3 p, vec3 colour, vec3 toEye, bool skin, vec3 clipNormal, vec3 volumeLit)`: the lit colour of a volume sample given its unlit emission `colour` and its volume-lit colour (paper 5.2-5.4: skin on the first step of an interval that starts on a clip surface, `skin`, with normal clipNormal; the impregnation layer's weighted mix; otherwise volumeLit), and `vec4 clipSurfaceLayer(vec3 tex, vec3 d, vec3 n, float len)`: premultiplied colour and alpha of the clip surface with normal n drawn at the start of an interval on it of length len, before the volume steps (the surface model, 5.5: its thickness min(dx_srf, len); vec4(0) for the others).
 
 // HOOK: shade - defines `vec3 shadeSample(vec3 p, vec3 tex, vec3 colour, vec3 d, bool skin, vec3 clipNormal)`: the colour of the volume sample at world p / texture tex with unlit emission `colour` seen along d: Blinn-Phong with the data gradient, then clipSurfaceShade; unshaded variants return `colour` and fetch no gradient.
 
@@ -139,9 +139,9 @@ float brickExit(vec3 oTex, vec3 dTex, vec3 tex) {
 vec4 surfaceLayer(vec3 oTex, vec3 dTex, vec3 d, float ta, float tb, vec3 n) {
 #ifdef INCISE_CLIP_SURFACE
   const float behind = ta + 0.5 * min(ray.viewport.z, tb - ta);
-  return clipSurfaceLayerOf(classifyStyled(oTex + ta * dTex, oTex + behind * dTex), d, n);
+  return clipSurfaceLayerOf(classifyStyled(oTex + ta * dTex, oTex + behind * dTex), d, n, tb - ta);
 #else
-  return clipSurfaceLayer(oTex + ta * dTex, d, n);
+  return clipSurfaceLayer(oTex + ta * dTex, d, n, tb - ta);
 #endif
 }
 

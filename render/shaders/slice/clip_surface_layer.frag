@@ -4,7 +4,9 @@
 // the pair's start is drawn as a lit 2D layer of virtual thickness dx_srf (clipSurfaceLayer
 // of common/clip_surface_layer.glsl: material from the volume and the transfer function
 // there, Blinn-Phong with the mesh's face normal,
-// alpha = 1 - exp(-tau dx_srf), the optional mark), blended with the same front-to-back
+// alpha = 1 - exp(-tau h), h = min(dx_srf, len) with len the distance to the volume's exit and,
+// with multipass, to the pair's end: the ray caster's convention, common/clip_surface_layer.glsl;
+// the optional mark), blended with the same front-to-back
 // "under" operator: volume and surface parts interleave in depth order. One fullscreen
 // triangle; pixels whose pair starts at the near plane, is empty, or starts outside the
 // volume draw nothing (there the reference's interval does not start on a clip surface).
@@ -23,6 +25,16 @@ layout(binding = UNIT_SLICE_CLIP1) uniform sampler2DArray uLayerNormals;  // RGB
 uniform int uInterval;                 // k
 #endif
 layout(location = 0) out vec4 outColour;
+
+// The ray parameter (mm) from texture point `tex` to the volume's exit along dTex (per mm).
+float volumeExit(vec3 tex, vec3 dTex) {
+  float t = 3.0e38;
+  for (int k = 0; k < 3; ++k) {
+    if (dTex[k] > 0.0) t = min(t, (1.0 - tex[k]) / dTex[k]);
+    if (dTex[k] < 0.0) t = min(t, (0.0 - tex[k]) / dTex[k]);
+  }
+  return max(t, 0.0);
+}
 
 void main() {
   const ivec2 px = ivec2(gl_FragCoord.xy);
@@ -43,5 +55,10 @@ void main() {
 #else
   const vec3 n = texelFetch(uLayerNormals, ivec3(px, int(iv.z + 0.5)), 0).xyz;
 #endif
-  outColour = clipSurfaceLayer(tex, d, n);
+  float len = volumeExit(tex, mat3(slice.worldToTex) * d);
+  if (iv.y < 1.0) {  // the pair ends before the far plane (multipass)
+    const vec4 e = slice.windowToWorld * vec4(ndc.xy, iv.y * 2.0 - 1.0, 1.0);
+    len = min(len, length(e.xyz / e.w - world));
+  }
+  outColour = clipSurfaceLayer(tex, d, n, len);
 }
