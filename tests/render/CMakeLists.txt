@@ -56,6 +56,12 @@ target_link_libraries(incise_ray_lit_tests PRIVATE incise_render_gl incise_test_
   incise_warnings)
 gtest_discover_tests(incise_ray_lit_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
 
+# --- lit frames (issue 13, session 7): the lit sample levers and the opt-in gradient precisions ---
+add_executable(incise_ray_lit7_tests gl_ray_lit7_test.cpp)
+target_link_libraries(incise_ray_lit7_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
+  incise_warnings)
+gtest_discover_tests(incise_ray_lit7_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
+
 # --- depth layers in one draw (issue 13, session 6): against the peel, bit for bit, and frames of ray-depth and
 # multipass with the layers built both ways ---
 add_executable(incise_depth_layers_tests gl_depth_layers_test.cpp)

@@ -29,6 +29,20 @@ uniform vec3 uBrickTexel;  // one voxel of the brick being drawn (ray/bricks.gls
 #undef MAX_INTERVALS
 #define MAX_INTERVALS 2
 #endif
+// Lit samples apart (session 7, docs/performance.md "Lit frames (session 7)"), with on-the-fly
+// gradients: the nest's inner loop (marchSteps) classifies steps until one contributes, and the
+// six fetches of the central differences and Blinn-Phong run outside it, once per contributing
+// sample. llvmpipe runs every branch of an `if` for the whole SIMD group (masked), so in one loop
+// they cost every step; apart, a group pays them as often as its lane with the most contributing
+// samples (on-the-fly shaded frames 1.2-1.4x faster). Not with precomputed gradients (the
+// packed texture's one fetch serves both; apart, 1.1-1.4x slower, whether the contributing step
+// fetched the packed texel again or kept the one classify read) or gradient opacity
+// (every sample needs the gradient); the flat loop, bricks and fade / explode march in their own
+// loops, as before. INCISE_NO_LIT_SPLIT: one loop, as before.
+#if defined(INCISE_SHADING) && defined(INCISE_FAST_PATHS) && !defined(INCISE_GRADIENT_TEXTURE) && \
+    !defined(INCISE_GRADIENT_OPACITY) && !defined(INCISE_NO_LIT_SPLIT)
+#define INCISE_LIT_SPLIT 1
+#endif
 
 // Benchmark diagnostics (RayRenderer::setDiagnosticDefines; bench_table1 --count-steps): with
 // INCISE_COUNT_STEPS the pixel's colour is its ray's counts instead: samples classified, loop
@@ -156,6 +170,44 @@ vec4 surfaceLayer(vec3 oTex, vec3 dTex, vec3 d, float ta, float tb, vec3 n) {
 bool marchSteps(inout int s, int sEnd, int n, float ta, float tb, vec3 o, vec3 d, vec3 oTex, vec3 dTex, bool onSurface,
                 vec4 startNormal, inout bool probe, inout vec3 colour, inout float T) {
   const float dx = ray.viewport.z;
+#ifdef INCISE_LIT_SPLIT
+  while (s < sEnd) {
+    // The steps up to the next contributing one: the same steps, skips and classification as the
+    // one loop below (#else), without the lighting.
+    vec4 cs = vec4(0.0);
+    float t = 0.0, ds = 0.0;
+    vec3 tex = vec3(0.0);
+    for (; s < sEnd; ++s) {
+      INCISE_COUNT(1);
+      const float t0 = ta + float(s) * dx;
+      ds = (s == n - 1) ? (tb - t0) : dx;
+      t = t0 + 0.5 * ds;
+      tex = oTex + t * dTex;
+      if (probe && brickEmpty(tex)) {
+        const int next = int(ceil((brickExit(oTex, dTex, tex) - ta) / dx - 0.5));
+        s = max(s, next - 1);
+        continue;
+      }
+      INCISE_COUNT(0);
+      cs = classify(tex);
+#ifdef INCISE_FLOOR_TRANSPARENT
+      cs.a = cs.a > 1.0e30 ? cs.a : 0.0;
+#endif
+      probe = ray.bricks.w > 0.5 && !(cs.a > 0.0);
+      if (cs.a > 0.0) break;
+    }
+    if (s >= sEnd) break;
+    // Step s contributes: lit and added as the one loop does.
+    INCISE_COUNT(2);
+    const vec3 c = shadeSample(o + t * d, tex, cs.rgb, d, onSurface && s == 0, startNormal.xyz);
+    const float alpha = stepAlpha(cs.a * ds);
+    colour += T * alpha * c;
+    T *= 1.0 - alpha;
+    if (!(T > ray.viewport.w)) return false;  // early ray termination, as the reference tests it
+    ++s;
+  }
+  return true;
+#else
   for (; s < sEnd; ++s) {
     INCISE_COUNT(1);
     const float t0 = ta + float(s) * dx;
@@ -187,6 +239,7 @@ bool marchSteps(inout int s, int sEnd, int n, float ta, float tb, vec3 o, vec3 d
     if (!(T > ray.viewport.w)) return false;  // early ray termination, as the reference tests it
   }
   return true;
+#endif
 }
 
 
