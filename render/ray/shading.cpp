@@ -169,6 +169,9 @@ class ShadingPart final : public RayPart {
     const GLint eightLoc = f.program.uniform("uPackedGradient8");
     packed_.update(f.data, f.textures, eightLoc >= 0);
     bindTexture(unit::Volume, GL_TEXTURE_3D, packed_.texture());
+    // The transparent prefix (INCISE_LIT_PREFIX, ray/gradient_packed.glsl) classifies from the
+    // one-channel volume texture, bound at the gradient unit (the packed path binds no other there).
+    if (f.program.uniform("uVolumeScalar") >= 0) bindTexture(unit::Gradient, GL_TEXTURE_3D, f.textures.volume());
     gl::fn().glUniform2f(eightLoc >= 0 ? eightLoc : f.program.uniform("uPackedGradient"), packed_.scale(),
                          packed_.bias());
   }

@@ -1,9 +1,13 @@
 // Lit frames of the GL ray caster, session 7 (issue 13; docs/performance.md, "Lit frames
-// (session 7)"): lit samples apart (INCISE_LIT_SPLIT, ray/raycast.frag's marchSteps) with
-// on-the-fly gradients: the steps are classified in an inner loop and the contributing ones are
-// lit outside it (the six fetches of the central differences, Blinn-Phong). The same steps,
-// values and arithmetic in the same order, so every pixel as it was with one loop
-// (INCISE_NO_LIT_SPLIT), asserted over all four channels. No timings are asserted (bench/ has them).
+// (session 7)"), two levers in ray/raycast.frag's marchSteps, each asserted exact (max difference
+// 0 over all four channels) against the renderer with it switched off:
+// - on-the-fly gradients: lit samples apart (INCISE_LIT_SPLIT): the steps are classified in an
+//   inner loop and the contributing ones lit outside it (the six fetches of the central
+//   differences, Blinn-Phong); off: INCISE_NO_LIT_SPLIT;
+// - precomputed (packed) gradients: the transparent prefix (INCISE_LIT_PREFIX): the steps before
+//   an interval's first contributing one classified from the one-channel volume texture instead
+//   of the four-channel packed one; off: INCISE_NO_LIT_PREFIX.
+// No timings are asserted (bench/ has them).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -25,6 +29,7 @@ namespace incise {
 namespace {
 
 const char* kNoSplit = "#define INCISE_NO_LIT_SPLIT 1\n";
+const char* kNoPrefix = "#define INCISE_NO_LIT_PREFIX 1\n";
 
 // The largest difference over all four channels.
 double maxDifference4(const ImageRGBA& a, const ImageRGBA& b) {
@@ -48,13 +53,16 @@ long shownPixels(const ImageRGBA& img, const glm::dvec3& bg) {
   return shown;
 }
 
-// `s` drawn with the lever and without it (same texture policy): the same pixels.
-void expectSplitExact(const std::string& name, const Scene& s, const VolumeData& data, bool native) {
+// `s` drawn with the scene's lever and without it (same texture policy, same extra defines): the
+// same pixels.
+void expectSplitExact(const std::string& name, const Scene& s, const VolumeData& data, bool native,
+                      const std::string& defines = "") {
   const ClipResources clip = resolveClipResources(s, data);
   RayRenderer on, off;
   on.setNativeTextures(native);
   off.setNativeTextures(native);
-  off.setDiagnosticDefines(kNoSplit);
+  if (!defines.empty()) on.setDiagnosticDefines(defines);
+  off.setDiagnosticDefines(defines + (s.shading.precomputedGradients ? kNoPrefix : kNoSplit));
   RenderReport report, reportOff;
   const ImageRGBA a = on.render(s, data, clip, &report);
   const ImageRGBA b = off.render(s, data, clip, &reportOff);
@@ -68,16 +76,16 @@ void expectSplitExact(const std::string& name, const Scene& s, const VolumeData&
   EXPECT_GT(shown, 40) << name << ": the scene must show the volume";
 }
 
-// A phantom lit by one headlight (specular weighted up so the highlight shows), on-the-fly
-// gradients, perspective, 48^2.
-Scene litScene(const VolumeData& data, const std::string& tf) {
+// A phantom lit by one headlight (specular weighted up so the highlight shows), perspective, 48^2.
+Scene litScene(const VolumeData& data, const std::string& tf, bool precomputed) {
   Scene s = test::phantomScene(data, tf, Projection::Perspective, 0.5, 48);
   s.shading.enabled = true;
   s.shading.lights = {Light{}};
   s.shading.specular = 0.6;
-  s.shading.precomputedGradients = false;
+  s.shading.precomputedGradients = precomputed;
   return s;
 }
+const char* gradients(const Scene& s) { return s.shading.precomputedGradients ? "precomputed, " : "on the fly, "; }
 
 void sphereCut(Scene& s, const VolumeData& data, ClipTechnique t, ClipMode mode) {
   const double r = 0.5 * data.grid.diagonal() / std::sqrt(3.0);
@@ -103,9 +111,8 @@ std::vector<Case> cases() {
                  s.camera.orthoHeight = 1.2 * d.grid.diagonal();
                }});
   c.push_back({"no early termination", [](Scene& s, const VolumeData&) { s.render.earlyTermination = false; }});
-  c.push_back({"analytic sphere cut", [](Scene& s, const VolumeData& d) {
-                 sphereCut(s, d, ClipTechnique::Analytic, ClipMode::Cut);
-               }});
+  c.push_back({"analytic sphere cut",
+               [](Scene& s, const VolumeData& d) { sphereCut(s, d, ClipTechnique::Analytic, ClipMode::Cut); }});
   c.push_back({"analytic sphere cut, impregnation", [](Scene& s, const VolumeData& d) {
                  sphereCut(s, d, ClipTechnique::Analytic, ClipMode::Cut);
                  s.shading.clipSurface = ClipSurfaceModel::Impregnation;
@@ -130,7 +137,8 @@ std::vector<Case> cases() {
                  sphereCut(s, d, ClipTechnique::RayDepth, ClipMode::Probe);
                  s.shading.clipSurface = ClipSurfaceModel::Surface;
                }});
-  c.push_back({"voxel-distance segment cut, impregnation", [](Scene& s, const VolumeData&) {
+  c.push_back({"voxel-distance segment cut, impregnation",
+               [](Scene& s, const VolumeData&) {
                  s.clip.technique = ClipTechnique::VoxelDistance;
                  s.clip.mode = ClipMode::Cut;
                  s.clip.objects = {test::segmentObject({1})};
@@ -139,13 +147,15 @@ std::vector<Case> cases() {
                },
                true});
   // The flat loop (voxel-binary): not split, the packed texture bound as the volume as before.
-  c.push_back({"voxel-binary segment probe (flat loop)", [](Scene& s, const VolumeData&) {
+  c.push_back({"voxel-binary segment probe (flat loop)",
+               [](Scene& s, const VolumeData&) {
                  s.clip.technique = ClipTechnique::VoxelBinary;
                  s.clip.mode = ClipMode::Probe;
                  s.clip.objects = {test::segmentObject({1, 3})};
                },
                true});
-  c.push_back({"tagging", [](Scene& s, const VolumeData&) {
+  c.push_back({"tagging",
+               [](Scene& s, const VolumeData&) {
                  SegmentStyle st;
                  st.label = 2;
                  st.tf = TransferFunction::preset("ct-bone");
@@ -156,9 +166,8 @@ std::vector<Case> cases() {
                },
                true});
   // Not split: gradient opacity needs the gradient at every sample; fading has its own loop.
-  c.push_back({"gradient opacity (not split)", [](Scene& s, const VolumeData&) {
-                 s.shading.gradientOpacityModulation = true;
-               }});
+  c.push_back({"gradient opacity (not split)",
+               [](Scene& s, const VolumeData&) { s.shading.gradientOpacityModulation = true; }});
   c.push_back({"fading sphere cut (not split)", [](Scene& s, const VolumeData& d) {
                  sphereCut(s, d, ClipTechnique::Analytic, ClipMode::Cut);
                  s.clip.fadeWidthMm = 4.0;
@@ -173,12 +182,13 @@ TEST(GlRayLitSplit, LitSamplesApartLeaveEveryPixelAsItWas) {
   const std::pair<std::string, std::string> phantoms[] = {{"fig9", "fig9"}, {"segmentation", "ct-soft-tissue"}};
   for (const auto& [phantom, tf] : phantoms) {
     const VolumeData data = test::phantomData(phantom, 48);
-    for (const Case& c : cases()) {
-      if (c.needsLabels && !data.labels) continue;
-      Scene s = litScene(data, tf);
-      c.apply(s, data);
-      expectSplitExact(phantom + ", " + c.name, s, data, false);
-    }
+    for (bool precomputed : {true, false})
+      for (const Case& c : cases()) {
+        if (c.needsLabels && !data.labels) continue;
+        Scene s = litScene(data, tf, precomputed);
+        c.apply(s, data);
+        expectSplitExact(phantom + ", " + gradients(s) + c.name, s, data, false);
+      }
   }
 }
 
@@ -194,16 +204,25 @@ TEST(GlRayLitSplit, LitSamplesApartLeaveNativeTexturesAsTheyWere) {
   const VolumeData d8 = VolumeData::fromVolume(Volume::fromFloats(p.volume.grid(), std::move(v8)), p.labels);
   const VolumeData d16 = VolumeData::fromVolume(Volume::fromFloats(p.volume.grid(), std::move(v16)), p.labels);
   for (const auto* set : {&d8, &d16})
-    for (const Case& c : cases()) {
-      Scene s = litScene(*set, "ct-soft-tissue");
-      s.tf = defaultTransferFunction(set->values, set->range.min, set->range.max, false);
-      c.apply(s, *set);
-      expectSplitExact(std::string(set == &d8 ? "8-bit, " : "int16, ") + c.name, s, *set, true);
-    }
+    for (bool precomputed : {true, false})
+      for (const Case& c : cases()) {
+        Scene s = litScene(*set, "ct-soft-tissue", precomputed);
+        s.tf = defaultTransferFunction(set->values, set->range.min, set->range.max, false);
+        c.apply(s, *set);
+        expectSplitExact(std::string(set == &d8 ? "8-bit, " : "int16, ") + gradients(s) + c.name, s, *set, true);
+      }
+  // The opt-in RGBA8 packed texture (its r is not the volume's texel value: no prefix) and the
+  // counting diagnostics (the same samples, steps and contributing samples per pixel).
+  Scene s = litScene(d8, "ct-soft-tissue", true);
+  s.tf = defaultTransferFunction(d8.values, d8.range.min, d8.range.max, false);
+  expectSplitExact("8-bit, packed RGBA8 (opt-in)", s, d8, true, "#define INCISE_PACKED_RGBA8 1\n");
+  expectSplitExact("8-bit, precomputed, counting diagnostics", s, d8, true, "#define INCISE_COUNT_STEPS 1\n");
+  s.shading.precomputedGradients = false;
+  expectSplitExact("8-bit, on the fly, counting diagnostics", s, d8, true, "#define INCISE_COUNT_STEPS 1\n");
 }
 
 // The bench's scenes on the real engine and bonsai (default transfer function, 30 / 20 degree
-// framing, one headlight, on-the-fly gradients), native and float textures.
+// framing, one headlight), both gradient kinds, native and float textures.
 TEST(GlRayLitSplit, LitSamplesApartLeaveRealDataAsItWas) {
   auto ctx = test::makeTestContext();
   int sets = 0;
@@ -220,8 +239,11 @@ TEST(GlRayLitSplit, LitSamplesApartLeaveRealDataAsItWas) {
     s.cameraSet = true;
     s.shading.enabled = true;
     s.shading.lights = {Light{}};
-    s.shading.precomputedGradients = false;
-    for (bool native : {true, false}) expectSplitExact(std::string(rel) + (native ? ", native" : ", R32F"), s, data, native);
+    for (bool precomputed : {true, false}) {
+      s.shading.precomputedGradients = precomputed;
+      for (bool native : {true, false})
+        expectSplitExact(std::string(rel) + ", " + gradients(s) + (native ? "native" : "R32F"), s, data, native);
+    }
   }
   if (sets == 0) GTEST_SKIP() << "no shared data (../shared/data/opensciviz-engine-bonsai)";
 }

@@ -18,3 +18,17 @@ uniform vec2 uPackedGradient8;
 uniform vec2 uPackedGradient;
 #endif
 vec3 volumeGradient(vec3 tex) { return texture(uVolume, tex).gba * uPackedGradient.x + uPackedGradient.y; }
+
+// The transparent prefix (session 7, docs/performance.md "Lit frames (session 7)"): ray/raycast.frag's
+// marchSteps marches the steps before an interval's first contributing one classified from the
+// volume texture (one channel, the same texel values as r here; render/ray/shading.cpp binds it at
+// the gradient unit, free with packed gradients) instead of the packed texture's four, then the
+// rest as before from that step on. Only where classify is the transfer function of that value
+// (not tagged), the gradient is not part of the classification (no gradient opacity) and r holds
+// the volume's texel value exactly (not the opt-in RGBA8). INCISE_NO_LIT_PREFIX: no prefix.
+#if !defined(INCISE_TAGGING) && !defined(INCISE_GRADIENT_OPACITY) && !defined(INCISE_PACKED_RGBA8) && \
+    !defined(INCISE_NO_LIT_PREFIX)
+#define INCISE_LIT_PREFIX 1
+layout(binding = UNIT_GRADIENT) uniform sampler3D uVolumeScalar;
+vec4 classifyScalar(vec3 tex) { return classifyValue(texture(uVolumeScalar, tex).r); }
+#endif

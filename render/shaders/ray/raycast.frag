@@ -208,6 +208,35 @@ bool marchSteps(inout int s, int sEnd, int n, float ta, float tb, vec3 o, vec3 d
   }
   return true;
 #else
+#ifdef INCISE_LIT_PREFIX
+  // The transparent prefix (ray/gradient_packed.glsl): the steps before the first contributing one,
+  // classified from the one-channel volume texture; that step and the rest by the loop below.
+  for (; s < sEnd; ++s) {
+    INCISE_COUNT(1);
+    const float t0 = ta + float(s) * dx;
+    const float ds = (s == n - 1) ? (tb - t0) : dx;
+    const float t = t0 + 0.5 * ds;
+    const vec3 tex = oTex + t * dTex;
+    if (probe && brickEmpty(tex)) {
+      const int next = int(ceil((brickExit(oTex, dTex, tex) - ta) / dx - 0.5));
+      s = max(s, next - 1);
+      continue;
+    }
+    INCISE_COUNT(0);
+    vec4 cs = classifyScalar(tex);
+#ifdef INCISE_FLOOR_TRANSPARENT
+    cs.a = cs.a > 1.0e30 ? cs.a : 0.0;
+#endif
+    probe = ray.bricks.w > 0.5 && !(cs.a > 0.0);
+    if (cs.a > 0.0) {
+#ifdef INCISE_COUNT_STEPS
+      gCounts[0] -= 1.0;  // counted again below
+      gCounts[1] -= 1.0;
+#endif
+      break;
+    }
+  }
+#endif
   for (; s < sEnd; ++s) {
     INCISE_COUNT(1);
     const float t0 = ta + float(s) * dx;
