@@ -25,7 +25,8 @@
 //       the column "/ ray caster, same scene"; the depth techniques' counterpart is ray-depth with the same clip
 //       object, mode and shading, voxel clipping's the same voxel technique) [--ab-slice NAMES] (slice rows also drawn
 //       with the levers but NAMES off, frames alternating: scissors, empty-space, one-sweep, reuse-clip, tiles,
-//       clip-tiles (SliceLevers), or session4: the levers before session 5) [--ab-peel] (every row also drawn by a
+//       clip-tiles, clip-rect, pairs-at-once, pair-tile-ranges, surface-in-sweep (SliceLevers), or session4 /
+//       session6: the levers before session 5 / 7) [--ab-peel] (every row also drawn by a
 //       second renderer of the same settings whose depth layers are peeled, DepthLayers::setSinglePass(false), frames
 //       alternating: the depth layers in one draw against the peel; with --moving both rebuild them every frame)
 //       [--ab-native] (ray rows also drawn by a second renderer of the same settings but R32F textures,
@@ -170,18 +171,25 @@ std::string clipKey(const Row& r) {
 SliceLevers sliceLeversWithout(const std::string& names) {
   SliceLevers l;
   for (const auto& n : split(names)) {
-    bool SliceLevers::*f = n == "scissors"      ? &SliceLevers::scissors
-                           : n == "empty-space" ? &SliceLevers::emptySpace
-                           : n == "one-sweep"   ? &SliceLevers::oneSweep
-                           : n == "reuse-clip"  ? &SliceLevers::reuseClipData
-                           : n == "tiles"       ? &SliceLevers::tiles
-                           : n == "clip-tiles"  ? &SliceLevers::clipTiles
-                                                : nullptr;
+    bool SliceLevers::*f = n == "scissors"           ? &SliceLevers::scissors
+                           : n == "empty-space"      ? &SliceLevers::emptySpace
+                           : n == "one-sweep"        ? &SliceLevers::oneSweep
+                           : n == "reuse-clip"       ? &SliceLevers::reuseClipData
+                           : n == "tiles"            ? &SliceLevers::tiles
+                           : n == "clip-tiles"       ? &SliceLevers::clipTiles
+                           : n == "clip-rect"        ? &SliceLevers::clipRect
+                           : n == "pairs-at-once"    ? &SliceLevers::pairsAtOnce
+                           : n == "pair-tile-ranges" ? &SliceLevers::pairTileRanges
+                           : n == "surface-in-sweep" ? &SliceLevers::surfaceInSweep
+                                                     : nullptr;
     if (n == "session4")
       l = SliceLevers::session4();
+    else if (n == "session6")
+      l = SliceLevers::session6();
     else if (!f)
       throw std::invalid_argument("--ab-slice: unknown lever '" + n +
-                                  "' (scissors, empty-space, one-sweep, reuse-clip, tiles, clip-tiles, session4)");
+                                  "' (scissors, empty-space, one-sweep, reuse-clip, tiles, clip-tiles, clip-rect, "
+                                  "pairs-at-once, pair-tile-ranges, surface-in-sweep, session4, session6)");
     else
       l.*f = false;
   }

@@ -333,6 +333,14 @@ gl::ProgramDesc SliceRenderer::surfaceProgramDesc(VariantKey key, bool faces) {
   return d;
 }
 
+gl::ProgramDesc SliceRenderer::sweepSurfaceProgramDesc(VariantKey key) {
+  gl::ProgramDesc d = surfaceProgramDesc(key, false);
+  d.vertex = "slice/slice.vert";
+  d.defines += "#define INCISE_SLICE_LAYER_IN_SWEEP\n";
+  d.label = "slice-clip-surface-in-sweep";
+  return d;
+}
+
 std::vector<SliceVariant> SliceRenderer::supportedVariants() {
   // Generated from the slice technique list: no clip with every lighting (central or
   // precomputed gradients, gradient opacity), every technique unlit and lit, plus the clip surface models
@@ -395,18 +403,22 @@ const gl::Program& SliceRenderer::program(const SliceVariant& variant) {
   return programs_.emplace(name, gl::Program::build(sliceProgramDesc(variant))).first->second;
 }
 
-void SliceRenderer::ensureTarget(int w, int h) {
-  if (w == width_ && h == height_) return;
+void SliceRenderer::ensureTarget(int w, int h, bool stencil) {
+  stencil = stencil || stencil_;
+  if (w == width_ && h == height_ && stencil == stencil_) return;
   const auto& g = gl::fn();
   colour_ = gl::Texture::create();
   g.glBindTexture(GL_TEXTURE_2D, colour_.id());
   g.glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, w, h);
   depth_ = gl::Texture::create();
   g.glBindTexture(GL_TEXTURE_2D, depth_.id());
-  g.glTexStorage2D(GL_TEXTURE_2D, 1, GL_DEPTH_COMPONENT32F, w, h);
+  g.glTexStorage2D(GL_TEXTURE_2D, 1, stencil ? GL_DEPTH32F_STENCIL8 : GL_DEPTH_COMPONENT32F, w, h);
   g.glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
   g.glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, colour_.id(), 0);
-  g.glFramebufferTexture(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, depth_.id(), 0);
+  g.glFramebufferTexture(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, 0, 0);
+  g.glFramebufferTexture(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, 0, 0);
+  g.glFramebufferTexture(GL_FRAMEBUFFER, stencil ? GL_DEPTH_STENCIL_ATTACHMENT : GL_DEPTH_ATTACHMENT, depth_.id(), 0);
+  stencil_ = stencil;
   gl::checkFramebuffer("slice compositing target");
   width_ = w;
   height_ = h;
@@ -427,7 +439,13 @@ std::vector<ClipMeshInstance> SliceRenderer::clipInstances(const Scene& scene, c
   // Clip meshes are uploaded once per geometry; their poses are per frame.
   if (uploadedId_ != clip.id) {
     meshes_.clear();
-    for (const auto& m : clip.meshes) meshes_.push_back(std::make_unique<GpuMesh>(m));
+    meshBounds_.clear();
+    for (const auto& m : clip.meshes) {
+      meshes_.push_back(std::make_unique<GpuMesh>(m));
+      std::array<glm::dvec3, 2> b{glm::dvec3(0.0), glm::dvec3(0.0)};
+      if (!m.vertices.empty()) m.bounds(b[0], b[1]);
+      meshBounds_.push_back(b);
+    }
     uploadedId_ = clip.id;
   }
   std::vector<ClipMeshInstance> instances;
@@ -447,6 +465,11 @@ void SliceRenderer::clearTarget(int /*w*/, int /*h*/) {
   g.glClearBufferfv(GL_COLOR, 0, clearColour);
   const float one = 1.0f;
   g.glClearBufferfv(GL_DEPTH, 0, &one);
+  if (stencil_) {
+    const GLint zero = 0;
+    g.glStencilMask(0xFF);
+    g.glClearBufferiv(GL_STENCIL, 0, &zero);
+  }
 }
 
 void SliceRenderer::bindUnder() {
@@ -470,8 +493,99 @@ void SliceRenderer::drawClipSurface(SliceClipTechnique& technique, int sweep, Va
   if (!technique.bindClipSurface(sweep, surface)) return;  // no interval of this sweep starts on a clip surface
   bindVolumeAndTransfer(textures_);
   bindUnder();
-  gl::fn().glDisable(GL_DEPTH_TEST);
-  gl::fn().glDrawArrays(GL_TRIANGLES, 0, 3);
+  const auto& g = gl::fn();
+  g.glDisable(GL_DEPTH_TEST);
+  // levers_.clipRect: outside the clip meshes' rectangle no pair starts on a clip surface, so
+  // every fragment there is discarded.
+  const SliceRect* r = levers_.clipRect ? technique.clipRect() : nullptr;
+  if (r && r->empty()) return;
+  if (r) {
+    g.glEnable(GL_SCISSOR_TEST);
+    g.glScissor(r->x0, r->y0, r->x1 - r->x0, r->y1 - r->y0);
+  }
+  g.glDrawArrays(GL_TRIANGLES, 0, 3);
+  if (r) g.glDisable(GL_SCISSOR_TEST);
+}
+
+void SliceRenderer::drawSlicesWithSurfaceLayers(const gl::Program& prog, const slice::SliceStack& stack,
+                                                const SliceScissors* scissors, SliceClipTechnique& technique,
+                                                VariantKey key, const Scene& scene, const VolumeData& data,
+                                                const std::vector<SliceScissors>& layers,
+                                                const std::vector<std::vector<glm::ivec4>>& final) {
+  const auto& g = gl::fn();
+  auto it = sweepSurfaces_.find(key.bits);
+  if (it == sweepSurfaces_.end())
+    it = sweepSurfaces_.emplace(key.bits, gl::Program::build(sweepSurfaceProgramDesc(key))).first;
+  const gl::Program& surface = it->second;
+  surface.use();
+  if (key.has(Feature::SmoothSegments)) tagging_.bind(scene, data, key, surface, textures_);  // its uniforms
+  technique.bindClipSurface(0, surface);  // the pairs and the layers' normals (the slices' units too)
+  const GLint layerZ = surface.uniform("zEye"), layerPair = surface.uniform("uInterval");
+  const GLint layerFinal = surface.uniform("uFinal");
+  g.glUniform1i(layerFinal, 0);
+  bindUnder();
+  prog.use();
+  bindVolumeAndTransfer(textures_);
+  bindTexture(unit::Occupancy, GL_TEXTURE_3D, textures_.occupancy());
+  const GLint zLoc = prog.uniform("zEye");
+  // Pair k's layer at a pixel is drawn once (stencil bit k), at the first slice whose fragment
+  // there lies at or behind the pair's start (slice/clip_surface_layer.frag compares with the
+  // fragment's own depth): after every fragment of the pairs before k (all in front of that
+  // start) and before every fragment of pair k, as in one sweep per pair.
+  auto drawLayer = [&](int k, const glm::ivec4& b) {
+    g.glStencilFunc(GL_NOTEQUAL, 0xFF, 1u << k);
+    g.glStencilMask(1u << k);
+    g.glScissor(b.x, b.y, b.z, b.w);
+    g.glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  };
+  g.glEnable(GL_SCISSOR_TEST);
+  g.glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+  const int pairs = int(layers.size());
+  for (int j = 0; j < stack.slices; ++j) {
+    const float zEye = float(stack.zMin + (j + 0.5) * stack.dx);
+    bool any = false;
+    for (int k = 0; k < pairs && !any; ++k) any = layers[size_t(k)].ranges[size_t(j)].second > 0;
+    if (any) {
+      surface.use();
+      g.glUniform1f(layerZ, zEye);
+      g.glEnable(GL_STENCIL_TEST);
+      for (int k = 0; k < pairs; ++k) {
+        const auto [first, count] = layers[size_t(k)].ranges[size_t(j)];
+        if (count == 0) continue;
+        g.glUniform1i(layerPair, k);
+        for (int r = first; r < first + count; ++r) drawLayer(k, layers[size_t(k)].rects[size_t(r)]);
+      }
+      g.glDisable(GL_STENCIL_TEST);
+      prog.use();
+    }
+    if (scissors && scissors->ranges[size_t(j)].second == 0) continue;
+    g.glUniform1f(zLoc, zEye);
+    if (!scissors) {
+      g.glScissor(0, 0, width_, height_);
+      g.glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+      continue;
+    }
+    const auto [first, count] = scissors->ranges[size_t(j)];
+    for (int r = first; r < first + count; ++r) {
+      const glm::ivec4& b = scissors->rects[size_t(r)];
+      g.glScissor(b.x, b.y, b.z, b.w);
+      g.glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    }
+  }
+  // The layers no slice reached (behind the last slice): in pair order, every one not drawn.
+  surface.use();
+  g.glUniform1i(layerFinal, 1);
+  g.glUniform1f(layerZ, float(stack.zMin + (std::max(stack.slices, 1) - 0.5) * stack.dx));
+  g.glEnable(GL_STENCIL_TEST);
+  for (int k = 0; k < pairs; ++k) {
+    g.glUniform1i(layerPair, k);
+    for (const glm::ivec4& b : final[size_t(k)]) drawLayer(k, b);
+  }
+  g.glDisable(GL_STENCIL_TEST);
+  g.glStencilMask(0xFF);
+  g.glStencilFunc(GL_ALWAYS, 0, 0xFF);
+  g.glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+  g.glDisable(GL_SCISSOR_TEST);
 }
 
 void SliceRenderer::drawSlices(const gl::Program& prog, const slice::SliceStack& stack, const SliceScissors* scissors) {
@@ -586,7 +700,9 @@ ImageRGBA SliceRenderer::render(const Scene& given, const VolumeData& data, cons
   const bool tagging = variant.key.has(Feature::Tagging);
   textures_.update(data, scene.tf, tagging);
   if (levers_.emptySpace) textures_.updateOccupancy(data, TaggingBlock::transferFunctions(scene));
-  ensureTarget(w, h);
+  const bool layersInSweep = levers_.surfaceInSweep && levers_.oneSweep && variant.key.has(Feature::ClipSurface) &&
+                             scene.clip.enabled() && scene.clip.technique == ClipTechnique::Multipass;
+  ensureTarget(w, h, layersInSweep);
   SliceClipTechnique* tech = technique(scene);
   std::vector<ClipMeshInstance> instances = clipInstances(scene, clip);
   const gl::Program& prog = program(variant);
@@ -613,7 +729,14 @@ ImageRGBA SliceRenderer::render(const Scene& given, const VolumeData& data, cons
                        levers_.reuseClipData,
                        clip.id,
                        levers_.scissors && levers_.tiles && levers_.clipTiles ? kTile : 0};
+  frame.meshBounds = &meshBounds_;
+  frame.clipRect = levers_.clipRect;
+  frame.pairsAtOnce = levers_.pairsAtOnce;
+  frame.pairTileRanges = levers_.pairTileRanges;
+  frame.surfaceInSweep = layersInSweep;
   const int sweeps = tech ? tech->prepare(frame) : 1;
+  // levers_.surfaceInSweep: the surface model's layers inside multipass's one sweep.
+  const SliceSurfaceStarts* starts = surfaceModel && sweeps == 1 && tech ? tech->surfaceStarts() : nullptr;
 
   uploadBlock(params_, block::SliceParams, slice::sliceParams(scene, data, stack.dx));
   prog.use();
@@ -652,10 +775,41 @@ ImageRGBA SliceRenderer::render(const Scene& given, const VolumeData& data, cons
     }
     return scissorsFromTiles(mask, grid, stack.slices, w, h);
   };
+  // The surface layers in the sweep: per pair k and slice j the tiles where some pixel's pair k
+  // may start between slice j - 1 and slice j (the first slice at or behind the start draws
+  // the layer there; the 2e-6 window-depth margin covers the fragments' float depth), and the
+  // tiles where it may start behind the last slice.
+  std::vector<SliceScissors> layerBoxes;
+  std::vector<std::vector<glm::ivec4>> finalBoxes;
+  if (starts && (starts->tilesX != grid.tilesX || starts->tilesY != grid.tilesY)) starts = nullptr;
+  if (starts) {
+    const glm::dmat4 proj = scene.camera.projectionMatrix(double(w) / h);
+    std::vector<double> z(size_t(stack.slices));
+    for (int j = 0; j < stack.slices; ++j) z[size_t(j)] = sliceWindowDepth(proj, stack, j);
+    const double eps = 2e-6;
+    std::vector<uint8_t> mask(grid.perSlice() * size_t(stack.slices));
+    for (int k = 0; k < starts->count; ++k) {
+      std::fill(mask.begin(), mask.end(), uint8_t(0));
+      std::vector<uint8_t> last(grid.perSlice(), 0);
+      for (size_t t = 0; t < grid.perSlice(); ++t) {
+        const glm::vec2 r = starts->ranges[t * size_t(starts->count) + size_t(k)];
+        if (!(r.x <= r.y)) continue;  // no pixel of the tile starts pair k on a clip surface
+        for (int j = 0; j < stack.slices; ++j) {
+          if (double(r.x) - eps > z[size_t(j)]) continue;               // every start lies behind slice j
+          if (j > 0 && !(double(r.y) + eps > z[size_t(j - 1)])) break;  // every start lies before slice j - 1
+          mask[size_t(j) * grid.perSlice() + t] = 1;
+        }
+        last[t] = stack.slices == 0 || double(r.y) + eps > z.back() ? 1 : 0;
+      }
+      layerBoxes.push_back(scissorsFromTiles(mask, grid, stack.slices, w, h));
+      const SliceScissors f = scissorsFromTiles(last, grid, 1, w, h);
+      finalBoxes.push_back(f.rects);
+    }
+  }
   for (int s = 0; s < sweeps; ++s) {
     // The surface model (5.5): the clip surface the intervals of sweep s start on, a lit
     // layer composited "under" what is in front of it and before that sweep's slices.
-    if (surfaceModel) drawClipSurface(*tech, s, variant.key, scene, data);
+    if (surfaceModel && !starts) drawClipSurface(*tech, s, variant.key, scene, data);
     // A technique may draw its clip faces here, so the slices' state is set after it.
     if (tech)
       tech->beginSweep(s, prog, frame);
@@ -671,7 +825,11 @@ ImageRGBA SliceRenderer::render(const Scene& given, const VolumeData& data, cons
       gl::fn().glUniform1f(prog.uniform("uLayerSide"), scene.clip.mode == ClipMode::Cut ? 1.0f : -1.0f);
     }
     if (tiles) scissors = tileScissors(s);
-    drawSlices(prog, stack, levers_.scissors ? &scissors : nullptr);
+    if (starts)
+      drawSlicesWithSurfaceLayers(prog, stack, levers_.scissors ? &scissors : nullptr, *tech, variant.key, scene, data,
+                                  layerBoxes, finalBoxes);
+    else
+      drawSlices(prog, stack, levers_.scissors ? &scissors : nullptr);
   }
   resetState();
   ImageRGBA img = gl::readColor(fbo_.id(), w, h);  // glReadPixels waits for the GPU

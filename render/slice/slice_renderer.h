@@ -20,6 +20,7 @@
 //
 // The ray caster (render/ray/ray_renderer.h) is the production path; this renderer is the
 // reproduction and the comparison. Both are judged by the CPU reference.
+#include <array>
 #include <map>
 #include <memory>
 #include <utility>
@@ -79,8 +80,27 @@ struct SliceLevers {
   // With `tiles`: also leave out the tiles the clip test discards at that slice's depth
   // (multipass: outside every depth pair the sweep keeps, from the pairs read back per tile).
   bool clipTiles = true;
-  static SliceLevers none() { return {false, false, false, false, false, false}; }
-  static SliceLevers session4() { return {true, true, true, false, false, false}; }  // before session 5
+  // Session 7. Multipass: the passes that find nothing outside the window rectangle of the clip
+  // meshes' boxes (the pairs, the surface model's layers) scissored to it.
+  bool clipRect = true;
+  // Multipass: the depth pairs 8 at a time in one pass into 8 attachments (one walk over a
+  // pixel's layers instead of one per pair).
+  bool pairsAtOnce = true;
+  // With `clipTiles` and multipass: a tile's depth ranges from the pixels that hold the pair,
+  // and (1, 1) for those that do not, instead of one range over all (which reached to depth 1
+  // wherever one pixel of the tile lacked the pair).
+  bool pairTileRanges = true;
+  // Multipass with the surface model in one sweep: pair k's clip-surface layer drawn right
+  // before the first slice at or behind its start (a stencil bit per pair: each pixel's layer
+  // once), instead of one sweep per pair with the layer before it. At most 8 pairs.
+  bool surfaceInSweep = true;
+  static SliceLevers none() { return {false, false, false, false, false, false, false, false, false, false}; }
+  static SliceLevers session4() {  // before session 5
+    return {true, true, true, false, false, false, false, false, false, false};
+  }
+  static SliceLevers session6() {  // before session 7
+    return {true, true, true, true, true, true, false, false, false, false};
+  }
 };
 
 class SliceRenderer {
@@ -96,6 +116,9 @@ class SliceRenderer {
   // The surface model's clip-surface program (slice/clip_surface_layer.frag) for `key`:
   // multipass's depth pairs, or (`faces`) the convex techniques' nearest faces.
   static gl::ProgramDesc surfaceProgramDesc(VariantKey key, bool faces = false);
+  // The same layer drawn inside multipass's one sweep (SliceLevers::surfaceInSweep): the slices'
+  // vertex stage (slice/slice.vert), so that it sees each slice's own fragment depth.
+  static gl::ProgramDesc sweepSurfaceProgramDesc(VariantKey key);
 
   SliceRenderer();  // needs a current GL 4.5 context
   ~SliceRenderer();
@@ -112,7 +135,8 @@ class SliceRenderer {
 
  private:
   const gl::Program& program(const SliceVariant& variant);
-  void ensureTarget(int w, int h);  // the RGBA32F + depth compositing target
+  // The RGBA32F + depth compositing target; `stencil`: a depth-stencil attachment (kept once made).
+  void ensureTarget(int w, int h, bool stencil);
   void clearTarget(int w, int h);
   SliceClipTechnique* technique(const Scene& scene);  // made on first use; nullptr without a clip
   // The depth techniques' clip meshes (uploaded once per geometry) with this frame's poses.
@@ -122,6 +146,13 @@ class SliceRenderer {
                        const VolumeData& data);
   // `scissors`: per slice the boxes to draw it in (nullptr: the whole viewport).
   void drawSlices(const gl::Program& prog, const slice::SliceStack& stack, const SliceScissors* scissors);
+  // levers_.surfaceInSweep: the one sweep with pair k's surface layer (`layers[k]`: per slice the
+  // boxes where it may start at that slice; `final[k]`: where it may be left after the last)
+  // drawn before each slice, one stencil bit a pair.
+  void drawSlicesWithSurfaceLayers(const gl::Program& prog, const slice::SliceStack& stack,
+                                   const SliceScissors* scissors, SliceClipTechnique& technique, VariantKey key,
+                                   const Scene& scene, const VolumeData& data, const std::vector<SliceScissors>& layers,
+                                   const std::vector<std::vector<glm::ivec4>>& final);
   // levers_.tiles: the per-slice tiles the occupied bricks' cross-sections cover (every
   // tile of the volume box's without occupancy); empty when the lever is off.
   std::vector<uint8_t> occupiedTiles(const Scene& scene, const VolumeData& data, const slice::SliceStack& stack,
@@ -131,17 +162,20 @@ class SliceRenderer {
                   double setupMs, double frameMs, long nonFinite);
   VolumeTextures textures_;
   std::map<std::string, gl::Program> programs_;
-  std::map<uint64_t, gl::Program> surfaces_;  // slice/clip_surface_layer.frag per variant key, built on first use
+  std::map<uint64_t, gl::Program> surfaces_;       // slice/clip_surface_layer.frag per variant key, built on first use
+  std::map<uint64_t, gl::Program> sweepSurfaces_;  // the same drawn with the slices (INCISE_SLICE_LAYER_IN_SWEEP)
   ShadingBlock shading_;
   TaggingBlock tagging_;
   // Per technique and mode: a technique is made for one mode (single boundary's depth test,
   // the shadow test's and voxel clipping's inversion).
   std::map<std::pair<ClipTechnique, ClipMode>, std::unique_ptr<SliceClipTechnique>> techniques_;
   std::vector<std::unique_ptr<GpuMesh>> meshes_;
+  std::vector<std::array<glm::dvec3, 2>> meshBounds_;  // per mesh of meshes_: its object-space box
   uint64_t uploadedId_ = 0;
   gl::Framebuffer fbo_;
   gl::Texture colour_, depth_;
   int width_ = 0, height_ = 0;
+  bool stencil_ = false;  // depth_ is DEPTH32F_STENCIL8
   SliceLevers levers_;
   std::vector<uint8_t> occupied_;  // the occupancy texture read back (levers_.tiles)
   gl::VertexArray vao_;

@@ -5,6 +5,7 @@
 // every frame: moving a clip object costs no preprocessing), then the renderer sweeps all
 // slices front to back once per sweep, after beginSweep() has set the technique's
 // fixed-function state and uniforms.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -37,6 +38,39 @@ struct SliceClipFrame {
   bool reuseClipData = false;
   uint64_t clipId = 0;
   int tile = 0;
+  // Speed levers of session 7 (SliceLevers): `meshBounds` (per mesh of `meshes`, its object-
+  // space box: lo, hi) bound the window rectangle the meshes' fragments can cover (clipRect:
+  // the passes that find nothing outside it are scissored to it); `pairsAtOnce`: multipass's
+  // pairs in one pass per 8; `pairTileRanges`: a tile's depth ranges from the pixels that
+  // hold the pair; `surfaceInSweep`: the surface model's layers drawn inside one sweep
+  // (SliceClipTechnique::surfaceStarts).
+  const std::vector<std::array<glm::dvec3, 2>>* meshBounds = nullptr;
+  bool clipRect = false;
+  bool pairsAtOnce = false;
+  bool pairTileRanges = false;
+  bool surfaceInSweep = false;
+};
+
+// A window rectangle of pixels [x0, x1) x [y0, y1).
+struct SliceRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
+};
+
+// The rectangle of the window (width x height) that the fragments of `meshes` (their boxes,
+// `bounds`, posed by the instances' models) can cover as `camera` sees them, with two pixels of
+// margin for the GPU's float rounding; the whole window when a box reaches to or behind the
+// eye plane (its projection is unbounded there).
+SliceRect clipMeshRect(const std::vector<ClipMeshInstance>& meshes,
+                       const std::vector<std::array<glm::dvec3, 2>>& bounds, const Camera& camera, int width,
+                       int height);
+
+// surfaceInSweep: per tile and pair, the smallest and largest window depth at which the pair
+// starts on a clip surface inside (0, 1) (start layer >= 0) over the tile's pixels; (2, -1)
+// where no pixel of the tile has such a start. [tile * count + pair].
+struct SliceSurfaceStarts {
+  int tilesX = 0, tilesY = 0, count = 0;
+  std::vector<glm::vec2> ranges;
 };
 
 // Per tile of SliceClipFrame::tile pixels (tilesX x tilesY, row-major from the window's
@@ -76,6 +110,15 @@ class SliceClipTechnique {
   // The speed lever of SliceClipFrame::tile: the depth ranges of sweep `sweep`, ranges
   // [first, first + n) of each tile (nullptr: not known, every tile may keep fragments).
   virtual const SliceTileDepths* keptDepths(int /*sweep*/, int& /*first*/, int& /*n*/) const { return nullptr; }
+  // SliceClipFrame::surfaceInSweep: when prepare() returned one sweep for the surface model,
+  // where each pair's clip surface starts (the renderer draws pair k's layer before the first
+  // slice at or behind that depth, slice/clip_surface_layer.frag with INCISE_SLICE_LAYER_IN_SWEEP);
+  // nullptr: the surface layers are drawn one per sweep (bindClipSurface). With it,
+  // bindClipSurface(k, p) binds pair k's layer for any k < count.
+  virtual const SliceSurfaceStarts* surfaceStarts() const { return nullptr; }
+  // SliceClipFrame::clipRect: the window rectangle outside which no pixel has a clip surface
+  // (nullptr: not known).
+  virtual const SliceRect* clipRect() const { return nullptr; }
   virtual int peelLayers() const { return 0; }
   virtual long capHitPixels() const { return 0; }
 };

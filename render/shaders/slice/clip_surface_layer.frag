@@ -22,6 +22,13 @@ layout(binding = UNIT_SLICE_CLIP0) uniform sampler2DArray uIntervals;     // RGB
 layout(binding = UNIT_SLICE_CLIP1) uniform sampler2DArray uLayerNormals;  // RGBA32F: unit face normal (world) per peeled layer
 uniform int uInterval;                 // k
 #endif
+#ifdef INCISE_SLICE_LAYER_IN_SWEEP
+// Multipass in one sweep (SliceLevers::surfaceInSweep): drawn with a slice's quad
+// (slice/slice.vert) before that slice, once per pixel (a stencil bit per pair); the layer
+// waits for the first slice whose fragment lies at or behind the pair's start. uFinal 1: after
+// the last slice, every layer not drawn yet.
+uniform int uFinal;
+#endif
 layout(location = 0) out vec4 outColour;
 
 void main() {
@@ -32,6 +39,9 @@ void main() {
   const vec4 iv = texelFetch(uIntervals, ivec3(px, uInterval), 0);
 #endif
   if (iv.z < 0.0 || !(iv.x > 0.0) || !(iv.x < 1.0)) discard;
+#ifdef INCISE_SLICE_LAYER_IN_SWEEP
+  if (uFinal == 0 && !(iv.x <= gl_FragCoord.z)) discard;  // the pair starts behind this slice
+#endif
   const vec4 ndc = vec4(gl_FragCoord.xy / slice.viewport.xy * 2.0 - 1.0, iv.x * 2.0 - 1.0, 1.0);
   const vec4 h = slice.windowToWorld * ndc;
   const vec3 world = h.xyz / h.w;
