@@ -737,6 +737,9 @@ ImageRGBA SliceRenderer::render(const Scene& given, const VolumeData& data, cons
   const int sweeps = tech ? tech->prepare(frame) : 1;
   // levers_.surfaceInSweep: the surface model's layers inside multipass's one sweep.
   const SliceSurfaceStarts* starts = surfaceModel && sweeps == 1 && tech ? tech->surfaceStarts() : nullptr;
+  stats_ = SliceFrameStats{};
+  stats_.sweeps = sweeps;
+  if (const SliceRect* r = tech ? tech->clipRect() : nullptr) stats_.clipRect = *r;
 
   uploadBlock(params_, block::SliceParams, slice::sliceParams(scene, data, stack.dx));
   prog.use();
@@ -782,6 +785,7 @@ ImageRGBA SliceRenderer::render(const Scene& given, const VolumeData& data, cons
   std::vector<SliceScissors> layerBoxes;
   std::vector<std::vector<glm::ivec4>> finalBoxes;
   if (starts && (starts->tilesX != grid.tilesX || starts->tilesY != grid.tilesY)) starts = nullptr;
+  stats_.surfaceInSweep = starts != nullptr;
   if (starts) {
     const glm::dmat4 proj = scene.camera.projectionMatrix(double(w) / h);
     std::vector<double> z(size_t(stack.slices));

@@ -23,6 +23,7 @@
 #include <array>
 #include <map>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -103,6 +104,15 @@ struct SliceLevers {
   }
 };
 
+// What the last SliceRenderer::render did, for tests that check a lever ran: its slice sweeps,
+// whether the surface model's layers were drawn inside the one sweep (surfaceInSweep), and the
+// window rectangle the technique bounded the clip meshes' fragments by (clipRect; nullopt: none).
+struct SliceFrameStats {
+  int sweeps = 0;
+  bool surfaceInSweep = false;
+  std::optional<SliceRect> clipRect;
+};
+
 class SliceRenderer {
  public:
   // The variant `scene` calls for; throws std::invalid_argument for what the slice
@@ -132,6 +142,7 @@ class SliceRenderer {
   void setLevers(bool on) { levers_ = on ? SliceLevers{} : SliceLevers::none(); }
   void setLevers(const SliceLevers& levers) { levers_ = levers; }
   const SliceLevers& levers() const { return levers_; }
+  const SliceFrameStats& lastFrame() const { return stats_; }
 
  private:
   const gl::Program& program(const SliceVariant& variant);
@@ -177,6 +188,7 @@ class SliceRenderer {
   int width_ = 0, height_ = 0;
   bool stencil_ = false;  // depth_ is DEPTH32F_STENCIL8
   SliceLevers levers_;
+  SliceFrameStats stats_;
   std::vector<uint8_t> occupied_;  // the occupancy texture read back (levers_.tiles)
   gl::VertexArray vao_;
   gl::Buffer params_ = gl::Buffer::create();  // block::SliceParams

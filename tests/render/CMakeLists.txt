@@ -71,6 +71,10 @@ gtest_discover_tests(incise_slice_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS 
 add_executable(incise_slice_speed_tests slice_speed_test.cpp)
 target_link_libraries(incise_slice_speed_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main incise_warnings)
 gtest_discover_tests(incise_slice_speed_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
+# Session 7's multipass levers (clip rectangle, pairs at once, pair tile ranges, surface layers in the sweep)
+add_executable(incise_slice_sweep_tests slice_sweep_test.cpp)
+target_link_libraries(incise_slice_sweep_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main incise_warnings)
+gtest_discover_tests(incise_slice_sweep_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
 
 # --- hard cases of issue 11 (numerical stability): GL vs the reference, no NaN, repeatable ---
 add_executable(incise_hard_cases_tests hard_cases_test.cpp)
