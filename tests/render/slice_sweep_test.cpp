@@ -75,9 +75,10 @@ class SliceSweep : public ::testing::Test {
       const char* name;
       bool SliceLevers::*field;
     };
-    for (const Lever& l : {Lever{"clip rect", &SliceLevers::clipRect}, Lever{"pairs at once", &SliceLevers::pairsAtOnce},
-                           Lever{"pair tile ranges", &SliceLevers::pairTileRanges},
-                           Lever{"surface in sweep", &SliceLevers::surfaceInSweep}}) {
+    for (const Lever& l :
+         {Lever{"clip rect", &SliceLevers::clipRect}, Lever{"pairs at once", &SliceLevers::pairsAtOnce},
+          Lever{"pair tile ranges", &SliceLevers::pairTileRanges},
+          Lever{"surface in sweep", &SliceLevers::surfaceInSweep}}) {
       SliceLevers alone = SliceLevers::none();
       alone.*l.field = true;
       if (l.field == &SliceLevers::pairTileRanges) alone.scissors = alone.tiles = alone.clipTiles = true;
@@ -119,12 +120,12 @@ class SliceSweep : public ::testing::Test {
 };
 std::unique_ptr<gl::GlContext> SliceSweep::ctx_;
 
-
 TEST_F(SliceSweep, SurfaceLayersInTheSweepChangeNoPixel) {
   for (ClipMode mode : {ClipMode::Cut, ClipMode::Probe}) {
     multipass(mode, {mode == ClipMode::Cut ? cutSphere() : probeSphere()});
     light(ClipSurfaceModel::Surface);
-    const SliceFrameStats s = expectEveryLeverExact(mode == ClipMode::Cut ? "sphere cut, surface" : "sphere probe, surface");
+    const SliceFrameStats s =
+        expectEveryLeverExact(mode == ClipMode::Cut ? "sphere cut, surface" : "sphere probe, surface");
     EXPECT_EQ(s.sweeps, 1);
     // Cutting, the sphere makes two pairs (before and behind it); probing, one.
     EXPECT_EQ(s.surfaceInSweep, mode == ClipMode::Cut) << "the surface layers were drawn one sweep a pair";
@@ -159,8 +160,8 @@ TEST_F(SliceSweep, TwoClipSurfacesBetweenTwoSlices) {
   for (ClipMode mode : {ClipMode::Probe, ClipMode::Cut}) {
     multipass(mode, {ClipShape::box(c - 0.1 * n, half, tilt), ClipShape::box(c + 0.1 * n, half, tilt)});
     light(ClipSurfaceModel::Surface);
-    const SliceFrameStats s = expectEveryLeverExact(mode == ClipMode::Cut ? "two thin slabs cut, surface"
-                                                                           : "two thin slabs probe, surface");
+    const SliceFrameStats s =
+        expectEveryLeverExact(mode == ClipMode::Cut ? "two thin slabs cut, surface" : "two thin slabs probe, surface");
     EXPECT_TRUE(s.surfaceInSweep);
     scene_.shading = Shading{};
     if (mode == ClipMode::Cut) expectEveryLeverExact("two thin slabs cut");  // probing keeps no slice
