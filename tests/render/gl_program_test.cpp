@@ -195,6 +195,8 @@ TEST(GlVariants, EveryVariantPassesGlslangValidator) {
                         gl::composeProgram(SliceRenderer::surfaceProgramDesc(surfaceKey, true)));
   programs.emplace_back("slice-clip-surface-tagged",
                         gl::composeProgram(SliceRenderer::surfaceProgramDesc(surfaceKey.with(Feature::Tagging), true)));
+  programs.emplace_back("slice-clip-surface-in-sweep",
+                        gl::composeProgram(SliceRenderer::sweepSurfaceProgramDesc(surfaceKey)));
   for (const gl::ProgramDesc& d : slicePassPrograms()) programs.emplace_back("pass+" + d.label, gl::composeProgram(d));
   EXPECT_GT(programs.size(), 40u);
   // Issue 11: the list once held 19 hand-picked ray variants and no slice program. Both
