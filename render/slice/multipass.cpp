@@ -43,6 +43,7 @@ class Multipass final : public SliceClipTechnique {
     key.pairTileRanges = f.pairTileRanges;
     key.surfaceInSweep = f.surfaceInSweep;
     key.merge = f.mergeSweeps;
+    key.minPairs = f.surfaceInSweepMinPairs;
     if (f.reuseClipData && built_ && *built_ == key) {
       g.glBindFramebuffer(GL_FRAMEBUFFER, f.compositeFbo);
       merged_ = mergeFor(f);
@@ -124,12 +125,14 @@ class Multipass final : public SliceClipTechnique {
     int width = 0, height = 0, maxLayers = 0, tile = 0;
     bool normals = false, cut = false, intersection = false;
     bool rect = false, pairTileRanges = false, surfaceInSweep = false, merge = false;
+    int minPairs = 0;
     bool operator==(const Key&) const = default;
   };
   // Every pair in one sweep: the frame allows it (no surface or skin model), or the surface
   // model draws its layers inside the sweep (at most 8 pairs: one stencil bit each).
   bool mergeFor(const SliceClipFrame& f) {
-    surfaceMerged_ = !f.mergeSweeps && f.surfaceInSweep && f.clipSurfaceNormals && pairs_ > 1 && pairs_ <= 8;
+    surfaceMerged_ = !f.mergeSweeps && f.surfaceInSweep && f.clipSurfaceNormals && pairs_ > 1 && pairs_ <= 8 &&
+                     pairs_ >= f.surfaceInSweepMinPairs;
     return f.mergeSweeps || surfaceMerged_;
   }
   // The value of pair k at a pixel without layers: the ray is visible from the near plane on

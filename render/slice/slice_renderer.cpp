@@ -734,6 +734,7 @@ ImageRGBA SliceRenderer::render(const Scene& given, const VolumeData& data, cons
   frame.pairsAtOnce = levers_.pairsAtOnce;
   frame.pairTileRanges = levers_.pairTileRanges;
   frame.surfaceInSweep = layersInSweep;
+  frame.surfaceInSweepMinPairs = levers_.surfaceInSweepMinPairs;
   const int sweeps = tech ? tech->prepare(frame) : 1;
   // levers_.surfaceInSweep: the surface model's layers inside multipass's one sweep.
   const SliceSurfaceStarts* starts = surfaceModel && sweeps == 1 && tech ? tech->surfaceStarts() : nullptr;

@@ -95,6 +95,10 @@ struct SliceLevers {
   // before the first slice at or behind its start (a stencil bit per pair: each pixel's layer
   // once), instead of one sweep per pair with the layer before it. At most 8 pairs.
   bool surfaceInSweep = true;
+  // surfaceInSweep only from this many pairs on: with few pairs the per-pair sweeps redraw little
+  // while the layers drawn per slice cost more (bonsai's torus, 3 pairs: 0.86x in two loaded A/B
+  // runs; the CT's liver, 6 pairs: 1.4-1.9x). Tests set 2 to reach the path on small scenes.
+  int surfaceInSweepMinPairs = 4;
   static SliceLevers none() { return {false, false, false, false, false, false, false, false, false, false}; }
   static SliceLevers session4() {  // before session 5
     return {true, true, true, false, false, false, false, false, false, false};

@@ -49,6 +49,7 @@ struct SliceClipFrame {
   bool pairsAtOnce = false;
   bool pairTileRanges = false;
   bool surfaceInSweep = false;
+  int surfaceInSweepMinPairs = 2;  // surfaceInSweep only with at least this many pairs
 };
 
 // A window rectangle of pixels [x0, x1) x [y0, y1).

@@ -69,7 +69,10 @@ class SliceSweep : public ::testing::Test {
     const ImageRGBA ref = none.render(scene_, data_, geometry_);
     std::printf("%-46s %zu values unlike the first pixel's\n", name.c_str(), structure(ref));
     EXPECT_GT(structure(ref), 90u) << name << ": the scene shows nothing";
-    std::vector<std::pair<std::string, SliceLevers>> sets = {{"all", SliceLevers{}},
+    // The surface layers in the sweep from 2 pairs on (the product's default is 4): these scenes have 2-3.
+    SliceLevers allLevers;
+    allLevers.surfaceInSweepMinPairs = 2;
+    std::vector<std::pair<std::string, SliceLevers>> sets = {{"all", allLevers},
                                                              {"session 6", SliceLevers::session6()}};
     struct Lever {
       const char* name;
@@ -81,11 +84,13 @@ class SliceSweep : public ::testing::Test {
           Lever{"surface in sweep", &SliceLevers::surfaceInSweep}}) {
       SliceLevers alone = SliceLevers::none();
       alone.*l.field = true;
+      alone.surfaceInSweepMinPairs = 2;
       if (l.field == &SliceLevers::pairTileRanges) alone.scissors = alone.tiles = alone.clipTiles = true;
       if (l.field == &SliceLevers::surfaceInSweep) alone.oneSweep = true;
       sets.emplace_back(std::string(l.name) + " alone", alone);
       SliceLevers on6 = SliceLevers::session6();
       on6.*l.field = true;
+      on6.surfaceInSweepMinPairs = 2;
       sets.emplace_back(std::string(l.name) + " on session 6", on6);
     }
     SliceFrameStats all;
@@ -143,6 +148,11 @@ TEST_F(SliceSweep, SurfaceLayersInTheSweepChangeNoPixel) {
         expectEveryLeverExact(mode == ClipMode::Cut ? "torus edge-on cut, surface" : "torus edge-on probe, surface");
     EXPECT_TRUE(s.surfaceInSweep);
   }
+  // The default levers keep one sweep per pair below 4 pairs (the torus cut: 3).
+  SliceRenderer byDefault;
+  byDefault.render(scene_, data_, geometry_);
+  EXPECT_FALSE(byDefault.lastFrame().surfaceInSweep);
+  EXPECT_EQ(byDefault.lastFrame().sweeps, 3);
   scene_.camera.projection = Projection::Orthographic;
   expectEveryLeverExact("torus edge-on cut, surface, orthographic");
 }
@@ -220,7 +230,10 @@ TEST_F(SliceSweep, MoreThanEightPairsKeepOneSweepPerPair) {
 // rebuilt, the surface layers in the sweep or not) draws what a fresh renderer without levers does.
 TEST_F(SliceSweep, OneRendererAcrossChangingFramesDrawsWhatAFreshOneDoes) {
   multipass(ClipMode::Cut, {cutSphere()});
-  SliceRenderer reused;  // every lever on
+  SliceRenderer reused;  // every lever on, the surface layers in the sweep from 2 pairs on
+  SliceLevers levers;
+  levers.surfaceInSweepMinPairs = 2;
+  reused.setLevers(levers);
   auto expectFresh = [&](const std::string& what) {
     SliceRenderer fresh;
     fresh.setLevers(SliceLevers::none());
