@@ -42,7 +42,7 @@ uniform float uOpacityPerGradient;  // scale / window: extinction x clamp(|grad|
 
 // HOOK: gradient - defines `vec3 volumeGradient(vec3 tex)`: the data gradient in world units (value per mm) at texture coordinate tex, as VolumeData::gradient. Only lit variants call it.
 
-// HOOK: clip_surface - defines `vec3 clipSurfaceShade(vec3 p, vec3 colour, vec3 toEye, bool skin, vec3 clipNormal, vec3 volumeLit)` and `vec4 clipSurfaceLayer(vec3 tex, vec3 d, vec3 n)` as in ray/raycast.frag; the slices use only the first (the surface model's layer is drawn by slice/clip_surface_layer.frag).
+// HOOK: clip_surface - defines `vec3 clipSurfaceShade(vec3 p, vec3 colour, vec3 toEye, bool skin, vec3 clipNormal, vec3 volumeLit)` and `vec4 clipSurfaceLayer(vec3 tex, vec3 d, vec3 n, float len)` as in ray/raycast.frag; the slices use only the first (the surface model's layer is drawn by slice/clip_surface_layer.frag).
 
 // HOOK: shade - defines `vec3 shadeSample(vec3 p, vec3 tex, vec3 colour, vec3 d, bool skin, vec3 clipNormal)`: the colour of the volume sample at world p / texture tex with unlit emission `colour` seen along d; unlit variants return `colour`.
 
