@@ -29,8 +29,8 @@
 //       second renderer of the same settings whose depth layers are peeled, DepthLayers::setSinglePass(false), frames
 //       alternating: the depth layers in one draw against the peel; with --moving both rebuild them every frame)
 //       [--ab-native] (ray rows also drawn by a second renderer of the same settings but R32F textures,
-//       setNativeTextures(false): what the product uploads below 2^26 voxels, against the native-type textures the
-//       rows use, frames alternating)
+//       setNativeTextures(false): what the product uploaded below 2^26 voxels before session 7, against the
+//       native-type textures the rows use and the product's default for integer data, frames alternating)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -216,7 +216,7 @@ std::vector<Result> runDataset(const Dataset& d, const Options& o, gl::GlContext
       if (row.renderer == RowRenderer::Ray) {
         ray = std::make_unique<RayRenderer>();
         ray->setEmptySpaceSkipping(o.levers);
-        ray->setNativeTextures(o.levers);  // forced: automatic only from 2^26 voxels
+        ray->setNativeTextures(o.levers);  // the default for integer data (all three data sets); off: R32F
         ray->setFastPaths(o.levers);
         ray->setDiagnosticDefines(o.defines);
       }

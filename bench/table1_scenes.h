@@ -51,7 +51,9 @@ const char* rowShadingName(RowShading s);
 const char* rowObjectName(RowObject o, const Dataset& d);
 
 // Every row of the table (no clipping, each depth technique, ray-depth, voxel binary and
-// distance, both renderers, shading off and on with each clip-surface model).
+// distance, both renderers, shading off and on with each clip-surface model; the ray caster's
+// probes too: sphere, ray-depth and voxel distance, whose screen footprints are those of the
+// probe, docs/performance.md).
 std::vector<Row> table1Rows();
 
 // The scene of `row` on `d` at size x size.

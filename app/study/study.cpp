@@ -80,14 +80,31 @@ class Progress {
 };
 
 // Texture memory the variant allocates, from the textures the renderers create for it
-// (render/volume_textures, ray parts, depth_layers, the render target).
+// (render/volume_textures, ray parts, depth_layers, the render target). The ray caster uploads
+// integer data in native types (RayRenderer::setNativeTextures): a 2-byte volume, 8-byte gradients
+// (RGBA16F, or value and gradient packed in 16-bit channels), labels in 1 or 2 bytes by their range.
 double textureMiB(const Scene& s, const VolumeData& data, VariantKey key, const ClipResources& res) {
   const double voxels = double(data.grid.voxelCount());
   const double px = double(s.render.width) * s.render.height;
-  double bytes = voxels * 4.0 + kTransferTableSize * 16.0;  // R32F volume, RGBA32F table
-  if (key.has(Feature::Tagging)) bytes += voxels * 4.0;     // R32I labels
-  if (key.has(Feature::Shading) && key.has(Feature::GradientTexture)) bytes += voxels * 16.0;  // RGBA32F gradients
-  if (key.has(Feature::SmoothSegments)) bytes += voxels * 32.0;                // two RGBA32F distance textures
+  bool integers = !data.values.empty();
+  float vlo = 0.0f, vhi = 0.0f;
+  for (float v : data.values) {
+    integers = integers && v == std::nearbyint(v);
+    vlo = std::min(vlo, v);
+    vhi = std::max(vhi, v);
+  }
+  const bool native = s.render.renderer != RendererChoice::Slice && integers &&
+                      ((vlo >= -32767.0f && vhi <= 32767.0f) || (vlo >= 0.0f && vhi <= 65535.0f));
+  double labelBytes = 4.0;
+  if (native && data.labels && !data.labels->labels.empty()) {
+    const auto [lo, hi] = std::minmax_element(data.labels->labels.begin(), data.labels->labels.end());
+    labelBytes = *lo >= -128 && *hi <= 127 ? 1.0 : (*lo >= -32768 && *hi <= 32767 ? 2.0 : 4.0);
+  }
+  double bytes = voxels * (native ? 2.0 : 4.0) + kTransferTableSize * 16.0;  // R16 / R32F volume, RGBA32F table
+  if (key.has(Feature::Tagging)) bytes += voxels * labelBytes;               // R8I / R16I / R32I labels
+  if (key.has(Feature::Shading) && key.has(Feature::GradientTexture))
+    bytes += voxels * (native ? 8.0 : 16.0);                     // RGBA16F or packed RGBA16 / RGBA32F gradients
+  if (key.has(Feature::SmoothSegments)) bytes += voxels * 32.0;  // two RGBA32F distance textures
   if (res.gl.volume) bytes += double(res.gl.volume->grid.voxelCount()) * 4.0;  // R32F clip volume
   bytes += px * (16.0 + 4.0);                                                  // RGBA32F colour + 32F depth target
   if (usesPeelCap(s.clip.technique) && s.clip.enabled())

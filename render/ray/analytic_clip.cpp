@@ -104,6 +104,37 @@ void AnalyticClip::bind(const Frame& f) {
   uploadBlock(ubo_, block::ClipShapes, c);
 }
 
+bool analyticShapeBounds(const ClipObject& o, glm::dvec3 corners[8]) {
+  if (!o.shape) return false;
+  const std::optional<ClipShape> posed = posedShape(o);
+  if (!posed) return false;
+  const ClipShape& s = *posed;
+  glm::dvec3 h;  // local half extents (before scale) of a box holding the shape
+  switch (s.kind) {
+    case ShapeKind::Sphere:
+      h = glm::dvec3(s.radius);
+      break;
+    case ShapeKind::Box:
+      h = s.halfExtents;
+      break;
+    case ShapeKind::Cylinder:
+      h = glm::dvec3(s.radius, s.radius, s.halfHeight);
+      break;
+    case ShapeKind::Torus:
+      h = glm::dvec3(s.radius + s.minorRadius, s.radius + s.minorRadius, s.minorRadius);
+      break;
+    default:
+      return false;  // a half-space: unbounded
+  }
+  h = glm::abs(h) * 1.001 + 1.0e-4;  // room for the snippet's float rounding
+  if (!std::isfinite(h.x + h.y + h.z)) return false;
+  for (int c = 0; c < 8; ++c) {
+    const glm::dvec3 local((c & 1) ? h.x : -h.x, (c & 2) ? h.y : -h.y, (c & 4) ? h.z : -h.z);
+    corners[c] = s.centre + s.rotation * (local * s.scale);  // inverse of worldToLocal in bind
+  }
+  return true;
+}
+
 std::unique_ptr<RayPart> makeAnalyticClip() { return std::make_unique<AnalyticClip>(); }
 
 }  // namespace incise::ray

@@ -206,9 +206,6 @@ bool brickFootprint(const Scene& scene, const Grid& grid, const Brick& brick, co
 
 }  // namespace
 
-// Automatic native-type textures from this many voxels (a 406^3 volume, 256 MiB as R32F, 1.25 GiB
-// lit): smaller volumes keep the R32F path, bit for bit the images of before.
-constexpr size_t kNativeTexturesFromVoxels = size_t(1) << 26;
 constexpr int kUploadUnit = 15;  // above every unit of shaders/common/units.glsl
 
 struct RayRenderer::Impl {
@@ -223,11 +220,16 @@ struct RayRenderer::Impl {
   std::map<const ray::RayTechnique*, std::unique_ptr<ray::RayPart>> parts;  // made on first use
   bool skipEmpty = true;
   bool fastPaths = true;
-  int compact = -1;         // -1: automatic (large volumes only), 0 off, 1 on
+  int compact = -1;         // -1: automatic (integer data), 0 off (R32F), 1 on
   std::string diagnostics;  // setDiagnosticDefines
   // The ray-depth probe's footprint: each clip mesh's bounding box (object space) for geometry id probeBoundsId.
   std::vector<std::pair<glm::dvec3, glm::dvec3>> probeBounds;
   uint64_t probeBoundsId = ~uint64_t(0);
+  // The voxel probe's footprint: the clip bounds (ray::clipInsideBounds) of geometry id voxelBoundsId.
+  glm::vec3 voxelBoundsLo{0.0f}, voxelBoundsHi{0.0f};
+  uint64_t voxelBoundsId = ~uint64_t(0);
+  bool voxelBoundsBinary = false;
+  long castPixels = 0;     // RayRenderer::castPixels: the pixels the frame's draws cast (unbricked volumes)
   gl::Texture brickAccum;  // bricks: colour and transmittance between the draws (RGBA32F)
   int brickAccumW = 0, brickAccumH = 0;
   // Bricks with voxel clipping, the experiment INCISE_BRICK_KEEP_INTERVALS (shaders/ray/bricks.glsl):
@@ -235,8 +237,11 @@ struct RayRenderer::Impl {
   gl::Texture brickIntervals, brickIntervalFlags;
   int brickIntervalsW = 0, brickIntervalsH = 0, brickIntervalLayers = 0;
 
+  // Native-type textures (render/common/volume_textures.h) for every volume whose values are all
+  // integers (session 7: before, only from 2^26 voxels); float data keep R32F and RGBA32F gradients.
+  // setNativeTextures forces them on (float data: R32F volume, RGBA16F gradients) or off (R32F).
   bool nativeTextures(const VolumeData& data) const {
-    return compact == 1 || (compact < 0 && data.grid.voxelCount() >= kNativeTexturesFromVoxels);
+    return compact == 1 || (compact < 0 && textures.integerData(data));
   }
   // The bytes per voxel of the largest 3D texture a frame of `key` uploads: the precomputed
   // gradients when lit (packed or not: RGBA16 / RGBA16F for integer data in native textures,
@@ -355,6 +360,7 @@ struct RayRenderer::Impl {
       int box[4];
       if (warm || !volumeFootprint(frame, scissor, box) || std::equal(box, box + 4, scissor)) {
         g.glDrawArrays(GL_TRIANGLES, 0, 3);
+        if (!warm) castPixels += long(scissor[2]) * long(scissor[3]);
       } else {
         // Only the volume's screen footprint is cast; the rest of the tile is what raycast.frag
         // writes for a ray that misses the volume, the background (0 when each pixel is its
@@ -370,6 +376,7 @@ struct RayRenderer::Impl {
         g.glClear(GL_COLOR_BUFFER_BIT);
         g.glClearColor(previous[0], previous[1], previous[2], previous[3]);
         if (box[2] > 0 && box[3] > 0) {
+          castPixels += long(box[2]) * long(box[3]);
           g.glScissor(box[0], box[1], box[2], box[3]);
           g.glDrawArrays(GL_TRIANGLES, 0, 3);
           g.glScissor(scissor[0], scissor[1], scissor[2], scissor[3]);
@@ -380,11 +387,11 @@ struct RayRenderer::Impl {
     g.glUseProgram(0);
   }
 
-  // The footprint lever (docs/performance.md, "What a pixel costs"): whether the draw over
-  // `scissor` is narrowed to `box`, the pixels whose rays can meet the volume (an empty box: no
-  // pixel of the tile can). Not with the exploded view (the clipped-away part is drawn displaced,
-  // beyond the volume's box) and not with INCISE_NO_FOOTPRINT among the diagnostic defines (the
-  // A/B switch: bench_table1 --ab-defines INCISE_NO_FOOTPRINT). False: draw the whole scissor.
+  // The footprint lever (docs/performance.md, "What a pixel costs" and "The product's textures
+  // and probe footprints"): whether the draw over `scissor` is narrowed to `box`, the pixels whose
+  // rays can meet the visible part of the volume (an empty box: no pixel of the tile can). Not with the exploded view
+  // (the clipped-away part is drawn displaced, beyond the volume's box) and not with INCISE_NO_FOOTPRINT among the
+  // diagnostic defines (the A/B switch: bench_table1 --ab-defines INCISE_NO_FOOTPRINT). False: draw the whole scissor.
   bool volumeFootprint(const ray::Frame& frame, const int scissor[4], int box[4]) {
     if (frame.key.has(Feature::ClipExplode) || diagnostics.find("INCISE_NO_FOOTPRINT") != std::string::npos)
       return false;
@@ -423,6 +430,82 @@ struct RayRenderer::Impl {
       }
       int inner[4];
       if (vertices.empty() || !pointsFootprint(frame.scene, vertices, box, inner)) {
+        box[2] = box[3] = 0;
+        return true;
+      }
+      std::copy(inner, inner + 4, box);
+    }
+    // A bounded analytic probe keeps only what lies inside its shapes (spheres, boxes, cylinders,
+    // tori; a half-space is unbounded): a pixel whose ray misses a box holding each shape has no
+    // visible interval. Union: the rectangle of every shape's box (all of them bounded);
+    // intersection: the rectangles of the bounded ones intersected.
+    if (frame.key.has(Feature::ClipAnalytic) && clipSettings.mode == ClipMode::Probe &&
+        !frame.key.has(Feature::ClipFade)) {
+      const bool intersection = clipSettings.combine == ClipCombine::Intersection;
+      std::vector<glm::dvec3> all;
+      bool bounded = true;
+      for (const ClipObject& o : clipSettings.objects) {
+        glm::dvec3 corners[8];
+        if (!ray::analyticShapeBounds(o, corners)) {
+          bounded = false;
+          continue;
+        }
+        if (!intersection) {
+          all.insert(all.end(), corners, corners + 8);
+          continue;
+        }
+        int inner[4];
+        if (!pointsFootprint(frame.scene, std::vector<glm::dvec3>(corners, corners + 8), box, inner)) {
+          box[2] = box[3] = 0;
+          return true;
+        }
+        std::copy(inner, inner + 4, box);
+      }
+      if (!intersection && bounded && !all.empty()) {
+        int inner[4];
+        if (!pointsFootprint(frame.scene, all, box, inner)) {
+          box[2] = box[3] = 0;
+          return true;
+        }
+        std::copy(inner, inner + 4, box);
+      }
+    }
+    // A voxel probe keeps only what lies inside the clip volume's inside bounds (clipInsideBounds,
+    // clip texture coordinates: its sides unbounded where the inside voxels reach the clip grid's
+    // edge), within the volume's box: the corners of that box in clip texture space, clamped to the
+    // volume's, back in world. Not when the counting diagnostics read the clip texture outside
+    // the bounds (INCISE_NO_CLIP_BOUNDS with INCISE_COUNT_STEPS: those pixels count their reads).
+    if ((frame.key.has(Feature::ClipVoxelBinary) || frame.key.has(Feature::ClipVoxelDistance)) &&
+        clipSettings.mode == ClipMode::Probe && !frame.key.has(Feature::ClipFade) && frame.clip.gl.volume &&
+        !(diagnostics.find("INCISE_NO_CLIP_BOUNDS") != std::string::npos &&
+          diagnostics.find("INCISE_COUNT_STEPS") != std::string::npos)) {
+      const ClipVolume& v = *frame.clip.gl.volume;
+      const bool binary = frame.key.has(Feature::ClipVoxelBinary);
+      if (voxelBoundsId != frame.clip.gl.id || voxelBoundsBinary != binary) {
+        ray::clipInsideBounds(v, binary, voxelBoundsLo, voxelBoundsHi);
+        voxelBoundsId = frame.clip.gl.id;
+        voxelBoundsBinary = binary;
+      }
+      const glm::dmat4 w2t = v.worldToTexture(), t2w = glm::inverse(w2t);
+      glm::dvec3 lo(1e300), hi(-1e300);  // the volume's box in clip texture coordinates
+      for (int c = 0; c < 8; ++c) {
+        const glm::dvec3 cell((c & 1) ? grid.dims.x : 0, (c & 2) ? grid.dims.y : 0, (c & 4) ? grid.dims.z : 0);
+        const glm::dvec3 t(w2t * glm::dvec4(grid.toWorld(cell - 0.5), 1.0));
+        lo = glm::min(lo, t);
+        hi = glm::max(hi, t);
+      }
+      lo = glm::max(lo, glm::dvec3(voxelBoundsLo));
+      hi = glm::min(hi, glm::dvec3(voxelBoundsHi));
+      if (!(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z)) {  // no inside within the volume
+        box[2] = box[3] = 0;
+        return true;
+      }
+      std::vector<glm::dvec3> corners;
+      for (int c = 0; c < 8; ++c)
+        corners.push_back(
+            glm::dvec3(t2w * glm::dvec4((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z, 1.0)));
+      int inner[4];
+      if (!pointsFootprint(frame.scene, corners, box, inner)) {
         box[2] = box[3] = 0;
         return true;
       }
@@ -619,6 +702,7 @@ std::vector<VariantKey> RayRenderer::supportedVariants() {
 }
 
 int RayRenderer::cachedPrograms() const { return int(impl_->programs.size()); }
+long RayRenderer::castPixels() const { return impl_->castPixels; }
 
 void RayRenderer::setEmptySpaceSkipping(bool on) { impl_->skipEmpty = on; }
 void RayRenderer::setFastPaths(bool on) { impl_->fastPaths = on; }
@@ -672,6 +756,7 @@ void RayRenderer::beginFrame(const Scene& scene, const VolumeData& data, const C
   }
   Impl::Pending pend;
   pend.setupMs = msSince(setupStart);
+  im.castPixels = 0;
 
   g.glFinish();  // GL_TIME_ELAPSED reads far too low on llvmpipe: time with the CPU clock
   const auto frameStart = Clock::now();

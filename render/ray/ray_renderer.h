@@ -98,6 +98,10 @@ class RayRenderer {
 
   // Programs compiled so far (tests: one per variant key).
   int cachedPrograms() const;
+  // The pixels the tiles of the last frame begun ray-cast (tests): the screen footprint's rectangles
+  // (docs/performance.md), each tile's whole rectangle without it; 0 for a bricked volume (each
+  // brick has its own footprint, not counted).
+  long castPixels() const;
 
   // Empty-space skipping (on by default; the image is the same either way, only the time
   // differs): off for tests and benchmarks that compare.
@@ -109,10 +113,11 @@ class RayRenderer {
   // image within float rounding of the path without it; off draws exactly as before them, for
   // before / after benchmarks in one run (bench_table1 --ab-fast).
   void setFastPaths(bool on);
-  // Native-type textures for integer data (render/common/volume_textures.h). By default only
-  // for volumes of 2^26 voxels and more, where R32F would not fit (a whole-body CT); smaller
-  // ones keep R32F / R32I / RGBA32F, whose images match the reference to float rounding bit
-  // for bit as before. Setting it forces it on or off (tests, benchmarks).
+  // Native-type textures (render/common/volume_textures.h): by default for every volume whose
+  // values are all integers (R16_SNORM / R16 volume, R8I / R16I labels, RGBA16F or packed 16-bit
+  // gradients), within the reference bounds of the R32F path; float data keep R32F / R32I /
+  // RGBA32F. Setting it forces it on or off: off is the R32F path for every volume (the A/B:
+  // bench_table1 --ab-native), on also gives float data RGBA16F gradients.
   void setNativeTextures(bool on);
   // Benchmark diagnostics only (bench/, docs/performance.md): extra #define lines for every
   // program, e.g. "#define INCISE_COUNT_STEPS 1\n", with which each pixel's colour is its ray's

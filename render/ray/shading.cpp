@@ -131,7 +131,8 @@ void PackedGradients::update(const VolumeData& data, const VolumeTextures& textu
             for (int c = 0; c < 3; ++c) buf8[o + 1 + c] = uint8_t(std::lround((gw[c] / gmax * 0.5 + 0.5) * 255.0));
           } else {
             bufU[o] = uint16_t(std::lround((double(v) - voffset) / vscale * 65535.0));
-            for (int c = 0; c < 3; ++c) bufU[o + 1 + c] = uint16_t(std::lround((gw[c] / gmax * 0.5 + 0.5) * 65535.0));
+            // 32767 + g / gmax x 32767: a zero gradient (flat data) is a texel, as in SNORM.
+            for (int c = 0; c < 3; ++c) bufU[o + 1 + c] = uint16_t(32767 + std::lround(gw[c] / gmax * 32767.0));
           }
         }
     });
@@ -149,8 +150,10 @@ void PackedGradients::update(const VolumeData& data, const VolumeTextures& textu
     g.glTexParameteri(GL_TEXTURE_3D, w, GL_CLAMP_TO_EDGE);
   g.glBindTexture(GL_TEXTURE_3D, 0);
   gl::checkGlError(what);
-  // Decode: float as is; SNORM texel t = g / gmax; UNORM (16 or 8 bits) t = (g / gmax + 1) / 2.
-  scale_ = isFloat ? 1.0f : float(isSnorm ? gmax : 2.0 * gmax);
+  // Decode: float as is; SNORM texel t = g / gmax; RGBA16 t = (32767 + g / gmax x 32767) / 65535 (a
+  // zero gradient decodes to 0 up to float rounding: with t = (g / gmax + 1) / 2 it was gmax / 65535 per
+  // component, which lit flat regions of 8-bit data RMSE 9e-4 off the reference); RGBA8 t = (g / gmax + 1) / 2.
+  scale_ = isFloat ? 1.0f : float(isSnorm ? gmax : (eightBit ? 2.0 * gmax : gmax * 65535.0 / 32767.0));
   bias_ = isFloat || isSnorm ? 0.0f : float(-gmax);
   bytes_ = data.grid.voxelCount() * texelBytes;
   data_ = data.values.data();

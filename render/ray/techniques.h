@@ -75,10 +75,18 @@ gl::HookMap hooksFor(VariantKey key);
 // The parts, one per technique file.
 void checkAnalyticClip(const Scene& scene, const ClipResources& res);
 std::unique_ptr<RayPart> makeAnalyticClip();
+// The screen footprint of a bounded analytic probe (RayRenderer): the 8 world corners of a box
+// holding the clip object's posed shape (a sphere, box, cylinder or torus), with room for the
+// snippet's float rounding; false for a half-space (unbounded) or a pose analytic clipping refuses.
+bool analyticShapeBounds(const ClipObject& o, glm::dvec3 corners[8]);
 void checkDepthClip(const Scene& scene, const ClipResources& res);
 std::unique_ptr<RayPart> makeDepthClip();
 void checkVoxelClip(const Scene& scene, const ClipResources& res);
 std::unique_ptr<RayPart> makeVoxelClip();
+// The clip bounds of shaders/ray/clip_voxel.glsl in clip texture coordinates (voxel_clip.cpp):
+// outside [lo, hi] every read of the clip volume is outside (+-1e30: an unbounded side); also the
+// screen footprint of a voxel probe (RayRenderer).
+void clipInsideBounds(const ClipVolume& v, bool binary, glm::vec3& lo, glm::vec3& hi);
 void checkTagging(const Scene& scene, const ClipResources& res);
 std::unique_ptr<RayPart> makeTagging();
 std::unique_ptr<RayPart> makeShading();

@@ -26,6 +26,8 @@ class VoxelClip final : public RayPart {
   glm::vec3 insideLo_{0.0f}, insideHi_{0.0f};  // the clip bounds (clipInsideBounds)
 };
 
+}  // namespace
+
 // The clip bounds of shaders/ray/clip_voxel.glsl, in clip texture coordinates ((index + 0.5) /
 // dims): a box outside which every read of the clip volume is outside (distance >= 0, mask 0).
 // The voxels inside (distance < 0, the mask's 1) span [lo, hi] in index space. The mask's voxel
@@ -56,6 +58,8 @@ void clipInsideBounds(const ClipVolume& v, bool binary, glm::vec3& lo, glm::vec3
     hi[k] = b[k] == dims[k] - 1 ? 1.0e30f : float(binary ? (b[k] + 2.0) / d : (b[k] + 2.5) / d);
   }
 }
+
+namespace {
 
 // Sphere tracing's bound (shaders/ray/clip_voxel.glsl): the distance volume (an EDT, an
 // exact SDF sampled, or their min / max) changes by at most one voxel spacing per voxel along

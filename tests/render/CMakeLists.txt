@@ -38,6 +38,13 @@ target_link_libraries(incise_ray_pixel_cost_tests PRIVATE incise_render_gl incis
   incise_warnings)
 gtest_discover_tests(incise_ray_pixel_cost_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
 
+# --- the product renders as the bench does (issue 13, session 7): native-type textures by default for integer
+# data, and the screen footprints of bounded analytic and voxel probes against the programs without them ---
+add_executable(incise_ray_product_tests gl_ray_product_test.cpp)
+target_link_libraries(incise_ray_product_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
+  incise_warnings)
+gtest_discover_tests(incise_ray_product_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
+
 # --- bricks beyond the 3D texture limit (issue 13): forced small limits against the unbricked image ---
 add_executable(incise_ray_bricks_tests gl_ray_bricks_test.cpp)
 target_link_libraries(incise_ray_bricks_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main

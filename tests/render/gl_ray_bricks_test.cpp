@@ -246,7 +246,8 @@ TEST(GlRayBricks, ForcedBricksMatchTheReferenceAsTheUnbrickedImageDoes) {
 }
 
 // The report's texture bytes are every brick's textures, margins included: volume (R32F),
-// labels (R32I) and gradients (RGBA32F) on the bricks' voxels, and the one occupancy grid.
+// labels (R32I) and gradients (RGBA32F) on the bricks' voxels, and the one occupancy grid (the
+// R32F path, setNativeTextures(false)); native textures (the default for this int16 phantom) too.
 TEST(GlRayBricks, TextureMemoryCountsEveryBrick) {
   auto ctx = test::makeTestContext();
   const VolumeData data = test::phantomData("segmentation", 64);
@@ -257,12 +258,14 @@ TEST(GlRayBricks, TextureMemoryCountsEveryBrick) {
   s.segments = {bone};
   const uint64_t occupancy = 8 * 8 * 8;  // one R8 texel per 8^3 voxels
   RayRenderer whole;
+  whole.setNativeTextures(false);
   RenderReport wholeReport;
   whole.render(s, data, &wholeReport);
   EXPECT_EQ(wholeReport.textureBytes, data.grid.voxelCount() * (4 + 4 + 16) + occupancy);
   for (const int limit : {32, 24}) {
     RayRenderer bricked;
     bricked.setMax3DTextureSize(limit);
+    bricked.setNativeTextures(false);
     RenderReport report;
     bricked.render(s, data, &report);
     const BrickLayout layout = BrickLayout::make(data.grid.dims, limit);
@@ -275,9 +278,8 @@ TEST(GlRayBricks, TextureMemoryCountsEveryBrick) {
     EXPECT_EQ(report.volumeFormat, "R32F");
   }
   // Native textures (R16_SNORM, R8I, RGBA16F) on bricks too.
-  RayRenderer native;
+  RayRenderer native;  // the default
   native.setMax3DTextureSize(24);
-  native.setNativeTextures(true);
   RenderReport report;
   native.render(s, data, &report);
   EXPECT_EQ(report.textureBytes, BrickLayout::make(data.grid.dims, 24).voxels() * (2 + 1 + 8) + occupancy);
