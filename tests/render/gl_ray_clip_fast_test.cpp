@@ -40,16 +40,22 @@ Scene analyticScene(const VolumeData& data, const ClipShape& shape, ClipMode mod
 }
 
 // Draws `s` with the levers and without (`offDefines`), and without the fast paths: the same pixels.
+// The fast paths are compared on the R32F path (setNativeTextures(false) on both sides): with native
+// textures their packed 16-bit gradients are not the unpacked RGBA16F ones (both within the reference
+// bounds, GlRayProduct.*).
 void expectSamePixels(const char* name, const Scene& s, const VolumeData& data, const std::string& offDefines) {
   const ClipResources clip = resolveClipResources(s, data);
-  RayRenderer on, off, slow;
+  RayRenderer on, off, fast32, slow;
   off.setDiagnosticDefines(offDefines);
+  fast32.setNativeTextures(false);
+  slow.setNativeTextures(false);
   slow.setFastPaths(false);
   RenderReport onReport;
   const ImageRGBA a = on.render(s, data, clip, &onReport);
   const ImageRGBA b = off.render(s, data, clip);
   const ImageRGBA c = slow.render(s, data, clip);
-  const double diffOff = test::maxRgbDifference(a, b), diffSlow = test::maxRgbDifference(a, c);
+  const double diffOff = test::maxRgbDifference(a, b),
+               diffSlow = test::maxRgbDifference(fast32.render(s, data, clip), c);
   std::printf("[ measure  ] %s (%s): max difference without the levers %.3g, without the fast paths %.3g\n", name,
               onReport.variant.c_str(), diffOff, diffSlow);
   EXPECT_EQ(diffOff, 0.0) << name;

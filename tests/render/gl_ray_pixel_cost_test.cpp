@@ -243,16 +243,20 @@ Scene depthScene(const VolumeData& data, ClipMode mode, ClipCombine combine, int
   return s;
 }
 
-// `s` drawn by the default renderer, by the one with `offDefines`, and without the fast paths.
+// `s` drawn by the default renderer, by the one with `offDefines`, and without the fast paths (both
+// on the R32F path, setNativeTextures(false): with native textures the fast paths' packed 16-bit
+// gradients are not the unpacked RGBA16F ones; both within the reference bounds, GlRayProduct.*).
 void expectDepthExact(const std::string& name, const Scene& s, const VolumeData& data, const std::string& offDefines) {
   const ClipResources clip = resolveClipResources(s, data);
-  RayRenderer on, off, slow;
+  RayRenderer on, off, fast32, slow;
   off.setDiagnosticDefines(offDefines);
+  fast32.setNativeTextures(false);
+  slow.setNativeTextures(false);
   slow.setFastPaths(false);
   RenderReport report;
   const ImageRGBA a = on.render(s, data, clip, &report);
   const double diffOff = maxDifference4(a, off.render(s, data, clip));
-  const double diffSlow = maxDifference4(a, slow.render(s, data, clip));
+  const double diffSlow = maxDifference4(fast32.render(s, data, clip), slow.render(s, data, clip));
   std::printf("[ measure  ] %s (%s, %d layers): max difference without the lever %.3g, without the fast paths %.3g\n",
               name.c_str(), report.variant.c_str(), report.peelLayers, diffOff, diffSlow);
   EXPECT_EQ(diffOff, 0.0) << name;

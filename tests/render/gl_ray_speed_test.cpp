@@ -100,7 +100,7 @@ TEST(GlRaySpeed, NativeInt16TexturesMatchTheReferenceInFourBytesAVoxel) {
   liver.colour = glm::dvec3(0.8, 0.3, 0.2);
   s.segments = {liver};
   RayRenderer gl;
-  gl.setNativeTextures(true);  // automatic only from 2^26 voxels
+  // Native textures: the default for integer data (setNativeTextures(false) would be the R32F path).
   RenderReport report;
   const ImageRGBA actual = gl.render(s, data, &report);
   ReferenceOptions opt;
@@ -227,8 +227,10 @@ TEST(GlRaySpeed, BricksKeepEveryTextureWithinTheByteLimit) {
 }
 
 // The fast paths (RayRenderer::setFastPaths) against the renderer without them, scene by
-// scene: the packed value + gradient texture of precomputed shading (R32F data: RGBA32F, the
-// same values), the per-ray light constants, one and two lights, and voxel distance clipping
+// scene: the packed value + gradient texture of precomputed shading (on the R32F path,
+// setNativeTextures(false) on both sides: RGBA32F, the same values; with native textures the packed
+// 16-bit gradients are not the unpacked RGBA16F ones, both within the reference bounds,
+// GlRayProduct.*), the per-ray light constants, one and two lights, and voxel distance clipping
 // stepping by its distance field (the same probes decide every crossing): every pixel as it was.
 TEST(GlRaySpeed, FastPathsLeaveEveryPixelAsItWas) {
   auto ctx = test::makeTestContext();
@@ -332,6 +334,8 @@ TEST(GlRaySpeed, FastPathsLeaveEveryPixelAsItWas) {
     v.apply(s, data);
     const ClipResources clip = resolveClipResources(s, data);
     RayRenderer fast, before;
+    fast.setNativeTextures(false);
+    before.setNativeTextures(false);
     before.setFastPaths(false);
     RenderReport onReport, offReport;
     const ImageRGBA on = fast.render(s, data, clip, &onReport);
@@ -362,6 +366,7 @@ TEST(GlRaySpeed, PackedNativeGradientsMatchTheReference) {
     RenderReport report;
     const ImageRGBA actual = gl.render(s, data, &report);
     RayRenderer r32;
+    r32.setNativeTextures(false);
     r32.setFastPaths(false);
     const ImageRGBA unpacked = r32.render(s, data);  // R32F volume + RGBA32F gradients
     const auto err = test::compareImages(actual, unpacked);
