@@ -305,7 +305,12 @@ struct RayRenderer::Impl {
     auto it = programs.find(pk);
     if (it == programs.end()) {
       gl::ProgramDesc desc = programDesc(key, fastPaths, bricks);
-      desc.defines += diagnostics;
+      // INCISE_NO_FOOTPRINT switches the footprint off on the CPU side (volumeFootprint); no shader
+      // reads it, so it stays out of the source: the A/B draws the same program (one compile).
+      std::string defines = diagnostics;
+      const std::string noFootprint = "#define INCISE_NO_FOOTPRINT 1\n";
+      for (size_t at; (at = defines.find(noFootprint)) != std::string::npos;) defines.erase(at, noFootprint.size());
+      desc.defines += defines;
       it = programs.emplace(pk, gl::Program::build(desc)).first;
     }
     return it->second;

@@ -327,14 +327,15 @@ TEST(GlRayProduct, AnalyticProbeFootprintLeavesEveryPixelAsItWas) {
       EXPECT_EQ(f.cast, f.castUnclipped) << k.name;
     }
   }
-  // The counting diagnostics (0 outside the footprint): a sphere and two spheres' union.
+  // The counting diagnostics (0 outside the footprint): a sphere, and a sphere and a box's union.
   for (int n : {1, 2}) {
     Scene s = boxScene(data);
     s.clip.technique = ClipTechnique::Analytic;
     s.clip.mode = ClipMode::Probe;
     s.clip.objects = {shapeObject(ClipShape::sphere(c + glm::dvec3(-8.0, -5.0, -3.0), 5.0))};
-    if (n == 2) s.clip.objects.push_back(shapeObject(ClipShape::torus(c + glm::dvec3(8.0, 6.0, 3.0), 4.0, 1.5)));
-    expectFootprintExact(counting, n == 1 ? "a sphere, counting" : "a sphere and a torus, counting", s, data);
+    if (n == 2)
+      s.clip.objects.push_back(shapeObject(ClipShape::box(c + glm::dvec3(8.0, 6.0, 3.0), glm::dvec3(4.0, 3.0, 2.0))));
+    expectFootprintExact(counting, n == 1 ? "a sphere, counting" : "a sphere and a box, counting", s, data);
   }
 }
 
