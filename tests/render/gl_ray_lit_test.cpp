@@ -134,8 +134,9 @@ Scene benchScene(const VolumeData& data, int size) {
 // The opt-in RGBA8 packed texture for 8-bit data (INCISE_PACKED_RGBA8, ray/gradient_packed.glsl):
 // half the packed texture's bytes, and llvmpipe's 8-bit filtering moves the image. Measured
 // against the reference at 128^2 (RMSE / max): engine 5.3e-3 / 0.085, bonsai 2.6e-3 / 0.084,
-// fig9 quantized to 0..255 0.023 / 0.31, where RGBA16 gives 8e-5 / 3.6e-3, 4.8e-5 / 3.1e-3 and
-// 3.1e-4 / 8.6e-3: beyond the bounds of GlRayShading and GlRaySpeed (which is why it is not the
+// fig9 quantized to 0..255 0.023 / 0.31, where RGBA16 gives 7.9e-5 / 3.6e-3, 4.7e-5 / 3.1e-3 and
+// 4.3e-5 / 5.5e-3 (3.1e-4 / 8.6e-3 before session 7's zero-gradient encoding, render/ray/shading.cpp);
+// RGBA8 is beyond the bounds of GlRayShading and GlRaySpeed (which is why it is not the
 // default). Asserted: the texture is 8-bit, the image differs from RGBA16's (the choice is in
 // effect) and stays within the error stated in docs/performance.md.
 TEST(GlRayLit, EightBitPackedTextureStaysWithinItsStatedError) {
