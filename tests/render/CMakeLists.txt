@@ -63,12 +63,25 @@ target_link_libraries(incise_ray_lit_tests PRIVATE incise_render_gl incise_test_
   incise_warnings)
 gtest_discover_tests(incise_ray_lit_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
 
+# --- lit frames (issue 13, session 7): the lit sample levers and the opt-in gradient precisions ---
+add_executable(incise_ray_lit7_tests gl_ray_lit7_test.cpp)
+target_link_libraries(incise_ray_lit7_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
+  incise_warnings)
+gtest_discover_tests(incise_ray_lit7_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
+
 # --- depth layers in one draw (issue 13, session 6): against the peel, bit for bit, and frames of ray-depth and
 # multipass with the layers built both ways ---
 add_executable(incise_depth_layers_tests gl_depth_layers_test.cpp)
 target_link_libraries(incise_depth_layers_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
   incise_warnings)
 gtest_discover_tests(incise_depth_layers_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
+
+# --- clipping in moving frames (issue 13, session 7): the depth layers' lean draw against session 6's draw and the
+# peel through a drag, bit for bit, and drag frames of ray-depth and multipass ---
+add_executable(incise_clip_moving_tests gl_clip_moving_test.cpp)
+target_link_libraries(incise_clip_moving_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main
+  incise_warnings)
+gtest_discover_tests(incise_clip_moving_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
 
 # --- slice renderer and the paper's clipping techniques (lead) ---
 add_executable(incise_slice_tests slice_clipping_test.cpp)
@@ -78,6 +91,10 @@ gtest_discover_tests(incise_slice_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS 
 add_executable(incise_slice_speed_tests slice_speed_test.cpp)
 target_link_libraries(incise_slice_speed_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main incise_warnings)
 gtest_discover_tests(incise_slice_speed_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
+# Session 7's multipass levers (clip rectangle, pairs at once, pair tile ranges, surface layers in the sweep)
+add_executable(incise_slice_sweep_tests slice_sweep_test.cpp)
+target_link_libraries(incise_slice_sweep_tests PRIVATE incise_render_gl incise_test_support GTest::gtest_main incise_warnings)
+gtest_discover_tests(incise_slice_sweep_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
 
 # --- hard cases of issue 11 (numerical stability): GL vs the reference, no NaN, repeatable ---
 add_executable(incise_hard_cases_tests hard_cases_test.cpp)
