@@ -31,28 +31,6 @@ namespace {
 const char* kNoSplit = "#define INCISE_NO_LIT_SPLIT 1\n";
 const char* kNoPrefix = "#define INCISE_NO_LIT_PREFIX 1\n";
 
-// The largest difference over all four channels.
-double maxDifference4(const ImageRGBA& a, const ImageRGBA& b) {
-  if (a.width != b.width || a.height != b.height) return 1e30;
-  double m = 0.0;
-  for (size_t i = 0; i < a.rgba.size(); ++i) {
-    const double d = std::abs(double(a.rgba[i]) - double(b.rgba[i]));
-    if (!(d <= m)) m = std::isnan(d) ? 1e30 : d;
-  }
-  return m;
-}
-
-// Pixels that differ from the background: the scene shows something.
-long shownPixels(const ImageRGBA& img, const glm::dvec3& bg) {
-  long shown = 0;
-  for (int y = 0; y < img.height; ++y)
-    for (int x = 0; x < img.width; ++x) {
-      const float* p = img.at(x, y);
-      if (p[0] != float(bg.r) || p[1] != float(bg.g) || p[2] != float(bg.b)) ++shown;
-    }
-  return shown;
-}
-
 // `s` drawn with the scene's lever and without it (same texture policy, same extra defines): the
 // same pixels.
 void expectSplitExact(const std::string& name, const Scene& s, const VolumeData& data, bool native,
@@ -66,8 +44,8 @@ void expectSplitExact(const std::string& name, const Scene& s, const VolumeData&
   RenderReport report, reportOff;
   const ImageRGBA a = on.render(s, data, clip, &report);
   const ImageRGBA b = off.render(s, data, clip, &reportOff);
-  const double diff = maxDifference4(a, b);
-  const long shown = shownPixels(a, s.render.background);
+  const double diff = test::maxDifference4(a, b);
+  const long shown = test::shownPixels(a, s.render.background);
   std::printf("[ measure  ] %s (%s, %s): max difference without the lever %.3g, %ld pixels shown\n", name.c_str(),
               report.variant.c_str(), report.volumeFormat.c_str(), diff, shown);
   EXPECT_EQ(diff, 0.0) << name;

@@ -26,17 +26,6 @@
 namespace incise {
 namespace {
 
-// The largest difference over all four channels (the counting diagnostics use alpha too).
-double maxDifference4(const ImageRGBA& a, const ImageRGBA& b) {
-  if (a.width != b.width || a.height != b.height) return 1e30;
-  double m = 0.0;
-  for (size_t i = 0; i < a.rgba.size(); ++i) {
-    const double d = std::abs(double(a.rgba[i]) - double(b.rgba[i]));
-    if (!(d <= m)) m = std::isnan(d) ? 1e30 : d;
-  }
-  return m;
-}
-
 // Pixels that differ from the background (the volume's image) and pixels that show it.
 void countPixels(const ImageRGBA& img, const glm::dvec3& bg, long& shown, long& background) {
   shown = background = 0;
@@ -83,7 +72,7 @@ ImageRGBA expectFootprintExact(const char* name, const Scene& s, const VolumeDat
   RenderReport report;
   const ImageRGBA a = on.render(s, data, clip, &report);
   const ImageRGBA b = off.render(s, data, clip);
-  const double diff = maxDifference4(a, b);
+  const double diff = test::maxDifference4(a, b);
   std::printf("[ measure  ] %s (%s): max difference without the footprint %.3g\n", name, report.variant.c_str(), diff);
   EXPECT_EQ(diff, 0.0) << name;
   EXPECT_EQ(report.nonFinitePixels, 0) << name;
@@ -205,7 +194,7 @@ TEST(GlRayPixelCost, FootprintLeavesTilesAsTheWholeFrame) {
         const float* p = whole.at(t[0] + x, t[1] + y);
         expected.rgba.insert(expected.rgba.end(), p, p + 4);
       }
-    const double diff = maxDifference4(tile, expected);
+    const double diff = test::maxDifference4(tile, expected);
     std::printf("[ measure  ] tile %d,%d %dx%d: max difference against the whole frame without the footprint %.3g\n",
                 t[0], t[1], t[2], t[3], diff);
     EXPECT_EQ(diff, 0.0) << t[0] << "," << t[1];
@@ -255,8 +244,8 @@ void expectDepthExact(const std::string& name, const Scene& s, const VolumeData&
   slow.setFastPaths(false);
   RenderReport report;
   const ImageRGBA a = on.render(s, data, clip, &report);
-  const double diffOff = maxDifference4(a, off.render(s, data, clip));
-  const double diffSlow = maxDifference4(fast32.render(s, data, clip), slow.render(s, data, clip));
+  const double diffOff = test::maxDifference4(a, off.render(s, data, clip));
+  const double diffSlow = test::maxDifference4(fast32.render(s, data, clip), slow.render(s, data, clip));
   std::printf("[ measure  ] %s (%s, %d layers): max difference without the lever %.3g, without the fast paths %.3g\n",
               name.c_str(), report.variant.c_str(), report.peelLayers, diffOff, diffSlow);
   EXPECT_EQ(diffOff, 0.0) << name;

@@ -25,27 +25,6 @@
 namespace incise {
 namespace {
 
-// The largest difference over all four channels (the counting diagnostics use alpha too).
-double maxDifference4(const ImageRGBA& a, const ImageRGBA& b) {
-  if (a.width != b.width || a.height != b.height) return 1e30;
-  double m = 0.0;
-  for (size_t i = 0; i < a.rgba.size(); ++i) {
-    const double d = std::abs(double(a.rgba[i]) - double(b.rgba[i]));
-    if (!(d <= m)) m = std::isnan(d) ? 1e30 : d;
-  }
-  return m;
-}
-
-long shownPixels(const ImageRGBA& img, const glm::dvec3& bg) {
-  long shown = 0;
-  for (int y = 0; y < img.height; ++y)
-    for (int x = 0; x < img.width; ++x) {
-      const float* p = img.at(x, y);
-      if (!(p[0] == float(bg.r) && p[1] == float(bg.g) && p[2] == float(bg.b))) ++shown;
-    }
-  return shown;
-}
-
 // ---- the product's textures ---------------------------------------------------------------
 
 ImageRGBA reference(const Scene& s, const VolumeData& data) {
@@ -185,12 +164,12 @@ Footprint expectFootprintExact(Renderers& r, const std::string& name, const Scen
   none.clip = ClipSettings{};
   unclipped.render(none, data, ClipResources{});
   f.castUnclipped = unclipped.castPixels();
-  const double diff = maxDifference4(f.image, b);
+  const double diff = test::maxDifference4(f.image, b);
   std::printf(
       "[ measure  ] %s (%s): max difference without the footprint %.3g; pixels cast %ld (volume's "
       "footprint %ld, without %ld), %ld show the volume\n",
       name.c_str(), report.variant.c_str(), diff, f.cast, f.castUnclipped, f.castWithout,
-      shownPixels(f.image, s.render.background));
+      test::shownPixels(f.image, s.render.background));
   EXPECT_EQ(diff, 0.0) << name;
   EXPECT_EQ(report.nonFinitePixels, 0) << name;
   EXPECT_EQ(f.castWithout, long(s.render.width) * s.render.height) << name;
@@ -406,7 +385,7 @@ TEST(GlRayProduct, VoxelProbeFootprintLeavesEveryPixelAsItWas) {
     } else {
       EXPECT_EQ(f.cast, f.castUnclipped) << k.name;
     }
-    EXPECT_GT(shownPixels(f.image, s.render.background), 0) << k.name;
+    EXPECT_GT(test::shownPixels(f.image, s.render.background), 0) << k.name;
     if (k.technique == ClipTechnique::VoxelDistance && !k.apply) {
       expectFootprintExact(counting, std::string(k.name) + ", counting", s, box);
       expectFootprintExact(countingNoBounds, std::string(k.name) + ", counting without the clip bounds", s, box);
@@ -430,7 +409,7 @@ TEST(GlRayProduct, VoxelProbeFootprintLeavesEveryPixelAsItWas) {
                                ", segment probe of " + std::to_string(labels.size()) + " label(s)";
       const Footprint f = expectFootprintExact(renderers, name, s, seg);
       EXPECT_LT(f.cast, f.castUnclipped) << name;
-      EXPECT_GT(shownPixels(f.image, s.render.background), 0) << name;
+      EXPECT_GT(test::shownPixels(f.image, s.render.background), 0) << name;
     }
   }
 }
@@ -462,7 +441,7 @@ TEST(GlRayProduct, ProbeFootprintLeavesTilesAsTheWholeFrame) {
           const float* p = whole.at(tr[0] + x, tr[1] + y);
           expected.rgba.insert(expected.rgba.end(), p, p + 4);
         }
-      const double diff = maxDifference4(tile, expected);
+      const double diff = test::maxDifference4(tile, expected);
       std::printf(
           "[ measure  ] %s tile %d,%d %dx%d: max difference against the whole frame without the footprint "
           "%.3g, %ld pixels cast\n",

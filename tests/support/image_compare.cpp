@@ -34,6 +34,26 @@ ImageError compareImages(const ImageRGBA& a, const ImageRGBA& e, double threshol
 
 double maxRgbDifference(const ImageRGBA& a, const ImageRGBA& b) { return compareImages(a, b).maxError; }
 
+double maxDifference4(const ImageRGBA& a, const ImageRGBA& b) {
+  if (a.width != b.width || a.height != b.height) return 1e30;
+  double m = 0.0;
+  for (size_t i = 0; i < a.rgba.size(); ++i) {
+    const double d = std::abs(double(a.rgba[i]) - double(b.rgba[i]));
+    if (!(d <= m)) m = std::isnan(d) ? 1e30 : d;
+  }
+  return m;
+}
+
+long shownPixels(const ImageRGBA& img, const glm::dvec3& bg) {
+  long shown = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const float* p = img.at(x, y);
+      if (p[0] != float(bg.r) || p[1] != float(bg.g) || p[2] != float(bg.b)) ++shown;
+    }
+  return shown;
+}
+
 static std::filesystem::path outDir() {
   std::filesystem::path d(INCISE_TEST_OUTPUT);
   std::filesystem::create_directories(d);

@@ -4,6 +4,8 @@
 // (build/test-output/<name>-{actual,expected,diff}.png).
 #include <string>
 
+#include <glm/glm.hpp>
+
 #include "io/image_write.h"
 
 namespace incise::test {
@@ -19,6 +21,11 @@ ImageError compareImages(const ImageRGBA& actual, const ImageRGBA& expected, dou
 // The largest per-channel difference over RGB (compareImages' maxError): 0 when two renders
 // agree bit for bit.
 double maxRgbDifference(const ImageRGBA& a, const ImageRGBA& b);
+// The largest difference over all four channels (the step-counting diagnostics write alpha
+// too); 1e30 for images of different sizes or a NaN difference.
+double maxDifference4(const ImageRGBA& a, const ImageRGBA& b);
+// Pixels whose RGB differs from the background `bg`: the scene shows something there.
+long shownPixels(const ImageRGBA& img, const glm::dvec3& bg);
 // Writes the three images when `failed`; returns a description for the assertion message.
 std::string reportImages(const std::string& name, const ImageRGBA& actual, const ImageRGBA& expected,
                          const ImageError& err, bool failed);
