@@ -14,6 +14,7 @@
 
 #include "render/slice/slice_renderer.h"
 #include "tests/support/gl_test_env.h"
+#include "tests/support/image_compare.h"
 
 namespace incise {
 namespace {
@@ -27,35 +28,15 @@ class SliceSpeed : public ::testing::Test {
     scene_ = test::phantomScene(data_, "ct-soft-tissue", Projection::Perspective, 0.5, 64);
   }
   void clipWith(ClipTechnique t, ClipMode mode, const ClipShape& shape) { test::clipWith(scene_, t, mode, shape); }
-  void light(ClipSurfaceModel model) {
-    scene_.shading.enabled = true;
-    scene_.shading.lights = {Light{}};
-    scene_.shading.precomputedGradients = false;
-    scene_.shading.clipSurface = model;
-    scene_.shading.layerThicknessMm = 3.0;
-    scene_.shading.markClipSurface = model == ClipSurfaceModel::Surface;
-  }
-  static size_t differing(const ImageRGBA& a, const ImageRGBA& b) {
-    if (a.rgba.size() != b.rgba.size()) return size_t(-1);
-    size_t n = 0;
-    for (size_t i = 0; i < a.rgba.size(); ++i) n += a.rgba[i] != b.rgba[i] ? 1 : 0;
-    return n;
-  }
-  // Pixels unlike the first one: the scene shows something.
-  static size_t structure(const ImageRGBA& a) {
-    size_t n = 0;
-    for (size_t p = 1; p * 4 < a.rgba.size(); ++p)
-      for (int c = 0; c < 3; ++c) n += a.rgba[p * 4 + size_t(c)] != a.rgba[size_t(c)] ? 1 : 0;
-    return n;
-  }
+  void light(ClipSurfaceModel model) { test::litWithClipSurface(scene_, model); }
   // Every lever alone, all, and the session-4 set, against no lever: the same float values.
   void expectEveryLeverExact(const std::string& name) {
     const GlClipGeometry geo = proceduralClipGeometry(scene_, data_, 96);
     SliceRenderer none;
     none.setLevers(SliceLevers::none());
     const ImageRGBA ref = none.render(scene_, data_, geo);
-    std::printf("%-44s %zu values unlike the first pixel's\n", name.c_str(), structure(ref));
-    EXPECT_GT(structure(ref), 90u) << name << ": the scene shows nothing";
+    std::printf("%-44s %zu values unlike the first pixel's\n", name.c_str(), test::valuesUnlikeTheFirstPixel(ref));
+    EXPECT_GT(test::valuesUnlikeTheFirstPixel(ref), 90u) << name << ": the scene shows nothing";
     std::vector<std::pair<std::string, SliceLevers>> sets = {{"all", SliceLevers{}},
                                                              {"session 4", SliceLevers::session4()}};
     auto only = [&](const char* lever, bool SliceLevers::*field, bool tiles) {
@@ -79,7 +60,7 @@ class SliceSpeed : public ::testing::Test {
       RenderReport rep;
       r.render(scene_, data_, geo);  // a second frame: the reused clip data
       const ImageRGBA img = r.render(scene_, data_, geo, &rep);
-      const size_t n = differing(img, ref);
+      const size_t n = test::differingValues(img, ref);
       std::printf("%-44s %-26s %zu values differ (%.1f ms)\n", name.c_str(), lever.c_str(), n, rep.frameMs);
       EXPECT_EQ(n, 0u) << name << ", " << lever;
     }
@@ -167,7 +148,7 @@ TEST_F(SliceSpeed, ReusedClipDataFollowsEveryChange) {
     SliceRenderer fresh;
     fresh.setLevers(SliceLevers::none());
     const ImageRGBA a = reused.render(scene_, data_, geo), b = fresh.render(scene_, data_, geo);
-    EXPECT_EQ(differing(a, b), 0u) << what;
+    EXPECT_EQ(test::differingValues(a, b), 0u) << what;
     return a;
   };
   const ImageRGBA before = expectFresh("the same frame again");
@@ -175,10 +156,10 @@ TEST_F(SliceSpeed, ReusedClipDataFollowsEveryChange) {
   expectFresh("another window");
   scene_.camera = Camera::framing(data_.grid.centre(), data_.grid.diagonal(), 60.0, 10.0);
   const ImageRGBA moved = expectFresh("another camera");
-  EXPECT_GT(differing(moved, before), 100u) << "the camera move changed nothing";
+  EXPECT_GT(test::differingValues(moved, before), 100u) << "the camera move changed nothing";
   geo.poses[0] = glm::translate(glm::dmat4(1.0), glm::dvec3(4.0, 0.0, 0.0)) * geo.poses[0];
   const ImageRGBA posed = expectFresh("another pose, the same geometry id");
-  EXPECT_GT(differing(posed, moved), 10u) << "the pose change changed nothing";
+  EXPECT_GT(test::differingValues(posed, moved), 10u) << "the pose change changed nothing";
   scene_.clip.mode = ClipMode::Probe;
   expectFresh("probe instead of cut");
   light(ClipSurfaceModel::Surface);

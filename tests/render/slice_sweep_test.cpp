@@ -17,6 +17,7 @@
 #include "render/slice/slice_renderer.h"
 #include "segmentation/clip_shapes.h"
 #include "tests/support/gl_test_env.h"
+#include "tests/support/image_compare.h"
 
 namespace incise {
 namespace {
@@ -40,35 +41,15 @@ class SliceSweep : public ::testing::Test {
     }
     geometry_ = proceduralClipGeometry(scene_, data_, 96);
   }
-  void light(ClipSurfaceModel model) {
-    scene_.shading.enabled = true;
-    scene_.shading.lights = {Light{}};
-    scene_.shading.precomputedGradients = false;
-    scene_.shading.clipSurface = model;
-    scene_.shading.layerThicknessMm = 3.0;
-    scene_.shading.markClipSurface = model == ClipSurfaceModel::Surface;
-  }
-  static size_t differing(const ImageRGBA& a, const ImageRGBA& b) {
-    if (a.rgba.size() != b.rgba.size()) return size_t(-1);
-    size_t n = 0;
-    for (size_t i = 0; i < a.rgba.size(); ++i) n += a.rgba[i] != b.rgba[i] ? 1 : 0;
-    return n;
-  }
-  // Values unlike the first pixel's: the scene shows something.
-  static size_t structure(const ImageRGBA& a) {
-    size_t n = 0;
-    for (size_t p = 1; p * 4 < a.rgba.size(); ++p)
-      for (int c = 0; c < 3; ++c) n += a.rgba[p * 4 + size_t(c)] != a.rgba[size_t(c)] ? 1 : 0;
-    return n;
-  }
+  void light(ClipSurfaceModel model) { test::litWithClipSurface(scene_, model); }
   // The session-7 levers, each alone on the renderer without levers and on session 6's set, and
   // all of them, against no lever: the same float values. Returns the all-levers renderer's stats.
   SliceFrameStats expectEveryLeverExact(const std::string& name) {
     SliceRenderer none;
     none.setLevers(SliceLevers::none());
     const ImageRGBA ref = none.render(scene_, data_, geometry_);
-    std::printf("%-46s %zu values unlike the first pixel's\n", name.c_str(), structure(ref));
-    EXPECT_GT(structure(ref), 90u) << name << ": the scene shows nothing";
+    std::printf("%-46s %zu values unlike the first pixel's\n", name.c_str(), test::valuesUnlikeTheFirstPixel(ref));
+    EXPECT_GT(test::valuesUnlikeTheFirstPixel(ref), 90u) << name << ": the scene shows nothing";
     // The surface layers in the sweep from 2 pairs on (the product's default is 4): these scenes have 2-3.
     SliceLevers allLevers;
     allLevers.surfaceInSweepMinPairs = 2;
@@ -100,7 +81,7 @@ class SliceSweep : public ::testing::Test {
       RenderReport rep;
       r.render(scene_, data_, geometry_);  // a second frame: the reused clip data
       const ImageRGBA img = r.render(scene_, data_, geometry_, &rep);
-      const size_t n = differing(img, ref);
+      const size_t n = test::differingValues(img, ref);
       std::printf("%-46s %-30s %zu values differ (%d layers, %d sweeps%s)\n", name.c_str(), lever.c_str(), n,
                   rep.peelLayers, r.lastFrame().sweeps,
                   r.lastFrame().surfaceInSweep ? ", surface layers in the sweep" : "");
@@ -238,7 +219,7 @@ TEST_F(SliceSweep, OneRendererAcrossChangingFramesDrawsWhatAFreshOneDoes) {
     SliceRenderer fresh;
     fresh.setLevers(SliceLevers::none());
     const ImageRGBA a = reused.render(scene_, data_, geometry_), b = fresh.render(scene_, data_, geometry_);
-    EXPECT_EQ(differing(a, b), 0u) << what;
+    EXPECT_EQ(test::differingValues(a, b), 0u) << what;
     return a;
   };
   expectFresh("unlit");
@@ -246,7 +227,8 @@ TEST_F(SliceSweep, OneRendererAcrossChangingFramesDrawsWhatAFreshOneDoes) {
   const ImageRGBA surface = expectFresh("the surface model");
   EXPECT_TRUE(reused.lastFrame().surfaceInSweep);
   light(ClipSurfaceModel::None);
-  EXPECT_GT(differing(expectFresh("volume shading"), surface), 100u) << "the shading change changed nothing";
+  EXPECT_GT(test::differingValues(expectFresh("volume shading"), surface), 100u)
+      << "the shading change changed nothing";
   light(ClipSurfaceModel::Surface);
   expectFresh("the surface model again");
   scene_.camera = Camera::framing(data_.grid.centre(), data_.grid.diagonal(), 60.0, 10.0);

@@ -74,4 +74,15 @@ inline void clipWith(Scene& s, ClipTechnique t, ClipMode mode, const ClipShape& 
   s.clip.objects = {o};
 }
 
+// Lit by the headlight with on-the-fly gradients and clip-surface model `model` (layer 3 mm;
+// the surface model with its mark), as the slice renderer's lever tests light their scenes.
+inline void litWithClipSurface(Scene& s, ClipSurfaceModel model) {
+  s.shading.enabled = true;
+  s.shading.lights = {Light{}};
+  s.shading.precomputedGradients = false;
+  s.shading.clipSurface = model;
+  s.shading.layerThicknessMm = 3.0;
+  s.shading.markClipSurface = model == ClipSurfaceModel::Surface;
+}
+
 }  // namespace incise::test

@@ -44,6 +44,20 @@ double maxDifference4(const ImageRGBA& a, const ImageRGBA& b) {
   return m;
 }
 
+size_t differingValues(const ImageRGBA& a, const ImageRGBA& b) {
+  if (a.rgba.size() != b.rgba.size()) return size_t(-1);
+  size_t n = 0;
+  for (size_t i = 0; i < a.rgba.size(); ++i) n += a.rgba[i] != b.rgba[i] ? 1 : 0;
+  return n;
+}
+
+size_t valuesUnlikeTheFirstPixel(const ImageRGBA& a) {
+  size_t n = 0;
+  for (size_t p = 1; p * 4 < a.rgba.size(); ++p)
+    for (int c = 0; c < 3; ++c) n += a.rgba[p * 4 + size_t(c)] != a.rgba[size_t(c)] ? 1 : 0;
+  return n;
+}
+
 long shownPixels(const ImageRGBA& img, const glm::dvec3& bg) {
   long shown = 0;
   for (int y = 0; y < img.height; ++y)

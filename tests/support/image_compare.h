@@ -2,6 +2,7 @@
 // Image comparison for tests: per-pixel RMSE and max error over RGB; a failing
 // comparison writes actual, expected and difference images under the build folder
 // (build/test-output/<name>-{actual,expected,diff}.png).
+#include <cstddef>
 #include <string>
 
 #include <glm/glm.hpp>
@@ -26,6 +27,11 @@ double maxRgbDifference(const ImageRGBA& a, const ImageRGBA& b);
 double maxDifference4(const ImageRGBA& a, const ImageRGBA& b);
 // Pixels whose RGB differs from the background `bg`: the scene shows something there.
 long shownPixels(const ImageRGBA& img, const glm::dvec3& bg);
+// How many float values (all four channels) differ between two images; size_t(-1) for images of
+// different sizes. 0: the same image bit for bit.
+size_t differingValues(const ImageRGBA& a, const ImageRGBA& b);
+// RGB values unlike the first pixel's: more than a few means the scene shows something.
+size_t valuesUnlikeTheFirstPixel(const ImageRGBA& a);
 // Writes the three images when `failed`; returns a description for the assertion message.
 std::string reportImages(const std::string& name, const ImageRGBA& actual, const ImageRGBA& expected,
                          const ImageError& err, bool failed);
