@@ -405,6 +405,17 @@ struct RayRenderer::Impl {
       box[2] = box[3] = 0;
       return true;
     }
+    // Narrows `box` to the footprint of `points` within it; false (and `box` empty) when no pixel
+    // of it is left (no points, or none projecting into it).
+    const auto narrowTo = [&](const std::vector<glm::dvec3>& points) {
+      int inner[4];
+      if (points.empty() || !pointsFootprint(frame.scene, points, box, inner)) {
+        box[2] = box[3] = 0;
+        return false;
+      }
+      std::copy(inner, inner + 4, box);
+      return true;
+    };
     // One half-space (analytic): only the volume on its visible side can be seen, a convex
     // polytope whose vertices are the box corners on that side and the plane's crossings of the
     // box edges (the plane as the analytic snippet poses it: the object's similarity transform
@@ -433,12 +444,7 @@ struct RayRenderer::Impl {
           vertices.push_back(corner[c] + (corner[e] - corner[c]) * (dist[c] / (dist[c] - dist[e])));
         }
       }
-      int inner[4];
-      if (vertices.empty() || !pointsFootprint(frame.scene, vertices, box, inner)) {
-        box[2] = box[3] = 0;
-        return true;
-      }
-      std::copy(inner, inner + 4, box);
+      if (!narrowTo(vertices)) return true;
     }
     // A bounded analytic probe keeps only what lies inside its shapes (spheres, boxes, cylinders,
     // tori; a half-space is unbounded): a pixel whose ray misses a box holding each shape has no
@@ -459,21 +465,9 @@ struct RayRenderer::Impl {
           all.insert(all.end(), corners, corners + 8);
           continue;
         }
-        int inner[4];
-        if (!pointsFootprint(frame.scene, std::vector<glm::dvec3>(corners, corners + 8), box, inner)) {
-          box[2] = box[3] = 0;
-          return true;
-        }
-        std::copy(inner, inner + 4, box);
+        if (!narrowTo(std::vector<glm::dvec3>(corners, corners + 8))) return true;
       }
-      if (!intersection && bounded && !all.empty()) {
-        int inner[4];
-        if (!pointsFootprint(frame.scene, all, box, inner)) {
-          box[2] = box[3] = 0;
-          return true;
-        }
-        std::copy(inner, inner + 4, box);
-      }
+      if (!intersection && bounded && !all.empty() && !narrowTo(all)) return true;
     }
     // A voxel probe keeps only what lies inside the clip volume's inside bounds (clipInsideBounds,
     // clip texture coordinates: its sides unbounded where the inside voxels reach the clip grid's
@@ -509,12 +503,7 @@ struct RayRenderer::Impl {
       for (int c = 0; c < 8; ++c)
         corners.push_back(
             glm::dvec3(t2w * glm::dvec4((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z, 1.0)));
-      int inner[4];
-      if (!pointsFootprint(frame.scene, corners, box, inner)) {
-        box[2] = box[3] = 0;
-        return true;
-      }
-      std::copy(inner, inner + 4, box);
+      if (!narrowTo(corners)) return true;
     }
     // A ray-depth probe keeps only what lies inside its meshes: a pixel off their projection has
     // no depth layer, so no visible interval. The corners of each mesh's bounding box, posed.
@@ -541,12 +530,7 @@ struct RayRenderer::Impl {
           corners.push_back(glm::dvec3(
               geo.poses[i] * glm::dvec4((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z, 1.0)));
       }
-      int inner[4];
-      if (corners.empty() || !pointsFootprint(frame.scene, corners, box, inner)) {
-        box[2] = box[3] = 0;
-        return true;
-      }
-      std::copy(inner, inner + 4, box);
+      if (!narrowTo(corners)) return true;
     }
     return true;
   }
